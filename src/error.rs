@@ -1,0 +1,81 @@
+//! The one error type of the crate.
+
+use core::fmt;
+
+/// What was wrong with a request. Drawing never fails for geometry (it
+/// clips); errors come from describing memory or from impossible
+/// combinations of formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Error {
+    /// Width or height is zero.
+    ZeroSize,
+    /// Width or height is above [`crate::MAX_DIMENSION`].
+    TooLarge {
+        /// The width that was asked for.
+        width: u32,
+        /// The height that was asked for.
+        height: u32,
+    },
+    /// The stride is smaller than the bytes one row needs.
+    StrideTooSmall {
+        /// The stride that was given, in bytes.
+        stride: usize,
+        /// The smallest stride that holds one row.
+        min: usize,
+    },
+    /// The buffer is shorter than `(height - 1) * stride + row_bytes`.
+    BufferTooShort {
+        /// Bytes given.
+        len: usize,
+        /// Bytes needed.
+        needed: usize,
+    },
+    /// A byte count does not fit in `usize` (or `isize`, for allocation).
+    Overflow,
+    /// The allocator refused an owned surface.
+    OutOfMemory,
+    /// The operation needs a format it was not given (for example a typed
+    /// row of another pixel type).
+    FormatMismatch,
+    /// No blit converts between these two formats (direct colour to an
+    /// indexed format, for example).
+    UnsupportedConversion,
+    /// An indexed source is converted to direct colour and no palette was
+    /// given.
+    MissingPalette,
+    /// A mono colour expansion was given a source that is not 1 bpp.
+    NotMono,
+    /// A sub-rectangle view was asked for a rectangle that is empty after
+    /// clipping.
+    EmptyRect,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Error::ZeroSize => write!(f, "surface width or height is zero"),
+            Error::TooLarge { width, height } => write!(
+                f,
+                "surface {width}x{height} exceeds the maximum dimension {}",
+                crate::MAX_DIMENSION
+            ),
+            Error::StrideTooSmall { stride, min } => {
+                write!(f, "stride {stride} is smaller than one row ({min} bytes)")
+            }
+            Error::BufferTooShort { len, needed } => {
+                write!(f, "buffer of {len} bytes is shorter than the {needed} bytes the surface needs")
+            }
+            Error::Overflow => write!(f, "byte count overflows usize"),
+            Error::OutOfMemory => write!(f, "allocation failed"),
+            Error::FormatMismatch => write!(f, "pixel format does not match"),
+            Error::UnsupportedConversion => write!(f, "no conversion between these formats"),
+            Error::MissingPalette => write!(f, "indexed source needs a palette"),
+            Error::NotMono => write!(f, "source is not a 1 bpp format"),
+            Error::EmptyRect => write!(f, "rectangle is empty after clipping"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for Error {}

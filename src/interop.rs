@@ -1,0 +1,122 @@
+//! Interop with tiny-skia and the `image` crate.
+//!
+//! tiny-skia's `Pixmap` is premultiplied RGBA8 with a tight stride: its
+//! bytes are viewed as a [`Format::Rgba8888Premul`] surface without a copy.
+//! `image::RgbaImage` is straight RGBA8: viewed as [`Format::Rgba8888`].
+
+#[cfg(feature = "png")]
+use alloc::vec::Vec;
+
+use crate::{Error, Format, Surface, SurfaceMut, SurfaceRef};
+
+#[cfg(feature = "tiny-skia")]
+impl Surface<&[u8]> {
+    /// A zero-copy view of a tiny-skia pixmap.
+    pub fn from_pixmap(p: &tiny_skia::Pixmap) -> SurfaceRef<'_> {
+        // A pixmap is at least 1x1 and its data is exactly w*h*4 bytes.
+        Surface::from_bytes(p.data(), p.width(), p.height(), p.width() as usize * 4, Format::Rgba8888Premul)
+            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
+    }
+}
+
+#[cfg(feature = "tiny-skia")]
+impl<'a> Surface<&'a mut [u8]> {
+    /// A zero-copy mutable view of a tiny-skia pixmap.
+    pub fn from_pixmap_mut(p: &'a mut tiny_skia::Pixmap) -> SurfaceMut<'a> {
+        let (w, h) = (p.width(), p.height());
+        Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
+            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
+    }
+
+    /// A zero-copy mutable view of a tiny-skia `PixmapMut`.
+    pub fn from_pixmap_view(p: &'a mut tiny_skia::PixmapMut<'_>) -> SurfaceMut<'a> {
+        let (w, h) = (p.width(), p.height());
+        Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
+            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
+    }
+}
+
+#[cfg(feature = "tiny-skia")]
+impl<C: crate::Storage> Surface<C> {
+    /// A new tiny-skia pixmap holding this surface converted to
+    /// premultiplied RGBA8 (the converting path, for any other layout).
+    pub fn to_pixmap(&self, palette: Option<&[u32]>) -> Result<tiny_skia::Pixmap, Error> {
+        let mut p = tiny_skia::Pixmap::new(self.width(), self.height()).ok_or(Error::TooLarge {
+            width: self.width(),
+            height: self.height(),
+        })?;
+        let mut view = Surface::from_pixmap_mut(&mut p);
+        let mut o = crate::BlitOptions::new();
+        o.palette = palette;
+        crate::blit::copy(self, self.bounds(), &mut view, 0, 0, &o)?;
+        Ok(p)
+    }
+}
+
+#[cfg(feature = "png")]
+impl Surface<&[u8]> {
+    /// A zero-copy view of an `image::RgbaImage` (straight alpha).
+    pub fn from_rgba_image(img: &image::RgbaImage) -> Result<SurfaceRef<'_>, Error> {
+        let (w, h) = img.dimensions();
+        Surface::from_bytes(img.as_raw().as_slice(), w, h, w as usize * 4, Format::Rgba8888)
+    }
+}
+
+#[cfg(feature = "png")]
+impl Surface<Vec<u8>> {
+    /// An owned `Rgba8888` surface from an `image::RgbaImage` (moves the
+    /// bytes, no copy).
+    pub fn from_rgba_image_owned(img: image::RgbaImage) -> Result<Self, Error> {
+        let (w, h) = img.dimensions();
+        Surface::from_bytes(img.into_raw(), w, h, w as usize * 4, Format::Rgba8888)
+    }
+
+    /// Loads a PNG (or any format the `image` build decodes) as `Rgba8888`.
+    pub fn load_png(path: impl AsRef<std::path::Path>) -> Result<Self, ImageError> {
+        let img = image::open(path).map_err(ImageError::Image)?.to_rgba8();
+        Self::from_rgba_image_owned(img).map_err(ImageError::Surface)
+    }
+}
+
+#[cfg(feature = "png")]
+impl<C: crate::Storage> Surface<C> {
+    /// The surface as straight-alpha `image::RgbaImage`, converted.
+    pub fn to_rgba_image(&self, palette: Option<&[u32]>) -> Result<image::RgbaImage, Error> {
+        let mut out = Surface::new(self.width(), self.height(), Format::Rgba8888)?;
+        let mut o = crate::BlitOptions::new();
+        o.palette = palette;
+        crate::blit::copy(self, self.bounds(), &mut out, 0, 0, &o)?;
+        image::RgbaImage::from_raw(self.width(), self.height(), out.into_bytes()).ok_or(Error::Overflow)
+    }
+
+    /// Saves the surface as PNG (converted to straight RGBA8).
+    pub fn save_png(&self, path: impl AsRef<std::path::Path>, palette: Option<&[u32]>) -> Result<(), ImageError> {
+        self.to_rgba_image(palette)
+            .map_err(ImageError::Surface)?
+            .save_with_format(path, image::ImageFormat::Png)
+            .map_err(ImageError::Image)
+    }
+}
+
+/// An error of PNG loading or saving.
+#[cfg(feature = "png")]
+#[derive(Debug)]
+pub enum ImageError {
+    /// From the `image` crate (I/O, codec).
+    Image(image::ImageError),
+    /// From building the surface.
+    Surface(Error),
+}
+
+#[cfg(feature = "png")]
+impl core::fmt::Display for ImageError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ImageError::Image(e) => write!(f, "image: {e}"),
+            ImageError::Surface(e) => write!(f, "surface: {e}"),
+        }
+    }
+}
+
+#[cfg(feature = "png")]
+impl std::error::Error for ImageError {}

@@ -1,0 +1,55 @@
+//! # rasterops
+//!
+//! Memory as a two-dimensional array of pixels, written the way framebuffer
+//! hardware writes it: read the destination, combine it with the source,
+//! write the result.
+//!
+//! - [`Surface`]: a rectangle of memory in one [`Format`], owned or a view
+//!   over your bytes with any stride, sub-views zero-copy.
+//! - [`Rop`]: the 16 boolean write modes (X11 / OpenGL numbering), with
+//!   conversions from X11, GL, Win32 `R2_*`; [`Rop3`]: the 256 ternary codes.
+//! - [`blit`]: block transfers (copy, overlap-safe scroll, fill, pattern
+//!   fill, mono colour expansion, colour key), all under a Rop and a plane
+//!   mask, all clipped.
+//!
+//! Where is a pixel written? In [`kernel`](crate::blit) row loops: every
+//! operation ends in the byte kernels of `src/kernel.rs`, called from the
+//! one engine in `src/blit.rs`.
+//!
+//! ```
+//! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
+//! let mut screen = Surface::new(320, 200, Format::Xrgb8888)?;
+//! screen.fill(Rect::new(0, 0, 320, 200), 0x00_20_40_80);
+//! // Scroll up by 8 rows (overlapping copy), then XOR a cursor.
+//! screen.copy_within(Rect::new(0, 8, 320, 192), 0, 0, &BlitOptions::new())?;
+//! screen.fill_rop(Rect::new(10, 10, 8, 8), 0x00ff_ffff, Rop::XOR, !0);
+//! # Ok::<(), rasterops::Error>(())
+//! ```
+//!
+//! Without default features the crate is `#![no_std]` with `alloc`.
+#![no_std]
+#![deny(missing_docs)]
+
+extern crate alloc;
+#[cfg(feature = "std")]
+extern crate std;
+
+pub mod blit;
+mod convert;
+mod error;
+pub mod format;
+mod kernel;
+mod packed;
+mod rect;
+mod rop;
+mod surface;
+
+#[cfg(any(feature = "tiny-skia", feature = "png"))]
+pub mod interop;
+
+pub use blit::{BlitOptions, Brush, ColorKey, KeyRule, MonoOptions};
+pub use error::Error;
+pub use format::{Format, Pixel, PixelFormat};
+pub use rect::{clip_blit, Rect};
+pub use rop::{Rop, Rop3};
+pub use surface::{OwnedSurface, RawBytes, Storage, StorageMut, Surface, SurfaceMut, SurfaceRef, MAX_DIMENSION};

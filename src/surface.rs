@@ -1,0 +1,437 @@
+//! Surfaces: a rectangle of memory in one pixel format.
+//!
+//! One type, [`Surface<C>`], serves owned memory (`Vec<u8>`), borrowed
+//! views (`&[u8]`, `&mut [u8]`) and raw video memory ([`RawBytes`]), the way
+//! `image::ImageBuffer<P, Container>` does. Sub-rectangle views are
+//! zero-copy: they point into the same bytes with the same stride.
+
+use alloc::vec::Vec;
+use core::marker::PhantomData;
+
+use crate::{Error, Format, Pixel, Rect};
+
+/// The largest width or height a surface may have.
+pub const MAX_DIMENSION: u32 = 1 << 24;
+
+/// Byte storage a surface can read. The library reads through the pointer
+/// only inside `[ptr, ptr + len)`.
+///
+/// # Safety
+///
+/// `bytes_ptr` must point to `bytes_len` initialised bytes that stay valid
+/// and unmoved while the value is borrowed.
+pub unsafe trait Storage {
+    /// Start of the bytes.
+    fn bytes_ptr(&self) -> *const u8;
+    /// Number of bytes.
+    fn bytes_len(&self) -> usize;
+}
+
+/// Byte storage a surface can write.
+///
+/// # Safety
+///
+/// As [`Storage`], and the bytes must be writable through `bytes_mut_ptr`.
+pub unsafe trait StorageMut: Storage {
+    /// Start of the bytes, for writing.
+    fn bytes_mut_ptr(&mut self) -> *mut u8;
+}
+
+// SAFETY: a Vec's pointer and length describe its initialised bytes.
+unsafe impl Storage for Vec<u8> {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.as_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        self.len()
+    }
+}
+// SAFETY: as above, and a Vec is writable through &mut.
+unsafe impl StorageMut for Vec<u8> {
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.as_mut_ptr()
+    }
+}
+// SAFETY: a slice's pointer and length describe its bytes.
+unsafe impl Storage for &[u8] {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.as_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        self.len()
+    }
+}
+// SAFETY: a slice's pointer and length describe its bytes.
+unsafe impl Storage for &mut [u8] {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.as_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        self.len()
+    }
+}
+// SAFETY: a mutable slice is writable.
+unsafe impl StorageMut for &mut [u8] {
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.as_mut_ptr()
+    }
+}
+
+/// Raw memory that Rust does not own: emulated video RAM, a mapped
+/// framebuffer, a buffer shared with C. Two `RawBytes` may alias; block
+/// transfers between aliasing surfaces decide the copy direction from the
+/// addresses, like `memmove`.
+#[derive(Clone, Copy, Debug)]
+pub struct RawBytes<'a> {
+    ptr: *mut u8,
+    len: usize,
+    _life: PhantomData<&'a mut [u8]>,
+}
+
+impl<'a> RawBytes<'a> {
+    /// Wraps `len` bytes at `ptr`.
+    ///
+    /// # Safety
+    ///
+    /// For `'a`, the bytes must be valid for reads and writes, and no Rust
+    /// reference to them may be in use while a surface over them is read or
+    /// written. Other `RawBytes` over the same bytes are allowed.
+    pub unsafe fn new(ptr: *mut u8, len: usize) -> RawBytes<'a> {
+        RawBytes {
+            ptr,
+            len,
+            _life: PhantomData,
+        }
+    }
+}
+
+// SAFETY: the constructor's contract guarantees validity for 'a.
+unsafe impl Storage for RawBytes<'_> {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.ptr
+    }
+    fn bytes_len(&self) -> usize {
+        self.len
+    }
+}
+// SAFETY: the constructor's contract guarantees writability.
+unsafe impl StorageMut for RawBytes<'_> {
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.ptr
+    }
+}
+
+/// A rectangle of pixels in memory, `width × height` in one [`Format`], row
+/// `y` starting `y * stride` bytes after the first. For packed formats the
+/// first pixel may start at a bit offset inside the first byte, so that
+/// sub-views at any `x` are zero-copy.
+///
+/// ```
+/// use rasterops::{Format, Rect, Surface};
+/// let mut fb = Surface::new(64, 48, Format::Rgb565Le)?;
+/// fb.fill(Rect::new(8, 8, 16, 16), 0xf800); // raw value: red
+/// assert_eq!(fb.pixel(10, 10), Some(0xf800));
+///
+/// // A view over the caller's own bytes, 256-byte stride.
+/// let mut vram = vec![0u8; 256 * 48];
+/// let view = Surface::from_bytes(&mut vram[..], 64, 48, 256, Format::Rgb565Le)?;
+/// assert_eq!(view.stride(), 256);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Surface<C> {
+    data: C,
+    format: Format,
+    width: u32,
+    height: u32,
+    stride: usize,
+    bit_offset: u8,
+}
+
+/// An owned surface.
+pub type OwnedSurface = Surface<Vec<u8>>;
+/// A read-only view.
+pub type SurfaceRef<'a> = Surface<&'a [u8]>;
+/// A mutable view.
+pub type SurfaceMut<'a> = Surface<&'a mut [u8]>;
+
+/// Bytes a row of `width` pixels needs when it starts `bit_offset` bits into
+/// its first byte.
+pub(crate) fn row_bytes(format: Format, width: u32, bit_offset: u8) -> Option<usize> {
+    let bits = (width as usize).checked_mul(format.bits_per_pixel() as usize)?;
+    Some(bits.checked_add(bit_offset as usize)?.div_ceil(8))
+}
+
+/// Checks a surface description and returns the bytes it spans.
+pub(crate) fn layout(
+    format: Format,
+    width: u32,
+    height: u32,
+    stride: usize,
+    bit_offset: u8,
+    len: usize,
+) -> Result<usize, Error> {
+    if width == 0 || height == 0 {
+        return Err(Error::ZeroSize);
+    }
+    if width > MAX_DIMENSION || height > MAX_DIMENSION {
+        return Err(Error::TooLarge { width, height });
+    }
+    let row = row_bytes(format, width, bit_offset).ok_or(Error::Overflow)?;
+    if stride < row {
+        return Err(Error::StrideTooSmall { stride, min: row });
+    }
+    let needed = ((height - 1) as usize)
+        .checked_mul(stride)
+        .and_then(|v| v.checked_add(row))
+        .ok_or(Error::Overflow)?;
+    if needed > isize::MAX as usize {
+        return Err(Error::Overflow);
+    }
+    if len < needed {
+        return Err(Error::BufferTooShort { len, needed });
+    }
+    Ok(needed)
+}
+
+impl Surface<Vec<u8>> {
+    /// A zeroed owned surface with the tightest stride (rows of whole
+    /// bytes).
+    pub fn new(width: u32, height: u32, format: Format) -> Result<Self, Error> {
+        if width == 0 || height == 0 {
+            return Err(Error::ZeroSize);
+        }
+        if width > MAX_DIMENSION || height > MAX_DIMENSION {
+            return Err(Error::TooLarge { width, height });
+        }
+        let stride = row_bytes(format, width, 0).ok_or(Error::Overflow)?;
+        let len = stride.checked_mul(height as usize).ok_or(Error::Overflow)?;
+        layout(format, width, height, stride, 0, len)?;
+        let mut data = Vec::new();
+        data.try_reserve_exact(len).map_err(|_| Error::OutOfMemory)?;
+        data.resize(len, 0);
+        Ok(Surface {
+            data,
+            format,
+            width,
+            height,
+            stride,
+            bit_offset: 0,
+        })
+    }
+
+    /// An owned surface of the static format `F`.
+    pub fn new_typed<F: crate::PixelFormat>(width: u32, height: u32) -> Result<Self, Error> {
+        Self::new(width, height, F::FORMAT)
+    }
+
+    /// The bytes, giving up the surface.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.data
+    }
+}
+
+impl<C: Storage> Surface<C> {
+    /// A surface over `data`: row `y` starts at byte `y * stride`.
+    ///
+    /// Fails with a clear [`Error`] for a zero or oversized dimension, a
+    /// stride shorter than one row, or a buffer shorter than
+    /// `(height - 1) * stride + row_bytes`.
+    pub fn from_bytes(data: C, width: u32, height: u32, stride: usize, format: Format) -> Result<Self, Error> {
+        Self::from_bytes_at_bit(data, width, height, stride, format, 0)
+    }
+
+    /// Like [`Surface::from_bytes`], with the first pixel `bit_offset`
+    /// (0..8) bits into the first byte: only meaningful for packed formats.
+    pub fn from_bytes_at_bit(
+        data: C,
+        width: u32,
+        height: u32,
+        stride: usize,
+        format: Format,
+        bit_offset: u8,
+    ) -> Result<Self, Error> {
+        let bit_offset = if format.is_packed() { bit_offset % 8 } else { 0 };
+        layout(format, width, height, stride, bit_offset, data.bytes_len())?;
+        Ok(Surface {
+            data,
+            format,
+            width,
+            height,
+            stride,
+            bit_offset,
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// Bytes from one row to the next.
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+    /// The pixel format.
+    pub fn format(&self) -> Format {
+        self.format
+    }
+    /// Bit offset of pixel 0 in the first byte (packed formats).
+    pub fn bit_offset(&self) -> u8 {
+        self.bit_offset
+    }
+    /// `Rect::from_size(width, height)`.
+    pub fn bounds(&self) -> Rect {
+        Rect::from_size(self.width, self.height)
+    }
+    /// Bytes one row spans.
+    pub fn row_bytes(&self) -> usize {
+        // Validated at construction.
+        row_bytes(self.format, self.width, self.bit_offset).unwrap_or(0)
+    }
+    /// The underlying storage.
+    pub fn storage(&self) -> &C {
+        &self.data
+    }
+
+    /// All bytes the surface spans, from the first byte of row 0 to the
+    /// last byte of the last row, stride padding in between included.
+    pub fn bytes(&self) -> &[u8] {
+        let len = self.span();
+        // SAFETY: `layout` checked at construction that the storage holds
+        // `span()` bytes; the storage contract keeps them valid while
+        // `self` is borrowed.
+        unsafe { core::slice::from_raw_parts(self.data.bytes_ptr(), len) }
+    }
+
+    /// The bytes of row `y` (`row_bytes()` of them), or `None` past the end.
+    pub fn row(&self, y: u32) -> Option<&[u8]> {
+        if y >= self.height {
+            return None;
+        }
+        let start = y as usize * self.stride;
+        self.bytes().get(start..start + self.row_bytes())
+    }
+
+    /// Row `y` as typed pixels, when the surface is in `P`'s format.
+    pub fn row_typed<P: Pixel>(&self, y: u32) -> Result<&[P], Error> {
+        if self.format != P::FORMAT {
+            return Err(Error::FormatMismatch);
+        }
+        let row = self.row(y).ok_or(Error::EmptyRect)?;
+        bytemuck::try_cast_slice(row).map_err(|_| Error::FormatMismatch)
+    }
+
+    pub(crate) fn span(&self) -> usize {
+        (self.height as usize - 1) * self.stride + self.row_bytes()
+    }
+
+    /// The raw value of pixel `(x, y)` (see [`crate::format`]), or `None`
+    /// outside.
+    pub fn pixel(&self, x: u32, y: u32) -> Option<u32> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let row = self.row(y)?;
+        Some(crate::packed::get(self.format, row, self.bit_offset, x as usize))
+    }
+
+    /// The pixel as straight `0xAARRGGBB`, indexed formats looked up in
+    /// `palette`.
+    pub fn pixel_argb(&self, x: u32, y: u32, palette: &[u32]) -> Option<u32> {
+        self.pixel(x, y).map(|raw| self.format.to_argb_with_palette(raw, palette))
+    }
+
+    /// A read-only view of `rect` (clipped), sharing the bytes.
+    pub fn view(&self, rect: Rect) -> Result<SurfaceRef<'_>, Error> {
+        let (start, bit, r) = self.sub(rect)?;
+        let bytes = &self.bytes()[start..];
+        Surface::from_bytes_at_bit(bytes, r.w, r.h, self.stride, self.format, bit)
+    }
+
+    /// Where `rect` (clipped) starts: byte, bit offset, clipped rect.
+    fn sub(&self, rect: Rect) -> Result<(usize, u8, Rect), Error> {
+        let r = rect.intersect(self.bounds()).ok_or(Error::EmptyRect)?;
+        let bit = self.bit_offset as usize + r.x as usize * self.format.bits_per_pixel() as usize;
+        Ok((r.y as usize * self.stride + bit / 8, (bit % 8) as u8, r))
+    }
+
+    /// Reinterprets the same bytes as another format of the same bits per
+    /// pixel (an emulator's mode switch, say).
+    pub fn with_format(self, format: Format) -> Result<Self, Error> {
+        if format.bits_per_pixel() != self.format.bits_per_pixel() {
+            return Err(Error::FormatMismatch);
+        }
+        Ok(Surface { format, ..self })
+    }
+
+    pub(crate) fn plane(&self) -> crate::blit::Plane {
+        crate::blit::Plane {
+            ptr: self.data.bytes_ptr() as *mut u8,
+            len: self.span(),
+            stride: self.stride,
+            format: self.format,
+            width: self.width,
+            height: self.height,
+            bit_offset: self.bit_offset,
+        }
+    }
+}
+
+impl<C: StorageMut> Surface<C> {
+    /// All bytes the surface spans, writable (stride padding included: the
+    /// library itself never writes padding).
+    pub fn bytes_mut(&mut self) -> &mut [u8] {
+        let len = self.span();
+        // SAFETY: as `bytes`, and the storage is writable through &mut.
+        unsafe { core::slice::from_raw_parts_mut(self.data.bytes_mut_ptr(), len) }
+    }
+
+    /// Row `y`, writable.
+    pub fn row_mut(&mut self, y: u32) -> Option<&mut [u8]> {
+        if y >= self.height {
+            return None;
+        }
+        let start = y as usize * self.stride;
+        let n = self.row_bytes();
+        self.bytes_mut().get_mut(start..start + n)
+    }
+
+    /// Row `y` as typed pixels, writable.
+    pub fn row_typed_mut<P: Pixel>(&mut self, y: u32) -> Result<&mut [P], Error> {
+        if self.format != P::FORMAT {
+            return Err(Error::FormatMismatch);
+        }
+        let row = self.row_mut(y).ok_or(Error::EmptyRect)?;
+        bytemuck::try_cast_slice_mut(row).map_err(|_| Error::FormatMismatch)
+    }
+
+    /// Sets pixel `(x, y)` to a raw value; outside the surface it does
+    /// nothing, like a clipped fill.
+    pub fn set_pixel(&mut self, x: u32, y: u32, raw: u32) {
+        if x >= self.width || y >= self.height {
+            return;
+        }
+        let (f, bit) = (self.format, self.bit_offset);
+        if let Some(row) = self.row_mut(y) {
+            crate::packed::set(f, row, bit, x as usize, raw);
+        }
+    }
+
+    /// A mutable view of `rect` (clipped), sharing the bytes.
+    pub fn view_mut(&mut self, rect: Rect) -> Result<SurfaceMut<'_>, Error> {
+        let (start, bit, r) = self.sub(rect)?;
+        let (stride, format) = (self.stride, self.format);
+        let bytes = &mut self.bytes_mut()[start..];
+        Surface::from_bytes_at_bit(bytes, r.w, r.h, stride, format, bit)
+    }
+
+    pub(crate) fn plane_mut(&mut self) -> crate::blit::Plane {
+        let mut p = self.plane();
+        p.ptr = self.data.bytes_mut_ptr();
+        p
+    }
+}
