@@ -308,8 +308,12 @@ fn run(job: Job<'_>) -> Result<(), Error> {
     } else {
         Class::Psd(rop)
     };
-    let needs_s = rop.uses_source();
     let needs_p = rop.uses_pattern();
+    // The source is read when the function needs it, and also when it
+    // decides which pixels are written (mono transparency, source key).
+    let needs_s = rop.uses_source()
+        || matches!(src, Source::Mono { bg: None, .. })
+        || matches!(key, Some(ColorKey { rule: KeyRule::Source, .. }));
     let w = rect.w;
     let bpp = fmt.bits_per_pixel() as usize;
     let max_nb = (7 + w as usize * bpp).div_ceil(8) + 1;
@@ -317,7 +321,7 @@ fn run(job: Job<'_>) -> Result<(), Error> {
 
     // Rows built once per call.
     let mask_row = (plane_mask != fmt.value_mask()).then(|| repeated_row(fmt, plane_mask, max_nb));
-    let zero_row = vec![0u8; if needs_s && needs_p { 0 } else { max_nb }];
+    let zero_row = vec![0u8; max_nb];
     let s_solid = match src {
         Source::Solid(v) if needs_s => repeated_row(fmt, v, max_nb),
         _ => Vec::new(),

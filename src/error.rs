@@ -46,6 +46,12 @@ pub enum Error {
     MissingPalette,
     /// A mono colour expansion was given a source that is not 1 bpp.
     NotMono,
+    /// A bit offset that is not a pixel boundary inside the first byte
+    /// (packed formats), or not zero (whole-byte formats).
+    BadBitOffset {
+        /// The offset that was given.
+        bit_offset: u8,
+    },
     /// A sub-rectangle view was asked for a rectangle that is empty after
     /// clipping.
     EmptyRect,
@@ -72,6 +78,9 @@ impl fmt::Display for Error {
             Error::UnsupportedConversion => write!(f, "no conversion between these formats"),
             Error::MissingPalette => write!(f, "indexed source needs a palette"),
             Error::NotMono => write!(f, "source is not a 1 bpp format"),
+            Error::BadBitOffset { bit_offset } => {
+                write!(f, "bit offset {bit_offset} is not a pixel boundary in the first byte")
+            }
             Error::EmptyRect => write!(f, "rectangle is empty after clipping"),
         }
     }

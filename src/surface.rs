@@ -241,8 +241,9 @@ impl<C: Storage> Surface<C> {
         Self::from_bytes_at_bit(data, width, height, stride, format, 0)
     }
 
-    /// Like [`Surface::from_bytes`], with the first pixel `bit_offset`
-    /// (0..8) bits into the first byte: only meaningful for packed formats.
+    /// Like [`Surface::from_bytes`], with the first pixel `bit_offset` bits
+    /// into the first byte. For packed formats it is a multiple of the bits
+    /// per pixel below 8 (a pixel boundary); for the others it must be 0.
     pub fn from_bytes_at_bit(
         data: C,
         width: u32,
@@ -251,7 +252,10 @@ impl<C: Storage> Surface<C> {
         format: Format,
         bit_offset: u8,
     ) -> Result<Self, Error> {
-        let bit_offset = if format.is_packed() { bit_offset % 8 } else { 0 };
+        let bpp = format.bits_per_pixel() as u8;
+        if bit_offset >= 8 || bit_offset % bpp.min(8) != 0 {
+            return Err(Error::BadBitOffset { bit_offset });
+        }
         layout(format, width, height, stride, bit_offset, data.bytes_len())?;
         Ok(Surface {
             data,
