@@ -321,9 +321,8 @@ fn run(job: Job<'_>) -> Result<(), Error> {
 
     // Rows built once per call.
     let mask_row = (plane_mask != fmt.value_mask()).then(|| repeated_row(fmt, plane_mask, max_nb));
-    let zero_row = vec![0u8; max_nb];
     let s_solid = match src {
-        Source::Solid(v) if needs_s => repeated_row(fmt, v, max_nb),
+        Source::Solid(v) => repeated_row(fmt, v, max_nb),
         _ => Vec::new(),
     };
     let p_solid = match pat {
@@ -409,6 +408,22 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         return Ok(());
     }
 
+    // Fast path: whole-byte formats, no per-pixel selection, no plane mask:
+    // one kernel call per row and nothing else.
+    if !packed_dst && mask_row.is_none() && key.is_none() {
+        if let (Class::Sd(r), Source::Surface { plane, x, y, .. }) = (class, &src) {
+            if plane.format == fmt {
+                same_format_rows(&dst, rect, plane, *x, *y, r, overlap, bottom_up);
+                return Ok(());
+            }
+        }
+        if let (Class::Sd(r), Source::Solid(v)) = (class, &src) {
+            solid_rows(&dst, rect, *v, r, &s_solid);
+            return Ok(());
+        }
+    }
+
+    let zero_row = vec![0u8; max_nb];
     let mut stemp: Vec<u8> = Vec::new();
     let mut rowcopy: Vec<u8> = Vec::new();
     let mut ptemp: Vec<u8> = Vec::new();
@@ -614,6 +629,91 @@ fn tile_into(fmt: Format, tile_row: &[u8], pw: usize, px0: usize, out: &mut [u8]
     }
 }
 
+/// Offsets of the first and last row of `w x h` pixels from `(x, y)`; the
+/// spans of both ends are bounds-checked, so every row between is inside.
+fn row_range(p: &Plane, x: u32, y: u32, w: u32, h: u32) -> (usize, usize) {
+    let (first, _, nb) = p.span(x, y, w);
+    let _ = p.span(x, y + h - 1, w);
+    (first, nb)
+}
+
+/// Same-format copy of whole-byte pixels under a two-operand mode.
+#[allow(clippy::too_many_arguments)]
+fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop, overlap: bool, bottom_up: bool) {
+    let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = row_range(src, sx, sy, rect.w, rect.h);
+    let kern = rop_kernel(rop);
+    let mut tmp = if overlap && rop != Rop::COPY { vec![0u8; nb] } else { Vec::new() };
+    for i in 0..rect.h as usize {
+        let r = if bottom_up { rect.h as usize - 1 - i } else { i };
+        // SAFETY: rows 0 and h-1 were bounds-checked by `row_range`, rows
+        // between lie between them. Overlapping rows are never borrowed as
+        // slices at the same time: `ptr::copy` is memmove, and the other
+        // modes read the source row into `tmp` first.
+        unsafe {
+            let sp = src.ptr.add(s0 + r * src.stride) as *const u8;
+            let dp = dst.ptr.add(d0 + r * dst.stride);
+            if overlap {
+                if rop == Rop::COPY {
+                    core::ptr::copy(sp, dp, nb);
+                } else {
+                    core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
+                    kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
+                }
+            } else {
+                kern(core::slice::from_raw_parts_mut(dp, nb), core::slice::from_raw_parts(sp, nb));
+            }
+        }
+    }
+}
+
+/// Solid fill of whole-byte pixels under a two-operand mode.
+fn solid_rows(dst: &Plane, rect: Rect, raw: u32, rop: Rop, row: &[u8]) {
+    let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let kern = rop_kernel(rop);
+    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
+    let mut px = [0u8; 4];
+    dst.format.store(raw, &mut px);
+    for r in 0..rect.h as usize {
+        // SAFETY: as in `same_format_rows`; the solid row is our own.
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
+        if rop == Rop::COPY && bpp != 3 {
+            fill_row(d, bpp, px);
+        } else {
+            kern(d, &row[..nb]);
+        }
+    }
+}
+
+/// Stores one pixel value across a row, as wide stores where aligned.
+fn fill_row(d: &mut [u8], bpp: usize, px: [u8; 4]) {
+    match bpp {
+        1 => d.fill(px[0]),
+        2 => {
+            let (a, mid, b) = bytemuck::pod_align_to_mut::<u8, u16>(d);
+            if !a.is_empty() {
+                // Misaligned start: pixels straddle u16s; store bytewise.
+                for c in d.chunks_exact_mut(2) {
+                    c.copy_from_slice(&px[..2]);
+                }
+                return;
+            }
+            mid.fill(u16::from_ne_bytes([px[0], px[1]]));
+            debug_assert!(b.is_empty());
+        }
+        _ => {
+            let (a, mid, b) = bytemuck::pod_align_to_mut::<u8, u32>(d);
+            if !a.is_empty() || !b.is_empty() {
+                for c in d.chunks_exact_mut(4) {
+                    c.copy_from_slice(&px);
+                }
+                return;
+            }
+            mid.fill(u32::from_ne_bytes(px));
+        }
+    }
+}
+
 /// Mono expansion in copy mode, full plane mask, whole-byte destination.
 fn mono_direct(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
     let fmt = dst.format;
@@ -644,6 +744,23 @@ fn mono_direct(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, 
     }
 }
 
+/// Eight source bits from stream position `k`, pixel `j` of the group in
+/// bit `7 - j` (so both bit orders share one expansion loop).
+#[inline(always)]
+fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
+    let (i, sh) = (k / 8, (k % 8) as u32);
+    let a = s[i];
+    let b = if sh != 0 { s[i + 1] } else { 0 };
+    if msb {
+        (((a as u16) << 8 | b as u16) << sh >> 8) as u8
+    } else {
+        ((((b as u16) << 8 | a as u16) >> sh) as u8).reverse_bits()
+    }
+}
+
+/// Expands a row of bits: set bits take `fg`, clear bits `bg` (opaque) or
+/// keep the destination (transparent). Branch-free, so that random glyph
+/// bits cost no mispredictions, eight pixels per source byte.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn expand_row<const N: usize>(
@@ -656,18 +773,42 @@ fn expand_row<const N: usize>(
     bg: [u8; 4],
     opaque: bool,
 ) {
-    let fg: [u8; N] = core::array::from_fn(|i| fg[i]);
-    let bg: [u8; N] = core::array::from_fn(|i| bg[i]);
-    let px = d.chunks_exact_mut(N).take(w);
-    let mut k = phase;
-    for p in px {
+    let groups = w / 8;
+    let (head, tail) = d[..w * N].split_at_mut(groups * 8 * N);
+    if N == 4 {
+        let (f, b) = (u32::from_ne_bytes(fg), u32::from_ne_bytes(bg));
+        for (g, out) in head.chunks_exact_mut(32).enumerate() {
+            let bits = bits8(s, phase + g * 8, msb);
+            let mut px = [0u32; 8];
+            let old: [u32; 8] = bytemuck::pod_read_unaligned(out);
+            for j in 0..8 {
+                let m = 0u32.wrapping_sub(((bits >> (7 - j)) & 1) as u32);
+                let other = if opaque { b } else { old[j] };
+                px[j] = (f & m) | (other & !m);
+            }
+            out.copy_from_slice(bytemuck::bytes_of(&px));
+        }
+    } else {
+        for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
+            let bits = bits8(s, phase + g * 8, msb);
+            for j in 0..8 {
+                let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
+                for c in 0..N {
+                    let o = &mut out[j * N + c];
+                    let other = if opaque { bg[c] } else { *o };
+                    *o = (fg[c] & m) | (other & !m);
+                }
+            }
+        }
+    }
+    for (j, out) in tail.chunks_exact_mut(N).enumerate() {
+        let k = phase + groups * 8 + j;
         let byte = s[k / 8];
-        let set = if msb { byte << (k % 8) & 0x80 != 0 } else { byte >> (k % 8) & 1 != 0 };
-        k += 1;
-        if set {
-            p.copy_from_slice(&fg);
-        } else if opaque {
-            p.copy_from_slice(&bg);
+        let set = if msb { byte >> (7 - k % 8) & 1 } else { byte >> (k % 8) & 1 };
+        let m = 0u8.wrapping_sub(set);
+        for c in 0..N {
+            let other = if opaque { bg[c] } else { out[c] };
+            out[c] = (fg[c] & m) | (other & !m);
         }
     }
 }
