@@ -106,9 +106,15 @@ macro_rules! peer_rop {
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let t = if quick {
-        Timer { samples: 5, min_sample_ns: 400_000 }
+        Timer {
+            samples: 5,
+            min_sample_ns: 400_000,
+        }
     } else {
-        Timer { samples: 15, min_sample_ns: 3_000_000 }
+        Timer {
+            samples: 15,
+            min_sample_ns: 3_000_000,
+        }
     };
     // Let the clock settle before the first case is timed.
     let warm = Instant::now();
@@ -187,7 +193,14 @@ fn main() {
             ..Default::default()
         };
         let peer = t.time(|| {
-            pm.draw_pixmap(0, 0, black_box(spm.as_ref()), &ppaint, tiny_skia::Transform::identity(), None)
+            pm.draw_pixmap(
+                0,
+                0,
+                black_box(spm.as_ref()),
+                &ppaint,
+                tiny_skia::Transform::identity(),
+                None,
+            )
         });
         let ours = t.time(|| {
             let s = Surface::from_pixmap(&spm);
@@ -218,7 +231,15 @@ fn main() {
         line("expand_mono1_to_xrgb8888", w, h, ours, "self:fill_xrgb8888", fill, px);
         let mt = MonoOptions::transparent(0x00ff_ffff);
         let ours = t.time(|| blit::expand_mono(black_box(&glyphs), r, &mut dst, 0, 0, &mt).unwrap());
-        line("expand_mono1_transparent_to_xrgb8888", w, h, ours, "self:fill_xrgb8888", fill, px);
+        line(
+            "expand_mono1_transparent_to_xrgb8888",
+            w,
+            h,
+            ours,
+            "self:fill_xrgb8888",
+            fill,
+            px,
+        );
     }
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
@@ -230,7 +251,15 @@ fn main() {
         for i in 0..n {
             let c = (i * 37) % 256;
             let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
-            blit::expand_mono(&font, Rect::new(c as i32 * 8, 0, 8, 16), &mut screen, x as i32, y as i32, &mo).unwrap();
+            blit::expand_mono(
+                &font,
+                Rect::new(c as i32 * 8, 0, 8, 16),
+                &mut screen,
+                x as i32,
+                y as i32,
+                &mo,
+            )
+            .unwrap();
         }
     });
     let px = (n * 8 * 16) as f64;

@@ -15,7 +15,7 @@ use alloc::vec::Vec;
 use crate::kernel::{rop3_row, rop_kernel, rop_kernel_masked};
 use crate::packed::{self, byte_mask, shift_bits};
 use crate::surface::{Storage, StorageMut};
-use crate::{convert, clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
+use crate::{clip_blit, convert, Error, Format, Rect, Rop, Rop3, Surface};
 
 /// A surface reduced to what the engine needs: raw parts, validated by the
 /// surface's constructor.
@@ -313,7 +313,13 @@ fn run(job: Job<'_>) -> Result<(), Error> {
     // decides which pixels are written (mono transparency, source key).
     let needs_s = rop.uses_source()
         || matches!(src, Source::Mono { bg: None, .. })
-        || matches!(key, Some(ColorKey { rule: KeyRule::Source, .. }));
+        || matches!(
+            key,
+            Some(ColorKey {
+                rule: KeyRule::Source,
+                ..
+            })
+        );
     let w = rect.w;
     let bpp = fmt.bits_per_pixel() as usize;
     let max_nb = (7 + w as usize * bpp).div_ceil(8) + 1;
@@ -458,7 +464,14 @@ fn run(job: Job<'_>) -> Result<(), Error> {
                     }
                 };
                 let sf = plane.format;
-                if let (Source::Surface { .. }, Some(ColorKey { value, rule: KeyRule::Source })) = (&src, key) {
+                if let (
+                    Source::Surface { .. },
+                    Some(ColorKey {
+                        value,
+                        rule: KeyRule::Source,
+                    }),
+                ) = (&src, key)
+                {
                     let cm = sf.color_mask();
                     wmask.resize(nb, 0);
                     pixel_mask(fmt, &mut wmask, phase, w as usize, |i| {
@@ -470,7 +483,9 @@ fn run(job: Job<'_>) -> Result<(), Error> {
                     Source::Mono { fg, bg, .. } => {
                         stemp.resize(nb, 0);
                         let msb = sf.msb_first();
-                        let bit = |i: usize| raw[(sphase + i) / 8] & byte_mask(msb, (sphase + i) % 8, (sphase + i) % 8 + 1) != 0;
+                        let bit = |i: usize| {
+                            raw[(sphase + i) / 8] & byte_mask(msb, (sphase + i) % 8, (sphase + i) % 8 + 1) != 0
+                        };
                         for i in 0..w as usize {
                             let set = bit(i);
                             let v = if set { *fg } else { bg.unwrap_or(0) };
@@ -546,7 +561,15 @@ fn run(job: Job<'_>) -> Result<(), Error> {
             (byte_mask(msb, phase, 8), byte_mask(msb, 0, end))
         };
 
-        if keep.is_some() || matches!(key, Some(ColorKey { rule: KeyRule::Result, .. })) {
+        if keep.is_some()
+            || matches!(
+                key,
+                Some(ColorKey {
+                    rule: KeyRule::Result,
+                    ..
+                })
+            )
+        {
             // Per-pixel selection: compute the result aside, then write the
             // kept pixels.
             rtemp.resize(nb, 0);
@@ -560,7 +583,11 @@ fn run(job: Job<'_>) -> Result<(), Error> {
                     &mut wmask
                 }
             };
-            if let Some(ColorKey { value, rule: KeyRule::Result }) = key {
+            if let Some(ColorKey {
+                value,
+                rule: KeyRule::Result,
+            }) = key
+            {
                 let cm = fmt.color_mask();
                 for i in 0..w as usize {
                     if packed::get(fmt, &rtemp, phase as u8, i) & cm == value & cm {
@@ -643,7 +670,11 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
     let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = row_range(src, sx, sy, rect.w, rect.h);
     let kern = rop_kernel(rop);
-    let mut tmp = if overlap && rop != Rop::COPY { vec![0u8; nb] } else { Vec::new() };
+    let mut tmp = if overlap && rop != Rop::COPY {
+        vec![0u8; nb]
+    } else {
+        Vec::new()
+    };
     for i in 0..rect.h as usize {
         let r = if bottom_up { rect.h as usize - 1 - i } else { i };
         // SAFETY: rows 0 and h-1 were bounds-checked by `row_range`, rows
@@ -661,7 +692,10 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
                     kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
                 }
             } else {
-                kern(core::slice::from_raw_parts_mut(dp, nb), core::slice::from_raw_parts(sp, nb));
+                kern(
+                    core::slice::from_raw_parts_mut(dp, nb),
+                    core::slice::from_raw_parts(sp, nb),
+                );
             }
         }
     }
@@ -804,7 +838,11 @@ fn expand_row<const N: usize>(
     for (j, out) in tail.chunks_exact_mut(N).enumerate() {
         let k = phase + groups * 8 + j;
         let byte = s[k / 8];
-        let set = if msb { byte >> (7 - k % 8) & 1 } else { byte >> (k % 8) & 1 };
+        let set = if msb {
+            byte >> (7 - k % 8) & 1
+        } else {
+            byte >> (k % 8) & 1
+        };
         let m = 0u8.wrapping_sub(set);
         for c in 0..N {
             let other = if opaque { bg[c] } else { out[c] };
@@ -845,8 +883,13 @@ pub fn copy<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &BlitOptions<'_>,
 ) -> Result<(), Error> {
-    let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, (dst.width(), dst.height()))
-    else {
+    let Some((s, dx, dy)) = clip_blit(
+        src_rect,
+        (src.width(), src.height()),
+        dst_x,
+        dst_y,
+        (dst.width(), dst.height()),
+    ) else {
         return check_conversion(src.format(), dst.format(), opts.palette.is_some());
     };
     let (plane, x, y) = src_source(src, s);
@@ -895,8 +938,13 @@ pub fn copy_rop3<S: Storage, D: StorageMut>(
 ) -> Result<(), Error> {
     let fmt = dst.format();
     let pat = pattern_for(brush, fmt)?;
-    let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, (dst.width(), dst.height()))
-    else {
+    let Some((s, dx, dy)) = clip_blit(
+        src_rect,
+        (src.width(), src.height()),
+        dst_x,
+        dst_y,
+        (dst.width(), dst.height()),
+    ) else {
         return check_conversion(src.format(), fmt, opts.palette.is_some());
     };
     let (plane, x, y) = src_source(src, s);
@@ -964,8 +1012,13 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     if src.format().bits_per_pixel() != 1 {
         return Err(Error::NotMono);
     }
-    let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, (dst.width(), dst.height()))
-    else {
+    let Some((s, dx, dy)) = clip_blit(
+        src_rect,
+        (src.width(), src.height()),
+        dst_x,
+        dst_y,
+        (dst.width(), dst.height()),
+    ) else {
         return Ok(());
     };
     let (plane, x, y) = src_source(src, s);
@@ -1072,4 +1125,3 @@ impl<C: StorageMut> Surface<C> {
         })
     }
 }
-

@@ -70,7 +70,10 @@ impl fmt::Display for Error {
                 write!(f, "stride {stride} is smaller than one row ({min} bytes)")
             }
             Error::BufferTooShort { len, needed } => {
-                write!(f, "buffer of {len} bytes is shorter than the {needed} bytes the surface needs")
+                write!(
+                    f,
+                    "buffer of {len} bytes is shorter than the {needed} bytes the surface needs"
+                )
             }
             Error::Overflow => write!(f, "byte count overflows usize"),
             Error::OutOfMemory => write!(f, "allocation failed"),

@@ -14,8 +14,14 @@ impl Surface<&[u8]> {
     /// A zero-copy view of a tiny-skia pixmap.
     pub fn from_pixmap(p: &tiny_skia::Pixmap) -> SurfaceRef<'_> {
         // A pixmap is at least 1x1 and its data is exactly w*h*4 bytes.
-        Surface::from_bytes(p.data(), p.width(), p.height(), p.width() as usize * 4, Format::Rgba8888Premul)
-            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
+        Surface::from_bytes(
+            p.data(),
+            p.width(),
+            p.height(),
+            p.width() as usize * 4,
+            Format::Rgba8888Premul,
+        )
+        .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
     }
 }
 

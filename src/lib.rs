@@ -47,6 +47,11 @@ mod surface;
 #[cfg(any(feature = "tiny-skia", feature = "png"))]
 pub mod interop;
 
+/// The README's example, compiled and run as a doctest.
+#[cfg(all(doctest, feature = "std"))]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 pub use blit::{BlitOptions, Brush, ColorKey, KeyRule, MonoOptions};
 pub use error::Error;
 pub use format::{Format, Pixel, PixelFormat};

@@ -2,9 +2,9 @@
 //! 4 bpp pixels sit in a byte, for both bit orders.
 //!
 //! A row is a *bit stream*: pixel `x` of a row whose first pixel is
-//! `bit_offset` bits in occupies stream bits `bit_offset + x*bpp ..
-//! + bpp`. In MSB-first formats stream bit `k` is bit `7 - k % 8` of byte `k /
-//! 8`; in LSB-first formats it is bit `k % 8`.
+//! `bit_offset` bits in occupies the `bpp` stream bits from
+//! `bit_offset + x * bpp`. In MSB-first formats stream bit `k` is bit
+//! `7 - k % 8` of byte `k / 8`; in LSB-first formats it is bit `k % 8`.
 
 use crate::Format;
 
@@ -50,7 +50,11 @@ fn shift_of(format: Format, pos: usize, bpp: usize) -> usize {
 /// The bits of a byte that belong to stream positions `from..to` (0..=8).
 #[inline]
 pub(crate) fn byte_mask(msb_first: bool, from: usize, to: usize) -> u8 {
-    let ones = if to - from >= 8 { 0xff } else { ((1u16 << (to - from)) - 1) as u8 };
+    let ones = if to - from >= 8 {
+        0xff
+    } else {
+        ((1u16 << (to - from)) - 1) as u8
+    };
     if msb_first {
         ones << (8 - to)
     } else {
@@ -89,8 +93,8 @@ pub(crate) fn shift_bits(msb_first: bool, src: &[u8], src_bit: usize, out: &mut 
         let lim = src.len() as isize - 1 - k0;
         lim.clamp(0, out.len() as isize) as usize
     };
-    for j in 0..first_full.min(out.len()) {
-        out[j] = combine(msb_first, at(k0 + j as isize), at(k0 + j as isize + 1), sh);
+    for (j, o) in out.iter_mut().enumerate().take(first_full) {
+        *o = combine(msb_first, at(k0 + j as isize), at(k0 + j as isize + 1), sh);
     }
     if last_full > first_full {
         let s0 = (k0 + first_full as isize) as usize;
@@ -106,8 +110,9 @@ pub(crate) fn shift_bits(msb_first: bool, src: &[u8], src_bit: usize, out: &mut 
             }
         }
     }
-    for j in last_full.max(first_full)..out.len() {
-        out[j] = combine(msb_first, at(k0 + j as isize), at(k0 + j as isize + 1), sh);
+    let tail = last_full.max(first_full);
+    for (j, o) in out.iter_mut().enumerate().skip(tail) {
+        *o = combine(msb_first, at(k0 + j as isize), at(k0 + j as isize + 1), sh);
     }
 }
 

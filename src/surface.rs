@@ -346,7 +346,8 @@ impl<C: Storage> Surface<C> {
     /// The pixel as straight `0xAARRGGBB`, indexed formats looked up in
     /// `palette`.
     pub fn pixel_argb(&self, x: u32, y: u32, palette: &[u32]) -> Option<u32> {
-        self.pixel(x, y).map(|raw| self.format.to_argb_with_palette(raw, palette))
+        self.pixel(x, y)
+            .map(|raw| self.format.to_argb_with_palette(raw, palette))
     }
 
     /// A read-only view of `rect` (clipped), sharing the bytes.

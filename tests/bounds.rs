@@ -9,14 +9,20 @@ use rasterops::{blit, BlitOptions, Error, Format, MonoOptions, Rect, Rop, Surfac
 fn zero_and_enormous_sizes() {
     assert_eq!(Surface::new(0, 10, Format::Xrgb8888).unwrap_err(), Error::ZeroSize);
     assert_eq!(Surface::new(10, 0, Format::Xrgb8888).unwrap_err(), Error::ZeroSize);
-    assert!(matches!(Surface::new(MAX_DIMENSION + 1, 1, Format::Index8), Err(Error::TooLarge { .. })));
+    assert!(matches!(
+        Surface::new(MAX_DIMENSION + 1, 1, Format::Index8),
+        Err(Error::TooLarge { .. })
+    ));
     // Within the dimension limit, but more bytes than can be allocated.
     assert!(matches!(
         Surface::new(MAX_DIMENSION, MAX_DIMENSION, Format::Xrgb8888),
         Err(Error::Overflow | Error::OutOfMemory)
     ));
     let b = [0u8; 16];
-    assert_eq!(Surface::from_bytes(&b[..], 0, 1, 4, Format::Index8).unwrap_err(), Error::ZeroSize);
+    assert_eq!(
+        Surface::from_bytes(&b[..], 0, 1, 4, Format::Index8).unwrap_err(),
+        Error::ZeroSize
+    );
 }
 
 #[test]
@@ -40,7 +46,7 @@ fn stride_smaller_than_a_row_and_zero_stride() {
 #[test]
 fn last_byte_allowed_one_short_refused() {
     // 3 rows of 5 RGB888 pixels (15 bytes), stride 20: (3-1)*20 + 15 = 55.
-    let b = vec![0u8; 55];
+    let b = [0u8; 55];
     assert!(Surface::from_bytes(&b[..], 5, 3, 20, Format::Rgb888).is_ok());
     assert_eq!(
         Surface::from_bytes(&b[..54], 5, 3, 20, Format::Rgb888).unwrap_err(),
@@ -48,7 +54,7 @@ fn last_byte_allowed_one_short_refused() {
     );
     // And a blit into that exact buffer reaches the last byte without
     // touching past it (a guard byte follows in the real allocation).
-    let mut mem = vec![0u8; 56];
+    let mut mem = [0u8; 56];
     {
         let mut s = Surface::from_bytes(&mut mem[..55], 5, 3, 20, Format::Rgb888).unwrap();
         s.fill(Rect::new(-100, -100, 1000, 1000), 0x00ab_cdef);
@@ -126,7 +132,15 @@ fn impossible_conversions_are_errors_not_panics() {
         Error::MissingPalette
     );
     assert_eq!(
-        blit::expand_mono(&direct, direct.bounds(), &mut indexed, 0, 0, &MonoOptions::transparent(1)).unwrap_err(),
+        blit::expand_mono(
+            &direct,
+            direct.bounds(),
+            &mut indexed,
+            0,
+            0,
+            &MonoOptions::transparent(1)
+        )
+        .unwrap_err(),
         Error::NotMono
     );
 }

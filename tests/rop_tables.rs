@@ -1,4 +1,5 @@
 //! The write modes against the published tables.
+#![allow(clippy::type_complexity, clippy::needless_range_loop)]
 
 mod common;
 use common::*;
@@ -21,7 +22,7 @@ fn every_mode_matches_the_lecture_table_bit_by_bit() {
 
 #[test]
 fn words_match_the_per_bit_reference() {
-    let mut rng = Rng(0x1234_5678);
+    let mut rng = Rng::new(0x1234_5678);
     for code in 0..16u8 {
         for _ in 0..200 {
             let (s, d) = (rng.next() as u32, rng.next() as u32);
@@ -70,7 +71,7 @@ fn x11_functions_match_xlib_numbering() {
         |s, d| !(s & d),
         |_, _| u32::MAX,
     ];
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     for (i, (gx, rop)) in xlib.iter().enumerate() {
         assert_eq!(Rop::from_x11(*gx), Some(*rop));
         assert_eq!(rop.to_x11(), *gx);
@@ -115,24 +116,24 @@ fn gl_logic_ops_match_the_gl_enums() {
 fn win32_r2_codes_match_wingdi() {
     // wingdi.h, with the documented meaning in terms of pen P and screen D.
     let r2: [(u32, fn(u32, u32) -> u32); 16] = [
-        (1, |_, _| 0),              // R2_BLACK
-        (2, |p, d| !(p | d)),       // R2_NOTMERGEPEN
-        (3, |p, d| !p & d),         // R2_MASKNOTPEN
-        (4, |p, _| !p),             // R2_NOTCOPYPEN
-        (5, |p, d| p & !d),         // R2_MASKPENNOT
-        (6, |_, d| !d),             // R2_NOT
-        (7, |p, d| p ^ d),          // R2_XORPEN
-        (8, |p, d| !(p & d)),       // R2_NOTMASKPEN
-        (9, |p, d| p & d),          // R2_MASKPEN
-        (10, |p, d| !(p ^ d)),      // R2_NOTXORPEN
-        (11, |_, d| d),             // R2_NOP
-        (12, |p, d| !p | d),        // R2_MERGENOTPEN
-        (13, |p, _| p),             // R2_COPYPEN
-        (14, |p, d| p | !d),        // R2_MERGEPENNOT
-        (15, |p, d| p | d),         // R2_MERGEPEN
-        (16, |_, _| u32::MAX),      // R2_WHITE
+        (1, |_, _| 0),         // R2_BLACK
+        (2, |p, d| !(p | d)),  // R2_NOTMERGEPEN
+        (3, |p, d| !p & d),    // R2_MASKNOTPEN
+        (4, |p, _| !p),        // R2_NOTCOPYPEN
+        (5, |p, d| p & !d),    // R2_MASKPENNOT
+        (6, |_, d| !d),        // R2_NOT
+        (7, |p, d| p ^ d),     // R2_XORPEN
+        (8, |p, d| !(p & d)),  // R2_NOTMASKPEN
+        (9, |p, d| p & d),     // R2_MASKPEN
+        (10, |p, d| !(p ^ d)), // R2_NOTXORPEN
+        (11, |_, d| d),        // R2_NOP
+        (12, |p, d| !p | d),   // R2_MERGENOTPEN
+        (13, |p, _| p),        // R2_COPYPEN
+        (14, |p, d| p | !d),   // R2_MERGEPENNOT
+        (15, |p, d| p | d),    // R2_MERGEPEN
+        (16, |_, _| u32::MAX), // R2_WHITE
     ];
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for (code, f) in r2 {
         let rop = Rop::from_win32_r2(code).unwrap();
         assert_eq!(rop.to_win32_r2(), code);
@@ -165,7 +166,7 @@ fn named_rop3_codes_match_their_published_formulas() {
         (Rop3::PATPAINT, 0x00FB0A09, |p, s, d| p | !s | d),
         (Rop3::WHITENESS, 0x00FF0062, |_, _, _| u32::MAX),
     ];
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for (rop, dword, f) in named {
         assert_eq!(Rop3::from_win32(dword), rop);
         for _ in 0..64 {
@@ -177,7 +178,7 @@ fn named_rop3_codes_match_their_published_formulas() {
 
 #[test]
 fn all_256_rop3_codes_match_the_per_bit_reference() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for code in 0..=255u8 {
         for _ in 0..16 {
             let (p, s, d) = (rng.next() as u32, rng.next() as u32, rng.next() as u32);
@@ -217,7 +218,7 @@ fn rop2_as_rop3_agrees_with_the_table() {
 fn amiga_minterms_map_a_b_c_to_pattern_source_destination() {
     // Hardware Reference Manual: D = AB + !AC ("cookie cut") is 0xCA;
     // D = A is 0xF0, D = B is 0xCC, D = C is 0xAA, A XOR C is 0x5A.
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for _ in 0..64 {
         let (a, b, c) = (rng.next() as u32, rng.next() as u32, rng.next() as u32);
         assert_eq!(Rop3::from_amiga_minterm(0xCA).apply(a, b, c), (a & b) | (!a & c));
@@ -230,7 +231,7 @@ fn amiga_minterms_map_a_b_c_to_pattern_source_destination() {
 
 #[test]
 fn algebra_xor_twice_noop_de_morgan() {
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     for _ in 0..1000 {
         let (s, d) = (rng.next() as u32, rng.next() as u32);
         assert_eq!(Rop::XOR.apply(s, Rop::XOR.apply(s, d)), d);
@@ -256,6 +257,8 @@ fn reads_and_writes_flags_follow_the_table() {
         let identity = (0..2).all(|s| (0..2).all(|d| t(s, d) as usize == d));
         assert_eq!(rop.writes_destination(), !identity);
     }
-    let no_read: Vec<u8> = (0..16).filter(|&c| !Rop::from_code(c).unwrap().reads_destination()).collect();
+    let no_read: Vec<u8> = (0..16)
+        .filter(|&c| !Rop::from_code(c).unwrap().reads_destination())
+        .collect();
     assert_eq!(no_read, vec![0, 3, 12, 15]);
 }

@@ -2,6 +2,8 @@
 //! transfer, written from the published definitions, not from the library.
 #![allow(dead_code)]
 
+pub mod cases;
+
 use rasterops::Format;
 
 /// The lecture's table of the 16 write modes, typed in row by row:
@@ -87,7 +89,11 @@ pub fn ref_get(g: &Geo, mem: &[u8], x: u32, y: u32) -> u32 {
         // Bit i of the value, counted from the most significant when MSB-first.
         let k = g.bit_offset + x as usize * n + i;
         let byte = mem[base + k / 8];
-        let bit = if lsb_first(g.format) { (byte >> (k % 8)) & 1 } else { (byte >> (7 - k % 8)) & 1 };
+        let bit = if lsb_first(g.format) {
+            (byte >> (k % 8)) & 1
+        } else {
+            (byte >> (7 - k % 8)) & 1
+        };
         if lsb_first(g.format) {
             v |= (bit as u32) << i;
         } else {
@@ -118,7 +124,11 @@ pub fn ref_set(g: &Geo, mem: &mut [u8], x: u32, y: u32, v: u32) {
     }
     for i in 0..n {
         let k = g.bit_offset + x as usize * n + i;
-        let bit = if lsb_first(g.format) { (v >> i) & 1 } else { (v >> (n - 1 - i)) & 1 };
+        let bit = if lsb_first(g.format) {
+            (v >> i) & 1
+        } else {
+            (v >> (n - 1 - i)) & 1
+        };
         let sh = if lsb_first(g.format) { k % 8 } else { 7 - k % 8 };
         let byte = &mut mem[base + k / 8];
         *byte = (*byte & !(1 << sh)) | ((bit as u8) << sh);
@@ -312,14 +322,32 @@ pub fn ref_copy(
     }
 }
 
-/// A small deterministic generator for test data (xorshift).
-pub struct Rng(pub u64);
+/// The test cases' source of choices: a deterministic generator
+/// (xorshift) from a seed, or the bytes of a fuzz input followed by the
+/// generator, so that proptest and the fuzzer drive the same cases.
+pub struct Rng {
+    state: u64,
+    data: Vec<u8>,
+    pos: usize,
+}
 impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        Rng { state: seed | 1, data: Vec::new(), pos: 0 }
+    }
+    pub fn from_bytes(data: &[u8]) -> Rng {
+        let seed = data.iter().fold(0x9e37_79b9_7f4a_7c15u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
+        Rng { state: seed | 1, data: data.to_vec(), pos: 0 }
+    }
     pub fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
+        if self.pos + 8 <= self.data.len() {
+            let v = u64::from_le_bytes(self.data[self.pos..self.pos + 8].try_into().unwrap());
+            self.pos += 8;
+            return v;
+        }
+        self.state ^= self.state << 13;
+        self.state ^= self.state >> 7;
+        self.state ^= self.state << 17;
+        self.state
     }
     pub fn bytes(&mut self, n: usize) -> Vec<u8> {
         (0..n).map(|_| self.next() as u8).collect()
@@ -329,7 +357,10 @@ impl Rng {
 /// Where two buffers first differ, for failure messages.
 pub fn diff(got: &[u8], want: &[u8]) -> String {
     match got.iter().zip(want).position(|(a, b)| a != b) {
-        Some(i) => format!("first difference at byte {i}: got {:#04x}, want {:#04x}", got[i], want[i]),
+        Some(i) => format!(
+            "first difference at byte {i}: got {:#04x}, want {:#04x}",
+            got[i], want[i]
+        ),
         None if got.len() != want.len() => format!("lengths {} vs {}", got.len(), want.len()),
         None => "equal".into(),
     }
