@@ -70,11 +70,14 @@ fn dst_format_for(rng: &mut Rng, sf: Format) -> Format {
     }
 }
 
-
 pub fn copy_between_surfaces(rng: &mut Rng) -> Result<(), String> {
     let rng = &mut *rng;
     let sf = pick(rng, &FORMATS);
-    let df = if rng.next() % 2 == 0 { sf } else { dst_format_for(rng, sf) };
+    let df = if rng.next() % 2 == 0 {
+        sf
+    } else {
+        dst_format_for(rng, sf)
+    };
     let (sg, dg) = (geo(rng, sf), geo(rng, df));
     let smem = rng.bytes(sg.len());
     let mut dmem = rng.bytes(dg.len());
@@ -86,21 +89,45 @@ pub fn copy_between_surfaces(rng: &mut Rng) -> Result<(), String> {
     let pal = palette(rng);
     let key = match rng.next() % 3 {
         0 => RefKey::None,
-        1 => RefKey::Source(ref_get(&sg, &smem, (rng.next() % sg.w as u64) as u32, 0) ^ (rng.next() as u32 & sg.format.padding_mask())),
+        1 => RefKey::Source(
+            ref_get(&sg, &smem, (rng.next() % sg.w as u64) as u32, 0) ^ (rng.next() as u32 & sg.format.padding_mask()),
+        ),
         _ => RefKey::Result(rng.next() as u32 & all_bits(df)),
     };
-    ref_copy(&sg, &smem, r, &dg, &mut want, dx, dy, rop3_of_sd(code), m, key, &pal, None);
+    ref_copy(
+        &sg,
+        &smem,
+        r,
+        &dg,
+        &mut want,
+        dx,
+        dy,
+        rop3_of_sd(code),
+        m,
+        key,
+        &pal,
+        None,
+    );
 
     let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
-    let mut o = BlitOptions::new().rop(Rop::from_code(code).unwrap()).plane_mask(m).palette(&pal);
+    let mut o = BlitOptions::new()
+        .rop(Rop::from_code(code).unwrap())
+        .plane_mask(m)
+        .palette(&pal);
     match key {
         RefKey::Source(k) => o = o.color_key(k, KeyRule::Source),
         RefKey::Result(k) => o = o.color_key(k, KeyRule::Result),
         RefKey::None => {}
     }
     blit::copy(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
-    check(dmem == want, format!("{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x} key {key:?}", diff(&dmem, &want)))
+    check(
+        dmem == want,
+        format!(
+            "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x} key {key:?}",
+            diff(&dmem, &want)
+        ),
+    )
 }
 
 pub fn copy_within_one_surface_is_a_copy_through_a_temporary(rng: &mut Rng) -> Result<(), String> {
@@ -115,10 +142,35 @@ pub fn copy_within_one_surface_is_a_copy_through_a_temporary(rng: &mut Rng) -> R
     let (dx, dy) = (r.0 + range(rng, -3, 3) as i32, r.1 + range(rng, -2, 2) as i32);
     let code = (rng.next() % 16) as u8;
     let m = mask(rng);
-    ref_copy(&g, &snapshot, r, &g, &mut want, dx, dy, rop3_of_sd(code), m, RefKey::None, &[], None);
+    ref_copy(
+        &g,
+        &snapshot,
+        r,
+        &g,
+        &mut want,
+        dx,
+        dy,
+        rop3_of_sd(code),
+        m,
+        RefKey::None,
+        &[],
+        None,
+    );
     let mut s = surface(&g, &mut mem);
-    s.copy_within(Rect::new(r.0, r.1, r.2, r.3), dx, dy, &BlitOptions::new().rop(Rop::from_code(code).unwrap()).plane_mask(m)).unwrap();
-    check(mem == want, format!("{} {g:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x}", diff(&mem, &want)))
+    s.copy_within(
+        Rect::new(r.0, r.1, r.2, r.3),
+        dx,
+        dy,
+        &BlitOptions::new().rop(Rop::from_code(code).unwrap()).plane_mask(m),
+    )
+    .unwrap();
+    check(
+        mem == want,
+        format!(
+            "{} {g:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x}",
+            diff(&mem, &want)
+        ),
+    )
 }
 
 pub fn copy_between_aliasing_raw_views(rng: &mut Rng) -> Result<(), String> {
@@ -141,15 +193,47 @@ pub fn copy_between_aliasing_raw_views(rng: &mut Rng) -> Result<(), String> {
     let r = rect(rng);
     let (dx, dy) = (r.0 + range(rng, -3, 3) as i32, r.1 + range(rng, -2, 2) as i32);
     let code = (rng.next() % 16) as u8;
-    ref_copy(&sg, &snapshot[so..], r, &dg, &mut want[doff..], dx, dy, rop3_of_sd(code), u32::MAX, RefKey::None, &[], None);
+    ref_copy(
+        &sg,
+        &snapshot[so..],
+        r,
+        &dg,
+        &mut want[doff..],
+        dx,
+        dy,
+        rop3_of_sd(code),
+        u32::MAX,
+        RefKey::None,
+        &[],
+        None,
+    );
     let base = mem.as_mut_ptr();
     // SAFETY: both views lie inside `mem`, which outlives them, and no
     // Rust reference to `mem` is used while they are.
-    let (a, b) = unsafe { (RawBytes::new(base.add(so), sg.len()), RawBytes::new(base.add(doff), dg.len())) };
+    let (a, b) = unsafe {
+        (
+            RawBytes::new(base.add(so), sg.len()),
+            RawBytes::new(base.add(doff), dg.len()),
+        )
+    };
     let src = Surface::from_bytes_at_bit(a, sg.w, sg.h, sg.stride, f, sg.bit_offset as u8).unwrap();
     let mut dst = Surface::from_bytes_at_bit(b, dg.w, dg.h, dg.stride, f, dg.bit_offset as u8).unwrap();
-    blit::copy(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &BlitOptions::new().rop(Rop::from_code(code).unwrap())).unwrap();
-    check(mem == want, format!("{} {sg:?}@{so} -> {dg:?}@{doff} rect {r:?} to ({dx},{dy}) rop {code}", diff(&mem, &want)))
+    blit::copy(
+        &src,
+        Rect::new(r.0, r.1, r.2, r.3),
+        &mut dst,
+        dx,
+        dy,
+        &BlitOptions::new().rop(Rop::from_code(code).unwrap()),
+    )
+    .unwrap();
+    check(
+        mem == want,
+        format!(
+            "{} {sg:?}@{so} -> {dg:?}@{doff} rect {r:?} to ({dx},{dy}) rop {code}",
+            diff(&mem, &want)
+        ),
+    )
 }
 
 pub fn solid_fill(rng: &mut Rng) -> Result<(), String> {
@@ -164,21 +248,38 @@ pub fn solid_fill(rng: &mut Rng) -> Result<(), String> {
     let m = mask(rng);
     for ty in y as i64..y as i64 + h as i64 {
         for tx in x as i64..x as i64 + w as i64 {
-            if tx < 0 || ty < 0 || tx >= g.w as i64 || ty >= g.h as i64 { continue; }
+            if tx < 0 || ty < 0 || tx >= g.w as i64 || ty >= g.h as i64 {
+                continue;
+            }
             let d = ref_get(&g, &want, tx as u32, ty as u32);
             let nv = ref_pixel(f, rop3_of_sd(code), 0, v & all_bits(f), d, m);
             ref_set(&g, &mut want, tx as u32, ty as u32, nv);
         }
     }
     surface(&g, &mut mem).fill_rop(Rect::new(x, y, w, h), v, Rop::from_code(code).unwrap(), m);
-    check(mem == want, format!("{} {g:?} rect {:?} value {v:#x} rop {code} mask {m:#x}", diff(&mem, &want), (x, y, w, h)))
+    check(
+        mem == want,
+        format!(
+            "{} {g:?} rect {:?} value {v:#x} rop {code} mask {m:#x}",
+            diff(&mem, &want),
+            (x, y, w, h)
+        ),
+    )
 }
 
 pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
     let rng = &mut *rng;
     let df = pick(rng, &FORMATS);
-    let tf = if rng.next() % 2 == 0 { df } else { dst_format_for_src_of(rng, df) };
-    let sf = if rng.next() % 2 == 0 { df } else { dst_format_for_src_of(rng, df) };
+    let tf = if rng.next() % 2 == 0 {
+        df
+    } else {
+        dst_format_for_src_of(rng, df)
+    };
+    let sf = if rng.next() % 2 == 0 {
+        df
+    } else {
+        dst_format_for_src_of(rng, df)
+    };
     let (dg, tg, sg) = (geo(rng, df), geo(rng, tf), geo(rng, sf));
     let mut dmem = rng.bytes(dg.len());
     let tmem = rng.bytes(tg.len());
@@ -197,23 +298,54 @@ pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
     let r = rect(rng);
     let (dx, dy) = (range(rng, -12, 45) as i32, range(rng, -6, 12) as i32);
     let tile = Surface::from_bytes_at_bit(&tmem[..], tg.w, tg.h, tg.stride, tf, tg.bit_offset as u8).unwrap();
-    let brush = Brush::Tile { tile: tile.view(tile.bounds()).unwrap(), origin, palette: Some(&pal) };
+    let brush = Brush::Tile {
+        tile: tile.view(tile.bounds()).unwrap(),
+        origin,
+        palette: Some(&pal),
+    };
     if with_source {
-        ref_copy(&sg, &smem, r, &dg, &mut want, dx, dy, code, m, RefKey::None, &pal, Some(&pat));
+        ref_copy(
+            &sg,
+            &smem,
+            r,
+            &dg,
+            &mut want,
+            dx,
+            dy,
+            code,
+            m,
+            RefKey::None,
+            &pal,
+            Some(&pat),
+        );
         let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
         let mut dst = surface(&dg, &mut dmem);
-        blit::copy_rop3(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &brush, Rop3(code), &BlitOptions::new().plane_mask(m).palette(&pal)).unwrap();
+        blit::copy_rop3(
+            &src,
+            Rect::new(r.0, r.1, r.2, r.3),
+            &mut dst,
+            dx,
+            dy,
+            &brush,
+            Rop3(code),
+            &BlitOptions::new().plane_mask(m).palette(&pal),
+        )
+        .unwrap();
     } else {
         let (x, y, w, h) = r;
         for ty in y as i64..y as i64 + h as i64 {
             for tx in x as i64..x as i64 + w as i64 {
-                if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 { continue; }
+                if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 {
+                    continue;
+                }
                 let d = ref_get(&dg, &want, tx as u32, ty as u32);
                 let nv = ref_pixel(df, code, pat(tx, ty), 0, d, m);
                 ref_set(&dg, &mut want, tx as u32, ty as u32, nv);
             }
         }
-        surface(&dg, &mut dmem).fill_pattern(Rect::new(x, y, w, h), &brush, Rop3(code), m).unwrap();
+        surface(&dg, &mut dmem)
+            .fill_pattern(Rect::new(x, y, w, h), &brush, Rop3(code), m)
+            .unwrap();
     }
     check(dmem == want, format!("{} dst {dg:?} tile {tg:?} src {sg:?} ({with_source}) rect {r:?} origin {origin:?} rop3 {code:#x} mask {m:#x}", diff(&dmem, &want)))
 }
@@ -228,25 +360,61 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
     let mut want = dmem.clone();
     let r = rect(rng);
     let (dx, dy) = (range(rng, -12, 45) as i32, range(rng, -6, 12) as i32);
-    let (fg, bg) = (rng.next() as u32, if rng.next() % 2 == 0 { Some(rng.next() as u32) } else { None });
-    let code = if rng.next() % 2 == 0 { 3 } else { (rng.next() % 16) as u8 };
+    let (fg, bg) = (
+        rng.next() as u32,
+        if rng.next() % 2 == 0 {
+            Some(rng.next() as u32)
+        } else {
+            None
+        },
+    );
+    let code = if rng.next() % 2 == 0 {
+        3
+    } else {
+        (rng.next() % 16) as u8
+    };
     let m = mask(rng);
     for j in 0..r.3 as i64 {
         for i in 0..r.2 as i64 {
             let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
-            if sx < 0 || sy < 0 || sx >= sg.w as i64 || sy >= sg.h as i64 { continue; }
-            if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 { continue; }
+            if sx < 0 || sy < 0 || sx >= sg.w as i64 || sy >= sg.h as i64 {
+                continue;
+            }
+            if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 {
+                continue;
+            }
             let bit = ref_get(&sg, &smem, sx as u32, sy as u32);
-            let s = match (bit, bg) { (1, _) => fg, (_, Some(b)) => b, _ => continue };
+            let s = match (bit, bg) {
+                (1, _) => fg,
+                (_, Some(b)) => b,
+                _ => continue,
+            };
             let d = ref_get(&dg, &want, tx as u32, ty as u32);
-            ref_set(&dg, &mut want, tx as u32, ty as u32, ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m));
+            ref_set(
+                &dg,
+                &mut want,
+                tx as u32,
+                ty as u32,
+                ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m),
+            );
         }
     }
     let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
-    let o = MonoOptions { fg, bg, rop: Rop::from_code(code).unwrap(), plane_mask: m };
+    let o = MonoOptions {
+        fg,
+        bg,
+        rop: Rop::from_code(code).unwrap(),
+        plane_mask: m,
+    };
     blit::expand_mono(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
-    check(dmem == want, format!("{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) fg {fg:#x} bg {bg:?} rop {code} mask {m:#x}", diff(&dmem, &want)))
+    check(
+        dmem == want,
+        format!(
+            "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) fg {fg:#x} bg {bg:?} rop {code} mask {m:#x}",
+            diff(&dmem, &want)
+        ),
+    )
 }
 
 /// A source format that can be drawn on `df`.

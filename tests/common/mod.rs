@@ -332,11 +332,21 @@ pub struct Rng {
 }
 impl Rng {
     pub fn new(seed: u64) -> Rng {
-        Rng { state: seed | 1, data: Vec::new(), pos: 0 }
+        Rng {
+            state: seed | 1,
+            data: Vec::new(),
+            pos: 0,
+        }
     }
     pub fn from_bytes(data: &[u8]) -> Rng {
-        let seed = data.iter().fold(0x9e37_79b9_7f4a_7c15u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
-        Rng { state: seed | 1, data: data.to_vec(), pos: 0 }
+        let seed = data.iter().fold(0x9e37_79b9_7f4a_7c15u64, |h, &b| {
+            (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+        });
+        Rng {
+            state: seed | 1,
+            data: data.to_vec(),
+            pos: 0,
+        }
     }
     pub fn next(&mut self) -> u64 {
         if self.pos + 8 <= self.data.len() {
