@@ -436,7 +436,10 @@ fn check(ok: bool, msg: String) -> Result<(), String> {
 }
 
 /// Every case, for the fuzz target to pick from.
-pub const ALL: [fn(&mut Rng) -> Result<(), String>; 6] = [
+pub type Case = fn(&mut Rng) -> Result<(), String>;
+
+/// Every case, for the fuzz target to pick from.
+pub const ALL: [Case; 6] = [
     copy_between_surfaces,
     copy_within_one_surface_is_a_copy_through_a_temporary,
     copy_between_aliasing_raw_views,
