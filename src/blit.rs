@@ -1,10 +1,11 @@
 //! Block transfers: copy, fill, pattern fill, mono colour expansion, colour
 //! key, under any [`Rop`] or [`Rop3`] and a plane mask.
 //!
-//! Every operation is one [`Job`] for one engine ([`run`]): per destination
-//! row it brings the source and the pattern into the destination's format
-//! and bit alignment, then hands the row to one of the byte kernels of
-//! [`crate::kernel`]. That is where every pixel of a blit is written.
+//! Every operation is one `Job` for one engine (`run` in `src/blit.rs`):
+//! per destination row it brings the source and the pattern into the
+//! destination's format and bit alignment, then hands the row to one of the
+//! byte kernels of `src/kernel.rs`. That is where every pixel of a blit is
+//! written.
 //!
 //! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
 //! the plane mask (a raw value of the destination format) and `f` the Rop.

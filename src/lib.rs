@@ -12,9 +12,8 @@
 //!   fill, mono colour expansion, colour key), all under a Rop and a plane
 //!   mask, all clipped.
 //!
-//! Where is a pixel written? In [`kernel`](crate::blit) row loops: every
-//! operation ends in the byte kernels of `src/kernel.rs`, called from the
-//! one engine in `src/blit.rs`.
+//! Where is a pixel written? Every operation ends in the byte kernels of
+//! `src/kernel.rs`, called from the one engine in `src/blit.rs`.
 //!
 //! ```
 //! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};

@@ -435,7 +435,7 @@ fn check(ok: bool, msg: String) -> Result<(), String> {
     }
 }
 
-/// Every case, for the fuzz target to pick from.
+/// One case: draws its choices from the generator, returns what differed.
 pub type Case = fn(&mut Rng) -> Result<(), String>;
 
 /// Every case, for the fuzz target to pick from.
