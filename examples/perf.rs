@@ -15,9 +15,21 @@ struct Timer {
 }
 
 impl Timer {
-    /// Median time of one call of `f`, in ns.
-    fn time(&self, mut f: impl FnMut()) -> f64 {
-        // Calibrate a batch that lasts at least `min_sample_ns`.
+    /// Medians of `ours` and `peer` in ns per call, their samples
+    /// interleaved so that the machine's drift hits both alike.
+    fn pair(&self, mut ours: impl FnMut(), mut peer: impl FnMut()) -> (f64, f64) {
+        let io = self.calibrate(&mut ours);
+        let ip = self.calibrate(&mut peer);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for _ in 0..self.samples {
+            a.push(Self::sample(&mut ours, io));
+            b.push(Self::sample(&mut peer, ip));
+        }
+        (median(a), median(b))
+    }
+
+    /// A batch size that lasts at least `min_sample_ns`.
+    fn calibrate(&self, f: &mut impl FnMut()) -> u64 {
         let mut iters = 1u64;
         loop {
             let t = Instant::now();
@@ -25,22 +37,24 @@ impl Timer {
                 f();
             }
             if t.elapsed().as_nanos() >= self.min_sample_ns || iters > 1 << 30 {
-                break;
+                return iters;
             }
             iters *= 2;
         }
-        let mut v: Vec<f64> = (0..self.samples)
-            .map(|_| {
-                let t = Instant::now();
-                for _ in 0..iters {
-                    f();
-                }
-                t.elapsed().as_nanos() as f64 / iters as f64
-            })
-            .collect();
-        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        v[v.len() / 2]
     }
+
+    fn sample(f: &mut impl FnMut(), iters: u64) -> f64 {
+        let t = Instant::now();
+        for _ in 0..iters {
+            f();
+        }
+        t.elapsed().as_nanos() as f64 / iters as f64
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v[v.len() / 2]
 }
 
 fn line(case: &str, w: u32, h: u32, ours: f64, peer: &str, peer_ns: f64, px: f64) {
@@ -127,27 +141,33 @@ fn main() {
         let src = filled(w, h, Format::Xrgb8888, 1);
         let mut dst = filled(w, h, Format::Xrgb8888, 2);
         let r = Rect::from_size(w, h);
-
-        // Copy between two surfaces, against row-by-row copy_from_slice.
-        let o = BlitOptions::new();
-        let ours = t.time(|| blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap());
         let sb = src.bytes().to_vec();
         let mut db = dst.bytes().to_vec();
         let row = w as usize * 4;
-        let peer = t.time(|| {
-            for (d, s) in db.chunks_exact_mut(row).zip(black_box(&sb).chunks_exact(row)) {
-                d.copy_from_slice(s);
-            }
-        });
+
+        // Copy between two surfaces, against row-by-row copy_from_slice.
+        let o = BlitOptions::new();
+        let (ours, peer) = t.pair(
+            || blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap(),
+            || {
+                for (d, s) in db.chunks_exact_mut(row).zip(black_box(&sb).chunks_exact(row)) {
+                    d.copy_from_slice(s);
+                }
+            },
+        );
         line("blit_copy_xrgb8888", w, h, ours, "memcpy", peer, px);
 
         // Scroll by one row and by one pixel within one surface.
-        let ours_row = t.time(|| dst.copy_within(Rect::new(0, 1, w, h - 1), 0, 0, &o).unwrap());
-        let peer_row = t.time(|| db.copy_within(row.., 0));
-        line("blit_scroll_xrgb8888_row", w, h, ours_row, "copy_within", peer_row, px);
-        let ours_px = t.time(|| dst.copy_within(Rect::new(1, 0, w - 1, h), 0, 0, &o).unwrap());
-        let peer_px = t.time(|| db.copy_within(4.., 0));
-        line("blit_scroll_xrgb8888_px", w, h, ours_px, "copy_within", peer_px, px);
+        let (ours, peer) = t.pair(
+            || dst.copy_within(Rect::new(0, 1, w, h - 1), 0, 0, &o).unwrap(),
+            || db.copy_within(row.., 0),
+        );
+        line("blit_scroll_xrgb8888_row", w, h, ours, "copy_within", peer, px);
+        let (ours, peer) = t.pair(
+            || dst.copy_within(Rect::new(1, 0, w - 1, h), 0, 0, &o).unwrap(),
+            || db.copy_within(4.., 0),
+        );
+        line("blit_scroll_xrgb8888_px", w, h, ours, "copy_within", peer, px);
 
         // The 16 modes against a plain loop of the one function.
         let s32: Vec<u32> = bytemuck::cast_slice(src.bytes()).to_vec();
@@ -155,31 +175,35 @@ fn main() {
         for code in 0..16u8 {
             let rop = Rop::from_code(code).unwrap();
             let o = BlitOptions::new().rop(rop);
-            let ours = t.time(|| blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap());
-            let peer = t.time(|| peer_rop!(code, d32, black_box(&s32), w as usize));
+            let (ours, peer) = t.pair(
+                || blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap(),
+                || peer_rop!(code, d32, black_box(&s32), w as usize),
+            );
             line(&format!("blit_rop{code}_xrgb8888"), w, h, ours, "loop", peer, px);
         }
 
         // Fill against slice::fill.
-        let fill = t.time(|| dst.fill(black_box(r), 0x0012_3456));
-        let peer = t.time(|| {
-            for d in d32.chunks_exact_mut(w as usize) {
-                d.fill(black_box(0x0012_3456));
-            }
-        });
+        let (fill, peer) = t.pair(
+            || dst.fill(black_box(r), 0x0012_3456),
+            || {
+                for d in d32.chunks_exact_mut(w as usize) {
+                    d.fill(black_box(0x0012_3456));
+                }
+            },
+        );
         line("fill_xrgb8888", w, h, fill, "slice_fill", peer, px);
 
         // Fill RGBA8 against tiny-skia's fill_rect (opaque, no AA).
-        let mut pm = tiny_skia::Pixmap::new(w, h).unwrap();
+        let mut pm_peer = tiny_skia::Pixmap::new(w, h).unwrap();
+        let mut pm_ours = tiny_skia::Pixmap::new(w, h).unwrap();
         let mut paint = tiny_skia::Paint::default();
         paint.set_color_rgba8(0x12, 0x34, 0x56, 0xff);
         paint.anti_alias = false;
         let rect = tiny_skia::Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap();
-        let peer = t.time(|| pm.fill_rect(black_box(rect), &paint, tiny_skia::Transform::identity(), None));
-        let ours = t.time(|| {
-            let mut v = Surface::from_pixmap_mut(&mut pm);
-            v.fill(black_box(r), 0xff56_3412)
-        });
+        let (ours, peer) = t.pair(
+            || Surface::from_pixmap_mut(&mut pm_ours).fill(black_box(r), 0xff56_3412),
+            || pm_peer.fill_rect(black_box(rect), &paint, tiny_skia::Transform::identity(), None),
+        );
         line("fill_rgba8", w, h, ours, "tiny-skia:fill_rect", peer, px);
 
         // Copy RGBA8 against tiny-skia draw_pixmap with BlendMode::Source.
@@ -192,54 +216,61 @@ fn main() {
             blend_mode: tiny_skia::BlendMode::Source,
             ..Default::default()
         };
-        let peer = t.time(|| {
-            pm.draw_pixmap(
-                0,
-                0,
-                black_box(spm.as_ref()),
-                &ppaint,
-                tiny_skia::Transform::identity(),
-                None,
-            )
-        });
-        let ours = t.time(|| {
-            let s = Surface::from_pixmap(&spm);
-            let mut d = Surface::from_pixmap_mut(&mut pm);
-            blit::copy(black_box(&s), r, &mut d, 0, 0, &BlitOptions::new()).unwrap()
-        });
+        let (ours, peer) = t.pair(
+            || {
+                let s = Surface::from_pixmap(&spm);
+                let mut d = Surface::from_pixmap_mut(&mut pm_ours);
+                blit::copy(black_box(&s), r, &mut d, 0, 0, &BlitOptions::new()).unwrap()
+            },
+            || {
+                pm_peer.draw_pixmap(
+                    0,
+                    0,
+                    black_box(spm.as_ref()),
+                    &ppaint,
+                    tiny_skia::Transform::identity(),
+                    None,
+                )
+            },
+        );
         line("blit_copy_rgba8", w, h, ours, "tiny-skia:draw_pixmap_source", peer, px);
 
         // 1 bpp at bit offset 3 to bit offset 5.
         let mono_s = filled(w + 8, h, Format::Index1Msb, 3);
         let mut mono_d = filled(w + 8, h, Format::Index1Msb, 4);
-        let ours = t.time(|| blit::copy(black_box(&mono_s), Rect::new(3, 0, w, h), &mut mono_d, 5, 0, &o).unwrap());
         let mb = mono_s.bytes().to_vec();
         let mut md = mono_d.bytes().to_vec();
         let mrow = (w as usize).div_ceil(8);
         let stride = mono_s.stride();
-        let peer = t.time(|| {
-            for (d, s) in md.chunks_exact_mut(stride).zip(black_box(&mb).chunks_exact(stride)) {
-                d[..mrow].copy_from_slice(&s[..mrow]);
-            }
-        });
+        let (ours, peer) = t.pair(
+            || blit::copy(black_box(&mono_s), Rect::new(3, 0, w, h), &mut mono_d, 5, 0, &o).unwrap(),
+            || {
+                for (d, s) in md.chunks_exact_mut(stride).zip(black_box(&mb).chunks_exact(stride)) {
+                    d[..mrow].copy_from_slice(&s[..mrow]);
+                }
+            },
+        );
         line("blit_copy_mono1_unaligned", w, h, ours, "memcpy", peer, px);
 
         // Mono colour expansion (the glyph path) against our own fill.
         let glyphs = filled(w, h, Format::Index1Msb, 5);
-        let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
-        let ours = t.time(|| blit::expand_mono(black_box(&glyphs), r, &mut dst, 0, 0, &mo).unwrap());
-        line("expand_mono1_to_xrgb8888", w, h, ours, "self:fill_xrgb8888", fill, px);
-        let mt = MonoOptions::transparent(0x00ff_ffff);
-        let ours = t.time(|| blit::expand_mono(black_box(&glyphs), r, &mut dst, 0, 0, &mt).unwrap());
-        line(
-            "expand_mono1_transparent_to_xrgb8888",
-            w,
-            h,
-            ours,
-            "self:fill_xrgb8888",
-            fill,
-            px,
-        );
+        let mut fill_dst = filled(w, h, Format::Xrgb8888, 6);
+        for (name, mo) in [
+            (
+                "expand_mono1_to_xrgb8888",
+                MonoOptions::opaque(0x00ff_ffff, 0x0000_0040),
+            ),
+            (
+                "expand_mono1_transparent_to_xrgb8888",
+                MonoOptions::transparent(0x00ff_ffff),
+            ),
+        ] {
+            let (ours, peer) = t.pair(
+                || blit::expand_mono(black_box(&glyphs), r, &mut dst, 0, 0, &mo).unwrap(),
+                || fill_dst.fill(black_box(r), 0x0012_3456),
+            );
+            line(name, w, h, ours, "self:fill_xrgb8888", peer, px);
+        }
     }
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
@@ -247,23 +278,26 @@ fn main() {
     let mut screen = filled(1024, 1024, Format::Xrgb8888, 10);
     let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
     let n = 10_000u32;
-    let ours = t.time(|| {
-        for i in 0..n {
-            let c = (i * 37) % 256;
-            let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
-            blit::expand_mono(
-                &font,
-                Rect::new(c as i32 * 8, 0, 8, 16),
-                &mut screen,
-                x as i32,
-                y as i32,
-                &mo,
-            )
-            .unwrap();
-        }
-    });
+    let mut fill_screen = filled(1024, 1024, Format::Xrgb8888, 11);
+    let (ours, fill) = t.pair(
+        || {
+            for i in 0..n {
+                let c = (i * 37) % 256;
+                let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
+                blit::expand_mono(
+                    &font,
+                    Rect::new(c as i32 * 8, 0, 8, 16),
+                    &mut screen,
+                    x as i32,
+                    y as i32,
+                    &mo,
+                )
+                .unwrap();
+            }
+        },
+        || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
+    );
     let px = (n * 8 * 16) as f64;
-    let fill = t.time(|| screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10));
     let fill_per_px = fill / (1024.0 * 1024.0);
     println!(
         "{{\"case\":\"glyphs_8x16\",\"w\":8,\"h\":16,\"count\":{n},\"glyphs_per_s\":{:.0},\"ours_ns_per_px\":{:.4},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.3}}}",

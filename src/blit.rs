@@ -328,6 +328,9 @@ fn run(job: Job<'_>) -> Result<(), Error> {
 
     // Rows built once per call.
     let mask_row = (plane_mask != fmt.value_mask()).then(|| repeated_row(fmt, plane_mask, max_nb));
+    // A solid source is one prebuilt row: copying it (glibc's memcpy picks
+    // the widest stores the CPU has) beats a store loop built for the
+    // baseline target.
     let s_solid = match src {
         Source::Solid(v) => repeated_row(fmt, v, max_nb),
         _ => Vec::new(),
@@ -424,8 +427,8 @@ fn run(job: Job<'_>) -> Result<(), Error> {
                 return Ok(());
             }
         }
-        if let (Class::Sd(r), Source::Solid(v)) = (class, &src) {
-            solid_rows(&dst, rect, *v, r, &s_solid);
+        if let (Class::Sd(r), Source::Solid(_)) = (class, &src) {
+            solid_rows(&dst, rect, r, &s_solid);
             return Ok(());
         }
     }
@@ -685,10 +688,15 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
         unsafe {
             let sp = src.ptr.add(s0 + r * src.stride) as *const u8;
             let dp = dst.ptr.add(d0 + r * dst.stride);
-            if overlap {
-                if rop == Rop::COPY {
+            if rop == Rop::COPY {
+                // memcpy / memmove straight, the bandwidth limit.
+                if overlap {
                     core::ptr::copy(sp, dp, nb);
                 } else {
+                    core::ptr::copy_nonoverlapping(sp, dp, nb);
+                }
+            } else if overlap {
+                {
                     core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
                     kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
                 }
@@ -703,78 +711,161 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
 }
 
 /// Solid fill of whole-byte pixels under a two-operand mode.
-fn solid_rows(dst: &Plane, rect: Rect, raw: u32, rop: Rop, row: &[u8]) {
+fn solid_rows(dst: &Plane, rect: Rect, rop: Rop, row: &[u8]) {
     let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
     let kern = rop_kernel(rop);
-    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
-    let mut px = [0u8; 4];
-    dst.format.store(raw, &mut px);
     for r in 0..rect.h as usize {
         // SAFETY: as in `same_format_rows`; the solid row is our own.
         let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
-        if rop == Rop::COPY && bpp != 3 {
-            fill_row(d, bpp, px);
-        } else {
-            kern(d, &row[..nb]);
-        }
-    }
-}
-
-/// Stores one pixel value across a row, as wide stores where aligned.
-fn fill_row(d: &mut [u8], bpp: usize, px: [u8; 4]) {
-    match bpp {
-        1 => d.fill(px[0]),
-        2 => {
-            let (a, mid, b) = bytemuck::pod_align_to_mut::<u8, u16>(d);
-            if !a.is_empty() {
-                // Misaligned start: pixels straddle u16s; store bytewise.
-                for c in d.chunks_exact_mut(2) {
-                    c.copy_from_slice(&px[..2]);
-                }
-                return;
-            }
-            mid.fill(u16::from_ne_bytes([px[0], px[1]]));
-            debug_assert!(b.is_empty());
-        }
-        _ => {
-            let (a, mid, b) = bytemuck::pod_align_to_mut::<u8, u32>(d);
-            if !a.is_empty() || !b.is_empty() {
-                for c in d.chunks_exact_mut(4) {
-                    c.copy_from_slice(&px);
-                }
-                return;
-            }
-            mid.fill(u32::from_ne_bytes(px));
-        }
+        kern(d, &row[..nb]);
     }
 }
 
 /// Mono expansion in copy mode, full plane mask, whole-byte destination.
 fn mono_direct(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
     let fmt = dst.format;
-    let bpp = fmt.bytes_per_pixel().unwrap_or(1);
     let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
     fmt.store(fg, &mut fgb);
     fmt.store(bg.unwrap_or(0), &mut bgb);
-    let msb = src.format.msb_first();
-    let w = rect.w as usize;
-    for r in 0..rect.h {
-        let (doff, _, nb) = dst.span(rect.x as u32, rect.y as u32 + r, rect.w);
-        let (soff, sphase, snb) = src.span(sx, sy + r, rect.w);
-        // SAFETY: both spans lie inside their validated planes; the caller
-        // only takes this path when the source does not overlap the
-        // destination (`overlap` is false, or the source was snapshotted).
-        let (d, s) = unsafe {
-            (
-                core::slice::from_raw_parts_mut(dst.ptr.add(doff), nb),
-                core::slice::from_raw_parts(src.ptr.add(soff) as *const u8, snb),
-            )
+    let (d0, _) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = row_range(src, sx, sy, rect.w, rect.h);
+    let (_, phase, snb) = src.span(sx, sy, rect.w);
+    let rows = MonoRows {
+        // SAFETY: row_range checked both first rows in bounds.
+        dst: unsafe { dst.ptr.add(d0) },
+        dst_stride: dst.stride,
+        src: unsafe { src.ptr.add(s0) as *const u8 },
+        src_stride: src.stride,
+        src_bytes: snb,
+        h: rect.h as usize,
+        w: rect.w as usize,
+        phase,
+        fg: fgb,
+        bg: bgb,
+    };
+    // Dispatch once per call; each loop is specialised for its case.
+    macro_rules! go {
+        ($n:literal) => {
+            match (bg.is_some(), src.format.msb_first()) {
+                (true, true) => rows.run::<$n, true, true>(),
+                (true, false) => rows.run::<$n, true, false>(),
+                (false, true) => rows.run::<$n, false, true>(),
+                (false, false) => rows.run::<$n, false, false>(),
+            }
         };
-        match bpp {
-            4 => expand_row::<4>(d, s, sphase, msb, w, fgb, bgb, bg.is_some()),
-            3 => expand_row::<3>(d, s, sphase, msb, w, fgb, bgb, bg.is_some()),
-            2 => expand_row::<2>(d, s, sphase, msb, w, fgb, bgb, bg.is_some()),
-            _ => expand_row::<1>(d, s, sphase, msb, w, fgb, bgb, bg.is_some()),
+    }
+    match fmt.bytes_per_pixel() {
+        Some(4) => go!(4),
+        Some(3) => go!(3),
+        Some(2) => go!(2),
+        _ => go!(1),
+    }
+}
+
+/// The rows of one mono expansion, as raw parts checked by the caller.
+struct MonoRows {
+    dst: *mut u8,
+    dst_stride: usize,
+    src: *const u8,
+    src_stride: usize,
+    src_bytes: usize,
+    h: usize,
+    w: usize,
+    phase: usize,
+    fg: [u8; 4],
+    bg: [u8; 4],
+}
+
+/// For each source byte, which of its eight pixels are set: lane `j` is
+/// all ones when bit `7 - j` is (the order `bits8` delivers).
+static BYTE_MASKS: [[u32; 8]; 256] = {
+    let mut t = [[0u32; 8]; 256];
+    let mut n = 0;
+    while n < 256 {
+        let mut j = 0;
+        while j < 8 {
+            if (n >> (7 - j)) & 1 == 1 {
+                t[n][j] = u32::MAX;
+            }
+            j += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+impl MonoRows {
+    fn run<const N: usize, const OPAQUE: bool, const MSB: bool>(&self) {
+        let fg32 = u32::from_ne_bytes(self.fg);
+        let bg32 = u32::from_ne_bytes(self.bg);
+        let fg: [u8; N] = core::array::from_fn(|i| self.fg[i]);
+        let bg: [u8; N] = core::array::from_fn(|i| self.bg[i]);
+        let groups = self.w / 8;
+        // Large opaque 32 bpp expansions look each source byte's eight
+        // pixels up in a table built once (8 KiB): one load and one store
+        // per eight pixels.
+        let table: Vec<[u32; 8]> = if N == 4 && OPAQUE && groups * self.h >= 2048 {
+            BYTE_MASKS
+                .iter()
+                .map(|m| core::array::from_fn(|k| (fg32 & m[k]) | (bg32 & !m[k])))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for r in 0..self.h {
+            // SAFETY: the first and last rows of both planes were
+            // bounds-checked (`row_range`), rows between lie between them,
+            // and the caller guarantees that source and destination do not
+            // overlap.
+            let (d, s) = unsafe {
+                (
+                    core::slice::from_raw_parts_mut(self.dst.add(r * self.dst_stride), self.w * N),
+                    core::slice::from_raw_parts(self.src.add(r * self.src_stride), self.src_bytes),
+                )
+            };
+            let (head, tail) = d.split_at_mut(groups * 8 * N);
+            for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
+                let bits = bits8(s, self.phase + g * 8, MSB);
+                if N == 4 && !table.is_empty() {
+                    out.copy_from_slice(bytemuck::bytes_of(&table[bits as usize]));
+                } else if N == 4 {
+                    // Eight lane-wise selects: vector code.
+                    let m = &BYTE_MASKS[bits as usize];
+                    let mut px = [0u32; 8];
+                    let old: [u32; 8] = if OPAQUE {
+                        [bg32; 8]
+                    } else {
+                        bytemuck::pod_read_unaligned(out)
+                    };
+                    for k in 0..8 {
+                        px[k] = (fg32 & m[k]) | (old[k] & !m[k]);
+                    }
+                    out.copy_from_slice(bytemuck::bytes_of(&px));
+                } else {
+                    for j in 0..8 {
+                        let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
+                        for c in 0..N {
+                            let o = &mut out[j * N + c];
+                            let other = if OPAQUE { bg[c] } else { *o };
+                            *o = (fg[c] & m) | (other & !m);
+                        }
+                    }
+                }
+            }
+            for (j, out) in tail.chunks_exact_mut(N).enumerate() {
+                let k = self.phase + groups * 8 + j;
+                let byte = s[k / 8];
+                let set = if MSB {
+                    byte >> (7 - k % 8) & 1
+                } else {
+                    byte >> (k % 8) & 1
+                };
+                let m = 0u8.wrapping_sub(set);
+                for c in 0..N {
+                    let other = if OPAQUE { bg[c] } else { out[c] };
+                    out[c] = (fg[c] & m) | (other & !m);
+                }
+            }
         }
     }
 }
@@ -790,65 +881,6 @@ fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
         (((a as u16) << 8 | b as u16) << sh >> 8) as u8
     } else {
         ((((b as u16) << 8 | a as u16) >> sh) as u8).reverse_bits()
-    }
-}
-
-/// Expands a row of bits: set bits take `fg`, clear bits `bg` (opaque) or
-/// keep the destination (transparent). Branch-free, so that random glyph
-/// bits cost no mispredictions, eight pixels per source byte.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn expand_row<const N: usize>(
-    d: &mut [u8],
-    s: &[u8],
-    phase: usize,
-    msb: bool,
-    w: usize,
-    fg: [u8; 4],
-    bg: [u8; 4],
-    opaque: bool,
-) {
-    let groups = w / 8;
-    let (head, tail) = d[..w * N].split_at_mut(groups * 8 * N);
-    if N == 4 {
-        let (f, b) = (u32::from_ne_bytes(fg), u32::from_ne_bytes(bg));
-        for (g, out) in head.chunks_exact_mut(32).enumerate() {
-            let bits = bits8(s, phase + g * 8, msb);
-            let mut px = [0u32; 8];
-            let old: [u32; 8] = bytemuck::pod_read_unaligned(out);
-            for j in 0..8 {
-                let m = 0u32.wrapping_sub(((bits >> (7 - j)) & 1) as u32);
-                let other = if opaque { b } else { old[j] };
-                px[j] = (f & m) | (other & !m);
-            }
-            out.copy_from_slice(bytemuck::bytes_of(&px));
-        }
-    } else {
-        for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
-            let bits = bits8(s, phase + g * 8, msb);
-            for j in 0..8 {
-                let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
-                for c in 0..N {
-                    let o = &mut out[j * N + c];
-                    let other = if opaque { bg[c] } else { *o };
-                    *o = (fg[c] & m) | (other & !m);
-                }
-            }
-        }
-    }
-    for (j, out) in tail.chunks_exact_mut(N).enumerate() {
-        let k = phase + groups * 8 + j;
-        let byte = s[k / 8];
-        let set = if msb {
-            byte >> (7 - k % 8) & 1
-        } else {
-            byte >> (k % 8) & 1
-        };
-        let m = 0u8.wrapping_sub(set);
-        for c in 0..N {
-            let other = if opaque { bg[c] } else { out[c] };
-            out[c] = (fg[c] & m) | (other & !m);
-        }
     }
 }
 
