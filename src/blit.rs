@@ -432,7 +432,16 @@ fn run(job: Job<'_>) -> Result<(), Error> {
             return Ok(());
         }
     }
-
+    // Fast path: packed pixels of one format at any bit offsets, the
+    // original BitBlt: shift and combine in one pass per row.
+    if packed_dst && mask_row.is_none() && key.is_none() && !overlap {
+        if let (Class::Sd(r), Source::Surface { plane, x, y, .. }) = (class, &src) {
+            if plane.format == fmt {
+                packed_rows(&dst, rect, plane, *x, *y, r);
+                return Ok(());
+            }
+        }
+    }
     let zero_row = vec![0u8; max_nb];
     let mut stemp: Vec<u8> = Vec::new();
     let mut rowcopy: Vec<u8> = Vec::new();
@@ -705,6 +714,110 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
                     core::slice::from_raw_parts_mut(dp, nb),
                     core::slice::from_raw_parts(sp, nb),
                 );
+            }
+        }
+    }
+}
+
+/// Same-format copy of packed pixels (1, 2, 4 bpp) from any bit offset to
+/// any bit offset under a two-operand mode. The source stream is shifted by
+/// a constant number of bits into the destination's alignment, 64 bytes at
+/// a time through a stack buffer, and combined by the mode's kernel; the
+/// partial first and last bytes are merged under their edge masks.
+fn packed_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, snb) = row_range(src, sx, sy, rect.w, rect.h);
+    let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
+    let (_, sphase, _) = src.span(sx, sy, rect.w);
+    let msb = dst.format.msb_first();
+    let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
+    let end = dphase + bits - 8 * (nb - 1);
+    let (first_m, last_m) = if nb == 1 {
+        (byte_mask(msb, dphase, end), 0xff)
+    } else {
+        (byte_mask(msb, dphase, 8), byte_mask(msb, 0, end))
+    };
+    let kern = rop_kernel(rop);
+    let masked = rop_kernel_masked(rop);
+    // Destination byte j holds source stream bits from base + 8j.
+    let base = sphase as isize - dphase as isize;
+    let (k0, sh) = (base.div_euclid(8), base.rem_euclid(8) as u32);
+    let mut buf = [0u8; 64];
+    for r in 0..rect.h as usize {
+        // SAFETY: rows 0 and h-1 of both planes were bounds-checked, rows
+        // between lie between them, and the caller checked that the source
+        // does not overlap the destination.
+        let (d, s) = unsafe {
+            (
+                core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb),
+                core::slice::from_raw_parts(src.ptr.add(s0 + r * src.stride) as *const u8, snb),
+            )
+        };
+        // The edge bytes, read through bounds-checked lookups.
+        let edge = |j: usize| -> u8 {
+            let k = k0 + j as isize;
+            let get = |i: isize| {
+                if i >= 0 && (i as usize) < s.len() {
+                    s[i as usize]
+                } else {
+                    0
+                }
+            };
+            let (x, y) = (get(k), get(k + 1));
+            if sh == 0 {
+                x
+            } else if msb {
+                (x << sh) | (y >> (8 - sh))
+            } else {
+                (x >> sh) | (y << (8 - sh))
+            }
+        };
+        let e0 = edge(0);
+        if rop == Rop::COPY {
+            d[0] = (e0 & first_m) | (d[0] & !first_m);
+        } else {
+            masked(&mut d[..1], &[e0], &[first_m]);
+        }
+        if nb > 1 {
+            let e1 = edge(nb - 1);
+            let l = nb - 1;
+            if rop == Rop::COPY {
+                d[l] = (e1 & last_m) | (d[l] & !last_m);
+            } else {
+                masked(&mut d[l..], &[e1], &[last_m]);
+            }
+        }
+        if nb <= 2 {
+            continue;
+        }
+        // The middle: every bit it needs lies inside the source span, so
+        // bytes k0+j and k0+j+1 exist for 1 <= j <= nb-2 (k0 >= -1).
+        let mid = &mut d[1..nb - 1];
+        let at = (k0 + 1) as usize;
+        let x = &s[at..at + mid.len()];
+        if sh == 0 {
+            kern(mid, x);
+            continue;
+        }
+        let y = &s[at + 1..at + 1 + mid.len()];
+        let shifted = |o: &mut [u8], x: &[u8], y: &[u8]| {
+            if msb {
+                for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
+                    *o = (x << sh) | (y >> (8 - sh));
+                }
+            } else {
+                for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
+                    *o = (x >> sh) | (y << (8 - sh));
+                }
+            }
+        };
+        if rop == Rop::COPY {
+            shifted(mid, x, y);
+        } else {
+            for ((m, x), y) in mid.chunks_mut(64).zip(x.chunks(64)).zip(y.chunks(64)) {
+                let t = &mut buf[..m.len()];
+                shifted(t, x, y);
+                kern(m, t);
             }
         }
     }

@@ -99,14 +99,17 @@ pub(crate) fn shift_bits(msb_first: bool, src: &[u8], src_bit: usize, out: &mut 
     if last_full > first_full {
         let s0 = (k0 + first_full as isize) as usize;
         let outs = &mut out[first_full..last_full];
-        let srcs = &src[s0..s0 + outs.len() + 1];
+        let n = outs.len();
+        // Two overlapping views of the source, one byte apart, so that the
+        // loop is a plain element-wise expression the compiler vectorises.
+        let (a, b) = (&src[s0..s0 + n], &src[s0 + 1..s0 + 1 + n]);
         if msb_first {
-            for (o, w) in outs.iter_mut().zip(srcs.windows(2)) {
-                *o = (((w[0] as u16) << 8 | w[1] as u16) << sh >> 8) as u8;
+            for ((o, &x), &y) in outs.iter_mut().zip(a).zip(b) {
+                *o = (x << sh) | (y >> (8 - sh));
             }
         } else {
-            for (o, w) in outs.iter_mut().zip(srcs.windows(2)) {
-                *o = (((w[1] as u16) << 8 | w[0] as u16) >> sh) as u8;
+            for ((o, &x), &y) in outs.iter_mut().zip(a).zip(b) {
+                *o = (x >> sh) | (y << (8 - sh));
             }
         }
     }
