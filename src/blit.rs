@@ -683,16 +683,24 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
     let (d0, nb) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = row_range(src, sx, sy, rect.w, rect.h);
     let kern = rop_kernel(rop);
+    // Rows that follow each other without a gap (full-width rectangles of
+    // tight surfaces) are one long row: one memcpy or memmove, not h.
+    let (nb, h) = if src.stride == nb && dst.stride == nb && (rop == Rop::COPY || !overlap) {
+        (nb * rect.h as usize, 1)
+    } else {
+        (nb, rect.h as usize)
+    };
     let mut tmp = if overlap && rop != Rop::COPY {
         vec![0u8; nb]
     } else {
         Vec::new()
     };
-    for i in 0..rect.h as usize {
-        let r = if bottom_up { rect.h as usize - 1 - i } else { i };
+    for i in 0..h {
+        let r = if bottom_up { h - 1 - i } else { i };
         // SAFETY: rows 0 and h-1 were bounds-checked by `row_range`, rows
-        // between lie between them. Overlapping rows are never borrowed as
-        // slices at the same time: `ptr::copy` is memmove, and the other
+        // between lie between them (a merged row spans exactly those bytes,
+        // each stride being one row). Overlapping rows are never borrowed
+        // as slices at the same time: `ptr::copy` is memmove, and the other
         // modes read the source row into `tmp` first.
         unsafe {
             let sp = src.ptr.add(s0 + r * src.stride) as *const u8;
@@ -705,10 +713,8 @@ fn same_format_rows(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, rop:
                     core::ptr::copy_nonoverlapping(sp, dp, nb);
                 }
             } else if overlap {
-                {
-                    core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
-                    kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
-                }
+                core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
+                kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
             } else {
                 kern(
                     core::slice::from_raw_parts_mut(dp, nb),
