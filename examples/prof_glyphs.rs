@@ -36,6 +36,32 @@ fn main() {
                 blit::copy(&src, src.bounds(), &mut screen, 0, 0, &o).unwrap();
             }
         }
+        "tiny1" => {
+            let src = Surface::new(64, 64, Format::Xrgb8888).unwrap();
+            let o = rasterops::BlitOptions::new();
+            for i in 0..100_000 {
+                blit::copy(&src, Rect::new(0, 0, 1, 1), &mut screen, i & 63, 0, &o).unwrap();
+            }
+        }
+        "tiny" => {
+            let src = Surface::new(64, 64, Format::Xrgb8888).unwrap();
+            let o = rasterops::BlitOptions::new();
+            let t = std::time::Instant::now();
+            for i in 0..1_000_000 {
+                blit::copy(&src, Rect::new(0, 0, 1, 1), &mut screen, i & 63, 0, &o).unwrap();
+            }
+            println!("copy 1x1: {:.1} ns/call", t.elapsed().as_nanos() as f64 / 1e6);
+            let t = std::time::Instant::now();
+            for i in 0..1_000_000 {
+                screen.fill(std::hint::black_box(Rect::new(i & 63, 0, 1, 1)), 0x123456);
+            }
+            println!("fill 1x1: {:.1} ns/call", t.elapsed().as_nanos() as f64 / 1e6);
+            let t = std::time::Instant::now();
+            for i in 0..1_000_000 {
+                blit::copy(&src, Rect::new(0, 0, 64, 64), &mut screen, i & 63, 0, &o).unwrap();
+            }
+            println!("copy 64x64: {:.1} ns/call", t.elapsed().as_nanos() as f64 / 1e6);
+        }
         "transparent" => (0..10).for_each(|_| blit::expand_mono(&big, big.bounds(), &mut screen, 0, 0, &mt).unwrap()),
         "mono_copy" => {
             let mut d = Surface::new(1032, 1024, Format::Index1Msb).unwrap();

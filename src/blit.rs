@@ -1035,6 +1035,10 @@ pub fn copy<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &BlitOptions<'_>,
 ) -> Result<(), Error> {
+    // Mode 5 and an empty plane mask write nothing: done before any work.
+    if opts.rop == Rop::NOOP || opts.plane_mask & dst.format().value_mask() == 0 {
+        return check_conversion(src.format(), dst.format(), opts.palette.is_some());
+    }
     let Some((s, dx, dy)) = clip_blit(
         src_rect,
         (src.width(), src.height()),

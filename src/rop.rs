@@ -126,6 +126,10 @@ impl Rop {
     /// The Rop3 that applies this mode to source and destination and
     /// ignores the pattern.
     pub const fn to_rop3(self) -> Rop3 {
+        Rop3(SD_AS_ROP3[self.0 as usize & 15])
+    }
+
+    const fn to_rop3_slow(self) -> Rop3 {
         // Rop3 bit index = 4p + 2s + d; our bit index for (s, d) = 3 - (2s + d).
         let mut code = 0u8;
         let mut i = 0;
@@ -178,6 +182,17 @@ impl Rop {
         (ones(c, 3) & !s & !d) | (ones(c, 2) & !s & d) | (ones(c, 1) & s & !d) | (ones(c, 0) & s & d)
     }
 }
+
+/// `Rop::to_rop3` of every mode, computed at compile time.
+const SD_AS_ROP3: [u8; 16] = {
+    let mut t = [0u8; 16];
+    let mut i = 0;
+    while i < 16 {
+        t[i] = Rop(i as u8).to_rop3_slow().0;
+        i += 1;
+    }
+    t
+};
 
 /// All ones when bit `bit` of `c` is set, else zero.
 #[inline(always)]
