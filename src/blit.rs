@@ -943,47 +943,95 @@ impl MonoRows {
                 )
             };
             let (head, tail) = d.split_at_mut(groups * 8 * N);
-            for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
-                let bits = bits8(s, self.phase + g * 8, MSB);
-                if N == 4 && !table.is_empty() {
-                    out.copy_from_slice(bytemuck::bytes_of(&table[bits as usize]));
-                } else if N == 4 {
-                    // Eight lane-wise selects: vector code.
-                    let m = &BYTE_MASKS[bits as usize];
-                    let mut px = [0u32; 8];
+            if N == 4 && !table.is_empty() && self.phase == 0 {
+                // Byte-aligned source, the common glyph and bitmap case:
+                // each source byte indexes its eight pixels directly.
+                for (out, &b) in head.chunks_exact_mut(32).zip(s) {
+                    let b = if MSB { b } else { b.reverse_bits() };
+                    out.copy_from_slice(bytemuck::bytes_of(&table[b as usize]));
+                }
+            } else if N == 4 && self.phase == 0 {
+                // Byte-aligned, small or transparent: a lane mask per byte.
+                for (out, &b) in head.chunks_exact_mut(32).zip(s) {
+                    let m = &BYTE_MASKS[if MSB { b } else { b.reverse_bits() } as usize];
                     let old: [u32; 8] = if OPAQUE {
                         [bg32; 8]
                     } else {
                         bytemuck::pod_read_unaligned(out)
                     };
-                    for k in 0..8 {
-                        px[k] = (fg32 & m[k]) | (old[k] & !m[k]);
-                    }
+                    let px: [u32; 8] = core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]));
                     out.copy_from_slice(bytemuck::bytes_of(&px));
+                }
+            } else {
+                self.groups::<N, OPAQUE, MSB>(head, s, &table, fg32, bg32, fg, bg);
+            }
+            self.tail::<N, OPAQUE, MSB>(tail, s, groups, fg, bg);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn groups<const N: usize, const OPAQUE: bool, const MSB: bool>(
+        &self,
+        head: &mut [u8],
+        s: &[u8],
+        table: &[[u32; 8]],
+        fg32: u32,
+        bg32: u32,
+        fg: [u8; N],
+        bg: [u8; N],
+    ) {
+        for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
+            let bits = bits8(s, self.phase + g * 8, MSB);
+            if N == 4 && !table.is_empty() {
+                out.copy_from_slice(bytemuck::bytes_of(&table[bits as usize]));
+            } else if N == 4 {
+                // Eight lane-wise selects: vector code.
+                let m = &BYTE_MASKS[bits as usize];
+                let mut px = [0u32; 8];
+                let old: [u32; 8] = if OPAQUE {
+                    [bg32; 8]
                 } else {
-                    for j in 0..8 {
-                        let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
-                        for c in 0..N {
-                            let o = &mut out[j * N + c];
-                            let other = if OPAQUE { bg[c] } else { *o };
-                            *o = (fg[c] & m) | (other & !m);
-                        }
+                    bytemuck::pod_read_unaligned(out)
+                };
+                for k in 0..8 {
+                    px[k] = (fg32 & m[k]) | (old[k] & !m[k]);
+                }
+                out.copy_from_slice(bytemuck::bytes_of(&px));
+            } else {
+                for j in 0..8 {
+                    let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
+                    for c in 0..N {
+                        let o = &mut out[j * N + c];
+                        let other = if OPAQUE { bg[c] } else { *o };
+                        *o = (fg[c] & m) | (other & !m);
                     }
                 }
             }
-            for (j, out) in tail.chunks_exact_mut(N).enumerate() {
-                let k = self.phase + groups * 8 + j;
-                let byte = s[k / 8];
-                let set = if MSB {
-                    byte >> (7 - k % 8) & 1
-                } else {
-                    byte >> (k % 8) & 1
-                };
-                let m = 0u8.wrapping_sub(set);
-                for c in 0..N {
-                    let other = if OPAQUE { bg[c] } else { out[c] };
-                    out[c] = (fg[c] & m) | (other & !m);
-                }
+        }
+    }
+
+    #[inline(always)]
+    fn tail<const N: usize, const OPAQUE: bool, const MSB: bool>(
+        &self,
+        tail: &mut [u8],
+        s: &[u8],
+        groups: usize,
+        fg: [u8; N],
+        bg: [u8; N],
+    ) {
+        for (j, out) in tail.chunks_exact_mut(N).enumerate() {
+            let k = self.phase + groups * 8 + j;
+            let byte = s[k / 8];
+            let set = if MSB {
+                byte >> (7 - k % 8) & 1
+            } else {
+                byte >> (k % 8) & 1
+            };
+            let m = 0u8.wrapping_sub(set);
+            for c in 0..N {
+                let other = if OPAQUE { bg[c] } else { out[c] };
+                out[c] = (fg[c] & m) | (other & !m);
             }
         }
     }
