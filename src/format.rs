@@ -297,6 +297,39 @@ impl Format {
     }
 }
 
+impl Format {
+    /// The stored channels of a direct-colour raw value as `[R, G, B, A]`
+    /// bytes, without alpha conversion (a premultiplied pixel stays
+    /// premultiplied): what blending works on. Narrow channels widen by bit
+    /// replication; formats without alpha read A = 255. Indexed formats
+    /// give the index in all four.
+    #[inline]
+    pub fn channels(self, raw: u32) -> [u8; 4] {
+        let argb = match self {
+            Format::Rgba8888Premul => abgr_to_argb(raw),
+            f if f.is_indexed() => {
+                let i = raw & 0xff;
+                i << 24 | i << 16 | i << 8 | i
+            }
+            f => f.to_argb(raw),
+        };
+        [(argb >> 16) as u8, (argb >> 8) as u8, argb as u8, (argb >> 24) as u8]
+    }
+
+    /// The raw value of stored channels `[R, G, B, A]` (the inverse of
+    /// [`Format::channels`]): narrow channels round to nearest, padding bits
+    /// are ones, formats without alpha drop it. Indexed formats store R.
+    #[inline]
+    pub fn from_channels(self, c: [u8; 4]) -> u32 {
+        let argb = (c[3] as u32) << 24 | (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
+        match self {
+            Format::Rgba8888Premul => (argb & 0xff00_ff00) | (argb & 0xff) << 16 | (argb >> 16) & 0xff,
+            f if f.is_indexed() => c[0] as u32 & f.value_mask(),
+            f => f.from_argb(argb).unwrap_or(0),
+        }
+    }
+}
+
 #[inline]
 const fn widen5(c: u32) -> u32 {
     c << 3 | c >> 2

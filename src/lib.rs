@@ -37,6 +37,7 @@ pub mod blit;
 mod convert;
 mod error;
 pub mod format;
+pub mod fragment;
 mod kernel;
 mod packed;
 mod rect;

@@ -1,0 +1,334 @@
+//! Blending (OpenGL 4.6 §17.3.6) for 8-bit unorm channels, exactly.
+//!
+//! Every factor of GL is a multiple of 1/255 on an 8-bit target, so
+//! `Cs·Fs ± Cd·Fd` scaled by 255 is the integer `N = cs·fs ± cd·fd` over
+//! 255, and the correctly rounded result is `round(N / 255)`. `N / 255`
+//! never lies exactly halfway between two integers (255 is odd), so the
+//! integer `(N + 127) / 255` *is* the real-number formula rounded to
+//! nearest, bit for bit: no per-term fixed-point shortcut, no off-by-one.
+//!
+//! Alpha: the state is GL's, and GL does not know whether colours are
+//! premultiplied. Premultiplied source-over is `(One, OneMinusSrcAlpha)`,
+//! straight source-over is `(SrcAlpha, OneMinusSrcAlpha)`; see
+//! [`BlendState::premultiplied_over`] and [`BlendState::straight_over`].
+//! Channels are blended as stored: a premultiplied surface stays
+//! premultiplied.
+
+/// A blend equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BlendEquation {
+    /// `Cs·Fs + Cd·Fd`.
+    Add,
+    /// `Cs·Fs − Cd·Fd`.
+    Subtract,
+    /// `Cd·Fd − Cs·Fs`.
+    ReverseSubtract,
+    /// `min(Cs, Cd)` (factors ignored, as in GL).
+    Min,
+    /// `max(Cs, Cd)` (factors ignored).
+    Max,
+}
+
+impl BlendEquation {
+    /// All five.
+    pub const ALL: [BlendEquation; 5] = [
+        BlendEquation::Add,
+        BlendEquation::Subtract,
+        BlendEquation::ReverseSubtract,
+        BlendEquation::Min,
+        BlendEquation::Max,
+    ];
+}
+
+/// A blend factor (GL's, without the dual-source ones).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(missing_docs)]
+pub enum BlendFactor {
+    Zero,
+    One,
+    SrcColor,
+    OneMinusSrcColor,
+    DstColor,
+    OneMinusDstColor,
+    SrcAlpha,
+    OneMinusSrcAlpha,
+    DstAlpha,
+    OneMinusDstAlpha,
+    ConstantColor,
+    OneMinusConstantColor,
+    ConstantAlpha,
+    OneMinusConstantAlpha,
+    /// `min(As, 1 − Ad)` for colour, 1 for alpha.
+    SrcAlphaSaturate,
+}
+
+impl BlendFactor {
+    /// All fifteen.
+    pub const ALL: [BlendFactor; 15] = [
+        BlendFactor::Zero,
+        BlendFactor::One,
+        BlendFactor::SrcColor,
+        BlendFactor::OneMinusSrcColor,
+        BlendFactor::DstColor,
+        BlendFactor::OneMinusDstColor,
+        BlendFactor::SrcAlpha,
+        BlendFactor::OneMinusSrcAlpha,
+        BlendFactor::DstAlpha,
+        BlendFactor::OneMinusDstAlpha,
+        BlendFactor::ConstantColor,
+        BlendFactor::OneMinusConstantColor,
+        BlendFactor::ConstantAlpha,
+        BlendFactor::OneMinusConstantAlpha,
+        BlendFactor::SrcAlphaSaturate,
+    ];
+
+    /// The factor for channel `c` (0..4 = R, G, B, A) times 255.
+    #[inline(always)]
+    pub fn value(self, c: usize, s: [u8; 4], d: [u8; 4], k: [u8; 4]) -> u32 {
+        let (s, d, k) = (s.map(u32::from), d.map(u32::from), k.map(u32::from));
+        match self {
+            BlendFactor::Zero => 0,
+            BlendFactor::One => 255,
+            BlendFactor::SrcColor => s[c],
+            BlendFactor::OneMinusSrcColor => 255 - s[c],
+            BlendFactor::DstColor => d[c],
+            BlendFactor::OneMinusDstColor => 255 - d[c],
+            BlendFactor::SrcAlpha => s[3],
+            BlendFactor::OneMinusSrcAlpha => 255 - s[3],
+            BlendFactor::DstAlpha => d[3],
+            BlendFactor::OneMinusDstAlpha => 255 - d[3],
+            BlendFactor::ConstantColor => k[c],
+            BlendFactor::OneMinusConstantColor => 255 - k[c],
+            BlendFactor::ConstantAlpha => k[3],
+            BlendFactor::OneMinusConstantAlpha => 255 - k[3],
+            BlendFactor::SrcAlphaSaturate => {
+                if c == 3 {
+                    255
+                } else {
+                    s[3].min(255 - d[3])
+                }
+            }
+        }
+    }
+}
+
+/// Blend state: separate equations and factors for colour and alpha, a
+/// constant colour, and the sRGB option.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct BlendState {
+    /// Equation for R, G, B.
+    pub color_eq: BlendEquation,
+    /// Equation for A.
+    pub alpha_eq: BlendEquation,
+    /// Source factor for R, G, B.
+    pub src_color: BlendFactor,
+    /// Destination factor for R, G, B.
+    pub dst_color: BlendFactor,
+    /// Source factor for A.
+    pub src_alpha: BlendFactor,
+    /// Destination factor for A.
+    pub dst_alpha: BlendFactor,
+    /// `glBlendColor`, as RGBA8.
+    pub constant: [u8; 4],
+    /// Decode source and destination R, G, B from sRGB to linear light
+    /// before blending and encode after (alpha stays linear), as
+    /// `GL_FRAMEBUFFER_SRGB` does. Computed in f32; the encoded result is
+    /// rounded to nearest.
+    pub srgb: bool,
+}
+
+impl BlendState {
+    /// `(One, OneMinusSrcAlpha)` for all channels: source-over for
+    /// premultiplied colours (tiny-skia's `SourceOver`).
+    pub const fn premultiplied_over() -> Self {
+        BlendState::new(BlendEquation::Add, BlendFactor::One, BlendFactor::OneMinusSrcAlpha)
+    }
+
+    /// `(SrcAlpha, OneMinusSrcAlpha)` for colour, `(One, OneMinusSrcAlpha)`
+    /// for alpha: source-over for straight colours.
+    pub const fn straight_over() -> Self {
+        let mut s = BlendState::new(BlendEquation::Add, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha);
+        s.src_alpha = BlendFactor::One;
+        s
+    }
+
+    /// One equation and one factor pair for all four channels.
+    pub const fn new(eq: BlendEquation, src: BlendFactor, dst: BlendFactor) -> Self {
+        BlendState {
+            color_eq: eq,
+            alpha_eq: eq,
+            src_color: src,
+            dst_color: dst,
+            src_alpha: src,
+            dst_alpha: dst,
+            constant: [0; 4],
+            srgb: false,
+        }
+    }
+
+    /// Blends source `s` over destination `d` (RGBA8 as stored).
+    #[inline]
+    pub fn apply(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+        if self.srgb {
+            return self.apply_srgb(s, d);
+        }
+        let k = self.constant;
+        let mut out = [0u8; 4];
+        for c in 0..4 {
+            let (eq, fs, fd) = if c == 3 {
+                (self.alpha_eq, self.src_alpha, self.dst_alpha)
+            } else {
+                (self.color_eq, self.src_color, self.dst_color)
+            };
+            let (cs, cd) = (s[c] as u32, d[c] as u32);
+            let v = match eq {
+                BlendEquation::Min => cs.min(cd),
+                BlendEquation::Max => cs.max(cd),
+                _ => {
+                    let a = cs * fs.value(c, s, d, k);
+                    let b = cd * fd.value(c, s, d, k);
+                    let n = match eq {
+                        BlendEquation::Add => a + b,
+                        BlendEquation::Subtract => a.saturating_sub(b),
+                        _ => b.saturating_sub(a),
+                    };
+                    ((n + 127) / 255).min(255)
+                }
+            };
+            out[c] = v as u8;
+        }
+        out
+    }
+
+    fn apply_srgb(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+        let lin = |v: [u8; 4]| {
+            [
+                srgb_to_linear(v[0]),
+                srgb_to_linear(v[1]),
+                srgb_to_linear(v[2]),
+                v[3] as f32 / 255.0,
+            ]
+        };
+        let (sl, dl) = (lin(s), lin(d));
+        let k = self.constant.map(|v| v as f32 / 255.0);
+        let mut out = [0u8; 4];
+        for c in 0..4 {
+            let (eq, fs, fd) = if c == 3 {
+                (self.alpha_eq, self.src_alpha, self.dst_alpha)
+            } else {
+                (self.color_eq, self.src_color, self.dst_color)
+            };
+            let f = |f: BlendFactor| -> f32 {
+                match f {
+                    BlendFactor::Zero => 0.0,
+                    BlendFactor::One => 1.0,
+                    BlendFactor::SrcColor => sl[c],
+                    BlendFactor::OneMinusSrcColor => 1.0 - sl[c],
+                    BlendFactor::DstColor => dl[c],
+                    BlendFactor::OneMinusDstColor => 1.0 - dl[c],
+                    BlendFactor::SrcAlpha => sl[3],
+                    BlendFactor::OneMinusSrcAlpha => 1.0 - sl[3],
+                    BlendFactor::DstAlpha => dl[3],
+                    BlendFactor::OneMinusDstAlpha => 1.0 - dl[3],
+                    BlendFactor::ConstantColor => k[c],
+                    BlendFactor::OneMinusConstantColor => 1.0 - k[c],
+                    BlendFactor::ConstantAlpha => k[3],
+                    BlendFactor::OneMinusConstantAlpha => 1.0 - k[3],
+                    BlendFactor::SrcAlphaSaturate => {
+                        if c == 3 {
+                            1.0
+                        } else {
+                            sl[3].min(1.0 - dl[3])
+                        }
+                    }
+                }
+            };
+            let v = match eq {
+                BlendEquation::Add => sl[c] * f(fs) + dl[c] * f(fd),
+                BlendEquation::Subtract => sl[c] * f(fs) - dl[c] * f(fd),
+                BlendEquation::ReverseSubtract => dl[c] * f(fd) - sl[c] * f(fs),
+                BlendEquation::Min => sl[c].min(dl[c]),
+                BlendEquation::Max => sl[c].max(dl[c]),
+            }
+            .clamp(0.0, 1.0);
+            out[c] = if c == 3 {
+                (v * 255.0 + 0.5) as u8
+            } else {
+                linear_to_srgb(v)
+            };
+        }
+        out
+    }
+}
+
+/// sRGB-encoded 8-bit value to linear light (IEC 61966-2-1).
+pub fn srgb_to_linear(v: u8) -> f32 {
+    let c = v as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        libm_powf((c + 0.055) / 1.055, 2.4)
+    }
+}
+
+/// Linear light to sRGB-encoded 8-bit, rounded to nearest.
+pub fn linear_to_srgb(l: f32) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let c = if l <= 0.003_130_8 {
+        l * 12.92
+    } else {
+        1.055 * libm_powf(l, 1.0 / 2.4) - 0.055
+    };
+    (c * 255.0 + 0.5) as u8
+}
+
+/// `x^y` for x in (0, 1], without std: exp2(y·log2 x) in f64.
+fn libm_powf(x: f32, y: f32) -> f32 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    exp2(y as f64 * log2(x as f64)) as f32
+}
+
+fn log2(x: f64) -> f64 {
+    // x = m · 2^e with m in [1, 2); log2 m by the atanh series.
+    let bits = x.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let mut term = t;
+    let mut sum = 0.0;
+    let mut k = 1.0;
+    while k < 40.0 {
+        sum += term / k;
+        term *= t2;
+        k += 2.0;
+    }
+    e as f64 + 2.0 * sum / core::f64::consts::LN_2
+}
+
+fn exp2(x: f64) -> f64 {
+    // 2^x = 2^i · e^(f ln 2), f in [0, 1).
+    let i = floor(x);
+    let f = (x - i) * core::f64::consts::LN_2;
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    let mut n = 1.0;
+    while n < 30.0 {
+        term *= f / n;
+        sum += term;
+        n += 1.0;
+    }
+    sum * f64::from_bits(((i as i64 + 1023) as u64) << 52)
+}
+
+/// `x.floor()` without std, for |x| < 2^63.
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}

@@ -1,0 +1,428 @@
+//! Depth and stencil planes and their tests (OpenGL 4.6 §17.3.3–17.3.4).
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::Error;
+
+/// A compare function of the depth and stencil tests: `incoming OP stored`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CompareFunc {
+    /// Never passes.
+    Never,
+    /// Passes if incoming < stored.
+    Less,
+    /// Passes if incoming == stored.
+    Equal,
+    /// Passes if incoming <= stored.
+    LessEqual,
+    /// Passes if incoming > stored.
+    Greater,
+    /// Passes if incoming != stored.
+    NotEqual,
+    /// Passes if incoming >= stored.
+    GreaterEqual,
+    /// Always passes.
+    Always,
+}
+
+impl CompareFunc {
+    /// All eight, in GL's enum order (`GL_NEVER` = 0x0200 ..).
+    pub const ALL: [CompareFunc; 8] = [
+        CompareFunc::Never,
+        CompareFunc::Less,
+        CompareFunc::Equal,
+        CompareFunc::LessEqual,
+        CompareFunc::Greater,
+        CompareFunc::NotEqual,
+        CompareFunc::GreaterEqual,
+        CompareFunc::Always,
+    ];
+
+    /// From a GL enum (`GL_NEVER` 0x0200 .. `GL_ALWAYS` 0x0207).
+    pub const fn from_gl(e: u32) -> Option<CompareFunc> {
+        if e >= 0x0200 && e <= 0x0207 {
+            Some(Self::ALL[(e - 0x0200) as usize])
+        } else {
+            None
+        }
+    }
+
+    /// `incoming OP stored`.
+    #[inline(always)]
+    pub fn test<T: PartialOrd>(self, incoming: T, stored: T) -> bool {
+        match self {
+            CompareFunc::Never => false,
+            CompareFunc::Less => incoming < stored,
+            CompareFunc::Equal => incoming == stored,
+            CompareFunc::LessEqual => incoming <= stored,
+            CompareFunc::Greater => incoming > stored,
+            CompareFunc::NotEqual => incoming != stored,
+            CompareFunc::GreaterEqual => incoming >= stored,
+            CompareFunc::Always => true,
+        }
+    }
+}
+
+/// The name GL and Vulkan give the depth compare function.
+pub type DepthFunc = CompareFunc;
+
+/// Storage format of a depth (and stencil) plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DepthFormat {
+    /// 16-bit unsigned normalised depth.
+    D16,
+    /// 24-bit unsigned normalised depth packed with 8-bit stencil in one
+    /// 32-bit word: depth in bits 31..8, stencil in bits 7..0 (GL's
+    /// `DEPTH24_STENCIL8` layout).
+    D24S8,
+    /// 32-bit float depth.
+    D32F,
+}
+
+impl DepthFormat {
+    /// The stored value of a fragment depth `z` (clamped to [0, 1]; NaN
+    /// reads as 0): unorm formats round `z * (2^n - 1)` to nearest, as GL's
+    /// conversion to fixed point does.
+    pub fn quantize(self, z: f32) -> DepthValue {
+        let z = if z.is_nan() { 0.0 } else { z.clamp(0.0, 1.0) };
+        match self {
+            DepthFormat::D16 => DepthValue::Unorm((z as f64 * 65535.0 + 0.5) as u32),
+            DepthFormat::D24S8 => DepthValue::Unorm((z as f64 * 16_777_215.0 + 0.5) as u32),
+            DepthFormat::D32F => DepthValue::Float(z),
+        }
+    }
+
+    /// Smallest step between two stored depths near `z` (an LSB for unorm,
+    /// an ulp for float).
+    pub fn resolution(self, z: f32) -> f64 {
+        match self {
+            DepthFormat::D16 => 1.0 / 65535.0,
+            DepthFormat::D24S8 => 1.0 / 16_777_215.0,
+            DepthFormat::D32F => {
+                let z = z.clamp(0.0, 1.0);
+                (f32::from_bits(z.to_bits() + 1) - z) as f64
+            }
+        }
+    }
+}
+
+/// A stored depth: fixed-point for unorm formats, float for D32F.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub enum DepthValue {
+    /// A unorm depth (0 ..= 2^n - 1).
+    Unorm(u32),
+    /// A float depth.
+    Float(f32),
+}
+
+/// A depth plane with an optional stencil plane: `width × height`, one
+/// value per pixel (or per sample, for multisampled targets: see
+/// `samples`). Stencil is packed in the word for D24S8 and kept in its own
+/// bytes otherwise.
+#[derive(Clone, Debug)]
+pub struct DepthStencil {
+    format: DepthFormat,
+    width: u32,
+    height: u32,
+    samples: u32,
+    /// D16: value; D24S8: depth << 8 | stencil; D32F: f32 bits.
+    words: Vec<u32>,
+    /// Separate stencil for D16 and D32F (empty when there is none).
+    stencil: Vec<u8>,
+}
+
+impl DepthStencil {
+    /// A plane cleared to depth 1.0 and stencil 0. `with_stencil` adds an
+    /// 8-bit stencil to D16 and D32F (D24S8 always has one).
+    pub fn new(width: u32, height: u32, format: DepthFormat, with_stencil: bool) -> Result<Self, Error> {
+        Self::multisampled(width, height, 1, format, with_stencil)
+    }
+
+    /// As [`DepthStencil::new`], with `samples` values per pixel.
+    pub fn multisampled(
+        width: u32,
+        height: u32,
+        samples: u32,
+        format: DepthFormat,
+        with_stencil: bool,
+    ) -> Result<Self, Error> {
+        if width == 0 || height == 0 || samples == 0 {
+            return Err(Error::ZeroSize);
+        }
+        if width > crate::MAX_DIMENSION || height > crate::MAX_DIMENSION || samples > 16 {
+            return Err(Error::TooLarge { width, height });
+        }
+        let n = (width as usize)
+            .checked_mul(height as usize)
+            .and_then(|v| v.checked_mul(samples as usize))
+            .filter(|&v| v <= isize::MAX as usize / 4)
+            .ok_or(Error::Overflow)?;
+        let mut words = Vec::new();
+        words.try_reserve_exact(n).map_err(|_| Error::OutOfMemory)?;
+        words.resize(n, 0);
+        let stencil = if with_stencil && format != DepthFormat::D24S8 {
+            vec![0u8; n]
+        } else {
+            Vec::new()
+        };
+        let mut p = DepthStencil {
+            format,
+            width,
+            height,
+            samples,
+            words,
+            stencil,
+        };
+        p.clear_depth(1.0);
+        Ok(p)
+    }
+
+    /// The storage format.
+    pub fn format(&self) -> DepthFormat {
+        self.format
+    }
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// Samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+    /// True when the plane has a stencil.
+    pub fn has_stencil(&self) -> bool {
+        self.format == DepthFormat::D24S8 || !self.stencil.is_empty()
+    }
+
+    /// Index of sample `s` of pixel `(x, y)`.
+    #[inline]
+    pub(crate) fn index(&self, x: u32, y: u32, s: u32) -> usize {
+        (y as usize * self.width as usize + x as usize) * self.samples as usize + s as usize
+    }
+
+    /// The stored depth at an index.
+    #[inline]
+    pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
+        let w = self.words[i];
+        match self.format {
+            DepthFormat::D16 => DepthValue::Unorm(w),
+            DepthFormat::D24S8 => DepthValue::Unorm(w >> 8),
+            DepthFormat::D32F => DepthValue::Float(f32::from_bits(w)),
+        }
+    }
+
+    #[inline]
+    pub(crate) fn set_depth_at(&mut self, i: usize, v: DepthValue) {
+        let w = &mut self.words[i];
+        match (self.format, v) {
+            (DepthFormat::D16, DepthValue::Unorm(d)) => *w = d & 0xffff,
+            (DepthFormat::D24S8, DepthValue::Unorm(d)) => *w = (d & 0xff_ffff) << 8 | (*w & 0xff),
+            (DepthFormat::D32F, DepthValue::Float(f)) => *w = f.to_bits(),
+            _ => {}
+        }
+    }
+
+    #[inline]
+    pub(crate) fn stencil_at(&self, i: usize) -> u8 {
+        match self.format {
+            DepthFormat::D24S8 => self.words[i] as u8,
+            _ => self.stencil.get(i).copied().unwrap_or(0),
+        }
+    }
+
+    #[inline]
+    pub(crate) fn set_stencil_at(&mut self, i: usize, s: u8) {
+        match self.format {
+            DepthFormat::D24S8 => self.words[i] = (self.words[i] & !0xff) | s as u32,
+            _ => {
+                if let Some(v) = self.stencil.get_mut(i) {
+                    *v = s;
+                }
+            }
+        }
+    }
+
+    /// Stored depth of sample `s` of pixel `(x, y)`, or `None` outside.
+    pub fn depth(&self, x: u32, y: u32, s: u32) -> Option<DepthValue> {
+        (x < self.width && y < self.height && s < self.samples).then(|| self.depth_at(self.index(x, y, s)))
+    }
+
+    /// Stored stencil of sample `s` of pixel `(x, y)`, or `None` outside.
+    pub fn stencil(&self, x: u32, y: u32, s: u32) -> Option<u8> {
+        (x < self.width && y < self.height && s < self.samples).then(|| self.stencil_at(self.index(x, y, s)))
+    }
+
+    /// Sets every depth to `z` (quantized), stencil untouched.
+    pub fn clear_depth(&mut self, z: f32) {
+        self.clear_rect(None, Some(z), None, 0xff);
+    }
+
+    /// Sets every stencil to `s`.
+    pub fn clear_stencil(&mut self, s: u8) {
+        self.clear_rect(None, None, Some(s), 0xff);
+    }
+
+    /// `glClear` of depth and/or stencil inside `scissor` (clipped; `None`
+    /// is the whole plane); stencil bits outside `stencil_write_mask` kept.
+    pub fn clear_rect(&mut self, scissor: Option<crate::Rect>, z: Option<f32>, s: Option<u8>, stencil_write_mask: u8) {
+        let all = crate::Rect::from_size(self.width, self.height);
+        let Some(r) = scissor.unwrap_or(all).intersect(all) else {
+            return;
+        };
+        let dv = z.map(|z| self.format.quantize(z));
+        for y in r.y as u32..r.bottom() as u32 {
+            for x in r.x as u32..r.right() as u32 {
+                for smp in 0..self.samples {
+                    let i = self.index(x, y, smp);
+                    if let Some(v) = dv {
+                        self.set_depth_at(i, v);
+                    }
+                    if let Some(s) = s {
+                        let old = self.stencil_at(i);
+                        self.set_stencil_at(i, (s & stencil_write_mask) | (old & !stencil_write_mask));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// What to do with a stencil value (GL 4.6 §17.3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StencilOp {
+    /// Keep the stored value.
+    Keep,
+    /// Set to 0.
+    Zero,
+    /// Set to the reference value.
+    Replace,
+    /// Add 1, clamped at 255.
+    Incr,
+    /// Add 1, wrapping 255 to 0.
+    IncrWrap,
+    /// Subtract 1, clamped at 0.
+    Decr,
+    /// Subtract 1, wrapping 0 to 255.
+    DecrWrap,
+    /// Bitwise invert.
+    Invert,
+}
+
+impl StencilOp {
+    /// All eight.
+    pub const ALL: [StencilOp; 8] = [
+        StencilOp::Keep,
+        StencilOp::Zero,
+        StencilOp::Replace,
+        StencilOp::Incr,
+        StencilOp::IncrWrap,
+        StencilOp::Decr,
+        StencilOp::DecrWrap,
+        StencilOp::Invert,
+    ];
+
+    /// The new value (before the write mask) for stored `s` and reference `r`.
+    #[inline]
+    pub fn apply(self, s: u8, r: u8) -> u8 {
+        match self {
+            StencilOp::Keep => s,
+            StencilOp::Zero => 0,
+            StencilOp::Replace => r,
+            StencilOp::Incr => s.saturating_add(1),
+            StencilOp::IncrWrap => s.wrapping_add(1),
+            StencilOp::Decr => s.saturating_sub(1),
+            StencilOp::DecrWrap => s.wrapping_sub(1),
+            StencilOp::Invert => !s,
+        }
+    }
+}
+
+/// The stencil state of one face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct StencilFace {
+    /// Passes if `(reference & read_mask) func (stored & read_mask)`.
+    pub func: CompareFunc,
+    /// The reference value.
+    pub reference: u8,
+    /// Mask applied to both sides of the compare.
+    pub read_mask: u8,
+    /// Bits of the stored value that the ops may change.
+    pub write_mask: u8,
+    /// Op when the stencil test fails.
+    pub fail: StencilOp,
+    /// Op when the stencil test passes and the depth test fails.
+    pub depth_fail: StencilOp,
+    /// Op when both pass (or depth testing is off).
+    pub pass: StencilOp,
+}
+
+impl Default for StencilFace {
+    fn default() -> Self {
+        StencilFace {
+            func: CompareFunc::Always,
+            reference: 0,
+            read_mask: 0xff,
+            write_mask: 0xff,
+            fail: StencilOp::Keep,
+            depth_fail: StencilOp::Keep,
+            pass: StencilOp::Keep,
+        }
+    }
+}
+
+impl StencilFace {
+    /// The stencil test on a stored value.
+    #[inline]
+    pub fn test(&self, stored: u8) -> bool {
+        self.func.test(self.reference & self.read_mask, stored & self.read_mask)
+    }
+
+    /// The stored value after `op`, through the write mask.
+    #[inline]
+    pub fn update(&self, stored: u8, op: StencilOp) -> u8 {
+        let v = op.apply(stored, self.reference);
+        (v & self.write_mask) | (stored & !self.write_mask)
+    }
+}
+
+/// Two-sided stencil: separate state for front- and back-facing fragments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct StencilState {
+    /// For front-facing fragments.
+    pub front: StencilFace,
+    /// For back-facing fragments.
+    pub back: StencilFace,
+}
+
+impl StencilState {
+    /// The same state for both faces.
+    pub fn both(face: StencilFace) -> Self {
+        StencilState {
+            front: face,
+            back: face,
+        }
+    }
+}
+
+/// The depth state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct DepthState {
+    /// The compare function (`Less` by default, `Greater` for reversed-Z).
+    pub func: CompareFunc,
+    /// False makes depth read-only (the lecture's translucent pass).
+    pub write: bool,
+}
+
+impl Default for DepthState {
+    fn default() -> Self {
+        DepthState {
+            func: CompareFunc::Less,
+            write: true,
+        }
+    }
+}

@@ -1,0 +1,280 @@
+//! The write model per fragment (DESIGN.md, "fragment" and "planes"):
+//! scissor → stencil test → depth test → stencil and depth updates →
+//! blend or logic op → colour write mask → write, in OpenGL's order.
+//!
+//! Fragments arrive in [`Span`]s (a row of fragments with colour, depth
+//! and an optional MSAA coverage mask) and are written into a colour
+//! [`Surface`] with an optional [`DepthStencil`] plane. Logic ops are the
+//! blit core's [`Rop`]: the same boolean functions, one implementation.
+
+mod accum;
+mod blend;
+mod depth;
+mod fog;
+
+pub use accum::{AccumBuffer, AccumOp};
+pub use blend::{linear_to_srgb, srgb_to_linear, BlendEquation, BlendFactor, BlendState};
+pub use depth::{
+    CompareFunc, DepthFormat, DepthFunc, DepthState, DepthStencil, DepthValue, StencilFace, StencilOp, StencilState,
+};
+pub use fog::{Fog, FogMode};
+
+use crate::{Error, Format, Rect, Rop, StorageMut, Surface};
+
+/// What the colour stage does with a fragment that passed the tests.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ColorOp {
+    /// Write the fragment's colour.
+    Replace,
+    /// Blend it with the stored colour.
+    Blend(BlendState),
+    /// Combine the packed pixel bits with a Rop (`glLogicOp`); takes
+    /// precedence over blending, as in GL.
+    Logic(Rop),
+}
+
+/// The per-fragment state: what GL keeps in its context for the
+/// per-fragment operations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FragmentState {
+    /// Fragments outside are discarded (`None`: no scissor test).
+    pub scissor: Option<Rect>,
+    /// Stencil test and ops (`None`: disabled).
+    pub stencil: Option<StencilState>,
+    /// Depth test and write (`None`: disabled, and depth is not written).
+    pub depth: Option<DepthState>,
+    /// Blend, logic op or plain replace.
+    pub color: ColorOp,
+    /// `glColorMask` for R, G, B, A.
+    pub color_mask: [bool; 4],
+    /// Fog applied to the fragment colour before the tests (GL's order).
+    pub fog: Option<Fog>,
+    /// Ordered 4×4 Bayer dithering when narrowing to formats of fewer
+    /// than 8 bits per channel (`GL_DITHER`); off rounds to nearest.
+    pub dither: bool,
+}
+
+impl Default for FragmentState {
+    fn default() -> Self {
+        FragmentState {
+            scissor: None,
+            stencil: None,
+            depth: None,
+            color: ColorOp::Replace,
+            color_mask: [true; 4],
+            fog: None,
+            dither: false,
+        }
+    }
+}
+
+/// A row of fragments: fragment `i` lies at `(x + i, y)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Span<'a> {
+    /// Left end.
+    pub x: i32,
+    /// Row.
+    pub y: i32,
+    /// Colour per fragment, RGBA8 (straight or premultiplied, as the blend
+    /// state expects).
+    pub color: &'a [[u8; 4]],
+    /// Window-space depth per fragment, in [0, 1] (needed by the depth
+    /// test; without it the fragments have depth 0).
+    pub depth: Option<&'a [f32]>,
+    /// Fog distance per fragment (eye distance for radial fog); without it
+    /// fog uses the depth.
+    pub fog_coord: Option<&'a [f32]>,
+    /// Whether the primitive faces the viewer (selects the stencil face).
+    pub front_facing: bool,
+}
+
+impl<'a> Span<'a> {
+    /// A front-facing span of colours, no depth.
+    pub fn new(x: i32, y: i32, color: &'a [[u8; 4]]) -> Self {
+        Span {
+            x,
+            y,
+            color,
+            depth: None,
+            fog_coord: None,
+            front_facing: true,
+        }
+    }
+
+    /// With per-fragment depths.
+    pub fn with_depth(mut self, depth: &'a [f32]) -> Self {
+        self.depth = Some(depth);
+        self
+    }
+}
+
+/// The 4×4 Bayer matrix, thresholds in sixteenths.
+const BAYER4: [[u8; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
+
+/// Packs channels into `format`, dithering narrow channels at `(x, y)`.
+fn pack(format: Format, c: [u8; 4], dither: bool, x: u32, y: u32) -> u32 {
+    let bits = match format {
+        Format::Rgb565Le | Format::Rgb565Be => [5, 6, 5, 0],
+        Format::Xrgb1555Le | Format::Xrgb1555Be => [5, 5, 5, 0],
+        _ => return format.from_channels(c),
+    };
+    if !dither {
+        return format.from_channels(c);
+    }
+    // Ordered dither: floor(c·max/255 + (t + 0.5)/16), t the Bayer
+    // threshold, so that the average over the 4×4 cell is c·max/255.
+    let t = BAYER4[(y & 3) as usize][(x & 3) as usize] as u32;
+    let q = |v: u8, n: u32| -> u32 {
+        let max = (1u32 << n) - 1;
+        ((v as u32 * max * 32 + (2 * t + 1) * 255) / (255 * 32)).min(max)
+    };
+    let (r, g, b) = (q(c[0], bits[0]), q(c[1], bits[1]), q(c[2], bits[2]));
+    match format {
+        Format::Rgb565Le | Format::Rgb565Be => r << 11 | g << 5 | b,
+        _ => 0x8000 | r << 10 | g << 5 | b,
+    }
+}
+
+/// Runs the fragments of `span` through the per-fragment operations into
+/// `color` and `depth_stencil`. Fragments outside the surface or the
+/// scissor are discarded; a depth or stencil test without a plane is
+/// skipped, as GL does without an attachment.
+///
+/// ```
+/// use rasterops::fragment::{draw_span, BlendState, ColorOp, FragmentState, Span};
+/// use rasterops::{Format, Surface};
+/// let mut fb = Surface::new(4, 1, Format::Rgba8888Premul)?;
+/// fb.fill(fb.bounds(), 0xff00_00ff); // opaque red
+/// let state = FragmentState { color: ColorOp::Blend(BlendState::premultiplied_over()), ..Default::default() };
+/// let half_green = [[0, 128, 0, 128]; 4];
+/// draw_span(&mut fb, None, &Span::new(0, 0, &half_green), &state)?;
+/// assert_eq!(fb.pixel(0, 0), Some(0xff00_807f)); // R 127, G 128, A 255
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn draw_span<C: StorageMut>(
+    color: &mut Surface<C>,
+    mut depth_stencil: Option<&mut DepthStencil>,
+    span: &Span<'_>,
+    state: &FragmentState,
+) -> Result<(), Error> {
+    let format = color.format();
+    if format.is_indexed() && !matches!(state.color, ColorOp::Logic(_) | ColorOp::Replace) {
+        return Err(Error::UnsupportedConversion);
+    }
+    let n = span.color.len();
+    let mut row = Rect::new(span.x, span.y, n.min(u32::MAX as usize) as u32, 1);
+    if let Some(s) = state.scissor {
+        row = match row.intersect(s) {
+            Some(r) => r,
+            None => return Ok(()),
+        };
+    }
+    let Some(row) = row.intersect(color.bounds()) else {
+        return Ok(());
+    };
+    if let Some(ds) = &depth_stencil {
+        if ds.width() < color.width() || ds.height() < color.height() {
+            return Err(Error::BufferTooShort {
+                len: ds.width() as usize * ds.height() as usize,
+                needed: color.width() as usize * color.height() as usize,
+            });
+        }
+    }
+    let y = row.y as u32;
+    let face = state.stencil.map(|s| if span.front_facing { s.front } else { s.back });
+    // The colour mask as raw bits of the format, for logic ops.
+    let raw_mask = {
+        let m = state.color_mask.map(|b| if b { 255 } else { 0 });
+        format.from_channels(m)
+            | if state.color_mask[..3].iter().all(|&b| b) {
+                format.padding_mask()
+            } else {
+                0
+            }
+    };
+    for x in row.x as u32..row.right() as u32 {
+        let i = (x as i64 - span.x as i64) as usize;
+        let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
+        // Stencil, then depth.
+        if let Some(ds) = depth_stencil.as_deref_mut() {
+            let idx = ds.index(x, y, 0);
+            let stencil = face.filter(|_| ds.has_stencil());
+            let sv = ds.stencil_at(idx);
+            if let Some(f) = stencil {
+                if !f.test(sv) {
+                    ds.set_stencil_at(idx, f.update(sv, f.fail));
+                    continue;
+                }
+            }
+            if let Some(d) = state.depth {
+                let zq = ds.format().quantize(z);
+                if !d.func.test(zq, ds.depth_at(idx)) {
+                    if let Some(f) = stencil {
+                        ds.set_stencil_at(idx, f.update(sv, f.depth_fail));
+                    }
+                    continue;
+                }
+                if d.write {
+                    ds.set_depth_at(idx, zq);
+                }
+            }
+            if let Some(f) = stencil {
+                ds.set_stencil_at(idx, f.update(sv, f.pass));
+            }
+        }
+        let mut src = span.color[i];
+        if let Some(fog) = &state.fog {
+            let fz = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
+            src = fog.apply(src, fz);
+        }
+        let raw = color.pixel(x, y).unwrap_or(0);
+        let out = match state.color {
+            ColorOp::Logic(rop) => {
+                let s = pack(format, src, state.dither, x, y);
+                let v = rop.apply(s, raw) & format.value_mask();
+                (v & raw_mask) | (raw & !raw_mask)
+            }
+            ColorOp::Replace | ColorOp::Blend(_) => {
+                let d = format.channels(raw);
+                let mut c = match state.color {
+                    ColorOp::Blend(b) => b.apply(src, d),
+                    _ => src,
+                };
+                for k in 0..4 {
+                    if !state.color_mask[k] {
+                        c[k] = d[k];
+                    }
+                }
+                if state.color_mask == [false; 4] {
+                    continue;
+                }
+                let v = pack(format, c, state.dither, x, y);
+                // Masked channels keep their exact stored bits.
+                (v & raw_mask) | (raw & !raw_mask)
+            }
+        };
+        color.set_pixel(x, y, out);
+    }
+    Ok(())
+}
+
+/// `glClear` of the colour buffer: `rect` ∩ `scissor` (both clipped) set
+/// to `rgba` (stored channels) in the channels `mask` enables, through the
+/// blit core's fill with a plane mask.
+pub fn clear_color<C: StorageMut>(color: &mut Surface<C>, scissor: Option<Rect>, rgba: [u8; 4], mask: [bool; 4]) {
+    let f = color.format();
+    let r = match scissor {
+        Some(s) => match s.intersect(color.bounds()) {
+            Some(r) => r,
+            None => return,
+        },
+        None => color.bounds(),
+    };
+    let m = f.from_channels(mask.map(|b| if b { 255 } else { 0 }))
+        | if mask[..3].iter().all(|&b| b) {
+            f.padding_mask()
+        } else {
+            0
+        };
+    color.fill_rop(r, f.from_channels(rgba), Rop::COPY, m);
+}
