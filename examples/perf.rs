@@ -273,6 +273,8 @@ fn main() {
         }
     }
 
+    fragment_cases(&t);
+
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
     let font = filled(8 * 256, 16, Format::Index1Msb, 9);
     let mut screen = filled(1024, 1024, Format::Xrgb8888, 10);
@@ -306,4 +308,112 @@ fn main() {
         fill_per_px,
         fill_per_px / (ours / px)
     );
+}
+
+/// The write-model cases (issue 3), 1024x1024.
+fn fragment_cases(t: &Timer) {
+    use rasterops::fragment::{
+        self, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState, Span,
+    };
+    let (w, h) = (1024u32, 1024u32);
+    let px = (w * h) as f64;
+    let r = Rect::from_size(w, h);
+    // A premultiplied source with per-pixel alpha.
+    let mut src_pm = tiny_skia::Pixmap::new(w, h).unwrap();
+    let mut x = 0x1234_5678u32;
+    for p in src_pm.pixels_mut() {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        let a = (x >> 24) as u8;
+        *p = tiny_skia::PremultipliedColorU8::from_rgba(
+            (x as u8).min(a),
+            ((x >> 8) as u8).min(a),
+            ((x >> 16) as u8).min(a),
+            a,
+        )
+        .unwrap();
+    }
+    let mut dst_ours = tiny_skia::Pixmap::new(w, h).unwrap();
+    let mut dst_peer = tiny_skia::Pixmap::new(w, h).unwrap();
+    dst_ours.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
+    dst_peer.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
+    let over = FragmentState {
+        color: ColorOp::Blend(BlendState::premultiplied_over()),
+        ..Default::default()
+    };
+    let paint = tiny_skia::PixmapPaint::default(); // SourceOver
+    let (ours, peer) = t.pair(
+        || {
+            let s = Surface::from_pixmap(&src_pm);
+            let mut d = Surface::from_pixmap_mut(&mut dst_ours);
+            fragment::composite(black_box(&s), r, &mut d, 0, 0, &over).unwrap()
+        },
+        || {
+            dst_peer.draw_pixmap(
+                0,
+                0,
+                black_box(src_pm.as_ref()),
+                &paint,
+                tiny_skia::Transform::identity(),
+                None,
+            )
+        },
+    );
+    line(
+        "blend_srcover_rgba8",
+        w,
+        h,
+        ours,
+        "tiny-skia:draw_pixmap_source_over",
+        peer,
+        px,
+    );
+
+    // A constant 50 % colour.
+    let mut fill_paint = tiny_skia::Paint::default();
+    fill_paint.set_color_rgba8(200, 100, 50, 128);
+    fill_paint.anti_alias = false;
+    let rect = tiny_skia::Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap();
+    let premul = [100u8, 50, 25, 128];
+    let (ours, peer) = t.pair(
+        || {
+            let mut d = Surface::from_pixmap_mut(&mut dst_ours);
+            fragment::fill_rect(&mut d, black_box(r), premul, &over).unwrap()
+        },
+        || dst_peer.fill_rect(black_box(rect), &fill_paint, tiny_skia::Transform::identity(), None),
+    );
+    line("fill_alpha50_rgba8", w, h, ours, "tiny-skia:fill_rect", peer, px);
+
+    // Depth-tested spans, half the fragments passing.
+    let mut color = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut ds = DepthStencil::new(w, h, DepthFormat::D32F, false).unwrap();
+    ds.clear_depth(0.5);
+    let colors = vec![[1u8, 2, 3, 4]; w as usize];
+    let depths: Vec<f32> = (0..w)
+        .map(|i| if (i * 2654435761u32) >> 31 == 0 { 0.25 } else { 0.75 })
+        .collect();
+    let less = FragmentState {
+        depth: Some(DepthState {
+            func: CompareFunc::Less,
+            write: false,
+        }),
+        ..Default::default()
+    };
+    let src_bytes = vec![7u8; (w * 4) as usize];
+    let mut peer_dst = vec![0u8; (w * h * 4) as usize];
+    let (ours, peer) = t.pair(
+        || {
+            for y in 0..h as i32 {
+                let span = Span::new(0, y, &colors).with_depth(black_box(&depths));
+                fragment::draw_span(&mut color, Some(&mut ds), &span, &less).unwrap();
+            }
+        },
+        || {
+            for row in peer_dst.chunks_exact_mut((w * 4) as usize) {
+                row.copy_from_slice(black_box(&src_bytes));
+            }
+        },
+    );
+    line("span_depth_less_d32f", w, h, ours, "memcpy", peer, px);
 }

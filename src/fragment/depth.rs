@@ -247,6 +247,10 @@ impl DepthStencil {
         }
     }
 
+    pub(crate) fn words_mut(&mut self) -> &mut [u32] {
+        &mut self.words
+    }
+
     /// Stored depth of sample `s` of pixel `(x, y)`, or `None` outside.
     pub fn depth(&self, x: u32, y: u32, s: u32) -> Option<DepthValue> {
         (x < self.width && y < self.height && s < self.samples).then(|| self.depth_at(self.index(x, y, s)))

@@ -10,6 +10,7 @@
 mod accum;
 mod blend;
 mod depth;
+mod fast;
 mod fog;
 
 pub use accum::{AccumBuffer, AccumOp};
@@ -181,6 +182,9 @@ pub fn draw_span<C: StorageMut>(
         }
     }
     let y = row.y as u32;
+    if fast::try_span(color, depth_stencil.as_deref_mut(), span, state, row) {
+        return Ok(());
+    }
     let face = state.stencil.map(|s| if span.front_facing { s.front } else { s.back });
     // The colour mask as raw bits of the format, for logic ops.
     let raw_mask = {
@@ -277,4 +281,71 @@ pub fn clear_color<C: StorageMut>(color: &mut Surface<C>, scissor: Option<Rect>,
             0
         };
     color.fill_rop(r, f.from_channels(rgba), Rop::COPY, m);
+}
+
+/// Composites `src_rect` of `src` onto `dst` at `(dst_x, dst_y)` through
+/// the per-fragment operations (typically a blend), both clipped. Source
+/// pixels are read as stored channels (see [`Format::channels`]), so a
+/// premultiplied source blends as premultiplied.
+///
+/// ```
+/// use rasterops::fragment::{composite, BlendState, ColorOp, FragmentState};
+/// use rasterops::{Format, Rect, Surface};
+/// let mut dst = Surface::new(2, 1, Format::Rgba8888Premul)?;
+/// let mut src = Surface::new(2, 1, Format::Rgba8888Premul)?;
+/// src.fill(src.bounds(), 0x8000_0080); // 50 % red, premultiplied
+/// let over = FragmentState { color: ColorOp::Blend(BlendState::premultiplied_over()), ..Default::default() };
+/// composite(&src, src.bounds(), &mut dst, 0, 0, &over)?;
+/// assert_eq!(dst.pixel(1, 0), Some(0x8000_0080));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn composite<S: crate::Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    dst_x: i32,
+    dst_y: i32,
+    state: &FragmentState,
+) -> Result<(), Error> {
+    let Some((s, dx, dy)) = crate::clip_blit(
+        src_rect,
+        (src.width(), src.height()),
+        dst_x,
+        dst_y,
+        (dst.width(), dst.height()),
+    ) else {
+        return Ok(());
+    };
+    let f = src.format();
+    let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::with_capacity(s.w as usize);
+    for r in 0..s.h {
+        let row = src.row(s.y as u32 + r).ok_or(Error::EmptyRect)?;
+        colors.clear();
+        if matches!(f, Format::Rgba8888 | Format::Rgba8888Premul) {
+            let bytes = &row[s.x as usize * 4..(s.x as usize + s.w as usize) * 4];
+            colors.extend(bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]));
+        } else {
+            colors.extend((0..s.w).map(|i| f.channels(src.pixel(s.x as u32 + i, s.y as u32 + r).unwrap_or(0))));
+        }
+        draw_span(dst, None, &Span::new(dx, dy + r as i32, &colors), state)?;
+    }
+    Ok(())
+}
+
+/// Fills `rect` (clipped) with one colour through the per-fragment
+/// operations (a translucent fill is a blend state and a colour).
+pub fn fill_rect<D: StorageMut>(
+    dst: &mut Surface<D>,
+    rect: Rect,
+    rgba: [u8; 4],
+    state: &FragmentState,
+) -> Result<(), Error> {
+    let Some(r) = rect.intersect(dst.bounds()) else {
+        return Ok(());
+    };
+    let colors = alloc::vec![rgba; r.w as usize];
+    for y in r.y..r.bottom() as i32 {
+        draw_span(dst, None, &Span::new(r.x, y, &colors), state)?;
+    }
+    Ok(())
 }
