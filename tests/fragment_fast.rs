@@ -55,7 +55,7 @@ fn rand_state(rng: &mut Rng, full: bool) -> FragmentState {
         } else {
             [true; 4]
         },
-        fog: (full && rng.next() % 4 == 0).then(|| Fog {
+        fog: (full && rng.next() % 4 == 0).then_some(Fog {
             mode: FogMode::Exp { density: 0.5 },
             color: [9, 8, 7, 6],
         }),
