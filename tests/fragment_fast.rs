@@ -60,6 +60,7 @@ fn rand_state(rng: &mut Rng, full: bool) -> FragmentState {
             color: [9, 8, 7, 6],
         }),
         dither: full && rng.next() % 2 == 0,
+        alpha_to_coverage: full && rng.next() % 2 == 0,
     }
 }
 

@@ -12,6 +12,7 @@ mod blend;
 mod depth;
 mod fast;
 mod fog;
+mod msaa;
 
 pub use accum::{AccumBuffer, AccumOp};
 pub use blend::{linear_to_srgb, srgb_to_linear, BlendEquation, BlendFactor, BlendState};
@@ -19,6 +20,7 @@ pub use depth::{
     CompareFunc, DepthFormat, DepthFunc, DepthState, DepthStencil, DepthValue, StencilFace, StencilOp, StencilState,
 };
 pub use fog::{Fog, FogMode};
+pub use msaa::{alpha_to_coverage, sample_positions, Multisample};
 
 use crate::{Error, Format, Rect, Rop, StorageMut, Surface};
 
@@ -53,6 +55,9 @@ pub struct FragmentState {
     /// Ordered 4×4 Bayer dithering when narrowing to formats of fewer
     /// than 8 bits per channel (`GL_DITHER`); off rounds to nearest.
     pub dither: bool,
+    /// On multisampled targets, mask each fragment's coverage by its alpha
+    /// ([`alpha_to_coverage`]).
+    pub alpha_to_coverage: bool,
 }
 
 impl Default for FragmentState {
@@ -65,6 +70,7 @@ impl Default for FragmentState {
             color_mask: [true; 4],
             fog: None,
             dither: false,
+            alpha_to_coverage: false,
         }
     }
 }
@@ -87,6 +93,13 @@ pub struct Span<'a> {
     pub fog_coord: Option<&'a [f32]>,
     /// Whether the primitive faces the viewer (selects the stencil face).
     pub front_facing: bool,
+    /// Per-fragment sample coverage on multisampled targets (bit `s` =
+    /// sample `s`); `None` covers every sample. Single-sample targets
+    /// ignore it.
+    pub coverage: Option<&'a [u16]>,
+    /// `(dz/dx, dz/dy)` of the primitive, so that multisampled targets
+    /// evaluate depth at each sample position.
+    pub depth_slope: [f32; 2],
 }
 
 impl<'a> Span<'a> {
@@ -99,6 +112,8 @@ impl<'a> Span<'a> {
             depth: None,
             fog_coord: None,
             front_facing: true,
+            coverage: None,
+            depth_slope: [0.0; 2],
         }
     }
 
@@ -185,81 +200,83 @@ pub fn draw_span<C: StorageMut>(
     if fast::try_span(color, depth_stencil.as_deref_mut(), span, state, row) {
         return Ok(());
     }
-    let face = state.stencil.map(|s| if span.front_facing { s.front } else { s.back });
-    // The colour mask as raw bits of the format, for logic ops.
-    let raw_mask = {
-        let m = state.color_mask.map(|b| if b { 255 } else { 0 });
-        format.from_channels(m)
-            | if state.color_mask[..3].iter().all(|&b| b) {
-                format.padding_mask()
-            } else {
-                0
-            }
-    };
     for x in row.x as u32..row.right() as u32 {
         let i = (x as i64 - span.x as i64) as usize;
         let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
-        // Stencil, then depth.
-        if let Some(ds) = depth_stencil.as_deref_mut() {
-            let idx = ds.index(x, y, 0);
-            let stencil = face.filter(|_| ds.has_stencil());
-            let sv = ds.stencil_at(idx);
-            if let Some(f) = stencil {
-                if !f.test(sv) {
-                    ds.set_stencil_at(idx, f.update(sv, f.fail));
-                    continue;
-                }
-            }
-            if let Some(d) = state.depth {
-                let zq = ds.format().quantize(z);
-                if !d.func.test(zq, ds.depth_at(idx)) {
-                    if let Some(f) = stencil {
-                        ds.set_stencil_at(idx, f.update(sv, f.depth_fail));
-                    }
-                    continue;
-                }
-                if d.write {
-                    ds.set_depth_at(idx, zq);
-                }
-            }
-            if let Some(f) = stencil {
-                ds.set_stencil_at(idx, f.update(sv, f.pass));
-            }
-        }
         let mut src = span.color[i];
         if let Some(fog) = &state.fog {
             let fz = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
             src = fog.apply(src, fz);
         }
-        let raw = color.pixel(x, y).unwrap_or(0);
-        let out = match state.color {
-            ColorOp::Logic(rop) => {
-                let s = pack(format, src, state.dither, x, y);
-                let v = rop.apply(s, raw) & format.value_mask();
-                (v & raw_mask) | (raw & !raw_mask)
-            }
-            ColorOp::Replace | ColorOp::Blend(_) => {
-                let d = format.channels(raw);
-                let mut c = match state.color {
-                    ColorOp::Blend(b) => b.apply(src, d),
-                    _ => src,
-                };
-                for k in 0..4 {
-                    if !state.color_mask[k] {
-                        c[k] = d[k];
-                    }
-                }
-                if state.color_mask == [false; 4] {
-                    continue;
-                }
-                let v = pack(format, c, state.dither, x, y);
-                // Masked channels keep their exact stored bits.
-                (v & raw_mask) | (raw & !raw_mask)
-            }
-        };
-        color.set_pixel(x, y, out);
+        let ds = depth_stencil.as_deref_mut().map(|d| {
+            let idx = d.index(x, y, 0);
+            (d, idx)
+        });
+        process_fragment(color, ds, x, y, z, src, span.front_facing, state);
     }
     Ok(())
+}
+
+/// One fragment (or one sample of one) through stencil, depth, colour op,
+/// mask and write: the single place where the fragment stage writes a
+/// pixel. `x` is the column in `color`; `ds` the plane and the index of
+/// this pixel's sample in it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn process_fragment<C: StorageMut>(
+    color: &mut Surface<C>,
+    ds: Option<(&mut DepthStencil, usize)>,
+    x: u32,
+    y: u32,
+    z: f32,
+    src: [u8; 4],
+    front_facing: bool,
+    state: &FragmentState,
+) {
+    let format = color.format();
+    if let Some((ds, idx)) = ds {
+        let face = state.stencil.map(|s| if front_facing { s.front } else { s.back });
+        let stencil = face.filter(|_| ds.has_stencil());
+        let sv = ds.stencil_at(idx);
+        if let Some(f) = stencil {
+            if !f.test(sv) {
+                ds.set_stencil_at(idx, f.update(sv, f.fail));
+                return;
+            }
+        }
+        if let Some(d) = state.depth {
+            let zq = ds.format().quantize(z);
+            if !d.func.test(zq, ds.depth_at(idx)) {
+                if let Some(f) = stencil {
+                    ds.set_stencil_at(idx, f.update(sv, f.depth_fail));
+                }
+                return;
+            }
+            if d.write {
+                ds.set_depth_at(idx, zq);
+            }
+        }
+        if let Some(f) = stencil {
+            ds.set_stencil_at(idx, f.update(sv, f.pass));
+        }
+    }
+    if state.color_mask == [false; 4] {
+        return;
+    }
+    // The colour mask as raw bits of the format.
+    let raw_mask = format.from_channels(state.color_mask.map(|b| if b { 255 } else { 0 }))
+        | if state.color_mask[..3].iter().all(|&b| b) {
+            format.padding_mask()
+        } else {
+            0
+        };
+    let raw = color.pixel(x, y).unwrap_or(0);
+    let v = match state.color {
+        ColorOp::Logic(rop) => rop.apply(pack(format, src, state.dither, x, y), raw) & format.value_mask(),
+        ColorOp::Replace => pack(format, src, state.dither, x, y),
+        ColorOp::Blend(b) => pack(format, b.apply(src, format.channels(raw)), state.dither, x, y),
+    };
+    // Masked channels keep their exact stored bits.
+    color.set_pixel(x, y, (v & raw_mask) | (raw & !raw_mask));
 }
 
 /// `glClear` of the colour buffer: `rect` ∩ `scissor` (both clipped) set
