@@ -1,4 +1,5 @@
 //! Multisampling against analytic coverage, and the 1-sample case against
+#![allow(clippy::needless_range_loop)]
 //! the single-sample path.
 
 mod common;
