@@ -416,4 +416,40 @@ fn fragment_cases(t: &Timer) {
         },
     );
     line("span_depth_less_d32f", w, h, ours, "memcpy", peer, px);
+
+    // 4x MSAA resolve against a plain 2x2 box downsample of the same bytes.
+    let mut ms = fragment::Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
+    let colors: Vec<[u8; 4]> = (0..w).map(|i| (i.wrapping_mul(2654435761)).to_le_bytes()).collect();
+    let cov: Vec<u16> = (0..w).map(|i| (i % 16) as u16).collect();
+    for y in 0..h as i32 {
+        let mut span = Span::new(0, y, &colors);
+        span.coverage = Some(&cov);
+        ms.draw_span(None, &span, &FragmentState::default()).unwrap();
+    }
+    let mut resolved = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let big = ms.samples_surface().bytes().to_vec(); // 4096 x 1024 pixels = 2048 x 2048 as 2x2 blocks
+    let mut small = vec![0u8; (w * h * 4) as usize];
+    let (bw, _bh) = (2 * w as usize, 2 * h as usize);
+    let (ours, peer) = t.pair(
+        || ms.resolve(&mut resolved).unwrap(),
+        || {
+            let src = black_box(&big);
+            for y in 0..h as usize {
+                let (r0, r1) = (
+                    &src[(2 * y) * bw * 4..(2 * y + 1) * bw * 4],
+                    &src[(2 * y + 1) * bw * 4..(2 * y + 2) * bw * 4],
+                );
+                for x in 0..w as usize {
+                    for c in 0..4 {
+                        let t = r0[8 * x + c] as u16
+                            + r0[8 * x + 4 + c] as u16
+                            + r1[8 * x + c] as u16
+                            + r1[8 * x + 4 + c] as u16;
+                        small[(y * w as usize + x) * 4 + c] = ((t + 2) >> 2) as u8;
+                    }
+                }
+            }
+        },
+    );
+    line("msaa4_resolve_rgba8", w, h, ours, "box_downsample", peer, px);
 }

@@ -123,7 +123,7 @@ proptest! {
         let f = formats[(rng.next() % formats.len() as u64) as usize];
         let (w, h) = (1 + (rng.next() % 16) as u32, 1 + (rng.next() % 4) as u32);
         let mut c = Surface::new(w, h, f).unwrap();
-        let dfmt = [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F][(rng.next() % 3) as usize];
+        let dfmt = [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F, DepthFormat::S8][(rng.next() % 4) as usize];
         // Sometimes a plane smaller than the surface: an error, not a panic.
         let (dw, dh) = if rng.next() % 5 == 0 { (1, 1) } else { (w, h) };
         let mut ds = DepthStencil::new(dw, dh, dfmt, rng.next() % 2 == 0).unwrap();

@@ -280,7 +280,7 @@ fn depth_functions_at_format_boundaries() {
         let max = match format {
             DepthFormat::D16 => 65535.0f64,
             DepthFormat::D24S8 => 16_777_215.0,
-            DepthFormat::D32F => 0.0,
+            DepthFormat::D32F | DepthFormat::S8 => 0.0,
         };
         let grid: Vec<(f32, [f32; 3])> = if max > 0.0 {
             [0.0, 1.0, (max / 2.0).floor(), max - 1.0, max]
@@ -736,4 +736,41 @@ fn accumulation_buffer_against_f64_and_against_8_bit_framebuffer() {
     acc.apply(AccumOp::Mult(0.0), &out, &[]);
     acc.apply(AccumOp::Load(0.5), &out, &[]);
     assert_eq!(acc.get(0, 0), Some([0.5; 4]));
+}
+
+#[test]
+fn stencil_only_plane_masks_drawing() {
+    // S8 alone: draw a stencil mask, then draw only where it is set; the
+    // depth test passes without a depth buffer.
+    let mut ds = DepthStencil::new(4, 1, DepthFormat::S8, true).unwrap();
+    assert!(ds.has_stencil() && !ds.format().has_depth());
+    let mut c = Surface::new(4, 1, Format::Rgba8888).unwrap();
+    let write_mask = FragmentState {
+        stencil: Some(StencilState::both(StencilFace {
+            pass: StencilOp::Replace,
+            reference: 1,
+            ..Default::default()
+        })),
+        color_mask: [false; 4],
+        ..Default::default()
+    };
+    draw_span(&mut c, Some(&mut ds), &Span::new(1, 0, &[[0; 4]; 2]), &write_mask).unwrap();
+    let use_mask = FragmentState {
+        stencil: Some(StencilState::both(StencilFace {
+            func: CompareFunc::Equal,
+            reference: 1,
+            ..Default::default()
+        })),
+        depth: Some(DepthState::default()),
+        ..Default::default()
+    };
+    draw_span(
+        &mut c,
+        Some(&mut ds),
+        &Span::new(0, 0, &[[9; 4]; 4]).with_depth(&[0.5; 4]),
+        &use_mask,
+    )
+    .unwrap();
+    let got: Vec<u32> = (0..4).map(|x| c.pixel(x, 0).unwrap()).collect();
+    assert_eq!(got, vec![0, 0x0909_0909, 0x0909_0909, 0]);
 }

@@ -78,6 +78,9 @@ pub enum DepthFormat {
     D24S8,
     /// 32-bit float depth.
     D32F,
+    /// No depth, 8-bit stencil only (a depth test against it passes, as
+    /// GL's does without a depth buffer).
+    S8,
 }
 
 impl DepthFormat {
@@ -90,7 +93,13 @@ impl DepthFormat {
             DepthFormat::D16 => DepthValue::Unorm((z as f64 * 65535.0 + 0.5) as u32),
             DepthFormat::D24S8 => DepthValue::Unorm((z as f64 * 16_777_215.0 + 0.5) as u32),
             DepthFormat::D32F => DepthValue::Float(z),
+            DepthFormat::S8 => DepthValue::Unorm(0),
         }
+    }
+
+    /// True for the formats that store depth.
+    pub const fn has_depth(self) -> bool {
+        !matches!(self, DepthFormat::S8)
     }
 
     /// Smallest step between two stored depths near `z` (an LSB for unorm,
@@ -103,6 +112,7 @@ impl DepthFormat {
                 let z = z.clamp(0.0, 1.0);
                 (f32::from_bits(z.to_bits() + 1) - z) as f64
             }
+            DepthFormat::S8 => 1.0,
         }
     }
 }
@@ -126,7 +136,7 @@ pub struct DepthStencil {
     width: u32,
     height: u32,
     samples: u32,
-    /// D16: value; D24S8: depth << 8 | stencil; D32F: f32 bits.
+    /// D16: value; D24S8: depth << 8 | stencil; D32F: f32 bits; S8: empty.
     words: Vec<u32>,
     /// Separate stencil for D16 and D32F (empty when there is none).
     stencil: Vec<u8>,
@@ -208,17 +218,19 @@ impl DepthStencil {
     /// The stored depth at an index.
     #[inline]
     pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
-        let w = self.words[i];
         match self.format {
-            DepthFormat::D16 => DepthValue::Unorm(w),
-            DepthFormat::D24S8 => DepthValue::Unorm(w >> 8),
-            DepthFormat::D32F => DepthValue::Float(f32::from_bits(w)),
+            DepthFormat::D16 => DepthValue::Unorm(self.words[i]),
+            DepthFormat::D24S8 => DepthValue::Unorm(self.words[i] >> 8),
+            DepthFormat::D32F => DepthValue::Float(f32::from_bits(self.words[i])),
+            DepthFormat::S8 => DepthValue::Unorm(0),
         }
     }
 
     #[inline]
     pub(crate) fn set_depth_at(&mut self, i: usize, v: DepthValue) {
-        let w = &mut self.words[i];
+        let Some(w) = self.words.get_mut(i) else {
+            return;
+        };
         match (self.format, v) {
             (DepthFormat::D16, DepthValue::Unorm(d)) => *w = d & 0xffff,
             (DepthFormat::D24S8, DepthValue::Unorm(d)) => *w = (d & 0xff_ffff) << 8 | (*w & 0xff),

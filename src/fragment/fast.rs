@@ -96,7 +96,11 @@ fn depth_span<const F: u8>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f
     };
     let d32: &mut [[u8; 4]] = bytemuck::cast_slice_mut(dst);
     let s32: &[[u8; 4]] = bytemuck::cast_slice(src);
-    for (((d, s), w), &z) in d32.iter_mut().zip(s32).zip(words.iter_mut()).zip(z) {
+    let write_mask = if write { u32::MAX } else { 0 };
+    let n = d32.len().min(s32.len()).min(words.len()).min(z.len());
+    let (d32, s32, words, z) = (&mut d32[..n], &s32[..n], &mut words[..n], &z[..n]);
+    for i in 0..n {
+        let (d, s, w, z) = (&mut d32[i], &s32[i], &mut words[i], z[i]);
         // Quantise as D32F does: clamp to [0, 1], NaN to 0 (max drops NaN,
         // where clamp would keep it).
         #[allow(clippy::manual_clamp)]
@@ -104,7 +108,7 @@ fn depth_span<const F: u8>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f
         let old = f32::from_bits(*w);
         let pass = cmp(zq, old);
         let m = 0u32.wrapping_sub(pass as u32);
-        let wm = if write { m } else { 0 };
+        let wm = m & write_mask;
         *w = (zq.to_bits() & wm) | (*w & !wm);
         let c = (u32::from_ne_bytes(*s) & m) | (u32::from_ne_bytes(*d) & !m);
         *d = c.to_ne_bytes();

@@ -20,7 +20,7 @@ pub use depth::{
     CompareFunc, DepthFormat, DepthFunc, DepthState, DepthStencil, DepthValue, StencilFace, StencilOp, StencilState,
 };
 pub use fog::{Fog, FogMode};
-pub use msaa::{alpha_to_coverage, sample_positions, Multisample};
+pub use msaa::{alpha_to_coverage, downsample, sample_positions, Multisample};
 
 use crate::{Error, Format, Rect, Rop, StorageMut, Surface};
 
@@ -243,7 +243,7 @@ pub(crate) fn process_fragment<C: StorageMut>(
                 return;
             }
         }
-        if let Some(d) = state.depth {
+        if let Some(d) = state.depth.filter(|_| ds.format().has_depth()) {
             let zq = ds.format().quantize(z);
             if !d.func.test(zq, ds.depth_at(idx)) {
                 if let Some(f) = stencil {

@@ -273,3 +273,39 @@ pub fn alpha_to_coverage(alpha: u8, samples: u32, x: u32, y: u32) -> u16 {
     // Rotate the k chosen samples within the `samples` bits (rot < samples).
     (((ones << rot) | (ones >> (samples - rot))) & all) as u16
 }
+
+/// Supersampling's resolve: averages each `fx × fy` block of `src` into
+/// one pixel of `dst` (a box filter on stored channels, rounded to
+/// nearest). Render `fx`, `fy` times larger, then call this: the reference
+/// that multisampling is compared with.
+pub fn downsample<S: crate::Storage, D: StorageMut>(
+    src: &Surface<S>,
+    dst: &mut Surface<D>,
+    fx: u32,
+    fy: u32,
+) -> Result<(), Error> {
+    if fx == 0 || fy == 0 {
+        return Err(Error::ZeroSize);
+    }
+    let (w, h) = (
+        (src.width() / fx).min(dst.width()),
+        (src.height() / fy).min(dst.height()),
+    );
+    let (sf, df) = (src.format(), dst.format());
+    let n = fx * fy;
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0u32; 4];
+            for j in 0..fy {
+                for i in 0..fx {
+                    let c = sf.channels(src.pixel(x * fx + i, y * fy + j).unwrap_or(0));
+                    for k in 0..4 {
+                        sum[k] += c[k] as u32;
+                    }
+                }
+            }
+            dst.set_pixel(x, y, df.from_channels(sum.map(|v| ((v + n / 2) / n) as u8)));
+        }
+    }
+    Ok(())
+}
