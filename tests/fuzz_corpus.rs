@@ -22,3 +22,17 @@ fn fuzz_corpus_replays_clean() {
     }
     assert!(n >= 6, "corpus holds {n} inputs; every operation should have seeds");
 }
+
+#[test]
+fn fragment_fuzz_corpus_replays_clean() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus/fragment");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).expect("corpus directory").flatten() {
+        let data = std::fs::read(e.path()).unwrap();
+        if let Err(msg) = common::fragment_case::run(&mut Rng::from_bytes(&data)) {
+            panic!("{}: {msg}", e.path().display());
+        }
+        n += 1;
+    }
+    assert!(n >= 8, "corpus holds {n} inputs");
+}

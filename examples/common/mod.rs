@@ -95,3 +95,65 @@ impl Font {
         }
     }
 }
+
+/// A triangle in pixel coordinates (any winding).
+pub type Tri = [(f32, f32); 3];
+
+/// Which of `positions` (offsets inside pixel `(x, y)`) lie inside `t`:
+/// edge functions, the same sign for all three edges.
+pub fn coverage(t: &Tri, x: u32, y: u32, positions: &[(f32, f32)], shift: (f32, f32)) -> u16 {
+    let e = |a: (f32, f32), b: (f32, f32), p: (f32, f32)| (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+    let mut m = 0u16;
+    for (s, &(sx, sy)) in positions.iter().enumerate() {
+        let p = (x as f32 + sx + shift.0, y as f32 + sy + shift.1);
+        let (w0, w1, w2) = (e(t[1], t[2], p), e(t[2], t[0], p), e(t[0], t[1], p));
+        if (w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0) || (w0 <= 0.0 && w1 <= 0.0 && w2 <= 0.0) {
+            m |= 1 << s;
+        }
+    }
+    m
+}
+
+/// Draws `t` into a multisampled buffer with `state`, shifted by `shift`
+/// pixels (the jitter of accumulation-buffer antialiasing).
+pub fn draw_triangle(
+    ms: &mut rasterops::fragment::Multisample,
+    t: &Tri,
+    rgba: [u8; 4],
+    state: &rasterops::fragment::FragmentState,
+    shift: (f32, f32),
+) {
+    let pos = rasterops::fragment::sample_positions(ms.samples()).unwrap();
+    let (x0, x1) = (
+        t.iter().map(|p| p.0).fold(f32::MAX, f32::min),
+        t.iter().map(|p| p.0).fold(f32::MIN, f32::max),
+    );
+    let (y0, y1) = (
+        t.iter().map(|p| p.1).fold(f32::MAX, f32::min),
+        t.iter().map(|p| p.1).fold(f32::MIN, f32::max),
+    );
+    let (xa, xb) = ((x0 - 1.0).max(0.0) as u32, ((x1 + 1.0).max(0.0) as u32).min(ms.width()));
+    for y in (y0 - 1.0).max(0.0) as u32..((y1 + 1.0).max(0.0) as u32).min(ms.height()) {
+        let cov: Vec<u16> = (xa..xb).map(|x| coverage(t, x, y, pos, shift)).collect();
+        let colors = vec![rgba; cov.len()];
+        let mut span = rasterops::fragment::Span::new(xa as i32, y as i32, &colors);
+        span.coverage = Some(&cov);
+        ms.draw_span(None, &span, state).unwrap();
+    }
+}
+
+/// A fan of thin triangles round a centre: the high-contrast edges that
+/// show aliasing.
+pub fn star(cx: f32, cy: f32, r: f32, spokes: usize, turn: f32) -> Vec<Tri> {
+    (0..spokes)
+        .map(|i| {
+            let a = turn + i as f32 * std::f32::consts::TAU / spokes as f32;
+            let b = a + 0.5 * std::f32::consts::TAU / spokes as f32;
+            [
+                (cx, cy),
+                (cx + r * a.cos(), cy + r * a.sin()),
+                (cx + r * b.cos(), cy + r * b.sin()),
+            ]
+        })
+        .collect()
+}

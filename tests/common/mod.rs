@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod cases;
+pub mod fragment_case;
 
 use rasterops::Format;
 
