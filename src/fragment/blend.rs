@@ -13,6 +13,11 @@
 //! [`BlendState::premultiplied_over`] and [`BlendState::straight_over`].
 //! Channels are blended as stored: a premultiplied surface stays
 //! premultiplied.
+//!
+//! Targets narrower than 8 bits per channel (RGB565, XRGB1555) are widened
+//! to 8 bits by bit replication, blended as above, and narrowed by rounding
+//! to nearest (or ordered dithering): exact at 8-bit precision, not at the
+//! format's own precision.
 
 /// A blend equation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
