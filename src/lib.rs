@@ -40,6 +40,7 @@ pub mod format;
 pub mod fragment;
 mod kernel;
 mod packed;
+pub mod raster;
 mod rect;
 mod rop;
 mod surface;

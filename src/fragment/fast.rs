@@ -17,6 +17,7 @@ pub(super) fn try_span<C: StorageMut>(
     if !matches!(color.format(), Format::Rgba8888 | Format::Rgba8888Premul)
         || state.fog.is_some()
         || state.color_mask != [true; 4]
+        || span.coverage.is_some()
     {
         return false;
     }

@@ -93,9 +93,9 @@ pub struct Span<'a> {
     pub fog_coord: Option<&'a [f32]>,
     /// Whether the primitive faces the viewer (selects the stencil face).
     pub front_facing: bool,
-    /// Per-fragment sample coverage on multisampled targets (bit `s` =
-    /// sample `s`); `None` covers every sample. Single-sample targets
-    /// ignore it.
+    /// Per-fragment sample coverage (bit `s` = sample `s`); `None` covers
+    /// every sample. Single-sample targets look at bit 0 only: a fragment
+    /// without it is skipped (a discarded fragment).
     pub coverage: Option<&'a [u16]>,
     /// `(dz/dx, dz/dy)` of the primitive, so that multisampled targets
     /// evaluate depth at each sample position.
@@ -202,6 +202,10 @@ pub fn draw_span<C: StorageMut>(
     }
     for x in row.x as u32..row.right() as u32 {
         let i = (x as i64 - span.x as i64) as usize;
+        // One sample: coverage bit 0 says whether the fragment exists.
+        if span.coverage.and_then(|c| c.get(i)).is_some_and(|&m| m & 1 == 0) {
+            continue;
+        }
         let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
         let mut src = span.color[i];
         if let Some(fog) = &state.fog {

@@ -1,0 +1,94 @@
+//! Clipping in homogeneous clip space (Sutherland–Hodgman): against the
+//! near and far planes (`−w ≤ z ≤ w`), `w > 0`, and a guard band in x and y
+//! wide enough that every pixel of the viewport is inside, narrow enough
+//! that fixed-point edge functions cannot overflow. A triangle behind the
+//! eye never wraps around the screen.
+
+use alloc::vec::Vec;
+
+use super::{Vertex, Viewport};
+
+/// Window coordinates stay within ±2^20 pixels, so that fixed-point edge
+/// products fit in i64 at 8 sub-pixel bits (see `setup.rs`).
+pub(crate) const MAX_WINDOW: f32 = (1 << 20) as f32;
+
+/// The guard-band factor G: clip at `|x| ≤ G·w`, `|y| ≤ G·w`.
+pub(crate) fn guard_band(vp: &Viewport) -> f32 {
+    let half = (vp.width.abs().max(vp.height.abs()) / 2.0).max(1.0);
+    let off = vp.x.abs().max(vp.y.abs());
+    ((MAX_WINDOW - off) / half / 2.0).max(1.0)
+}
+
+/// A plane `a·x + b·y + c·z + d·w ≥ 0`.
+type Plane = [f32; 4];
+
+fn dist<const N: usize>(p: &Plane, v: &Vertex<N>) -> f32 {
+    let q = v.position;
+    p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3]
+}
+
+/// The point where the edge from the inside vertex `a` to the outside
+/// vertex `b` meets the plane. Always computed from the inside end, so that
+/// the two triangles sharing an edge get the same point, bit for bit.
+fn cut<const N: usize>(a: &Vertex<N>, da: f32, b: &Vertex<N>, db: f32) -> Vertex<N> {
+    let t = da / (da - db);
+    let lerp = |x: f32, y: f32| x + (y - x) * t;
+    Vertex {
+        position: core::array::from_fn(|i| lerp(a.position[i], b.position[i])),
+        varyings: core::array::from_fn(|i| lerp(a.varyings[i], b.varyings[i])),
+    }
+}
+
+/// The triangles left of `t` after clipping (a fan of the clipped
+/// polygon); empty when it is wholly outside or has non-finite data.
+pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[Vertex<N>; 3]> {
+    if t.iter()
+        .any(|v| v.position.iter().chain(v.varyings.iter()).any(|c| !c.is_finite()))
+    {
+        return Vec::new();
+    }
+    const W_EPS: f32 = 1e-6;
+    let planes: [Plane; 7] = [
+        [0.0, 0.0, 1.0, 1.0],  // z ≥ −w (near)
+        [0.0, 0.0, -1.0, 1.0], // z ≤ w (far)
+        [0.0, 0.0, 0.0, 1.0],  // w > 0 (with the ε below)
+        [1.0, 0.0, 0.0, g],    // x ≥ −G·w
+        [-1.0, 0.0, 0.0, g],   // x ≤ G·w
+        [0.0, 1.0, 0.0, g],    // y ≥ −G·w
+        [0.0, -1.0, 0.0, g],   // y ≤ G·w
+    ];
+    // Fast accept: every vertex inside every plane.
+    let inside_all = t.iter().all(|v| {
+        planes
+            .iter()
+            .enumerate()
+            .all(|(i, p)| dist(p, v) >= if i == 2 { W_EPS } else { 0.0 })
+    });
+    if inside_all {
+        return alloc::vec![t];
+    }
+    let mut poly: Vec<Vertex<N>> = t.to_vec();
+    for (i, p) in planes.iter().enumerate() {
+        let bias = if i == 2 { W_EPS } else { 0.0 };
+        let mut out = Vec::with_capacity(poly.len() + 1);
+        for k in 0..poly.len() {
+            let (a, b) = (&poly[k], &poly[(k + 1) % poly.len()]);
+            let (da, db) = (dist(p, a) - bias, dist(p, b) - bias);
+            if da >= 0.0 {
+                out.push(*a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                out.push(if da >= 0.0 {
+                    cut(a, da, b, db)
+                } else {
+                    cut(b, db, a, da)
+                });
+            }
+        }
+        poly = out;
+        if poly.len() < 3 {
+            return Vec::new();
+        }
+    }
+    (1..poly.len() - 1).map(|k| [poly[0], poly[k], poly[k + 1]]).collect()
+}

@@ -1,0 +1,276 @@
+//! The 3D layer: triangles in homogeneous clip space, clipped, snapped to
+//! fixed point, rasterized with the top-left rule, their varyings
+//! interpolated perspective-correctly (or affinely, or every N pixels), and
+//! every fragment written through [`crate::fragment`].
+//!
+//! Conventions (OpenGL's, shown top-down): NDC `y = +1` is the top row of
+//! the surface, pixel centres are at `(x + ½, y + ½)`, window depth is
+//! `n + (f − n)(z_ndc + 1)/2`, front faces are counter-clockwise as seen by
+//! the viewer (configurable).
+
+mod clip;
+pub mod math;
+mod setup;
+
+pub use math::{Mat4, Vec4};
+pub use setup::FragmentIn;
+
+use crate::fragment::{draw_span, DepthStencil, FragmentState, Span};
+use crate::{Error, Rect, StorageMut, Surface};
+
+/// A vertex: a clip-space position and `N` varyings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vertex<const N: usize> {
+    /// Position in clip space (after the model-view-projection matrix).
+    pub position: Vec4,
+    /// Attributes interpolated across the triangle.
+    pub varyings: [f32; N],
+}
+
+impl<const N: usize> Vertex<N> {
+    /// A vertex from a position and varyings.
+    pub const fn new(position: Vec4, varyings: [f32; N]) -> Self {
+        Vertex { position, varyings }
+    }
+}
+
+/// The viewport transform (`glViewport`, `glDepthRange`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viewport {
+    /// Left edge, pixels.
+    pub x: f32,
+    /// Top edge, pixels.
+    pub y: f32,
+    /// Width, pixels.
+    pub width: f32,
+    /// Height, pixels.
+    pub height: f32,
+    /// Window depth of the near plane.
+    pub near: f32,
+    /// Window depth of the far plane.
+    pub far: f32,
+}
+
+impl Viewport {
+    /// The whole of a `w × h` surface, depth range [0, 1].
+    pub fn full(w: u32, h: u32) -> Self {
+        Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: w as f32,
+            height: h as f32,
+            near: 0.0,
+            far: 1.0,
+        }
+    }
+}
+
+/// Which faces to discard.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cull {
+    /// Draw both.
+    None,
+    /// Discard back faces.
+    Back,
+    /// Discard front faces.
+    Front,
+}
+
+/// How varyings are interpolated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// `a/w` and `1/w` interpolated in screen space, divided per pixel.
+    Perspective,
+    /// Linear in screen space (the lecture's distorted case).
+    Affine,
+    /// Exact at every `n`-th pixel of a span, affine between (the classic
+    /// software-renderer trade).
+    PerspectiveEvery(u32),
+}
+
+/// Rasterizer state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RasterState {
+    /// Viewport transform.
+    pub viewport: Viewport,
+    /// Face culling.
+    pub cull: Cull,
+    /// True when counter-clockwise triangles (as the viewer sees them) face
+    /// front (GL's default).
+    pub front_ccw: bool,
+    /// Sub-pixel bits of the fixed-point vertex grid, 0..=8 (8 by
+    /// default; 0 reproduces consoles without sub-pixel precision).
+    pub subpixel_bits: u32,
+    /// Varying interpolation.
+    pub interpolation: Interpolation,
+    /// `glPolygonOffset(factor, units)`.
+    pub polygon_offset: (f32, f32),
+}
+
+impl RasterState {
+    /// Defaults for a `w × h` target: full viewport, no culling, 8
+    /// sub-pixel bits, perspective-correct.
+    pub fn new(w: u32, h: u32) -> Self {
+        RasterState {
+            viewport: Viewport::full(w, h),
+            cull: Cull::None,
+            front_ccw: true,
+            subpixel_bits: 8,
+            interpolation: Interpolation::Perspective,
+            polygon_offset: (0.0, 0.0),
+        }
+    }
+}
+
+/// What a draw did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DrawStats {
+    /// Triangles submitted.
+    pub triangles: u64,
+    /// Triangles discarded: culled, degenerate, non-finite or clipped away.
+    pub discarded: u64,
+    /// Fragments shaded.
+    pub fragments: u64,
+}
+
+/// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
+/// partial triangle is ignored) into `color` and `depth_stencil`. The
+/// shader returns a fragment's RGBA8 colour, or `None` to discard it.
+///
+/// ```
+/// use rasterops::raster::{draw_triangles, RasterState, Vertex};
+/// use rasterops::fragment::FragmentState;
+/// use rasterops::{Format, Surface};
+/// let mut fb = Surface::new(8, 8, Format::Rgba8888)?;
+/// let v = [
+///     Vertex::new([-1.0, -1.0, 0.0, 1.0], [1.0]),
+///     Vertex::new([1.0, -1.0, 0.0, 1.0], [0.0]),
+///     Vertex::new([-1.0, 1.0, 0.0, 1.0], [0.0]),
+/// ];
+/// let stats = draw_triangles(&mut fb, None, &v, &RasterState::new(8, 8), &FragmentState::default(), |f| {
+///     Some([(f.varyings[0] * 255.0) as u8, 0, 0, 255])
+/// })?;
+/// assert_eq!(stats.fragments, 28); // the 8x8 square's lower-left half, diagonal by the top-left rule
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn draw_triangles<const N: usize, C: StorageMut>(
+    color: &mut Surface<C>,
+    mut depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+) -> Result<DrawStats, Error> {
+    let mut stats = DrawStats::default();
+    let bounds = match fragment.scissor {
+        Some(s) => s.intersect(color.bounds()),
+        None => Some(color.bounds()),
+    };
+    let depth_res = depth_stencil
+        .as_deref()
+        .map(|d| d.format().resolution(0.5))
+        .unwrap_or(1.0 / 16_777_216.0);
+    let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::new();
+    let mut depths: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
+    let mut cover: alloc::vec::Vec<u16> = alloc::vec::Vec::new();
+    for tri in vertices.chunks_exact(3) {
+        stats.triangles += 1;
+        let Some(bounds) = bounds else {
+            stats.discarded += 1;
+            continue;
+        };
+        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
+        if polys.is_empty() {
+            stats.discarded += 1;
+        }
+        for t in polys {
+            let Some(setup) = setup::Setup::new(&t, raster, depth_res) else {
+                stats.discarded += 1;
+                continue;
+            };
+            if match raster.cull {
+                Cull::None => false,
+                Cull::Back => !setup.front_facing,
+                Cull::Front => setup.front_facing,
+            } {
+                stats.discarded += 1;
+                continue;
+            }
+            setup.for_each_span(bounds, |y, x0, x1| {
+                colors.clear();
+                depths.clear();
+                cover.clear();
+                let mut any_discard = false;
+                for x in x0..x1 {
+                    let f = setup.fragment(x, y, raster.interpolation, x0, x1);
+                    depths.push(f.depth);
+                    match shader(&f) {
+                        Some(c) => {
+                            colors.push(c);
+                            cover.push(1);
+                        }
+                        None => {
+                            colors.push([0; 4]);
+                            cover.push(0);
+                            any_discard = true;
+                        }
+                    }
+                }
+                stats.fragments += (x1 - x0) as u64;
+                let mut span = Span::new(x0 as i32, y as i32, &colors).with_depth(&depths);
+                span.front_facing = setup.front_facing;
+                span.depth_slope = setup.depth_slope;
+                if any_discard {
+                    span.coverage = Some(&cover);
+                }
+                // Errors here are the fragment layer's own validation
+                // (plane size, format), the same for every span.
+                draw_span(color, depth_stencil.as_deref_mut(), &span, fragment)
+            })?;
+        }
+    }
+    Ok(stats)
+}
+
+/// Draws indexed triangles: `indices` in threes; a triangle with an index
+/// past the end of `vertices` is discarded (counted in the stats), never a
+/// panic.
+pub fn draw_indexed<const N: usize, C: StorageMut>(
+    color: &mut Surface<C>,
+    mut depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    indices: &[u32],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+) -> Result<DrawStats, Error> {
+    let mut total = DrawStats::default();
+    for t in indices.chunks_exact(3) {
+        let get = |i: u32| vertices.get(i as usize).copied();
+        match (get(t[0]), get(t[1]), get(t[2])) {
+            (Some(a), Some(b), Some(c)) => {
+                let s = draw_triangles(
+                    color,
+                    depth_stencil.as_deref_mut(),
+                    &[a, b, c],
+                    raster,
+                    fragment,
+                    &mut shader,
+                )?;
+                total.triangles += s.triangles;
+                total.discarded += s.discarded;
+                total.fragments += s.fragments;
+            }
+            _ => {
+                total.triangles += 1;
+                total.discarded += 1;
+            }
+        }
+    }
+    Ok(total)
+}
+
+/// The pixel rectangle `[x0, x1) × [y0, y1)` (for the scissor of a draw).
+pub fn pixel_rect(x0: u32, y0: u32, x1: u32, y1: u32) -> Rect {
+    Rect::new(x0 as i32, y0 as i32, x1.saturating_sub(x0), y1.saturating_sub(y0))
+}

@@ -1,0 +1,293 @@
+//! Triangle setup and traversal: vertices snapped to a fixed-point grid,
+//! integer edge functions with the top-left rule, barycentric
+//! interpolation.
+//!
+//! Positions are held in units of 2^−(S+1) pixel (S = sub-pixel bits):
+//! vertices snap to even units (the 2^−S grid), pixel centres fall on odd
+//! multiples of 2^S, so every edge function is an exact integer. The clip
+//! stage keeps window coordinates within ±2^20 pixels, so with S ≤ 8 every
+//! coordinate is below 2^29 units and every product below 2^59: no
+//! overflow.
+
+use super::{Interpolation, RasterState, Vertex};
+use crate::Rect;
+
+/// A fragment handed to the shader.
+#[derive(Clone, Copy, Debug)]
+pub struct FragmentIn<'a, const N: usize> {
+    /// Pixel column.
+    pub x: u32,
+    /// Pixel row.
+    pub y: u32,
+    /// Interpolated varyings.
+    pub varyings: [f32; N],
+    /// Window depth.
+    pub depth: f32,
+    /// Whether the triangle faces the viewer.
+    pub front_facing: bool,
+    setup: &'a Setup<N>,
+}
+
+impl<const N: usize> FragmentIn<'_, N> {
+    /// `(∂a/∂x, ∂a/∂y)` of every varying at this pixel, analytic (exact
+    /// for the interpolation in use); computed only when asked for.
+    pub fn derivatives(&self) -> ([f32; N], [f32; N]) {
+        self.setup.derivatives(self.x, self.y)
+    }
+}
+
+/// A triangle ready for traversal.
+#[derive(Clone, Debug)]
+pub(crate) struct Setup<const N: usize> {
+    /// Edge functions `E_i = a·px + b·py + c` (edge opposite vertex i).
+    a: [i64; 3],
+    b: [i64; 3],
+    c: [i64; 3],
+    /// −1 for edges that are not top or left: `E + bias ≥ 0` is inside.
+    bias: [i64; 3],
+    area2: i64,
+    /// 2^(S+1): units per pixel.
+    unit: i64,
+    half: i64,
+    inv_w: [f64; 3],
+    z: [f64; 3],
+    var: [[f32; N]; 3],
+    depth_offset: f64,
+    pub(crate) front_facing: bool,
+    interp: Interpolation,
+    /// Pixel bounding box (inclusive ranges), before clipping to a target.
+    px0: i64,
+    px1: i64,
+    py0: i64,
+    py1: i64,
+    pub(crate) depth_slope: [f32; 2],
+}
+
+impl<const N: usize> Setup<N> {
+    /// Sets up a clipped triangle; `None` for a degenerate one (zero area
+    /// after snapping).
+    pub(crate) fn new(t: &[Vertex<N>; 3], rs: &RasterState, depth_res: f64) -> Option<Self> {
+        let vp = &rs.viewport;
+        let s = rs.subpixel_bits.min(8);
+        let unit = 1i64 << (s + 1);
+        let mut x = [0i64; 3];
+        let mut y = [0i64; 3];
+        let mut z = [0f64; 3];
+        let mut inv_w = [0f64; 3];
+        for i in 0..3 {
+            let p = t[i].position;
+            let w = p[3] as f64;
+            let (nx, ny, nz) = (p[0] as f64 / w, p[1] as f64 / w, p[2] as f64 / w);
+            let wx = vp.x as f64 + (nx + 1.0) * 0.5 * vp.width as f64;
+            let wy = vp.y as f64 + (1.0 - ny) * 0.5 * vp.height as f64;
+            let lim = super::clip::MAX_WINDOW as f64;
+            if !(wx.abs() <= lim && wy.abs() <= lim) {
+                return None;
+            }
+            let snap = |v: f64| (v * (1u64 << s) as f64 + 0.5).floor_() as i64 * 2;
+            x[i] = snap(wx);
+            y[i] = snap(wy);
+            z[i] = vp.near as f64 + (vp.far as f64 - vp.near as f64) * (nz + 1.0) * 0.5;
+            inv_w[i] = 1.0 / w;
+        }
+        let area = |x: &[i64; 3], y: &[i64; 3]| (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+        let mut area2 = area(&x, &y);
+        if area2 == 0 {
+            return None;
+        }
+        // In these y-down coordinates a triangle the viewer sees as
+        // counter-clockwise has negative area.
+        let front_facing = (area2 < 0) == rs.front_ccw;
+        let mut var = [t[0].varyings, t[1].varyings, t[2].varyings];
+        if area2 < 0 {
+            x.swap(1, 2);
+            y.swap(1, 2);
+            z.swap(1, 2);
+            inv_w.swap(1, 2);
+            var.swap(1, 2);
+            area2 = -area2;
+        }
+        let (mut a, mut b, mut c, mut bias) = ([0i64; 3], [0i64; 3], [0i64; 3], [0i64; 3]);
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let (dx, dy) = (x[k] - x[j], y[k] - y[j]);
+            a[i] = -dy;
+            b[i] = dx;
+            c[i] = dy * x[j] - dx * y[j];
+            // Inside is E > 0. A left edge has dy < 0; a top edge is
+            // horizontal with dx > 0. Their centres are in.
+            bias[i] = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
+        }
+        let half = unit / 2;
+        let to_px_lo = |v: i64| (v - half).div_euclid(unit) + i64::from((v - half).rem_euclid(unit) != 0);
+        let to_px_hi = |v: i64| (v - half).div_euclid(unit);
+        let (xmin, xmax) = (*x.iter().min()?, *x.iter().max()?);
+        let (ymin, ymax) = (*y.iter().min()?, *y.iter().max()?);
+        let inv = unit as f64 / area2 as f64;
+        let dzdx = (0..3).map(|i| a[i] as f64 * inv * z[i]).sum::<f64>();
+        let dzdy = (0..3).map(|i| b[i] as f64 * inv * z[i]).sum::<f64>();
+        let (factor, units) = rs.polygon_offset;
+        let depth_offset = factor as f64 * dzdx.abs().max(dzdy.abs()) + units as f64 * depth_res;
+        Some(Setup {
+            a,
+            b,
+            c,
+            bias,
+            area2,
+            unit,
+            half,
+            inv_w,
+            z,
+            var,
+            depth_offset,
+            front_facing,
+            interp: rs.interpolation,
+            px0: to_px_lo(xmin),
+            px1: to_px_hi(xmax),
+            py0: to_px_lo(ymin),
+            py1: to_px_hi(ymax),
+            depth_slope: [dzdx as f32, dzdy as f32],
+        })
+    }
+
+    #[inline]
+    fn edges_at(&self, px: i64, py: i64) -> [i64; 3] {
+        let (cx, cy) = (px * self.unit + self.half, py * self.unit + self.half);
+        core::array::from_fn(|i| self.a[i] * cx + self.b[i] * cy + self.c[i])
+    }
+
+    /// Calls `f(y, x0, x1)` for each row's run of covered pixels inside
+    /// `bounds`, top to bottom (a convex triangle covers one run per row).
+    pub(crate) fn for_each_span<E>(
+        &self,
+        bounds: Rect,
+        mut f: impl FnMut(u32, u32, u32) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let bx0 = self.px0.max(bounds.x as i64);
+        let bx1 = self.px1.min(bounds.right() - 1);
+        let by0 = self.py0.max(bounds.y as i64);
+        let by1 = self.py1.min(bounds.bottom() - 1);
+        if bx0 > bx1 || by0 > by1 {
+            return Ok(());
+        }
+        let step: [i64; 3] = core::array::from_fn(|i| self.a[i] * self.unit);
+        for py in by0..=by1 {
+            let mut e = self.edges_at(bx0, py);
+            let mut run: Option<(i64, i64)> = None;
+            for px in bx0..=bx1 {
+                let inside = (0..3).all(|i| e[i] + self.bias[i] >= 0);
+                if inside {
+                    run = Some(match run {
+                        Some((s, _)) => (s, px),
+                        None => (px, px),
+                    });
+                } else if run.is_some() {
+                    break;
+                }
+                for i in 0..3 {
+                    e[i] += step[i];
+                }
+            }
+            if let Some((s, t)) = run {
+                f(py as u32, s as u32, t as u32 + 1)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Barycentric weights at a pixel centre.
+    #[inline]
+    fn lambda(&self, px: i64, py: i64) -> [f64; 3] {
+        let e = self.edges_at(px, py);
+        let inv = 1.0 / self.area2 as f64;
+        [e[0] as f64 * inv, e[1] as f64 * inv, e[2] as f64 * inv]
+    }
+
+    fn perspective_at(&self, px: i64, py: i64) -> [f32; N] {
+        let l = self.lambda(px, py);
+        let v: f64 = (0..3).map(|i| l[i] * self.inv_w[i]).sum();
+        core::array::from_fn(|k| {
+            ((0..3)
+                .map(|i| l[i] * self.inv_w[i] * self.var[i][k] as f64)
+                .sum::<f64>()
+                / v) as f32
+        })
+    }
+
+    /// The fragment at pixel `(x, y)` of the run `[x0, x1)`.
+    pub(crate) fn fragment(&self, x: u32, y: u32, interp: Interpolation, x0: u32, x1: u32) -> FragmentIn<'_, N> {
+        let (px, py) = (x as i64, y as i64);
+        let l = self.lambda(px, py);
+        let depth = ((0..3).map(|i| l[i] * self.z[i]).sum::<f64>() + self.depth_offset) as f32;
+        let varyings = match interp {
+            Interpolation::Perspective => self.perspective_at(px, py),
+            Interpolation::Affine => {
+                core::array::from_fn(|k| (0..3).map(|i| l[i] * self.var[i][k] as f64).sum::<f64>() as f32)
+            }
+            Interpolation::PerspectiveEvery(n) => {
+                let n = n.max(1) as i64;
+                let k = (px - x0 as i64) / n;
+                let xa = x0 as i64 + k * n;
+                let xb = (xa + n).min(x1 as i64 - 1);
+                if xb <= xa {
+                    self.perspective_at(xa, py)
+                } else {
+                    let (va, vb) = (self.perspective_at(xa, py), self.perspective_at(xb, py));
+                    let t = (px - xa) as f32 / (xb - xa) as f32;
+                    core::array::from_fn(|i| va[i] + (vb[i] - va[i]) * t)
+                }
+            }
+        };
+        FragmentIn {
+            x,
+            y,
+            varyings,
+            depth,
+            front_facing: self.front_facing,
+            setup: self,
+        }
+    }
+
+    fn derivatives(&self, x: u32, y: u32) -> ([f32; N], [f32; N]) {
+        let l = self.lambda(x as i64, y as i64);
+        let inv = self.unit as f64 / self.area2 as f64;
+        let dl: [[f64; 3]; 2] = [
+            core::array::from_fn(|i| self.a[i] as f64 * inv),
+            core::array::from_fn(|i| self.b[i] as f64 * inv),
+        ];
+        let d = |axis: usize| -> [f32; N] {
+            match self.interp {
+                Interpolation::Affine => {
+                    core::array::from_fn(|k| (0..3).map(|i| dl[axis][i] * self.var[i][k] as f64).sum::<f64>() as f32)
+                }
+                _ => {
+                    let v: f64 = (0..3).map(|i| l[i] * self.inv_w[i]).sum();
+                    let dv: f64 = (0..3).map(|i| dl[axis][i] * self.inv_w[i]).sum();
+                    core::array::from_fn(|k| {
+                        let u: f64 = (0..3).map(|i| l[i] * self.inv_w[i] * self.var[i][k] as f64).sum();
+                        let du: f64 = (0..3)
+                            .map(|i| dl[axis][i] * self.inv_w[i] * self.var[i][k] as f64)
+                            .sum();
+                        ((du * v - u * dv) / (v * v)) as f32
+                    })
+                }
+            }
+        };
+        (d(0), d(1))
+    }
+}
+
+/// `floor` without std, for the magnitudes snapping sees (< 2^62).
+trait FloorExt {
+    fn floor_(self) -> f64;
+}
+impl FloorExt for f64 {
+    fn floor_(self) -> f64 {
+        let t = self as i64 as f64;
+        if t > self {
+            t - 1.0
+        } else {
+            t
+        }
+    }
+}

@@ -1,0 +1,551 @@
+//! The rasterizer against independent references: the top-left rule on
+//! rectangles whose edges pass through pixel centres, watertight meshes,
+//! an analytic ray cast for perspective-correct interpolation, and bad
+//! geometry that must not panic or wrap around.
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+use common::Rng;
+use rasterops::fragment::FragmentState;
+use rasterops::raster::*;
+use rasterops::{Format, Surface};
+
+/// Window pixel coordinates to clip space for a `w × h` target (w = 1).
+fn clip(w: u32, h: u32, x: f64, y: f64) -> Vec4 {
+    [
+        (x / w as f64 * 2.0 - 1.0) as f32,
+        (1.0 - y / h as f64 * 2.0) as f32,
+        0.0,
+        1.0,
+    ]
+}
+
+/// Counts how often each pixel is shaded.
+fn coverage_counts(w: u32, h: u32, tris: &[[(f64, f64); 3]], rs: &RasterState) -> Vec<u32> {
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut count = vec![0u32; (w * h) as usize];
+    let verts: Vec<Vertex<0>> = tris
+        .iter()
+        .flat_map(|t| t.iter().map(|&(x, y)| Vertex::new(clip(w, h, x, y), [])))
+        .collect();
+    draw_triangles(&mut fb, None, &verts, rs, &FragmentState::default(), |f| {
+        count[(f.y * w + f.x) as usize] += 1;
+        Some([255; 4])
+    })
+    .unwrap();
+    count
+}
+
+#[test]
+fn top_left_rule_on_edges_through_pixel_centres() {
+    // A rectangle from (1.5, 1.5) to (5.5, 4.5): its left and top edges
+    // pass through the centres of column 1 and row 1 (included, D3D's rule),
+    // its right and bottom edges through column 5 and row 4 (excluded).
+    let (w, h) = (8, 8);
+    let r = [(1.5, 1.5), (5.5, 1.5), (5.5, 4.5), (1.5, 4.5)];
+    for tris in [
+        [[r[0], r[1], r[2]], [r[0], r[2], r[3]]],
+        [[r[0], r[1], r[3]], [r[1], r[2], r[3]]],
+    ] {
+        for order in [false, true] {
+            let t: Vec<[(f64, f64); 3]> = tris
+                .iter()
+                .map(|t| if order { [t[0], t[2], t[1]] } else { *t })
+                .collect();
+            let c = coverage_counts(w, h, &t, &RasterState::new(w, h));
+            for y in 0..h {
+                for x in 0..w {
+                    let want = (1..=4).contains(&x) && (1..=3).contains(&y);
+                    assert_eq!(
+                        c[(y * w + x) as usize],
+                        want as u32,
+                        "pixel ({x},{y}), winding flipped {order}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn check_watertight(w: u32, h: u32, tris: &[[(f64, f64); 3]], rs: &RasterState, what: &str) {
+    let c = coverage_counts(w, h, tris, rs);
+    for (i, &n) in c.iter().enumerate() {
+        assert_eq!(
+            n,
+            1,
+            "{what}: pixel ({}, {}) covered {n} times",
+            i as u32 % w,
+            i as u32 / w
+        );
+    }
+}
+
+#[test]
+fn grids_fans_and_random_triangulations_are_watertight() {
+    let (w, h) = (64u32, 48u32);
+    let mut rng = Rng::new(99);
+    for sub in [8u32, 4, 0] {
+        let mut rs = RasterState::new(w, h);
+        rs.subpixel_bits = sub;
+        for trial in 0..6 {
+            // A jittered grid spanning past the target: every pixel once.
+            let (nx, ny) = (7usize, 5usize);
+            let mut p = vec![vec![(0.0, 0.0); nx + 1]; ny + 1];
+            for j in 0..=ny {
+                for i in 0..=nx {
+                    let jit = |rng: &mut Rng, k: usize, n: usize| {
+                        if k == 0 || k == n {
+                            0.0
+                        } else {
+                            (rng.next() % 1000) as f64 / 1000.0 * 6.0 - 3.0
+                        }
+                    };
+                    p[j][i] = (
+                        -4.0 + i as f64 * (w as f64 + 8.0) / nx as f64 + jit(&mut rng, i, nx),
+                        -4.0 + j as f64 * (h as f64 + 8.0) / ny as f64 + jit(&mut rng, j, ny),
+                    );
+                }
+            }
+            let mut tris = Vec::new();
+            for j in 0..ny {
+                for i in 0..nx {
+                    let (a, b, c, d) = (p[j][i], p[j][i + 1], p[j + 1][i + 1], p[j + 1][i]);
+                    if (i + j + trial) % 2 == 0 {
+                        tris.push([a, b, c]);
+                        tris.push([a, c, d]);
+                    } else {
+                        tris.push([a, b, d]);
+                        tris.push([b, c, d]);
+                    }
+                }
+            }
+            check_watertight(w, h, &tris, &rs, &format!("grid, {sub} sub-pixel bits"));
+            // A fan round an interior point, its rim past the target.
+            let (cx, cy) = (
+                10.0 + (rng.next() % 40) as f64 + 0.37,
+                8.0 + (rng.next() % 30) as f64 + 0.61,
+            );
+            let rim = [
+                (-5.0, -5.0),
+                (w as f64 / 2.0, -7.0),
+                (w as f64 + 5.0, -5.0),
+                (w as f64 + 6.0, h as f64 / 2.0),
+                (w as f64 + 5.0, h as f64 + 5.0),
+                (-2.0, h as f64 + 6.0),
+                (-6.0, h as f64 / 3.0),
+            ];
+            let fan: Vec<_> = (0..rim.len())
+                .map(|k| [(cx, cy), rim[k], rim[(k + 1) % rim.len()]])
+                .collect();
+            check_watertight(w, h, &fan, &rs, &format!("fan, {sub} sub-pixel bits"));
+        }
+    }
+}
+
+#[test]
+fn shared_edges_at_every_offset_and_scale_cover_once() {
+    // Two triangles of a quad split along a diagonal, the quad at random
+    // sub-pixel offsets and scales: the diagonal's pixels are drawn once.
+    let (w, h) = (40u32, 40u32);
+    let mut rng = Rng::new(5);
+    for _ in 0..300 {
+        let f = |rng: &mut Rng| (rng.next() % 100_000) as f64 / 100_000.0;
+        let (x0, y0) = (f(&mut rng) * 10.0, f(&mut rng) * 10.0);
+        let (x1, y1) = (x0 + 5.0 + f(&mut rng) * 25.0, y0 + 5.0 + f(&mut rng) * 25.0);
+        let (a, b, c, d) = (
+            (x0, y0),
+            (x1, y0 + f(&mut rng) * 3.0),
+            (x1 - f(&mut rng) * 3.0, y1),
+            (x0, y1),
+        );
+        let c2 = coverage_counts(w, h, &[[a, b, c], [a, c, d]], &RasterState::new(w, h));
+        assert!(
+            c2.iter().all(|&n| n <= 1),
+            "a pixel of the shared diagonal was drawn twice"
+        );
+        // Against the union drawn as the same quad split the other way.
+        let c3 = coverage_counts(w, h, &[[a, b, d], [b, c, d]], &RasterState::new(w, h));
+        let (n2, n3) = (c2.iter().sum::<u32>(), c3.iter().sum::<u32>());
+        // The outline is the same; only pixels on the two diagonals can
+        // differ, and each covered pixel is covered once.
+        assert!(n2.abs_diff(n3) <= 2 * (w + h), "{n2} vs {n3}");
+    }
+}
+
+#[test]
+fn t_junction_mesh_cracks_where_the_rasterizer_is_not_to_blame() {
+    // A big triangle beside two small ones whose shared vertex lies on the
+    // big one's edge but off the snapping grid: a T-junction. With the
+    // vertex exactly on the edge the mesh is still crack-free in exact
+    // arithmetic, but snapping moves it off the edge: pixels are missed or
+    // doubled. The same shape without the T-junction is watertight.
+    let (w, h) = (64u32, 64u32);
+    let mut rs = RasterState::new(w, h);
+    rs.subpixel_bits = 0;
+    let mut flaws = 0;
+    let mut rng = Rng::new(8);
+    for _ in 0..50 {
+        let t = 0.2 + (rng.next() % 600) as f64 / 1000.0;
+        // A square past the target, split along the diagonal A–C.
+        let (pa, pb, pc, pd) = (
+            (-2.0, -2.0),
+            (66.0, -2.0),
+            (66.0, 45.0 + (rng.next() % 20) as f64),
+            (-2.0, 66.0),
+        );
+        let pe = (66.0, 66.0);
+        // M on the diagonal, generally off the snapping grid.
+        let m = (pa.0 + t * (pc.0 - pa.0), pa.1 + t * (pc.1 - pa.1));
+        let whole = [[pa, pb, pc], [pa, pc, pd], [pc, pe, pd]];
+        let ok = coverage_counts(w, h, &whole, &rs);
+        assert!(ok.iter().all(|&n| n == 1), "a shared-edge mesh must be watertight");
+        // The same with A–C–D split at M: a T-junction on the diagonal.
+        let tj = [[pa, pb, pc], [pa, m, pd], [m, pc, pd], [pc, pe, pd]];
+        flaws += coverage_counts(w, h, &tj, &rs).iter().filter(|&&n| n != 1).count();
+    }
+    assert!(
+        flaws > 0,
+        "the T-junction mesh should show cracks or overlaps at 0 sub-pixel bits"
+    );
+}
+
+#[test]
+fn perspective_correct_against_an_analytic_ray_cast() {
+    // A floor y = −1 seen by a camera at the origin looking down −z, rolled
+    // by 0.3 rad so that depth varies along rows too; the varyings are the
+    // floor's x and z in texels (1024 per unit). At every pixel the
+    // ray-cast texel coordinate is compared with the interpolated one.
+    let (w, h) = (256u32, 256u32);
+    let roll = 0.3f64;
+    let proj = Mat4::perspective(1.0, 1.0, 0.5, 100.0);
+    let view = Mat4::rotate(roll as f32, [0.0, 0.0, 1.0]);
+    let mvp = proj.mul(&view);
+    let texels = 1024.0f64;
+    let quad = [
+        (-4.0f32, -1.0f32, -0.6f32),
+        (4.0, -1.0, -0.6),
+        (4.0, -1.0, -40.0),
+        (-4.0, -1.0, -40.0),
+    ];
+    let vert = |p: (f32, f32, f32)| {
+        Vertex::new(
+            mvp.apply([p.0, p.1, p.2, 1.0]),
+            [p.0 * texels as f32, p.2 * texels as f32],
+        )
+    };
+    let verts: Vec<Vertex<2>> = [0, 1, 2, 0, 2, 3].iter().map(|&i| vert(quad[i])).collect();
+    let m = proj.0;
+    // The ray through window point (px, py), un-rolled, meets y = −1.
+    let ref_uv = |px: f64, py: f64| -> Option<(f64, f64)> {
+        let nx = px / w as f64 * 2.0 - 1.0;
+        let ny = 1.0 - py / h as f64 * 2.0;
+        let d = (nx / m[0][0] as f64, ny / m[1][1] as f64, -1.0);
+        let (c, sn) = (roll.cos(), roll.sin());
+        let d = (c * d.0 + sn * d.1, -sn * d.0 + c * d.1, d.2);
+        if d.1 >= 0.0 {
+            return None;
+        }
+        let t = -1.0 / d.1;
+        Some((d.0 * t * texels, d.2 * t * texels))
+    };
+    let mut worst = [0f64; 3];
+    let mut mean_abs = [0f64; 3];
+    for (k, interp) in [
+        Interpolation::Perspective,
+        Interpolation::PerspectiveEvery(16),
+        Interpolation::Affine,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = interp;
+        let mut n = 0;
+        draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+            let (cx, cy) = (f.x as f64 + 0.5, f.y as f64 + 0.5);
+            let (Some(a), Some(b), Some(c)) = (ref_uv(cx, cy), ref_uv(cx + 0.01, cy), ref_uv(cx, cy + 0.01)) else {
+                return Some([0; 4]);
+            };
+            // Vertices snap to 1/256 pixel: allow the texel change that a
+            // 1/256-pixel move causes here (the reference's own gradient).
+            let grad = ((b.0 - a.0).abs() + (c.0 - a.0).abs() + (b.1 - a.1).abs() + (c.1 - a.1).abs()) / 0.01;
+            let err = (f.varyings[0] as f64 - a.0)
+                .abs()
+                .max((f.varyings[1] as f64 - a.1).abs());
+            worst[k] = worst[k].max(err / (1e-3 + grad / 256.0));
+            mean_abs[k] += err;
+            n += 1;
+            Some([0; 4])
+        })
+        .unwrap();
+        assert!(n > 10_000);
+        mean_abs[k] /= n as f64;
+    }
+    // Errors in units of the allowance (1e-3 texel + the snapping move).
+    eprintln!(
+        "worst error / allowance: perspective {:.3}, every 16 px {:.1}, affine {:.1}",
+        worst[0], worst[1], worst[2]
+    );
+    eprintln!(
+        "mean texel error: perspective {:.4}, every 16 px {:.3}, affine {:.1}",
+        mean_abs[0], mean_abs[1], mean_abs[2]
+    );
+    assert!(worst[0] <= 1.0, "perspective error {} allowances", worst[0]);
+    assert!(worst[2] > 1000.0, "affine must fail on a floor to the horizon");
+    assert!(
+        mean_abs[1] > 2.0 * mean_abs[0] && mean_abs[2] > 10.0 * mean_abs[1],
+        "the approximations must be worse, in order: {mean_abs:?}"
+    );
+}
+
+#[test]
+fn perspective_interpolation_is_exact_to_a_thousandth_texel_at_1024() {
+    // Vertices exactly on the pixel grid with power-of-two w, so snapping
+    // and the divide are exact: the interpolated texel coordinate must
+    // match the ray cast of the same triangle within 1e-3 texel.
+    let (w, h) = (1024u32, 1024u32);
+    // Window positions and w; clip = (ndc·w, w).
+    let win = [
+        (0.0f64, 1024.0f64, 1.0f64),
+        (1024.0, 1024.0, 1.0),
+        (1024.0, 0.0, 16.0),
+        (0.0, 0.0, 16.0),
+    ];
+    let uv = [(0.0f32, 0.0f32), (1024.0, 0.0), (1024.0, 1024.0), (0.0, 1024.0)];
+    let vert = |i: usize| {
+        let (x, y, ww) = win[i];
+        let (nx, ny) = (x / w as f64 * 2.0 - 1.0, 1.0 - y / h as f64 * 2.0);
+        Vertex::new([(nx * ww) as f32, (ny * ww) as f32, 0.0, ww as f32], [uv[i].0, uv[i].1])
+    };
+    let tris = [[0usize, 1, 2], [0, 2, 3]];
+    for tri in tris {
+        let verts: Vec<Vertex<2>> = tri.iter().map(|&i| vert(i)).collect();
+        // Eye-space points of the corners: P = (ndc_x·w, ndc_y·w, w).
+        let p: Vec<[f64; 3]> = tri
+            .iter()
+            .map(|&i| {
+                let (x, y, ww) = win[i];
+                [(x / w as f64 * 2.0 - 1.0) * ww, (1.0 - y / h as f64 * 2.0) * ww, ww]
+            })
+            .collect();
+        let mut worst = 0f64;
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles(
+            &mut fb,
+            None,
+            &verts,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            |f| {
+                // Ray (ndc_x, ndc_y, 1)·s against the triangle's plane, then 3D
+                // barycentrics of the hit point.
+                let d = [
+                    (f.x as f64 + 0.5) / w as f64 * 2.0 - 1.0,
+                    1.0 - (f.y as f64 + 0.5) / h as f64 * 2.0,
+                    1.0,
+                ];
+                let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                let cross = |a: [f64; 3], b: [f64; 3]| {
+                    [
+                        a[1] * b[2] - a[2] * b[1],
+                        a[2] * b[0] - a[0] * b[2],
+                        a[0] * b[1] - a[1] * b[0],
+                    ]
+                };
+                let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+                let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+                let s = dot(n, p[0]) / dot(n, d);
+                let q = [d[0] * s, d[1] * s, d[2] * s];
+                let area = dot(n, n);
+                let l1 = dot(n, cross(sub(q, p[0]), sub(p[2], p[0]))) / area;
+                let l2 = dot(n, cross(sub(p[1], p[0]), sub(q, p[0]))) / area;
+                let l0 = 1.0 - l1 - l2;
+                let (u0, u1, u2) = (uv[tri[0]], uv[tri[1]], uv[tri[2]]);
+                let u = l0 * u0.0 as f64 + l1 * u1.0 as f64 + l2 * u2.0 as f64;
+                let v = l0 * u0.1 as f64 + l1 * u1.1 as f64 + l2 * u2.1 as f64;
+                worst = worst.max((f.varyings[0] as f64 - u).abs().max((f.varyings[1] as f64 - v).abs()));
+                Some([0; 4])
+            },
+        )
+        .unwrap();
+        assert!(worst < 1e-3, "worst texel error {worst}");
+    }
+}
+
+#[test]
+fn culling_by_winding() {
+    let (w, h) = (16u32, 16u32);
+    // Counter-clockwise as seen (y up in NDC).
+    let ccw = [
+        Vertex::new([-1.0, -1.0, 0.0, 1.0], []),
+        Vertex::new([1.0, -1.0, 0.0, 1.0], []),
+        Vertex::new([0.0, 1.0, 0.0, 1.0], []),
+    ];
+    let cw = [ccw[0], ccw[2], ccw[1]];
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut rs = RasterState::new(w, h);
+    rs.cull = Cull::Back;
+    let mut facing = Vec::new();
+    let a = draw_triangles(&mut fb, None, &ccw, &rs, &FragmentState::default(), |f| {
+        facing.push(f.front_facing);
+        Some([1; 4])
+    })
+    .unwrap();
+    let b = draw_triangles(&mut fb, None, &cw, &rs, &FragmentState::default(), |_| Some([1; 4])).unwrap();
+    assert!(a.fragments > 0 && a.discarded == 0 && facing.iter().all(|&f| f));
+    assert_eq!((b.fragments, b.discarded), (0, 1));
+    rs.front_ccw = false;
+    let c = draw_triangles(&mut fb, None, &cw, &rs, &FragmentState::default(), |_| Some([1; 4])).unwrap();
+    assert_eq!(c.fragments, a.fragments);
+}
+
+#[test]
+fn near_plane_crossing_never_wraps_around() {
+    // A long strip on the floor from behind the eye to far in front: only
+    // pixels whose ray really hits the strip in front of the near plane may
+    // be drawn (up to one pixel of edge rounding).
+    let (w, h) = (128u32, 128u32);
+    let proj = Mat4::perspective(1.2, 1.0, 0.1, 50.0);
+    let pts = [
+        (-1.0f32, -1.0f32, 5.0f32),
+        (1.0, -1.0, 5.0),
+        (1.0, -1.0, -30.0),
+        (-1.0, -1.0, -30.0),
+    ];
+    let verts: Vec<Vertex<0>> = [0, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| Vertex::new(proj.apply([pts[i].0, pts[i].1, pts[i].2, 1.0]), []))
+        .collect();
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut drawn = vec![false; (w * h) as usize];
+    let s = draw_triangles(
+        &mut fb,
+        None,
+        &verts,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| {
+            drawn[(f.y * w + f.x) as usize] = true;
+            Some([1; 4])
+        },
+    )
+    .unwrap();
+    assert!(s.fragments > 0);
+    let m = proj.0;
+    let hits = |px: f64, py: f64| {
+        let nx = px / w as f64 * 2.0 - 1.0;
+        let ny = 1.0 - py / h as f64 * 2.0;
+        let d = (nx / m[0][0] as f64, ny / m[1][1] as f64, -1.0);
+        if d.1 >= 0.0 {
+            return false;
+        }
+        let t = -1.0 / d.1;
+        let (x, z) = (d.0 * t, -t);
+        x.abs() <= 1.0 && (-30.0..=-0.1).contains(&z)
+    };
+    for y in 0..h {
+        for x in 0..w {
+            if drawn[(y * w + x) as usize] {
+                let near =
+                    (-1..=1).any(|dy| (-1..=1).any(|dx| hits(x as f64 + 0.5 + dx as f64, y as f64 + 0.5 + dy as f64)));
+                assert!(near, "pixel ({x},{y}) drawn but the strip is not there: wrap-around");
+            }
+        }
+    }
+    // Nothing in the sky (above the horizon), where a wrapped triangle lands.
+    for y in 0..h / 2 - 2 {
+        for x in 0..w {
+            assert!(!drawn[(y * w + x) as usize], "sky pixel ({x},{y}) drawn");
+        }
+    }
+}
+
+#[test]
+fn bad_geometry_is_culled_without_panic() {
+    let (w, h) = (32u32, 32u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let rs = RasterState::new(w, h);
+    let v = |p: Vec4| Vertex::new(p, [1.0]);
+    let cases: Vec<[Vertex<1>; 3]> = vec![
+        [
+            v([f32::NAN, 0.0, 0.0, 1.0]),
+            v([1.0, 0.0, 0.0, 1.0]),
+            v([0.0, 1.0, 0.0, 1.0]),
+        ],
+        [
+            v([f32::INFINITY, 0.0, 0.0, 1.0]),
+            v([1.0, 0.0, 0.0, 1.0]),
+            v([0.0, 1.0, 0.0, 1.0]),
+        ],
+        [
+            v([0.0, 0.0, 0.0, 0.0]),
+            v([1.0, 0.0, 0.0, 0.0]),
+            v([0.0, 1.0, 0.0, 0.0]),
+        ],
+        [
+            v([0.0, 0.0, 0.0, 1.0]),
+            v([0.5, 0.5, 0.0, 1.0]),
+            v([1.0, 1.0, 0.0, 1.0]),
+        ], // zero area
+        [
+            v([0.0, 0.0, 0.0, 1.0]),
+            v([0.0, 0.0, 0.0, 1.0]),
+            v([0.0, 0.0, 0.0, 1.0]),
+        ],
+        [
+            v([-1e30, -1e30, 0.0, 1.0]),
+            v([1e30, -1e30, 0.0, 1.0]),
+            v([0.0, 1e30, 0.0, 1.0]),
+        ], // huge
+        [
+            v([0.0, 0.0, 0.0, -1.0]),
+            v([1.0, 0.0, 0.0, -1.0]),
+            v([0.0, 1.0, 0.0, -1.0]),
+        ], // behind the eye
+        [
+            v([-1e5, -1e5, 0.0, 1.0]),
+            v([1e5, -1e5, 0.0, 1.0]),
+            v([0.0, 1e5, 0.0, 1.0]),
+        ], // big: clips exactly
+        [
+            v([-1.0, -1.0, 0.0, 1e-30]),
+            v([1.0, -1.0, 0.0, 1.0]),
+            v([0.0, 1.0, 0.0, 1.0]),
+        ],
+    ];
+    let mut nan_vary = cases[3];
+    nan_vary[0].varyings[0] = f32::NAN;
+    for (i, t) in cases.iter().chain([nan_vary].iter()).enumerate() {
+        let s = draw_triangles(&mut fb, None, t, &rs, &FragmentState::default(), |f| {
+            assert!(f.x < w && f.y < h);
+            Some([1; 4])
+        })
+        .unwrap();
+        match i {
+            0 | 1 | 2 | 3 | 4 | 6 | 9 => assert_eq!(s.fragments, 0, "case {i}"),
+            7 => assert_eq!(s.fragments, (w * h) as u64, "a big triangle clips to the whole target"),
+            // 1e30: far past any guard band; clipped in f32, so only
+            // "no panic, no pixel outside, none twice" is promised.
+            5 => assert!(s.fragments <= (w * h) as u64),
+            _ => {}
+        }
+    }
+    // Indices past the end.
+    let verts = [
+        v([-1.0, -1.0, 0.0, 1.0]),
+        v([1.0, -1.0, 0.0, 1.0]),
+        v([0.0, 1.0, 0.0, 1.0]),
+    ];
+    let s = draw_indexed(
+        &mut fb,
+        None,
+        &verts,
+        &[0, 1, 7, 0, 1, 2],
+        &rs,
+        &FragmentState::default(),
+        |_| Some([1; 4]),
+    )
+    .unwrap();
+    assert_eq!((s.triangles, s.discarded), (2, 1));
+}
