@@ -44,6 +44,7 @@ pub mod raster;
 mod rect;
 mod rop;
 mod surface;
+pub mod texture;
 
 #[cfg(any(feature = "tiny-skia", feature = "png"))]
 pub mod interop;

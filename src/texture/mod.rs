@@ -1,0 +1,502 @@
+//! Textures and samplers (OpenGL 4.6 §8.14): mip chains by box filtering,
+//! the four wrap modes, NEAREST / LINEAR and the four mipmap filters,
+//! anisotropic filtering, LOD from screen-space derivatives with bias and
+//! clamps, and the cheaper LOD approximations real CPU rasterizers use.
+//!
+//! Texels are RGBA8 (the stored channels of the source surface); filtering
+//! is done in f32 and the result returned as RGBA f32 in [0, 1].
+
+use alloc::vec::Vec;
+
+use crate::{Error, Storage, Surface};
+
+/// One mip level: `width × height` RGBA8 texels, row-major.
+#[derive(Clone, Debug)]
+pub struct Level {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Texels, `[R, G, B, A]`.
+    pub texels: Vec<[u8; 4]>,
+}
+
+impl Level {
+    #[inline]
+    fn at(&self, x: u32, y: u32) -> [u8; 4] {
+        self.texels[(y * self.width + x) as usize]
+    }
+}
+
+/// A 2D texture with its mip chain (level 0 first).
+#[derive(Clone, Debug)]
+pub struct Texture {
+    levels: Vec<Level>,
+}
+
+impl Texture {
+    /// A texture of one level from a surface (any direct-colour format; its
+    /// stored channels become the texels).
+    pub fn from_surface<C: Storage>(s: &Surface<C>) -> Result<Self, Error> {
+        if s.format().is_indexed() {
+            return Err(Error::UnsupportedConversion);
+        }
+        let f = s.format();
+        let mut texels = Vec::new();
+        texels
+            .try_reserve_exact(s.width() as usize * s.height() as usize)
+            .map_err(|_| Error::OutOfMemory)?;
+        for y in 0..s.height() {
+            for x in 0..s.width() {
+                texels.push(f.channels(s.pixel(x, y).unwrap_or(0)));
+            }
+        }
+        Ok(Texture {
+            levels: alloc::vec![Level {
+                width: s.width(),
+                height: s.height(),
+                texels
+            }],
+        })
+    }
+
+    /// A texture from texels (`width · height` of them).
+    pub fn from_texels(width: u32, height: u32, texels: Vec<[u8; 4]>) -> Result<Self, Error> {
+        if width == 0 || height == 0 {
+            return Err(Error::ZeroSize);
+        }
+        let n = width as usize * height as usize;
+        if texels.len() < n {
+            return Err(Error::BufferTooShort {
+                len: texels.len(),
+                needed: n,
+            });
+        }
+        Ok(Texture {
+            levels: alloc::vec![Level { width, height, texels }],
+        })
+    }
+
+    /// Builds the full mip chain down to 1×1 (`glGenerateMipmap`): each
+    /// level halves the size (rounding down, at least 1) and each texel is
+    /// the area-weighted box average of the texels it covers, which is the
+    /// plain 2×2 average for even sizes. With `gamma_correct`, R, G, B are
+    /// averaged in linear light (sRGB-decoded) and re-encoded. Storage adds
+    /// about 1/3 to level 0.
+    pub fn generate_mipmaps(&mut self, gamma_correct: bool) {
+        self.levels.truncate(1);
+        loop {
+            let prev = self.levels.last().unwrap_or(&self.levels[0]);
+            if prev.width == 1 && prev.height == 1 {
+                break;
+            }
+            let (w, h) = ((prev.width / 2).max(1), (prev.height / 2).max(1));
+            let next = box_downsample(prev, w, h, gamma_correct);
+            self.levels.push(next);
+        }
+    }
+
+    /// A texture from a whole chain of levels (level 0 first, each half the
+    /// previous, rounding down, at least 1).
+    pub fn from_levels(levels: Vec<Level>) -> Result<Self, Error> {
+        let first = levels.first().ok_or(Error::ZeroSize)?;
+        let (mut w, mut h) = (first.width, first.height);
+        for (k, l) in levels.iter().enumerate() {
+            if k > 0 {
+                w = (w / 2).max(1);
+                h = (h / 2).max(1);
+            }
+            if l.width != w || l.height != h || w == 0 || h == 0 {
+                return Err(Error::FormatMismatch);
+            }
+            if l.texels.len() < (w * h) as usize {
+                return Err(Error::BufferTooShort {
+                    len: l.texels.len(),
+                    needed: (w * h) as usize,
+                });
+            }
+        }
+        Ok(Texture { levels })
+    }
+
+    /// The levels.
+    pub fn levels(&self) -> &[Level] {
+        &self.levels
+    }
+
+    /// Width and height of level 0.
+    pub fn size(&self) -> (u32, u32) {
+        (self.levels[0].width, self.levels[0].height)
+    }
+}
+
+/// Area-weighted box filter from `src` to `w × h`.
+fn box_downsample(src: &Level, w: u32, h: u32, gamma: bool) -> Level {
+    let (sx, sy) = (src.width as f64 / w as f64, src.height as f64 / h as f64);
+    let decode = |c: u8, k: usize| {
+        if gamma && k < 3 {
+            crate::fragment::srgb_to_linear(c) as f64
+        } else {
+            c as f64 / 255.0
+        }
+    };
+    let mut texels = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        let (y0, y1) = (y as f64 * sy, (y + 1) as f64 * sy);
+        for x in 0..w {
+            let (x0, x1) = (x as f64 * sx, (x + 1) as f64 * sx);
+            let mut acc = [0f64; 4];
+            let mut total = 0f64;
+            let mut ty = y0 as u32;
+            while (ty as f64) < y1 && ty < src.height {
+                let wy = (y1.min(ty as f64 + 1.0) - y0.max(ty as f64)).max(0.0);
+                let mut tx = x0 as u32;
+                while (tx as f64) < x1 && tx < src.width {
+                    let wx = (x1.min(tx as f64 + 1.0) - x0.max(tx as f64)).max(0.0);
+                    let t = src.at(tx, ty);
+                    for k in 0..4 {
+                        acc[k] += wx * wy * decode(t[k], k);
+                    }
+                    total += wx * wy;
+                    tx += 1;
+                }
+                ty += 1;
+            }
+            texels.push(core::array::from_fn(|k| {
+                let v = acc[k] / total;
+                if gamma && k < 3 {
+                    crate::fragment::linear_to_srgb(v as f32)
+                } else {
+                    (v * 255.0 + 0.5) as u8
+                }
+            }));
+        }
+    }
+    Level {
+        width: w,
+        height: h,
+        texels,
+    }
+}
+
+/// A wrap mode (`GL_TEXTURE_WRAP_S/T`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrap {
+    /// `i mod size`.
+    Repeat,
+    /// Mirrored every other repeat.
+    MirroredRepeat,
+    /// Clamp to the edge texel.
+    ClampToEdge,
+    /// Texels outside read as the border colour.
+    ClampToBorder,
+}
+
+/// A minification filter (magnification uses only `Nearest` / `Linear`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    /// The nearest texel of level 0 (or the base level).
+    Nearest,
+    /// Bilinear on level 0.
+    Linear,
+    /// Nearest texel of the nearest level.
+    NearestMipmapNearest,
+    /// Bilinear on the nearest level.
+    LinearMipmapNearest,
+    /// Nearest texel of the two nearest levels, blended.
+    NearestMipmapLinear,
+    /// Bilinear on the two nearest levels, blended (trilinear).
+    LinearMipmapLinear,
+}
+
+/// How the LOD is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LodMode {
+    /// GL's ρ = max(|∂(u,v)/∂x|, |∂(u,v)/∂y|) with Euclidean lengths.
+    Exact,
+    /// max of the absolute derivative components (no square root), the
+    /// cheaper bound the spec allows.
+    MaxAbs,
+    /// Trilinear blends only within `band` of a level boundary and uses
+    /// the nearest level elsewhere ("brilinear"); band in (0, 0.5].
+    Brilinear,
+}
+
+/// Sampler state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampler {
+    /// Minification filter.
+    pub min_filter: Filter,
+    /// Magnification filter (`Nearest` or `Linear`; others act as those).
+    pub mag_filter: Filter,
+    /// Wrap in s (u).
+    pub wrap_s: Wrap,
+    /// Wrap in t (v).
+    pub wrap_t: Wrap,
+    /// Border colour for `ClampToBorder`, RGBA in [0, 1].
+    pub border: [f32; 4],
+    /// Added to λ.
+    pub lod_bias: f32,
+    /// λ is clamped to `[min_lod, max_lod]`.
+    pub min_lod: f32,
+    /// See `min_lod`.
+    pub max_lod: f32,
+    /// 1 = isotropic; up to 16 probes along the footprint's major axis.
+    pub max_anisotropy: f32,
+    /// LOD computation.
+    pub lod_mode: LodMode,
+}
+
+impl Default for Sampler {
+    fn default() -> Self {
+        Sampler {
+            min_filter: Filter::LinearMipmapLinear,
+            mag_filter: Filter::Linear,
+            wrap_s: Wrap::Repeat,
+            wrap_t: Wrap::Repeat,
+            border: [0.0; 4],
+            lod_bias: 0.0,
+            min_lod: -1000.0,
+            max_lod: 1000.0,
+            max_anisotropy: 1.0,
+            lod_mode: LodMode::Exact,
+        }
+    }
+}
+
+impl Sampler {
+    /// A sampler with one filter for both minification and magnification
+    /// (magnification takes its non-mipmap part).
+    pub fn with_filter(f: Filter) -> Self {
+        let mag = match f {
+            Filter::Nearest | Filter::NearestMipmapNearest | Filter::NearestMipmapLinear => Filter::Nearest,
+            _ => Filter::Linear,
+        };
+        Sampler {
+            min_filter: f,
+            mag_filter: mag,
+            ..Default::default()
+        }
+    }
+}
+
+/// Texel index `i` of a level of `size` texels under a wrap mode; `None`
+/// for a border texel.
+#[inline]
+pub fn wrap_index(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
+    let n = size as i64;
+    Some(match wrap {
+        Wrap::Repeat => i.rem_euclid(n) as u32,
+        Wrap::ClampToEdge => i.clamp(0, n - 1) as u32,
+        Wrap::ClampToBorder => {
+            if i < 0 || i >= n {
+                return None;
+            }
+            i as u32
+        }
+        Wrap::MirroredRepeat => {
+            let m = i.rem_euclid(2 * n);
+            (if m < n { m } else { 2 * n - 1 - m }) as u32
+        }
+    })
+}
+
+fn floorf(x: f32) -> f32 {
+    let t = x as i64 as f32;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+fn log2f(x: f32) -> f32 {
+    if x <= 0.0 {
+        return f32::NEG_INFINITY;
+    }
+    // Exponent plus a polynomial-free refinement via f64 series.
+    let bits = (x as f64).to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let (mut term, mut sum, mut k) = (t, 0.0, 1.0);
+    while k < 30.0 {
+        sum += term / k;
+        term *= t2;
+        k += 2.0;
+    }
+    (e as f64 + 2.0 * sum / core::f64::consts::LN_2) as f32
+}
+
+impl Texture {
+    fn fetch(&self, level: usize, i: i64, j: i64, s: &Sampler) -> [f32; 4] {
+        let l = &self.levels[level];
+        match (wrap_index(i, l.width, s.wrap_s), wrap_index(j, l.height, s.wrap_t)) {
+            (Some(x), Some(y)) => l.at(x, y).map(|c| c as f32 / 255.0),
+            _ => s.border,
+        }
+    }
+
+    fn nearest(&self, level: usize, u: f32, v: f32, s: &Sampler) -> [f32; 4] {
+        let l = &self.levels[level];
+        self.fetch(
+            level,
+            floorf(u * l.width as f32) as i64,
+            floorf(v * l.height as f32) as i64,
+            s,
+        )
+    }
+
+    fn bilinear(&self, level: usize, u: f32, v: f32, s: &Sampler) -> [f32; 4] {
+        let l = &self.levels[level];
+        let (x, y) = (u * l.width as f32 - 0.5, v * l.height as f32 - 0.5);
+        let (x0, y0) = (floorf(x), floorf(y));
+        let (a, b) = (x - x0, y - y0);
+        let (i, j) = (x0 as i64, y0 as i64);
+        let t = [
+            self.fetch(level, i, j, s),
+            self.fetch(level, i + 1, j, s),
+            self.fetch(level, i, j + 1, s),
+            self.fetch(level, i + 1, j + 1, s),
+        ];
+        core::array::from_fn(|k| {
+            (1.0 - a) * (1.0 - b) * t[0][k] + a * (1.0 - b) * t[1][k] + (1.0 - a) * b * t[2][k] + a * b * t[3][k]
+        })
+    }
+
+    /// The scale factor ρ and the LOD λ (before the mag/min decision) for
+    /// derivatives of the normalized coordinates, under the sampler's LOD
+    /// mode, bias and clamps.
+    pub fn lod(&self, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32, s: &Sampler) -> f32 {
+        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
+        let (ux, vx, uy, vy) = (dudx * w, dvdx * h, dudy * w, dvdy * h);
+        let rho = match s.lod_mode {
+            LodMode::MaxAbs => ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()),
+            _ => crate::raster::math::sqrt(ux * ux + vx * vx).max(crate::raster::math::sqrt(uy * uy + vy * vy)),
+        };
+        (log2f(rho) + s.lod_bias).clamp(s.min_lod, s.max_lod)
+    }
+
+    /// Samples at normalized `(u, v)` with the derivatives of `(u, v)` with
+    /// respect to window x and y (for the LOD). Returns RGBA in [0, 1].
+    pub fn sample(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [f32; 4] {
+        let [dudx, dvdx, dudy, dvdy] = d;
+        if !(u.is_finite() && v.is_finite()) {
+            return s.border;
+        }
+        if s.max_anisotropy > 1.0 {
+            return self.sample_aniso(u, v, d, s);
+        }
+        let lambda = self.lod(dudx, dvdx, dudy, dvdy, s);
+        self.sample_lod(u, v, lambda, s)
+    }
+
+    /// Samples with an explicit λ (`textureLod`).
+    pub fn sample_lod(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [f32; 4] {
+        // GL: c = 0.5 when magnifying with LINEAR and minifying with a
+        // NEAREST_MIPMAP filter, else 0.
+        let c = if s.mag_filter == Filter::Linear
+            && matches!(s.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
+        {
+            0.5
+        } else {
+            0.0
+        };
+        let lambda = if lambda.is_nan() { 0.0 } else { lambda };
+        let top = (self.levels.len() - 1) as f32;
+        if lambda <= c {
+            return match s.mag_filter {
+                Filter::Nearest | Filter::NearestMipmapNearest | Filter::NearestMipmapLinear => {
+                    self.nearest(0, u, v, s)
+                }
+                _ => self.bilinear(0, u, v, s),
+            };
+        }
+        let one = |lvl: usize, linear: bool| {
+            if linear {
+                self.bilinear(lvl, u, v, s)
+            } else {
+                self.nearest(lvl, u, v, s)
+            }
+        };
+        match s.min_filter {
+            Filter::Nearest => self.nearest(0, u, v, s),
+            Filter::Linear => self.bilinear(0, u, v, s),
+            Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
+                // GL: d = λ ≤ ½ ? 0 : ⌈λ + ½⌉ − 1, clamped to the chain.
+                let d = if lambda <= 0.5 {
+                    0.0
+                } else {
+                    (floorf(lambda + 0.5) + if (lambda + 0.5).fract_() == 0.0 { -1.0 } else { 0.0 }).max(0.0)
+                };
+                one(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
+            }
+            Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
+                let linear = s.min_filter == Filter::LinearMipmapLinear;
+                let l = lambda.min(top);
+                let d1 = floorf(l);
+                let mut f = l - d1;
+                if s.lod_mode == LodMode::Brilinear {
+                    // Blend only within ±1/8 of the midpoint between levels.
+                    f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
+                }
+                let a = one(d1 as usize, linear);
+                if f == 0.0 || d1 >= top {
+                    return a;
+                }
+                let b = one(d1 as usize + 1, linear);
+                core::array::from_fn(|k| a[k] * (1.0 - f) + b[k] * f)
+            }
+        }
+    }
+
+    /// Anisotropic filtering in the manner of EXT_texture_filter_anisotropic:
+    /// N = min(⌈ρ_max / ρ_min⌉, max_anisotropy) probes along the major
+    /// axis, each a mip-filtered sample at λ = log2(ρ_max / N).
+    fn sample_aniso(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [f32; 4] {
+        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
+        let [dudx, dvdx, dudy, dvdy] = d;
+        let lx = crate::raster::math::sqrt((dudx * w).powi_(2) + (dvdx * h).powi_(2));
+        let ly = crate::raster::math::sqrt((dudy * w).powi_(2) + (dvdy * h).powi_(2));
+        let (major, minor, axis) = if lx >= ly {
+            (lx, ly, (dudx, dvdx))
+        } else {
+            (ly, lx, (dudy, dvdy))
+        };
+        let n = if minor > 0.0 {
+            (major / minor).min(s.max_anisotropy).max(1.0)
+        } else {
+            s.max_anisotropy
+        };
+        let n = (n + 0.999) as u32;
+        let lambda = (log2f(major / n as f32) + s.lod_bias).clamp(s.min_lod, s.max_lod);
+        let mut acc = [0f32; 4];
+        for k in 0..n {
+            let t = (k as f32 + 0.5) / n as f32 - 0.5;
+            let c = self.sample_lod(u + axis.0 * t, v + axis.1 * t, lambda, s);
+            for i in 0..4 {
+                acc[i] += c[i] / n as f32;
+            }
+        }
+        acc
+    }
+}
+
+trait FloatExt {
+    fn fract_(self) -> f32;
+    fn powi_(self, n: i32) -> f32;
+}
+impl FloatExt for f32 {
+    fn fract_(self) -> f32 {
+        self - floorf(self)
+    }
+    fn powi_(self, n: i32) -> f32 {
+        (0..n).fold(1.0, |a, _| a * self)
+    }
+}
+
+/// RGBA in [0, 1] to RGBA8, rounded.
+pub fn to_rgba8(c: [f32; 4]) -> [u8; 4] {
+    c.map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8)
+}

@@ -1,0 +1,320 @@
+//! Textures and samplers against independent references: a naive box
+//! filter for the mip chain, the GL wrap formulas, the LOD formula on
+//! known derivatives, and a dEQP-style interval reference in f64 for
+//! filtered samples.
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+use common::Rng;
+use rasterops::texture::*;
+
+fn random_texture(rng: &mut Rng, w: u32, h: u32) -> Texture {
+    let t: Vec<[u8; 4]> = (0..w * h).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    Texture::from_texels(w, h, t).unwrap()
+}
+
+#[test]
+fn mip_chain_is_the_naive_box_filter_and_adds_a_third() {
+    let mut rng = Rng::new(1);
+    let mut t = random_texture(&mut rng, 64, 32);
+    t.generate_mipmaps(false);
+    let l = t.levels();
+    let sizes: Vec<(u32, u32)> = l.iter().map(|l| (l.width, l.height)).collect();
+    assert_eq!(sizes, vec![(64, 32), (32, 16), (16, 8), (8, 4), (4, 2), (2, 1), (1, 1)]);
+    for k in 1..l.len() {
+        let (p, c) = (&l[k - 1], &l[k]);
+        for y in 0..c.height {
+            for x in 0..c.width {
+                for ch in 0..4 {
+                    // 2x2 average, or 2x1 where the previous level is 1 high.
+                    let get = |xx: u32, yy: u32| {
+                        p.texels[(yy.min(p.height - 1) * p.width + xx.min(p.width - 1)) as usize][ch] as f64
+                    };
+                    let (x2, y2) = (2 * x, 2 * y);
+                    let vals: Vec<f64> = if p.height == 1 {
+                        vec![get(x2, 0), get(x2 + 1, 0)]
+                    } else {
+                        vec![get(x2, y2), get(x2 + 1, y2), get(x2, y2 + 1), get(x2 + 1, y2 + 1)]
+                    };
+                    let want = (vals.iter().sum::<f64>() / vals.len() as f64).round() as u8;
+                    let got = c.texels[(y * c.width + x) as usize][ch];
+                    assert!(got.abs_diff(want) <= 1, "level {k} ({x},{y}) ch {ch}: {got} vs {want}");
+                }
+            }
+        }
+    }
+    let total: usize = l.iter().map(|l| l.texels.len()).sum();
+    let extra = total as f64 / l[0].texels.len() as f64 - 1.0;
+    assert!((extra - 1.0 / 3.0).abs() < 0.02, "mip storage adds {extra}");
+    // Non-power-of-two sizes halve rounding down, to 1x1.
+    let mut npot = random_texture(&mut rng, 13, 7);
+    npot.generate_mipmaps(true);
+    let s: Vec<(u32, u32)> = npot.levels().iter().map(|l| (l.width, l.height)).collect();
+    assert_eq!(s, vec![(13, 7), (6, 3), (3, 1), (1, 1)]);
+}
+
+#[test]
+fn wrap_modes_at_the_boundaries() {
+    // GL 4.6 §8.14.2, written out: mirror(a) = a ≥ 0 ? a : −(1 + a).
+    let mirror = |a: i64| if a >= 0 { a } else { -(1 + a) };
+    for size in [1u32, 2, 5, 8] {
+        let n = size as i64;
+        for i in -3 * n - 2..3 * n + 2 {
+            assert_eq!(wrap_index(i, size, Wrap::Repeat), Some(((i % n + n) % n) as u32));
+            assert_eq!(wrap_index(i, size, Wrap::ClampToEdge), Some(i.max(0).min(n - 1) as u32));
+            let want_b = if (0..n).contains(&i) { Some(i as u32) } else { None };
+            assert_eq!(wrap_index(i, size, Wrap::ClampToBorder), want_b);
+            let m = (n - 1) - mirror(((i % (2 * n)) + 2 * n) % (2 * n) - n);
+            assert_eq!(
+                wrap_index(i, size, Wrap::MirroredRepeat),
+                Some(m as u32),
+                "size {size} i {i}"
+            );
+        }
+    }
+    // Through the sampler: u just outside [0, 1] at the border colour.
+    let t = Texture::from_texels(2, 1, vec![[255, 0, 0, 255], [0, 255, 0, 255]]).unwrap();
+    let mut s = Sampler::with_filter(Filter::Nearest);
+    s.wrap_s = Wrap::ClampToBorder;
+    s.border = [0.0, 0.0, 1.0, 1.0];
+    assert_eq!(t.sample(-0.01, 0.5, [0.0; 4], &s), [0.0, 0.0, 1.0, 1.0]);
+    assert_eq!(t.sample(0.99, 0.5, [0.0; 4], &s), [0.0, 1.0, 0.0, 1.0]);
+    s.wrap_s = Wrap::Repeat;
+    assert_eq!(t.sample(1.01, 0.5, [0.0; 4], &s), [1.0, 0.0, 0.0, 1.0]);
+}
+
+#[test]
+fn lod_and_filter_selection_on_known_derivatives() {
+    let t = {
+        let mut t = Texture::from_texels(256, 256, vec![[0; 4]; 256 * 256]).unwrap();
+        t.generate_mipmaps(false);
+        t
+    };
+    let s = Sampler::default();
+    // 4 texels per pixel in x: λ = 2; 0.5 texels: λ = −1 (magnification).
+    assert!((t.lod(4.0 / 256.0, 0.0, 0.0, 1.0 / 256.0, &s) - 2.0).abs() < 1e-5);
+    assert!((t.lod(0.5 / 256.0, 0.0, 0.0, 0.5 / 256.0, &s) + 1.0).abs() < 1e-5);
+    // Euclidean: (3, 4) texels → ρ = 5.
+    assert!((t.lod(3.0 / 256.0, 4.0 / 256.0, 0.0, 0.0, &s) - 5f32.log2()).abs() < 1e-5);
+    // Max-of-abs: ρ = 4.
+    let ma = Sampler {
+        lod_mode: LodMode::MaxAbs,
+        ..s
+    };
+    assert!((t.lod(3.0 / 256.0, 4.0 / 256.0, 0.0, 0.0, &ma) - 2.0).abs() < 1e-5);
+    // Bias and clamps.
+    let b = Sampler {
+        lod_bias: 1.0,
+        max_lod: 2.5,
+        ..s
+    };
+    assert!((t.lod(4.0 / 256.0, 0.0, 0.0, 0.0, &b) - 2.5).abs() < 1e-5);
+    // Level selection: a chain whose level k is the flat colour k·10 tells
+    // which level a filter read.
+    let levels: Vec<Level> = (0..7u32)
+        .map(|k| {
+            let (w, h) = ((64 >> k).max(1), (64 >> k).max(1));
+            Level {
+                width: w,
+                height: h,
+                texels: vec![[k as u8 * 10, 0, 0, 255]; (w * h) as usize],
+            }
+        })
+        .collect();
+    let flat = Texture::from_levels(levels).unwrap();
+    let read = |lambda: f32, f: Filter| {
+        let s = Sampler {
+            min_filter: f,
+            mag_filter: Filter::Nearest,
+            ..Default::default()
+        };
+        flat.sample_lod(0.3, 0.7, lambda, &s)[0] * 255.0
+    };
+    // GL: d = 0 for λ ≤ ½, else ⌈λ + ½⌉ − 1, clamped to the last level.
+    for (lambda, level) in [
+        (0.4f32, 0u8),
+        (0.6, 1),
+        (1.49, 1),
+        (1.5, 1),
+        (1.51, 2),
+        (2.2, 2),
+        (9.0, 6),
+    ] {
+        assert_eq!(
+            (read(lambda, Filter::NearestMipmapNearest) / 10.0).round() as u8,
+            level,
+            "λ {lambda}"
+        );
+    }
+    // Trilinear blends the two levels around λ: 2.25 → 0.75·20 + 0.25·30.
+    assert!((read(2.25, Filter::LinearMipmapLinear) - 22.5).abs() < 0.01);
+    // Past the last level, the last level.
+    assert!((read(7.5, Filter::LinearMipmapLinear) - 60.0).abs() < 0.01);
+    // λ ≤ 0 is magnification: level 0 whatever the min filter.
+    assert_eq!(read(-1.0, Filter::LinearMipmapLinear), 0.0);
+}
+
+/// f64 reference sampler (GL formulas), for the interval check.
+fn ref_fetch(l: &Level, i: i64, j: i64, s: &Sampler) -> [f64; 4] {
+    match (wrap_index(i, l.width, s.wrap_s), wrap_index(j, l.height, s.wrap_t)) {
+        (Some(x), Some(y)) => l.texels[(y * l.width + x) as usize].map(|c| c as f64 / 255.0),
+        _ => s.border.map(|c| c as f64),
+    }
+}
+
+fn ref_level(l: &Level, u: f64, v: f64, linear: bool, s: &Sampler) -> [f64; 4] {
+    if !linear {
+        return ref_fetch(
+            l,
+            (u * l.width as f64).floor() as i64,
+            (v * l.height as f64).floor() as i64,
+            s,
+        );
+    }
+    let (x, y) = (u * l.width as f64 - 0.5, v * l.height as f64 - 0.5);
+    let (i, j) = (x.floor(), y.floor());
+    let (a, b) = (x - i, y - j);
+    let (i, j) = (i as i64, j as i64);
+    let t = [
+        ref_fetch(l, i, j, s),
+        ref_fetch(l, i + 1, j, s),
+        ref_fetch(l, i, j + 1, s),
+        ref_fetch(l, i + 1, j + 1, s),
+    ];
+    std::array::from_fn(|k| {
+        (1.0 - a) * (1.0 - b) * t[0][k] + a * (1.0 - b) * t[1][k] + (1.0 - a) * b * t[2][k] + a * b * t[3][k]
+    })
+}
+
+fn ref_sample(t: &Texture, u: f64, v: f64, lambda: f64, s: &Sampler) -> [f64; 4] {
+    let l = t.levels();
+    let top = (l.len() - 1) as f64;
+    if lambda <= 0.0 {
+        return ref_level(&l[0], u, v, s.mag_filter == Filter::Linear, s);
+    }
+    match s.min_filter {
+        Filter::Nearest => ref_level(&l[0], u, v, false, s),
+        Filter::Linear => ref_level(&l[0], u, v, true, s),
+        Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
+            let d = if lambda <= 0.5 {
+                0.0
+            } else {
+                (lambda + 0.5).ceil() - 1.0
+            }
+            .min(top);
+            ref_level(&l[d as usize], u, v, s.min_filter == Filter::LinearMipmapNearest, s)
+        }
+        _ => {
+            let lin = s.min_filter == Filter::LinearMipmapLinear;
+            let lam = lambda.min(top);
+            let d1 = lam.floor();
+            let f = lam - d1;
+            let a = ref_level(&l[d1 as usize], u, v, lin, s);
+            if d1 >= top {
+                return a;
+            }
+            let b = ref_level(&l[d1 as usize + 1], u, v, lin, s);
+            std::array::from_fn(|k| a[k] * (1.0 - f) + b[k] * f)
+        }
+    }
+}
+
+#[test]
+fn filtered_samples_lie_inside_the_allowed_interval() {
+    // dEQP's way: the spec allows any ρ between the largest derivative
+    // component and their sum, and finite coordinate precision; the
+    // reference collects every result over that range and the sample
+    // must fall inside (plus one 8-bit step).
+    let mut rng = Rng::new(77);
+    let mut t = random_texture(&mut rng, 32, 16);
+    t.generate_mipmaps(false);
+    let filters = [
+        Filter::Nearest,
+        Filter::Linear,
+        Filter::NearestMipmapNearest,
+        Filter::LinearMipmapNearest,
+        Filter::NearestMipmapLinear,
+        Filter::LinearMipmapLinear,
+    ];
+    let wraps = [
+        Wrap::Repeat,
+        Wrap::MirroredRepeat,
+        Wrap::ClampToEdge,
+        Wrap::ClampToBorder,
+    ];
+    let mut checked = 0;
+    for _ in 0..3000 {
+        let f = filters[(rng.next() % 6) as usize];
+        let mut s = Sampler::with_filter(f);
+        s.wrap_s = wraps[(rng.next() % 4) as usize];
+        s.wrap_t = wraps[(rng.next() % 4) as usize];
+        s.border = [0.2, 0.4, 0.6, 0.8];
+        let r = |rng: &mut Rng| (rng.next() % 100_000) as f64 / 100_000.0;
+        let (u, v) = (r(&mut rng) * 3.0 - 1.0, r(&mut rng) * 3.0 - 1.0);
+        let scale = 2f64.powf(r(&mut rng) * 8.0 - 3.0) / 32.0;
+        let d = [
+            scale * (r(&mut rng) - 0.5),
+            scale * (r(&mut rng) - 0.5),
+            scale * (r(&mut rng) - 0.5),
+            scale * (r(&mut rng) - 0.5),
+        ];
+        let got = t.sample(u as f32, v as f32, d.map(|x| x as f32), &s);
+        let (w, h) = (32.0, 16.0);
+        let (ux, vx, uy, vy) = (d[0] * w, d[1] * h, d[2] * w, d[3] * h);
+        let lo = ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs());
+        let hi = ux.abs() + vx.abs() + uy.abs() + vy.abs();
+        let (lmin, lmax) = (lo.log2(), hi.log2());
+        let mut min = [f64::MAX; 4];
+        let mut max = [f64::MIN; 4];
+        // Coordinates within 2^-8 texel of the given ones.
+        let eps = 1.0 / 256.0;
+        for k in 0..=32 {
+            let lambda = lmin + (lmax - lmin) * k as f64 / 32.0;
+            for (du, dv) in [(0.0, 0.0), (-eps, 0.0), (eps, 0.0), (0.0, -eps), (0.0, eps)] {
+                let c = ref_sample(&t, u + du / w, v + dv / h, lambda, &s);
+                for i in 0..4 {
+                    min[i] = min[i].min(c[i]);
+                    max[i] = max[i].max(c[i]);
+                }
+            }
+        }
+        for i in 0..4 {
+            let g = got[i] as f64;
+            assert!(
+                g >= min[i] - 1.0 / 255.0 && g <= max[i] + 1.0 / 255.0,
+                "{f:?} {s:?} u {u} v {v} d {d:?}: {g} not in [{}, {}]",
+                min[i],
+                max[i]
+            );
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 3000);
+}
+
+#[test]
+fn anisotropic_filtering_keeps_contrast_where_isotropic_blurs() {
+    // Vertical stripes one texel wide, sampled with a footprint 8 texels
+    // tall and 1 wide: isotropic trilinear picks λ = 3 and washes the
+    // stripes to grey; 16x anisotropic keeps them.
+    let (w, h) = (64u32, 64u32);
+    let tex: Vec<[u8; 4]> = (0..w * h)
+        .map(|i| if (i % w) % 2 == 0 { [255; 4] } else { [0, 0, 0, 255] })
+        .collect();
+    let mut t = Texture::from_texels(w, h, tex).unwrap();
+    t.generate_mipmaps(false);
+    let d = [1.0 / w as f32, 0.0, 0.0, 8.0 / h as f32];
+    let iso = Sampler::default();
+    let aniso = Sampler {
+        max_anisotropy: 16.0,
+        ..Default::default()
+    };
+    let contrast = |s: &Sampler| {
+        let a = t.sample(10.5 / w as f32, 0.5, d, s)[0];
+        let b = t.sample(11.5 / w as f32, 0.5, d, s)[0];
+        (a - b).abs()
+    };
+    let (ci, ca) = (contrast(&iso), contrast(&aniso));
+    assert!(ci < 0.1, "isotropic keeps {ci}");
+    assert!(ca > 0.4, "anisotropic keeps only {ca}");
+}
