@@ -117,6 +117,10 @@ macro_rules! peer_rop {
     }};
 }
 
+#[path = "common/mod.rs"]
+#[allow(dead_code)]
+mod common;
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let t = if quick {
@@ -274,6 +278,7 @@ fn main() {
     }
 
     fragment_cases(&t);
+    raster_cases(&t);
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
     let font = filled(8 * 256, 16, Format::Index1Msb, 9);
@@ -452,4 +457,106 @@ fn fragment_cases(t: &Timer) {
         },
     );
     line("msaa4_resolve_rgba8", w, h, ours, "box_downsample", peer, px);
+}
+
+/// The 3D layer's cases (issue 4), 1024x1024, the floor scene.
+fn raster_cases(t: &Timer) {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::{draw_triangles, Interpolation, RasterState, Vertex};
+    use rasterops::texture::{to_rgba8, Filter, Sampler};
+    let (w, h) = (1024u32, 1024u32);
+    let tex = common::checker(512, 32);
+    let verts = common::floor_vertices(w, h);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let fs = FragmentState::default();
+    let mut covered = 0u64;
+    let run = |fb: &mut Surface<Vec<u8>>, interp: Interpolation, s: &Sampler, count: &mut u64| {
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = interp;
+        let st = draw_triangles(fb, None, black_box(&verts), &rs, &fs, |f| {
+            let (dx, dy) = f.derivatives();
+            Some(to_rgba8(tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s)))
+        })
+        .unwrap();
+        *count = st.fragments;
+    };
+    let tri = Sampler::default();
+    run(&mut fb, Interpolation::Perspective, &tri, &mut covered);
+    let px = covered as f64;
+    // The peer: tiny-skia filling the same screen polygon with a bilinear
+    // pattern (affine: tiny-skia has no perspective).
+    let mut pm = tiny_skia::Pixmap::new(w, h).unwrap();
+    let tex_pm = {
+        let l = &tex.levels()[0];
+        let mut p = tiny_skia::Pixmap::new(l.width, l.height).unwrap();
+        for (d, s) in p.pixels_mut().iter_mut().zip(&l.texels) {
+            *d = tiny_skia::PremultipliedColorU8::from_rgba(s[0], s[1], s[2], 255).unwrap();
+        }
+        p
+    };
+    // The floor's screen outline: clip the floor quad at the near plane by
+    // drawing it once and taking the covered rows' extent.
+    let mut pb = tiny_skia::PathBuilder::new();
+    pb.move_to(0.0, h as f32 / 2.0);
+    pb.line_to(w as f32, h as f32 / 2.0);
+    pb.line_to(w as f32, h as f32);
+    pb.line_to(0.0, h as f32);
+    pb.close();
+    let path = pb.finish().unwrap();
+    let mut paint = tiny_skia::Paint::default();
+    paint.shader = tiny_skia::Pattern::new(
+        tex_pm.as_ref(),
+        tiny_skia::SpreadMode::Repeat,
+        tiny_skia::FilterQuality::Bilinear,
+        1.0,
+        tiny_skia::Transform::from_scale(0.5, 0.25),
+    );
+    let (ours, peer) = t.pair(
+        || run(&mut fb, Interpolation::Perspective, &tri, &mut covered),
+        || pm.fill_path(black_box(&path), &paint, tiny_skia::FillRule::Winding, tiny_skia::Transform::identity(), None),
+    );
+    // tiny-skia fills the whole lower half (w·h/2 pixels); normalise both
+    // per covered pixel of their own.
+    let peer_px = (w * h / 2) as f64;
+    println!(
+        "{{\"case\":\"tri_floor_trilinear\",\"w\":{w},\"h\":{h},\"covered_px\":{covered},\"ours_ns_per_px\":{:.3},\"peer\":\"tiny-skia:fill_path_pattern_bilinear\",\"peer_ns_per_px\":{:.3},\"ratio\":{:.3}}}",
+        ours / px,
+        peer / peer_px,
+        (peer / peer_px) / (ours / px)
+    );
+    let nearest = Sampler::with_filter(Filter::Nearest);
+    let mut fb_b = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut covered_b = 0u64;
+    let (cheap, exact) = t.pair(
+        || run(&mut fb, Interpolation::Affine, &nearest, &mut covered),
+        || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
+    );
+    line("tri_floor_nearest_affine", w, h, cheap * (w * h) as f64 / px, "self:tri_floor_trilinear", exact * (w * h) as f64 / px, (w * h) as f64);
+
+    // 10 000 small flat triangles of about 20 pixels.
+    let mut small: Vec<Vertex<0>> = Vec::new();
+    for i in 0..10_000u32 {
+        let (x, y) = ((i % 100) as f32 * 10.0 + 2.0, (i / 100) as f32 * 10.0 + 2.0);
+        let to = |px: f32, py: f32| [px / w as f32 * 2.0 - 1.0, 1.0 - py / h as f32 * 2.0, 0.0, 1.0];
+        small.push(Vertex::new(to(x, y), []));
+        small.push(Vertex::new(to(x + 6.5, y), []));
+        small.push(Vertex::new(to(x, y + 6.5), []));
+    }
+    let rs = RasterState::new(w, h);
+    let mut frags = 0;
+    let mut fb2 = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let (ours, fill) = t.pair(
+        || {
+            frags = draw_triangles(&mut fb2, None, black_box(&small), &rs, &fs, |_| Some([200, 100, 50, 255])).unwrap().fragments;
+        },
+        || fb.fill(black_box(Rect::new(0, 0, w, h)), 0x10),
+    );
+    println!(
+        "{{\"case\":\"tri_small_triangles\",\"count\":10000,\"px_per_tri\":{:.1},\"triangles_per_s\":{:.0},\"ours_ns_per_px\":{:.3},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.4}}}",
+        frags as f64 / 10_000.0,
+        10_000.0 / (ours * 1e-9),
+        ours / frags as f64,
+        fill / (w * h) as f64,
+        (fill / (w * h) as f64) / (ours / frags as f64)
+    );
 }

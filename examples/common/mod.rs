@@ -157,3 +157,60 @@ pub fn star(cx: f32, cy: f32, r: f32, spokes: usize, turn: f32) -> Vec<Tri> {
         })
         .collect()
 }
+
+/// A checkerboard texture, `n × n` texels, squares of `sq` texels.
+pub fn checker(n: u32, sq: u32) -> rasterops::texture::Texture {
+    let t: Vec<[u8; 4]> = (0..n * n)
+        .map(|i| {
+            let (x, y) = (i % n, i / n);
+            if (x / sq + y / sq) % 2 == 0 {
+                [235, 235, 235, 255]
+            } else {
+                [40, 60, 120, 255]
+            }
+        })
+        .collect();
+    let mut tex = rasterops::texture::Texture::from_texels(n, n, t).unwrap();
+    tex.generate_mipmaps(false);
+    tex
+}
+
+/// The floor scene of the lecture: a textured plane receding to the
+/// horizon, two triangles covering the lower half of a `w × h` target.
+/// The varyings are the texture coordinates (16 repeats across).
+pub fn floor_vertices(w: u32, h: u32) -> Vec<rasterops::raster::Vertex<2>> {
+    use rasterops::raster::{Mat4, Vertex};
+    let proj = Mat4::perspective(1.2, w as f32 / h as f32, 0.1, 200.0);
+    let view = Mat4::look_at([0.0, 1.0, 0.0], [0.0, 1.0, -10.0], [0.0, 1.0, 0.0]);
+    let mvp = proj.mul(&view);
+    let (s, far) = (60.0f32, -120.0f32);
+    let c = [(-s, 0.0, -0.12), (s, 0.0, -0.12), (s, 0.0, far), (-s, 0.0, far)];
+    let uv = [(0.0, 0.0), (16.0, 0.0), (16.0, 16.0), (0.0, 16.0)];
+    [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| Vertex::new(mvp.apply([c[i].0, c[i].1, c[i].2, 1.0]), [uv[i].0, uv[i].1]))
+        .collect()
+}
+
+/// Draws the floor with a sampler and an interpolation mode.
+pub fn draw_floor(
+    w: u32,
+    h: u32,
+    tex: &rasterops::texture::Texture,
+    sampler: &rasterops::texture::Sampler,
+    interp: rasterops::raster::Interpolation,
+) -> Surface<Vec<u8>> {
+    use rasterops::raster::{draw_triangles, RasterState};
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    fb.fill(fb.bounds(), u32::from_le_bytes([150, 190, 230, 255]));
+    let mut rs = RasterState::new(w, h);
+    rs.interpolation = interp;
+    let verts = floor_vertices(w, h);
+    draw_triangles(&mut fb, None, &verts, &rs, &rasterops::fragment::FragmentState::default(), |f| {
+        let (dx, dy) = f.derivatives();
+        let c = tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], sampler);
+        Some(rasterops::texture::to_rgba8(c))
+    })
+    .unwrap();
+    fb
+}
