@@ -20,7 +20,13 @@ fn sheet(panels: &[(String, Surface<Vec<u8>>)], cols: u32, path: &str) -> Result
     for (i, (name, p)) in panels.iter().enumerate() {
         let (x, y) = ((i as u32 % cols) * (w + 6), (i as u32 / cols) * (h + 6));
         blit::copy(p, p.bounds(), &mut s, x as i32, y as i32, &BlitOptions::new())?;
-        font.draw(&mut s, x as i32 + 4, y as i32 + 4, name, &MonoOptions::opaque(0xffff_ffff, 0xff00_0000));
+        font.draw(
+            &mut s,
+            x as i32 + 4,
+            y as i32 + 4,
+            name,
+            &MonoOptions::opaque(0xffff_ffff, 0xff00_0000),
+        );
     }
     s.save_png(path, None)?;
     Ok(())
@@ -40,17 +46,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ];
     let mut panels: Vec<(String, Surface<Vec<u8>>)> = filters
         .iter()
-        .map(|(n, f)| (n.to_string(), draw_floor(w, h, &tex, &Sampler::with_filter(*f), Interpolation::Perspective)))
+        .map(|(n, f)| {
+            (
+                n.to_string(),
+                draw_floor(w, h, &tex, &Sampler::with_filter(*f), Interpolation::Perspective),
+            )
+        })
         .collect();
-    let aniso = Sampler { max_anisotropy: 16.0, ..Sampler::default() };
-    panels.push(("ANISOTROPIC 16X".into(), draw_floor(w, h, &tex, &aniso, Interpolation::Perspective)));
+    let aniso = Sampler {
+        max_anisotropy: 16.0,
+        ..Sampler::default()
+    };
+    panels.push((
+        "ANISOTROPIC 16X".into(),
+        draw_floor(w, h, &tex, &aniso, Interpolation::Perspective),
+    ));
     sheet(&panels, 4, "out/floor_filters.png")?;
 
     let tri = Sampler::default();
     let interp = vec![
-        ("AFFINE".to_string(), draw_floor(w, h, &tex, &tri, Interpolation::Affine)),
-        ("PERSPECTIVE EVERY 16".to_string(), draw_floor(w, h, &tex, &tri, Interpolation::PerspectiveEvery(16))),
-        ("PERSPECTIVE".to_string(), draw_floor(w, h, &tex, &tri, Interpolation::Perspective)),
+        (
+            "AFFINE".to_string(),
+            draw_floor(w, h, &tex, &tri, Interpolation::Affine),
+        ),
+        (
+            "PERSPECTIVE EVERY 16".to_string(),
+            draw_floor(w, h, &tex, &tri, Interpolation::PerspectiveEvery(16)),
+        ),
+        (
+            "PERSPECTIVE".to_string(),
+            draw_floor(w, h, &tex, &tri, Interpolation::Perspective),
+        ),
     ];
     sheet(&interp, 3, "out/floor_interpolation.png")?;
     println!("wrote out/floor_filters.png out/floor_interpolation.png");

@@ -475,7 +475,12 @@ fn raster_cases(t: &Timer) {
         rs.interpolation = interp;
         let st = draw_triangles(fb, None, black_box(&verts), &rs, &fs, |f| {
             let (dx, dy) = f.derivatives();
-            Some(to_rgba8(tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s)))
+            Some(to_rgba8(tex.sample(
+                f.varyings[0],
+                f.varyings[1],
+                [dx[0], dx[1], dy[0], dy[1]],
+                s,
+            )))
         })
         .unwrap();
         *count = st.fragments;
@@ -513,7 +518,15 @@ fn raster_cases(t: &Timer) {
     );
     let (ours, peer) = t.pair(
         || run(&mut fb, Interpolation::Perspective, &tri, &mut covered),
-        || pm.fill_path(black_box(&path), &paint, tiny_skia::FillRule::Winding, tiny_skia::Transform::identity(), None),
+        || {
+            pm.fill_path(
+                black_box(&path),
+                &paint,
+                tiny_skia::FillRule::Winding,
+                tiny_skia::Transform::identity(),
+                None,
+            )
+        },
     );
     // tiny-skia fills the whole lower half (w·h/2 pixels); normalise both
     // per covered pixel of their own.
@@ -531,7 +544,15 @@ fn raster_cases(t: &Timer) {
         || run(&mut fb, Interpolation::Affine, &nearest, &mut covered),
         || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
     );
-    line("tri_floor_nearest_affine", w, h, cheap * (w * h) as f64 / px, "self:tri_floor_trilinear", exact * (w * h) as f64 / px, (w * h) as f64);
+    line(
+        "tri_floor_nearest_affine",
+        w,
+        h,
+        cheap * (w * h) as f64 / px,
+        "self:tri_floor_trilinear",
+        exact * (w * h) as f64 / px,
+        (w * h) as f64,
+    );
 
     // 10 000 small flat triangles of about 20 pixels.
     let mut small: Vec<Vertex<0>> = Vec::new();
@@ -547,7 +568,11 @@ fn raster_cases(t: &Timer) {
     let mut fb2 = Surface::new(w, h, Format::Rgba8888).unwrap();
     let (ours, fill) = t.pair(
         || {
-            frags = draw_triangles(&mut fb2, None, black_box(&small), &rs, &fs, |_| Some([200, 100, 50, 255])).unwrap().fragments;
+            frags = draw_triangles(&mut fb2, None, black_box(&small), &rs, &fs, |_| {
+                Some([200, 100, 50, 255])
+            })
+            .unwrap()
+            .fragments;
         },
         || fb.fill(black_box(Rect::new(0, 0, w, h)), 0x10),
     );

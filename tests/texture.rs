@@ -318,3 +318,119 @@ fn anisotropic_filtering_keeps_contrast_where_isotropic_blurs() {
     assert!(ci < 0.1, "isotropic keeps {ci}");
     assert!(ca > 0.4, "anisotropic keeps only {ca}");
 }
+
+#[test]
+fn cube_face_selection_follows_the_gl_table_with_ties() {
+    // GL 4.6 Table 8.19, typed in: face, sc, tc, ma for each major axis.
+    let table = |d: [f32; 3]| -> (CubeFace, f32, f32, f32) {
+        let [x, y, z] = d;
+        let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+        // Ties: z over y over x.
+        if az >= ay && az >= ax {
+            if z >= 0.0 {
+                (CubeFace::PosZ, x, -y, az)
+            } else {
+                (CubeFace::NegZ, -x, -y, az)
+            }
+        } else if ay >= ax {
+            if y >= 0.0 {
+                (CubeFace::PosY, x, z, ay)
+            } else {
+                (CubeFace::NegY, x, -z, ay)
+            }
+        } else if x >= 0.0 {
+            (CubeFace::PosX, -z, -y, ax)
+        } else {
+            (CubeFace::NegX, z, -y, ax)
+        }
+    };
+    let mut rng = Rng::new(6);
+    let mut dirs: Vec<[f32; 3]> = (0..5000)
+        .map(|_| {
+            [
+                (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+                (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+                (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+            ]
+        })
+        .collect();
+    // Exact ties and edges and corners.
+    for a in [-1.0f32, 1.0] {
+        for b in [-1.0f32, 1.0, 0.0, 0.5] {
+            dirs.push([a, a, b]);
+            dirs.push([a, b, a]);
+            dirs.push([b, a, a]);
+            dirs.push([a, a, a]);
+        }
+    }
+    for d in dirs {
+        if d == [0.0; 3] {
+            continue;
+        }
+        let (face, sc, tc, ma) = table(d);
+        let (f, s, t) = cube_face(d).unwrap();
+        assert_eq!(f, face, "{d:?}");
+        assert!((s - (0.5 * sc / ma + 0.5)).abs() < 1e-6 && (t - (0.5 * tc / ma + 0.5)).abs() < 1e-6);
+        assert!((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t));
+    }
+    // Ties, spelled out: |x| = |y| = |z| goes to z; |x| = |y| > |z| to y.
+    assert_eq!(cube_face([1.0, 1.0, 1.0]).unwrap().0, CubeFace::PosZ);
+    assert_eq!(cube_face([1.0, -1.0, 0.5]).unwrap().0, CubeFace::NegY);
+    assert_eq!(cube_face([-1.0, 0.2, 0.3]).unwrap().0, CubeFace::NegX);
+    assert!(cube_face([0.0; 3]).is_none() && cube_face([f32::NAN, 0.0, 1.0]).is_none());
+}
+
+#[test]
+fn cube_faces_meet_at_their_edges() {
+    // Two directions a hair either side of the +x/+z edge land on adjacent
+    // texels of the two faces' shared edge: s = 1 on +z meets s = 0 on +x
+    // (the seam that cube-map filtering must handle), same t.
+    for t in [-0.8f32, -0.3, 0.0, 0.4, 0.9] {
+        let (fa, sa, ta) = cube_face([1.0, t, 1.0 + 1e-4]).unwrap();
+        let (fb, sb, tb) = cube_face([1.0 + 1e-4, t, 1.0]).unwrap();
+        assert_eq!((fa, fb), (CubeFace::PosZ, CubeFace::PosX));
+        assert!((sa - 1.0).abs() < 1e-3 && sb.abs() < 1e-3, "{sa} {sb}");
+        assert!((ta - tb).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn sphere_map_gl_and_lecture_agree_and_reflect_is_a_mirror() {
+    let mut rng = Rng::new(13);
+    let unit = |rng: &mut Rng| loop {
+        let v = [
+            (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+            (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+            (rng.next() % 2001) as f32 / 1000.0 - 1.0,
+        ];
+        let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if l > 0.1 {
+            return [v[0] / l, v[1] / l, v[2] / l];
+        }
+    };
+    for _ in 0..5000 {
+        let (u, n) = (unit(&mut rng), unit(&mut rng));
+        // reflect keeps length and flips the normal component.
+        let r = reflect(u, n);
+        let dn = |a: [f32; 3]| a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
+        assert!((dn(r) + dn(u)).abs() < 1e-5);
+        assert!(((r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt() - 1.0).abs() < 1e-5);
+        // Skip the sphere map's singular direction (r pointing away, m = 0).
+        if (r[2] + 1.0).abs() < 1e-3 && r[0].abs() < 1e-3 {
+            continue;
+        }
+        let (s, t) = sphere_map_gl(u, n);
+        // The lecture's frame: e′ from the point to the eye, z into the scene.
+        let flip = |a: [f32; 3]| [a[0], a[1], -a[2]];
+        let e = flip([-u[0], -u[1], -u[2]]);
+        let (s2, t2) = sphere_map_lecture(e, flip(n));
+        assert!(
+            (s - s2).abs() < 1e-4 && (t - t2).abs() < 1e-4,
+            "u {u:?} n {n:?}: GL ({s}, {t}) lecture ({s2}, {t2})"
+        );
+        assert!((-1e-6..=1.0 + 1e-6).contains(&s) && (-1e-6..=1.0 + 1e-6).contains(&t));
+    }
+    // The centre of the map is the direction straight back at the viewer.
+    let (s, t) = sphere_map_gl([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
+    assert!((s - 0.5).abs() < 1e-6 && (t - 0.5).abs() < 1e-6);
+}

@@ -206,11 +206,18 @@ pub fn draw_floor(
     let mut rs = RasterState::new(w, h);
     rs.interpolation = interp;
     let verts = floor_vertices(w, h);
-    draw_triangles(&mut fb, None, &verts, &rs, &rasterops::fragment::FragmentState::default(), |f| {
-        let (dx, dy) = f.derivatives();
-        let c = tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], sampler);
-        Some(rasterops::texture::to_rgba8(c))
-    })
+    draw_triangles(
+        &mut fb,
+        None,
+        &verts,
+        &rs,
+        &rasterops::fragment::FragmentState::default(),
+        |f| {
+            let (dx, dy) = f.derivatives();
+            let c = tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], sampler);
+            Some(rasterops::texture::to_rgba8(c))
+        },
+    )
     .unwrap();
     fb
 }

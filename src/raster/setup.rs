@@ -45,13 +45,9 @@ pub(crate) struct Setup<const N: usize> {
     c: [i64; 3],
     /// −1 for edges that are not top or left: `E + bias ≥ 0` is inside.
     bias: [i64; 3],
-    area2: i64,
     /// 2^(S+1): units per pixel.
     unit: i64,
     half: i64,
-    inv_w: [f64; 3],
-    z: [f64; 3],
-    var: [[f32; N]; 3],
     depth_offset: f64,
     pub(crate) front_facing: bool,
     interp: Interpolation,
@@ -61,6 +57,13 @@ pub(crate) struct Setup<const N: usize> {
     py0: i64,
     py1: i64,
     pub(crate) depth_slope: [f32; 2],
+    /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
+    /// indices; centres included) of: 1/w, each varying/w, each varying,
+    /// and window depth. Interpolation is then one multiply-add per term.
+    inv_w_plane: [f64; 3],
+    u_plane: [[f64; 3]; N],
+    a_plane: [[f64; 3]; N],
+    z_plane: [f64; 3],
 }
 
 impl<const N: usize> Setup<N> {
@@ -128,17 +131,31 @@ impl<const N: usize> Setup<N> {
         let dzdy = (0..3).map(|i| b[i] as f64 * inv * z[i]).sum::<f64>();
         let (factor, units) = rs.polygon_offset;
         let depth_offset = factor as f64 * dzdx.abs().max(dzdy.abs()) + units as f64 * depth_res;
+        // λ_i = A_i·px + B_i·py + C_i at pixel centres.
+        let lam: [[f64; 3]; 3] = core::array::from_fn(|i| {
+            let ar = area2 as f64;
+            [
+                a[i] as f64 * unit as f64 / ar,
+                b[i] as f64 * unit as f64 / ar,
+                (a[i] as f64 * (unit / 2) as f64 + b[i] as f64 * (unit / 2) as f64 + c[i] as f64) / ar,
+            ]
+        });
+        let plane = |q: [f64; 3]| -> [f64; 3] { core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum()) };
+        let inv_w_plane = plane(inv_w);
+        let u_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
+        let a_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| var[i][k] as f64)));
+        let z_plane = plane(z);
         Some(Setup {
+            inv_w_plane,
+            u_plane,
+            a_plane,
+            z_plane,
             a,
             b,
             c,
             bias,
-            area2,
             unit,
             half,
-            inv_w,
-            z,
-            var,
             depth_offset,
             front_facing,
             interp: rs.interpolation,
@@ -195,45 +212,36 @@ impl<const N: usize> Setup<N> {
         Ok(())
     }
 
-    /// Barycentric weights at a pixel centre.
-    #[inline]
-    fn lambda(&self, px: i64, py: i64) -> [f64; 3] {
-        let e = self.edges_at(px, py);
-        let inv = 1.0 / self.area2 as f64;
-        [e[0] as f64 * inv, e[1] as f64 * inv, e[2] as f64 * inv]
+    #[inline(always)]
+    fn eval(p: &[f64; 3], x: f64, y: f64) -> f64 {
+        p[0] * x + p[1] * y + p[2]
     }
 
-    fn perspective_at(&self, px: i64, py: i64) -> [f32; N] {
-        let l = self.lambda(px, py);
-        let v: f64 = (0..3).map(|i| l[i] * self.inv_w[i]).sum();
-        core::array::from_fn(|k| {
-            ((0..3)
-                .map(|i| l[i] * self.inv_w[i] * self.var[i][k] as f64)
-                .sum::<f64>()
-                / v) as f32
-        })
+    #[inline]
+    fn perspective_at(&self, x: f64, y: f64) -> [f32; N] {
+        let v = Self::eval(&self.inv_w_plane, x, y);
+        let r = 1.0 / v;
+        core::array::from_fn(|k| (Self::eval(&self.u_plane[k], x, y) * r) as f32)
     }
 
     /// The fragment at pixel `(x, y)` of the run `[x0, x1)`.
+    #[inline]
     pub(crate) fn fragment(&self, x: u32, y: u32, interp: Interpolation, x0: u32, x1: u32) -> FragmentIn<'_, N> {
-        let (px, py) = (x as i64, y as i64);
-        let l = self.lambda(px, py);
-        let depth = ((0..3).map(|i| l[i] * self.z[i]).sum::<f64>() + self.depth_offset) as f32;
+        let (fx, fy) = (x as f64, y as f64);
+        let depth = (Self::eval(&self.z_plane, fx, fy) + self.depth_offset) as f32;
         let varyings = match interp {
-            Interpolation::Perspective => self.perspective_at(px, py),
-            Interpolation::Affine => {
-                core::array::from_fn(|k| (0..3).map(|i| l[i] * self.var[i][k] as f64).sum::<f64>() as f32)
-            }
+            Interpolation::Perspective => self.perspective_at(fx, fy),
+            Interpolation::Affine => core::array::from_fn(|k| Self::eval(&self.a_plane[k], fx, fy) as f32),
             Interpolation::PerspectiveEvery(n) => {
                 let n = n.max(1) as i64;
-                let k = (px - x0 as i64) / n;
+                let k = (x as i64 - x0 as i64) / n;
                 let xa = x0 as i64 + k * n;
                 let xb = (xa + n).min(x1 as i64 - 1);
                 if xb <= xa {
-                    self.perspective_at(xa, py)
+                    self.perspective_at(xa as f64, fy)
                 } else {
-                    let (va, vb) = (self.perspective_at(xa, py), self.perspective_at(xb, py));
-                    let t = (px - xa) as f32 / (xb - xa) as f32;
+                    let (va, vb) = (self.perspective_at(xa as f64, fy), self.perspective_at(xb as f64, fy));
+                    let t = (x as i64 - xa) as f32 / (xb - xa) as f32;
                     core::array::from_fn(|i| va[i] + (vb[i] - va[i]) * t)
                 }
             }
@@ -249,31 +257,25 @@ impl<const N: usize> Setup<N> {
     }
 
     fn derivatives(&self, x: u32, y: u32) -> ([f32; N], [f32; N]) {
-        let l = self.lambda(x as i64, y as i64);
-        let inv = self.unit as f64 / self.area2 as f64;
-        let dl: [[f64; 3]; 2] = [
-            core::array::from_fn(|i| self.a[i] as f64 * inv),
-            core::array::from_fn(|i| self.b[i] as f64 * inv),
-        ];
-        let d = |axis: usize| -> [f32; N] {
-            match self.interp {
-                Interpolation::Affine => {
-                    core::array::from_fn(|k| (0..3).map(|i| dl[axis][i] * self.var[i][k] as f64).sum::<f64>() as f32)
-                }
-                _ => {
-                    let v: f64 = (0..3).map(|i| l[i] * self.inv_w[i]).sum();
-                    let dv: f64 = (0..3).map(|i| dl[axis][i] * self.inv_w[i]).sum();
+        let (fx, fy) = (x as f64, y as f64);
+        match self.interp {
+            Interpolation::Affine => (
+                core::array::from_fn(|k| self.a_plane[k][0] as f32),
+                core::array::from_fn(|k| self.a_plane[k][1] as f32),
+            ),
+            _ => {
+                // a = u/v: ∂a = (∂u − a·∂v)/v.
+                let v = Self::eval(&self.inv_w_plane, fx, fy);
+                let r = 1.0 / v;
+                let d = |axis: usize| -> [f32; N] {
                     core::array::from_fn(|k| {
-                        let u: f64 = (0..3).map(|i| l[i] * self.inv_w[i] * self.var[i][k] as f64).sum();
-                        let du: f64 = (0..3)
-                            .map(|i| dl[axis][i] * self.inv_w[i] * self.var[i][k] as f64)
-                            .sum();
-                        ((du * v - u * dv) / (v * v)) as f32
+                        let a = Self::eval(&self.u_plane[k], fx, fy) * r;
+                        ((self.u_plane[k][axis] - a * self.inv_w_plane[axis]) * r) as f32
                     })
-                }
+                };
+                (d(0), d(1))
             }
-        };
-        (d(0), d(1))
+        }
     }
 }
 

@@ -6,6 +6,10 @@
 //! Texels are RGBA8 (the stored channels of the source surface); filtering
 //! is done in f32 and the result returned as RGBA f32 in [0, 1].
 
+mod env;
+
+pub use env::{cube_face, reflect, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
+
 use alloc::vec::Vec;
 
 use crate::{Error, Storage, Surface};
@@ -280,6 +284,27 @@ impl Sampler {
     }
 }
 
+/// RGBA8 to f32 in [0, 1].
+#[inline(always)]
+fn texel_f32(t: [u8; 4]) -> [f32; 4] {
+    const INV: f32 = 1.0 / 255.0;
+    [
+        t[0] as f32 * INV,
+        t[1] as f32 * INV,
+        t[2] as f32 * INV,
+        t[3] as f32 * INV,
+    ]
+}
+
+/// `wrap_index` with the power-of-two repeat case as a mask.
+#[inline(always)]
+fn wrap_fast(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
+    if wrap == Wrap::Repeat && size.is_power_of_two() {
+        return Some((i as u32) & (size - 1));
+    }
+    wrap_index(i, size, wrap)
+}
+
 /// Texel index `i` of a level of `size` texels under a wrap mode; `None`
 /// for a border texel.
 #[inline]
@@ -310,30 +335,38 @@ fn floorf(x: f32) -> f32 {
     }
 }
 
+/// log2 for the LOD: the exponent from the bits, the mantissa's log by a
+/// degree-5 polynomial (error below 1e-5, far inside the LOD range the
+/// spec allows).
 fn log2f(x: f32) -> f32 {
-    if x <= 0.0 {
+    if x.is_nan() || x <= 0.0 {
         return f32::NEG_INFINITY;
     }
-    // Exponent plus a polynomial-free refinement via f64 series.
-    let bits = (x as f64).to_bits();
-    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    if x == f32::INFINITY {
+        return x;
+    }
+    let bits = x.to_bits();
+    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
+    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000); // [1, 2)
+    if e == -127 {
+        // Subnormal: renormalise.
+        let y = x * (1u64 << 32) as f32;
+        let b = y.to_bits();
+        e = ((b >> 23) & 0xff) as i32 - 127 - 32;
+        m = f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000);
+    }
+    // log2(m) on [1, 2) via t = (m − 1)/(m + 1): 2/ln2 · (t + t³/3 + t⁵/5 + t⁷/7).
     let t = (m - 1.0) / (m + 1.0);
     let t2 = t * t;
-    let (mut term, mut sum, mut k) = (t, 0.0, 1.0);
-    while k < 30.0 {
-        sum += term / k;
-        term *= t2;
-        k += 2.0;
-    }
-    (e as f64 + 2.0 * sum / core::f64::consts::LN_2) as f32
+    let p = t * (2.885_39 + t2 * (0.961_797 + t2 * (0.577_078 + t2 * 0.412_198)));
+    e as f32 + p
 }
 
 impl Texture {
     fn fetch(&self, level: usize, i: i64, j: i64, s: &Sampler) -> [f32; 4] {
         let l = &self.levels[level];
-        match (wrap_index(i, l.width, s.wrap_s), wrap_index(j, l.height, s.wrap_t)) {
-            (Some(x), Some(y)) => l.at(x, y).map(|c| c as f32 / 255.0),
+        match (wrap_fast(i, l.width, s.wrap_s), wrap_fast(j, l.height, s.wrap_t)) {
+            (Some(x), Some(y)) => texel_f32(l.at(x, y)),
             _ => s.border,
         }
     }
@@ -354,15 +387,16 @@ impl Texture {
         let (x0, y0) = (floorf(x), floorf(y));
         let (a, b) = (x - x0, y - y0);
         let (i, j) = (x0 as i64, y0 as i64);
-        let t = [
-            self.fetch(level, i, j, s),
-            self.fetch(level, i + 1, j, s),
-            self.fetch(level, i, j + 1, s),
-            self.fetch(level, i + 1, j + 1, s),
-        ];
-        core::array::from_fn(|k| {
-            (1.0 - a) * (1.0 - b) * t[0][k] + a * (1.0 - b) * t[1][k] + (1.0 - a) * b * t[2][k] + a * b * t[3][k]
-        })
+        // Wrap each axis once (two columns, two rows), not each texel.
+        let (c0, c1) = (wrap_fast(i, l.width, s.wrap_s), wrap_fast(i + 1, l.width, s.wrap_s));
+        let (r0, r1) = (wrap_fast(j, l.height, s.wrap_t), wrap_fast(j + 1, l.height, s.wrap_t));
+        let get = |c: Option<u32>, r: Option<u32>| match (c, r) {
+            (Some(x), Some(y)) => texel_f32(l.at(x, y)),
+            _ => s.border,
+        };
+        let t = [get(c0, r0), get(c1, r0), get(c0, r1), get(c1, r1)];
+        let (wa, wb, wc, wd) = ((1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b);
+        core::array::from_fn(|k| wa * t[0][k] + wb * t[1][k] + wc * t[2][k] + wd * t[3][k])
     }
 
     /// The scale factor ρ and the LOD λ (before the mag/min decision) for
