@@ -118,7 +118,6 @@ macro_rules! peer_rop {
 }
 
 #[path = "common/mod.rs"]
-#[allow(dead_code)]
 mod common;
 
 fn main() {
@@ -508,14 +507,16 @@ fn raster_cases(t: &Timer) {
     pb.line_to(0.0, h as f32);
     pb.close();
     let path = pb.finish().unwrap();
-    let mut paint = tiny_skia::Paint::default();
-    paint.shader = tiny_skia::Pattern::new(
-        tex_pm.as_ref(),
-        tiny_skia::SpreadMode::Repeat,
-        tiny_skia::FilterQuality::Bilinear,
-        1.0,
-        tiny_skia::Transform::from_scale(0.5, 0.25),
-    );
+    let paint = tiny_skia::Paint {
+        shader: tiny_skia::Pattern::new(
+            tex_pm.as_ref(),
+            tiny_skia::SpreadMode::Repeat,
+            tiny_skia::FilterQuality::Bilinear,
+            1.0,
+            tiny_skia::Transform::from_scale(0.5, 0.25),
+        ),
+        ..Default::default()
+    };
     let (ours, peer) = t.pair(
         || run(&mut fb, Interpolation::Perspective, &tri, &mut covered),
         || {
