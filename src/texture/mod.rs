@@ -405,11 +405,12 @@ impl Texture {
     pub fn lod(&self, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32, s: &Sampler) -> f32 {
         let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
         let (ux, vx, uy, vy) = (dudx * w, dvdx * h, dudy * w, dvdy * h);
-        let rho = match s.lod_mode {
-            LodMode::MaxAbs => ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()),
-            _ => crate::raster::math::sqrt(ux * ux + vx * vx).max(crate::raster::math::sqrt(uy * uy + vy * vy)),
+        let lambda = match s.lod_mode {
+            LodMode::MaxAbs => log2f(ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs())),
+            // log2 of the longer derivative, from its square: no root.
+            _ => 0.5 * log2f((ux * ux + vx * vx).max(uy * uy + vy * vy)),
         };
-        (log2f(rho) + s.lod_bias).clamp(s.min_lod, s.max_lod)
+        (lambda + s.lod_bias).clamp(s.min_lod, s.max_lod)
     }
 
     /// Samples at normalized `(u, v)` with the derivatives of `(u, v)` with
@@ -421,6 +422,13 @@ impl Texture {
         }
         if s.max_anisotropy > 1.0 {
             return self.sample_aniso(u, v, d, s);
+        }
+        // Without mipmaps and with one filter both ways, λ decides nothing:
+        // do not compute it.
+        match (s.min_filter, s.mag_filter) {
+            (Filter::Nearest, Filter::Nearest) => return self.nearest(0, u, v, s),
+            (Filter::Linear, Filter::Linear) => return self.bilinear(0, u, v, s),
+            _ => {}
         }
         let lambda = self.lod(dudx, dvdx, dudy, dvdy, s);
         self.sample_lod(u, v, lambda, s)
