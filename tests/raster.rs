@@ -549,3 +549,166 @@ fn bad_geometry_is_culled_without_panic() {
     .unwrap();
     assert_eq!((s.triangles, s.discarded), (2, 1));
 }
+
+#[test]
+fn multisampled_meshes_cover_every_sample_once() {
+    use rasterops::fragment::*;
+    let (w, h) = (24u32, 20u32);
+    for n in [1u32, 2, 4, 8, 16] {
+        let mut ms = Multisample::new(w, h, n, Format::Rgba8888).unwrap();
+        // Additive: each covering adds 1 to red.
+        let add = FragmentState {
+            color: ColorOp::Blend(BlendState::new(BlendEquation::Add, BlendFactor::One, BlendFactor::One)),
+            ..Default::default()
+        };
+        let p = [
+            (-3.0, -2.0),
+            (w as f64 + 3.0, -1.0),
+            (w as f64 + 2.0, h as f64 + 3.0),
+            (-2.0, h as f64 + 2.0),
+            (9.37, 7.81),
+            (15.2, 12.6),
+        ];
+        let tris = [
+            [p[0], p[1], p[4]],
+            [p[1], p[5], p[4]],
+            [p[1], p[2], p[5]],
+            [p[2], p[3], p[5]],
+            [p[3], p[4], p[5]],
+            [p[3], p[0], p[4]],
+        ];
+        let verts: Vec<Vertex<0>> = tris
+            .iter()
+            .flat_map(|t| t.iter().map(|&(x, y)| Vertex::new(clip(w, h, x, y), [])))
+            .collect();
+        draw_triangles_ms(&mut ms, None, &verts, &RasterState::new(w, h), &add, |_| {
+            Some([1, 0, 0, 0])
+        })
+        .unwrap();
+        let s = ms.samples_surface();
+        for y in 0..h {
+            for x in 0..w * n {
+                assert_eq!(
+                    s.pixel(x, y).unwrap() & 0xff,
+                    1,
+                    "{n}x: sample {} of pixel ({}, {y})",
+                    x % n,
+                    x / n
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn multisampled_edges_approach_the_analytic_area() {
+    use rasterops::fragment::*;
+    // A thin rotated triangle; per pixel, the resolved coverage against
+    // the exact area of pixel ∩ triangle (computed by polygon clipping).
+    let (w, h) = (40u32, 40u32);
+    let tri = [(3.3, 5.1), (36.7, 12.4), (8.2, 35.9)];
+    let area = |px: f64, py: f64| {
+        let mut poly = vec![(px, py), (px + 1.0, py), (px + 1.0, py + 1.0), (px, py + 1.0)];
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            let c = tri[(k + 2) % 3];
+            let side = |p: (f64, f64)| (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+            let sgn = side(c).signum();
+            let mut out = Vec::new();
+            for i in 0..poly.len() {
+                let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+                let (fp, fq) = (side(p) * sgn, side(q) * sgn);
+                if fp >= 0.0 {
+                    out.push(p);
+                }
+                if (fp >= 0.0) != (fq >= 0.0) {
+                    let t = fp / (fp - fq);
+                    out.push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
+                }
+            }
+            poly = out;
+            if poly.is_empty() {
+                return 0.0;
+            }
+        }
+        let n = poly.len();
+        (0..n)
+            .map(|i| poly[i].0 * poly[(i + 1) % n].1 - poly[(i + 1) % n].0 * poly[i].1)
+            .sum::<f64>()
+            .abs()
+            / 2.0
+    };
+    let mut errs = Vec::new();
+    for n in [1u32, 4, 16] {
+        let mut ms = Multisample::new(w, h, n, Format::Rgba8888).unwrap();
+        ms.clear([0, 0, 0, 255]);
+        let verts: Vec<Vertex<0>> = tri.iter().map(|&(x, y)| Vertex::new(clip(w, h, x, y), [])).collect();
+        draw_triangles_ms(
+            &mut ms,
+            None,
+            &verts,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            |_| Some([255, 255, 255, 255]),
+        )
+        .unwrap();
+        let mut out = Surface::new(w, h, Format::Rgba8888).unwrap();
+        ms.resolve(&mut out).unwrap();
+        let mut sum = 0.0;
+        for y in 0..h {
+            for x in 0..w {
+                let v = (out.pixel(x, y).unwrap() & 0xff) as f64 / 255.0;
+                sum += (v - area(x as f64, y as f64)).abs();
+            }
+        }
+        errs.push(sum);
+    }
+    eprintln!("summed coverage error, 1x / 4x / 16x: {errs:?}");
+    assert!(errs[1] < 0.5 * errs[0] && errs[2] < errs[1], "{errs:?}");
+}
+
+#[test]
+fn one_sample_multisampling_rasterizes_like_the_plain_path() {
+    use rasterops::fragment::*;
+    let (w, h) = (32u32, 32u32);
+    let mut rng = Rng::new(3);
+    for _ in 0..50 {
+        let p: Vec<(f64, f64)> = (0..3)
+            .map(|_| {
+                (
+                    (rng.next() % 4000) as f64 / 100.0 - 4.0,
+                    (rng.next() % 4000) as f64 / 100.0 - 4.0,
+                )
+            })
+            .collect();
+        let verts: Vec<Vertex<1>> = p
+            .iter()
+            .enumerate()
+            .map(|(i, &(x, y))| Vertex::new(clip(w, h, x, y), [i as f32 * 100.0]))
+            .collect();
+        let mut plain = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut ms = Multisample::new(w, h, 1, Format::Rgba8888).unwrap();
+        let shade = |f: &FragmentIn<'_, 1>| Some([(f.varyings[0] as u32 % 256) as u8, f.x as u8, f.y as u8, 255]);
+        draw_triangles(
+            &mut plain,
+            None,
+            &verts,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            shade,
+        )
+        .unwrap();
+        draw_triangles_ms(
+            &mut ms,
+            None,
+            &verts,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            shade,
+        )
+        .unwrap();
+        let mut out = Surface::new(w, h, Format::Rgba8888).unwrap();
+        ms.resolve(&mut out).unwrap();
+        assert_eq!(out.bytes(), plain.bytes());
+    }
+}

@@ -232,6 +232,83 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
     Ok(stats)
 }
 
+/// Draws a triangle list into a multisampled buffer: coverage is tested at
+/// the standard sample positions (snapped to the sub-pixel grid), the
+/// shader runs once per pixel with any covered sample (at the pixel
+/// centre), and depth and stencil are tested per sample through
+/// [`Multisample::draw_span`](crate::fragment::Multisample::draw_span).
+pub fn draw_triangles_ms<const N: usize>(
+    ms: &mut crate::fragment::Multisample,
+    mut depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+) -> Result<DrawStats, Error> {
+    let mut stats = DrawStats::default();
+    let full = Rect::from_size(ms.width(), ms.height());
+    let bounds = match fragment.scissor {
+        Some(s) => s.intersect(full),
+        None => Some(full),
+    };
+    let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
+    let depth_res = depth_stencil
+        .as_deref()
+        .map(|d| d.format().resolution(0.5))
+        .unwrap_or(1.0 / 16_777_216.0);
+    let (mut colors, mut depths, mut cover, mut masks) = (
+        alloc::vec::Vec::new(),
+        alloc::vec::Vec::new(),
+        alloc::vec::Vec::new(),
+        alloc::vec::Vec::new(),
+    );
+    for tri in vertices.chunks_exact(3) {
+        stats.triangles += 1;
+        let Some(bounds) = bounds else {
+            stats.discarded += 1;
+            continue;
+        };
+        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
+        if polys.is_empty() {
+            stats.discarded += 1;
+        }
+        for t in polys {
+            let Some(setup) = setup::Setup::new(&t, raster, depth_res) else {
+                stats.discarded += 1;
+                continue;
+            };
+            if match raster.cull {
+                Cull::None => false,
+                Cull::Back => !setup.front_facing,
+                Cull::Front => setup.front_facing,
+            } {
+                stats.discarded += 1;
+                continue;
+            }
+            let offsets = setup.sample_offsets(pos);
+            setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
+                colors.clear();
+                depths.clear();
+                cover.clear();
+                for x in x0..x1 {
+                    let f = setup.fragment(x, y, raster.interpolation, x0, x1);
+                    depths.push(f.depth);
+                    let c = shader(&f);
+                    colors.push(c.unwrap_or([0; 4]));
+                    cover.push(if c.is_some() { m[(x - x0) as usize] } else { 0 });
+                }
+                stats.fragments += (x1 - x0) as u64;
+                let mut span = Span::new(x0 as i32, y as i32, &colors).with_depth(&depths);
+                span.front_facing = setup.front_facing;
+                span.coverage = Some(&cover);
+                span.depth_slope = setup.depth_slope;
+                ms.draw_span(depth_stencil.as_deref_mut(), &span, fragment)
+            })?;
+        }
+    }
+    Ok(stats)
+}
+
 /// Draws indexed triangles: `indices` in threes; a triangle with an index
 /// past the end of `vertices` is discarded (counted in the stats), never a
 /// panic.

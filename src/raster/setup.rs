@@ -173,6 +173,63 @@ impl<const N: usize> Setup<N> {
         core::array::from_fn(|i| self.a[i] * cx + self.b[i] * cy + self.c[i])
     }
 
+    /// Calls `f(y, x0, x1, masks)` for each row's run of pixels with at
+    /// least one covered sample, `masks[i]` the coverage of pixel `x0 + i`
+    /// (bit s = sample s at `offsets[s]`, in units from the pixel centre).
+    pub(crate) fn for_each_span_ms<E>(
+        &self,
+        bounds: Rect,
+        offsets: &[(i64, i64)],
+        masks: &mut alloc::vec::Vec<u16>,
+        mut f: impl FnMut(u32, u32, u32, &[u16]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        // A sample can be up to half a pixel from the centre: widen the box.
+        let bx0 = (self.px0 - 1).max(bounds.x as i64);
+        let bx1 = (self.px1 + 1).min(bounds.right() - 1);
+        let by0 = (self.py0 - 1).max(bounds.y as i64);
+        let by1 = (self.py1 + 1).min(bounds.bottom() - 1);
+        if bx0 > bx1 || by0 > by1 {
+            return Ok(());
+        }
+        for py in by0..=by1 {
+            masks.clear();
+            let mut start: Option<i64> = None;
+            for px in bx0..=bx1 {
+                let e = self.edges_at(px, py);
+                let mut m = 0u16;
+                for (k, &(ox, oy)) in offsets.iter().enumerate() {
+                    let inside = (0..3).all(|i| e[i] + self.a[i] * ox + self.b[i] * oy + self.bias[i] >= 0);
+                    m |= (inside as u16) << k;
+                }
+                if m != 0 {
+                    start.get_or_insert(px);
+                    masks.push(m);
+                } else if start.is_some() {
+                    break;
+                }
+            }
+            if let Some(s) = start {
+                let n = masks.len() as u32;
+                f(py as u32, s as u32, s as u32 + n, masks)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Sample offsets from the pixel centre in units, for positions in
+    /// pixel units from the top-left corner (snapped to the unit grid).
+    pub(crate) fn sample_offsets(&self, pos: &[(f32, f32)]) -> alloc::vec::Vec<(i64, i64)> {
+        let u = self.unit as f32;
+        pos.iter()
+            .map(|&(x, y)| {
+                (
+                    ((x - 0.5) * u + 0.5).floor_() as i64,
+                    ((y - 0.5) * u + 0.5).floor_() as i64,
+                )
+            })
+            .collect()
+    }
+
     /// Calls `f(y, x0, x1)` for each row's run of covered pixels inside
     /// `bounds`, top to bottom (a convex triangle covers one run per row).
     pub(crate) fn for_each_span<E>(
@@ -281,11 +338,21 @@ impl<const N: usize> Setup<N> {
 
 /// `floor` without std, for the magnitudes snapping sees (< 2^62).
 trait FloorExt {
-    fn floor_(self) -> f64;
+    fn floor_(self) -> Self;
 }
 impl FloorExt for f64 {
     fn floor_(self) -> f64 {
         let t = self as i64 as f64;
+        if t > self {
+            t - 1.0
+        } else {
+            t
+        }
+    }
+}
+impl FloorExt for f32 {
+    fn floor_(self) -> f32 {
+        let t = self as i64 as f32;
         if t > self {
             t - 1.0
         } else {
