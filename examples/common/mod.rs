@@ -221,3 +221,29 @@ pub fn draw_floor(
     .unwrap();
     fb
 }
+
+/// A UV sphere of radius `r` at the origin, as a triangle list; varyings:
+/// world position (3), normal (3), texture coordinate (2), transformed by
+/// `mvp` for the clip position.
+pub fn sphere(r: f32, slices: u32, stacks: u32, mvp: &rasterops::raster::Mat4) -> Vec<rasterops::raster::Vertex<8>> {
+    use rasterops::raster::Vertex;
+    let pi = std::f32::consts::PI;
+    let at = |i: u32, j: u32| {
+        let (u, v) = (i as f32 / slices as f32, j as f32 / stacks as f32);
+        let (phi, th) = (u * 2.0 * pi, v * pi);
+        let n = [th.sin() * phi.cos(), th.cos(), -th.sin() * phi.sin()];
+        let p = [n[0] * r, n[1] * r, n[2] * r];
+        Vertex::new(
+            mvp.apply([p[0], p[1], p[2], 1.0]),
+            [p[0], p[1], p[2], n[0], n[1], n[2], u, v],
+        )
+    };
+    let mut out = Vec::new();
+    for j in 0..stacks {
+        for i in 0..slices {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            out.extend_from_slice(&[a, d, c, a, c, b]);
+        }
+    }
+    out
+}

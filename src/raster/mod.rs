@@ -11,6 +11,7 @@
 mod clip;
 pub mod math;
 mod setup;
+pub mod shade;
 
 pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;

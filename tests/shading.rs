@@ -1,0 +1,77 @@
+//! Shading helpers against analytic references.
+
+use rasterops::raster::shade::*;
+use rasterops::texture::{Filter, Sampler, Texture, Wrap};
+
+#[test]
+fn bump_mapping_matches_the_displaced_surfaces_normal() {
+    // Surface (u, v, d(u, v)) with d = A·sin(k·u)·cos(k·v): its normal is
+    // normalize(−d_u, −d_v, 1), which the lecture's formula must give with
+    // P_u = x, P_v = y, N = z.
+    let (a, k) = (0.05f32, 7.0f32);
+    for i in 0..50 {
+        for j in 0..50 {
+            let (u, v) = (i as f32 / 50.0, j as f32 / 50.0);
+            let du = a * k * (k * u).cos() * (k * v).cos();
+            let dv = -a * k * (k * u).sin() * (k * v).sin();
+            let n = bump_normal([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], du, dv);
+            let l = (du * du + dv * dv + 1.0).sqrt();
+            let want = [-du / l, -dv / l, 1.0 / l];
+            for c in 0..3 {
+                assert!((n[c] - want[c]).abs() < 1e-5);
+            }
+        }
+    }
+}
+
+#[test]
+fn height_map_gradient_by_central_differences() {
+    // A height ramp h(u) = u (red = u·255) has ∂h/∂u = 1, ∂h/∂v = 0.
+    let w = 256u32;
+    let t: Vec<[u8; 4]> = (0..w * 16).map(|i| [(i % w) as u8, 0, 0, 255]).collect();
+    let tex = Texture::from_texels(w, 16, t).unwrap();
+    let s = Sampler {
+        wrap_s: Wrap::ClampToEdge,
+        ..Sampler::with_filter(Filter::Linear)
+    };
+    let (gu, gv) = height_gradient(&tex, 0.5, 0.5, 1.0, &s);
+    // One 8-bit step per texel, 256 texels per unit: 256/255.
+    assert!((gu - 256.0 / 255.0).abs() < 1e-3, "{gu}");
+    assert!(gv.abs() < 1e-6);
+}
+
+#[test]
+fn flat_normal_map_gives_the_surface_normal() {
+    let n = normal_from_map([0.5, 0.5, 1.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+    assert!((n[2] - 1.0).abs() < 1e-6 && n[0].abs() < 1e-6);
+    // A texel tilted towards +t tilts the normal towards the tangent.
+    let t = normal_from_map([1.0, 0.5, 0.5, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
+    assert!((t[1] - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn phong_and_blinn_phong_match_their_formulas() {
+    let m = Material {
+        ambient: 0.1,
+        diffuse: 0.6,
+        specular: 0.3,
+        shininess: 20.5,
+    };
+    for i in 0..20 {
+        let a = i as f32 * 0.07;
+        let n = [0.0, 0.0, 1.0];
+        let l = [a.sin(), 0.0, a.cos()];
+        let v = [-(a * 0.5).sin(), 0.0, (a * 0.5).cos()];
+        let nl = l[2];
+        let r = [-l[0], -l[1], l[2]];
+        let rv: f32 = r[0] * v[0] + r[1] * v[1] + r[2] * v[2];
+        let want = 0.1 + 0.6 * nl.max(0.0) + 0.3 * rv.max(0.0).powf(20.5);
+        assert!((phong(n, l, v, &m) - want).abs() < 1e-4, "{a}");
+        let h = [l[0] + v[0], l[1] + v[1], l[2] + v[2]];
+        let hl = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+        let want_b = 0.1 + 0.6 * nl.max(0.0) + 0.3 * (h[2] / hl).max(0.0).powf(20.5);
+        assert!((blinn_phong(n, l, v, &m) - want_b).abs() < 1e-4, "{a}");
+    }
+    // A light behind the surface: ambient only.
+    assert_eq!(phong([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.0, 0.0, 1.0], &m), 0.1);
+}
