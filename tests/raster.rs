@@ -6,6 +6,15 @@
 
 mod common;
 use common::Rng;
+use proptest::prelude::{any, prop_assert, proptest};
+
+proptest! {
+    #[test]
+    fn random_triangles_and_states_never_misbehave(seed in any::<u64>()) {
+        let r = common::raster_case::run(&mut Rng::new(seed));
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+    }
+}
 use rasterops::fragment::FragmentState;
 use rasterops::raster::*;
 use rasterops::{Format, Surface};

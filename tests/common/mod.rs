@@ -4,6 +4,7 @@
 
 pub mod cases;
 pub mod fragment_case;
+pub mod raster_case;
 
 use rasterops::Format;
 

@@ -1,0 +1,133 @@
+//! One fuzz / proptest case for the 3D layer: raw vertex data (any float
+//! bits: NaN, infinities, huge values), any raster and fragment state,
+//! plain and multisampled targets. Checks: no panic, no error, every
+//! shaded fragment inside the target and the scissor, and no pixel shaded
+//! more often than there are triangles.
+
+use super::Rng;
+use rasterops::fragment::*;
+use rasterops::raster::*;
+use rasterops::{Format, Rect, Surface};
+
+fn float(rng: &mut Rng) -> f32 {
+    match rng.next() % 6 {
+        0 => f32::from_bits(rng.next() as u32),
+        1 => [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            0.0,
+            -0.0,
+            1e30,
+            -1e30,
+            1e-30,
+        ][(rng.next() % 8) as usize],
+        _ => (rng.next() % 4001) as f32 / 1000.0 - 2.0,
+    }
+}
+
+pub fn run(rng: &mut Rng) -> Result<(), String> {
+    let (w, h) = (1 + (rng.next() % 40) as u32, 1 + (rng.next() % 30) as u32);
+    let ntri = (rng.next() % 6) as usize;
+    let verts: Vec<Vertex<2>> = (0..ntri * 3 + (rng.next() % 3) as usize)
+        .map(|_| {
+            let w = if rng.next() % 3 == 0 {
+                float(rng)
+            } else {
+                0.5 + (rng.next() % 100) as f32 / 20.0
+            };
+            Vertex::new([float(rng), float(rng), float(rng), w], [float(rng), float(rng)])
+        })
+        .collect();
+    let mut rs = RasterState::new(w, h);
+    rs.subpixel_bits = (rng.next() % 12) as u32;
+    rs.cull = [Cull::None, Cull::Back, Cull::Front][(rng.next() % 3) as usize];
+    rs.front_ccw = rng.next() % 2 == 0;
+    rs.interpolation = match rng.next() % 3 {
+        0 => Interpolation::Perspective,
+        1 => Interpolation::Affine,
+        _ => Interpolation::PerspectiveEvery((rng.next() % 40) as u32),
+    };
+    rs.polygon_offset = (float(rng), float(rng));
+    if rng.next() % 4 == 0 {
+        rs.viewport = Viewport {
+            x: float(rng),
+            y: float(rng),
+            width: float(rng),
+            height: float(rng),
+            near: float(rng),
+            far: float(rng),
+        };
+    }
+    let scissor = (rng.next() % 3 == 0).then(|| {
+        Rect::new(
+            (rng.next() % 50) as i32 - 10,
+            (rng.next() % 40) as i32 - 10,
+            (rng.next() % 60) as u32,
+            (rng.next() % 60) as u32,
+        )
+    });
+    let fs = FragmentState {
+        scissor,
+        depth: (rng.next() % 2 == 0).then(|| DepthState {
+            func: CompareFunc::ALL[(rng.next() % 8) as usize],
+            write: rng.next() % 2 == 0,
+        }),
+        ..Default::default()
+    };
+    let bounds = scissor
+        .and_then(|s| s.intersect(Rect::from_size(w, h)))
+        .or((scissor.is_none()).then(|| Rect::from_size(w, h)));
+    let mut check = Check {
+        w,
+        h,
+        bounds,
+        counts: vec![0u32; (w * h) as usize],
+        bad: None,
+    };
+    let mut fb = Surface::new(w, h, Format::Rgba8888).map_err(|e| e.to_string())?;
+    let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, true).map_err(|e| e.to_string())?;
+    draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
+    if let Some(b) = check.bad.take() {
+        return Err(b);
+    }
+    let max = check.counts.iter().copied().max().unwrap_or(0);
+    // Clipping may split one triangle into a fan, but the fan's pieces
+    // share edges: still at most one fragment per pixel per triangle.
+    if max as usize > ntri.max(1) {
+        return Err(format!("a pixel was shaded {max} times by {ntri} triangles"));
+    }
+    let samples = [1u32, 2, 4, 8, 16][(rng.next() % 5) as usize];
+    let mut ms = Multisample::new(w, h, samples, Format::Rgba8888).map_err(|e| e.to_string())?;
+    let mut dsm = DepthStencil::multisampled(w, h, samples, DepthFormat::D32F, false).map_err(|e| e.to_string())?;
+    draw_triangles_ms(&mut ms, Some(&mut dsm), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
+    if let Some(b) = check.bad {
+        return Err(b);
+    }
+    Ok(())
+}
+
+struct Check {
+    w: u32,
+    h: u32,
+    bounds: Option<Rect>,
+    counts: Vec<u32>,
+    bad: Option<String>,
+}
+
+impl Check {
+    fn shade(&mut self, f: &FragmentIn<'_, 2>) -> Option<[u8; 4]> {
+        let inside = self.bounds.is_some_and(|b| b.contains(f.x as i32, f.y as i32));
+        if !inside || f.x >= self.w || f.y >= self.h {
+            self.bad = Some(format!("fragment ({}, {}) outside {:?}", f.x, f.y, self.bounds));
+        } else {
+            self.counts[(f.y * self.w + f.x) as usize] += 1;
+        }
+        let _ = f.derivatives();
+        rng_bit(f.x, f.y).then_some([f.x as u8, f.y as u8, 0, 255])
+    }
+}
+
+fn rng_bit(x: u32, y: u32) -> bool {
+    (x.wrapping_mul(2654435761) ^ y.wrapping_mul(40503)) % 5 != 0
+}
