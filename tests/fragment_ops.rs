@@ -774,3 +774,39 @@ fn stencil_only_plane_masks_drawing() {
     let got: Vec<u32> = (0..4).map(|x| c.pixel(x, 0).unwrap()).collect();
     assert_eq!(got, vec![0, 0x0909_0909, 0x0909_0909, 0]);
 }
+
+#[test]
+fn depth_stencil_clears_every_format_and_sample_count_inside_the_scissor() {
+    for format in [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F, DepthFormat::S8] {
+        for samples in [1u32, 4] {
+            let mut ds = DepthStencil::multisampled(7, 5, samples, format, true).unwrap();
+            ds.clear_rect(None, Some(0.75), Some(0xa5), 0xff);
+            let r = Rect::new(2, 1, 3, 3);
+            ds.clear_rect(Some(r), Some(0.25), Some(0x0f), 0x3c);
+            for y in 0..5 {
+                for x in 0..7 {
+                    for s in 0..samples {
+                        let inside = r.contains(x as i32, y as i32);
+                        let z = if inside { 0.25 } else { 0.75 };
+                        if format.has_depth() {
+                            assert_eq!(
+                                ds.depth(x, y, s),
+                                Some(format.quantize(z)),
+                                "{format:?} {samples}x ({x},{y}) s{s}"
+                            );
+                        }
+                        let st = if inside { (0x0f & 0x3c) | (0xa5 & !0x3c) } else { 0xa5 };
+                        assert_eq!(ds.stencil(x, y, s), Some(st), "{format:?} {samples}x ({x},{y}) s{s}");
+                    }
+                }
+            }
+            // A depth-only clear keeps the stencil, and the reverse.
+            ds.clear_depth(0.5);
+            assert_eq!(ds.stencil(0, 0, 0), Some(0xa5));
+            ds.clear_stencil(1);
+            if format.has_depth() {
+                assert_eq!(ds.depth(0, 0, 0), Some(format.quantize(0.5)));
+            }
+        }
+    }
+}

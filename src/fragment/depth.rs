@@ -285,22 +285,61 @@ impl DepthStencil {
 
     /// `glClear` of depth and/or stencil inside `scissor` (clipped; `None`
     /// is the whole plane); stencil bits outside `stencil_write_mask` kept.
+    /// Done by the blit core's fill with the write masks as plane masks.
     pub fn clear_rect(&mut self, scissor: Option<crate::Rect>, z: Option<f32>, s: Option<u8>, stencil_write_mask: u8) {
         let all = crate::Rect::from_size(self.width, self.height);
         let Some(r) = scissor.unwrap_or(all).intersect(all) else {
             return;
         };
         let dv = z.map(|z| self.format.quantize(z));
-        for y in r.y as u32..r.bottom() as u32 {
-            for x in r.x as u32..r.right() as u32 {
-                for smp in 0..self.samples {
-                    let i = self.index(x, y, smp);
-                    if let Some(v) = dv {
+        // The planes are rectangles of memory like any surface: clear them
+        // with the blit core's fill, the write masks as plane masks. Sample
+        // k of pixel x is column x·samples + k.
+        let n = self.samples;
+        let rect = crate::Rect::new(r.x * n as i32, r.y, r.w * n, r.h);
+        let (w, h) = (self.width * n, self.height);
+        if cfg!(target_endian = "little") && self.format.has_depth() {
+            // A 32-bit word per sample; the fill's raw value is the word.
+            let (word, mask) = match (self.format, dv) {
+                (DepthFormat::D16, Some(DepthValue::Unorm(d))) => (d, 0xffff),
+                (DepthFormat::D24S8, Some(DepthValue::Unorm(d))) => (d << 8, 0xffff_ff00),
+                (DepthFormat::D32F, Some(DepthValue::Float(f))) => (f.to_bits(), u32::MAX),
+                _ => (0, 0),
+            };
+            let (sword, smask) = match (self.format, s) {
+                (DepthFormat::D24S8, Some(sv)) => (sv as u32, stencil_write_mask as u32),
+                _ => (0, 0),
+            };
+            let bytes: &mut [u8] = bytemuck::cast_slice_mut(&mut self.words);
+            if let Ok(mut plane) = crate::Surface::from_bytes(bytes, w, h, w as usize * 4, crate::Format::Argb8888) {
+                // Depth and packed stencil in one pass: their masks do not overlap.
+                plane.fill_rop(rect, word | sword, crate::Rop::COPY, mask | smask);
+            }
+        } else if let Some(v) = dv.filter(|_| self.format.has_depth()) {
+            for y in r.y as u32..r.bottom() as u32 {
+                for x in r.x as u32..r.right() as u32 {
+                    for smp in 0..n {
+                        let i = self.index(x, y, smp);
                         self.set_depth_at(i, v);
                     }
-                    if let Some(s) = s {
-                        let old = self.stencil_at(i);
-                        self.set_stencil_at(i, (s & stencil_write_mask) | (old & !stencil_write_mask));
+                }
+            }
+        }
+        if let Some(sv) = s {
+            if !self.stencil.is_empty() {
+                if let Ok(mut plane) =
+                    crate::Surface::from_bytes(&mut self.stencil[..], w, h, w as usize, crate::Format::Index8)
+                {
+                    plane.fill_rop(rect, sv as u32, crate::Rop::COPY, stencil_write_mask as u32);
+                }
+            } else if self.format == DepthFormat::D24S8 && !cfg!(target_endian = "little") {
+                for y in r.y as u32..r.bottom() as u32 {
+                    for x in r.x as u32..r.right() as u32 {
+                        for smp in 0..n {
+                            let i = self.index(x, y, smp);
+                            let old = self.stencil_at(i);
+                            self.set_stencil_at(i, (sv & stencil_write_mask) | (old & !stencil_write_mask));
+                        }
                     }
                 }
             }
