@@ -134,6 +134,26 @@ pub struct DrawStats {
     pub fragments: u64,
 }
 
+/// Sets up the pieces of a clipped triangle. In exact arithmetic the
+/// pieces of the clipped (convex) polygon all wind the same way; a piece
+/// that snapping turned the other way is a numerical sliver that would
+/// overlap its neighbours, so it is dropped.
+fn setups<const N: usize>(
+    polys: &[[Vertex<N>; 3]],
+    raster: &RasterState,
+    depth_res: f64,
+) -> alloc::vec::Vec<setup::Setup<N>> {
+    let mut v: alloc::vec::Vec<setup::Setup<N>> = polys
+        .iter()
+        .filter_map(|t| setup::Setup::new(t, raster, depth_res))
+        .collect();
+    if v.len() > 1 {
+        let total: i128 = v.iter().map(|s| s.signed_area2 as i128).sum();
+        v.retain(|s| (s.signed_area2 as i128).signum() == total.signum());
+    }
+    v
+}
+
 /// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
 /// partial triangle is ignored) into `color` and `depth_stencil`. The
 /// shader returns a fragment's RGBA8 colour, or `None` to discard it.
@@ -184,11 +204,11 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
         if polys.is_empty() {
             stats.discarded += 1;
         }
-        for t in polys {
-            let Some(setup) = setup::Setup::new(&t, raster, depth_res) else {
-                stats.discarded += 1;
-                continue;
-            };
+        let pieces = setups(&polys, raster, depth_res);
+        if pieces.is_empty() && !polys.is_empty() {
+            stats.discarded += 1;
+        }
+        for setup in pieces {
             if match raster.cull {
                 Cull::None => false,
                 Cull::Back => !setup.front_facing,
@@ -273,11 +293,11 @@ pub fn draw_triangles_ms<const N: usize>(
         if polys.is_empty() {
             stats.discarded += 1;
         }
-        for t in polys {
-            let Some(setup) = setup::Setup::new(&t, raster, depth_res) else {
-                stats.discarded += 1;
-                continue;
-            };
+        let pieces = setups(&polys, raster, depth_res);
+        if pieces.is_empty() && !polys.is_empty() {
+            stats.discarded += 1;
+        }
+        for setup in pieces {
             if match raster.cull {
                 Cull::None => false,
                 Cull::Back => !setup.front_facing,

@@ -57,6 +57,8 @@ pub(crate) struct Setup<const N: usize> {
     py0: i64,
     py1: i64,
     pub(crate) depth_slope: [f32; 2],
+    /// Twice the signed area in snapped units, before re-orientation.
+    pub(crate) signed_area2: i64,
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
     /// indices; centres included) of: 1/w, each varying/w, each varying,
     /// and window depth. Interpolation is then one multiply-add per term.
@@ -100,6 +102,7 @@ impl<const N: usize> Setup<N> {
         }
         // In these y-down coordinates a triangle the viewer sees as
         // counter-clockwise has negative area.
+        let signed_area2 = area2;
         let front_facing = (area2 < 0) == rs.front_ccw;
         let mut var = [t[0].varyings, t[1].varyings, t[2].varyings];
         if area2 < 0 {
@@ -146,6 +149,7 @@ impl<const N: usize> Setup<N> {
         let a_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| var[i][k] as f64)));
         let z_plane = plane(z);
         Some(Setup {
+            signed_area2,
             inv_w_plane,
             u_plane,
             a_plane,
