@@ -75,3 +75,62 @@ fn phong_and_blinn_phong_match_their_formulas() {
     // A light behind the surface: ambient only.
     assert_eq!(phong([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.0, 0.0, 1.0], &m), 0.1);
 }
+
+#[test]
+fn built_in_shaders_match_doing_it_by_hand() {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::shaders::{flat, textured};
+    use rasterops::raster::*;
+    use rasterops::texture::to_rgba8;
+    use rasterops::{Format, Surface};
+    let (w, h) = (32u32, 32u32);
+    let mut rng = 1u32;
+    let texels: Vec<[u8; 4]> = (0..64 * 64)
+        .map(|_| {
+            rng ^= rng << 13;
+            rng ^= rng >> 17;
+            rng ^= rng << 5;
+            rng.to_le_bytes()
+        })
+        .collect();
+    let mut tex = Texture::from_texels(64, 64, texels).unwrap();
+    tex.generate_mipmaps(false);
+    let proj = Mat4::perspective(1.0, 1.0, 0.5, 50.0);
+    let c = [
+        (-2.0f32, -1.0f32, -1.0f32, 0.0f32, 0.0f32),
+        (2.0, -1.0, -1.0, 4.0, 0.0),
+        (0.0, -1.0, -20.0, 2.0, 8.0),
+    ];
+    let v: Vec<Vertex<2>> = c
+        .iter()
+        .map(|p| Vertex::new(proj.apply([p.0, p.1, p.2, 1.0]), [p.3, p.4]))
+        .collect();
+    for s in [Sampler::default(), Sampler::with_filter(Filter::Nearest)] {
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let rs = RasterState::new(w, h);
+        draw_triangles(&mut a, None, &v, &rs, &FragmentState::default(), textured(&tex, &s)).unwrap();
+        draw_triangles(&mut b, None, &v, &rs, &FragmentState::default(), |f| {
+            let (dx, dy) = f.derivatives();
+            Some(to_rgba8(tex.sample(
+                f.varyings[0],
+                f.varyings[1],
+                [dx[0], dx[1], dy[0], dy[1]],
+                &s,
+            )))
+        })
+        .unwrap();
+        assert_eq!(a.bytes(), b.bytes());
+    }
+    let mut f = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let n = draw_triangles(
+        &mut f,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        flat::<2>([1, 2, 3, 4]),
+    )
+    .unwrap();
+    assert!(n.fragments > 0);
+}

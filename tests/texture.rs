@@ -434,3 +434,74 @@ fn sphere_map_gl_and_lecture_agree_and_reflect_is_a_mirror() {
     let (s, t) = sphere_map_gl([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
     assert!((s - 0.5).abs() < 1e-6 && (t - 0.5).abs() < 1e-6);
 }
+
+#[test]
+fn two_part_mappings_invert_their_parametrisations() {
+    use std::f64::consts::PI;
+    for i in 0..40 {
+        for j in 1..40 {
+            let (s, t) = (i as f64 / 40.0, j as f64 / 40.0);
+            // Cylinder of height 2 from y = −1, radius 0.7.
+            let a = s * 2.0 * PI;
+            let p = [(0.7 * a.cos()) as f32, (-1.0 + 2.0 * t) as f32, (-0.7 * a.sin()) as f32];
+            let (cs, ct) = cylinder_map(p, -1.0, 1.0);
+            assert!(
+                (cs as f64 - s).abs() < 1e-5 && (ct as f64 - t).abs() < 1e-5,
+                "cylinder {s} {t}: {cs} {ct}"
+            );
+            // Sphere of radius 2: colatitude t·π.
+            let th = t * PI;
+            let q = [
+                (2.0 * th.sin() * a.cos()) as f32,
+                (2.0 * th.cos()) as f32,
+                (-2.0 * th.sin() * a.sin()) as f32,
+            ];
+            let (ss, st) = sphere_map_uv(q);
+            assert!(
+                (ss as f64 - s).abs() < 1e-5 && (st as f64 - t).abs() < 1e-5,
+                "sphere {s} {t}: {ss} {st}"
+            );
+        }
+    }
+    // Box: the +z face's centre and corners.
+    assert_eq!(box_map([0.0, 0.0, 3.0]), Some((4, 0.5, 0.5)));
+    let (f, s, t) = box_map([1.0, 1.0, 1.5]).unwrap();
+    assert_eq!(f, 4);
+    assert!((s - (0.5 / 1.5 + 0.5)).abs() < 1e-6 && (t - (-0.5 / 1.5 + 0.5)).abs() < 1e-6);
+}
+
+#[test]
+fn per_quad_derivatives_are_shared_by_the_quad() {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::*;
+    use rasterops::{Format, Surface};
+    let (w, h) = (16u32, 16u32);
+    let proj = Mat4::perspective(1.0, 1.0, 0.5, 50.0);
+    let c = [(-2.0f32, -1.0f32, -1.0f32), (2.0, -1.0, -1.0), (0.0, -1.0, -20.0)];
+    let v: Vec<Vertex<2>> = c
+        .iter()
+        .map(|p| Vertex::new(proj.apply([p.0, p.1, p.2, 1.0]), [p.0, p.2]))
+        .collect();
+    let mut quad = std::collections::HashMap::new();
+    let mut differs = false;
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    draw_triangles(
+        &mut fb,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| {
+            let q = f.quad_derivatives();
+            let e = quad.entry((f.x / 2, f.y / 2)).or_insert(q);
+            assert_eq!(*e, q, "one derivative per 2x2 quad");
+            differs |= f.derivatives() != q;
+            Some([0; 4])
+        },
+    )
+    .unwrap();
+    assert!(
+        differs,
+        "per-pixel derivatives vary inside quads on a perspective floor"
+    );
+}

@@ -12,6 +12,7 @@ mod clip;
 pub mod math;
 mod setup;
 pub mod shade;
+pub mod shaders;
 
 pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;

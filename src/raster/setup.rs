@@ -34,6 +34,13 @@ impl<const N: usize> FragmentIn<'_, N> {
     pub fn derivatives(&self) -> ([f32; N], [f32; N]) {
         self.setup.derivatives(self.x, self.y)
     }
+
+    /// The cheaper per-2×2-quad derivatives real CPU rasterizers use: the
+    /// derivatives at the quad's top-left pixel, shared by its four pixels
+    /// (the LOD then changes in steps of two pixels).
+    pub fn quad_derivatives(&self) -> ([f32; N], [f32; N]) {
+        self.setup.derivatives(self.x & !1, self.y & !1)
+    }
 }
 
 /// A triangle ready for traversal.

@@ -7,8 +7,10 @@
 //! is done in f32 and the result returned as RGBA f32 in [0, 1].
 
 mod env;
+mod two_part;
 
 pub use env::{cube_face, reflect, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
+pub use two_part::{box_map, cylinder_map, sphere_map_uv};
 
 use alloc::vec::Vec;
 

@@ -1,0 +1,39 @@
+//! Ready-made fragment shaders for the common cases, built from the
+//! sampler and shading helpers. Each computes only what it uses: the flat
+//! shader no varyings, the textured one the derivatives only when its
+//! sampler needs a LOD.
+
+use super::FragmentIn;
+use crate::texture::{to_rgba8, Filter, Sampler, Texture};
+
+/// One colour everywhere.
+pub fn flat<const N: usize>(rgba: [u8; 4]) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> {
+    move |_| Some(rgba)
+}
+
+/// Varyings 0..4 as RGBA in [0, 1] (Gouraud shading).
+pub fn vertex_color(f: &FragmentIn<'_, 4>) -> Option<[u8; 4]> {
+    Some(to_rgba8(f.varyings))
+}
+
+/// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
+/// only for samplers that need a LOD (mipmapped or anisotropic ones).
+pub fn textured<'t, const N: usize>(
+    tex: &'t Texture,
+    s: &'t Sampler,
+) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> + 't {
+    let needs_lod = s.max_anisotropy > 1.0
+        || !matches!(
+            (s.min_filter, s.mag_filter),
+            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
+        );
+    move |f| {
+        let d = if needs_lod {
+            let (dx, dy) = f.derivatives();
+            [dx[0], dx[1], dy[0], dy[1]]
+        } else {
+            [0.0; 4]
+        };
+        Some(to_rgba8(tex.sample(f.varyings[0], f.varyings[1], d, s)))
+    }
+}
