@@ -462,7 +462,7 @@ fn fragment_cases(t: &Timer) {
 fn raster_cases(t: &Timer) {
     use rasterops::fragment::FragmentState;
     use rasterops::raster::{draw_triangles, Interpolation, RasterState, Vertex};
-    use rasterops::texture::{to_rgba8, Filter, Sampler};
+    use rasterops::texture::{Filter, Sampler};
     let (w, h) = (1024u32, 1024u32);
     let tex = common::checker(512, 32);
     let verts = common::floor_vertices(w, h);
@@ -472,15 +472,16 @@ fn raster_cases(t: &Timer) {
     let run = |fb: &mut Surface<Vec<u8>>, interp: Interpolation, s: &Sampler, count: &mut u64| {
         let mut rs = RasterState::new(w, h);
         rs.interpolation = interp;
-        let st = draw_triangles(fb, None, black_box(&verts), &rs, &fs, |f| {
-            let (dx, dy) = f.derivatives();
-            Some(to_rgba8(tex.sample(
-                f.varyings[0],
-                f.varyings[1],
-                [dx[0], dx[1], dy[0], dy[1]],
-                s,
-            )))
-        })
+        // The built-in textured shader: derivatives only when the sampler
+        // needs a LOD, fixed-point filtering to RGBA8.
+        let st = draw_triangles(
+            fb,
+            None,
+            black_box(&verts),
+            &rs,
+            &fs,
+            rasterops::raster::shaders::textured(&tex, s),
+        )
         .unwrap();
         *count = st.fragments;
     };

@@ -81,7 +81,6 @@ fn built_in_shaders_match_doing_it_by_hand() {
     use rasterops::fragment::FragmentState;
     use rasterops::raster::shaders::{flat, textured};
     use rasterops::raster::*;
-    use rasterops::texture::to_rgba8;
     use rasterops::{Format, Surface};
     let (w, h) = (32u32, 32u32);
     let mut rng = 1u32;
@@ -112,12 +111,7 @@ fn built_in_shaders_match_doing_it_by_hand() {
         draw_triangles(&mut a, None, &v, &rs, &FragmentState::default(), textured(&tex, &s)).unwrap();
         draw_triangles(&mut b, None, &v, &rs, &FragmentState::default(), |f| {
             let (dx, dy) = f.derivatives();
-            Some(to_rgba8(tex.sample(
-                f.varyings[0],
-                f.varyings[1],
-                [dx[0], dx[1], dy[0], dy[1]],
-                &s,
-            )))
+            Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], &s))
         })
         .unwrap();
         assert_eq!(a.bytes(), b.bytes());

@@ -259,6 +259,9 @@ fn filtered_samples_lie_inside_the_allowed_interval() {
             scale * (r(&mut rng) - 0.5),
         ];
         let got = t.sample(u as f32, v as f32, d.map(|x| x as f32), &s);
+        // The fixed-point path: the same interval, widened by one more
+        // 8-bit step for its 1/256 weights and its rounding to 8 bits.
+        let got8 = t.sample_rgba8(u as f32, v as f32, d.map(|x| x as f32), &s);
         let (w, h) = (32.0, 16.0);
         let (ux, vx, uy, vy) = (d[0] * w, d[1] * h, d[2] * w, d[3] * h);
         let lo = ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs());

@@ -212,11 +212,7 @@ pub fn draw_floor(
         &verts,
         &rs,
         &rasterops::fragment::FragmentState::default(),
-        |f| {
-            let (dx, dy) = f.derivatives();
-            let c = tex.sample(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], sampler);
-            Some(rasterops::texture::to_rgba8(c))
-        },
+        rasterops::raster::shaders::textured(tex, sampler),
     )
     .unwrap();
     fb

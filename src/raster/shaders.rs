@@ -34,6 +34,6 @@ pub fn textured<'t, const N: usize>(
         } else {
             [0.0; 4]
         };
-        Some(to_rgba8(tex.sample(f.varyings[0], f.varyings[1], d, s)))
+        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], d, s))
     }
 }

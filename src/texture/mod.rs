@@ -544,3 +544,142 @@ impl FloatExt for f32 {
 pub fn to_rgba8(c: [f32; 4]) -> [u8; 4] {
     c.map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8)
 }
+
+/// The fixed-point sampling path: RGBA8 in, RGBA8 out, weights in 1/256
+/// steps, two channels per 32-bit lane. Results are within one 8-bit step
+/// of the f32 path (tested against the same interval reference).
+impl Texture {
+    /// Samples like [`Texture::sample`], returning RGBA8 from fixed-point
+    /// filtering: the fast path for shaders that write 8-bit colour.
+    pub fn sample_rgba8(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [u8; 4] {
+        if !(u.is_finite() && v.is_finite())
+            || s.max_anisotropy > 1.0
+            || s.wrap_s == Wrap::ClampToBorder
+            || s.wrap_t == Wrap::ClampToBorder
+        {
+            return to_rgba8(self.sample(u, v, d, s));
+        }
+        let px = match (s.min_filter, s.mag_filter) {
+            (Filter::Nearest, Filter::Nearest) => self.nearest8(0, u, v, s),
+            (Filter::Linear, Filter::Linear) => self.bilinear8(0, u, v, s),
+            _ => {
+                let lambda = self.lod(d[0], d[1], d[2], d[3], s);
+                self.sample_lod8(u, v, lambda, s)
+            }
+        };
+        px.to_le_bytes()
+    }
+
+    fn sample_lod8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> u32 {
+        let c = if s.mag_filter == Filter::Linear
+            && matches!(s.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
+        {
+            0.5
+        } else {
+            0.0
+        };
+        let lambda = if lambda.is_nan() { 0.0 } else { lambda };
+        let top = (self.levels.len() - 1) as f32;
+        if lambda <= c {
+            return if s.mag_filter == Filter::Linear {
+                self.bilinear8(0, u, v, s)
+            } else {
+                self.nearest8(0, u, v, s)
+            };
+        }
+        let one = |lvl: usize, linear: bool| {
+            if linear {
+                self.bilinear8(lvl, u, v, s)
+            } else {
+                self.nearest8(lvl, u, v, s)
+            }
+        };
+        match s.min_filter {
+            Filter::Nearest => self.nearest8(0, u, v, s),
+            Filter::Linear => self.bilinear8(0, u, v, s),
+            Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
+                let d = if lambda <= 0.5 {
+                    0.0
+                } else {
+                    (floorf(lambda + 0.5) + if (lambda + 0.5).fract_() == 0.0 { -1.0 } else { 0.0 }).max(0.0)
+                };
+                one(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
+            }
+            Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
+                let linear = s.min_filter == Filter::LinearMipmapLinear;
+                let l = lambda.min(top);
+                let d1 = floorf(l);
+                let mut f = l - d1;
+                if s.lod_mode == LodMode::Brilinear {
+                    f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
+                }
+                let a = one(d1 as usize, linear);
+                let w = (f * 256.0 + 0.5) as u32;
+                if w == 0 || d1 >= top {
+                    return a;
+                }
+                lerp8(a, one(d1 as usize + 1, linear), w.min(256))
+            }
+        }
+    }
+
+    #[inline]
+    fn texel32(&self, level: usize, x: u32, y: u32) -> u32 {
+        let l = &self.levels[level];
+        u32::from_le_bytes(l.texels[(y * l.width + x) as usize])
+    }
+
+    fn nearest8(&self, level: usize, u: f32, v: f32, s: &Sampler) -> u32 {
+        let l = &self.levels[level];
+        let i = floorf(u * l.width as f32) as i64;
+        let j = floorf(v * l.height as f32) as i64;
+        match (wrap_fast(i, l.width, s.wrap_s), wrap_fast(j, l.height, s.wrap_t)) {
+            (Some(x), Some(y)) => self.texel32(level, x, y),
+            _ => 0,
+        }
+    }
+
+    fn bilinear8(&self, level: usize, u: f32, v: f32, s: &Sampler) -> u32 {
+        let l = &self.levels[level];
+        // Texel coordinates in 1/256 texel, centres at half texels (`as`
+        // saturates far outside).
+        let x = (u * l.width as f32 * 256.0 - 128.0) as i32;
+        let y = (v * l.height as f32 * 256.0 - 128.0) as i32;
+        let (i, j) = ((x >> 8) as i64, (y >> 8) as i64);
+        let (fx, fy) = ((x & 255) as u32, (y & 255) as u32);
+        let (c0, c1, r0, r1) = if s.wrap_s == Wrap::Repeat
+            && s.wrap_t == Wrap::Repeat
+            && l.width.is_power_of_two()
+            && l.height.is_power_of_two()
+        {
+            // The common case: wrap by masks.
+            let (mw, mh) = (l.width - 1, l.height - 1);
+            let (c0, r0) = (i as u32 & mw, j as u32 & mh);
+            (c0, (c0 + 1) & mw, r0, (r0 + 1) & mh)
+        } else {
+            (
+                wrap_fast(i, l.width, s.wrap_s).unwrap_or(0),
+                wrap_fast(i + 1, l.width, s.wrap_s).unwrap_or(0),
+                wrap_fast(j, l.height, s.wrap_t).unwrap_or(0),
+                wrap_fast(j + 1, l.height, s.wrap_t).unwrap_or(0),
+            )
+        };
+        let t = &l.texels;
+        let (row0, row1) = ((r0 * l.width) as usize, (r1 * l.width) as usize);
+        let at = |k: usize| t.get(k).map_or(0, |p| u32::from_le_bytes(*p));
+        let top = lerp8(at(row0 + c0 as usize), at(row0 + c1 as usize), fx);
+        let bottom = lerp8(at(row1 + c0 as usize), at(row1 + c1 as usize), fx);
+        lerp8(top, bottom, fy)
+    }
+}
+
+/// `a + (b − a)·w/256` per byte of two RGBA8 words, rounded, with the even
+/// and odd bytes in two 16-bit-lane halves (w in 0..=256).
+#[inline(always)]
+fn lerp8(a: u32, b: u32, w: u32) -> u32 {
+    const M: u32 = 0x00ff_00ff;
+    let iw = 256 - w;
+    let even = ((a & M) * iw + (b & M) * w + 0x0080_0080) >> 8 & M;
+    let odd = (((a >> 8) & M) * iw + ((b >> 8) & M) * w + 0x0080_0080) & !M;
+    even | odd
+}
