@@ -289,6 +289,13 @@ fn filtered_samples_lie_inside_the_allowed_interval() {
                 min[i],
                 max[i]
             );
+            let g8 = got8[i] as f64 / 255.0;
+            assert!(
+                g8 >= min[i] - 2.0 / 255.0 && g8 <= max[i] + 2.0 / 255.0,
+                "fixed point {f:?} {s:?} u {u} v {v} d {d:?}: {g8} not in [{}, {}]",
+                min[i],
+                max[i]
+            );
         }
         checked += 1;
     }
