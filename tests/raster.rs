@@ -721,3 +721,37 @@ fn one_sample_multisampling_rasterizes_like_the_plain_path() {
         assert_eq!(out.bytes(), plain.bytes());
     }
 }
+
+#[test]
+fn fog_reaches_the_write_model_from_a_varying_or_the_depth() {
+    use rasterops::fragment::{Fog, FogMode};
+    let (w, h) = (8u32, 8u32);
+    // A full-screen quad at window depth 0.5 whose varying 0 (the "eye
+    // distance") is 7 everywhere.
+    let q = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let v: Vec<Vertex<1>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| Vertex::new([q[i].0, q[i].1, 0.0, 1.0], [7.0]))
+        .collect();
+    let fog = Fog {
+        mode: FogMode::Linear { start: 0.0, end: 10.0 },
+        color: [0, 0, 255, 255],
+    };
+    let state = FragmentState {
+        fog: Some(fog),
+        ..Default::default()
+    };
+    let c = [200u8, 100, 0, 255];
+    for (varying, dist) in [(Some(0usize), 7.0f32), (None, 0.5)] {
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut rs = RasterState::new(w, h);
+        rs.fog_varying = varying;
+        draw_triangles(&mut fb, None, &v, &rs, &state, |_| Some(c)).unwrap();
+        let want = u32::from_le_bytes(fog.apply(c, dist));
+        for y in 0..h {
+            for x in 0..w {
+                assert_eq!(fb.pixel(x, y), Some(want), "fog from {varying:?}");
+            }
+        }
+    }
+}

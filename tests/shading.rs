@@ -128,3 +128,49 @@ fn built_in_shaders_match_doing_it_by_hand() {
     .unwrap();
     assert!(n.fragments > 0);
 }
+
+#[test]
+fn reflective_shader_sees_the_face_behind_the_viewer() {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::shaders::reflective;
+    use rasterops::raster::*;
+    use rasterops::texture::CubeMap;
+    use rasterops::{Format, Surface};
+    // Flat faces of six colours; a mirror facing the eye (normal +z, eye
+    // on +z) reflects the ray back towards +z: the +z face's colour.
+    let colors = [
+        [255u8, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255, 255, 0, 255],
+        [255, 0, 255, 255],
+        [0, 255, 255, 255],
+    ];
+    let faces = colors.map(|c| Texture::from_texels(4, 4, vec![c; 16]).unwrap());
+    let cube = CubeMap { faces };
+    let eye = [0.0f32, 0.0, 3.0];
+    let proj = Mat4::perspective(0.5, 1.0, 0.5, 10.0).mul(&Mat4::look_at(eye, [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]));
+    let q = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let v: Vec<Vertex<6>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| {
+            Vertex::new(
+                proj.apply([q[i].0, q[i].1, 0.0, 1.0]),
+                [q[i].0, q[i].1, 0.0, 0.0, 0.0, 1.0],
+            )
+        })
+        .collect();
+    let (w, h) = (16u32, 16u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let s = Sampler::with_filter(Filter::Nearest);
+    draw_triangles(
+        &mut fb,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        reflective(&cube, eye, &s),
+    )
+    .unwrap();
+    assert_eq!(fb.pixel(w / 2, h / 2), Some(u32::from_le_bytes(colors[4])));
+}

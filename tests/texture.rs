@@ -515,3 +515,75 @@ fn per_quad_derivatives_are_shared_by_the_quad() {
         "per-pixel derivatives vary inside quads on a perspective floor"
     );
 }
+
+#[test]
+fn cube_map_lod_from_derivatives_and_seams_measured() {
+    // Faces whose texels are a smooth function of direction: colour =
+    // (d + 1)/2 for the direction through the texel centre. Across a face
+    // edge the two faces' samples must agree to within what one texel of
+    // the function changes (the seam of non-seamless filtering).
+    let n = 32u32;
+    let dir = |f: usize, s: f32, t: f32| -> [f32; 3] {
+        let (sc, tc) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+        match f {
+            0 => [1.0, -tc, -sc],
+            1 => [-1.0, -tc, sc],
+            2 => [sc, 1.0, tc],
+            3 => [sc, -1.0, -tc],
+            4 => [sc, -tc, 1.0],
+            _ => [-sc, -tc, -1.0],
+        }
+    };
+    let face = |f: usize| {
+        let t: Vec<[u8; 4]> = (0..n * n)
+            .map(|i| {
+                let d = dir(f, ((i % n) as f32 + 0.5) / n as f32, ((i / n) as f32 + 0.5) / n as f32);
+                let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                [
+                    ((d[0] / l + 1.0) * 127.5) as u8,
+                    ((d[1] / l + 1.0) * 127.5) as u8,
+                    ((d[2] / l + 1.0) * 127.5) as u8,
+                    255,
+                ]
+            })
+            .collect();
+        let mut tex = Texture::from_texels(n, n, t).unwrap();
+        tex.generate_mipmaps(false);
+        tex
+    };
+    let cube = CubeMap {
+        faces: [face(0), face(1), face(2), face(3), face(4), face(5)],
+    };
+    let s = Sampler::default();
+    // Each face's table maps back to itself.
+    for f in 0..6 {
+        let (got, ..) = cube_face(dir(f, 0.3, 0.6)).unwrap();
+        assert_eq!(got as usize, f);
+    }
+    let mut worst = 0f32;
+    for k in 1..20 {
+        let t = -0.9 + k as f32 * 0.09;
+        let a = cube.sample([1.0, t, 1.0 + 1e-3], 0.0, &s);
+        let b = cube.sample([1.0 + 1e-3, t, 1.0], 0.0, &s);
+        for c in 0..3 {
+            worst = worst.max((a[c] - b[c]).abs());
+        }
+    }
+    // One texel of this function changes a channel by at most ~π/(4n).
+    eprintln!(
+        "worst colour jump across the +x/+z seam: {worst:.4} (one texel ~ {:.4})",
+        std::f32::consts::PI / (4.0 * n as f32)
+    );
+    assert!(
+        worst <= 2.0 * std::f32::consts::PI / (4.0 * n as f32) + 2.0 / 255.0,
+        "seam {worst}"
+    );
+    // LOD from direction derivatives: a footprint of 4 texels picks λ ≈ 2.
+    let texel = 2.0 / n as f32; // face coordinate span per texel, in direction units at the centre
+    let d = [0.0, 0.0, 1.0];
+    let coarse = cube.sample_grad(d, [4.0 * texel, 0.0, 0.0], [0.0, 4.0 * texel, 0.0], &s);
+    let direct = cube.sample(d, 2.0, &s);
+    for c in 0..4 {
+        assert!((coarse[c] - direct[c]).abs() < 2.0 / 255.0, "{coarse:?} {direct:?}");
+    }
+}

@@ -107,6 +107,10 @@ pub struct RasterState {
     pub interpolation: Interpolation,
     /// `glPolygonOffset(factor, units)`.
     pub polygon_offset: (f32, f32),
+    /// The varying that carries the fog distance (for example the eye
+    /// distance, for radial fog) into the write model's fog stage; `None`
+    /// fogs by window depth.
+    pub fog_varying: Option<usize>,
 }
 
 impl RasterState {
@@ -120,6 +124,7 @@ impl RasterState {
             subpixel_bits: 8,
             interpolation: Interpolation::Perspective,
             polygon_offset: (0.0, 0.0),
+            fog_varying: None,
         }
     }
 }
@@ -195,6 +200,8 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
     let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::new();
     let mut depths: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
     let mut cover: alloc::vec::Vec<u16> = alloc::vec::Vec::new();
+    let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
+    let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
     for tri in vertices.chunks_exact(3) {
         stats.triangles += 1;
         let Some(bounds) = bounds else {
@@ -222,10 +229,14 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
                 colors.clear();
                 depths.clear();
                 cover.clear();
+                fogs.clear();
                 let mut any_discard = false;
                 for x in x0..x1 {
                     let f = setup.fragment(x, y, raster.interpolation, x0, x1);
                     depths.push(f.depth);
+                    if let Some(k) = fog_k {
+                        fogs.push(f.varyings[k]);
+                    }
                     match shader(&f) {
                         Some(c) => {
                             colors.push(c);
@@ -244,6 +255,9 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
                 span.depth_slope = setup.depth_slope;
                 if any_discard {
                     span.coverage = Some(&cover);
+                }
+                if fog_k.is_some() {
+                    span.fog_coord = Some(&fogs);
                 }
                 // Errors here are the fragment layer's own validation
                 // (plane size, format), the same for every span.
@@ -284,6 +298,8 @@ pub fn draw_triangles_ms<const N: usize>(
         alloc::vec::Vec::new(),
         alloc::vec::Vec::new(),
     );
+    let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
+    let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
     for tri in vertices.chunks_exact(3) {
         stats.triangles += 1;
         let Some(bounds) = bounds else {
@@ -312,9 +328,13 @@ pub fn draw_triangles_ms<const N: usize>(
                 colors.clear();
                 depths.clear();
                 cover.clear();
+                fogs.clear();
                 for x in x0..x1 {
                     let f = setup.fragment(x, y, raster.interpolation, x0, x1);
                     depths.push(f.depth);
+                    if let Some(k) = fog_k {
+                        fogs.push(f.varyings[k]);
+                    }
                     let c = shader(&f);
                     colors.push(c.unwrap_or([0; 4]));
                     cover.push(if c.is_some() { m[(x - x0) as usize] } else { 0 });
@@ -324,6 +344,9 @@ pub fn draw_triangles_ms<const N: usize>(
                 span.front_facing = setup.front_facing;
                 span.coverage = Some(&cover);
                 span.depth_slope = setup.depth_slope;
+                if fog_k.is_some() {
+                    span.fog_coord = Some(&fogs);
+                }
                 ms.draw_span(depth_stencil.as_deref_mut(), &span, fragment)
             })?;
         }

@@ -37,3 +37,28 @@ pub fn textured<'t, const N: usize>(
         Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], d, s))
     }
 }
+
+/// A mirror: varyings 0..3 the world position, 3..6 the world normal;
+/// the view ray from `eye` is reflected and looks the cube map up, its LOD
+/// from the reflected direction's screen-space derivatives.
+pub fn reflective<'t>(
+    cube: &'t crate::texture::CubeMap,
+    eye: [f32; 3],
+    s: &'t Sampler,
+) -> impl FnMut(&FragmentIn<'_, 6>) -> Option<[u8; 4]> + 't {
+    use super::math::{normalize, sub};
+    move |f| {
+        let v = &f.varyings;
+        let r_at = |p: [f32; 3], n: [f32; 3]| crate::texture::reflect(normalize(sub(p, eye)), normalize(n));
+        let r = r_at([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+        let (dx, dy) = f.derivatives();
+        let step = |d: &[f32; 6]| {
+            let q = r_at(
+                [v[0] + d[0], v[1] + d[1], v[2] + d[2]],
+                [v[3] + d[3], v[4] + d[4], v[5] + d[5]],
+            );
+            [q[0] - r[0], q[1] - r[1], q[2] - r[2]]
+        };
+        Some(to_rgba8(cube.sample_grad(r, step(&dx), step(&dy), s)))
+    }
+}

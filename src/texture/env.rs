@@ -53,6 +53,22 @@ pub fn cube_face(d: [f32; 3]) -> Option<(CubeFace, f32, f32)> {
     Some((face, 0.5 * sc / ma + 0.5, 0.5 * tc / ma + 0.5))
 }
 
+/// `(s, t)` of a direction on a given face (its table row, whatever the
+/// major axis), for derivatives across one face.
+fn face_st(face: CubeFace, d: [f32; 3]) -> (f32, f32) {
+    let [x, y, z] = d;
+    let (sc, tc, ma) = match face {
+        CubeFace::PosX => (-z, -y, x),
+        CubeFace::NegX => (z, -y, -x),
+        CubeFace::PosY => (x, z, y),
+        CubeFace::NegY => (x, -z, -y),
+        CubeFace::PosZ => (x, -y, z),
+        CubeFace::NegZ => (-x, -y, -z),
+    };
+    let ma = if ma.abs() < 1e-30 { 1e-30 } else { ma.abs() };
+    (0.5 * sc / ma + 0.5, 0.5 * tc / ma + 0.5)
+}
+
 /// A cube map: six square textures in [`CubeFace`] order.
 #[derive(Clone, Debug)]
 pub struct CubeMap {
@@ -76,6 +92,23 @@ impl CubeMap {
             }
             None => s.border,
         }
+    }
+}
+
+impl CubeMap {
+    /// Samples with the LOD from the screen-space derivatives of the
+    /// direction (`textureGrad` on a cube): the derivatives of (s, t) are
+    /// taken on the selected face.
+    pub fn sample_grad(&self, d: [f32; 3], ddx: [f32; 3], ddy: [f32; 3], s: &Sampler) -> [f32; 4] {
+        let Some((f, u, v)) = cube_face(d) else {
+            return s.border;
+        };
+        let add = |a: [f32; 3], b: [f32; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+        let (ux, vx) = face_st(f, add(d, ddx));
+        let (uy, vy) = face_st(f, add(d, ddy));
+        let tex = &self.faces[f as usize];
+        let lambda = tex.lod(ux - u, vx - v, uy - u, vy - v, s);
+        self.sample(d, lambda, s)
     }
 }
 
