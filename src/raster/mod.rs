@@ -140,6 +140,46 @@ pub struct DrawStats {
     pub fragments: u64,
 }
 
+/// The triangle front end shared by every draw: count, clip, set up,
+/// cull; `f` gets each surviving piece and the clipped bounds.
+fn for_each_setup<const N: usize>(
+    vertices: &[Vertex<N>],
+    raster: &RasterState,
+    depth_res: f64,
+    bounds: Option<Rect>,
+    stats: &mut DrawStats,
+    mut f: impl FnMut(&setup::Setup<N>, Rect, &mut DrawStats) -> Result<(), Error>,
+) -> Result<(), Error> {
+    for tri in vertices.chunks_exact(3) {
+        stats.triangles += 1;
+        let Some(bounds) = bounds else {
+            stats.discarded += 1;
+            continue;
+        };
+        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
+        if polys.is_empty() {
+            stats.discarded += 1;
+        }
+        let pieces = setups(&polys, raster, depth_res);
+        if pieces.is_empty() && !polys.is_empty() {
+            stats.discarded += 1;
+        }
+        for setup in pieces {
+            let culled = match raster.cull {
+                Cull::None => false,
+                Cull::Back => !setup.front_facing,
+                Cull::Front => setup.front_facing,
+            };
+            if culled {
+                stats.discarded += 1;
+                continue;
+            }
+            f(&setup, bounds, stats)?;
+        }
+    }
+    Ok(())
+}
+
 /// Sets up the pieces of a clipped triangle. In exact arithmetic the
 /// pieces of the clipped (convex) polygon all wind the same way; a piece
 /// that snapping turned the other way is a numerical sliver that would
@@ -202,29 +242,13 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
     let mut cover: alloc::vec::Vec<u16> = alloc::vec::Vec::new();
     let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
     let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
-    for tri in vertices.chunks_exact(3) {
-        stats.triangles += 1;
-        let Some(bounds) = bounds else {
-            stats.discarded += 1;
-            continue;
-        };
-        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
-        if polys.is_empty() {
-            stats.discarded += 1;
-        }
-        let pieces = setups(&polys, raster, depth_res);
-        if pieces.is_empty() && !polys.is_empty() {
-            stats.discarded += 1;
-        }
-        for setup in pieces {
-            if match raster.cull {
-                Cull::None => false,
-                Cull::Back => !setup.front_facing,
-                Cull::Front => setup.front_facing,
-            } {
-                stats.discarded += 1;
-                continue;
-            }
+    for_each_setup(
+        vertices,
+        raster,
+        depth_res,
+        bounds,
+        &mut stats,
+        |setup, bounds, stats| {
             setup.for_each_span(bounds, |y, x0, x1| {
                 colors.clear();
                 depths.clear();
@@ -262,9 +286,9 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
                 // Errors here are the fragment layer's own validation
                 // (plane size, format), the same for every span.
                 draw_span(color, depth_stencil.as_deref_mut(), &span, fragment)
-            })?;
-        }
-    }
+            })
+        },
+    )?;
     Ok(stats)
 }
 
@@ -300,29 +324,13 @@ pub fn draw_triangles_ms<const N: usize>(
     );
     let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
     let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
-    for tri in vertices.chunks_exact(3) {
-        stats.triangles += 1;
-        let Some(bounds) = bounds else {
-            stats.discarded += 1;
-            continue;
-        };
-        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
-        if polys.is_empty() {
-            stats.discarded += 1;
-        }
-        let pieces = setups(&polys, raster, depth_res);
-        if pieces.is_empty() && !polys.is_empty() {
-            stats.discarded += 1;
-        }
-        for setup in pieces {
-            if match raster.cull {
-                Cull::None => false,
-                Cull::Back => !setup.front_facing,
-                Cull::Front => setup.front_facing,
-            } {
-                stats.discarded += 1;
-                continue;
-            }
+    for_each_setup(
+        vertices,
+        raster,
+        depth_res,
+        bounds,
+        &mut stats,
+        |setup, bounds, stats| {
             let offsets = setup.sample_offsets(pos);
             setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
                 colors.clear();
@@ -348,9 +356,9 @@ pub fn draw_triangles_ms<const N: usize>(
                     span.fog_coord = Some(&fogs);
                 }
                 ms.draw_span(depth_stencil.as_deref_mut(), &span, fragment)
-            })?;
-        }
-    }
+            })
+        },
+    )?;
     Ok(stats)
 }
 

@@ -185,6 +185,14 @@ fn box_downsample(src: &Level, w: u32, h: u32, gamma: bool) -> Level {
     }
 }
 
+/// The levels and filter one sample reads.
+enum Plan {
+    /// One level, bilinear or not.
+    One(usize, bool),
+    /// Two adjacent levels blended by the weight of the second.
+    Two(usize, bool, f32),
+}
+
 /// A wrap mode (`GL_TEXTURE_WRAP_S/T`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Wrap {
@@ -438,8 +446,28 @@ impl Texture {
 
     /// Samples with an explicit λ (`textureLod`).
     pub fn sample_lod(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [f32; 4] {
-        // GL: c = 0.5 when magnifying with LINEAR and minifying with a
-        // NEAREST_MIPMAP filter, else 0.
+        let one = |lvl: usize, linear: bool| {
+            if linear {
+                self.bilinear(lvl, u, v, s)
+            } else {
+                self.nearest(lvl, u, v, s)
+            }
+        };
+        match self.plan(lambda, s) {
+            Plan::One(l, linear) => one(l, linear),
+            Plan::Two(l, linear, f) => {
+                let (a, b) = (one(l, linear), one(l + 1, linear));
+                core::array::from_fn(|k| a[k] * (1.0 - f) + b[k] * f)
+            }
+        }
+    }
+
+    /// Which level(s) and filter a sample at λ reads (GL 4.6 §8.14.3):
+    /// magnification below c (0.5 for a LINEAR mag with a NEAREST_MIPMAP
+    /// min filter, else 0); NEAREST_MIPMAP_* take level λ ≤ ½ ? 0 :
+    /// ⌈λ + ½⌉ − 1; *_MIPMAP_LINEAR blend ⌊λ⌋ and ⌊λ⌋ + 1 (brilinear only
+    /// near the midpoint); everything clamped to the chain.
+    fn plan(&self, lambda: f32, s: &Sampler) -> Plan {
         let c = if s.mag_filter == Filter::Linear
             && matches!(s.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
         {
@@ -450,31 +478,24 @@ impl Texture {
         let lambda = if lambda.is_nan() { 0.0 } else { lambda };
         let top = (self.levels.len() - 1) as f32;
         if lambda <= c {
-            return match s.mag_filter {
-                Filter::Nearest | Filter::NearestMipmapNearest | Filter::NearestMipmapLinear => {
-                    self.nearest(0, u, v, s)
-                }
-                _ => self.bilinear(0, u, v, s),
-            };
+            return Plan::One(
+                0,
+                matches!(
+                    s.mag_filter,
+                    Filter::Linear | Filter::LinearMipmapNearest | Filter::LinearMipmapLinear
+                ),
+            );
         }
-        let one = |lvl: usize, linear: bool| {
-            if linear {
-                self.bilinear(lvl, u, v, s)
-            } else {
-                self.nearest(lvl, u, v, s)
-            }
-        };
         match s.min_filter {
-            Filter::Nearest => self.nearest(0, u, v, s),
-            Filter::Linear => self.bilinear(0, u, v, s),
+            Filter::Nearest => Plan::One(0, false),
+            Filter::Linear => Plan::One(0, true),
             Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
-                // GL: d = λ ≤ ½ ? 0 : ⌈λ + ½⌉ − 1, clamped to the chain.
                 let d = if lambda <= 0.5 {
                     0.0
                 } else {
                     (floorf(lambda + 0.5) + if (lambda + 0.5).fract_() == 0.0 { -1.0 } else { 0.0 }).max(0.0)
                 };
-                one(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
+                Plan::One(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
             }
             Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
                 let linear = s.min_filter == Filter::LinearMipmapLinear;
@@ -485,12 +506,11 @@ impl Texture {
                     // Blend only within ±1/8 of the midpoint between levels.
                     f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
                 }
-                let a = one(d1 as usize, linear);
                 if f == 0.0 || d1 >= top {
-                    return a;
+                    Plan::One(d1 as usize, linear)
+                } else {
+                    Plan::Two(d1 as usize, linear, f)
                 }
-                let b = one(d1 as usize + 1, linear);
-                core::array::from_fn(|k| a[k] * (1.0 - f) + b[k] * f)
             }
         }
     }
@@ -571,22 +591,6 @@ impl Texture {
     }
 
     fn sample_lod8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> u32 {
-        let c = if s.mag_filter == Filter::Linear
-            && matches!(s.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
-        {
-            0.5
-        } else {
-            0.0
-        };
-        let lambda = if lambda.is_nan() { 0.0 } else { lambda };
-        let top = (self.levels.len() - 1) as f32;
-        if lambda <= c {
-            return if s.mag_filter == Filter::Linear {
-                self.bilinear8(0, u, v, s)
-            } else {
-                self.nearest8(0, u, v, s)
-            };
-        }
         let one = |lvl: usize, linear: bool| {
             if linear {
                 self.bilinear8(lvl, u, v, s)
@@ -594,31 +598,11 @@ impl Texture {
                 self.nearest8(lvl, u, v, s)
             }
         };
-        match s.min_filter {
-            Filter::Nearest => self.nearest8(0, u, v, s),
-            Filter::Linear => self.bilinear8(0, u, v, s),
-            Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
-                let d = if lambda <= 0.5 {
-                    0.0
-                } else {
-                    (floorf(lambda + 0.5) + if (lambda + 0.5).fract_() == 0.0 { -1.0 } else { 0.0 }).max(0.0)
-                };
-                one(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
-            }
-            Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
-                let linear = s.min_filter == Filter::LinearMipmapLinear;
-                let l = lambda.min(top);
-                let d1 = floorf(l);
-                let mut f = l - d1;
-                if s.lod_mode == LodMode::Brilinear {
-                    f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
-                }
-                let a = one(d1 as usize, linear);
-                let w = (f * 256.0 + 0.5) as u32;
-                if w == 0 || d1 >= top {
-                    return a;
-                }
-                lerp8(a, one(d1 as usize + 1, linear), w.min(256))
+        match self.plan(lambda, s) {
+            Plan::One(l, linear) => one(l, linear),
+            Plan::Two(l, linear, f) => {
+                let w = ((f * 256.0 + 0.5) as u32).min(256);
+                lerp8(one(l, linear), one(l + 1, linear), w)
             }
         }
     }
