@@ -1087,13 +1087,30 @@ pub fn copy<S: Storage, D: StorageMut>(
     if opts.rop == Rop::NOOP || opts.plane_mask & dst.format().value_mask() == 0 {
         return check_conversion(src.format(), dst.format(), opts.palette.is_some());
     }
-    let Some((s, dx, dy)) = clip_blit(
+    surface_job(
+        src,
         src_rect,
-        (src.width(), src.height()),
-        dst_x,
-        dst_y,
-        (dst.width(), dst.height()),
-    ) else {
+        dst,
+        (dst_x, dst_y),
+        Pattern::None,
+        opts.rop.to_rop3(),
+        opts,
+    )
+}
+
+/// Clips a surface-to-surface transfer and runs it (copy and ternary
+/// blits alike); a clipped-away blit still reports a bad format pair.
+fn surface_job<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    (dst_x, dst_y): (i32, i32),
+    pat: Pattern,
+    rop: Rop3,
+    opts: &BlitOptions<'_>,
+) -> Result<(), Error> {
+    let size = (dst.width(), dst.height());
+    let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) else {
         return check_conversion(src.format(), dst.format(), opts.palette.is_some());
     };
     let (plane, x, y) = src_source(src, s);
@@ -1106,8 +1123,8 @@ pub fn copy<S: Storage, D: StorageMut>(
             y,
             palette: opts.palette,
         },
-        pat: Pattern::None,
-        rop: opts.rop.to_rop3(),
+        pat,
+        rop,
         plane_mask: opts.plane_mask,
         key: opts.color_key,
     })
@@ -1140,32 +1157,8 @@ pub fn copy_rop3<S: Storage, D: StorageMut>(
     rop: Rop3,
     opts: &BlitOptions<'_>,
 ) -> Result<(), Error> {
-    let fmt = dst.format();
-    let pat = pattern_for(brush, fmt)?;
-    let Some((s, dx, dy)) = clip_blit(
-        src_rect,
-        (src.width(), src.height()),
-        dst_x,
-        dst_y,
-        (dst.width(), dst.height()),
-    ) else {
-        return check_conversion(src.format(), fmt, opts.palette.is_some());
-    };
-    let (plane, x, y) = src_source(src, s);
-    run(Job {
-        dst: dst.plane_mut(),
-        rect: Rect::new(dx, dy, s.w, s.h),
-        src: Source::Surface {
-            plane,
-            x,
-            y,
-            palette: opts.palette,
-        },
-        pat,
-        rop,
-        plane_mask: opts.plane_mask,
-        key: opts.color_key,
-    })
+    let pat = pattern_for(brush, dst.format())?;
+    surface_job(src, src_rect, dst, (dst_x, dst_y), pat, rop, opts)
 }
 
 fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {

@@ -90,27 +90,42 @@ impl BlendFactor {
     /// The factor for channel `c` (0..4 = R, G, B, A) times 255.
     #[inline(always)]
     pub fn value(self, c: usize, s: [u8; 4], d: [u8; 4], k: [u8; 4]) -> u32 {
-        let (s, d, k) = (s.map(u32::from), d.map(u32::from), k.map(u32::from));
+        self.eval(c, s.map(u32::from), d.map(u32::from), k.map(u32::from), 255)
+    }
+
+    /// The factor in any unit where `one` is 1 (255 for 8-bit integers,
+    /// 1.0 for linear floats): the one table of GL's factors.
+    #[inline(always)]
+    fn eval<T: Copy + PartialOrd + core::ops::Sub<Output = T>>(
+        self,
+        c: usize,
+        s: [T; 4],
+        d: [T; 4],
+        k: [T; 4],
+        one: T,
+    ) -> T {
+        let min = |a: T, b: T| if b < a { b } else { a };
+        let zero = one - one;
         match self {
-            BlendFactor::Zero => 0,
-            BlendFactor::One => 255,
+            BlendFactor::Zero => zero,
+            BlendFactor::One => one,
             BlendFactor::SrcColor => s[c],
-            BlendFactor::OneMinusSrcColor => 255 - s[c],
+            BlendFactor::OneMinusSrcColor => one - s[c],
             BlendFactor::DstColor => d[c],
-            BlendFactor::OneMinusDstColor => 255 - d[c],
+            BlendFactor::OneMinusDstColor => one - d[c],
             BlendFactor::SrcAlpha => s[3],
-            BlendFactor::OneMinusSrcAlpha => 255 - s[3],
+            BlendFactor::OneMinusSrcAlpha => one - s[3],
             BlendFactor::DstAlpha => d[3],
-            BlendFactor::OneMinusDstAlpha => 255 - d[3],
+            BlendFactor::OneMinusDstAlpha => one - d[3],
             BlendFactor::ConstantColor => k[c],
-            BlendFactor::OneMinusConstantColor => 255 - k[c],
+            BlendFactor::OneMinusConstantColor => one - k[c],
             BlendFactor::ConstantAlpha => k[3],
-            BlendFactor::OneMinusConstantAlpha => 255 - k[3],
+            BlendFactor::OneMinusConstantAlpha => one - k[3],
             BlendFactor::SrcAlphaSaturate => {
                 if c == 3 {
-                    255
+                    one
                 } else {
-                    s[3].min(255 - d[3])
+                    min(s[3], one - d[3])
                 }
             }
         }
@@ -223,31 +238,7 @@ impl BlendState {
             } else {
                 (self.color_eq, self.src_color, self.dst_color)
             };
-            let f = |f: BlendFactor| -> f32 {
-                match f {
-                    BlendFactor::Zero => 0.0,
-                    BlendFactor::One => 1.0,
-                    BlendFactor::SrcColor => sl[c],
-                    BlendFactor::OneMinusSrcColor => 1.0 - sl[c],
-                    BlendFactor::DstColor => dl[c],
-                    BlendFactor::OneMinusDstColor => 1.0 - dl[c],
-                    BlendFactor::SrcAlpha => sl[3],
-                    BlendFactor::OneMinusSrcAlpha => 1.0 - sl[3],
-                    BlendFactor::DstAlpha => dl[3],
-                    BlendFactor::OneMinusDstAlpha => 1.0 - dl[3],
-                    BlendFactor::ConstantColor => k[c],
-                    BlendFactor::OneMinusConstantColor => 1.0 - k[c],
-                    BlendFactor::ConstantAlpha => k[3],
-                    BlendFactor::OneMinusConstantAlpha => 1.0 - k[3],
-                    BlendFactor::SrcAlphaSaturate => {
-                        if c == 3 {
-                            1.0
-                        } else {
-                            sl[3].min(1.0 - dl[3])
-                        }
-                    }
-                }
-            };
+            let f = |f: BlendFactor| -> f32 { f.eval(c, sl, dl, k, 1.0) };
             let v = match eq {
                 BlendEquation::Add => sl[c] * f(fs) + dl[c] * f(fd),
                 BlendEquation::Subtract => sl[c] * f(fs) - dl[c] * f(fd),
