@@ -96,7 +96,7 @@ impl BlendFactor {
     /// The factor in any unit where `one` is 1 (255 for 8-bit integers,
     /// 1.0 for linear floats): the one table of GL's factors.
     #[inline(always)]
-    fn eval<T: Copy + PartialOrd + core::ops::Sub<Output = T>>(
+    fn eval<T: Copy + Default + PartialOrd + core::ops::Sub<Output = T>>(
         self,
         c: usize,
         s: [T; 4],
@@ -105,7 +105,7 @@ impl BlendFactor {
         one: T,
     ) -> T {
         let min = |a: T, b: T| if b < a { b } else { a };
-        let zero = one - one;
+        let zero = T::default();
         match self {
             BlendFactor::Zero => zero,
             BlendFactor::One => one,
