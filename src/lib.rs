@@ -35,6 +35,8 @@ extern crate std;
 
 pub mod blit;
 mod convert;
+#[cfg(feature = "embedded-graphics")]
+pub mod eg;
 mod error;
 pub mod format;
 pub mod fragment;
