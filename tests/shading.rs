@@ -174,3 +174,55 @@ fn reflective_shader_sees_the_face_behind_the_viewer() {
     .unwrap();
     assert_eq!(fb.pixel(w / 2, h / 2), Some(u32::from_le_bytes(colors[4])));
 }
+
+#[test]
+fn bump_lit_with_a_flat_height_map_is_plain_blinn_phong() {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::math::{normalize, sub};
+    use rasterops::raster::shaders::bump_lit;
+    use rasterops::raster::*;
+    use rasterops::{Format, Surface};
+    let flat = Texture::from_texels(8, 8, vec![[128, 0, 0, 255]; 64]).unwrap();
+    let s = Sampler::with_filter(Filter::Linear);
+    let m = Material {
+        ambient: 0.1,
+        diffuse: 0.7,
+        specular: 0.2,
+        shininess: 10.0,
+    };
+    let (light, eye) = ([0.3f32, 0.8, 0.5], [0.0f32, 0.0, 3.0]);
+    let proj = Mat4::perspective(0.6, 1.0, 0.5, 10.0).mul(&Mat4::look_at(eye, [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]));
+    let q = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let v: Vec<Vertex<8>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| {
+            Vertex::new(
+                proj.apply([q[i].0, q[i].1, 0.0, 1.0]),
+                [q[i].0, q[i].1, 0.0, 0.0, 0.0, 1.0, 0.5, 0.5],
+            )
+        })
+        .collect();
+    let (w, h) = (16u32, 16u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut expect = Vec::new();
+    let mut shader = bump_lit(&flat, &s, 1.0, light, eye, m, [1.0, 0.5, 0.25]);
+    draw_triangles(
+        &mut fb,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| {
+            let c = shader(f)?;
+            let p = [f.varyings[0], f.varyings[1], f.varyings[2]];
+            let i = blinn_phong([0.0, 0.0, 1.0], normalize(light), normalize(sub(eye, p)), &m);
+            expect.push((c, i));
+            Some(c)
+        },
+    )
+    .unwrap();
+    assert!(!expect.is_empty());
+    for (c, i) in expect {
+        assert!((c[0] as f32 - (i * 255.0).min(255.0)).abs() <= 1.0, "{c:?} vs {i}");
+    }
+}

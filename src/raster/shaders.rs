@@ -62,3 +62,32 @@ pub fn reflective<'t>(
         Some(to_rgba8(cube.sample_grad(r, step(&dx), step(&dy), s)))
     }
 }
+
+/// Bump-mapped Blinn-Phong: varyings 0..3 the world position, 3..6 the
+/// world normal, 6..8 the texture coordinate of the `height` map. The
+/// tangent frame follows the surface's longitude and latitude (right for
+/// spheres and surfaces of revolution about y); `strength` scales the
+/// height gradient. Lit by a directional light towards `light`.
+pub fn bump_lit<'t>(
+    height: &'t Texture,
+    sampler: &'t Sampler,
+    strength: f32,
+    light: [f32; 3],
+    eye: [f32; 3],
+    material: super::shade::Material,
+    color: [f32; 3],
+) -> impl FnMut(&FragmentIn<'_, 8>) -> Option<[u8; 4]> + 't {
+    use super::math::{cross, normalize, sub};
+    use super::shade::{blinn_phong, bump_normal, height_gradient};
+    move |f| {
+        let v = &f.varyings;
+        let p = [v[0], v[1], v[2]];
+        let mut n = normalize([v[3], v[4], v[5]]);
+        let t = normalize(cross([0.0, 1.0, 0.0], n));
+        let b = cross(n, t);
+        let (gu, gv) = height_gradient(height, v[6], v[7], 1.0, sampler);
+        n = bump_normal(n, t, b, gu * strength, gv * strength);
+        let i = blinn_phong(n, normalize(light), normalize(sub(eye, p)), &material);
+        Some(to_rgba8([color[0] * i, color[1] * i, color[2] * i, 1.0]))
+    }
+}
