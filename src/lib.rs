@@ -4,6 +4,8 @@
 //! hardware writes it: read the destination, combine it with the source,
 //! write the result.
 //!
+//! The layers, bottom to top (each uses only the ones below it):
+//!
 //! - [`Surface`]: a rectangle of memory in one [`Format`], owned or a view
 //!   over your bytes with any stride, sub-views zero-copy.
 //! - [`Rop`]: the 16 boolean write modes (X11 / OpenGL numbering), with
@@ -11,9 +13,18 @@
 //! - [`blit`]: block transfers (copy, overlap-safe scroll, fill, pattern
 //!   fill, mono colour expansion, colour key), all under a Rop and a plane
 //!   mask, all clipped.
+//! - [`fragment`]: the per-fragment write model: depth and stencil planes,
+//!   exact blending, logic ops (the same Rops), fog, dithering, the
+//!   accumulation buffer, multisampling.
+//! - [`texture`]: mip-mapped textures and samplers, environment maps.
+//! - [`raster`]: triangles clipped in homogeneous space, rasterized with
+//!   the top-left rule, interpolated perspective-correctly, shaded, and
+//!   written through [`fragment`].
 //!
-//! Where is a pixel written? Every operation ends in the byte kernels of
-//! `src/kernel.rs`, called from the one engine in `src/blit.rs`.
+//! Where is a pixel written? A blit in the byte kernels of `src/kernel.rs`
+//! (called from the engine in `src/blit.rs`); a fragment in
+//! `process_fragment` of `src/fragment/mod.rs` or its fast paths in
+//! `src/fragment/fast.rs`.
 //!
 //! ```
 //! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
@@ -26,6 +37,9 @@
 //! ```
 //!
 //! Without default features the crate is `#![no_std]` with `alloc`.
+//! Features: `std`, `tiny-skia` (pixmap interop), `png` (the `image`
+//! crate), all on by default; `embedded-graphics` (a `DrawTarget`).
+#![no_std]` with `alloc`.
 #![no_std]
 #![deny(missing_docs)]
 
