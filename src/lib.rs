@@ -39,7 +39,6 @@
 //! Without default features the crate is `#![no_std]` with `alloc`.
 //! Features: `std`, `tiny-skia` (pixmap interop), `png` (the `image`
 //! crate), all on by default; `embedded-graphics` (a `DrawTarget`).
-#![no_std]` with `alloc`.
 #![no_std]
 #![deny(missing_docs)]
 
