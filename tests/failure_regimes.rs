@@ -391,3 +391,62 @@ fn eight_bit_blending_error_grows_with_layers() {
     assert!(e2 <= 1.0 && a2 < 0.01);
     assert!(e64 > 2.0 && a64 < 0.01);
 }
+
+/// The automatic mode stays within its budget on every triangle and uses
+/// affine interpolation where the depth ratio allows.
+#[test]
+fn auto_interpolation_is_within_budget_and_picks_affine_where_it_can() {
+    let (w, h) = (48u32, 48u32);
+    let mut rng = Rng::new(31);
+    let budget = 0.05f32;
+    let (mut affine, mut total) = (0u64, 0u64);
+    for trial in 0..400 {
+        // Depths from nearly equal to very different.
+        let spread = if trial % 2 == 0 {
+            1.0 + (rng.next() % 100) as f32 / 5000.0
+        } else {
+            1.0 + (rng.next() % 100) as f32 / 10.0
+        };
+        let verts: Vec<Vertex<2>> = (0..3)
+            .map(|_| {
+                let (x, y) = (
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                );
+                let wv = 1.0 + (rng.next() % 1000) as f32 / 1000.0 * (spread - 1.0);
+                Vertex::new(
+                    [x * wv, y * wv, 0.0, wv],
+                    [(rng.next() % 64) as f32, (rng.next() % 64) as f32],
+                )
+            })
+            .collect();
+        let mut exact = vec![[f32::NAN; 2]; (w * h) as usize];
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut rs = RasterState::new(w, h);
+        draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+            exact[(f.y * w + f.x) as usize] = f.varyings;
+            Some([0; 4])
+        })
+        .unwrap();
+        rs.interpolation = Interpolation::Auto { max_error: budget };
+        let s = draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+            let e = exact[(f.y * w + f.x) as usize];
+            for k in 0..2 {
+                assert!(
+                    (f.varyings[k] - e[k]).abs() <= budget + 1e-3,
+                    "auto off by {} > {budget}",
+                    (f.varyings[k] - e[k]).abs()
+                );
+            }
+            Some([0; 4])
+        })
+        .unwrap();
+        affine += s.affine;
+        total += s.triangles - s.discarded;
+    }
+    eprintln!("auto: {affine} of {total} drawn triangles affine");
+    assert!(
+        affine > 0 && affine < total,
+        "both choices must occur: {affine} of {total}"
+    );
+}

@@ -79,7 +79,7 @@ pub enum Cull {
 }
 
 /// How varyings are interpolated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Interpolation {
     /// `a/w` and `1/w` interpolated in screen space, divided per pixel.
     Perspective,
@@ -88,6 +88,15 @@ pub enum Interpolation {
     /// Exact at every `n`-th pixel of a span, affine between (the classic
     /// software-renderer trade).
     PerspectiveEvery(u32),
+    /// No more model than the triangle needs: affine where that is
+    /// provably within `max_error` (in the varyings' own units) of exact,
+    /// perspective-correct elsewhere. The bound: between depths w and r·w
+    /// affine interpolation is off by at most (√r − 1)/(√r + 1) of a
+    /// varying's range across the triangle (tests/failure_regimes.rs).
+    Auto {
+        /// The largest allowed error of any varying.
+        max_error: f32,
+    },
 }
 
 /// Rasterizer state.
@@ -138,6 +147,8 @@ pub struct DrawStats {
     pub discarded: u64,
     /// Fragments shaded.
     pub fragments: u64,
+    /// Triangles that [`Interpolation::Auto`] drew affinely.
+    pub affine: u64,
 }
 
 /// The triangle front end shared by every draw: count, clip, set up,
@@ -173,6 +184,9 @@ fn for_each_setup<const N: usize>(
             if culled {
                 stats.discarded += 1;
                 continue;
+            }
+            if matches!(raster.interpolation, Interpolation::Auto { .. }) && setup.interp == Interpolation::Affine {
+                stats.affine += 1;
             }
             f(&setup, bounds, stats)?;
         }
@@ -256,7 +270,7 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
                 fogs.clear();
                 let mut any_discard = false;
                 for x in x0..x1 {
-                    let f = setup.fragment(x, y, raster.interpolation, x0, x1);
+                    let f = setup.fragment(x, y, x0, x1);
                     depths.push(f.depth);
                     if let Some(k) = fog_k {
                         fogs.push(f.varyings[k]);
@@ -338,7 +352,7 @@ pub fn draw_triangles_ms<const N: usize>(
                 cover.clear();
                 fogs.clear();
                 for x in x0..x1 {
-                    let f = setup.fragment(x, y, raster.interpolation, x0, x1);
+                    let f = setup.fragment(x, y, x0, x1);
                     depths.push(f.depth);
                     if let Some(k) = fog_k {
                         fogs.push(f.varyings[k]);
@@ -390,6 +404,7 @@ pub fn draw_indexed<const N: usize, C: StorageMut>(
                 total.triangles += s.triangles;
                 total.discarded += s.discarded;
                 total.fragments += s.fragments;
+                total.affine += s.affine;
             }
             _ => {
                 total.triangles += 1;

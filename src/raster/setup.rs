@@ -57,7 +57,8 @@ pub(crate) struct Setup<const N: usize> {
     half: i64,
     depth_offset: f64,
     pub(crate) front_facing: bool,
-    interp: Interpolation,
+    /// The interpolation this triangle uses (`Auto` resolved).
+    pub(crate) interp: Interpolation,
     /// Pixel bounding box (inclusive ranges), before clipping to a target.
     px0: i64,
     px1: i64,
@@ -169,7 +170,29 @@ impl<const N: usize> Setup<N> {
             half,
             depth_offset,
             front_facing,
-            interp: rs.interpolation,
+            interp: match rs.interpolation {
+                Interpolation::Auto { max_error } => {
+                    // Depth ratio across the triangle and the widest
+                    // varying range: the affine error bound.
+                    let (lo, hi) = (
+                        inv_w.iter().cloned().fold(f64::MAX, f64::min),
+                        inv_w.iter().cloned().fold(f64::MIN, f64::max),
+                    );
+                    let r = (hi / lo) as f32;
+                    let q = super::math::sqrt(r);
+                    let range = (0..N).map(|k| {
+                        let v = [var[0][k], var[1][k], var[2][k]];
+                        v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
+                    });
+                    let worst = range.fold(0f32, f32::max) * (q - 1.0) / (q + 1.0);
+                    if lo > 0.0 && worst <= max_error {
+                        Interpolation::Affine
+                    } else {
+                        Interpolation::Perspective
+                    }
+                }
+                other => other,
+            },
             px0: to_px_lo(xmin),
             px1: to_px_hi(xmax),
             py0: to_px_lo(ymin),
@@ -294,11 +317,11 @@ impl<const N: usize> Setup<N> {
 
     /// The fragment at pixel `(x, y)` of the run `[x0, x1)`.
     #[inline]
-    pub(crate) fn fragment(&self, x: u32, y: u32, interp: Interpolation, x0: u32, x1: u32) -> FragmentIn<'_, N> {
+    pub(crate) fn fragment(&self, x: u32, y: u32, x0: u32, x1: u32) -> FragmentIn<'_, N> {
         let (fx, fy) = (x as f64, y as f64);
         let depth = (Self::eval(&self.z_plane, fx, fy) + self.depth_offset) as f32;
-        let varyings = match interp {
-            Interpolation::Perspective => self.perspective_at(fx, fy),
+        let varyings = match self.interp {
+            Interpolation::Perspective | Interpolation::Auto { .. } => self.perspective_at(fx, fy),
             Interpolation::Affine => core::array::from_fn(|k| Self::eval(&self.a_plane[k], fx, fy) as f32),
             Interpolation::PerspectiveEvery(n) => {
                 let n = n.max(1) as i64;
