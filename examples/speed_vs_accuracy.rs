@@ -1,0 +1,533 @@
+//! Speed against accuracy (issue 5): every texture-filtering and
+//! interpolation method of the 3D layer rendered on the same scenes,
+//! timed, and compared with a ground truth that no method under test
+//! produced: the texture coordinate of every sample from an analytic
+//! ray-plane / ray-cylinder / ray-sphere intersection in f64, the texture
+//! integrated over each pixel by 16×16 supersampling (box filter).
+//!
+//! Writes docs/speed-vs-accuracy.csv, docs/speed-vs-accuracy.svg (one
+//! panel per scene, time per pixel against RMS error, the Pareto front
+//! marked) and docs/ACCURACY.md.
+//!
+//! cargo run --release --example speed_vs_accuracy
+
+mod common;
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use plotters::prelude::*;
+use rasterops::fragment::FragmentState;
+use rasterops::raster::{draw_triangles, Interpolation, Mat4, RasterState, Vertex};
+use rasterops::texture::{Filter, LodMode, Sampler, Texture};
+use rasterops::{Format, Surface};
+
+const W: u32 = 192;
+const H: u32 = 144;
+const SS: u32 = 16; // ground truth: SS × SS samples per pixel
+const BG: [u8; 4] = [128, 128, 128, 255];
+
+/// The texture coordinate where the ray through a window point meets the
+/// scene's surface.
+type Hit = Box<dyn Fn(f64, f64) -> Option<(f64, f64)>>;
+
+struct Scene {
+    name: &'static str,
+    mesh: Vec<Vertex<2>>,
+    /// Texture coordinate where the ray through window point (x, y) hits
+    /// the surface, if it does.
+    hit: Hit,
+}
+
+fn proj() -> Mat4 {
+    Mat4::perspective(1.0, W as f32 / H as f32, 0.1, 500.0)
+}
+
+/// The eye-space ray through window point (x, y), shifted by `jitter`
+/// pixels (for the temporal-flicker frame).
+fn ray(x: f64, y: f64) -> [f64; 3] {
+    let m = proj().0;
+    let nx = x / W as f64 * 2.0 - 1.0;
+    let ny = 1.0 - y / H as f64 * 2.0;
+    [nx / m[0][0] as f64, ny / m[1][1] as f64, -1.0]
+}
+
+fn scenes(shift: f32) -> Vec<Scene> {
+    // The camera shift moves the image by `shift` pixels to the right.
+    let dx = shift as f64;
+    let p = Mat4::translate([shift * 2.0 / W as f32, 0.0, 0.0]).mul(&proj());
+    let v = |x: f32, y: f32, z: f32, u: f32, t: f32| Vertex::new(p.apply([x, y, z, 1.0]), [u, t]);
+    let mut out = Vec::new();
+
+    // 1. The floor receding to the horizon: y = −1.
+    let (s, far) = (60.0f32, -200.0f32);
+    let c = [(-s, -0.6), (s, -0.6), (s, far), (-s, far)];
+    let floor: Vec<Vertex<2>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| v(c[i].0, -1.0, c[i].1, c[i].0 / 2.0, c[i].1 / 2.0))
+        .collect();
+    out.push(Scene {
+        name: "floor",
+        mesh: floor,
+        hit: Box::new(move |x, y| {
+            let d = ray(x - dx, y);
+            if d[1] >= 0.0 {
+                return None;
+            }
+            let t = -1.0 / d[1];
+            let (px, pz) = (d[0] * t, d[2] * t);
+            (px.abs() <= 60.0 && (-200.0..=-0.6).contains(&pz)).then_some((px / 2.0, pz / 2.0))
+        }),
+    });
+
+    // 2. A quad at a grazing angle: the plane through (0, 0, −3) whose
+    // normal is 80° away from the view axis.
+    let th = 80f64.to_radians();
+    let (e1, e2, o) = ([1.0, 0.0, 0.0], [0.0, th.cos(), -th.sin()], [0.0, 0.0, -3.0]);
+    let corner = |a: f64, b: f64| {
+        [
+            o[0] + a * e1[0] + b * e2[0],
+            o[1] + a * e1[1] + b * e2[1],
+            o[2] + a * e1[2] + b * e2[2],
+        ]
+    };
+    let q = [(-3.0, -2.0), (3.0, -2.0), (3.0, 12.0), (-3.0, 12.0)];
+    let grazing: Vec<Vertex<2>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| {
+            let c = corner(q[i].0, q[i].1);
+            v(
+                c[0] as f32,
+                c[1] as f32,
+                c[2] as f32,
+                q[i].0 as f32 * 2.0,
+                q[i].1 as f32 * 2.0,
+            )
+        })
+        .collect();
+    let n = [0.0, th.sin(), th.cos()];
+    out.push(Scene {
+        name: "grazing quad",
+        mesh: grazing,
+        hit: Box::new(move |x, y| {
+            let d = ray(x - dx, y);
+            let den = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+            if den.abs() < 1e-12 {
+                return None;
+            }
+            let t = (o[0] * n[0] + o[1] * n[1] + o[2] * n[2]) / den;
+            if t <= 0.0 {
+                return None;
+            }
+            let hp = [d[0] * t - o[0], d[1] * t - o[1], d[2] * t - o[2]];
+            let (a, b) = (
+                hp[0] * e1[0] + hp[1] * e1[1] + hp[2] * e1[2],
+                hp[0] * e2[0] + hp[1] * e2[1] + hp[2] * e2[2],
+            );
+            ((-3.0..=3.0).contains(&a) && (-2.0..=12.0).contains(&b)).then_some((a * 2.0, b * 2.0))
+        }),
+    });
+
+    // 3. A tunnel: the cylinder x² + y² = 1 from z = −0.5 to −60, seen
+    // from its axis: strong minification and anisotropy.
+    let (seg, rings) = (48usize, 60usize);
+    let zr = |k: usize| -0.5 - 59.5 * (k as f64 / rings as f64).powi(2);
+    let mut tunnel = Vec::new();
+    for k in 0..rings {
+        for j in 0..seg {
+            let a0 = j as f64 / seg as f64 * 2.0 * PI;
+            let a1 = (j + 1) as f64 / seg as f64 * 2.0 * PI;
+            let (z0, z1) = (zr(k), zr(k + 1));
+            let pt = |a: f64, z: f64, u: f64| {
+                v(
+                    a.cos() as f32,
+                    a.sin() as f32,
+                    z as f32,
+                    (u * 8.0) as f32,
+                    (z / 2.0) as f32,
+                )
+            };
+            let (u0, u1) = (j as f64 / seg as f64, (j + 1) as f64 / seg as f64);
+            let quad = [pt(a0, z0, u0), pt(a1, z0, u1), pt(a1, z1, u1), pt(a0, z1, u0)];
+            tunnel.extend_from_slice(&[quad[0], quad[1], quad[2], quad[0], quad[2], quad[3]]);
+        }
+    }
+    out.push(Scene {
+        name: "tunnel",
+        mesh: tunnel,
+        hit: Box::new(move |x, y| {
+            let d = ray(x - dx, y);
+            let r2 = d[0] * d[0] + d[1] * d[1];
+            if r2 < 1e-12 {
+                return None;
+            }
+            let t = 1.0 / r2.sqrt();
+            let (px, py, pz) = (d[0] * t, d[1] * t, d[2] * t);
+            if !(-60.0..=-0.5).contains(&pz) {
+                return None;
+            }
+            let a = py.atan2(px).rem_euclid(2.0 * PI);
+            Some((a / (2.0 * PI) * 8.0, pz / 2.0))
+        }),
+    });
+
+    // 4. A textured sphere of radius 1 at (0, 0, −3).
+    let (sl, st) = (64usize, 32usize);
+    let sp = |i: usize, j: usize| {
+        let (u, t) = (i as f64 / sl as f64, j as f64 / st as f64);
+        let (phi, the) = (u * 2.0 * PI, t * PI);
+        let q = [the.sin() * phi.cos(), the.cos(), -3.0 - the.sin() * phi.sin()];
+        v(
+            q[0] as f32,
+            q[1] as f32,
+            q[2] as f32,
+            (u * 4.0) as f32,
+            (t * 2.0) as f32,
+        )
+    };
+    let mut sphere = Vec::new();
+    for j in 0..st {
+        for i in 0..sl {
+            let (a, b, c, d) = (sp(i, j), sp(i + 1, j), sp(i + 1, j + 1), sp(i, j + 1));
+            sphere.extend_from_slice(&[a, d, c, a, c, b]);
+        }
+    }
+    out.push(Scene {
+        name: "sphere",
+        mesh: sphere,
+        hit: Box::new(move |x, y| {
+            let d = ray(x - dx, y);
+            let c = [0.0, 0.0, -3.0];
+            let (a, b, cc) = (
+                d[0] * d[0] + d[1] * d[1] + d[2] * d[2],
+                -2.0 * (d[0] * c[0] + d[1] * c[1] + d[2] * c[2]),
+                c[2] * c[2] - 1.0,
+            );
+            let disc = b * b - 4.0 * a * cc;
+            if disc < 0.0 {
+                return None;
+            }
+            let t = (-b - disc.sqrt()) / (2.0 * a);
+            let q = [d[0] * t - c[0], d[1] * t - c[1], d[2] * t - c[2]];
+            let phi = (-q[2]).atan2(q[0]).rem_euclid(2.0 * PI);
+            let the = q[1].clamp(-1.0, 1.0).acos();
+            Some((phi / (2.0 * PI) * 4.0, the / PI * 2.0))
+        }),
+    });
+    out
+}
+
+/// The ground truth: each pixel the box average of SS × SS point samples of
+/// level 0 (nearest texel, repeat) at the analytic coordinates.
+fn truth(scene: &Scene, tex: &Texture) -> Vec<[f64; 3]> {
+    let l = &tex.levels()[0];
+    let (tw, th) = (l.width as f64, l.height as f64);
+    let mut out = vec![[0.0; 3]; (W * H) as usize];
+    for y in 0..H {
+        for x in 0..W {
+            let mut acc = [0.0; 3];
+            for j in 0..SS {
+                for i in 0..SS {
+                    let (sx, sy) = (
+                        x as f64 + (i as f64 + 0.5) / SS as f64,
+                        y as f64 + (j as f64 + 0.5) / SS as f64,
+                    );
+                    let c = match (scene.hit)(sx, sy) {
+                        Some((u, v)) => {
+                            let (tx, ty) = (
+                                ((u * tw).floor() as i64).rem_euclid(tw as i64),
+                                ((v * th).floor() as i64).rem_euclid(th as i64),
+                            );
+                            l.texels[(ty * tw as i64 + tx) as usize]
+                        }
+                        None => BG,
+                    };
+                    for k in 0..3 {
+                        acc[k] += c[k] as f64;
+                    }
+                }
+            }
+            out[(y * W + x) as usize] = acc.map(|a| a / (SS * SS) as f64);
+        }
+    }
+    out
+}
+
+#[derive(Clone, Copy)]
+struct Method {
+    name: &'static str,
+    sampler: Sampler,
+    interp: Interpolation,
+    quad_lod: bool,
+}
+
+fn methods() -> Vec<Method> {
+    let m = |name, min: Filter, interp| Method {
+        name,
+        sampler: Sampler::with_filter(min),
+        interp,
+        quad_lod: false,
+    };
+    let tri = Sampler::default();
+    let mut v = vec![
+        m("NEAREST", Filter::Nearest, Interpolation::Perspective),
+        m("LINEAR", Filter::Linear, Interpolation::Perspective),
+        m(
+            "NEAREST_MIPMAP_NEAREST",
+            Filter::NearestMipmapNearest,
+            Interpolation::Perspective,
+        ),
+        m(
+            "LINEAR_MIPMAP_NEAREST",
+            Filter::LinearMipmapNearest,
+            Interpolation::Perspective,
+        ),
+        m(
+            "NEAREST_MIPMAP_LINEAR",
+            Filter::NearestMipmapLinear,
+            Interpolation::Perspective,
+        ),
+        m("trilinear", Filter::LinearMipmapLinear, Interpolation::Perspective),
+    ];
+    for a in [2.0f32, 4.0, 8.0, 16.0] {
+        let name: &'static str = Box::leak(format!("aniso {a}x").into_boxed_str());
+        v.push(Method {
+            name,
+            sampler: Sampler {
+                max_anisotropy: a,
+                ..tri
+            },
+            interp: Interpolation::Perspective,
+            quad_lod: false,
+        });
+    }
+    v.push(Method {
+        name: "trilinear, max-abs LOD",
+        sampler: Sampler {
+            lod_mode: LodMode::MaxAbs,
+            ..tri
+        },
+        interp: Interpolation::Perspective,
+        quad_lod: false,
+    });
+    v.push(Method {
+        name: "brilinear",
+        sampler: Sampler {
+            lod_mode: LodMode::Brilinear,
+            ..tri
+        },
+        interp: Interpolation::Perspective,
+        quad_lod: false,
+    });
+    v.push(Method {
+        name: "trilinear, per-quad LOD",
+        sampler: tri,
+        interp: Interpolation::Perspective,
+        quad_lod: true,
+    });
+    for n in [4u32, 8, 16, 32] {
+        let name: &'static str = Box::leak(format!("trilinear, perspective every {n}").into_boxed_str());
+        v.push(Method {
+            name,
+            sampler: tri,
+            interp: Interpolation::PerspectiveEvery(n),
+            quad_lod: false,
+        });
+    }
+    v.push(Method {
+        name: "trilinear, affine",
+        sampler: tri,
+        interp: Interpolation::Affine,
+        quad_lod: false,
+    });
+    v.push(Method {
+        name: "trilinear, auto (0.02 repeat)",
+        sampler: tri,
+        interp: Interpolation::Auto { max_error: 0.02 },
+        quad_lod: false,
+    });
+    v
+}
+
+fn render(scene: &Scene, tex: &Texture, m: &Method) -> (Surface<Vec<u8>>, u64) {
+    let mut fb = Surface::new(W, H, Format::Rgba8888).unwrap();
+    fb.fill(fb.bounds(), u32::from_le_bytes(BG));
+    let mut rs = RasterState::new(W, H);
+    rs.interpolation = m.interp;
+    let s = &m.sampler;
+    let st = draw_triangles(&mut fb, None, &scene.mesh, &rs, &FragmentState::default(), |f| {
+        let (dx, dy) = if m.quad_lod {
+            f.quad_derivatives()
+        } else {
+            f.derivatives()
+        };
+        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
+    })
+    .unwrap();
+    (fb, st.fragments)
+}
+
+struct Point {
+    scene: &'static str,
+    method: &'static str,
+    ns_per_px: f64,
+    psnr: f64,
+    rmse: f64,
+    max_err: f64,
+    flicker: f64,
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    std::fs::create_dir_all("docs")?;
+    let tex = common::checker(256, 8);
+    let (s0, s1) = (scenes(0.0), scenes(0.3));
+    let ms = methods();
+    let mut points = Vec::new();
+    let total = s0.len() * (ms.len() + 2);
+    let mut done = 0;
+    let progress = |done: usize, what: &str| {
+        let bar = "#".repeat(done * 30 / total);
+        eprint!("\r[{bar:<30}] {done}/{total} {what:<40}");
+    };
+    for (a, b) in s0.iter().zip(&s1) {
+        progress(done, &format!("{}: ground truth", a.name));
+        let (t0, t1) = (truth(a, &tex), truth(b, &tex));
+        done += 2;
+        for m in &ms {
+            progress(done, &format!("{}: {}", a.name, m.name));
+            let (img, frags) = render(a, &tex, m);
+            let (img1, _) = render(b, &tex, m);
+            // Time: median of 5 renders, per shaded fragment.
+            let mut times: Vec<f64> = (0..5)
+                .map(|_| {
+                    let t = Instant::now();
+                    std::hint::black_box(render(a, &tex, m));
+                    t.elapsed().as_nanos() as f64
+                })
+                .collect();
+            times.sort_by(|x, y| x.partial_cmp(y).unwrap());
+            let (mut se, mut max_err, mut flick) = (0.0, 0f64, 0.0);
+            for y in 0..H {
+                for x in 0..W {
+                    let i = (y * W + x) as usize;
+                    let (c0, c1) = (
+                        Format::Rgba8888.channels(img.pixel(x, y).unwrap()),
+                        Format::Rgba8888.channels(img1.pixel(x, y).unwrap()),
+                    );
+                    for k in 0..3 {
+                        let e = c0[k] as f64 - t0[i][k];
+                        se += e * e;
+                        max_err = max_err.max(e.abs());
+                        // Excess frame-to-frame change over the truth's own.
+                        flick += ((c1[k] as f64 - c0[k] as f64).abs() - (t1[i][k] - t0[i][k]).abs()).max(0.0);
+                    }
+                }
+            }
+            let n = (W * H * 3) as f64;
+            let rmse = (se / n).sqrt();
+            points.push(Point {
+                scene: a.name,
+                method: m.name,
+                ns_per_px: times[2] / frags.max(1) as f64,
+                psnr: 20.0 * (255.0 / rmse.max(1e-9)).log10(),
+                rmse,
+                max_err,
+                flicker: flick / n,
+            });
+            done += 1;
+        }
+    }
+    progress(total, "done");
+    eprintln!();
+
+    // CSV of every point.
+    let mut csv = String::from("scene,method,ns_per_px,psnr_db,rmse,max_abs_error,excess_flicker\n");
+    for p in &points {
+        csv += &format!(
+            "\"{}\",\"{}\",{:.2},{:.2},{:.3},{:.1},{:.3}\n",
+            p.scene, p.method, p.ns_per_px, p.psnr, p.rmse, p.max_err, p.flicker
+        );
+    }
+    std::fs::write("docs/speed-vs-accuracy.csv", &csv)?;
+
+    // The chart: one panel per scene, Pareto front joined.
+    let names: Vec<&str> = s0.iter().map(|s| s.name).collect();
+    let root = SVGBackend::new("docs/speed-vs-accuracy.svg", (1200, 900)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((2, 2));
+    let mut doc = String::from(
+        "# Speed against accuracy\n\nGenerated by `cargo run --release --example speed_vs_accuracy` (do not edit by hand).\n\n\
+         Every texture-filtering and interpolation method of the 3D layer, on the same four scenes, against a ground truth no \
+         method produced: analytic ray-surface texture coordinates (f64) for each of 16×16 samples per pixel, box filtered. \
+         Time is per shaded fragment (one thread; this machine is noisy, ±20 %). Error is the RMS over the image in 8-bit \
+         units; excess flicker is the frame-to-frame change under a 0.3-pixel camera move beyond the truth's own.\n\n\
+         ![chart](speed-vs-accuracy.svg)\n\nThe numbers: [speed-vs-accuracy.csv](speed-vs-accuracy.csv).\n",
+    );
+    for (panel, name) in panels.iter().zip(&names) {
+        let pts: Vec<&Point> = points.iter().filter(|p| p.scene == *name).collect();
+        let (tmax, emax) = pts
+            .iter()
+            .fold((0f64, 0f64), |(t, e), p| (t.max(p.ns_per_px), e.max(p.rmse)));
+        let mut chart = ChartBuilder::on(panel)
+            .caption(*name, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0.0..tmax * 1.1, 0.0..emax * 1.1)?;
+        chart
+            .configure_mesh()
+            .x_desc("ns per fragment")
+            .y_desc("RMS error")
+            .draw()?;
+        chart.draw_series(pts.iter().map(|p| Circle::new((p.ns_per_px, p.rmse), 4, BLUE.filled())))?;
+        // Pareto front: no other point both faster and more accurate.
+        let mut front: Vec<&&Point> = pts
+            .iter()
+            .filter(|p| !pts.iter().any(|q| q.ns_per_px < p.ns_per_px && q.rmse < p.rmse))
+            .collect();
+        front.sort_by(|a, b| a.ns_per_px.partial_cmp(&b.ns_per_px).unwrap());
+        chart.draw_series(LineSeries::new(
+            front.iter().map(|p| (p.ns_per_px, p.rmse)),
+            RED.stroke_width(2),
+        ))?;
+        for p in &front {
+            chart.draw_series(std::iter::once(Text::new(
+                p.method.to_string(),
+                (p.ns_per_px, p.rmse),
+                ("sans-serif", 12),
+            )))?;
+        }
+        doc += &format!("\n## {name}\n\n| method | ns/fragment | PSNR dB | RMS | max error | excess flicker | Pareto |\n|---|---|---|---|---|---|---|\n");
+        for p in &pts {
+            let on = front.iter().any(|q| q.method == p.method);
+            doc += &format!(
+                "| {} | {:.1} | {:.1} | {:.2} | {:.0} | {:.2} | {} |\n",
+                p.method,
+                p.ns_per_px,
+                p.psnr,
+                p.rmse,
+                p.max_err,
+                p.flicker,
+                if on { "yes" } else { "" }
+            );
+        }
+        let best = pts.iter().min_by(|a, b| a.rmse.partial_cmp(&b.rmse).unwrap()).unwrap();
+        let cheapest_good = pts
+            .iter()
+            .filter(|p| p.rmse <= best.rmse * 1.1)
+            .min_by(|a, b| a.ns_per_px.partial_cmp(&b.ns_per_px).unwrap())
+            .unwrap();
+        doc += &format!(
+            "\nMost accurate here: **{}** (RMS {:.2}). Cheapest within 10 % of that: **{}** ({:.1} ns/fragment). \
+             Methods off the front are beaten on both axes by a point on it.\n",
+            best.method, best.rmse, cheapest_good.method, cheapest_good.ns_per_px
+        );
+    }
+    root.present()?;
+    std::fs::write("docs/ACCURACY.md", doc)?;
+    println!(
+        "wrote docs/speed-vs-accuracy.svg, docs/speed-vs-accuracy.csv, docs/ACCURACY.md ({} points)",
+        points.len()
+    );
+    Ok(())
+}
