@@ -377,6 +377,271 @@ struct Point {
     flicker: f64,
 }
 
+/// Times `f` (median of 5) in ns.
+fn time_ns(mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..5)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_nanos() as f64
+        })
+        .collect();
+    t.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    t[2]
+}
+
+fn point(scene: &'static str, method: &'static str, ns_per_px: f64, rmse: f64, max_err: f64) -> Point {
+    Point {
+        scene,
+        method,
+        ns_per_px,
+        psnr: 20.0 * (255.0 / rmse.max(1e-9)).log10(),
+        rmse,
+        max_err,
+        flicker: 0.0,
+    }
+}
+
+/// A high-contrast edge scene (a star of thin triangles): 1x to 16x MSAA
+/// and 2x2 / 4x4 supersampling, against the analytic coverage of every
+/// pixel by 16x16 point tests in f64.
+fn edge_points() -> Vec<Point> {
+    use rasterops::fragment::{downsample, Multisample};
+    let tris = common::star(W as f32 / 2.0, H as f32 / 2.0, 0.48 * H as f32, 20, 0.05);
+    let inside = |t: &common::Tri, x: f64, y: f64| {
+        let e = |a: (f32, f32), b: (f32, f32)| {
+            (b.0 as f64 - a.0 as f64) * (y - a.1 as f64) - (b.1 as f64 - a.1 as f64) * (x - a.0 as f64)
+        };
+        let (a, b, c) = (e(t[0], t[1]), e(t[1], t[2]), e(t[2], t[0]));
+        (a >= 0.0 && b >= 0.0 && c >= 0.0) || (a <= 0.0 && b <= 0.0 && c <= 0.0)
+    };
+    let truth: Vec<f64> = (0..W * H)
+        .map(|i| {
+            let (x, y) = ((i % W) as f64, (i / W) as f64);
+            let mut n = 0;
+            for j in 0..SS {
+                for k in 0..SS {
+                    let (sx, sy) = (x + (k as f64 + 0.5) / SS as f64, y + (j as f64 + 0.5) / SS as f64);
+                    if tris.iter().any(|t| inside(t, sx, sy)) {
+                        n += 1;
+                    }
+                }
+            }
+            255.0 * n as f64 / (SS * SS) as f64
+        })
+        .collect();
+    let err = |img: &Surface<Vec<u8>>| {
+        let (mut se, mut mx) = (0.0, 0f64);
+        for i in 0..(W * H) as usize {
+            let v = (img.pixel(i as u32 % W, i as u32 / W).unwrap() & 0xff) as f64;
+            se += (v - truth[i]).powi(2);
+            mx = mx.max((v - truth[i]).abs());
+        }
+        ((se / (W * H) as f64).sqrt(), mx)
+    };
+    let draw = |scale: u32, samples: u32| -> Surface<Vec<u8>> {
+        let (w, h) = (W * scale, H * scale);
+        let mut ms = Multisample::new(w, h, samples, Format::Rgba8888).unwrap();
+        ms.clear([0, 0, 0, 255]);
+        for t in &tris {
+            let t = t.map(|p| (p.0 * scale as f32, p.1 * scale as f32));
+            common::draw_triangle(&mut ms, &t, [255; 4], &FragmentState::default(), (0.0, 0.0));
+        }
+        let mut out = Surface::new(w, h, Format::Rgba8888).unwrap();
+        ms.resolve(&mut out).unwrap();
+        if scale == 1 {
+            return out;
+        }
+        let mut small = Surface::new(W, H, Format::Rgba8888).unwrap();
+        downsample(&out, &mut small, scale, scale).unwrap();
+        small
+    };
+    let mut v = Vec::new();
+    for (name, scale, samples) in [
+        ("1x", 1u32, 1u32),
+        ("MSAA 2x", 1, 2),
+        ("MSAA 4x", 1, 4),
+        ("MSAA 8x", 1, 8),
+        ("MSAA 16x", 1, 16),
+        ("supersampling 2x2", 2, 1),
+        ("supersampling 4x4", 4, 1),
+    ] {
+        let img = draw(scale, samples);
+        let (rmse, mx) = err(&img);
+        let t = time_ns(|| {
+            std::hint::black_box(draw(scale, samples));
+        });
+        v.push(point("edge (antialiasing)", name, t / (W * H) as f64, rmse, mx));
+    }
+    v
+}
+
+/// Two planes δ apart at a distance, drawn far then near with LESS
+/// (GREATER for reversed-Z): the fraction of pixels where the far plane
+/// wrongly wins, in percent, as the error; δ = 2·10⁻⁵ of the distance,
+/// one distance per row from 2 to 200 (near 0.1, far 1000).
+fn depth_points() -> Vec<Point> {
+    use rasterops::fragment::{draw_span, CompareFunc, DepthFormat, DepthState, DepthStencil, Span};
+    let (n, f) = (0.1f64, 1000.0f64);
+    let mut v = Vec::new();
+    for (name, format, reversed) in [
+        ("D16", DepthFormat::D16, false),
+        ("D24", DepthFormat::D24S8, false),
+        ("D32F", DepthFormat::D32F, false),
+        ("D32F reversed-Z", DepthFormat::D32F, true),
+    ] {
+        let run = || -> f64 {
+            let mut ds = DepthStencil::new(W, H, format, false).unwrap();
+            ds.clear_depth(if reversed { 0.0 } else { 1.0 });
+            let func = if reversed {
+                CompareFunc::Greater
+            } else {
+                CompareFunc::Less
+            };
+            let st = FragmentState {
+                depth: Some(DepthState { func, write: true }),
+                ..Default::default()
+            };
+            let mut c = Surface::new(W, H, Format::Rgba8888).unwrap();
+            let mut wrong = 0;
+            for y in 0..H {
+                let d = 2.0 * 100f64.powf(y as f64 / H as f64);
+                let delta = 2e-5 * d;
+                let zw = |t: f64| {
+                    let z = f / (f - n) * (1.0 - n / t);
+                    (if reversed { 1.0 - z } else { z }) as f32
+                };
+                let far: Vec<f32> = (0..W).map(|x| zw(d * (1.0 + x as f64 * 1e-5) + delta)).collect();
+                let near: Vec<f32> = (0..W).map(|x| zw(d * (1.0 + x as f64 * 1e-5))).collect();
+                draw_span(
+                    &mut c,
+                    Some(&mut ds),
+                    &Span::new(0, y as i32, &vec![[1; 4]; W as usize]).with_depth(&far),
+                    &st,
+                )
+                .unwrap();
+                draw_span(
+                    &mut c,
+                    Some(&mut ds),
+                    &Span::new(0, y as i32, &vec![[2; 4]; W as usize]).with_depth(&near),
+                    &st,
+                )
+                .unwrap();
+                wrong += (0..W).filter(|&x| c.pixel(x, y) != Some(0x0202_0202)).count();
+            }
+            100.0 * wrong as f64 / (W * H) as f64
+        };
+        let pct = run();
+        let t = time_ns(|| {
+            std::hint::black_box(run());
+        });
+        let mut p = point("coplanar planes (depth)", name, t / (2 * W * H) as f64, pct, pct);
+        p.psnr = f64::NAN; // the error here is a percentage of wrong pixels
+        v.push(p);
+    }
+    v
+}
+
+/// Many translucent layers: the running average of 64 random layers by
+/// 8-bit constant-alpha blending, against the accumulation buffer, against
+/// the exact average in f64.
+fn blend_points() -> Vec<Point> {
+    use rasterops::fragment::{AccumBuffer, AccumOp, BlendEquation, BlendFactor, BlendState, ColorOp};
+    let layers = 64u32;
+    let mut seed = 99u32;
+    let vals: Vec<Vec<u8>> = (0..layers)
+        .map(|_| {
+            (0..W * H)
+                .map(|_| {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 17;
+                    seed ^= seed << 5;
+                    seed as u8
+                })
+                .collect()
+        })
+        .collect();
+    let exact: Vec<f64> = (0..(W * H) as usize)
+        .map(|i| vals.iter().map(|l| l[i] as f64).sum::<f64>() / layers as f64)
+        .collect();
+    let frames: Vec<Surface<Vec<u8>>> = vals
+        .iter()
+        .map(|l| {
+            let mut s = Surface::new(W, H, Format::Rgba8888).unwrap();
+            for (i, px) in s.bytes_mut().chunks_exact_mut(4).enumerate() {
+                px.copy_from_slice(&[l[i]; 4]);
+            }
+            s
+        })
+        .collect();
+    let eight_bit = || {
+        let mut fb = Surface::new(W, H, Format::Rgba8888).unwrap();
+        for (k, fr) in frames.iter().enumerate() {
+            let mut b = BlendState::new(
+                BlendEquation::Add,
+                BlendFactor::ConstantAlpha,
+                BlendFactor::OneMinusConstantAlpha,
+            );
+            b.constant = [0, 0, 0, (255.0 / (k as f64 + 1.0)).round() as u8];
+            rasterops::fragment::composite(
+                fr,
+                fr.bounds(),
+                &mut fb,
+                0,
+                0,
+                &FragmentState {
+                    color: ColorOp::Blend(b),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        }
+        fb
+    };
+    let accum = || {
+        let mut acc = AccumBuffer::new(W, H).unwrap();
+        for fr in &frames {
+            acc.apply(AccumOp::Accum(1.0 / layers as f32), fr, &[]);
+        }
+        let mut out = Surface::new(W, H, Format::Rgba8888).unwrap();
+        acc.return_to(1.0, &mut out);
+        out
+    };
+    let err = |img: &Surface<Vec<u8>>| {
+        let (mut se, mut mx) = (0.0, 0f64);
+        for i in 0..(W * H) as usize {
+            let v = (img.pixel(i as u32 % W, i as u32 / W).unwrap() & 0xff) as f64;
+            se += (v - exact[i]).powi(2);
+            mx = mx.max((v - exact[i]).abs());
+        }
+        ((se / (W * H) as f64).sqrt(), mx)
+    };
+    let mut v = Vec::new();
+    let (r8, m8) = err(&eight_bit());
+    let t8 = time_ns(|| {
+        std::hint::black_box(eight_bit());
+    });
+    v.push(point(
+        "64 translucent layers",
+        "8-bit blending",
+        t8 / (W * H * layers) as f64,
+        r8,
+        m8,
+    ));
+    let (ra, ma) = err(&accum());
+    let ta = time_ns(|| {
+        std::hint::black_box(accum());
+    });
+    v.push(point(
+        "64 translucent layers",
+        "accumulation buffer",
+        ta / (W * H * layers) as f64,
+        ra,
+        ma,
+    ));
+    v
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("docs")?;
     let tex = common::checker(256, 8);
@@ -437,6 +702,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             done += 1;
         }
     }
+    progress(total, "edges, depth, blending");
+    points.extend(edge_points());
+    points.extend(depth_points());
+    points.extend(blend_points());
     progress(total, "done");
     eprintln!();
 
@@ -451,10 +720,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write("docs/speed-vs-accuracy.csv", &csv)?;
 
     // The chart: one panel per scene, Pareto front joined.
-    let names: Vec<&str> = s0.iter().map(|s| s.name).collect();
-    let root = SVGBackend::new("docs/speed-vs-accuracy.svg", (1200, 900)).into_drawing_area();
+    let mut names: Vec<&str> = s0.iter().map(|s| s.name).collect();
+    names.extend([
+        "edge (antialiasing)",
+        "coplanar planes (depth)",
+        "64 translucent layers",
+    ]);
+    let root = SVGBackend::new("docs/speed-vs-accuracy.svg", (1500, 1350)).into_drawing_area();
     root.fill(&WHITE)?;
-    let panels = root.split_evenly((2, 2));
+    let panels = root.split_evenly((3, 3));
     let mut doc = String::from(
         "# Speed against accuracy\n\nGenerated by `cargo run --release --example speed_vs_accuracy` (do not edit by hand).\n\n\
          Every texture-filtering and interpolation method of the 3D layer, on the same four scenes, against a ground truth no \
@@ -477,7 +751,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         chart
             .configure_mesh()
             .x_desc("ns per fragment")
-            .y_desc("RMS error")
+            .y_desc(if name.contains("depth") {
+                "% pixels wrong"
+            } else {
+                "RMS error"
+            })
             .draw()?;
         chart.draw_series(pts.iter().map(|p| Circle::new((p.ns_per_px, p.rmse), 4, BLUE.filled())))?;
         // Pareto front: no other point both faster and more accurate.
