@@ -11,6 +11,8 @@
 //!
 //! cargo run --release --example speed_vs_accuracy
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use std::f64::consts::PI;
