@@ -755,3 +755,50 @@ fn fog_reaches_the_write_model_from_a_varying_or_the_depth() {
         }
     }
 }
+
+#[test]
+fn derivative_bounds_hold_over_every_fragment() {
+    let (w, h) = (64u32, 64u32);
+    let mut rng = Rng::new(21);
+    let mut tight = 0f64;
+    for _ in 0..200 {
+        let verts: Vec<Vertex<2>> = (0..3)
+            .map(|_| {
+                let wv = 0.5 + (rng.next() % 1000) as f32 / 100.0;
+                let (x, y) = (
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                );
+                Vertex::new(
+                    [x * wv, y * wv, 0.0, wv],
+                    [(rng.next() % 100) as f32, (rng.next() % 100) as f32],
+                )
+            })
+            .collect();
+        for interp in [Interpolation::Perspective, Interpolation::Affine] {
+            let mut rs = RasterState::new(w, h);
+            rs.interpolation = interp;
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+                let b = f.derivative_bounds();
+                let (dx, dy) = f.derivatives();
+                for k in 0..2 {
+                    assert!(
+                        dx[k].abs() <= b[k][0] * 1.0001 + 1e-4 && dy[k].abs() <= b[k][1] * 1.0001 + 1e-4,
+                        "{interp:?}: bound {:?} < derivative ({}, {})",
+                        b[k],
+                        dx[k],
+                        dy[k]
+                    );
+                    if b[k][0] > 0.0 {
+                        tight = tight.max((dx[k].abs() / b[k][0]) as f64);
+                    }
+                }
+                Some([0; 4])
+            })
+            .unwrap();
+        }
+    }
+    // The bound is attained (at a vertex) on some triangle: not vacuous.
+    assert!(tight > 0.9, "bounds never approached: {tight}");
+}

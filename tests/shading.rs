@@ -226,3 +226,61 @@ fn bump_lit_with_a_flat_height_map_is_plain_blinn_phong() {
         assert!((c[0] as f32 - (i * 255.0).min(255.0)).abs() <= 1.0, "{c:?} vs {i}");
     }
 }
+
+#[test]
+fn magnified_triangles_skip_the_lod_without_changing_a_pixel() {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::shaders::textured;
+    use rasterops::raster::*;
+    use rasterops::{Format, Surface};
+    // A small texture stretched over a near quad: magnified everywhere, so
+    // the built-in shader takes its no-LOD path; the by-hand shader always
+    // computes derivatives. The images must be identical.
+    let texels: Vec<[u8; 4]> = (0..16 * 16)
+        .map(|i| [(i * 7) as u8, (i * 13) as u8, (i * 29) as u8, 255])
+        .collect();
+    let mut tex = Texture::from_texels(16, 16, texels).unwrap();
+    tex.generate_mipmaps(false);
+    let proj = Mat4::perspective(1.0, 1.0, 0.5, 50.0);
+    let q = [
+        (-1.0f32, -1.0f32, -2.0f32, 0.0f32, 0.0f32),
+        (1.0, -1.0, -2.5, 1.0, 0.0),
+        (1.0, 1.0, -2.5, 1.0, 1.0),
+        (-1.0, 1.0, -2.0, 0.0, 1.0),
+    ];
+    let v: Vec<Vertex<2>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| Vertex::new(proj.apply([q[i].0, q[i].1, q[i].2, 1.0]), [q[i].3, q[i].4]))
+        .collect();
+    let (w, h) = (128u32, 128u32);
+    let s = Sampler::default();
+    let (mut a, mut b) = (
+        Surface::new(w, h, Format::Rgba8888).unwrap(),
+        Surface::new(w, h, Format::Rgba8888).unwrap(),
+    );
+    let mut magnified = true;
+    draw_triangles(
+        &mut a,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        textured(&tex, &s),
+    )
+    .unwrap();
+    draw_triangles(
+        &mut b,
+        None,
+        &v,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| {
+            let (dx, dy) = f.derivatives();
+            magnified &= tex.lod(dx[0], dx[1], dy[0], dy[1], &s) <= 0.0;
+            Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], &s))
+        },
+    )
+    .unwrap();
+    assert!(magnified, "the scene should be magnified everywhere");
+    assert_eq!(a.bytes(), b.bytes());
+}

@@ -41,6 +41,16 @@ impl<const N: usize> FragmentIn<'_, N> {
     pub fn quad_derivatives(&self) -> ([f32; N], [f32; N]) {
         self.setup.derivatives(self.x & !1, self.y & !1)
     }
+
+    /// Upper bounds of `|∂a/∂x|` and `|∂a/∂y|` of every varying over the
+    /// whole triangle, computed once per triangle. With perspective,
+    /// `∂a/∂x = L(x, y) / V(x, y)²` where `L` is linear and `V = 1/w` is
+    /// linear and positive, so `max|L|` and `min V` are taken at the
+    /// vertices: a proof, not an estimate. A shader uses it to see that a
+    /// whole triangle is magnified and skip its LOD.
+    pub fn derivative_bounds(&self) -> &[[f32; 2]; N] {
+        self.setup.bounds.get_or_init(|| self.setup.compute_bounds())
+    }
 }
 
 /// A triangle ready for traversal.
@@ -67,6 +77,10 @@ pub(crate) struct Setup<const N: usize> {
     pub(crate) depth_slope: [f32; 2],
     /// Twice the signed area in snapped units, before re-orientation.
     pub(crate) signed_area2: i64,
+    /// Vertices in pixel-index coordinates (the planes' frame).
+    vertex_px: [(f64, f64); 3],
+    /// Cached [`FragmentIn::derivative_bounds`].
+    bounds: core::cell::OnceCell<[[f32; 2]; N]>,
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
     /// indices; centres included) of: 1/w, each varying/w, each varying,
     /// and window depth. Interpolation is then one multiply-add per term.
@@ -156,7 +170,11 @@ impl<const N: usize> Setup<N> {
         let u_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
         let a_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| var[i][k] as f64)));
         let z_plane = plane(z);
+        let vertex_px: [(f64, f64); 3] =
+            core::array::from_fn(|i| (x[i] as f64 / unit as f64 - 0.5, y[i] as f64 / unit as f64 - 0.5));
         Some(Setup {
+            vertex_px,
+            bounds: core::cell::OnceCell::new(),
             signed_area2,
             inv_w_plane,
             u_plane,
@@ -345,6 +363,32 @@ impl<const N: usize> Setup<N> {
             front_facing: self.front_facing,
             setup: self,
         }
+    }
+
+    fn compute_bounds(&self) -> [[f32; 2]; N] {
+        let v = &self.inv_w_plane;
+        let vmin = self
+            .vertex_px
+            .iter()
+            .map(|&(x, y)| Self::eval(v, x, y))
+            .fold(f64::MAX, f64::min);
+        core::array::from_fn(|k| {
+            if self.interp == Interpolation::Affine {
+                return [self.a_plane[k][0].abs() as f32, self.a_plane[k][1].abs() as f32];
+            }
+            let u = &self.u_plane[k];
+            // L_x = (U0·V1 − U1·V0)·y + (U0·V2 − U2·V0); L_y likewise in x.
+            let lx = |_x: f64, y: f64| ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])).abs();
+            let ly = |x: f64, _y: f64| ((u[1] * v[0] - u[0] * v[1]) * x + (u[1] * v[2] - u[2] * v[1])).abs();
+            let (mx, my) = self
+                .vertex_px
+                .iter()
+                .fold((0f64, 0f64), |(a, b), &(x, y)| (a.max(lx(x, y)), b.max(ly(x, y))));
+            if vmin <= 0.0 {
+                return [f32::INFINITY; 2];
+            }
+            [(mx / (vmin * vmin)) as f32, (my / (vmin * vmin)) as f32]
+        })
     }
 
     fn derivatives(&self, x: u32, y: u32) -> ([f32; N], [f32; N]) {

@@ -27,14 +27,23 @@ pub fn textured<'t, const N: usize>(
             (s.min_filter, s.mag_filter),
             (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
         );
+    let (tw, th) = tex.size();
     move |f| {
-        let d = if needs_lod {
-            let (dx, dy) = f.derivatives();
-            [dx[0], dx[1], dy[0], dy[1]]
-        } else {
-            [0.0; 4]
-        };
-        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], d, s))
+        if !needs_lod {
+            return Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [0.0; 4], s));
+        }
+        // A triangle provably magnified everywhere samples level 0 with
+        // the mag filter: the same result as the full LOD path, without
+        // the per-pixel derivatives.
+        let b = f.derivative_bounds();
+        let (bu, bv) = (b[0], b[1]);
+        let rho2 = ((bu[0] * tw as f32).powi(2) + (bv[0] * th as f32).powi(2))
+            .max((bu[1] * tw as f32).powi(2) + (bv[1] * th as f32).powi(2));
+        if rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0 {
+            return Some(tex.sample_lod_rgba8(f.varyings[0], f.varyings[1], 0.0, s));
+        }
+        let (dx, dy) = f.derivatives();
+        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
     }
 }
 

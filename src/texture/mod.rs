@@ -569,6 +569,20 @@ pub fn to_rgba8(c: [f32; 4]) -> [u8; 4] {
 /// steps, two channels per 32-bit lane. Results are within one 8-bit step
 /// of the f32 path (tested against the same interval reference).
 impl Texture {
+    /// λ for a squared scale factor ρ² under the sampler's bias and clamps
+    /// (the exact LOD mode's formula).
+    pub fn lod_for_rho2(&self, rho2: f32, s: &Sampler) -> f32 {
+        (0.5 * log2f(rho2) + s.lod_bias).clamp(s.min_lod, s.max_lod)
+    }
+
+    /// The fixed-point path at an explicit λ.
+    pub fn sample_lod_rgba8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [u8; 4] {
+        if !(u.is_finite() && v.is_finite()) || s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder {
+            return to_rgba8(self.sample_lod(u, v, lambda, s));
+        }
+        self.sample_lod8(u, v, lambda, s).to_le_bytes()
+    }
+
     /// Samples like [`Texture::sample`], returning RGBA8 from fixed-point
     /// filtering: the fast path for shaders that write 8-bit colour.
     pub fn sample_rgba8(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [u8; 4] {
