@@ -37,8 +37,8 @@ pub fn textured<'t, const N: usize>(
         // the per-pixel derivatives.
         let b = f.derivative_bounds();
         let (bu, bv) = (b[0], b[1]);
-        let rho2 = ((bu[0] * tw as f32).powi(2) + (bv[0] * th as f32).powi(2))
-            .max((bu[1] * tw as f32).powi(2) + (bv[1] * th as f32).powi(2));
+        let sq = |a: f32| a * a;
+        let rho2 = (sq(bu[0] * tw as f32) + sq(bv[0] * th as f32)).max(sq(bu[1] * tw as f32) + sq(bv[1] * th as f32));
         if rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0 {
             return Some(tex.sample_lod_rgba8(f.varyings[0], f.varyings[1], 0.0, s));
         }
