@@ -63,11 +63,22 @@ fn scenes(shift: f32) -> Vec<Scene> {
 
     // 1. The floor receding to the horizon: y = −1.
     let (s, far) = (60.0f32, -200.0f32);
-    let c = [(-s, -0.6), (s, -0.6), (s, far), (-s, far)];
-    let floor: Vec<Vertex<2>> = [0usize, 1, 2, 0, 2, 3]
-        .iter()
-        .map(|&i| v(c[i].0, -1.0, c[i].1, c[i].0 / 2.0, c[i].1 / 2.0))
-        .collect();
+    // A grid, as a real floor mesh is: 24 columns, 48 rows growing with
+    // distance, so that each triangle can be drawn with the model it needs.
+    let (cols, rows) = (24usize, 48usize);
+    let zg = |k: usize| -0.6 + (far as f64 + 0.6) * (k as f64 / rows as f64).powi(2);
+    let xg = |j: usize| -s as f64 + 2.0 * s as f64 * j as f64 / cols as f64;
+    let mut floor: Vec<Vertex<2>> = Vec::new();
+    for k in 0..rows {
+        for j in 0..cols {
+            let g = |j: usize, k: usize| {
+                let (x, z) = (xg(j) as f32, zg(k) as f32);
+                v(x, -1.0, z, x / 2.0, z / 2.0)
+            };
+            let q = [g(j, k), g(j + 1, k), g(j + 1, k + 1), g(j, k + 1)];
+            floor.extend_from_slice(&[q[0], q[1], q[2], q[0], q[2], q[3]]);
+        }
+    }
     out.push(Scene {
         name: "floor",
         mesh: floor,
@@ -261,6 +272,9 @@ struct Method {
     sampler: Sampler,
     interp: Interpolation,
     quad_lod: bool,
+    /// Drawn with the library's built-in textured shader, which skips the
+    /// LOD on triangles it can prove magnified.
+    builtin: bool,
 }
 
 fn methods() -> Vec<Method> {
@@ -269,6 +283,7 @@ fn methods() -> Vec<Method> {
         sampler: Sampler::with_filter(min),
         interp,
         quad_lod: false,
+        builtin: false,
     };
     let tri = Sampler::default();
     let mut v = vec![
@@ -301,6 +316,7 @@ fn methods() -> Vec<Method> {
             },
             interp: Interpolation::Perspective,
             quad_lod: false,
+            builtin: false,
         });
     }
     v.push(Method {
@@ -311,6 +327,7 @@ fn methods() -> Vec<Method> {
         },
         interp: Interpolation::Perspective,
         quad_lod: false,
+        builtin: false,
     });
     v.push(Method {
         name: "brilinear",
@@ -320,12 +337,14 @@ fn methods() -> Vec<Method> {
         },
         interp: Interpolation::Perspective,
         quad_lod: false,
+        builtin: false,
     });
     v.push(Method {
         name: "trilinear, per-quad LOD",
         sampler: tri,
         interp: Interpolation::Perspective,
         quad_lod: true,
+        builtin: false,
     });
     for n in [4u32, 8, 16, 32] {
         let name: &'static str = Box::leak(format!("trilinear, perspective every {n}").into_boxed_str());
@@ -334,6 +353,7 @@ fn methods() -> Vec<Method> {
             sampler: tri,
             interp: Interpolation::PerspectiveEvery(n),
             quad_lod: false,
+            builtin: false,
         });
     }
     v.push(Method {
@@ -341,12 +361,16 @@ fn methods() -> Vec<Method> {
         sampler: tri,
         interp: Interpolation::Affine,
         quad_lod: false,
+        builtin: false,
     });
     v.push(Method {
-        name: "trilinear, auto (0.02 repeat)",
+        name: "trilinear, auto (1/4 texel)",
         sampler: tri,
-        interp: Interpolation::Auto { max_error: 0.02 },
+        interp: Interpolation::Auto {
+            max_error: 0.25 / 256.0,
+        },
         quad_lod: false,
+        builtin: true,
     });
     v
 }
@@ -357,15 +381,28 @@ fn render(scene: &Scene, tex: &Texture, m: &Method) -> (Surface<Vec<u8>>, u64) {
     let mut rs = RasterState::new(W, H);
     rs.interpolation = m.interp;
     let s = &m.sampler;
-    let st = draw_triangles(&mut fb, None, &scene.mesh, &rs, &FragmentState::default(), |f| {
-        let (dx, dy) = if m.quad_lod {
-            f.quad_derivatives()
-        } else {
-            f.derivatives()
-        };
-        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
-    })
-    .unwrap();
+    let fs = FragmentState::default();
+    let st = if m.builtin {
+        draw_triangles(
+            &mut fb,
+            None,
+            &scene.mesh,
+            &rs,
+            &fs,
+            rasterops::raster::shaders::textured(tex, s),
+        )
+        .unwrap()
+    } else {
+        draw_triangles(&mut fb, None, &scene.mesh, &rs, &fs, |f| {
+            let (dx, dy) = if m.quad_lod {
+                f.quad_derivatives()
+            } else {
+                f.derivatives()
+            };
+            Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
+        })
+        .unwrap()
+    };
     (fb, st.fragments)
 }
 

@@ -12,6 +12,9 @@
 use super::{Interpolation, RasterState, Vertex};
 use crate::Rect;
 
+/// Triangle ids for [`FragmentIn::triangle_id`].
+static NEXT_ID: core::sync::atomic::AtomicU32 = core::sync::atomic::AtomicU32::new(0);
+
 /// A fragment handed to the shader.
 #[derive(Clone, Copy, Debug)]
 pub struct FragmentIn<'a, const N: usize> {
@@ -51,6 +54,12 @@ impl<const N: usize> FragmentIn<'_, N> {
     pub fn derivative_bounds(&self) -> &[[f32; 2]; N] {
         self.setup.bounds.get_or_init(|| self.setup.compute_bounds())
     }
+
+    /// A number that differs between the triangles of a draw (and between
+    /// draws), so that a shader can cache a per-triangle decision.
+    pub fn triangle_id(&self) -> u32 {
+        self.setup.id
+    }
 }
 
 /// A triangle ready for traversal.
@@ -79,6 +88,8 @@ pub(crate) struct Setup<const N: usize> {
     pub(crate) signed_area2: i64,
     /// Vertices in pixel-index coordinates (the planes' frame).
     vertex_px: [(f64, f64); 3],
+    /// See [`FragmentIn::triangle_id`].
+    id: u32,
     /// Cached [`FragmentIn::derivative_bounds`].
     bounds: core::cell::OnceCell<[[f32; 2]; N]>,
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
@@ -173,6 +184,7 @@ impl<const N: usize> Setup<N> {
         let vertex_px: [(f64, f64); 3] =
             core::array::from_fn(|i| (x[i] as f64 / unit as f64 - 0.5, y[i] as f64 / unit as f64 - 0.5));
         Some(Setup {
+            id: NEXT_ID.fetch_add(1, core::sync::atomic::Ordering::Relaxed),
             vertex_px,
             bounds: core::cell::OnceCell::new(),
             signed_area2,

@@ -28,18 +28,24 @@ pub fn textured<'t, const N: usize>(
             (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
         );
     let (tw, th) = tex.size();
+    // (triangle, magnified everywhere?) of the last triangle seen.
+    let mut cache = (u32::MAX, false);
     move |f| {
         if !needs_lod {
             return Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [0.0; 4], s));
         }
         // A triangle provably magnified everywhere samples level 0 with
         // the mag filter: the same result as the full LOD path, without
-        // the per-pixel derivatives.
-        let b = f.derivative_bounds();
-        let (bu, bv) = (b[0], b[1]);
-        let sq = |a: f32| a * a;
-        let rho2 = (sq(bu[0] * tw as f32) + sq(bv[0] * th as f32)).max(sq(bu[1] * tw as f32) + sq(bv[1] * th as f32));
-        if rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0 {
+        // the per-pixel derivatives. Decided once per triangle.
+        if cache.0 != f.triangle_id() {
+            let b = f.derivative_bounds();
+            let (bu, bv) = (b[0], b[1]);
+            let sq = |a: f32| a * a;
+            let rho2 =
+                (sq(bu[0] * tw as f32) + sq(bv[0] * th as f32)).max(sq(bu[1] * tw as f32) + sq(bv[1] * th as f32));
+            cache = (f.triangle_id(), rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0);
+        }
+        if cache.1 {
             return Some(tex.sample_lod_rgba8(f.varyings[0], f.varyings[1], 0.0, s));
         }
         let (dx, dy) = f.derivatives();
