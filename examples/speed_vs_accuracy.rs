@@ -681,6 +681,130 @@ fn blend_points() -> Vec<Point> {
     v
 }
 
+/// Fog over a flat-coloured floor: per fragment from the radial eye
+/// distance, per fragment from the planar eye depth, and per vertex
+/// (the fogged colour interpolated), against the exact radial fog of
+/// every 16×16 sample.
+fn fog_points() -> Vec<Point> {
+    use rasterops::fragment::{Fog, FogMode};
+    let fog = Fog {
+        mode: FogMode::Exp2 { density: 0.06 },
+        color: [200, 210, 230, 255],
+    };
+    let base = [40u8, 120, 60, 255];
+    let p = proj();
+    // A tessellated floor y = −1; varyings: radial distance, planar depth,
+    // and the per-vertex fogged colour (3).
+    let (cols, rows, s, far) = (16usize, 32usize, 60.0f64, -120.0f64);
+    let zg = |k: usize| -0.6 + (far + 0.6) * (k as f64 / rows as f64).powi(2);
+    let xg = |j: usize| -s + 2.0 * s * j as f64 / cols as f64;
+    let vert = |x: f64, z: f64| {
+        let d = (x * x + 1.0 + z * z).sqrt() as f32;
+        let c = fog.apply(base, d);
+        Vertex::new(
+            p.apply([x as f32, -1.0, z as f32, 1.0]),
+            [d, -z as f32, c[0] as f32, c[1] as f32, c[2] as f32],
+        )
+    };
+    let mut mesh: Vec<Vertex<5>> = Vec::new();
+    for k in 0..rows {
+        for j in 0..cols {
+            let q = [
+                vert(xg(j), zg(k)),
+                vert(xg(j + 1), zg(k)),
+                vert(xg(j + 1), zg(k + 1)),
+                vert(xg(j), zg(k + 1)),
+            ];
+            mesh.extend_from_slice(&[q[0], q[1], q[2], q[0], q[2], q[3]]);
+        }
+    }
+    let truth: Vec<[f64; 3]> = (0..W * H)
+        .map(|i| {
+            let (x, y) = ((i % W) as f64, (i / W) as f64);
+            let mut acc = [0.0; 3];
+            for j in 0..SS {
+                for k in 0..SS {
+                    let d = ray(x + (k as f64 + 0.5) / SS as f64, y + (j as f64 + 0.5) / SS as f64);
+                    let c = if d[1] < 0.0 {
+                        let t = -1.0 / d[1];
+                        let (px, pz) = (d[0] * t, d[2] * t);
+                        if px.abs() <= s && (far..=-0.6).contains(&pz) {
+                            let dist = (px * px + 1.0 + pz * pz).sqrt();
+                            let f = (-(0.06 * dist).powi(2)).exp();
+                            let mix = |a: u8, b: u8| f * a as f64 + (1.0 - f) * b as f64;
+                            [
+                                mix(base[0], fog.color[0]),
+                                mix(base[1], fog.color[1]),
+                                mix(base[2], fog.color[2]),
+                            ]
+                        } else {
+                            BG.map(|v| v as f64)[..3].try_into().unwrap()
+                        }
+                    } else {
+                        BG.map(|v| v as f64)[..3].try_into().unwrap()
+                    };
+                    for q in 0..3 {
+                        acc[q] += c[q];
+                    }
+                }
+            }
+            acc.map(|a| a / (SS * SS) as f64)
+        })
+        .collect();
+    let draw = |which: usize| {
+        let mut fb = Surface::new(W, H, Format::Rgba8888).unwrap();
+        fb.fill(fb.bounds(), u32::from_le_bytes(BG));
+        let mut rs = RasterState::new(W, H);
+        let fs = match which {
+            2 => FragmentState::default(),
+            _ => {
+                rs.fog_varying = Some(which);
+                FragmentState {
+                    fog: Some(fog),
+                    ..Default::default()
+                }
+            }
+        };
+        draw_triangles(&mut fb, None, &mesh, &rs, &fs, |f| {
+            Some(if which == 2 {
+                [f.varyings[2] as u8, f.varyings[3] as u8, f.varyings[4] as u8, 255]
+            } else {
+                base
+            })
+        })
+        .unwrap();
+        fb
+    };
+    let mut v = Vec::new();
+    for (which, name) in [
+        (0usize, "per fragment, radial"),
+        (1, "per fragment, planar"),
+        (2, "per vertex"),
+    ] {
+        let img = draw(which);
+        let (mut se, mut mx) = (0.0, 0f64);
+        for i in 0..(W * H) as usize {
+            let c = Format::Rgba8888.channels(img.pixel(i as u32 % W, i as u32 / W).unwrap());
+            for q in 0..3 {
+                let e = c[q] as f64 - truth[i][q];
+                se += e * e;
+                mx = mx.max(e.abs());
+            }
+        }
+        let t = time_ns(|| {
+            std::hint::black_box(draw(which));
+        });
+        v.push(point(
+            "fog",
+            name,
+            t / (W * H) as f64,
+            (se / (3 * W * H) as f64).sqrt(),
+            mx,
+        ));
+    }
+    v
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("docs")?;
     let tex = common::checker(256, 8);
@@ -745,6 +869,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     points.extend(edge_points());
     points.extend(depth_points());
     points.extend(blend_points());
+    points.extend(fog_points());
     progress(total, "done");
     eprintln!();
 
