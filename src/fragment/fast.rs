@@ -83,6 +83,17 @@ fn src_over_premul(dst: &mut [u8], src: &[u8]) {
 
 #[inline(always)]
 fn depth_span<const F: u8>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f32], write: bool) {
+    // Two loops: a read-only depth test must not store the depth words
+    // back (that would dirty every cache line of the plane).
+    if write {
+        depth_span_as::<F, true>(dst, src, words, z)
+    } else {
+        depth_span_as::<F, false>(dst, src, words, z)
+    }
+}
+
+#[inline(always)]
+fn depth_span_as<const F: u8, const WRITE: bool>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f32]) {
     let cmp = |a: f32, b: f32| -> bool {
         match F {
             0 => false,
@@ -97,7 +108,6 @@ fn depth_span<const F: u8>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f
     };
     let d32: &mut [[u8; 4]] = bytemuck::cast_slice_mut(dst);
     let s32: &[[u8; 4]] = bytemuck::cast_slice(src);
-    let write_mask = if write { u32::MAX } else { 0 };
     let n = d32.len().min(s32.len()).min(words.len()).min(z.len());
     let (d32, s32, words, z) = (&mut d32[..n], &s32[..n], &mut words[..n], &z[..n]);
     for i in 0..n {
@@ -109,8 +119,9 @@ fn depth_span<const F: u8>(dst: &mut [u8], src: &[u8], words: &mut [u32], z: &[f
         let old = f32::from_bits(*w);
         let pass = cmp(zq, old);
         let m = 0u32.wrapping_sub(pass as u32);
-        let wm = m & write_mask;
-        *w = (zq.to_bits() & wm) | (*w & !wm);
+        if WRITE {
+            *w = (zq.to_bits() & m) | (*w & !m);
+        }
         let c = (u32::from_ne_bytes(*s) & m) | (u32::from_ne_bytes(*d) & !m);
         *d = c.to_ne_bytes();
     }
