@@ -1087,6 +1087,36 @@ pub fn copy<S: Storage, D: StorageMut>(
     if opts.rop == Rop::NOOP || opts.plane_mask & dst.format().value_mask() == 0 {
         return check_conversion(src.format(), dst.format(), opts.palette.is_some());
     }
+    // The plain copy of whole-byte pixels between distinct memory: clip
+    // and copy rows, nothing else (narrow blits live on per-call cost).
+    let f = dst.format();
+    if opts.rop == Rop::COPY
+        && opts.color_key.is_none()
+        && src.format() == f
+        && !f.is_packed()
+        && opts.plane_mask & f.value_mask() == f.value_mask()
+    {
+        let size = (dst.width(), dst.height());
+        let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) else {
+            return Ok(());
+        };
+        let (sp, dp) = (src.plane(), dst.plane_mut());
+        let (slo, shi) = sp.touched(s.x as u32, s.y as u32, s.w, s.h);
+        let (dlo, dhi) = dp.touched(dx as u32, dy as u32, s.w, s.h);
+        if shi <= dlo || dhi <= slo {
+            same_format_rows(
+                &dp,
+                Rect::new(dx, dy, s.w, s.h),
+                &sp,
+                s.x as u32,
+                s.y as u32,
+                Rop::COPY,
+                false,
+                false,
+            );
+            return Ok(());
+        }
+    }
     surface_job(
         src,
         src_rect,
