@@ -805,6 +805,67 @@ fn fog_points() -> Vec<Point> {
     v
 }
 
+/// The same chart as a PNG, drawn with this library itself: points as
+/// small squares, the Pareto front as a polyline, labels in the examples'
+/// bitmap font.
+fn png_chart(points: &[Point], names: &[&str]) -> Result<(), Box<dyn std::error::Error>> {
+    use rasterops::{MonoOptions, Rect};
+    let (pw, ph) = (400i32, 330i32);
+    let mut img = Surface::new(3 * pw as u32, 3 * ph as u32, Format::Rgba8888)?;
+    img.fill(img.bounds(), 0xffff_ffff);
+    let font = common::Font::new(2);
+    let small = common::Font::new(1);
+    let black = MonoOptions::transparent(0xff00_0000);
+    for (n, name) in names.iter().enumerate() {
+        let (ox, oy) = ((n as i32 % 3) * pw, (n as i32 / 3) * ph);
+        let pts: Vec<&Point> = points.iter().filter(|p| p.scene == *name).collect();
+        let (tmax, emax) = pts
+            .iter()
+            .fold((0f64, 0f64), |(t, e), p| (t.max(p.ns_per_px), e.max(p.rmse)));
+        let (x0, y0, x1, y1) = (ox + 50, oy + 40, ox + pw - 20, oy + ph - 40);
+        let map = |t: f64, e: f64| {
+            (
+                x0 + ((t / (tmax * 1.05)) * (x1 - x0) as f64) as i32,
+                y1 - ((e / (emax * 1.05).max(1e-9)) * (y1 - y0) as f64) as i32,
+            )
+        };
+        img.fill(Rect::new(x0, y1, (x1 - x0) as u32, 1), 0xff00_0000);
+        img.fill(Rect::new(x0, y0, 1, (y1 - y0) as u32), 0xff00_0000);
+        font.draw(&mut img, x0, oy + 12, &name.to_uppercase(), &black);
+        small.draw(&mut img, x1 - 90, y1 + 8, "NS PER FRAGMENT", &black);
+        small.draw(&mut img, ox + 4, y0 - 10, "ERROR", &black);
+        let mut front: Vec<&&Point> = pts
+            .iter()
+            .filter(|p| !pts.iter().any(|q| q.ns_per_px < p.ns_per_px && q.rmse < p.rmse))
+            .collect();
+        front.sort_by(|a, b| a.ns_per_px.partial_cmp(&b.ns_per_px).unwrap());
+        for w in front.windows(2) {
+            let (a, b) = (map(w[0].ns_per_px, w[0].rmse), map(w[1].ns_per_px, w[1].rmse));
+            let steps = (b.0 - a.0).abs().max((b.1 - a.1).abs()).max(1);
+            for k in 0..=steps {
+                let (x, y) = (a.0 + (b.0 - a.0) * k / steps, a.1 + (b.1 - a.1) * k / steps);
+                img.fill(Rect::new(x, y, 2, 2), u32::from_le_bytes([220, 40, 40, 255]));
+            }
+        }
+        for p in &pts {
+            let (x, y) = map(p.ns_per_px, p.rmse);
+            img.fill(Rect::new(x - 2, y - 2, 5, 5), u32::from_le_bytes([40, 70, 200, 255]));
+        }
+        for p in &front {
+            let (x, y) = map(p.ns_per_px, p.rmse);
+            small.draw(
+                &mut img,
+                x + 5,
+                y - 3,
+                p.method,
+                &MonoOptions::transparent(u32::from_le_bytes([160, 20, 20, 255])),
+            );
+        }
+    }
+    img.save_png("docs/speed-vs-accuracy.png", None)?;
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("docs")?;
     let tex = common::checker(256, 8);
@@ -889,6 +950,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "edge (antialiasing)",
         "coplanar planes (depth)",
         "64 translucent layers",
+        "fog",
     ]);
     let root = SVGBackend::new("docs/speed-vs-accuracy.svg", (1500, 1350)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -899,7 +961,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          method produced: analytic ray-surface texture coordinates (f64) for each of 16×16 samples per pixel, box filtered. \
          Time is per shaded fragment (one thread; this machine is noisy, ±20 %). Error is the RMS over the image in 8-bit \
          units; excess flicker is the frame-to-frame change under a 0.3-pixel camera move beyond the truth's own.\n\n\
-         ![chart](speed-vs-accuracy.svg)\n\nThe numbers: [speed-vs-accuracy.csv](speed-vs-accuracy.csv).\n",
+         ![chart](speed-vs-accuracy.png)\n\nThe same as SVG: [speed-vs-accuracy.svg](speed-vs-accuracy.svg); the numbers: \
+         [speed-vs-accuracy.csv](speed-vs-accuracy.csv).\n",
     );
     for (panel, name) in panels.iter().zip(&names) {
         let pts: Vec<&Point> = points.iter().filter(|p| p.scene == *name).collect();
@@ -966,6 +1029,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     root.present()?;
+    png_chart(&points, &names)?;
     std::fs::write("docs/ACCURACY.md", doc)?;
     println!(
         "wrote docs/speed-vs-accuracy.svg, docs/speed-vs-accuracy.csv, docs/ACCURACY.md ({} points)",
