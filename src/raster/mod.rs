@@ -151,6 +151,78 @@ pub struct DrawStats {
     pub affine: u64,
 }
 
+/// The depth step polygon offset's `units` scale by.
+fn depth_resolution(ds: Option<&DepthStencil>) -> f64 {
+    ds.map(|d| d.format().resolution(0.5)).unwrap_or(1.0 / 16_777_216.0)
+}
+
+/// The per-span buffers of a draw: shaded colours, depths, coverage and
+/// fog distances, refilled for each span (plain and multisampled alike).
+struct SpanBuffers {
+    colors: alloc::vec::Vec<[u8; 4]>,
+    depths: alloc::vec::Vec<f32>,
+    cover: alloc::vec::Vec<u16>,
+    fogs: alloc::vec::Vec<f32>,
+    /// The varying that carries the fog distance, when fog is on.
+    fog_k: Option<usize>,
+}
+
+impl SpanBuffers {
+    fn new(raster: &RasterState, fragment: &FragmentState, n: usize) -> Self {
+        SpanBuffers {
+            colors: alloc::vec::Vec::new(),
+            depths: alloc::vec::Vec::new(),
+            cover: alloc::vec::Vec::new(),
+            fogs: alloc::vec::Vec::new(),
+            fog_k: raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some()),
+        }
+    }
+
+    /// Shades pixels `x0..x1` of row `y`; pixel `x0 + i` keeps coverage
+    /// `mask(i)` unless the shader discards it. True if any was discarded.
+    fn shade<const N: usize>(
+        &mut self,
+        setup: &setup::Setup<N>,
+        y: u32,
+        x0: u32,
+        x1: u32,
+        shader: &mut impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+        mask: impl Fn(usize) -> u16,
+    ) -> bool {
+        self.colors.clear();
+        self.depths.clear();
+        self.cover.clear();
+        self.fogs.clear();
+        let mut any_discard = false;
+        for x in x0..x1 {
+            let f = setup.fragment(x, y, x0, x1);
+            self.depths.push(f.depth);
+            if let Some(k) = self.fog_k {
+                self.fogs.push(f.varyings[k]);
+            }
+            let c = shader(&f);
+            any_discard |= c.is_none();
+            self.colors.push(c.unwrap_or([0; 4]));
+            self.cover.push(if c.is_some() { mask((x - x0) as usize) } else { 0 });
+        }
+        any_discard
+    }
+
+    /// The span of the last `shade`, with its coverage if asked.
+    fn span<const N: usize>(&self, setup: &setup::Setup<N>, x0: u32, y: u32, coverage: bool) -> Span<'_> {
+        let mut span = Span::new(x0 as i32, y as i32, &self.colors).with_depth(&self.depths);
+        span.front_facing = setup.front_facing;
+        span.depth_slope = setup.depth_slope;
+        if coverage {
+            span.coverage = Some(&self.cover);
+        }
+        if self.fog_k.is_some() {
+            span.fog_coord = Some(&self.fogs);
+        }
+        span
+    }
+}
+
 /// The triangle front end shared by every draw: count, clip, set up,
 /// cull; `f` gets each surviving piece and the clipped bounds.
 fn for_each_setup<const N: usize>(
@@ -247,15 +319,8 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
         Some(s) => s.intersect(color.bounds()),
         None => Some(color.bounds()),
     };
-    let depth_res = depth_stencil
-        .as_deref()
-        .map(|d| d.format().resolution(0.5))
-        .unwrap_or(1.0 / 16_777_216.0);
-    let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::new();
-    let mut depths: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
-    let mut cover: alloc::vec::Vec<u16> = alloc::vec::Vec::new();
-    let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
-    let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
+    let depth_res = depth_resolution(depth_stencil.as_deref());
+    let mut buf = SpanBuffers::new(raster, fragment, N);
     for_each_setup(
         vertices,
         raster,
@@ -264,39 +329,11 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
         &mut stats,
         |setup, bounds, stats| {
             setup.for_each_span(bounds, |y, x0, x1| {
-                colors.clear();
-                depths.clear();
-                cover.clear();
-                fogs.clear();
-                let mut any_discard = false;
-                for x in x0..x1 {
-                    let f = setup.fragment(x, y, x0, x1);
-                    depths.push(f.depth);
-                    if let Some(k) = fog_k {
-                        fogs.push(f.varyings[k]);
-                    }
-                    match shader(&f) {
-                        Some(c) => {
-                            colors.push(c);
-                            cover.push(1);
-                        }
-                        None => {
-                            colors.push([0; 4]);
-                            cover.push(0);
-                            any_discard = true;
-                        }
-                    }
-                }
+                let any_discard = buf.shade(setup, y, x0, x1, &mut shader, |_| 1);
                 stats.fragments += (x1 - x0) as u64;
-                let mut span = Span::new(x0 as i32, y as i32, &colors).with_depth(&depths);
-                span.front_facing = setup.front_facing;
-                span.depth_slope = setup.depth_slope;
-                if any_discard {
-                    span.coverage = Some(&cover);
-                }
-                if fog_k.is_some() {
-                    span.fog_coord = Some(&fogs);
-                }
+                // Coverage only when something was discarded, so that full
+                // spans keep the fragment layer's fast paths.
+                let span = buf.span(setup, x0, y, any_discard);
                 // Errors here are the fragment layer's own validation
                 // (plane size, format), the same for every span.
                 draw_span(color, depth_stencil.as_deref_mut(), &span, fragment)
@@ -326,18 +363,9 @@ pub fn draw_triangles_ms<const N: usize>(
         None => Some(full),
     };
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
-    let depth_res = depth_stencil
-        .as_deref()
-        .map(|d| d.format().resolution(0.5))
-        .unwrap_or(1.0 / 16_777_216.0);
-    let (mut colors, mut depths, mut cover, mut masks) = (
-        alloc::vec::Vec::new(),
-        alloc::vec::Vec::new(),
-        alloc::vec::Vec::new(),
-        alloc::vec::Vec::new(),
-    );
-    let mut fogs: alloc::vec::Vec<f32> = alloc::vec::Vec::new();
-    let fog_k = raster.fog_varying.filter(|&k| k < N && fragment.fog.is_some());
+    let depth_res = depth_resolution(depth_stencil.as_deref());
+    let mut buf = SpanBuffers::new(raster, fragment, N);
+    let mut masks = alloc::vec::Vec::new();
     for_each_setup(
         vertices,
         raster,
@@ -347,28 +375,9 @@ pub fn draw_triangles_ms<const N: usize>(
         |setup, bounds, stats| {
             let offsets = setup.sample_offsets(pos);
             setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
-                colors.clear();
-                depths.clear();
-                cover.clear();
-                fogs.clear();
-                for x in x0..x1 {
-                    let f = setup.fragment(x, y, x0, x1);
-                    depths.push(f.depth);
-                    if let Some(k) = fog_k {
-                        fogs.push(f.varyings[k]);
-                    }
-                    let c = shader(&f);
-                    colors.push(c.unwrap_or([0; 4]));
-                    cover.push(if c.is_some() { m[(x - x0) as usize] } else { 0 });
-                }
+                buf.shade(setup, y, x0, x1, &mut shader, |i| m[i]);
                 stats.fragments += (x1 - x0) as u64;
-                let mut span = Span::new(x0 as i32, y as i32, &colors).with_depth(&depths);
-                span.front_facing = setup.front_facing;
-                span.coverage = Some(&cover);
-                span.depth_slope = setup.depth_slope;
-                if fog_k.is_some() {
-                    span.fog_coord = Some(&fogs);
-                }
+                let span = buf.span(setup, x0, y, true);
                 ms.draw_span(depth_stencil.as_deref_mut(), &span, fragment)
             })
         },
