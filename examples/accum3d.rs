@@ -10,7 +10,7 @@ mod common;
 
 use common::sphere;
 use rasterops::fragment::{AccumBuffer, AccumOp, DepthFormat, DepthState, DepthStencil, FragmentState};
-use rasterops::raster::math::{normalize, sub};
+use rasterops::raster::math::{dot, normalize, sub};
 use rasterops::raster::shade::{blinn_phong, Material};
 use rasterops::raster::{draw_triangles, Cull, Mat4, RasterState, Vertex};
 use rasterops::texture::to_rgba8;
@@ -58,25 +58,31 @@ fn cube(m: &Mat4, mvp: &Mat4) -> Vec<Vertex<6>> {
     out
 }
 
-fn frame_cube(t: f32) -> Surface<Vec<u8>> {
-    let proj = Mat4::perspective(0.9, 1.0, 0.5, 30.0);
-    let view = Mat4::look_at([0.0, 1.5, 7.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
-    let model = Mat4::translate([-1.5 + 3.0 * t, 0.0, 0.0]).mul(&Mat4::rotate(2.5 * t, [0.3, 1.0, 0.2]));
-    let verts = cube(&model, &proj.mul(&view).mul(&model));
+/// A cleared frame, its depth plane, back-face culling and the depth test.
+fn frame_target() -> (Surface<Vec<u8>>, DepthStencil, RasterState, FragmentState) {
     let mut fb = Surface::new(W, W, Format::Rgba8888).unwrap();
     fb.fill(fb.bounds(), u32::from_le_bytes([25, 25, 35, 255]));
-    let mut ds = DepthStencil::new(W, W, DepthFormat::D24S8, false).unwrap();
+    let ds = DepthStencil::new(W, W, DepthFormat::D24S8, false).unwrap();
     let mut rs = RasterState::new(W, W);
     rs.cull = Cull::Back;
     let fs = FragmentState {
         depth: Some(DepthState::default()),
         ..Default::default()
     };
+    (fb, ds, rs, fs)
+}
+
+fn frame_cube(t: f32) -> Surface<Vec<u8>> {
+    let proj = Mat4::perspective(0.9, 1.0, 0.5, 30.0);
+    let view = Mat4::look_at([0.0, 1.5, 7.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+    let model = Mat4::translate([-1.5 + 3.0 * t, 0.0, 0.0]).mul(&Mat4::rotate(2.5 * t, [0.3, 1.0, 0.2]));
+    let verts = cube(&model, &proj.mul(&view).mul(&model));
+    let (mut fb, mut ds, rs, fs) = frame_target();
     let light = normalize([0.4, 0.8, 0.6]);
     draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &fs, |f| {
         let v = f.varyings;
         let n = normalize([v[0], v[1], v[2]]);
-        let i = 0.25 + 0.75 * (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]).max(0.0);
+        let i = 0.25 + 0.75 * dot(n, light).max(0.0);
         Some(to_rgba8([v[3] * i, v[4] * i, v[5] * i, 1.0]))
     })
     .unwrap();
@@ -87,15 +93,7 @@ fn frame_spheres(eye: [f32; 3], focus: [f32; 3]) -> Surface<Vec<u8>> {
     let proj = Mat4::perspective(0.7, 1.0, 0.5, 40.0);
     let view = Mat4::look_at(eye, focus, [0.0, 1.0, 0.0]);
     let vp = proj.mul(&view);
-    let mut fb = Surface::new(W, W, Format::Rgba8888).unwrap();
-    fb.fill(fb.bounds(), u32::from_le_bytes([25, 25, 35, 255]));
-    let mut ds = DepthStencil::new(W, W, DepthFormat::D24S8, false).unwrap();
-    let mut rs = RasterState::new(W, W);
-    rs.cull = Cull::Back;
-    let fs = FragmentState {
-        depth: Some(DepthState::default()),
-        ..Default::default()
-    };
+    let (mut fb, mut ds, rs, fs) = frame_target();
     let m = Material {
         ambient: 0.15,
         diffuse: 0.75,
