@@ -423,8 +423,3 @@ pub fn draw_indexed<const N: usize, C: StorageMut>(
     }
     Ok(total)
 }
-
-/// The pixel rectangle `[x0, x1) × [y0, y1)` (for the scissor of a draw).
-pub fn pixel_rect(x0: u32, y0: u32, x1: u32, y1: u32) -> Rect {
-    Rect::new(x0 as i32, y0 as i32, x1.saturating_sub(x0), y1.saturating_sub(y0))
-}
