@@ -200,6 +200,7 @@ pub fn draw_span<C: StorageMut>(
     if fast::try_span(color, depth_stencil.as_deref_mut(), span, state, row) {
         return Ok(());
     }
+    let raw_mask = color_mask_bits(format, state.color_mask);
     for x in row.x as u32..row.right() as u32 {
         let i = (x as i64 - span.x as i64) as usize;
         // One sample: coverage bit 0 says whether the fragment exists.
@@ -216,14 +217,26 @@ pub fn draw_span<C: StorageMut>(
             let idx = d.index(x, y, 0);
             (d, idx)
         });
-        process_fragment(color, ds, x, y, z, src, span.front_facing, state);
+        process_fragment(color, ds, x, y, z, src, span.front_facing, state, raw_mask);
     }
     Ok(())
 }
 
+/// A colour write mask as raw bits of `format`: the enabled channels'
+/// bits, and the padding bits when R, G and B are all enabled.
+pub(crate) fn color_mask_bits(format: Format, mask: [bool; 4]) -> u32 {
+    let pad = if mask[..3].iter().all(|&b| b) {
+        format.padding_mask()
+    } else {
+        0
+    };
+    format.from_channels(mask.map(|b| if b { 255 } else { 0 })) | pad
+}
+
 /// One fragment (or one sample of one) through stencil, depth, colour op,
 /// mask and write: the single place where the fragment stage writes a
-/// pixel. `x` is the column in `color`; `ds` the plane and the index of
+/// pixel. `raw_mask` is [`color_mask_bits`] of the state, computed once
+/// per span by the caller. `x` is the column in `color`; `ds` the plane and the index of
 /// this pixel's sample in it.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn process_fragment<C: StorageMut>(
@@ -235,6 +248,7 @@ pub(crate) fn process_fragment<C: StorageMut>(
     src: [u8; 4],
     front_facing: bool,
     state: &FragmentState,
+    raw_mask: u32,
 ) {
     let format = color.format();
     if let Some((ds, idx)) = ds {
@@ -266,13 +280,6 @@ pub(crate) fn process_fragment<C: StorageMut>(
     if state.color_mask == [false; 4] {
         return;
     }
-    // The colour mask as raw bits of the format.
-    let raw_mask = format.from_channels(state.color_mask.map(|b| if b { 255 } else { 0 }))
-        | if state.color_mask[..3].iter().all(|&b| b) {
-            format.padding_mask()
-        } else {
-            0
-        };
     let raw = color.pixel(x, y).unwrap_or(0);
     let v = match state.color {
         ColorOp::Logic(rop) => rop.apply(pack(format, src, state.dither, x, y), raw) & format.value_mask(),
@@ -295,12 +302,7 @@ pub fn clear_color<C: StorageMut>(color: &mut Surface<C>, scissor: Option<Rect>,
         },
         None => color.bounds(),
     };
-    let m = f.from_channels(mask.map(|b| if b { 255 } else { 0 }))
-        | if mask[..3].iter().all(|&b| b) {
-            f.padding_mask()
-        } else {
-            0
-        };
+    let m = color_mask_bits(f, mask);
     color.fill_rop(r, f.from_channels(rgba), Rop::COPY, m);
 }
 

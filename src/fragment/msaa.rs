@@ -137,6 +137,7 @@ impl Multisample {
             return Ok(());
         };
         let pos = sample_positions(self.samples).unwrap_or(&P1);
+        let raw_mask = super::color_mask_bits(self.color.format(), state.color_mask);
         let all = if self.samples == 16 {
             0xffff
         } else {
@@ -173,6 +174,7 @@ impl Multisample {
                     src,
                     span.front_facing,
                     state,
+                    raw_mask,
                 );
             }
         }
