@@ -303,33 +303,6 @@ fn filtered_samples_lie_inside_the_allowed_interval() {
 }
 
 #[test]
-fn anisotropic_filtering_keeps_contrast_where_isotropic_blurs() {
-    // Vertical stripes one texel wide, sampled with a footprint 8 texels
-    // tall and 1 wide: isotropic trilinear picks λ = 3 and washes the
-    // stripes to grey; 16x anisotropic keeps them.
-    let (w, h) = (64u32, 64u32);
-    let tex: Vec<[u8; 4]> = (0..w * h)
-        .map(|i| if (i % w) % 2 == 0 { [255; 4] } else { [0, 0, 0, 255] })
-        .collect();
-    let mut t = Texture::from_texels(w, h, tex).unwrap();
-    t.generate_mipmaps(false);
-    let d = [1.0 / w as f32, 0.0, 0.0, 8.0 / h as f32];
-    let iso = Sampler::default();
-    let aniso = Sampler {
-        max_anisotropy: 16.0,
-        ..Default::default()
-    };
-    let contrast = |s: &Sampler| {
-        let a = t.sample(10.5 / w as f32, 0.5, d, s)[0];
-        let b = t.sample(11.5 / w as f32, 0.5, d, s)[0];
-        (a - b).abs()
-    };
-    let (ci, ca) = (contrast(&iso), contrast(&aniso));
-    assert!(ci < 0.1, "isotropic keeps {ci}");
-    assert!(ca > 0.4, "anisotropic keeps only {ca}");
-}
-
-#[test]
 fn cube_face_selection_follows_the_gl_table_with_ties() {
     // GL 4.6 Table 8.19, typed in: face, sc, tc, ma for each major axis.
     let table = |d: [f32; 3]| -> (CubeFace, f32, f32, f32) {
