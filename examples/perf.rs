@@ -2,7 +2,7 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick]
+//! cargo run --release --example perf [-- --quick] [-- --only raster]
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -122,6 +122,8 @@ mod common;
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    // `--only raster`: just the 3D layer's cases (for iterating on them).
+    let raster_only = std::env::args().any(|a| a == "raster");
     let t = if quick {
         Timer {
             samples: 5,
@@ -138,6 +140,10 @@ fn main() {
     let mut spin = 0u64;
     while warm.elapsed().as_millis() < 300 {
         spin = black_box(spin.wrapping_mul(6364136223846793005).wrapping_add(1));
+    }
+    if raster_only {
+        raster_cases(&t);
+        return;
     }
     for &(w, h) in &[(1024u32, 1024u32), (64, 64)] {
         let px = (w * h) as f64;
@@ -461,7 +467,7 @@ fn fragment_cases(t: &Timer) {
 /// The 3D layer's cases (issue 4), 1024x1024, the floor scene.
 fn raster_cases(t: &Timer) {
     use rasterops::fragment::FragmentState;
-    use rasterops::raster::{draw_triangles, Interpolation, RasterState, Vertex};
+    use rasterops::raster::{draw_triangles, draw_triangles_with, Interpolation, RasterState, Vertex};
     use rasterops::texture::{Filter, Sampler};
     let (w, h) = (1024u32, 1024u32);
     let tex = common::checker(512, 32);
@@ -472,15 +478,15 @@ fn raster_cases(t: &Timer) {
     let run = |fb: &mut Surface<Vec<u8>>, interp: Interpolation, s: &Sampler, count: &mut u64| {
         let mut rs = RasterState::new(w, h);
         rs.interpolation = interp;
-        // The built-in textured shader: derivatives only when the sampler
-        // needs a LOD, fixed-point filtering to RGBA8.
-        let st = draw_triangles(
+        // The built-in textured shader, a span at a time: derivatives only
+        // when the sampler needs a LOD, fixed-point filtering to RGBA8.
+        let st = draw_triangles_with(
             fb,
             None,
             black_box(&verts),
             &rs,
             &fs,
-            rasterops::raster::shaders::textured(&tex, s),
+            rasterops::raster::shaders::Textured::new(&tex, s),
         )
         .unwrap();
         *count = st.fragments;

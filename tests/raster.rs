@@ -679,17 +679,23 @@ fn multisampled_edges_approach_the_analytic_area() {
 #[test]
 fn one_sample_multisampling_rasterizes_like_the_plain_path() {
     use rasterops::fragment::*;
+    // The plain path solves each row's extent from the edge equations;
+    // the multisampled one tests every pixel: they must agree, at every
+    // sub-pixel precision and for triangles far larger than the target.
     let (w, h) = (32u32, 32u32);
     let mut rng = Rng::new(3);
-    for _ in 0..50 {
+    for case in 0..400 {
+        let scale = [40.0, 40.0, 400.0, 40_000.0][case % 4];
         let p: Vec<(f64, f64)> = (0..3)
             .map(|_| {
                 (
-                    (rng.next() % 4000) as f64 / 100.0 - 4.0,
-                    (rng.next() % 4000) as f64 / 100.0 - 4.0,
+                    (rng.next() % 4000) as f64 / 4000.0 * scale - scale / 10.0,
+                    (rng.next() % 4000) as f64 / 4000.0 * scale - scale / 10.0,
                 )
             })
             .collect();
+        let mut rs = RasterState::new(w, h);
+        rs.subpixel_bits = (rng.next() % 9) as u32;
         let verts: Vec<Vertex<1>> = p
             .iter()
             .enumerate()
@@ -698,24 +704,8 @@ fn one_sample_multisampling_rasterizes_like_the_plain_path() {
         let mut plain = Surface::new(w, h, Format::Rgba8888).unwrap();
         let mut ms = Multisample::new(w, h, 1, Format::Rgba8888).unwrap();
         let shade = |f: &FragmentIn<'_, 1>| Some([(f.varyings[0] as u32 % 256) as u8, f.x as u8, f.y as u8, 255]);
-        draw_triangles(
-            &mut plain,
-            None,
-            &verts,
-            &RasterState::new(w, h),
-            &FragmentState::default(),
-            shade,
-        )
-        .unwrap();
-        draw_triangles_ms(
-            &mut ms,
-            None,
-            &verts,
-            &RasterState::new(w, h),
-            &FragmentState::default(),
-            shade,
-        )
-        .unwrap();
+        draw_triangles(&mut plain, None, &verts, &rs, &FragmentState::default(), shade).unwrap();
+        draw_triangles_ms(&mut ms, None, &verts, &rs, &FragmentState::default(), shade).unwrap();
         let mut out = Surface::new(w, h, Format::Rgba8888).unwrap();
         ms.resolve(&mut out).unwrap();
         assert_eq!(out.bytes(), plain.bytes());

@@ -13,9 +13,11 @@ pub mod math;
 mod setup;
 pub mod shade;
 pub mod shaders;
+mod span;
 
 pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;
+pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 
 use crate::fragment::{draw_span, DepthStencil, FragmentState, Span};
 use crate::{Error, Rect, StorageMut, Surface};
@@ -178,32 +180,44 @@ impl SpanBuffers {
         }
     }
 
-    /// Shades pixels `x0..x1` of row `y`; pixel `x0 + i` keeps coverage
-    /// `mask(i)` unless the shader discards it. True if any was discarded.
+    /// Shades pixels `x0..x1` of row `y` in pieces of [`CHUNK`]; pixel
+    /// `x0 + i` keeps coverage `mask(i)` unless the shader discards it.
+    /// True if any was discarded.
     fn shade<const N: usize>(
         &mut self,
         setup: &setup::Setup<N>,
         y: u32,
         x0: u32,
         x1: u32,
-        shader: &mut impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+        shader: &mut impl SpanShader<N>,
         mask: impl Fn(usize) -> u16,
     ) -> bool {
+        let n = (x1 - x0) as usize;
         self.colors.clear();
+        self.colors.resize(n, [0; 4]);
         self.depths.clear();
+        self.depths.resize(n, 0.0);
         self.cover.clear();
+        self.cover.extend((0..n).map(mask));
         self.fogs.clear();
+        if self.fog_k.is_some() {
+            self.fogs.resize(n, 0.0);
+        }
         let mut any_discard = false;
-        for x in x0..x1 {
-            let f = setup.fragment(x, y, x0, x1);
-            self.depths.push(f.depth);
+        for start in (0..n).step_by(CHUNK) {
+            let end = (start + CHUNK).min(n);
+            let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1));
+            piece.depth(&mut self.depths[start..end]);
             if let Some(k) = self.fog_k {
-                self.fogs.push(f.varyings[k]);
+                piece.varying(k, &mut self.fogs[start..end]);
             }
-            let c = shader(&f);
-            any_discard |= c.is_none();
-            self.colors.push(c.unwrap_or([0; 4]));
-            self.cover.push(if c.is_some() { mask((x - x0) as usize) } else { 0 });
+            let mut out = SpanOut {
+                colors: &mut self.colors[start..end],
+                cover: &mut self.cover[start..end],
+                any_discard: false,
+            };
+            shader.shade(&piece, &mut out);
+            any_discard |= out.any_discard;
         }
         any_discard
     }
@@ -308,11 +322,24 @@ fn setups<const N: usize>(
 /// ```
 pub fn draw_triangles<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
+    depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+) -> Result<DrawStats, Error> {
+    draw_triangles_with(color, depth_stencil, vertices, raster, fragment, PerFragment(shader))
+}
+
+/// [`draw_triangles`] with a shader that shades a span at a time (for
+/// example [`shaders::Textured`]); the same pipeline, pixels and stats.
+pub fn draw_triangles_with<const N: usize, C: StorageMut>(
+    color: &mut Surface<C>,
     mut depth_stencil: Option<&mut DepthStencil>,
     vertices: &[Vertex<N>],
     raster: &RasterState,
     fragment: &FragmentState,
-    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+    mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let bounds = match fragment.scissor {
@@ -350,11 +377,23 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
 /// [`Multisample::draw_span`](crate::fragment::Multisample::draw_span).
 pub fn draw_triangles_ms<const N: usize>(
     ms: &mut crate::fragment::Multisample,
+    depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+) -> Result<DrawStats, Error> {
+    draw_triangles_ms_with(ms, depth_stencil, vertices, raster, fragment, PerFragment(shader))
+}
+
+/// [`draw_triangles_ms`] with a span-at-a-time shader.
+pub fn draw_triangles_ms_with<const N: usize>(
+    ms: &mut crate::fragment::Multisample,
     mut depth_stencil: Option<&mut DepthStencil>,
     vertices: &[Vertex<N>],
     raster: &RasterState,
     fragment: &FragmentState,
-    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+    mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let full = Rect::from_size(ms.width(), ms.height());

@@ -52,13 +52,25 @@ impl<const N: usize> FragmentIn<'_, N> {
     /// vertices: a proof, not an estimate. A shader uses it to see that a
     /// whole triangle is magnified and skip its LOD.
     pub fn derivative_bounds(&self) -> &[[f32; 2]; N] {
-        self.setup.bounds.get_or_init(|| self.setup.compute_bounds())
+        self.setup.derivative_bounds()
     }
 
     /// A number that differs between the triangles of a draw (and between
     /// draws), so that a shader can cache a per-triangle decision.
     pub fn triangle_id(&self) -> u32 {
         self.setup.id
+    }
+}
+
+impl<const N: usize> Setup<N> {
+    /// See [`FragmentIn::derivative_bounds`].
+    pub(super) fn derivative_bounds(&self) -> &[[f32; 2]; N] {
+        self.bounds.get_or_init(|| self.compute_bounds())
+    }
+
+    /// See [`FragmentIn::triangle_id`].
+    pub(super) fn id(&self) -> u32 {
+        self.id
     }
 }
 
@@ -74,7 +86,7 @@ pub(crate) struct Setup<const N: usize> {
     /// 2^(S+1): units per pixel.
     unit: i64,
     half: i64,
-    depth_offset: f64,
+    pub(super) depth_offset: f64,
     pub(crate) front_facing: bool,
     /// The interpolation this triangle uses (`Auto` resolved).
     pub(crate) interp: Interpolation,
@@ -95,10 +107,10 @@ pub(crate) struct Setup<const N: usize> {
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
     /// indices; centres included) of: 1/w, each varying/w, each varying,
     /// and window depth. Interpolation is then one multiply-add per term.
-    inv_w_plane: [f64; 3],
-    u_plane: [[f64; 3]; N],
-    a_plane: [[f64; 3]; N],
-    z_plane: [f64; 3],
+    pub(super) inv_w_plane: [f64; 3],
+    pub(super) u_plane: [[f64; 3]; N],
+    pub(super) a_plane: [[f64; 3]; N],
+    pub(super) z_plane: [f64; 3],
 }
 
 impl<const N: usize> Setup<N> {
@@ -308,48 +320,78 @@ impl<const N: usize> Setup<N> {
         if bx0 > bx1 || by0 > by1 {
             return Ok(());
         }
-        let step: [i64; 3] = core::array::from_fn(|i| self.a[i] * self.unit);
         for py in by0..=by1 {
-            let mut e = self.edges_at(bx0, py);
-            let mut run: Option<(i64, i64)> = None;
-            for px in bx0..=bx1 {
-                let inside = (0..3).all(|i| e[i] + self.bias[i] >= 0);
-                if inside {
-                    run = Some(match run {
-                        Some((s, _)) => (s, px),
-                        None => (px, px),
-                    });
-                } else if run.is_some() {
-                    break;
-                }
-                for i in 0..3 {
-                    e[i] += step[i];
-                }
-            }
-            if let Some((s, t)) = run {
+            if let Some((s, t)) = self.row_extent(py, bx0, bx1) {
                 f(py as u32, s as u32, t as u32 + 1)?;
             }
         }
         Ok(())
     }
 
+    /// The covered pixels `lo..=hi` of row `py` within `[bx0, bx1]`, solved
+    /// from the edge functions: pixel `px` is inside edge `i` when
+    /// `a·(px·unit + half) + K ≥ 0`, `K = b·cy + c + bias`, which bounds
+    /// `px` from below (a > 0) or above (a < 0), exactly, in integers.
+    fn row_extent(&self, py: i64, bx0: i64, bx1: i64) -> Option<(i64, i64)> {
+        let cy = (py * self.unit + self.half) as i128;
+        let (mut lo, mut hi) = (bx0, bx1);
+        for i in 0..3 {
+            let (a, unit) = (self.a[i] as i128, self.unit as i128);
+            let k = self.b[i] as i128 * cy + self.c[i] as i128 + self.bias[i] as i128 + a * self.half as i128;
+            // a·unit·px + k ≥ 0.
+            let d = a * unit;
+            if d > 0 {
+                lo = lo.max(clamp_i64((-k).div_euclid(d) + i128::from((-k).rem_euclid(d) != 0)));
+            } else if d < 0 {
+                hi = hi.min(clamp_i64(k.div_euclid(-d)));
+            } else if k < 0 {
+                return None;
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+
     #[inline(always)]
-    fn eval(p: &[f64; 3], x: f64, y: f64) -> f64 {
+    pub(super) fn eval(p: &[f64; 3], x: f64, y: f64) -> f64 {
         p[0] * x + p[1] * y + p[2]
     }
 
     #[inline]
     fn perspective_at(&self, x: f64, y: f64) -> [f32; N] {
-        let v = Self::eval(&self.inv_w_plane, x, y);
-        let r = 1.0 / v;
-        core::array::from_fn(|k| (Self::eval(&self.u_plane[k], x, y) * r) as f32)
+        let r = self.inv_v(x, y);
+        core::array::from_fn(|k| (self.persp_a(k, x, y, r)) as f32)
+    }
+
+    /// `w` at a pixel: the reciprocal of the interpolated `1/w`.
+    #[inline(always)]
+    pub(super) fn inv_v(&self, x: f64, y: f64) -> f64 {
+        1.0 / Self::eval(&self.inv_w_plane, x, y)
+    }
+
+    /// Varying `k` at a pixel, perspective-correct, given `r = inv_v`.
+    #[inline(always)]
+    pub(super) fn persp_a(&self, k: usize, x: f64, y: f64, r: f64) -> f64 {
+        Self::eval(&self.u_plane[k], x, y) * r
+    }
+
+    /// `∂a/∂axis` of varying `k` (value `a`) at a pixel with `r = inv_v`:
+    /// a = u/v, so ∂a = (∂u − a·∂v)/v.
+    #[inline(always)]
+    pub(super) fn persp_d(&self, k: usize, axis: usize, a: f64, r: f64) -> f32 {
+        ((self.u_plane[k][axis] - a * self.inv_w_plane[axis]) * r) as f32
+    }
+
+    /// Window depth at a pixel, polygon offset included.
+    #[inline(always)]
+    pub(super) fn depth_at(&self, x: f64, y: f64) -> f32 {
+        (Self::eval(&self.z_plane, x, y) + self.depth_offset) as f32
     }
 
     /// The fragment at pixel `(x, y)` of the run `[x0, x1)`.
     #[inline]
     pub(crate) fn fragment(&self, x: u32, y: u32, x0: u32, x1: u32) -> FragmentIn<'_, N> {
         let (fx, fy) = (x as f64, y as f64);
-        let depth = (Self::eval(&self.z_plane, fx, fy) + self.depth_offset) as f32;
+        let depth = self.depth_at(fx, fy);
         let varyings = match self.interp {
             Interpolation::Perspective | Interpolation::Auto { .. } => self.perspective_at(fx, fy),
             Interpolation::Affine => core::array::from_fn(|k| Self::eval(&self.a_plane[k], fx, fy) as f32),
@@ -411,19 +453,18 @@ impl<const N: usize> Setup<N> {
                 core::array::from_fn(|k| self.a_plane[k][1] as f32),
             ),
             _ => {
-                // a = u/v: ∂a = (∂u − a·∂v)/v.
-                let v = Self::eval(&self.inv_w_plane, fx, fy);
-                let r = 1.0 / v;
+                let r = self.inv_v(fx, fy);
                 let d = |axis: usize| -> [f32; N] {
-                    core::array::from_fn(|k| {
-                        let a = Self::eval(&self.u_plane[k], fx, fy) * r;
-                        ((self.u_plane[k][axis] - a * self.inv_w_plane[axis]) * r) as f32
-                    })
+                    core::array::from_fn(|k| self.persp_d(k, axis, self.persp_a(k, fx, fy, r), r))
                 };
                 (d(0), d(1))
             }
         }
     }
+}
+
+fn clamp_i64(v: i128) -> i64 {
+    v.clamp(i64::MIN as i128, i64::MAX as i128) as i64
 }
 
 /// `floor` without std, for the magnitudes snapping sees (< 2^62).

@@ -3,7 +3,7 @@
 //! shader no varyings, the textured one the derivatives only when its
 //! sampler needs a LOD.
 
-use super::FragmentIn;
+use super::{FragmentIn, SpanIn, SpanOut, SpanShader, CHUNK};
 use crate::texture::{to_rgba8, Filter, Sampler, Texture};
 
 /// One colour everywhere.
@@ -16,40 +16,120 @@ pub fn vertex_color(f: &FragmentIn<'_, 4>) -> Option<[u8; 4]> {
     Some(to_rgba8(f.varyings))
 }
 
+/// True if the sampler's result depends on the LOD.
+fn needs_lod(s: &Sampler) -> bool {
+    s.max_anisotropy > 1.0
+        || !matches!(
+            (s.min_filter, s.mag_filter),
+            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
+        )
+}
+
+/// Whether the whole triangle is magnified (λ ≤ 0 at every pixel, from
+/// the proven derivative bounds): then level 0 with the mag filter is the
+/// exact result and no per-pixel derivative is needed.
+fn magnified<const N: usize>(bounds: &[[f32; 2]; N], tex: &Texture, s: &Sampler) -> bool {
+    if N < 2 || s.max_anisotropy > 1.0 {
+        return false;
+    }
+    let (tw, th) = tex.size();
+    let (bu, bv) = (bounds[0], bounds[1]);
+    let sq = |a: f32| a * a;
+    let rho2 = (sq(bu[0] * tw as f32) + sq(bv[0] * th as f32)).max(sq(bu[1] * tw as f32) + sq(bv[1] * th as f32));
+    rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0
+}
+
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
 /// only for samplers that need a LOD (mipmapped or anisotropic ones).
+/// This per-fragment form is the reference for [`Textured`], which gives
+/// the same pixels a span at a time.
 pub fn textured<'t, const N: usize>(
     tex: &'t Texture,
     s: &'t Sampler,
 ) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> + 't {
-    let needs_lod = s.max_anisotropy > 1.0
-        || !matches!(
-            (s.min_filter, s.mag_filter),
-            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
-        );
-    let (tw, th) = tex.size();
+    let needs_lod = needs_lod(s);
     // (triangle, magnified everywhere?) of the last triangle seen.
     let mut cache = (u32::MAX, false);
     move |f| {
+        let at = |k: usize| f.varyings.get(k).copied().unwrap_or(0.0);
+        let (u, v) = (at(0), at(1));
         if !needs_lod {
-            return Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [0.0; 4], s));
+            return Some(tex.sample_rgba8(u, v, [0.0; 4], s));
         }
-        // A triangle provably magnified everywhere samples level 0 with
-        // the mag filter: the same result as the full LOD path, without
-        // the per-pixel derivatives. Decided once per triangle.
+        // Decided once per triangle.
         if cache.0 != f.triangle_id() {
-            let b = f.derivative_bounds();
-            let (bu, bv) = (b[0], b[1]);
-            let sq = |a: f32| a * a;
-            let rho2 =
-                (sq(bu[0] * tw as f32) + sq(bv[0] * th as f32)).max(sq(bu[1] * tw as f32) + sq(bv[1] * th as f32));
-            cache = (f.triangle_id(), rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0);
+            cache = (f.triangle_id(), magnified(f.derivative_bounds(), tex, s));
         }
         if cache.1 {
-            return Some(tex.sample_lod_rgba8(f.varyings[0], f.varyings[1], 0.0, s));
+            return Some(tex.sample_lod_rgba8(u, v, 0.0, s));
         }
         let (dx, dy) = f.derivatives();
-        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
+        let d = |a: &[f32; N], k: usize| a.get(k).copied().unwrap_or(0.0);
+        Some(tex.sample_rgba8(u, v, [d(&dx, 0), d(&dx, 1), d(&dy, 0), d(&dy, 1)], s))
+    }
+}
+
+/// Texture mapping a span at a time (for [`super::draw_triangles_with`]):
+/// the pixels of [`textured`], interpolated and sampled in loops over the
+/// span. Varyings 0 and 1 are (u, v).
+///
+/// ```
+/// use rasterops::raster::{draw_triangles_with, shaders::Textured, RasterState, Vertex};
+/// use rasterops::fragment::FragmentState;
+/// use rasterops::texture::{Sampler, Texture};
+/// use rasterops::{Format, Surface};
+/// let mut tex = Texture::from_texels(2, 2, vec![[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255; 4]])?;
+/// tex.generate_mipmaps(false);
+/// let s = Sampler::default();
+/// let mut fb = Surface::new(16, 16, Format::Rgba8888)?;
+/// let v = [
+///     Vertex::new([-1.0, -1.0, 0.0, 1.0], [0.0, 1.0]),
+///     Vertex::new([3.0, -1.0, 0.0, 1.0], [2.0, 1.0]),
+///     Vertex::new([-1.0, 3.0, 0.0, 1.0], [0.0, -1.0]),
+/// ];
+/// let st = draw_triangles_with(&mut fb, None, &v, &RasterState::new(16, 16), &FragmentState::default(), Textured::new(&tex, &s))?;
+/// assert_eq!(st.fragments, 256);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub struct Textured<'t> {
+    tex: &'t Texture,
+    sampler: &'t Sampler,
+    needs_lod: bool,
+    cache: (u32, bool),
+}
+
+impl<'t> Textured<'t> {
+    /// The shader for a texture and a sampler.
+    pub fn new(tex: &'t Texture, sampler: &'t Sampler) -> Self {
+        Textured {
+            tex,
+            sampler,
+            needs_lod: needs_lod(sampler),
+            cache: (u32::MAX, false),
+        }
+    }
+}
+
+impl<const N: usize> SpanShader<N> for Textured<'_> {
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        let n = span.len();
+        let (mut u, mut v) = ([0f32; CHUNK], [0f32; CHUNK]);
+        let (tex, s) = (self.tex, self.sampler);
+        if self.needs_lod && self.cache.0 != span.triangle_id() {
+            self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
+        }
+        if !self.needs_lod || self.cache.1 {
+            span.varying(0, &mut u);
+            span.varying(1, &mut v);
+            let lambda = 0.0;
+            return tex.sample_lod_span_rgba8(&u[..n], &v[..n], lambda, s, out.colors());
+        }
+        let mut d = [[0f32; CHUNK]; 4];
+        let [dudx, dvdx, dudy, dvdy] = &mut d;
+        span.varying_with_derivatives(0, &mut u, dudx, dudy);
+        span.varying_with_derivatives(1, &mut v, dvdx, dvdy);
+        let d = [&d[0][..n], &d[1][..n], &d[2][..n], &d[3][..n]];
+        tex.sample_grad_span_rgba8(&u[..n], &v[..n], d, s, out.colors());
     }
 }
 

@@ -7,6 +7,7 @@
 //! is done in f32 and the result returned as RGBA f32 in [0, 1].
 
 mod env;
+mod span;
 mod two_part;
 
 pub use env::{cube_face, reflect, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};

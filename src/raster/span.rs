@@ -1,0 +1,220 @@
+//! Shading a span at a time: the interface a shader implements to see a
+//! run of up to [`CHUNK`] pixels of one row at once, so that it can
+//! interpolate and sample in loops the compiler vectorizes instead of
+//! one call per fragment.
+//!
+//! A per-fragment closure is one such shader ([`PerFragment`]); the
+//! values a [`SpanIn`] hands out are bit-for-bit the ones the same pixel's
+//! [`FragmentIn`] carries (tests/span.rs checks it).
+
+use core::cell::OnceCell;
+
+use super::setup::Setup;
+use super::{FragmentIn, Interpolation};
+
+/// The most pixels a [`SpanIn`] covers; longer runs come in pieces.
+pub const CHUNK: usize = 64;
+
+/// A piece of one row's run of covered pixels, as a [`SpanShader`] sees
+/// it: pixels `x .. x + len()` of row `y`.
+pub struct SpanIn<'a, const N: usize> {
+    setup: &'a Setup<N>,
+    /// Row.
+    pub y: u32,
+    /// First pixel of the piece.
+    pub x: u32,
+    len: usize,
+    /// The whole run this piece belongs to (`PerspectiveEvery` anchors
+    /// its exact pixels on it).
+    run: (u32, u32),
+    /// `w` (the reciprocal of the interpolated 1/w) per pixel, computed
+    /// once for all the varyings that ask.
+    w: OnceCell<[f64; CHUNK]>,
+}
+
+impl<'a, const N: usize> SpanIn<'a, N> {
+    pub(super) fn new(setup: &'a Setup<N>, y: u32, x: u32, len: usize, run: (u32, u32)) -> Self {
+        SpanIn {
+            setup,
+            y,
+            x,
+            len: len.min(CHUNK),
+            run,
+            w: OnceCell::new(),
+        }
+    }
+
+    /// Number of pixels.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True for a piece without pixels (never handed to a shader).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Whether the triangle faces the viewer.
+    pub fn front_facing(&self) -> bool {
+        self.setup.front_facing
+    }
+
+    /// See [`FragmentIn::triangle_id`].
+    pub fn triangle_id(&self) -> u32 {
+        self.setup.id()
+    }
+
+    /// See [`FragmentIn::derivative_bounds`].
+    pub fn derivative_bounds(&self) -> &'a [[f32; 2]; N] {
+        self.setup.derivative_bounds()
+    }
+
+    /// Pixel `i` of the piece as a fragment (the general, per-pixel view).
+    pub fn fragment(&self, i: usize) -> FragmentIn<'a, N> {
+        self.setup.fragment(self.x + i as u32, self.y, self.run.0, self.run.1)
+    }
+
+    fn perspective(&self) -> bool {
+        matches!(
+            self.setup.interp,
+            Interpolation::Perspective | Interpolation::Auto { .. }
+        )
+    }
+
+    fn w(&self) -> &[f64; CHUNK] {
+        self.w.get_or_init(|| {
+            let (s, fy) = (self.setup, self.y as f64);
+            let mut w = [0f64; CHUNK];
+            for (i, w) in w[..self.len].iter_mut().enumerate() {
+                *w = s.inv_v((self.x as usize + i) as f64, fy);
+            }
+            w
+        })
+    }
+
+    /// Varying `k` at each pixel into `out[..len()]` (zeros for `k ≥ N`).
+    pub fn varying(&self, k: usize, out: &mut [f32]) {
+        let (s, fy, n) = (self.setup, self.y as f64, self.len.min(out.len()));
+        let out = &mut out[..n];
+        if k >= N {
+            out.fill(0.0);
+            return;
+        }
+        let x0 = self.x as usize;
+        match s.interp {
+            _ if self.perspective() => {
+                let w = self.w();
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = s.persp_a(k, (x0 + i) as f64, fy, w[i]) as f32;
+                }
+            }
+            Interpolation::Affine => {
+                let p = &s.a_plane[k];
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = Setup::<N>::eval(p, (x0 + i) as f64, fy) as f32;
+                }
+            }
+            _ => {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = self.fragment(i).varyings[k];
+                }
+            }
+        }
+    }
+
+    /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
+    /// pixel (analytic, as [`FragmentIn::derivatives`]).
+    pub fn varying_with_derivatives(&self, k: usize, out: &mut [f32], dx: &mut [f32], dy: &mut [f32]) {
+        let s = self.setup;
+        let n = self.len.min(out.len()).min(dx.len()).min(dy.len());
+        if k >= N {
+            for o in [&mut out[..n], &mut dx[..n], &mut dy[..n]] {
+                o.fill(0.0);
+            }
+            return;
+        }
+        if s.interp == Interpolation::Affine {
+            self.varying(k, out);
+            dx[..n].fill(s.a_plane[k][0] as f32);
+            dy[..n].fill(s.a_plane[k][1] as f32);
+            return;
+        }
+        let (fy, x0, w) = (self.y as f64, self.x as usize, self.w());
+        let exact = self.perspective();
+        for i in 0..n {
+            let a = s.persp_a(k, (x0 + i) as f64, fy, w[i]);
+            if exact {
+                out[i] = a as f32;
+            }
+            dx[i] = s.persp_d(k, 0, a, w[i]);
+            dy[i] = s.persp_d(k, 1, a, w[i]);
+        }
+        if !exact {
+            self.varying(k, out);
+        }
+    }
+
+    /// Window depth at each pixel.
+    pub fn depth(&self, out: &mut [f32]) {
+        let (s, fy, x0) = (self.setup, self.y as f64, self.x as usize);
+        for (i, o) in out.iter_mut().take(self.len).enumerate() {
+            *o = s.depth_at((x0 + i) as f64, fy);
+        }
+    }
+}
+
+/// What a [`SpanShader`] writes: a colour per pixel, and which pixels it
+/// discards.
+pub struct SpanOut<'a> {
+    pub(super) colors: &'a mut [[u8; 4]],
+    pub(super) cover: &'a mut [u16],
+    pub(super) any_discard: bool,
+}
+
+impl SpanOut<'_> {
+    /// The colours, RGBA8, one per pixel of the [`SpanIn`].
+    pub fn colors(&mut self) -> &mut [[u8; 4]] {
+        self.colors
+    }
+
+    /// Discards pixel `i` (out of range: ignored).
+    pub fn discard(&mut self, i: usize) {
+        if let Some(c) = self.cover.get_mut(i) {
+            *c = 0;
+            self.any_discard = true;
+        }
+    }
+}
+
+/// A shader that shades a span at a time. Implement it for speed; any
+/// per-fragment closure serves through [`PerFragment`].
+pub trait SpanShader<const N: usize> {
+    /// Writes the colour of every pixel of `span` into `out.colors()`
+    /// (or discards it).
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>);
+}
+
+/// A per-fragment shader as a [`SpanShader`]: the closure runs once per
+/// pixel with that pixel's [`FragmentIn`]; `None` discards.
+pub struct PerFragment<F>(pub F);
+
+impl<const N: usize, F: FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>> SpanShader<N> for PerFragment<F> {
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        for i in 0..span.len() {
+            match (self.0)(&span.fragment(i)) {
+                Some(c) => {
+                    if let Some(o) = out.colors.get_mut(i) {
+                        *o = c;
+                    }
+                }
+                None => out.discard(i),
+            }
+        }
+    }
+}
+
+impl<const N: usize, S: SpanShader<N> + ?Sized> SpanShader<N> for &mut S {
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        (**self).shade(span, out)
+    }
+}

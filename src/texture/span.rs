@@ -1,0 +1,221 @@
+//! Sampling many points at once: the fixed-point RGBA8 path of
+//! [`Texture::sample_rgba8`] laid out as loops over arrays (coordinates,
+//! then texel fetches, then byte-wise filtering) that the compiler turns
+//! into SIMD. Every result is bit-for-bit the per-point path's; points the
+//! fast loops do not cover (non-power-of-two or non-repeating levels, a
+//! piece whose points straddle mip levels, mixed filters, anisotropy,
+//! borders, non-finite coordinates) take the per-point path.
+
+use super::{lerp8, Filter, Level, Plan, Sampler, Texture, Wrap};
+
+/// Points per internal piece (the arrays live on the stack).
+const PIECE: usize = 64;
+
+/// How the LOD of a span is given.
+#[derive(Clone, Copy)]
+enum Lod<'a> {
+    /// Per-point derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y]`.
+    Grad([&'a [f32]; 4]),
+    /// One λ for every point (`textureLod`).
+    Fixed(f32),
+}
+
+impl Texture {
+    /// [`Texture::sample_rgba8`] at `n` points: `out[i]` is the sample at
+    /// `(u[i], v[i])` with derivatives `d[0][i]` = ∂u/∂x, `d[1][i]` =
+    /// ∂v/∂x, `d[2][i]` = ∂u/∂y, `d[3][i]` = ∂v/∂y; `n` the shortest
+    /// length given. The results equal the per-point calls exactly.
+    ///
+    /// ```
+    /// use rasterops::texture::{Sampler, Texture};
+    /// let mut tex = Texture::from_texels(4, 4, (0..16u8).map(|i| [i * 16, 0, 0, 255]).collect())?;
+    /// tex.generate_mipmaps(false);
+    /// let s = Sampler::default();
+    /// let (u, v) = ([0.1, 0.6], [0.3, 0.9]);
+    /// let d = [0.3f32; 2];
+    /// let mut out = [[0u8; 4]; 2];
+    /// tex.sample_grad_span_rgba8(&u, &v, [&d, &d, &d, &d], &s, &mut out);
+    /// assert_eq!(out[1], tex.sample_rgba8(0.6, 0.9, [0.3; 4], &s));
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn sample_grad_span_rgba8(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) {
+        self.sample_span(u, v, Lod::Grad(d), s, out)
+    }
+
+    /// [`Texture::sample_lod_rgba8`] at `n` points, all at level of detail
+    /// `lambda`; the results equal the per-point calls exactly.
+    pub fn sample_lod_span_rgba8(&self, u: &[f32], v: &[f32], lambda: f32, s: &Sampler, out: &mut [[u8; 4]]) {
+        self.sample_span(u, v, Lod::Fixed(lambda), s, out)
+    }
+
+    fn sample_span(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+        let mut n = u.len().min(v.len()).min(out.len());
+        if let Lod::Grad(d) = lod {
+            n = d.iter().fold(n, |n, d| n.min(d.len()));
+        }
+        for start in (0..n).step_by(PIECE) {
+            let end = (start + PIECE).min(n);
+            let piece_lod = match lod {
+                Lod::Grad(d) => Lod::Grad(d.map(|d| &d[start..end])),
+                fixed => fixed,
+            };
+            self.sample_piece(&u[start..end], &v[start..end], piece_lod, s, &mut out[start..end]);
+        }
+    }
+
+    /// One piece of at most [`PIECE`] points.
+    fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+        let n = out.len();
+        let per_point = |out: &mut [[u8; 4]]| {
+            for i in 0..n {
+                out[i] = match lod {
+                    Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
+                    Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
+                };
+            }
+        };
+        // The cases the per-point path itself sends to the f32 filters.
+        let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
+        let finite = u.iter().chain(v).fold(true, |ok, x| ok & x.is_finite());
+        let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
+        if border || !finite || aniso {
+            return per_point(out);
+        }
+        // (first level, second level, weight of the second in 1/256) per
+        // point: the per-point path's `plan`, or level 0 without a LOD when
+        // the filters make λ irrelevant (as `sample_rgba8` does).
+        let mut l1 = [0u8; PIECE];
+        let mut l2 = [0u8; PIECE];
+        let mut wt = [0u16; PIECE];
+        let fixed_filter = matches!(
+            (s.min_filter, s.mag_filter),
+            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
+        );
+        let mut linear = [false; 2];
+        if fixed_filter {
+            linear[usize::from(s.min_filter == Filter::Linear)] = true;
+        } else {
+            let top = (self.levels.len() - 1) as u8;
+            for i in 0..n {
+                let lambda = match lod {
+                    Lod::Grad(d) => self.lod(d[0][i], d[1][i], d[2][i], d[3][i], s),
+                    Lod::Fixed(l) => l,
+                };
+                let (a, b, w, lin) = match self.plan(lambda, s) {
+                    Plan::One(l, lin) => (l as u8, (l as u8 + 1).min(top), 0, lin),
+                    Plan::Two(l, lin, f) => (l as u8, l as u8 + 1, ((f * 256.0 + 0.5) as u32).min(256) as u16, lin),
+                };
+                l1[i] = a;
+                l2[i] = b;
+                wt[i] = w;
+                linear[usize::from(lin)] = true;
+            }
+        }
+        let uniform = l1[..n].iter().all(|&l| l == l1[0]) && l2[..n].iter().all(|&l| l == l2[0]);
+        let (a, b) = (l1[0] as usize, l2[0] as usize);
+        let fast_level = |l: usize| {
+            let lv = &self.levels[l];
+            s.wrap_s == Wrap::Repeat
+                && s.wrap_t == Wrap::Repeat
+                && lv.width.is_power_of_two()
+                && lv.height.is_power_of_two()
+        };
+        if linear[0] == linear[1] || !uniform || !fast_level(a) || !fast_level(b) {
+            // Mixed filters, straddled levels or slow wraps: per point,
+            // from the plan already made.
+            for i in 0..n {
+                let one = |l: u8| {
+                    if linear[1] {
+                        self.bilinear8(l as usize, u[i], v[i], s)
+                    } else {
+                        self.nearest8(l as usize, u[i], v[i], s)
+                    }
+                };
+                let mixed = linear[0] == linear[1];
+                out[i] = if mixed {
+                    match lod {
+                        Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
+                        Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
+                    }
+                } else if wt[i] == 0 {
+                    one(l1[i]).to_le_bytes()
+                } else {
+                    lerp8(one(l1[i]), one(l2[i]), wt[i] as u32).to_le_bytes()
+                };
+            }
+            return;
+        }
+        let filter = if linear[1] { bilinear_piece } else { nearest_piece };
+        let mut first = [0u32; PIECE];
+        filter(&self.levels[a], u, v, &mut first[..n]);
+        if wt[..n].iter().any(|&w| w != 0) {
+            let mut second = [0u32; PIECE];
+            filter(&self.levels[b], u, v, &mut second[..n]);
+            let mut w = [0u32; PIECE];
+            for (w, &t) in w.iter_mut().zip(&wt[..n]) {
+                *w = t as u32;
+            }
+            lerp_words(&mut first[..n], &second[..n], &w[..n]);
+        }
+        for (o, &p) in out.iter_mut().zip(&first[..n]) {
+            *o = p.to_le_bytes();
+        }
+    }
+}
+
+/// Nearest texels of a power-of-two, repeating level.
+fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
+    let (wf, hf) = (l.width as f32, l.height as f32);
+    let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
+    let mut idx = [0u32; PIECE];
+    for i in 0..out.len() {
+        // The per-point path's floor, then the repeat mask: only the low
+        // bits of the texel index matter.
+        let (x, y) = (super::floorf(u[i] * wf) as i64, super::floorf(v[i] * hf) as i64);
+        idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
+    }
+    for (o, &k) in out.iter_mut().zip(&idx) {
+        *o = u32::from_le_bytes(l.texels[k as usize]);
+    }
+}
+
+/// Bilinear samples of a power-of-two, repeating level, in 1/256 texel
+/// weights (the per-point `bilinear8`).
+fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
+    let n = out.len();
+    let (wf, hf) = (l.width as f32, l.height as f32);
+    let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
+    let (mut col, mut row) = ([0u32; PIECE], [0u32; PIECE]);
+    let (mut fx, mut fy) = ([0u32; PIECE], [0u32; PIECE]);
+    for i in 0..n {
+        let x = (u[i] * wf * 256.0 - 128.0) as i32;
+        let y = (v[i] * hf * 256.0 - 128.0) as i32;
+        col[i] = (x >> 8) as u32 & mw;
+        row[i] = (y >> 8) as u32 & mh;
+        fx[i] = (x & 255) as u32;
+        fy[i] = (y & 255) as u32;
+    }
+    let t = &l.texels;
+    let (mut bottom, mut right, mut corner) = ([0u32; PIECE], [0u32; PIECE], [0u32; PIECE]);
+    for i in 0..n {
+        let (c0, r0) = (col[i], row[i] << shift);
+        let (c1, r1) = ((c0 + 1) & mw, ((row[i] + 1) & mh) << shift);
+        let at = |k: u32| u32::from_le_bytes(t[k as usize]);
+        out[i] = at(r0 | c0);
+        right[i] = at(r0 | c1);
+        bottom[i] = at(r1 | c0);
+        corner[i] = at(r1 | c1);
+    }
+    lerp_words(out, &right[..n], &fx[..n]);
+    lerp_words(&mut bottom[..n], &corner[..n], &fx[..n]);
+    lerp_words(out, &bottom[..n], &fy[..n]);
+}
+
+/// `a ← lerp8(a, b, w)` for every word: `a + (b − a)·w/256` per byte,
+/// rounded (w in 0..=256).
+#[inline(always)]
+fn lerp_words(a: &mut [u32], b: &[u32], w: &[u32]) {
+    for ((a, &b), &w) in a.iter_mut().zip(b).zip(w) {
+        *a = lerp8(*a, b, w);
+    }
+}

@@ -1,0 +1,276 @@
+//! The span-at-a-time paths against the per-fragment ones they must equal
+//! bit for bit: `SpanIn`'s interpolation against `FragmentIn`, the
+//! `Textured` shader against the `textured` closure, and the span sampler
+//! against per-point sampling.
+
+mod common;
+
+use common::Rng;
+use rasterops::fragment::FragmentState;
+use rasterops::raster::shaders::{textured, Textured};
+use rasterops::raster::*;
+use rasterops::texture::{Filter, LodMode, Sampler, Texture, Wrap};
+use rasterops::{Format, Surface};
+
+const FILTERS: [Filter; 6] = [
+    Filter::Nearest,
+    Filter::Linear,
+    Filter::NearestMipmapNearest,
+    Filter::LinearMipmapNearest,
+    Filter::NearestMipmapLinear,
+    Filter::LinearMipmapLinear,
+];
+const WRAPS: [Wrap; 4] = [
+    Wrap::Repeat,
+    Wrap::MirroredRepeat,
+    Wrap::ClampToEdge,
+    Wrap::ClampToBorder,
+];
+
+fn texture(rng: &mut Rng) -> Texture {
+    let sizes = [1u32, 2, 3, 8, 16, 64, 100];
+    let (w, h) = (sizes[(rng.next() % 7) as usize], sizes[(rng.next() % 7) as usize]);
+    let texels = (0..w * h).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let mut t = Texture::from_texels(w, h, texels).unwrap();
+    if rng.next() % 4 != 0 {
+        t.generate_mipmaps(rng.next() % 2 == 0);
+    }
+    t
+}
+
+fn sampler(rng: &mut Rng) -> Sampler {
+    let mut s = Sampler::with_filter(FILTERS[(rng.next() % 6) as usize]);
+    if rng.next() % 4 == 0 {
+        s.mag_filter = FILTERS[(rng.next() % 2) as usize];
+    }
+    if rng.next() % 3 == 0 {
+        s.wrap_s = WRAPS[(rng.next() % 4) as usize];
+        s.wrap_t = WRAPS[(rng.next() % 4) as usize];
+    }
+    s.lod_mode = [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(rng.next() % 3) as usize];
+    if rng.next() % 4 == 0 {
+        s.lod_bias = (rng.next() % 5) as f32 - 2.0;
+    }
+    if rng.next() % 6 == 0 {
+        s.max_anisotropy = 4.0;
+    }
+    s
+}
+
+fn coord(rng: &mut Rng) -> f32 {
+    match rng.next() % 20 {
+        0 => [f32::NAN, f32::INFINITY, -1e30, 1e30, 3e9][(rng.next() % 5) as usize],
+        _ => (rng.next() % 20001) as f32 / 1000.0 - 10.0,
+    }
+}
+
+#[test]
+fn span_sampler_equals_per_point_sampling() {
+    let mut rng = Rng::new(7);
+    for case in 0..600 {
+        let tex = texture(&mut rng);
+        let s = sampler(&mut rng);
+        let n = 1 + (rng.next() % 150) as usize;
+        // Coordinates along a line, as in a span, with some noise points.
+        let (u0, v0, du, dv) = (
+            coord(&mut rng),
+            coord(&mut rng),
+            coord(&mut rng) / 256.0,
+            coord(&mut rng) / 256.0,
+        );
+        let u: Vec<f32> = (0..n).map(|i| u0 + du * i as f32).collect();
+        let v: Vec<f32> = (0..n).map(|i| v0 + dv * i as f32).collect();
+        let g = (rng.next() % 4) as f32 * 0.02;
+        let d: Vec<Vec<f32>> = (0..4)
+            .map(|k| (0..n).map(|i| g * (1.0 + (i * (k + 1)) as f32 / n as f32)).collect())
+            .collect();
+        let mut got = vec![[0u8; 4]; n];
+        tex.sample_grad_span_rgba8(&u, &v, [&d[0], &d[1], &d[2], &d[3]], &s, &mut got);
+        for i in 0..n {
+            let want = tex.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], &s);
+            assert_eq!(
+                got[i],
+                want,
+                "case {case} point {i}: ({}, {}) {s:?} {:?}",
+                u[i],
+                v[i],
+                tex.size()
+            );
+        }
+        let lambda = (rng.next() % 13) as f32 * 0.5 - 2.0;
+        tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
+        for i in 0..n {
+            assert_eq!(
+                got[i],
+                tex.sample_lod_rgba8(u[i], v[i], lambda, &s),
+                "case {case} lod {lambda}"
+            );
+        }
+    }
+}
+
+/// A shader that checks, pixel by pixel, that the span's values are the
+/// fragment's, and paints the pixel from them.
+struct Checker {
+    mismatches: usize,
+    pixels: usize,
+}
+
+impl SpanShader<3> for Checker {
+    fn shade(&mut self, span: &SpanIn<'_, 3>, out: &mut SpanOut<'_>) {
+        let n = span.len();
+        let mut vals = [[0f32; CHUNK]; 3];
+        let (mut dx, mut dy) = ([0f32; CHUNK], [0f32; CHUNK]);
+        let mut plain = [0f32; CHUNK];
+        let mut depth = [0f32; CHUNK];
+        span.depth(&mut depth);
+        for (k, vals) in vals.iter_mut().enumerate() {
+            span.varying_with_derivatives(k, vals, &mut dx, &mut dy);
+            span.varying(k, &mut plain);
+            for i in 0..n {
+                let f = span.fragment(i);
+                let (fdx, fdy) = f.derivatives();
+                let same = |a: f32, b: f32| a.to_bits() == b.to_bits();
+                if !(same(vals[i], f.varyings[k])
+                    && same(plain[i], f.varyings[k])
+                    && same(dx[i], fdx[k])
+                    && same(dy[i], fdy[k])
+                    && same(depth[i], f.depth))
+                {
+                    self.mismatches += 1;
+                }
+            }
+        }
+        self.pixels += n;
+        for i in 0..n {
+            if vals[2][i] > 0.5 {
+                out.discard(i);
+            } else {
+                out.colors()[i] = [(vals[0][i] * 255.0) as u8, (vals[1][i] * 255.0) as u8, 0, 255];
+            }
+        }
+    }
+}
+
+fn triangle(rng: &mut Rng) -> Vec<Vertex<3>> {
+    (0..3)
+        .map(|_| {
+            let w = 0.3 + (rng.next() % 100) as f32 / 10.0;
+            let c = |rng: &mut Rng| ((rng.next() % 3001) as f32 / 1000.0 - 1.5) * w;
+            let a = |rng: &mut Rng| (rng.next() % 1001) as f32 / 1000.0;
+            Vertex::new(
+                [c(rng), c(rng), (rng.next() % 100) as f32 / 100.0 * w, w],
+                [a(rng), a(rng), a(rng)],
+            )
+        })
+        .collect()
+}
+
+const INTERPS: [Interpolation; 5] = [
+    Interpolation::Perspective,
+    Interpolation::Affine,
+    Interpolation::PerspectiveEvery(4),
+    Interpolation::PerspectiveEvery(16),
+    Interpolation::Auto { max_error: 0.01 },
+];
+
+#[test]
+fn span_values_are_the_fragments_values_and_discards_hold() {
+    let mut rng = Rng::new(11);
+    let (w, h) = (150u32, 90u32);
+    for case in 0..200 {
+        let verts = triangle(&mut rng);
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = INTERPS[(rng.next() % 5) as usize];
+        let fs = FragmentState::default();
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut checker = Checker {
+            mismatches: 0,
+            pixels: 0,
+        };
+        let sa = draw_triangles_with(&mut a, None, &verts, &rs, &fs, &mut checker).unwrap();
+        let sb = draw_triangles(&mut b, None, &verts, &rs, &fs, |f| {
+            (f.varyings[2] <= 0.5).then(|| [(f.varyings[0] * 255.0) as u8, (f.varyings[1] * 255.0) as u8, 0, 255])
+        })
+        .unwrap();
+        assert_eq!(checker.mismatches, 0, "case {case} {:?}", rs.interpolation);
+        assert_eq!(checker.pixels as u64, sa.fragments);
+        assert_eq!(sa, sb);
+        assert!(a.bytes() == b.bytes(), "case {case}");
+    }
+}
+
+#[test]
+fn textured_span_shader_draws_the_closures_pixels() {
+    let mut rng = Rng::new(13);
+    let (w, h) = (200u32, 120u32);
+    for case in 0..150 {
+        let tex = texture(&mut rng);
+        let s = sampler(&mut rng);
+        let mut verts: Vec<Vertex<2>> = Vec::new();
+        for _ in 0..1 + rng.next() % 3 {
+            for v in triangle(&mut rng) {
+                let k = 1.0 + (rng.next() % 8) as f32;
+                verts.push(Vertex::new(v.position, [v.varyings[0] * k, v.varyings[1] * k]));
+            }
+        }
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = INTERPS[(rng.next() % 5) as usize];
+        let fs = FragmentState::default();
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
+        draw_triangles(&mut b, None, &verts, &rs, &fs, textured(&tex, &s)).unwrap();
+        assert!(
+            a.bytes() == b.bytes(),
+            "case {case}: {s:?} {:?} {:?}",
+            tex.size(),
+            rs.interpolation
+        );
+    }
+}
+
+#[test]
+fn the_floor_scene_is_identical_span_and_per_fragment() {
+    // The perf case's scene (a 512² mipmapped checker receding to the
+    // horizon) at full size under every filter: the fast loops cover most
+    // of it, and must not change a pixel.
+    let (w, h) = (512u32, 512u32);
+    let texels = (0..512 * 512u32)
+        .map(|i| {
+            if ((i % 512) / 32 + (i / 512) / 32) % 2 == 0 {
+                [230, 230, 230, 255]
+            } else {
+                [40, 40, 90, 255]
+            }
+        })
+        .collect();
+    let mut tex = Texture::from_texels(512, 512, texels).unwrap();
+    tex.generate_mipmaps(false);
+    let proj = Mat4::perspective(1.2, 1.0, 0.1, 200.0);
+    let view = Mat4::look_at([0.0, 1.0, 0.0], [0.0, 1.0, -10.0], [0.0, 1.0, 0.0]);
+    let mvp = proj.mul(&view);
+    let c = [(-60.0, -0.12), (60.0, -0.12), (60.0, -120.0), (-60.0, -120.0)];
+    let uv = [(0.0, 0.0), (16.0, 0.0), (16.0, 16.0), (0.0, 16.0)];
+    let verts: Vec<Vertex<2>> = [0usize, 1, 2, 0, 2, 3]
+        .iter()
+        .map(|&i| Vertex::new(mvp.apply([c[i].0, 0.0, c[i].1, 1.0]), [uv[i].0, uv[i].1]))
+        .collect();
+    for f in FILTERS {
+        for lod_mode in [LodMode::Exact, LodMode::Brilinear] {
+            let s = Sampler {
+                lod_mode,
+                ..Sampler::with_filter(f)
+            };
+            let rs = RasterState::new(w, h);
+            let fs = FragmentState::default();
+            let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let st = draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
+            draw_triangles(&mut b, None, &verts, &rs, &fs, textured(&tex, &s)).unwrap();
+            assert!(st.fragments > (w * h / 3) as u64);
+            assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?}");
+        }
+    }
+}
