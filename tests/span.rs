@@ -80,9 +80,19 @@ fn span_sampler_equals_per_point_sampling() {
         );
         let u: Vec<f32> = (0..n).map(|i| u0 + du * i as f32).collect();
         let v: Vec<f32> = (0..n).map(|i| v0 + dv * i as f32).collect();
-        let g = (rng.next() % 4) as f32 * 0.02;
+        // Derivatives: mostly smooth along the span, sometimes zero,
+        // subnormal, huge, infinite or NaN (the LOD's special cases).
+        let g = [0.0, 0.002, 0.02, 0.05, -0.03, 1e-41, 1e30][(rng.next() % 7) as usize];
         let d: Vec<Vec<f32>> = (0..4)
-            .map(|k| (0..n).map(|i| g * (1.0 + (i * (k + 1)) as f32 / n as f32)).collect())
+            .map(|k| {
+                (0..n)
+                    .map(|i| match rng.next() % 40 {
+                        0 => f32::NAN,
+                        1 => f32::INFINITY,
+                        _ => g * (1.0 + (i * (k + 1)) as f32 / n as f32),
+                    })
+                    .collect()
+            })
             .collect();
         let mut got = vec![[0u8; 4]; n];
         tex.sample_grad_span_rgba8(&u, &v, [&d[0], &d[1], &d[2], &d[3]], &s, &mut got);
@@ -97,7 +107,12 @@ fn span_sampler_equals_per_point_sampling() {
                 tex.size()
             );
         }
-        let lambda = (rng.next() % 13) as f32 * 0.5 - 2.0;
+        let lambda = match rng.next() % 8 {
+            0 => f32::NAN,
+            1 => f32::INFINITY,
+            2 => -1e30,
+            _ => (rng.next() % 13) as f32 * 0.5 - 2.0,
+        };
         tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
         for i in 0..n {
             assert_eq!(
@@ -142,6 +157,7 @@ impl SpanShader<3> for Checker {
             }
         }
         self.pixels += n;
+        #[allow(clippy::needless_range_loop)] // three arrays, one index
         for i in 0..n {
             if vals[2][i] > 0.5 {
                 out.discard(i);

@@ -332,18 +332,21 @@ impl<const N: usize> Setup<N> {
     /// from the edge functions: pixel `px` is inside edge `i` when
     /// `a·(px·unit + half) + K ≥ 0`, `K = b·cy + c + bias`, which bounds
     /// `px` from below (a > 0) or above (a < 0), exactly, in integers.
+    ///
+    /// Magnitudes (module docs): every term is below 2^60, so `k` and the
+    /// quotients fit an i64.
     fn row_extent(&self, py: i64, bx0: i64, bx1: i64) -> Option<(i64, i64)> {
-        let cy = (py * self.unit + self.half) as i128;
+        let cy = py * self.unit + self.half;
         let (mut lo, mut hi) = (bx0, bx1);
         for i in 0..3 {
-            let (a, unit) = (self.a[i] as i128, self.unit as i128);
-            let k = self.b[i] as i128 * cy + self.c[i] as i128 + self.bias[i] as i128 + a * self.half as i128;
+            let a = self.a[i];
+            let k = self.b[i] * cy + self.c[i] + self.bias[i] + a * self.half;
             // a·unit·px + k ≥ 0.
-            let d = a * unit;
+            let d = a * self.unit;
             if d > 0 {
-                lo = lo.max(clamp_i64((-k).div_euclid(d) + i128::from((-k).rem_euclid(d) != 0)));
+                lo = lo.max((-k).div_euclid(d) + i64::from((-k).rem_euclid(d) != 0));
             } else if d < 0 {
-                hi = hi.min(clamp_i64(k.div_euclid(-d)));
+                hi = hi.min(k.div_euclid(-d));
             } else if k < 0 {
                 return None;
             }
@@ -461,10 +464,6 @@ impl<const N: usize> Setup<N> {
             }
         }
     }
-}
-
-fn clamp_i64(v: i128) -> i64 {
-    v.clamp(i64::MIN as i128, i64::MAX as i128) as i64
 }
 
 /// `floor` without std, for the magnitudes snapping sees (< 2^62).

@@ -84,26 +84,34 @@ impl Texture {
         // (first level, second level, weight of the second in 1/256) per
         // point: the per-point path's `plan`, or level 0 without a LOD when
         // the filters make λ irrelevant (as `sample_rgba8` does).
-        let mut l1 = [0u8; PIECE];
-        let mut l2 = [0u8; PIECE];
-        let mut wt = [0u16; PIECE];
+        let mut l1 = [0u32; PIECE];
+        let mut l2 = [0u32; PIECE];
+        let mut wt = [0u32; PIECE];
         let fixed_filter = matches!(
             (s.min_filter, s.mag_filter),
             (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
         );
         let mut linear = [false; 2];
+        let top = (self.levels.len() - 1) as u32;
         if fixed_filter {
             linear[usize::from(s.min_filter == Filter::Linear)] = true;
+        } else if let Some((mip_linear, lin)) = plain_mipmap(s) {
+            let mut lambda = [0f32; PIECE];
+            match lod {
+                Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
+                Lod::Fixed(l) => lambda.fill(l),
+            }
+            plan_piece(&lambda[..n], top, mip_linear, s.lod_mode, &mut l1, &mut l2, &mut wt);
+            linear[usize::from(lin)] = true;
         } else {
-            let top = (self.levels.len() - 1) as u8;
             for i in 0..n {
                 let lambda = match lod {
                     Lod::Grad(d) => self.lod(d[0][i], d[1][i], d[2][i], d[3][i], s),
                     Lod::Fixed(l) => l,
                 };
                 let (a, b, w, lin) = match self.plan(lambda, s) {
-                    Plan::One(l, lin) => (l as u8, (l as u8 + 1).min(top), 0, lin),
-                    Plan::Two(l, lin, f) => (l as u8, l as u8 + 1, ((f * 256.0 + 0.5) as u32).min(256) as u16, lin),
+                    Plan::One(l, lin) => (l as u32, (l as u32 + 1).min(top), 0, lin),
+                    Plan::Two(l, lin, f) => (l as u32, l as u32 + 1, ((f * 256.0 + 0.5) as u32).min(256), lin),
                 };
                 l1[i] = a;
                 l2[i] = b;
@@ -124,7 +132,7 @@ impl Texture {
             // Mixed filters, straddled levels or slow wraps: per point,
             // from the plan already made.
             for i in 0..n {
-                let one = |l: u8| {
+                let one = |l: u32| {
                     if linear[1] {
                         self.bilinear8(l as usize, u[i], v[i], s)
                     } else {
@@ -140,7 +148,7 @@ impl Texture {
                 } else if wt[i] == 0 {
                     one(l1[i]).to_le_bytes()
                 } else {
-                    lerp8(one(l1[i]), one(l2[i]), wt[i] as u32).to_le_bytes()
+                    lerp8(one(l1[i]), one(l2[i]), wt[i]).to_le_bytes()
                 };
             }
             return;
@@ -151,15 +159,103 @@ impl Texture {
         if wt[..n].iter().any(|&w| w != 0) {
             let mut second = [0u32; PIECE];
             filter(&self.levels[b], u, v, &mut second[..n]);
-            let mut w = [0u32; PIECE];
-            for (w, &t) in w.iter_mut().zip(&wt[..n]) {
-                *w = t as u32;
-            }
-            lerp_words(&mut first[..n], &second[..n], &w[..n]);
+            lerp_words(&mut first[..n], &second[..n], &wt[..n]);
         }
         for (o, &p) in out.iter_mut().zip(&first[..n]) {
             *o = p.to_le_bytes();
         }
+    }
+}
+
+impl Texture {
+    /// [`Texture::lod`] of every point, in a loop without branches (the
+    /// same operations, so the same bits).
+    fn lod_piece(&self, d: [&[f32]; 4], s: &Sampler, out: &mut [f32]) {
+        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
+        let max_abs = s.lod_mode == super::LodMode::MaxAbs;
+        for (i, o) in out.iter_mut().enumerate() {
+            let (ux, vx, uy, vy) = (d[0][i] * w, d[1][i] * h, d[2][i] * w, d[3][i] * h);
+            let lambda = if max_abs {
+                log2_branchless(ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()))
+            } else {
+                0.5 * log2_branchless((ux * ux + vx * vx).max(uy * uy + vy * vy))
+            };
+            *o = (lambda + s.lod_bias).clamp(s.min_lod, s.max_lod);
+        }
+    }
+}
+
+/// For the min filters whose mag filter matches (so that λ picks levels
+/// but never the filter): `(blends levels?, bilinear?)`.
+fn plain_mipmap(s: &Sampler) -> Option<(bool, bool)> {
+    match (s.min_filter, s.mag_filter) {
+        (Filter::LinearMipmapLinear, Filter::Linear) => Some((true, true)),
+        (Filter::NearestMipmapLinear, Filter::Nearest) => Some((true, false)),
+        (Filter::LinearMipmapNearest, Filter::Linear) => Some((false, true)),
+        (Filter::NearestMipmapNearest, Filter::Nearest) => Some((false, false)),
+        _ => None,
+    }
+}
+
+/// `Texture::plan` for [`plain_mipmap`] filters (magnification below λ = 0),
+/// without branches: the first level, the second (the next one up, or the
+/// same at the top) and the second's weight in 1/256.
+fn plan_piece(
+    lambda: &[f32],
+    top: u32,
+    mip_linear: bool,
+    mode: super::LodMode,
+    l1: &mut [u32; PIECE],
+    l2: &mut [u32; PIECE],
+    wt: &mut [u32; PIECE],
+) {
+    let topf = top as f32;
+    let brilinear = mode == super::LodMode::Brilinear;
+    for (i, &lam) in lambda.iter().enumerate() {
+        let lam = if lam.is_nan() { 0.0 } else { lam };
+        let (d, w) = if mip_linear {
+            // ⌊λ⌋ and its fraction, λ clamped to [0, top] (0 is the
+            // magnified case: level 0 alone).
+            let l = lam.max(0.0).min(topf);
+            let d = l as i32 as f32;
+            let mut f = l - d;
+            if brilinear {
+                f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
+            }
+            let w = ((f * 256.0 + 0.5) as u32).min(256);
+            (d as u32, if d >= topf { 0 } else { w })
+        } else {
+            // ⌈λ + ½⌉ − 1 above λ = ½, else level 0; λ clamped first to
+            // [0, top + 1], which changes no level after the clamp to top.
+            let t = lam.max(0.0).min(topf + 1.0) + 0.5;
+            let fl = t as i32 as f32;
+            let d = if t - fl == 0.0 { fl - 1.0 } else { fl }.max(0.0);
+            let d = if lam <= 0.5 { 0.0 } else { d };
+            (d.min(topf) as u32, 0)
+        };
+        l1[i] = d;
+        l2[i] = (d + 1).min(top);
+        wt[i] = w;
+    }
+}
+
+/// The LOD's `log2f` with selects instead of branches.
+#[inline(always)]
+fn log2_branchless(x: f32) -> f32 {
+    let sub = x < f32::MIN_POSITIVE;
+    let y = if sub { x * (1u64 << 32) as f32 } else { x };
+    let bits = y.to_bits();
+    let e = ((bits >> 23) & 0xff) as i32 - 127 - if sub { 32 } else { 0 };
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let p = t * (2.885_39 + t2 * (0.961_797 + t2 * (0.577_078 + t2 * 0.412_198)));
+    let r = e as f32 + p;
+    let r = if x == f32::INFINITY { x } else { r };
+    if x > 0.0 {
+        r
+    } else {
+        f32::NEG_INFINITY
     }
 }
 
