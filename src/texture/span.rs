@@ -49,6 +49,25 @@ impl Texture {
     }
 
     fn sample_span(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the function only enables AVX2 for the compiler, and
+            // the CPU has just been found to have it.
+            return unsafe { self.sample_span_avx2(u, v, lod, s, out) };
+        }
+        self.sample_span_any(u, v, lod, s, out)
+    }
+
+    /// The same loops compiled for AVX2 (8 lanes of 32 bits where the
+    /// baseline has 4): same operations, so the same bits.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn sample_span_avx2(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+        self.sample_span_any(u, v, lod, s, out)
+    }
+
+    #[inline(always)]
+    fn sample_span_any(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
         let mut n = u.len().min(v.len()).min(out.len());
         if let Lod::Grad(d) = lod {
             n = d.iter().fold(n, |n, d| n.min(d.len()));
@@ -64,6 +83,7 @@ impl Texture {
     }
 
     /// One piece of at most [`PIECE`] points.
+    #[inline(always)]
     fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
         let n = out.len();
         let per_point = |out: &mut [[u8; 4]]| {
@@ -76,7 +96,13 @@ impl Texture {
         };
         // The cases the per-point path itself sends to the f32 filters.
         let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
-        let finite = u.iter().chain(v).fold(true, |ok, x| ok & x.is_finite());
+        // Finite, and within the range where the fast loops' conversions
+        // equal the per-point path's saturating ones (texel coordinates in
+        // 1/256 below 2^31 at level 0, the largest).
+        let l0 = &self.levels[0];
+        let big = |c: &[f32], size: u32| c.iter().fold(0f32, |m, x| m.max(x.abs())) * size as f32 * 256.0 >= 2.0e9;
+        let finite =
+            u.iter().chain(v).fold(true, |ok, x| ok & x.is_finite()) && !big(u, l0.width) && !big(v, l0.height);
         let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
         if border || !finite || aniso {
             return per_point(out);
@@ -153,12 +179,20 @@ impl Texture {
             }
             return;
         }
-        let filter = if linear[1] { bilinear_piece } else { nearest_piece };
+        // A branch, not a function pointer, so that both inline into the
+        // AVX2 copy.
+        let filter = |l: &Level, out: &mut [u32]| {
+            if linear[1] {
+                bilinear_piece(l, u, v, out)
+            } else {
+                nearest_piece(l, u, v, out)
+            }
+        };
         let mut first = [0u32; PIECE];
-        filter(&self.levels[a], u, v, &mut first[..n]);
+        filter(&self.levels[a], &mut first[..n]);
         if wt[..n].iter().any(|&w| w != 0) {
             let mut second = [0u32; PIECE];
-            filter(&self.levels[b], u, v, &mut second[..n]);
+            filter(&self.levels[b], &mut second[..n]);
             lerp_words(&mut first[..n], &second[..n], &wt[..n]);
         }
         for (o, &p) in out.iter_mut().zip(&first[..n]) {
@@ -170,6 +204,7 @@ impl Texture {
 impl Texture {
     /// [`Texture::lod`] of every point, in a loop without branches (the
     /// same operations, so the same bits).
+    #[inline(always)]
     fn lod_piece(&self, d: [&[f32]; 4], s: &Sampler, out: &mut [f32]) {
         let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
         let max_abs = s.lod_mode == super::LodMode::MaxAbs;
@@ -200,6 +235,7 @@ fn plain_mipmap(s: &Sampler) -> Option<(bool, bool)> {
 /// `Texture::plan` for [`plain_mipmap`] filters (magnification below λ = 0),
 /// without branches: the first level, the second (the next one up, or the
 /// same at the top) and the second's weight in 1/256.
+#[inline(always)]
 fn plan_piece(
     lambda: &[f32],
     top: u32,
@@ -217,26 +253,48 @@ fn plan_piece(
             // ⌊λ⌋ and its fraction, λ clamped to [0, top] (0 is the
             // magnified case: level 0 alone).
             let l = lam.max(0.0).min(topf);
-            let d = l as i32 as f32;
+            let d = to_i32(l) as f32;
             let mut f = l - d;
             if brilinear {
                 f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
             }
-            let w = ((f * 256.0 + 0.5) as u32).min(256);
-            (d as u32, if d >= topf { 0 } else { w })
+            let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
+            (to_i32(d) as u32, if d >= topf { 0 } else { w })
         } else {
             // ⌈λ + ½⌉ − 1 above λ = ½, else level 0; λ clamped first to
             // [0, top + 1], which changes no level after the clamp to top.
             let t = lam.max(0.0).min(topf + 1.0) + 0.5;
-            let fl = t as i32 as f32;
+            let fl = to_i32(t) as f32;
             let d = if t - fl == 0.0 { fl - 1.0 } else { fl }.max(0.0);
             let d = if lam <= 0.5 { 0.0 } else { d };
-            (d.min(topf) as u32, 0)
+            (to_i32(d.min(topf)) as u32, 0)
         };
         l1[i] = d;
         l2[i] = (d + 1).min(top);
         wt[i] = w;
     }
+}
+
+/// `x as i32` for `x` inside i32's range, as the plain truncating
+/// conversion, which vectorizes where the saturating `as` does not.
+/// Outside the range (or NaN) the result is clamped, not `as`'s: callers
+/// check their range first.
+#[inline(always)]
+fn to_i32(x: f32) -> i32 {
+    // max/min return the non-NaN operand: c is a number in range (clamp
+    // would pass NaN through).
+    #[allow(clippy::manual_clamp)]
+    let c = x.max(-2_147_483_648.0).min(2_147_483_520.0);
+    // SAFETY: c is not NaN and lies in [−2^31, 2^31 − 128], where the
+    // conversion is defined.
+    unsafe { c.to_int_unchecked::<i32>() }
+}
+
+/// `floorf(x) as i64`, truncated to i32, for |x| < 2^31 (see [`to_i32`]).
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let t = to_i32(x);
+    t - i32::from(t as f32 > x)
 }
 
 /// The LOD's `log2f` with selects instead of branches.
@@ -260,6 +318,7 @@ fn log2_branchless(x: f32) -> f32 {
 }
 
 /// Nearest texels of a power-of-two, repeating level.
+#[inline(always)]
 fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
@@ -267,7 +326,7 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     for i in 0..out.len() {
         // The per-point path's floor, then the repeat mask: only the low
         // bits of the texel index matter.
-        let (x, y) = (super::floorf(u[i] * wf) as i64, super::floorf(v[i] * hf) as i64);
+        let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
         idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
     }
     for (o, &k) in out.iter_mut().zip(&idx) {
@@ -277,6 +336,7 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
 
 /// Bilinear samples of a power-of-two, repeating level, in 1/256 texel
 /// weights (the per-point `bilinear8`).
+#[inline(always)]
 fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     let n = out.len();
     let (wf, hf) = (l.width as f32, l.height as f32);
@@ -284,8 +344,8 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     let (mut col, mut row) = ([0u32; PIECE], [0u32; PIECE]);
     let (mut fx, mut fy) = ([0u32; PIECE], [0u32; PIECE]);
     for i in 0..n {
-        let x = (u[i] * wf * 256.0 - 128.0) as i32;
-        let y = (v[i] * hf * 256.0 - 128.0) as i32;
+        let x = to_i32(u[i] * wf * 256.0 - 128.0);
+        let y = to_i32(v[i] * hf * 256.0 - 128.0);
         col[i] = (x >> 8) as u32 & mw;
         row[i] = (y >> 8) as u32 & mh;
         fx[i] = (x & 255) as u32;
