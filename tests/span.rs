@@ -54,6 +54,11 @@ fn sampler(rng: &mut Rng) -> Sampler {
     if rng.next() % 6 == 0 {
         s.max_anisotropy = 4.0;
     }
+    if rng.next() % 8 == 0 {
+        // Crossed or NaN clamps: nonsense a user can set, never a panic.
+        s.min_lod = [2.0, f32::NAN, 0.5][(rng.next() % 3) as usize];
+        s.max_lod = [1.0, f32::NAN, 3.0][(rng.next() % 3) as usize];
+    }
     s
 }
 

@@ -280,6 +280,19 @@ impl Default for Sampler {
 }
 
 impl Sampler {
+    /// λ clamped to `[min_lod, max_lod]` as `f32::clamp` would, but
+    /// without its panic when `min_lod > max_lod` or either is NaN (then
+    /// the bounds apply in turn, the upper last).
+    #[inline(always)]
+    fn clamp_lod(&self, lambda: f32) -> f32 {
+        let l = if lambda < self.min_lod { self.min_lod } else { lambda };
+        if l > self.max_lod {
+            self.max_lod
+        } else {
+            l
+        }
+    }
+
     /// A sampler with one filter for both minification and magnification
     /// (magnification takes its non-mipmap part).
     pub fn with_filter(f: Filter) -> Self {
@@ -421,7 +434,7 @@ impl Texture {
             // log2 of the longer derivative, from its square: no root.
             _ => 0.5 * log2f((ux * ux + vx * vx).max(uy * uy + vy * vy)),
         };
-        (lambda + s.lod_bias).clamp(s.min_lod, s.max_lod)
+        s.clamp_lod(lambda + s.lod_bias)
     }
 
     /// Samples at normalized `(u, v)` with the derivatives of `(u, v)` with
@@ -535,7 +548,7 @@ impl Texture {
             s.max_anisotropy
         };
         let n = (n + 0.999) as u32;
-        let lambda = (log2f(major / n as f32) + s.lod_bias).clamp(s.min_lod, s.max_lod);
+        let lambda = s.clamp_lod(log2f(major / n as f32) + s.lod_bias);
         let mut acc = [0f32; 4];
         for k in 0..n {
             let t = (k as f32 + 0.5) / n as f32 - 0.5;
@@ -573,7 +586,7 @@ impl Texture {
     /// λ for a squared scale factor ρ² under the sampler's bias and clamps
     /// (the exact LOD mode's formula).
     pub fn lod_for_rho2(&self, rho2: f32, s: &Sampler) -> f32 {
-        (0.5 * log2f(rho2) + s.lod_bias).clamp(s.min_lod, s.max_lod)
+        s.clamp_lod(0.5 * log2f(rho2) + s.lod_bias)
     }
 
     /// The fixed-point path at an explicit λ.

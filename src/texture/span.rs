@@ -208,14 +208,18 @@ impl Texture {
     fn lod_piece(&self, d: [&[f32]; 4], s: &Sampler, out: &mut [f32]) {
         let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
         let max_abs = s.lod_mode == super::LodMode::MaxAbs;
+        let n = out.len();
+        // Slices of the one length, so that the loop has no bounds checks
+        // and vectorizes.
+        let (d0, d1, d2, d3) = (&d[0][..n], &d[1][..n], &d[2][..n], &d[3][..n]);
         for (i, o) in out.iter_mut().enumerate() {
-            let (ux, vx, uy, vy) = (d[0][i] * w, d[1][i] * h, d[2][i] * w, d[3][i] * h);
+            let (ux, vx, uy, vy) = (d0[i] * w, d1[i] * h, d2[i] * w, d3[i] * h);
             let lambda = if max_abs {
                 log2_branchless(ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()))
             } else {
                 0.5 * log2_branchless((ux * ux + vx * vx).max(uy * uy + vy * vy))
             };
-            *o = (lambda + s.lod_bias).clamp(s.min_lod, s.max_lod);
+            *o = s.clamp_lod(lambda + s.lod_bias);
         }
     }
 }
@@ -247,6 +251,8 @@ fn plan_piece(
 ) {
     let topf = top as f32;
     let brilinear = mode == super::LodMode::Brilinear;
+    let n = lambda.len().min(PIECE);
+    let (lambda, l1, l2, wt) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n]);
     for (i, &lam) in lambda.iter().enumerate() {
         let lam = if lam.is_nan() { 0.0 } else { lam };
         let (d, w) = if mip_linear {
@@ -323,7 +329,9 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
     let mut idx = [0u32; PIECE];
-    for i in 0..out.len() {
+    let n = out.len();
+    let (u, v) = (&u[..n], &v[..n]);
+    for i in 0..n {
         // The per-point path's floor, then the repeat mask: only the low
         // bits of the texel index matter.
         let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
@@ -343,6 +351,7 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
     let (mut col, mut row) = ([0u32; PIECE], [0u32; PIECE]);
     let (mut fx, mut fy) = ([0u32; PIECE], [0u32; PIECE]);
+    let (u, v) = (&u[..n], &v[..n]);
     for i in 0..n {
         let x = to_i32(u[i] * wf * 256.0 - 128.0);
         let y = to_i32(v[i] * hf * 256.0 - 128.0);
