@@ -167,16 +167,21 @@ struct SpanBuffers {
     fogs: alloc::vec::Vec<f32>,
     /// The varying that carries the fog distance, when fog is on.
     fog_k: Option<usize>,
+    /// Whether anything reads the depths: a depth/stencil plane, or fog
+    /// by window depth. Without, they are not computed.
+    need_depth: bool,
 }
 
 impl SpanBuffers {
-    fn new(raster: &RasterState, fragment: &FragmentState, n: usize) -> Self {
+    fn new(raster: &RasterState, fragment: &FragmentState, n: usize, depth_plane: bool) -> Self {
+        let fog_k = raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some());
         SpanBuffers {
+            need_depth: depth_plane || (fragment.fog.is_some() && fog_k.is_none()),
             colors: alloc::vec::Vec::new(),
             depths: alloc::vec::Vec::new(),
             cover: alloc::vec::Vec::new(),
             fogs: alloc::vec::Vec::new(),
-            fog_k: raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some()),
+            fog_k,
         }
     }
 
@@ -196,7 +201,9 @@ impl SpanBuffers {
         self.colors.clear();
         self.colors.resize(n, [0; 4]);
         self.depths.clear();
-        self.depths.resize(n, 0.0);
+        if self.need_depth {
+            self.depths.resize(n, 0.0);
+        }
         self.cover.clear();
         self.cover.extend((0..n).map(mask));
         self.fogs.clear();
@@ -207,7 +214,9 @@ impl SpanBuffers {
         for start in (0..n).step_by(CHUNK) {
             let end = (start + CHUNK).min(n);
             let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1));
-            piece.depth(&mut self.depths[start..end]);
+            if self.need_depth {
+                piece.depth(&mut self.depths[start..end]);
+            }
             if let Some(k) = self.fog_k {
                 piece.varying(k, &mut self.fogs[start..end]);
             }
@@ -224,7 +233,10 @@ impl SpanBuffers {
 
     /// The span of the last `shade`, with its coverage if asked.
     fn span<const N: usize>(&self, setup: &setup::Setup<N>, x0: u32, y: u32, coverage: bool) -> Span<'_> {
-        let mut span = Span::new(x0 as i32, y as i32, &self.colors).with_depth(&self.depths);
+        let mut span = Span::new(x0 as i32, y as i32, &self.colors);
+        if self.need_depth {
+            span = span.with_depth(&self.depths);
+        }
         span.front_facing = setup.front_facing;
         span.depth_slope = setup.depth_slope;
         if coverage {
@@ -347,7 +359,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
         None => Some(color.bounds()),
     };
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N);
+    let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     for_each_setup(
         vertices,
         raster,
@@ -403,7 +415,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     };
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N);
+    let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     let mut masks = alloc::vec::Vec::new();
     for_each_setup(
         vertices,

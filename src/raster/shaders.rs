@@ -112,6 +112,27 @@ impl<'t> Textured<'t> {
 
 impl<const N: usize> SpanShader<N> for Textured<'_> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the function only enables AVX2 for the compiler, and
+            // the CPU has just been found to have it.
+            return unsafe { self.shade_avx2(span, out) };
+        }
+        self.shade_any(span, out)
+    }
+}
+
+impl Textured<'_> {
+    /// The interpolation loops compiled for AVX2 (4 lanes of f64 where the
+    /// baseline has 2): same operations, so the same bits.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn shade_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        self.shade_any(span, out)
+    }
+
+    #[inline(always)]
+    fn shade_any<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
         let (mut u, mut v) = ([0f32; CHUNK], [0f32; CHUNK]);
         let (tex, s) = (self.tex, self.sampler);

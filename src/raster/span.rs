@@ -74,6 +74,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         self.setup.fragment(self.x + i as u32, self.y, self.run.0, self.run.1)
     }
 
+    #[inline(always)]
     fn perspective(&self) -> bool {
         matches!(
             self.setup.interp,
@@ -81,6 +82,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         )
     }
 
+    #[inline(always)]
     fn w(&self) -> &[f64; CHUNK] {
         self.w.get_or_init(|| {
             let (s, fy) = (self.setup, self.y as f64);
@@ -93,6 +95,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     }
 
     /// Varying `k` at each pixel into `out[..len()]` (zeros for `k ≥ N`).
+    #[inline(always)]
     pub fn varying(&self, k: usize, out: &mut [f32]) {
         let (s, fy, n) = (self.setup, self.y as f64, self.len.min(out.len()));
         let out = &mut out[..n];
@@ -124,6 +127,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
 
     /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
     /// pixel (analytic, as [`FragmentIn::derivatives`]).
+    #[inline(always)]
     pub fn varying_with_derivatives(&self, k: usize, out: &mut [f32], dx: &mut [f32], dy: &mut [f32]) {
         let s = self.setup;
         let n = self.len.min(out.len()).min(dx.len()).min(dy.len());

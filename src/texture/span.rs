@@ -360,12 +360,22 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
         fx[i] = (x & 255) as u32;
         fy[i] = (y & 255) as u32;
     }
-    let t = &l.texels;
+    // Every level of a texture holds at least width × height texels (its
+    // constructors check), so this never panics; it bounds the reads below.
+    let t = &l.texels[..l.width as usize * l.height as usize];
     let (mut bottom, mut right, mut corner) = ([0u32; PIECE], [0u32; PIECE], [0u32; PIECE]);
     for i in 0..n {
-        let (c0, r0) = (col[i], row[i] << shift);
+        let (c0, r0) = (col[i] & mw, (row[i] & mh) << shift);
         let (c1, r1) = ((c0 + 1) & mw, ((row[i] + 1) & mh) << shift);
-        let at = |k: u32| u32::from_le_bytes(t[k as usize]);
+        let at = |k: u32| {
+            debug_assert!((k as usize) < t.len());
+            // SAFETY: k = (r << shift) | c with r ≤ height − 1 and
+            // c ≤ width − 1 = 2^shift − 1 (the masks above), so
+            // k ≤ width · height − 1 < t.len(). The checked index costs a
+            // compare and branch per texel, 4 per sample (benchmarked: the
+            // gathers are a fifth of the floor scene's instructions).
+            u32::from_le_bytes(unsafe { *t.get_unchecked(k as usize) })
+        };
         out[i] = at(r0 | c0);
         right[i] = at(r0 | c1);
         bottom[i] = at(r1 | c0);
