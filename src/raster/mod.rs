@@ -170,6 +170,7 @@ struct SpanBuffers {
     /// Whether anything reads the depths: a depth/stencil plane, or fog
     /// by window depth. Without, they are not computed.
     need_depth: bool,
+    w: span::WCache,
 }
 
 impl SpanBuffers {
@@ -177,6 +178,7 @@ impl SpanBuffers {
         let fog_k = raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some());
         SpanBuffers {
             need_depth: depth_plane || (fragment.fog.is_some() && fog_k.is_none()),
+            w: span::WCache::new(),
             colors: alloc::vec::Vec::new(),
             depths: alloc::vec::Vec::new(),
             cover: alloc::vec::Vec::new(),
@@ -213,7 +215,7 @@ impl SpanBuffers {
         let mut any_discard = false;
         for start in (0..n).step_by(CHUNK) {
             let end = (start + CHUNK).min(n);
-            let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1));
+            let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1), &self.w);
             if self.need_depth {
                 piece.depth(&mut self.depths[start..end]);
             }

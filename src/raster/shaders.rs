@@ -96,6 +96,16 @@ pub struct Textured<'t> {
     sampler: &'t Sampler,
     needs_lod: bool,
     cache: (u32, bool),
+    /// Working arrays, kept for the whole draw (boxed: about 6 KiB).
+    scratch: alloc::boxed::Box<TexturedScratch>,
+}
+
+struct TexturedScratch {
+    u: [f32; CHUNK],
+    v: [f32; CHUNK],
+    /// ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
+    d: [[f32; CHUNK]; 4],
+    sampler: crate::texture::SpanScratch,
 }
 
 impl<'t> Textured<'t> {
@@ -106,6 +116,12 @@ impl<'t> Textured<'t> {
             sampler,
             needs_lod: needs_lod(sampler),
             cache: (u32::MAX, false),
+            scratch: alloc::boxed::Box::new(TexturedScratch {
+                u: [0.0; CHUNK],
+                v: [0.0; CHUNK],
+                d: [[0.0; CHUNK]; 4],
+                sampler: crate::texture::SpanScratch::new(),
+            }),
         }
     }
 }
@@ -134,23 +150,21 @@ impl Textured<'_> {
     #[inline(always)]
     fn shade_any<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
-        let (mut u, mut v) = ([0f32; CHUNK], [0f32; CHUNK]);
         let (tex, s) = (self.tex, self.sampler);
         if self.needs_lod && self.cache.0 != span.triangle_id() {
             self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
         }
+        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if !self.needs_lod || self.cache.1 {
-            span.varying(0, &mut u);
-            span.varying(1, &mut v);
-            let lambda = 0.0;
-            return tex.sample_lod_span_rgba8(&u[..n], &v[..n], lambda, s, out.colors());
+            span.varying(0, u);
+            span.varying(1, v);
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
         }
-        let mut d = [[0f32; CHUNK]; 4];
-        let [dudx, dvdx, dudy, dvdy] = &mut d;
-        span.varying_with_derivatives(0, &mut u, dudx, dudy);
-        span.varying_with_derivatives(1, &mut v, dvdx, dvdy);
-        let d = [&d[0][..n], &d[1][..n], &d[2][..n], &d[3][..n]];
-        tex.sample_grad_span_rgba8(&u[..n], &v[..n], d, s, out.colors());
+        let [dudx, dvdx, dudy, dvdy] = d;
+        span.varying_with_derivatives(0, u, dudx, dudy);
+        span.varying_with_derivatives(1, v, dvdx, dvdy);
+        let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
+        tex.sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
     }
 }
 

@@ -7,7 +7,7 @@
 //! values a [`SpanIn`] hands out are bit-for-bit the ones the same pixel's
 //! [`FragmentIn`] carries (tests/span.rs checks it).
 
-use core::cell::OnceCell;
+use core::cell::{Cell, Ref, RefCell};
 
 use super::setup::Setup;
 use super::{FragmentIn, Interpolation};
@@ -29,18 +29,35 @@ pub struct SpanIn<'a, const N: usize> {
     run: (u32, u32),
     /// `w` (the reciprocal of the interpolated 1/w) per pixel, computed
     /// once for all the varyings that ask.
-    w: OnceCell<[f64; CHUNK]>,
+    w: &'a WCache,
+}
+
+/// The per-pixel `w` of a piece, in storage that outlives the pieces (so
+/// that it is not zeroed for each).
+pub(super) struct WCache {
+    ready: Cell<bool>,
+    w: RefCell<[f64; CHUNK]>,
+}
+
+impl WCache {
+    pub(super) fn new() -> Self {
+        WCache {
+            ready: Cell::new(false),
+            w: RefCell::new([0.0; CHUNK]),
+        }
+    }
 }
 
 impl<'a, const N: usize> SpanIn<'a, N> {
-    pub(super) fn new(setup: &'a Setup<N>, y: u32, x: u32, len: usize, run: (u32, u32)) -> Self {
+    pub(super) fn new(setup: &'a Setup<N>, y: u32, x: u32, len: usize, run: (u32, u32), w: &'a WCache) -> Self {
+        w.ready.set(false);
         SpanIn {
             setup,
             y,
             x,
             len: len.min(CHUNK),
             run,
-            w: OnceCell::new(),
+            w,
         }
     }
 
@@ -83,15 +100,16 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     }
 
     #[inline(always)]
-    fn w(&self) -> &[f64; CHUNK] {
-        self.w.get_or_init(|| {
+    fn w(&self) -> Ref<'_, [f64; CHUNK]> {
+        if !self.w.ready.get() {
             let (s, fy) = (self.setup, self.y as f64);
-            let mut w = [0f64; CHUNK];
+            let mut w = self.w.w.borrow_mut();
             for (i, w) in w[..self.len].iter_mut().enumerate() {
                 *w = s.inv_v((self.x as usize + i) as f64, fy);
             }
-            w
-        })
+            self.w.ready.set(true);
+        }
+        self.w.w.borrow()
     }
 
     /// Varying `k` at each pixel into `out[..len()]` (zeros for `k ≥ N`).

@@ -10,6 +10,8 @@ mod env;
 mod span;
 mod two_part;
 
+pub(crate) use span::SpanScratch;
+
 pub use env::{cube_face, reflect, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
 pub use two_part::{box_map, cylinder_map, sphere_map_uv};
 

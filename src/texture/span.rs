@@ -11,6 +11,51 @@ use super::{lerp8, Filter, Level, Plan, Sampler, Texture, Wrap};
 /// Points per internal piece (the arrays live on the stack).
 const PIECE: usize = 64;
 
+/// The span sampler's working arrays, kept between calls: zeroing them
+/// for every piece cost more than some of the loops that use them.
+pub(crate) struct SpanScratch {
+    l1: [u32; PIECE],
+    l2: [u32; PIECE],
+    wt: [u32; PIECE],
+    lambda: [f32; PIECE],
+    first: [u32; PIECE],
+    second: [u32; PIECE],
+    bil: BilinearScratch,
+}
+
+struct BilinearScratch {
+    col: [u32; PIECE],
+    row: [u32; PIECE],
+    fx: [u32; PIECE],
+    fy: [u32; PIECE],
+    right: [u32; PIECE],
+    bottom: [u32; PIECE],
+    corner: [u32; PIECE],
+}
+
+impl SpanScratch {
+    pub(crate) fn new() -> Self {
+        let z = [0u32; PIECE];
+        SpanScratch {
+            l1: z,
+            l2: z,
+            wt: z,
+            lambda: [0.0; PIECE],
+            first: z,
+            second: z,
+            bil: BilinearScratch {
+                col: z,
+                row: z,
+                fx: z,
+                fy: z,
+                right: z,
+                bottom: z,
+                corner: z,
+            },
+        }
+    }
+}
+
 /// How the LOD of a span is given.
 #[derive(Clone, Copy)]
 enum Lod<'a> {
@@ -39,35 +84,78 @@ impl Texture {
     /// # Ok::<(), rasterops::Error>(())
     /// ```
     pub fn sample_grad_span_rgba8(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::Grad(d), s, out)
+        self.sample_span(u, v, Lod::Grad(d), s, out, &mut SpanScratch::new())
+    }
+
+    /// [`Texture::sample_grad_span_rgba8`] with working arrays the caller
+    /// keeps between calls.
+    pub(crate) fn sample_grad_span_rgba8_in(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        d: [&[f32]; 4],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        scratch: &mut SpanScratch,
+    ) {
+        self.sample_span(u, v, Lod::Grad(d), s, out, scratch)
+    }
+
+    /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays.
+    pub(crate) fn sample_lod_span_rgba8_in(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lambda: f32,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        scratch: &mut SpanScratch,
+    ) {
+        self.sample_span(u, v, Lod::Fixed(lambda), s, out, scratch)
     }
 
     /// [`Texture::sample_lod_rgba8`] at `n` points, all at level of detail
     /// `lambda`; the results equal the per-point calls exactly.
     pub fn sample_lod_span_rgba8(&self, u: &[f32], v: &[f32], lambda: f32, s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::Fixed(lambda), s, out)
+        self.sample_span(u, v, Lod::Fixed(lambda), s, out, &mut SpanScratch::new())
     }
 
-    fn sample_span(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+    fn sample_span(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]], sc: &mut SpanScratch) {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         if std::is_x86_feature_detected!("avx2") {
             // SAFETY: the function only enables AVX2 for the compiler, and
             // the CPU has just been found to have it.
-            return unsafe { self.sample_span_avx2(u, v, lod, s, out) };
+            return unsafe { self.sample_span_avx2(u, v, lod, s, out, sc) };
         }
-        self.sample_span_any(u, v, lod, s, out)
+        self.sample_span_any(u, v, lod, s, out, sc)
     }
 
     /// The same loops compiled for AVX2 (8 lanes of 32 bits where the
     /// baseline has 4): same operations, so the same bits.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[target_feature(enable = "avx2")]
-    fn sample_span_avx2(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span_any(u, v, lod, s, out)
+    fn sample_span_avx2(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch,
+    ) {
+        self.sample_span_any(u, v, lod, s, out, sc)
     }
 
     #[inline(always)]
-    fn sample_span_any(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+    fn sample_span_any(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch,
+    ) {
         let mut n = u.len().min(v.len()).min(out.len());
         if let Lod::Grad(d) = lod {
             n = d.iter().fold(n, |n, d| n.min(d.len()));
@@ -78,13 +166,13 @@ impl Texture {
                 Lod::Grad(d) => Lod::Grad(d.map(|d| &d[start..end])),
                 fixed => fixed,
             };
-            self.sample_piece(&u[start..end], &v[start..end], piece_lod, s, &mut out[start..end]);
+            self.sample_piece(&u[start..end], &v[start..end], piece_lod, s, &mut out[start..end], sc);
         }
     }
 
     /// One piece of at most [`PIECE`] points.
     #[inline(always)]
-    fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) {
+    fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]], sc: &mut SpanScratch) {
         let n = out.len();
         let per_point = |out: &mut [[u8; 4]]| {
             for i in 0..n {
@@ -110,9 +198,15 @@ impl Texture {
         // (first level, second level, weight of the second in 1/256) per
         // point: the per-point path's `plan`, or level 0 without a LOD when
         // the filters make λ irrelevant (as `sample_rgba8` does).
-        let mut l1 = [0u32; PIECE];
-        let mut l2 = [0u32; PIECE];
-        let mut wt = [0u32; PIECE];
+        let SpanScratch {
+            l1,
+            l2,
+            wt,
+            lambda,
+            first,
+            second,
+            bil,
+        } = sc;
         let fixed_filter = matches!(
             (s.min_filter, s.mag_filter),
             (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
@@ -122,12 +216,11 @@ impl Texture {
         if fixed_filter {
             linear[usize::from(s.min_filter == Filter::Linear)] = true;
         } else if let Some((mip_linear, lin)) = plain_mipmap(s) {
-            let mut lambda = [0f32; PIECE];
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
                 Lod::Fixed(l) => lambda.fill(l),
             }
-            plan_piece(&lambda[..n], top, mip_linear, s.lod_mode, &mut l1, &mut l2, &mut wt);
+            plan_piece(&lambda[..n], top, mip_linear, s.lod_mode, l1, l2, wt);
             linear[usize::from(lin)] = true;
         } else {
             for i in 0..n {
@@ -181,17 +274,15 @@ impl Texture {
         }
         // A branch, not a function pointer, so that both inline into the
         // AVX2 copy.
-        let filter = |l: &Level, out: &mut [u32]| {
+        let mut filter = |l: &Level, out: &mut [u32]| {
             if linear[1] {
-                bilinear_piece(l, u, v, out)
+                bilinear_piece(l, u, v, out, bil)
             } else {
-                nearest_piece(l, u, v, out)
+                nearest_piece(l, u, v, out, &mut bil.col)
             }
         };
-        let mut first = [0u32; PIECE];
         filter(&self.levels[a], &mut first[..n]);
         if wt[..n].iter().any(|&w| w != 0) {
-            let mut second = [0u32; PIECE];
             filter(&self.levels[b], &mut second[..n]);
             lerp_words(&mut first[..n], &second[..n], &wt[..n]);
         }
@@ -325,10 +416,9 @@ fn log2_branchless(x: f32) -> f32 {
 
 /// Nearest texels of a power-of-two, repeating level.
 #[inline(always)]
-fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
+fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], idx: &mut [u32; PIECE]) {
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
-    let mut idx = [0u32; PIECE];
     let n = out.len();
     let (u, v) = (&u[..n], &v[..n]);
     for i in 0..n {
@@ -337,7 +427,7 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
         let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
         idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
     }
-    for (o, &k) in out.iter_mut().zip(&idx) {
+    for (o, &k) in out.iter_mut().zip(idx.iter()) {
         *o = u32::from_le_bytes(l.texels[k as usize]);
     }
 }
@@ -345,12 +435,19 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
 /// Bilinear samples of a power-of-two, repeating level, in 1/256 texel
 /// weights (the per-point `bilinear8`).
 #[inline(always)]
-fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
+fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut BilinearScratch) {
     let n = out.len();
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
-    let (mut col, mut row) = ([0u32; PIECE], [0u32; PIECE]);
-    let (mut fx, mut fy) = ([0u32; PIECE], [0u32; PIECE]);
+    let BilinearScratch {
+        col,
+        row,
+        fx,
+        fy,
+        right,
+        bottom,
+        corner,
+    } = sc;
     let (u, v) = (&u[..n], &v[..n]);
     for i in 0..n {
         let x = to_i32(u[i] * wf * 256.0 - 128.0);
@@ -363,7 +460,6 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32]) {
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    let (mut bottom, mut right, mut corner) = ([0u32; PIECE], [0u32; PIECE], [0u32; PIECE]);
     for i in 0..n {
         let (c0, r0) = (col[i] & mw, (row[i] & mh) << shift);
         let (c1, r1) = ((c0 + 1) & mw, ((row[i] + 1) & mh) << shift);
