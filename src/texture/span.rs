@@ -24,8 +24,8 @@ pub(crate) struct SpanScratch {
 }
 
 struct BilinearScratch {
-    col: [u32; PIECE],
-    row: [u32; PIECE],
+    /// Texel indices (nearest filtering).
+    idx: [u32; PIECE],
     fx: [u32; PIECE],
     fy: [u32; PIECE],
     right: [u32; PIECE],
@@ -44,8 +44,7 @@ impl SpanScratch {
             first: z,
             second: z,
             bil: BilinearScratch {
-                col: z,
-                row: z,
+                idx: z,
                 fx: z,
                 fy: z,
                 right: z,
@@ -278,7 +277,7 @@ impl Texture {
             if linear[1] {
                 bilinear_piece(l, u, v, out, bil)
             } else {
-                nearest_piece(l, u, v, out, &mut bil.col)
+                nearest_piece(l, u, v, out, &mut bil.idx)
             }
         };
         filter(&self.levels[a], &mut first[..n]);
@@ -440,42 +439,42 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut Bil
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
     let BilinearScratch {
-        col,
-        row,
         fx,
         fy,
         right,
         bottom,
         corner,
+        ..
     } = sc;
     let (u, v) = (&u[..n], &v[..n]);
+    let (right, bottom, corner) = (&mut right[..n], &mut bottom[..n], &mut corner[..n]);
+    // Texel indices of the four corners (row · 2^shift | column, each
+    // masked to the level), then the texels in their place.
     for i in 0..n {
         let x = to_i32(u[i] * wf * 256.0 - 128.0);
         let y = to_i32(v[i] * hf * 256.0 - 128.0);
-        col[i] = (x >> 8) as u32 & mw;
-        row[i] = (y >> 8) as u32 & mh;
+        let (c0, r0) = ((x >> 8) as u32 & mw, (y >> 8) as u32 & mh);
+        let (c1, r1) = ((c0 + 1) & mw, (r0 + 1) & mh);
         fx[i] = (x & 255) as u32;
         fy[i] = (y & 255) as u32;
+        out[i] = (r0 << shift) | c0;
+        right[i] = (r0 << shift) | c1;
+        bottom[i] = (r1 << shift) | c0;
+        corner[i] = (r1 << shift) | c1;
     }
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    for i in 0..n {
-        let (c0, r0) = (col[i] & mw, (row[i] & mh) << shift);
-        let (c1, r1) = ((c0 + 1) & mw, ((row[i] + 1) & mh) << shift);
-        let at = |k: u32| {
-            debug_assert!((k as usize) < t.len());
-            // SAFETY: k = (r << shift) | c with r ≤ height − 1 and
-            // c ≤ width − 1 = 2^shift − 1 (the masks above), so
-            // k ≤ width · height − 1 < t.len(). The checked index costs a
-            // compare and branch per texel, 4 per sample (benchmarked: the
-            // gathers are a fifth of the floor scene's instructions).
-            u32::from_le_bytes(unsafe { *t.get_unchecked(k as usize) })
-        };
-        out[i] = at(r0 | c0);
-        right[i] = at(r0 | c1);
-        bottom[i] = at(r1 | c0);
-        corner[i] = at(r1 | c1);
+    for a in [&mut *out, &mut *right, &mut *bottom, &mut *corner] {
+        for k in a.iter_mut() {
+            debug_assert!((*k as usize) < t.len());
+            // SAFETY: every k was just built above as (r << shift) | c with
+            // r ≤ height − 1 and c ≤ width − 1 = 2^shift − 1 (the masks),
+            // so k ≤ width · height − 1 < t.len(). The checked index costs
+            // a compare and branch per texel, 4 per sample (callgrind:
+            // 148.7 M against 136.0 M instructions for the floor frame).
+            *k = u32::from_le_bytes(unsafe { *t.get_unchecked(*k as usize) });
+        }
     }
     lerp_words(out, &right[..n], &fx[..n]);
     lerp_words(&mut bottom[..n], &corner[..n], &fx[..n]);
