@@ -96,7 +96,7 @@ pub struct Textured<'t> {
     sampler: &'t Sampler,
     needs_lod: bool,
     cache: (u32, bool),
-    /// Working arrays, kept for the whole draw (boxed: about 6 KiB).
+    /// Working arrays, kept for the whole draw (boxed: about 12 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
 

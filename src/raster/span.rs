@@ -13,7 +13,7 @@ use super::setup::Setup;
 use super::{FragmentIn, Interpolation};
 
 /// The most pixels a [`SpanIn`] covers; longer runs come in pieces.
-pub const CHUNK: usize = 64;
+pub const CHUNK: usize = 128;
 
 /// A piece of one row's run of covered pixels, as a [`SpanShader`] sees
 /// it: pixels `x .. x + len()` of row `y`.

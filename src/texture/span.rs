@@ -9,7 +9,7 @@
 use super::{lerp8, Filter, Level, Plan, Sampler, Texture, Wrap};
 
 /// Points per internal piece (the arrays live on the stack).
-const PIECE: usize = 64;
+const PIECE: usize = 128;
 
 /// The span sampler's working arrays, kept between calls: zeroing them
 /// for every piece cost more than some of the loops that use them.
@@ -237,56 +237,68 @@ impl Texture {
                 linear[usize::from(lin)] = true;
             }
         }
-        let uniform = l1[..n].iter().all(|&l| l == l1[0]) && l2[..n].iter().all(|&l| l == l2[0]);
-        let (a, b) = (l1[0] as usize, l2[0] as usize);
-        let fast_level = |l: usize| {
-            let lv = &self.levels[l];
+        let fast_level = |l: u32| {
+            let lv = &self.levels[l as usize];
             s.wrap_s == Wrap::Repeat
                 && s.wrap_t == Wrap::Repeat
                 && lv.width.is_power_of_two()
                 && lv.height.is_power_of_two()
         };
-        if linear[0] == linear[1] || !uniform || !fast_level(a) || !fast_level(b) {
-            // Mixed filters, straddled levels or slow wraps: per point,
-            // from the plan already made.
-            for i in 0..n {
-                let one = |l: u32| {
-                    if linear[1] {
-                        self.bilinear8(l as usize, u[i], v[i], s)
+        let mixed = linear[0] == linear[1];
+        // Runs of points that read the same two levels go through the
+        // array loops; a run is usually the whole piece.
+        let mut start = 0;
+        while start < n {
+            let (a, b) = (l1[start], l2[start]);
+            let mut end = start + 1;
+            while end < n && l1[end] == a && l2[end] == b {
+                end += 1;
+            }
+            if mixed || !fast_level(a) || !fast_level(b) {
+                // Mixed filters or slow wraps: per point, from the plan
+                // already made.
+                for i in start..end {
+                    let one = |l: u32| {
+                        if linear[1] {
+                            self.bilinear8(l as usize, u[i], v[i], s)
+                        } else {
+                            self.nearest8(l as usize, u[i], v[i], s)
+                        }
+                    };
+                    out[i] = if mixed {
+                        match lod {
+                            Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
+                            Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
+                        }
+                    } else if wt[i] == 0 {
+                        one(l1[i]).to_le_bytes()
                     } else {
-                        self.nearest8(l as usize, u[i], v[i], s)
-                    }
-                };
-                let mixed = linear[0] == linear[1];
-                out[i] = if mixed {
-                    match lod {
-                        Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
-                        Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
-                    }
-                } else if wt[i] == 0 {
-                    one(l1[i]).to_le_bytes()
-                } else {
-                    lerp8(one(l1[i]), one(l2[i]), wt[i]).to_le_bytes()
-                };
-            }
-            return;
-        }
-        // A branch, not a function pointer, so that both inline into the
-        // AVX2 copy.
-        let mut filter = |l: &Level, out: &mut [u32]| {
-            if linear[1] {
-                bilinear_piece(l, u, v, out, bil)
+                        lerp8(one(l1[i]), one(l2[i]), wt[i]).to_le_bytes()
+                    };
+                }
             } else {
-                nearest_piece(l, u, v, out, &mut bil.idx)
+                let (u, v, r) = (&u[start..end], &v[start..end], start..end);
+                // Direct calls (no closure or function pointer), so that
+                // they inline into the AVX2 copy.
+                let level = |l: u32| &self.levels[l as usize];
+                if linear[1] {
+                    bilinear_piece(level(a), u, v, &mut first[r.clone()], bil);
+                } else {
+                    nearest_piece(level(a), u, v, &mut first[r.clone()], &mut bil.idx);
+                }
+                if wt[r.clone()].iter().any(|&w| w != 0) {
+                    if linear[1] {
+                        bilinear_piece(level(b), u, v, &mut second[r.clone()], bil);
+                    } else {
+                        nearest_piece(level(b), u, v, &mut second[r.clone()], &mut bil.idx);
+                    }
+                    lerp_words(&mut first[r.clone()], &second[r.clone()], &wt[r.clone()]);
+                }
+                for (o, &p) in out[r.clone()].iter_mut().zip(&first[r]) {
+                    *o = p.to_le_bytes();
+                }
             }
-        };
-        filter(&self.levels[a], &mut first[..n]);
-        if wt[..n].iter().any(|&w| w != 0) {
-            filter(&self.levels[b], &mut second[..n]);
-            lerp_words(&mut first[..n], &second[..n], &wt[..n]);
-        }
-        for (o, &p) in out.iter_mut().zip(&first[..n]) {
-            *o = p.to_le_bytes();
+            start = end;
         }
     }
 }
