@@ -250,8 +250,12 @@ impl Texture {
         let mut start = 0;
         while start < n {
             let (a, b) = (l1[start], l2[start]);
-            let mut end = start + 1;
-            while end < n && l1[end] == a && l2[end] == b {
+            // The common case, a whole uniform piece, in one vectorized
+            // pass; else find the run's end point by point.
+            let same = |i: usize| (l1[i] == a) & (l2[i] == b);
+            let uniform = (start..n).fold(true, |ok, i| ok & same(i));
+            let mut end = if uniform { n } else { start + 1 };
+            while end < n && same(end) {
                 end += 1;
             }
             if mixed || !fast_level(a) || !fast_level(b) {
