@@ -111,6 +111,10 @@ pub(crate) struct Setup<const N: usize> {
     pub(super) u_plane: [[f64; 3]; N],
     pub(super) a_plane: [[f64; 3]; N],
     pub(super) z_plane: [f64; 3],
+    /// The x and y slopes of `u_plane` and `inv_w_plane` in f32 (for
+    /// [`Setup::persp_d`]).
+    grad_f32: [[f32; 2]; N],
+    inv_w_grad_f32: [f32; 2],
 }
 
 impl<const N: usize> Setup<N> {
@@ -201,6 +205,8 @@ impl<const N: usize> Setup<N> {
             bounds: core::cell::OnceCell::new(),
             signed_area2,
             inv_w_plane,
+            grad_f32: core::array::from_fn(|k| [u_plane[k][0] as f32, u_plane[k][1] as f32]),
+            inv_w_grad_f32: [inv_w_plane[0] as f32, inv_w_plane[1] as f32],
             u_plane,
             a_plane,
             z_plane,
@@ -378,10 +384,12 @@ impl<const N: usize> Setup<N> {
     }
 
     /// `∂a/∂axis` of varying `k` (value `a`) at a pixel with `r = inv_v`:
-    /// a = u/v, so ∂a = (∂u − a·∂v)/v.
+    /// a = u/v, so ∂a = (∂u − a·∂v)/v. In f32: derivatives only feed LODs
+    /// and footprints, where f32's 2^−24 is far inside the tolerance,
+    /// and f32 runs twice the lanes of f64.
     #[inline(always)]
-    pub(super) fn persp_d(&self, k: usize, axis: usize, a: f64, r: f64) -> f32 {
-        ((self.u_plane[k][axis] - a * self.inv_w_plane[axis]) * r) as f32
+    pub(super) fn persp_d(&self, k: usize, axis: usize, a: f32, r: f32) -> f32 {
+        (self.grad_f32[k][axis] - a * self.inv_w_grad_f32[axis]) * r
     }
 
     /// Window depth at a pixel, polygon offset included.
@@ -458,7 +466,7 @@ impl<const N: usize> Setup<N> {
             _ => {
                 let r = self.inv_v(fx, fy);
                 let d = |axis: usize| -> [f32; N] {
-                    core::array::from_fn(|k| self.persp_d(k, axis, self.persp_a(k, fx, fy, r), r))
+                    core::array::from_fn(|k| self.persp_d(k, axis, self.persp_a(k, fx, fy, r) as f32, r as f32))
                 };
                 (d(0), d(1))
             }

@@ -164,12 +164,13 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let (fy, x0, w) = (self.y as f64, self.x as usize, self.w());
         let exact = self.perspective();
         for i in 0..n {
-            let a = s.persp_a(k, (x0 + i) as f64, fy, w[i]);
+            let a = s.persp_a(k, (x0 + i) as f64, fy, w[i]) as f32;
             if exact {
-                out[i] = a as f32;
+                out[i] = a;
             }
-            dx[i] = s.persp_d(k, 0, a, w[i]);
-            dy[i] = s.persp_d(k, 1, a, w[i]);
+            let r = w[i] as f32;
+            dx[i] = s.persp_d(k, 0, a, r);
+            dy[i] = s.persp_d(k, 1, a, r);
         }
         if !exact {
             self.varying(k, out);
