@@ -481,8 +481,9 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut Bil
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    for a in [&mut *out, &mut *right, &mut *bottom, &mut *corner] {
-        for k in a.iter_mut() {
+    // One loop for the four corners: four loads and stores per turn.
+    for i in 0..n {
+        for k in [&mut out[i], &mut right[i], &mut bottom[i], &mut corner[i]] {
             debug_assert!((*k as usize) < t.len());
             // SAFETY: every k was just built above as (r << shift) | c with
             // r ≤ height − 1 and c ≤ width − 1 = 2^shift − 1 (the masks),
