@@ -222,6 +222,14 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
     }
 }
 
+/// Per-pixel sampling with the fragment's derivatives, no shortcut.
+fn raw<'t>(tex: &'t Texture, s: &'t Sampler) -> impl FnMut(&FragmentIn<'_, 2>) -> Option<[u8; 4]> + 't {
+    move |f| {
+        let (dx, dy) = f.derivatives();
+        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
+    }
+}
+
 #[test]
 fn textured_span_shader_draws_the_closures_pixels() {
     let mut rng = Rng::new(13);
@@ -247,6 +255,16 @@ fn textured_span_shader_draws_the_closures_pixels() {
             a.bytes() == b.bytes(),
             "case {case}: {s:?} {:?} {:?}",
             tex.size(),
+            rs.interpolation
+        );
+        // And both equal plain per-pixel sampling with the derivatives:
+        // the magnified-triangle and magnified-piece shortcuts change
+        // nothing.
+        let mut c = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles(&mut c, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
+        assert!(
+            a.bytes() == c.bytes(),
+            "case {case} (raw): {s:?} {:?}",
             rs.interpolation
         );
     }
@@ -289,7 +307,7 @@ fn the_floor_scene_is_identical_span_and_per_fragment() {
             let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
             let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
             let st = draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
-            draw_triangles(&mut b, None, &verts, &rs, &fs, textured(&tex, &s)).unwrap();
+            draw_triangles(&mut b, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
             assert!(st.fragments > (w * h / 3) as u64);
             assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?}");
         }

@@ -430,6 +430,36 @@ impl<const N: usize> Setup<N> {
         }
     }
 
+    /// `[[min, max] |∂a/∂x|, [min, max] |∂a/∂y|]` of varying `k` over the
+    /// pixel centres `x0..=x1` of row `y` (pixel-index coordinates), in
+    /// exact arithmetic: along a row ∂a/∂x = L_x/V² with L_x constant and
+    /// ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and positive, so
+    /// the extremes are at the ends (and |L_y| reaches 0 between ends of
+    /// opposite sign). `None` where V is not positive at both ends.
+    pub(super) fn derivative_range(&self, k: usize, y: f64, x0: f64, x1: f64) -> Option<[[f64; 2]; 2]> {
+        if self.interp == Interpolation::Affine {
+            let (dx, dy) = (self.a_plane[k][0].abs(), self.a_plane[k][1].abs());
+            return Some([[dx, dx], [dy, dy]]);
+        }
+        let (u, v) = (&self.u_plane[k], &self.inv_w_plane);
+        let (va, vb) = (Self::eval(v, x0, y), Self::eval(v, x1, y));
+        let (vmin, vmax) = (va.min(vb), va.max(vb));
+        if !(vmin > 0.0 && vmax.is_finite()) {
+            return None;
+        }
+        let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])).abs();
+        let ly = |x: f64| (u[1] * v[0] - u[0] * v[1]) * x + (u[1] * v[2] - u[2] * v[1]);
+        let (la, lb) = (ly(x0), ly(x1));
+        let ly_min = if (la < 0.0) != (lb < 0.0) {
+            0.0
+        } else {
+            la.abs().min(lb.abs())
+        };
+        let ly_max = la.abs().max(lb.abs());
+        let (lo, hi) = (1.0 / (vmax * vmax), 1.0 / (vmin * vmin));
+        Some([[lx * lo, lx * hi], [ly_min * lo, ly_max * hi]])
+    }
+
     fn compute_bounds(&self) -> [[f32; 2]; N] {
         let v = &self.inv_w_plane;
         let vmin = self

@@ -39,6 +39,39 @@ fn magnified<const N: usize>(bounds: &[[f32; 2]; N], tex: &Texture, s: &Sampler)
     rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0
 }
 
+/// λ below this (over a piece, by [`lambda_range`]) counts as provably
+/// magnified: the margin covers the gap between the exact derivatives the
+/// range bounds and the f32 ones a pixel's LOD is computed from.
+const MAGNIFIED_BELOW: f32 = -1.0 / 64.0;
+
+/// `(min, max)` of λ over pixels `start..end` of a piece, from the ranges
+/// of u's and v's derivatives there; `None` where no range is known.
+fn lambda_range<const N: usize>(
+    span: &SpanIn<'_, N>,
+    start: usize,
+    end: usize,
+    tex: &Texture,
+    s: &Sampler,
+) -> Option<(f32, f32)> {
+    let (ru, rv) = (
+        span.derivative_range(0, start, end)?,
+        span.derivative_range(1, start, end)?,
+    );
+    let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+    let rho2 = |i: usize| {
+        let (ux, vx, uy, vy) = (ru[0][i] * tw, rv[0][i] * th, ru[1][i] * tw, rv[1][i] * th);
+        match s.lod_mode {
+            crate::texture::LodMode::MaxAbs => {
+                let m = ux.max(vx).max(uy).max(vy);
+                m * m
+            }
+            _ => (ux * ux + vx * vx).max(uy * uy + vy * vy),
+        }
+    };
+    let (lo, hi) = (rho2(0), rho2(1));
+    (lo.is_finite() && hi.is_finite()).then(|| (tex.lod_for_rho2(lo, s), tex.lod_for_rho2(hi, s)))
+}
+
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
 /// only for samplers that need a LOD (mipmapped or anisotropic ones).
 /// This per-fragment form is the reference for [`Textured`], which gives
@@ -154,8 +187,15 @@ impl Textured<'_> {
         if self.needs_lod && self.cache.0 != span.triangle_id() {
             self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
         }
+        // A piece provably magnified throughout (λ ≤ 0 at every pixel, by
+        // the derivative ranges) samples level 0 with the mag filter: the
+        // full path's result, without per-pixel derivatives or LODs.
+        let magnified_piece = self.needs_lod
+            && !self.cache.1
+            && s.max_anisotropy <= 1.0
+            && lambda_range(span, 0, n, tex, s).is_some_and(|(_, hi)| hi <= MAGNIFIED_BELOW);
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
-        if !self.needs_lod || self.cache.1 {
+        if !self.needs_lod || self.cache.1 || magnified_piece {
             span.varying(0, u);
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);

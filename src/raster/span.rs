@@ -177,6 +177,21 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
+    /// `[[min, max] |∂a/∂x|, [min, max] |∂a/∂y|]` of varying `k` over
+    /// pixels `start..end` of the piece, from the triangle's planes (exact
+    /// arithmetic, then widened by 1e-4 of the value each way for the f64
+    /// evaluation); `None` when no bound is known (`k ≥ N`, an empty
+    /// range, or 1/w not positive there).
+    pub fn derivative_range(&self, k: usize, start: usize, end: usize) -> Option<[[f32; 2]; 2]> {
+        let end = end.min(self.len);
+        if k >= N || start >= end {
+            return None;
+        }
+        let (x0, x1) = ((self.x as usize + start) as f64, (self.x as usize + end - 1) as f64);
+        let r = self.setup.derivative_range(k, self.y as f64, x0, x1)?;
+        Some(r.map(|[lo, hi]| [(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32]))
+    }
+
     /// Window depth at each pixel.
     pub fn depth(&self, out: &mut [f32]) {
         let (s, fy, x0) = (self.setup, self.y as f64, self.x as usize);
