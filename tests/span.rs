@@ -134,6 +134,10 @@ fn span_sampler_equals_per_point_sampling() {
 struct Checker {
     mismatches: usize,
     pixels: usize,
+    /// How far `varying` may be from the fragment's value: 0 (bit for
+    /// bit), or `Interpolation::Auto`'s budget, which a span may spend on
+    /// interpolating a piece linearly.
+    tolerance: f32,
 }
 
 impl SpanShader<3> for Checker {
@@ -151,8 +155,14 @@ impl SpanShader<3> for Checker {
                 let f = span.fragment(i);
                 let (fdx, fdy) = f.derivatives();
                 let same = |a: f32, b: f32| a.to_bits() == b.to_bits();
+                let near = |a: f32, b: f32| (a - b).abs() <= self.tolerance + 1e-6 * b.abs();
+                let plain_ok = if self.tolerance > 0.0 {
+                    near(plain[i], f.varyings[k])
+                } else {
+                    same(plain[i], f.varyings[k])
+                };
                 if !(same(vals[i], f.varyings[k])
-                    && same(plain[i], f.varyings[k])
+                    && plain_ok
                     && same(dx[i], fdx[k])
                     && same(dy[i], fdy[k])
                     && same(depth[i], f.depth))
@@ -209,6 +219,10 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
         let mut checker = Checker {
             mismatches: 0,
             pixels: 0,
+            tolerance: match rs.interpolation {
+                Interpolation::Auto { max_error } => max_error,
+                _ => 0.0,
+            },
         };
         let sa = draw_triangles_with(&mut a, None, &verts, &rs, &fs, &mut checker).unwrap();
         let sb = draw_triangles(&mut b, None, &verts, &rs, &fs, |f| {
@@ -245,7 +259,9 @@ fn textured_span_shader_draws_the_closures_pixels() {
             }
         }
         let mut rs = RasterState::new(w, h);
-        rs.interpolation = INTERPS[(rng.next() % 5) as usize];
+        // Not Auto: its per-piece choices differ from the per-fragment
+        // path's per-triangle ones (within its budget; tested above).
+        rs.interpolation = INTERPS[(rng.next() % 4) as usize];
         let fs = FragmentState::default();
         let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
         let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();

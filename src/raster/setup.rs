@@ -90,6 +90,9 @@ pub(crate) struct Setup<const N: usize> {
     pub(crate) front_facing: bool,
     /// The interpolation this triangle uses (`Auto` resolved).
     pub(crate) interp: Interpolation,
+    /// `Interpolation::Auto`'s budget, for the per-piece decision of
+    /// [`super::SpanIn::varying`].
+    pub(super) auto_error: Option<f32>,
     /// Pixel bounding box (inclusive ranges), before clipping to a target.
     px0: i64,
     px1: i64,
@@ -218,6 +221,10 @@ impl<const N: usize> Setup<N> {
             half,
             depth_offset,
             front_facing,
+            auto_error: match rs.interpolation {
+                Interpolation::Auto { max_error } => Some(max_error),
+                _ => None,
+            },
             interp: match rs.interpolation {
                 Interpolation::Auto { max_error } => {
                     // Depth ratio across the triangle and the widest
@@ -430,34 +437,85 @@ impl<const N: usize> Setup<N> {
         }
     }
 
-    /// `[[min, max] |∂a/∂x|, [min, max] |∂a/∂y|]` of varying `k` over the
-    /// pixel centres `x0..=x1` of row `y` (pixel-index coordinates), in
-    /// exact arithmetic: along a row ∂a/∂x = L_x/V² with L_x constant and
-    /// ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and positive, so
-    /// the extremes are at the ends (and |L_y| reaches 0 between ends of
-    /// opposite sign). `None` where V is not positive at both ends.
-    pub(super) fn derivative_range(&self, k: usize, y: f64, x0: f64, x1: f64) -> Option<[[f64; 2]; 2]> {
-        if self.interp == Interpolation::Affine {
-            let (dx, dy) = (self.a_plane[k][0].abs(), self.a_plane[k][1].abs());
-            return Some([[dx, dx], [dy, dy]]);
-        }
-        let (u, v) = (&self.u_plane[k], &self.inv_w_plane);
-        let (va, vb) = (Self::eval(v, x0, y), Self::eval(v, x1, y));
-        let (vmin, vmax) = (va.min(vb), va.max(vb));
-        if !(vmin > 0.0 && vmax.is_finite()) {
-            return None;
-        }
-        let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])).abs();
-        let ly = |x: f64| (u[1] * v[0] - u[0] * v[1]) * x + (u[1] * v[2] - u[2] * v[1]);
-        let (la, lb) = (ly(x0), ly(x1));
-        let ly_min = if (la < 0.0) != (lb < 0.0) {
-            0.0
+    /// `[min, max]` over the pixel centres `x0..=x1` of row `y` of the
+    /// squared footprint ρ² = max(|∂(s_u·u, s_v·v)/∂x|², |…/∂y|²) of
+    /// varyings `ku`, `kv` scaled by `scale` (GL's LOD scale factor;
+    /// with `max_abs`, the largest squared component instead), in exact
+    /// arithmetic. Along a row ∂a/∂x = L_x/V² with L_x constant and
+    /// ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and positive: the
+    /// numerators' sums of squares are constant or convex quadratics in
+    /// x, whose extremes are at the ends or the vertex. `None` where V is
+    /// not positive at both ends.
+    pub(super) fn footprint_range(
+        &self,
+        [ku, kv]: [usize; 2],
+        scale: [f64; 2],
+        max_abs: bool,
+        y: f64,
+        [x0, x1]: [f64; 2],
+    ) -> Option<[f64; 2]> {
+        let (v, ks) = (&self.inv_w_plane, [ku, kv]);
+        // (L_x, and L_y = p·x + q) of each varying, scaled; V⁴ at the ends.
+        let (lx, p, q, v4) = if self.interp == Interpolation::Affine {
+            let d = |k: usize, i: usize, m: usize| self.a_plane[k][i] * scale[m];
+            (
+                [d(ku, 0, 0), d(kv, 0, 1)],
+                [0.0; 2],
+                [d(ku, 1, 0), d(kv, 1, 1)],
+                [1.0, 1.0],
+            )
         } else {
-            la.abs().min(lb.abs())
+            let (va, vb) = (Self::eval(v, x0, y), Self::eval(v, x1, y));
+            if !(va > 0.0 && vb > 0.0 && va.is_finite() && vb.is_finite()) {
+                return None;
+            }
+            let l = |m: usize| {
+                let u = &self.u_plane[ks[m]];
+                let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale[m];
+                (
+                    (u[1] * v[0] - u[0] * v[1]) * scale[m],
+                    (u[1] * v[2] - u[2] * v[1]) * scale[m],
+                    lx,
+                )
+            };
+            let (a, b) = (l(0), l(1));
+            let (lo, hi) = (va.min(vb), va.max(vb));
+            (
+                [a.2, b.2],
+                [a.0, b.0],
+                [a.1, b.1],
+                [lo * lo * lo * lo, hi * hi * hi * hi],
+            )
         };
-        let ly_max = la.abs().max(lb.abs());
-        let (lo, hi) = (1.0 / (vmax * vmax), 1.0 / (vmin * vmin));
-        Some([[lx * lo, lx * hi], [ly_min * lo, ly_max * hi]])
+        let sq = |t: f64| t * t;
+        let ly2 = |m: usize, x: f64| sq(p[m] * x + q[m]);
+        // [min, max] of (p·x + q)² over [x0, x1]: 0 where it crosses zero.
+        let ly2_range = |m: usize| {
+            let (a, b) = (p[m] * x0 + q[m], p[m] * x1 + q[m]);
+            let lo = if (a < 0.0) != (b < 0.0) { 0.0 } else { sq(a).min(sq(b)) };
+            [lo, sq(a).max(sq(b))]
+        };
+        let (num_lo, num_hi) = if max_abs {
+            let (ru, rv) = (ly2_range(0), ly2_range(1));
+            let x2 = sq(lx[0]).max(sq(lx[1]));
+            (x2.max(ru[0]).max(rv[0]), x2.max(ru[1]).max(rv[1]))
+        } else {
+            let tx = sq(lx[0]) + sq(lx[1]);
+            // S(x) = Σ (p·x + q)², convex: the largest at an end, the
+            // smallest at an end or at the vertex −B/2A.
+            let s = |x: f64| ly2(0, x) + ly2(1, x);
+            let (aa, bb) = (sq(p[0]) + sq(p[1]), 2.0 * (p[0] * q[0] + p[1] * q[1]));
+            let mut smin = s(x0).min(s(x1));
+            if aa > 0.0 {
+                let xv = -bb / (2.0 * aa);
+                if xv > x0.min(x1) && xv < x0.max(x1) {
+                    smin = smin.min(s(xv)).max(0.0);
+                }
+            }
+            (tx.max(smin), tx.max(s(x0).max(s(x1))))
+        };
+        let r = [num_lo / v4[1], num_hi / v4[0]];
+        (r[0].is_finite() && r[1].is_finite()).then_some(r)
     }
 
     fn compute_bounds(&self) -> [[f32; 2]; N] {

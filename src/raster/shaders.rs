@@ -44,8 +44,8 @@ fn magnified<const N: usize>(bounds: &[[f32; 2]; N], tex: &Texture, s: &Sampler)
 /// range bounds and the f32 ones a pixel's LOD is computed from.
 const MAGNIFIED_BELOW: f32 = -1.0 / 64.0;
 
-/// `(min, max)` of λ over pixels `start..end` of a piece, from the ranges
-/// of u's and v's derivatives there; `None` where no range is known.
+/// `(min, max)` of λ over pixels `start..end` of a piece, from the range
+/// of the (u, v) footprint there; `None` where no range is known.
 fn lambda_range<const N: usize>(
     span: &SpanIn<'_, N>,
     start: usize,
@@ -53,23 +53,10 @@ fn lambda_range<const N: usize>(
     tex: &Texture,
     s: &Sampler,
 ) -> Option<(f32, f32)> {
-    let (ru, rv) = (
-        span.derivative_range(0, start, end)?,
-        span.derivative_range(1, start, end)?,
-    );
     let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
-    let rho2 = |i: usize| {
-        let (ux, vx, uy, vy) = (ru[0][i] * tw, rv[0][i] * th, ru[1][i] * tw, rv[1][i] * th);
-        match s.lod_mode {
-            crate::texture::LodMode::MaxAbs => {
-                let m = ux.max(vx).max(uy).max(vy);
-                m * m
-            }
-            _ => (ux * ux + vx * vx).max(uy * uy + vy * vy),
-        }
-    };
-    let (lo, hi) = (rho2(0), rho2(1));
-    (lo.is_finite() && hi.is_finite()).then(|| (tex.lod_for_rho2(lo, s), tex.lod_for_rho2(hi, s)))
+    let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
+    let [lo, hi] = span.footprint_range([0, 1], [tw, th], max_abs, start, end)?;
+    Some((tex.lod_for_rho2(lo, s), tex.lod_for_rho2(hi, s)))
 }
 
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
@@ -131,13 +118,21 @@ pub struct Textured<'t> {
     cache: (u32, bool),
     /// Working arrays, kept for the whole draw (boxed: about 12 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
+    /// [`Textured::auto`]: the widest λ range over a group of pixels
+    /// that may share one λ.
+    flat_lod: Option<f32>,
 }
+
+/// Pixels per group whose λ range [`Textured::auto`] bounds.
+const LOD_GROUP: usize = 16;
 
 struct TexturedScratch {
     u: [f32; CHUNK],
     v: [f32; CHUNK],
     /// ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
     d: [[f32; CHUNK]; 4],
+    /// λ per pixel ([`Textured::auto`]).
+    lambda: [f32; CHUNK],
     sampler: crate::texture::SpanScratch,
 }
 
@@ -153,8 +148,41 @@ impl<'t> Textured<'t> {
                 u: [0.0; CHUNK],
                 v: [0.0; CHUNK],
                 d: [[0.0; CHUNK]; 4],
+                lambda: [0.0; CHUNK],
                 sampler: crate::texture::SpanScratch::new(),
             }),
+            flat_lod: None,
+        }
+    }
+
+    /// No more model than the scene needs: the pixels of [`Textured::new`]
+    /// to within `max_error` 8-bit steps in every channel, cheaper. Where
+    /// λ provably varies by at most δ over a group of 16 pixels, the group
+    /// shares one λ (the middle of its range) and no per-pixel derivative
+    /// or LOD is computed. Trilinear results change by at most
+    /// `R·|Δλ| + 3` steps for a λ off by Δλ (R = the texture's
+    /// [`channel_range`](Texture::channel_range): the largest difference
+    /// between two filtered samples; 3 for the two weight roundings and
+    /// the lerp's), so δ = 2·(max_error − 3)/R, a quarter of that for
+    /// brilinear's four-times-steeper weights. Applies to the
+    /// `*_MIPMAP_LINEAR` filters without anisotropy or border texels;
+    /// other samplers, and a budget of 3 or less, draw as
+    /// [`Textured::new`].
+    pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {
+        let blends = matches!(
+            (sampler.min_filter, sampler.mag_filter),
+            (Filter::LinearMipmapLinear, Filter::Linear) | (Filter::NearestMipmapLinear, Filter::Nearest)
+        );
+        let border = sampler.wrap_s == crate::texture::Wrap::ClampToBorder
+            || sampler.wrap_t == crate::texture::Wrap::ClampToBorder;
+        let range = tex.channel_range().max(1) as f32;
+        let mut delta = 2.0 * (max_error - 3.0) / range;
+        if sampler.lod_mode == crate::texture::LodMode::Brilinear {
+            delta /= 4.0;
+        }
+        Textured {
+            flat_lod: (blends && !border && sampler.max_anisotropy <= 1.0 && delta > 0.0).then_some(delta),
+            ..Textured::new(tex, sampler)
         }
     }
 }
@@ -194,11 +222,42 @@ impl Textured<'_> {
             && !self.cache.1
             && s.max_anisotropy <= 1.0
             && lambda_range(span, 0, n, tex, s).is_some_and(|(_, hi)| hi <= MAGNIFIED_BELOW);
-        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
+        let TexturedScratch {
+            u,
+            v,
+            d,
+            lambda,
+            sampler,
+        } = &mut *self.scratch;
         if !self.needs_lod || self.cache.1 || magnified_piece {
             span.varying(0, u);
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
+        }
+        if let Some(delta) = self.flat_lod {
+            // The whole piece's λ range within δ: one λ for all.
+            if let Some((lo, hi)) = lambda_range(span, 0, n, tex, s).filter(|(lo, hi)| hi - lo <= delta) {
+                span.varying(0, u);
+                span.varying(1, v);
+                let mid = 0.5 * (lo + hi);
+                return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], mid, s, out.colors(), sampler);
+            }
+            // Else every group's λ range within δ: one λ per group.
+            let flat = (0..n).step_by(LOD_GROUP).all(|g| {
+                let e = (g + LOD_GROUP).min(n);
+                match lambda_range(span, g, e, tex, s) {
+                    Some((lo, hi)) if hi - lo <= delta => {
+                        lambda[g..e].fill(0.5 * (lo + hi));
+                        true
+                    }
+                    _ => false,
+                }
+            });
+            if flat {
+                span.varying(0, u);
+                span.varying(1, v);
+                return tex.sample_lambda_span_rgba8_in(&u[..n], &v[..n], &lambda[..n], s, out.colors(), sampler);
+            }
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

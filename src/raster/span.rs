@@ -124,6 +124,9 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let x0 = self.x as usize;
         match s.interp {
             _ if self.perspective() => {
+                if s.auto_error.is_some_and(|e| self.affine_within(k, e, out)) {
+                    return;
+                }
                 let w = self.w();
                 for (i, o) in out.iter_mut().enumerate() {
                     *o = s.persp_a(k, (x0 + i) as f64, fy, w[i]) as f32;
@@ -141,6 +144,36 @@ impl<'a, const N: usize> SpanIn<'a, N> {
                 }
             }
         }
+    }
+
+    /// [`Interpolation::Auto`] per piece: if interpolating varying `k`
+    /// linearly between its exact values at the piece's ends is provably
+    /// within `max_error` of perspective-correct, writes that and returns
+    /// true. Between depths w and r·w the chord is off by at most
+    /// (√r − 1)/(√r + 1) of the ends' difference (tests/failure_regimes.rs);
+    /// along a row of constant depth, r = 1 and the chord is exact.
+    #[inline(always)]
+    fn affine_within(&self, k: usize, max_error: f32, out: &mut [f32]) -> bool {
+        let (s, fy, n) = (self.setup, self.y as f64, self.len.min(out.len()));
+        if n < 2 {
+            return false;
+        }
+        let (xa, xb) = (self.x as f64, (self.x as usize + n - 1) as f64);
+        let (va, vb) = (1.0 / s.inv_v(xa, fy), 1.0 / s.inv_v(xb, fy));
+        if !(va > 0.0 && vb > 0.0) {
+            return false;
+        }
+        let q = super::math::sqrt((va.max(vb) / va.min(vb)) as f32);
+        let (a, b) = (s.persp_a(k, xa, fy, 1.0 / va), s.persp_a(k, xb, fy, 1.0 / vb));
+        let bound = ((b - a).abs() as f32) * (q - 1.0) / (q + 1.0);
+        if !(bound <= max_error) {
+            return false;
+        }
+        let step = (b - a) / (n - 1) as f64;
+        for (i, o) in out[..n].iter_mut().enumerate() {
+            *o = (a + step * i as f64) as f32;
+        }
+        true
     }
 
     /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
@@ -177,19 +210,31 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
-    /// `[[min, max] |∂a/∂x|, [min, max] |∂a/∂y|]` of varying `k` over
-    /// pixels `start..end` of the piece, from the triangle's planes (exact
-    /// arithmetic, then widened by 1e-4 of the value each way for the f64
-    /// evaluation); `None` when no bound is known (`k ≥ N`, an empty
-    /// range, or 1/w not positive there).
-    pub fn derivative_range(&self, k: usize, start: usize, end: usize) -> Option<[[f32; 2]; 2]> {
+    /// `[min, max]` over pixels `start..end` of the piece of the squared
+    /// texture footprint ρ² of varyings `ku`, `kv` (the texture
+    /// coordinates) scaled by `scale` (the texture's size): the square of
+    /// GL's scale factor, max(|∂(s·u, t·v)/∂x|, |…/∂y|)², or with
+    /// `max_abs` the largest derivative component squared. Exact bounds
+    /// of the interpolation's derivatives (see
+    /// [`FragmentIn::derivative_bounds`] for the argument), widened by
+    /// 1e-4 each way for the f32 derivatives a pixel computes. `None`
+    /// when unknown (a varying `≥ N`, an empty range, 1/w not positive).
+    pub fn footprint_range(
+        &self,
+        [ku, kv]: [usize; 2],
+        scale: [f32; 2],
+        max_abs: bool,
+        start: usize,
+        end: usize,
+    ) -> Option<[f32; 2]> {
         let end = end.min(self.len);
-        if k >= N || start >= end {
+        if ku >= N || kv >= N || start >= end {
             return None;
         }
-        let (x0, x1) = ((self.x as usize + start) as f64, (self.x as usize + end - 1) as f64);
-        let r = self.setup.derivative_range(k, self.y as f64, x0, x1)?;
-        Some(r.map(|[lo, hi]| [(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32]))
+        let xs = [(self.x as usize + start) as f64, (self.x as usize + end - 1) as f64];
+        let sc = [scale[0] as f64, scale[1] as f64];
+        let [lo, hi] = self.setup.footprint_range([ku, kv], sc, max_abs, self.y as f64, xs)?;
+        Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
     }
 
     /// Window depth at each pixel.

@@ -41,6 +41,24 @@ impl Level {
 #[derive(Clone, Debug)]
 pub struct Texture {
     levels: Vec<Level>,
+    /// The largest difference between two texel values of one channel,
+    /// over every level (mip levels are averages, so level 0 decides
+    /// unless the levels were given).
+    channel_range: u8,
+}
+
+/// See [`Texture::channel_range`].
+fn channel_range(levels: &[Level]) -> u8 {
+    let (mut lo, mut hi) = ([255u8; 4], [0u8; 4]);
+    for l in levels {
+        for t in &l.texels[..(l.width as usize * l.height as usize).min(l.texels.len())] {
+            for c in 0..4 {
+                lo[c] = lo[c].min(t[c]);
+                hi[c] = hi[c].max(t[c]);
+            }
+        }
+    }
+    (0..4).map(|c| hi[c].saturating_sub(lo[c])).max().unwrap_or(0)
 }
 
 impl Texture {
@@ -60,12 +78,14 @@ impl Texture {
                 texels.push(f.channels(s.pixel(x, y).unwrap_or(0)));
             }
         }
+        let levels = alloc::vec![Level {
+            width: s.width(),
+            height: s.height(),
+            texels
+        }];
         Ok(Texture {
-            levels: alloc::vec![Level {
-                width: s.width(),
-                height: s.height(),
-                texels
-            }],
+            channel_range: channel_range(&levels),
+            levels,
         })
     }
 
@@ -81,8 +101,10 @@ impl Texture {
                 needed: n,
             });
         }
+        let levels = alloc::vec![Level { width, height, texels }];
         Ok(Texture {
-            levels: alloc::vec![Level { width, height, texels }],
+            channel_range: channel_range(&levels),
+            levels,
         })
     }
 
@@ -125,12 +147,22 @@ impl Texture {
                 });
             }
         }
-        Ok(Texture { levels })
+        Ok(Texture {
+            channel_range: channel_range(&levels),
+            levels,
+        })
     }
 
     /// The levels.
     pub fn levels(&self) -> &[Level] {
         &self.levels
+    }
+
+    /// The largest difference between two values of one channel over all
+    /// texels of all levels: a bound on how far any two filtered samples
+    /// can differ (filtering only averages texels).
+    pub fn channel_range(&self) -> u8 {
+        self.channel_range
     }
 
     /// Width and height of level 0.

@@ -62,6 +62,8 @@ enum Lod<'a> {
     Grad([&'a [f32]; 4]),
     /// One λ for every point (`textureLod`).
     Fixed(f32),
+    /// A λ per point.
+    PerPoint(&'a [f32]),
 }
 
 impl Texture {
@@ -98,6 +100,25 @@ impl Texture {
         scratch: &mut SpanScratch,
     ) {
         self.sample_span(u, v, Lod::Grad(d), s, out, scratch)
+    }
+
+    /// [`Texture::sample_lod_rgba8`] at `n` points, point `i` at level of
+    /// detail `lambda[i]`; the results equal the per-point calls exactly.
+    pub fn sample_lambda_span_rgba8(&self, u: &[f32], v: &[f32], lambda: &[f32], s: &Sampler, out: &mut [[u8; 4]]) {
+        self.sample_span(u, v, Lod::PerPoint(lambda), s, out, &mut SpanScratch::new())
+    }
+
+    /// [`Texture::sample_lambda_span_rgba8`] with the caller's arrays.
+    pub(crate) fn sample_lambda_span_rgba8_in(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lambda: &[f32],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        scratch: &mut SpanScratch,
+    ) {
+        self.sample_span(u, v, Lod::PerPoint(lambda), s, out, scratch)
     }
 
     /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays.
@@ -156,13 +177,16 @@ impl Texture {
         sc: &mut SpanScratch,
     ) {
         let mut n = u.len().min(v.len()).min(out.len());
-        if let Lod::Grad(d) = lod {
-            n = d.iter().fold(n, |n, d| n.min(d.len()));
+        match lod {
+            Lod::Grad(d) => n = d.iter().fold(n, |n, d| n.min(d.len())),
+            Lod::PerPoint(l) => n = n.min(l.len()),
+            Lod::Fixed(_) => {}
         }
         for start in (0..n).step_by(PIECE) {
             let end = (start + PIECE).min(n);
             let piece_lod = match lod {
                 Lod::Grad(d) => Lod::Grad(d.map(|d| &d[start..end])),
+                Lod::PerPoint(l) => Lod::PerPoint(&l[start..end]),
                 fixed => fixed,
             };
             self.sample_piece(&u[start..end], &v[start..end], piece_lod, s, &mut out[start..end], sc);
@@ -178,6 +202,7 @@ impl Texture {
                 out[i] = match lod {
                     Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
                     Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
+                    Lod::PerPoint(l) => self.sample_lod_rgba8(u[i], v[i], l[i], s),
                 };
             }
         };
@@ -218,6 +243,7 @@ impl Texture {
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
                 Lod::Fixed(l) => lambda.fill(l),
+                Lod::PerPoint(l) => lambda[..n].copy_from_slice(l),
             }
             plan_piece(&lambda[..n], top, mip_linear, s.lod_mode, l1, l2, wt);
             linear[usize::from(lin)] = true;
@@ -226,6 +252,7 @@ impl Texture {
                 let lambda = match lod {
                     Lod::Grad(d) => self.lod(d[0][i], d[1][i], d[2][i], d[3][i], s),
                     Lod::Fixed(l) => l,
+                    Lod::PerPoint(l) => l[i],
                 };
                 let (a, b, w, lin) = match self.plan(lambda, s) {
                     Plan::One(l, lin) => (l as u32, (l as u32 + 1).min(top), 0, lin),
@@ -273,6 +300,7 @@ impl Texture {
                         match lod {
                             Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
                             Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
+                            Lod::PerPoint(l) => self.sample_lod_rgba8(u[i], v[i], l[i], s),
                         }
                     } else if wt[i] == 0 {
                         one(l1[i]).to_le_bytes()
