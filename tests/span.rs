@@ -48,6 +48,7 @@ fn sampler(rng: &mut Rng) -> Sampler {
         s.wrap_t = WRAPS[(rng.next() % 4) as usize];
     }
     s.lod_mode = [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(rng.next() % 3) as usize];
+    s.brilinear_band = [0.375, 0.0, 0.1, 0.5, 0.7, f32::NAN][(rng.next() % 6) as usize];
     if rng.next() % 4 == 0 {
         s.lod_bias = (rng.next() % 5) as f32 - 2.0;
     }

@@ -437,85 +437,41 @@ impl<const N: usize> Setup<N> {
         }
     }
 
-    /// `[min, max]` over the pixel centres `x0..=x1` of row `y` of the
-    /// squared footprint ρ² = max(|∂(s_u·u, s_v·v)/∂x|², |…/∂y|²) of
-    /// varyings `ku`, `kv` scaled by `scale` (GL's LOD scale factor;
-    /// with `max_abs`, the largest squared component instead), in exact
-    /// arithmetic. Along a row ∂a/∂x = L_x/V² with L_x constant and
-    /// ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and positive: the
-    /// numerators' sums of squares are constant or convex quadratics in
-    /// x, whose extremes are at the ends or the vertex. `None` where V is
-    /// not positive at both ends.
-    pub(super) fn footprint_range(
-        &self,
-        [ku, kv]: [usize; 2],
-        scale: [f64; 2],
-        max_abs: bool,
-        y: f64,
-        [x0, x1]: [f64; 2],
-    ) -> Option<[f64; 2]> {
-        let (v, ks) = (&self.inv_w_plane, [ku, kv]);
-        // (L_x, and L_y = p·x + q) of each varying, scaled; V⁴ at the ends.
-        let (lx, p, q, v4) = if self.interp == Interpolation::Affine {
+    /// The coefficients of [`RowFootprint::range`] for varyings `ku`, `kv`
+    /// (scaled by `scale`) along row `y`: the squared texture footprint
+    /// ρ² = max(|∂(s_u·u, s_v·v)/∂x|², |…/∂y|²) (with `max_abs`, the
+    /// largest squared component). Along a row ∂a/∂x = L_x/V² with L_x
+    /// constant and ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and
+    /// positive inside the triangle.
+    pub(super) fn row_footprint(&self, [ku, kv]: [usize; 2], scale: [f64; 2], max_abs: bool, y: f64) -> RowFootprint {
+        let v = &self.inv_w_plane;
+        if self.interp == Interpolation::Affine {
             let d = |k: usize, i: usize, m: usize| self.a_plane[k][i] * scale[m];
-            (
-                [d(ku, 0, 0), d(kv, 0, 1)],
-                [0.0; 2],
-                [d(ku, 1, 0), d(kv, 1, 1)],
-                [1.0, 1.0],
-            )
-        } else {
-            let (va, vb) = (Self::eval(v, x0, y), Self::eval(v, x1, y));
-            if !(va > 0.0 && vb > 0.0 && va.is_finite() && vb.is_finite()) {
-                return None;
-            }
-            let l = |m: usize| {
-                let u = &self.u_plane[ks[m]];
-                let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale[m];
-                (
-                    (u[1] * v[0] - u[0] * v[1]) * scale[m],
-                    (u[1] * v[2] - u[2] * v[1]) * scale[m],
-                    lx,
-                )
+            return RowFootprint {
+                lx: [d(ku, 0, 0), d(kv, 0, 1)],
+                p: [0.0; 2],
+                q: [d(ku, 1, 0), d(kv, 1, 1)],
+                v: [0.0, 0.0, 1.0],
+                max_abs,
             };
-            let (a, b) = (l(0), l(1));
-            let (lo, hi) = (va.min(vb), va.max(vb));
+        }
+        let l = |k: usize, m: usize| {
+            let u = &self.u_plane[k];
+            let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale[m];
             (
-                [a.2, b.2],
-                [a.0, b.0],
-                [a.1, b.1],
-                [lo * lo * lo * lo, hi * hi * hi * hi],
+                (u[1] * v[0] - u[0] * v[1]) * scale[m],
+                (u[1] * v[2] - u[2] * v[1]) * scale[m],
+                lx,
             )
         };
-        let sq = |t: f64| t * t;
-        let ly2 = |m: usize, x: f64| sq(p[m] * x + q[m]);
-        // [min, max] of (p·x + q)² over [x0, x1]: 0 where it crosses zero.
-        let ly2_range = |m: usize| {
-            let (a, b) = (p[m] * x0 + q[m], p[m] * x1 + q[m]);
-            let lo = if (a < 0.0) != (b < 0.0) { 0.0 } else { sq(a).min(sq(b)) };
-            [lo, sq(a).max(sq(b))]
-        };
-        let (num_lo, num_hi) = if max_abs {
-            let (ru, rv) = (ly2_range(0), ly2_range(1));
-            let x2 = sq(lx[0]).max(sq(lx[1]));
-            (x2.max(ru[0]).max(rv[0]), x2.max(ru[1]).max(rv[1]))
-        } else {
-            let tx = sq(lx[0]) + sq(lx[1]);
-            // S(x) = Σ (p·x + q)², convex: the largest at an end, the
-            // smallest at an end or at the vertex −B/2A.
-            let s = |x: f64| ly2(0, x) + ly2(1, x);
-            let (aa, bb) = (sq(p[0]) + sq(p[1]), 2.0 * (p[0] * q[0] + p[1] * q[1]));
-            let mut smin = s(x0).min(s(x1));
-            if aa > 0.0 {
-                let xv = -bb / (2.0 * aa);
-                if xv > x0.min(x1) && xv < x0.max(x1) {
-                    smin = smin.min(s(xv)).max(0.0);
-                }
-            }
-            (tx.max(smin), tx.max(s(x0).max(s(x1))))
-        };
-        let r = [num_lo / v4[1], num_hi / v4[0]];
-        (r[0].is_finite() && r[1].is_finite()).then_some(r)
+        let (a, b) = (l(ku, 0), l(kv, 1));
+        RowFootprint {
+            lx: [a.2, b.2],
+            p: [a.0, b.0],
+            q: [a.1, b.1],
+            v: [v[0], v[1] * y, v[2]],
+            max_abs,
+        }
     }
 
     fn compute_bounds(&self) -> [[f32; 2]; N] {
@@ -559,6 +515,65 @@ impl<const N: usize> Setup<N> {
                 (d(0), d(1))
             }
         }
+    }
+}
+
+/// See [`Setup::row_footprint`].
+pub(super) struct RowFootprint {
+    /// L_x of each varying, scaled.
+    lx: [f64; 2],
+    /// L_y = p·x + q of each varying, scaled.
+    p: [f64; 2],
+    q: [f64; 2],
+    /// V = v[0]·x + v[1] + v[2] along the row (the plane's terms, in its
+    /// own order of evaluation).
+    v: [f64; 3],
+    max_abs: bool,
+}
+
+impl RowFootprint {
+    /// `[min, max]` of ρ² over the pixel centres `x0..=x1`, in exact
+    /// arithmetic: the numerators are constant or convex quadratics in x
+    /// (sums of squares of linear functions), whose extremes lie at the
+    /// ends or at the vertex; V⁴ is extreme at the ends. `None` where V is
+    /// not positive at both ends.
+    pub(super) fn range(&self, x0: f64, x1: f64) -> Option<[f64; 2]> {
+        let (p, q, lx) = (&self.p, &self.q, &self.lx);
+        let (va, vb) = (
+            self.v[0] * x0 + self.v[1] + self.v[2],
+            self.v[0] * x1 + self.v[1] + self.v[2],
+        );
+        if !(va > 0.0 && vb > 0.0 && va.is_finite() && vb.is_finite()) {
+            return None;
+        }
+        let (vlo, vhi) = (va.min(vb), va.max(vb));
+        let sq = |t: f64| t * t;
+        let ly = |m: usize, x: f64| p[m] * x + q[m];
+        let (num_lo, num_hi) = if self.max_abs {
+            // [min, max] of (p·x + q)²: 0 where it crosses zero.
+            let r = |m: usize| {
+                let (a, b) = (ly(m, x0), ly(m, x1));
+                let lo = if (a < 0.0) != (b < 0.0) { 0.0 } else { sq(a).min(sq(b)) };
+                [lo, sq(a).max(sq(b))]
+            };
+            let (ru, rv) = (r(0), r(1));
+            let x2 = sq(lx[0]).max(sq(lx[1]));
+            (x2.max(ru[0]).max(rv[0]), x2.max(ru[1]).max(rv[1]))
+        } else {
+            let tx = sq(lx[0]) + sq(lx[1]);
+            let s = |x: f64| sq(ly(0, x)) + sq(ly(1, x));
+            let (aa, bb) = (sq(p[0]) + sq(p[1]), 2.0 * (p[0] * q[0] + p[1] * q[1]));
+            let mut smin = s(x0).min(s(x1));
+            if aa > 0.0 {
+                let xv = -bb / (2.0 * aa);
+                if xv > x0.min(x1) && xv < x0.max(x1) {
+                    smin = smin.min(s(xv)).max(0.0);
+                }
+            }
+            (tx.max(smin), tx.max(s(x0).max(s(x1))))
+        };
+        let r = [num_lo / sq(sq(vhi)), num_hi / sq(sq(vlo))];
+        (r[0].is_finite() && r[1].is_finite()).then_some(r)
     }
 }
 

@@ -113,14 +113,28 @@ pub fn textured<'t, const N: usize>(
 /// ```
 pub struct Textured<'t> {
     tex: &'t Texture,
-    sampler: &'t Sampler,
+    sampler: Sampler,
     needs_lod: bool,
     cache: (u32, bool),
     /// Working arrays, kept for the whole draw (boxed: about 12 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
-    /// [`Textured::auto`]: the widest λ range over a group of pixels
-    /// that may share one λ.
+    /// [`Textured::auto`]: the largest ratio of ρ² over a group of pixels
+    /// that may share one λ (2^(2δ) for a λ range of δ).
     flat_lod: Option<f32>,
+    /// [`Textured::auto`]: the allowed error of u and v (their units) from
+    /// interpolating a piece linearly.
+    coord_error: Option<f32>,
+}
+
+/// 2^x for small x ≥ 0, by its series (without std).
+fn exp2(x: f32) -> f32 {
+    let z = x * core::f32::consts::LN_2;
+    let (mut term, mut sum) = (1.0f32, 1.0f32);
+    for n in 1..12 {
+        term *= z / n as f32;
+        sum += term;
+    }
+    sum
 }
 
 /// Pixels per group whose λ range [`Textured::auto`] bounds.
@@ -141,7 +155,7 @@ impl<'t> Textured<'t> {
     pub fn new(tex: &'t Texture, sampler: &'t Sampler) -> Self {
         Textured {
             tex,
-            sampler,
+            sampler: *sampler,
             needs_lod: needs_lod(sampler),
             cache: (u32::MAX, false),
             scratch: alloc::boxed::Box::new(TexturedScratch {
@@ -152,36 +166,71 @@ impl<'t> Textured<'t> {
                 sampler: crate::texture::SpanScratch::new(),
             }),
             flat_lod: None,
+            coord_error: None,
         }
     }
 
     /// No more model than the scene needs: the pixels of [`Textured::new`]
-    /// to within `max_error` 8-bit steps in every channel, cheaper. Where
-    /// λ provably varies by at most δ over a group of 16 pixels, the group
-    /// shares one λ (the middle of its range) and no per-pixel derivative
-    /// or LOD is computed. Trilinear results change by at most
-    /// `R·|Δλ| + 3` steps for a λ off by Δλ (R = the texture's
-    /// [`channel_range`](Texture::channel_range): the largest difference
-    /// between two filtered samples; 3 for the two weight roundings and
-    /// the lerp's), so δ = 2·(max_error − 3)/R, a quarter of that for
-    /// brilinear's four-times-steeper weights. Applies to the
-    /// `*_MIPMAP_LINEAR` filters without anisotropy or border texels;
-    /// other samplers, and a budget of 3 or less, draw as
-    /// [`Textured::new`].
+    /// to within `max_error` 8-bit steps in every channel, cheaper. With R
+    /// the texture's [`channel_range`](Texture::channel_range) (no two
+    /// filtered samples differ by more), 5 steps are kept for roundings
+    /// (3 for the blend weight and lerp, 2 for the bilinear weights) and
+    /// the rest spent three ways:
+    ///
+    /// - a quarter on **linear interpolation** of (u, v) across a piece
+    ///   of a row where the chord bound allows it
+    ///   ([`SpanIn::varying_within`]; bilinear filtering moves by at most
+    ///   R per texel of coordinate error);
+    /// - three eighths on **one level instead of two** near each mip
+    ///   level: [`LodMode::Brilinear`](crate::texture::LodMode) with a
+    ///   band b such that R·b is that share (the weight moves by at most
+    ///   b);
+    /// - three eighths on **one λ per group of 16 pixels**: where the
+    ///   footprint's range (exact bounds along the row) keeps λ within δ,
+    ///   the group uses the middle of the range and no per-pixel
+    ///   derivative or LOD is computed; λ off by δ/2 moves the weight by
+    ///   the band's slope 1/(1 − 2b) times that.
+    ///
+    /// Applies to the `*_MIPMAP_LINEAR` filters (interpolation only to the
+    /// bilinear one, where a coordinate error moves a sample
+    /// continuously) without anisotropy or border texels; a `MaxAbs` or
+    /// `Brilinear` sampler keeps its LOD rule and spends the LOD shares
+    /// on λ alone. Other samplers, and budgets of 5 or less, draw as
+    /// [`Textured::new`]. Tested on the scene suite (tests/auto.rs).
     pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {
-        let blends = matches!(
-            (sampler.min_filter, sampler.mag_filter),
-            (Filter::LinearMipmapLinear, Filter::Linear) | (Filter::NearestMipmapLinear, Filter::Nearest)
-        );
+        use crate::texture::LodMode;
+        let linear = (sampler.min_filter, sampler.mag_filter) == (Filter::LinearMipmapLinear, Filter::Linear);
+        let blends =
+            linear || (sampler.min_filter, sampler.mag_filter) == (Filter::NearestMipmapLinear, Filter::Nearest);
         let border = sampler.wrap_s == crate::texture::Wrap::ClampToBorder
             || sampler.wrap_t == crate::texture::Wrap::ClampToBorder;
-        let range = tex.channel_range().max(1) as f32;
-        let mut delta = 2.0 * (max_error - 3.0) / range;
-        if sampler.lod_mode == crate::texture::LodMode::Brilinear {
-            delta /= 4.0;
+        let spare = max_error - 5.0;
+        if !blends || border || sampler.max_anisotropy > 1.0 || !(spare > 0.0) {
+            return Textured::new(tex, sampler);
         }
+        let range = tex.channel_range().max(1) as f32;
+        let (tw, th) = tex.size();
+        // Coordinate error in (u, v) units: R·(|Δu|·w + |Δv|·h) ≤ share.
+        let interp_share = if linear { 0.25 * spare } else { 0.0 };
+        let coord_error = interp_share / (range * (tw.max(th) as f32) * 2.0);
+        let mut lod_share = spare - interp_share;
+        let mut s = *sampler;
+        if s.lod_mode == LodMode::Exact {
+            s.lod_mode = LodMode::Brilinear;
+            s.brilinear_band = (0.5 * lod_share / range).min(0.5);
+            lod_share *= 0.5;
+        }
+        let b = s.brilinear_band.max(0.0).min(0.5);
+        let slope = if s.lod_mode == LodMode::Brilinear {
+            1.0 / (1.0 - 2.0 * b)
+        } else {
+            1.0
+        };
+        let delta = 2.0 * lod_share / (range * slope);
         Textured {
-            flat_lod: (blends && !border && sampler.max_anisotropy <= 1.0 && delta > 0.0).then_some(delta),
+            flat_lod: (delta > 0.0 && delta.is_finite()).then(|| exp2(2.0 * delta)),
+            coord_error: (coord_error > 0.0).then_some(coord_error),
+            sampler: s,
             ..Textured::new(tex, sampler)
         }
     }
@@ -211,7 +260,7 @@ impl Textured<'_> {
     #[inline(always)]
     fn shade_any<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
-        let (tex, s) = (self.tex, self.sampler);
+        let (tex, s) = (self.tex, &self.sampler);
         if self.needs_lod && self.cache.0 != span.triangle_id() {
             self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
         }
@@ -229,33 +278,36 @@ impl Textured<'_> {
             lambda,
             sampler,
         } = &mut *self.scratch;
+        let values = |u: &mut [f32], v: &mut [f32]| match self.coord_error {
+            Some(e) => {
+                span.varying_within(0, e, u);
+                span.varying_within(1, e, v);
+            }
+            None => {
+                span.varying(0, u);
+                span.varying(1, v);
+            }
+        };
         if !self.needs_lod || self.cache.1 || magnified_piece {
-            span.varying(0, u);
-            span.varying(1, v);
+            values(u, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
         }
-        if let Some(delta) = self.flat_lod {
-            // The whole piece's λ range within δ: one λ for all.
-            if let Some((lo, hi)) = lambda_range(span, 0, n, tex, s).filter(|(lo, hi)| hi - lo <= delta) {
-                span.varying(0, u);
-                span.varying(1, v);
-                let mid = 0.5 * (lo + hi);
-                return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], mid, s, out.colors(), sampler);
-            }
-            // Else every group's λ range within δ: one λ per group.
-            let flat = (0..n).step_by(LOD_GROUP).all(|g| {
-                let e = (g + LOD_GROUP).min(n);
-                match lambda_range(span, g, e, tex, s) {
-                    Some((lo, hi)) if hi - lo <= delta => {
-                        lambda[g..e].fill(0.5 * (lo + hi));
-                        true
-                    }
-                    _ => false,
-                }
-            });
+        if let Some(ratio) = self.flat_lod {
+            // Every group's footprint within a factor 2^(2δ), so its λ
+            // within δ: one λ per group, the middle of its range.
+            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+            let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
+            let mut groups = [[0f32; 2]; CHUNK / LOD_GROUP];
+            span.footprint_ranges([0, 1], [tw, th], max_abs, 0, n, LOD_GROUP, &mut groups);
+            let ng = n.div_ceil(LOD_GROUP);
+            let flat = groups[..ng].iter().all(|&[lo, hi]| lo > 0.0 && hi <= lo * ratio);
             if flat {
-                span.varying(0, u);
-                span.varying(1, v);
+                for (g, &[lo, hi]) in groups[..ng].iter().enumerate() {
+                    // ½·log2 of the geometric mean: the middle of [λlo, λhi].
+                    let mid = tex.lod_for_rho2(super::math::sqrt(lo) * super::math::sqrt(hi), s);
+                    lambda[g * LOD_GROUP..((g + 1) * LOD_GROUP).min(n)].fill(mid);
+                }
+                values(u, v);
                 return tex.sample_lambda_span_rgba8_in(&u[..n], &v[..n], &lambda[..n], s, out.colors(), sampler);
             }
         }

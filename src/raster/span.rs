@@ -146,6 +146,16 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
+    /// Varying `k` at each pixel into `out[..len()]`, to within
+    /// `max_error`: linearly between its exact values at the piece's ends
+    /// where that is provably close enough (see [`Interpolation::Auto`]),
+    /// else as [`SpanIn::varying`].
+    pub fn varying_within(&self, k: usize, max_error: f32, out: &mut [f32]) {
+        if !(k < N && self.perspective() && self.affine_within(k, max_error, out)) {
+            self.varying(k, out);
+        }
+    }
+
     /// [`Interpolation::Auto`] per piece: if interpolating varying `k`
     /// linearly between its exact values at the piece's ends is provably
     /// within `max_error` of perspective-correct, writes that and returns
@@ -231,10 +241,39 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         if ku >= N || kv >= N || start >= end {
             return None;
         }
-        let xs = [(self.x as usize + start) as f64, (self.x as usize + end - 1) as f64];
+        let mut r = [[0f32; 2]];
+        self.footprint_ranges([ku, kv], scale, max_abs, start, end, end - start, &mut r);
+        (r[0][1] >= 0.0).then_some(r[0])
+    }
+
+    /// [`SpanIn::footprint_range`] of each group of `group` pixels of
+    /// `start..end` (the last may be shorter) into `out`, one entry per
+    /// group; an unknown range is written as `[-1, -1]`.
+    pub fn footprint_ranges(
+        &self,
+        [ku, kv]: [usize; 2],
+        scale: [f32; 2],
+        max_abs: bool,
+        start: usize,
+        end: usize,
+        group: usize,
+        out: &mut [[f32; 2]],
+    ) {
+        let end = end.min(self.len);
+        if ku >= N || kv >= N || start >= end || group == 0 {
+            out.fill([-1.0; 2]);
+            return;
+        }
         let sc = [scale[0] as f64, scale[1] as f64];
-        let [lo, hi] = self.setup.footprint_range([ku, kv], sc, max_abs, self.y as f64, xs)?;
-        Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
+        let row = self.setup.row_footprint([ku, kv], sc, max_abs, self.y as f64);
+        let x = self.x as usize;
+        for (g, o) in (start..end).step_by(group).zip(out.iter_mut()) {
+            let (x0, x1) = ((x + g) as f64, (x + (g + group).min(end) - 1) as f64);
+            *o = match row.range(x0, x1) {
+                Some([lo, hi]) => [(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32],
+                None => [-1.0; 2],
+            };
+        }
     }
 
     /// Window depth at each pixel.

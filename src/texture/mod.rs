@@ -266,8 +266,11 @@ pub enum LodMode {
     /// max of the absolute derivative components (no square root), the
     /// cheaper bound the spec allows.
     MaxAbs,
-    /// Trilinear blends only within `band` of a level boundary and uses
-    /// the nearest level elsewhere ("brilinear"); band in (0, 0.5].
+    /// Trilinear that uses one level alone where λ's fraction is within
+    /// [`Sampler::brilinear_band`] of a level and blends, steeper, only
+    /// between ("brilinear"). Its result is within `R·band + 2` 8-bit
+    /// steps of trilinear's, R the texture's
+    /// [`channel_range`](Texture::channel_range).
     Brilinear,
 }
 
@@ -294,6 +297,11 @@ pub struct Sampler {
     pub max_anisotropy: f32,
     /// LOD computation.
     pub lod_mode: LodMode,
+    /// For [`LodMode::Brilinear`]: the width of the one-level zone next to
+    /// each level, as a fraction of a level, in [0, 0.5] (0 is trilinear,
+    /// 0.5 picks the nearer level); 0.375 by default, blending only
+    /// within ±1/8 of the midpoint.
+    pub brilinear_band: f32,
 }
 
 impl Default for Sampler {
@@ -309,8 +317,21 @@ impl Default for Sampler {
             max_lod: 1000.0,
             max_anisotropy: 1.0,
             lod_mode: LodMode::Exact,
+            brilinear_band: 0.375,
         }
     }
+}
+
+/// Brilinear's remapping of the blend weight `f` in [0, 1] for a band `b`:
+/// 0 below b, 1 above 1 − b, linear between (b = 0.375 gives (f − ⅜)·4).
+#[inline(always)]
+fn brilinear(f: f32, b: f32) -> f32 {
+    // NaN bands act as 0 (max/min return the number).
+    let b = b.max(0.0).min(0.5);
+    if b >= 0.5 {
+        return if f > 0.5 { 1.0 } else { 0.0 };
+    }
+    ((f - b) * (1.0 / (1.0 - 2.0 * b))).clamp(0.0, 1.0)
 }
 
 impl Sampler {
@@ -551,8 +572,7 @@ impl Texture {
                 let d1 = floorf(l);
                 let mut f = l - d1;
                 if s.lod_mode == LodMode::Brilinear {
-                    // Blend only within ±1/8 of the midpoint between levels.
-                    f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
+                    f = brilinear(f, s.brilinear_band);
                 }
                 if f == 0.0 || d1 >= top {
                     Plan::One(d1 as usize, linear)

@@ -245,7 +245,7 @@ impl Texture {
                 Lod::Fixed(l) => lambda.fill(l),
                 Lod::PerPoint(l) => lambda[..n].copy_from_slice(l),
             }
-            plan_piece(&lambda[..n], top, mip_linear, s.lod_mode, l1, l2, wt);
+            plan_piece(&lambda[..n], top, mip_linear, s, l1, l2, wt);
             linear[usize::from(lin)] = true;
         } else {
             for i in 0..n {
@@ -378,13 +378,13 @@ fn plan_piece(
     lambda: &[f32],
     top: u32,
     mip_linear: bool,
-    mode: super::LodMode,
+    s: &Sampler,
     l1: &mut [u32; PIECE],
     l2: &mut [u32; PIECE],
     wt: &mut [u32; PIECE],
 ) {
     let topf = top as f32;
-    let brilinear = mode == super::LodMode::Brilinear;
+    let (brilinear, band) = (s.lod_mode == super::LodMode::Brilinear, s.brilinear_band);
     let n = lambda.len().min(PIECE);
     let (lambda, l1, l2, wt) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n]);
     for (i, &lam) in lambda.iter().enumerate() {
@@ -396,7 +396,7 @@ fn plan_piece(
             let d = to_i32(l) as f32;
             let mut f = l - d;
             if brilinear {
-                f = ((f - 0.375) * 4.0).clamp(0.0, 1.0);
+                f = super::brilinear(f, band);
             }
             let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
             (to_i32(d) as u32, if d >= topf { 0 } else { w })
@@ -409,9 +409,13 @@ fn plan_piece(
             let d = if lam <= 0.5 { 0.0 } else { d };
             (to_i32(d.min(topf)) as u32, 0)
         };
+        // A full weight reads the second level alone: lerp8(a, b, 256) is
+        // b exactly, so start from it (runs of weight 0 skip a level).
+        let full = w == 256;
+        let d = d + u32::from(full);
         l1[i] = d;
         l2[i] = (d + 1).min(top);
-        wt[i] = w;
+        wt[i] = if full { 0 } else { w };
     }
 }
 
