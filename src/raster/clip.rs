@@ -39,16 +39,11 @@ fn cut<const N: usize>(a: &Vertex<N>, da: f32, b: &Vertex<N>, db: f32) -> Vertex
     }
 }
 
-/// The triangles left of `t` after clipping (a fan of the clipped
-/// polygon); empty when it is wholly outside or has non-finite data.
-pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[Vertex<N>; 3]> {
-    if t.iter()
-        .any(|v| v.position.iter().chain(v.varyings.iter()).any(|c| !c.is_finite()))
-    {
-        return Vec::new();
-    }
-    const W_EPS: f32 = 1e-6;
-    let planes: [Plane; 7] = [
+const W_EPS: f32 = 1e-6;
+
+/// The clip planes for a guard-band factor `g`.
+fn planes(g: f32) -> [Plane; 7] {
+    [
         [0.0, 0.0, 1.0, 1.0],  // z ≥ −w (near)
         [0.0, 0.0, -1.0, 1.0], // z ≤ w (far)
         [0.0, 0.0, 0.0, 1.0],  // w > 0 (with the ε below)
@@ -56,17 +51,37 @@ pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[V
         [-1.0, 0.0, 0.0, g],   // x ≤ G·w
         [0.0, 1.0, 0.0, g],    // y ≥ −G·w
         [0.0, -1.0, 0.0, g],   // y ≤ G·w
-    ];
-    // Fast accept: every vertex inside every plane.
-    let inside_all = t.iter().all(|v| {
-        planes
-            .iter()
-            .enumerate()
-            .all(|(i, p)| dist(p, v) >= if i == 2 { W_EPS } else { 0.0 })
-    });
-    if inside_all {
+    ]
+}
+
+fn finite<const N: usize>(t: &[Vertex<N>; 3]) -> bool {
+    t.iter()
+        .all(|v| v.position.iter().chain(v.varyings.iter()).all(|c| c.is_finite()))
+}
+
+/// True when clipping would return `t` itself: finite, and every vertex
+/// inside every plane (the common case, decided without allocating).
+pub(crate) fn trivially_inside<const N: usize>(t: &[Vertex<N>; 3], g: f32) -> bool {
+    let planes = planes(g);
+    finite(t)
+        && t.iter().all(|v| {
+            planes
+                .iter()
+                .enumerate()
+                .all(|(i, p)| dist(p, v) >= if i == 2 { W_EPS } else { 0.0 })
+        })
+}
+
+/// The triangles left of `t` after clipping (a fan of the clipped
+/// polygon); empty when it is wholly outside or has non-finite data.
+pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[Vertex<N>; 3]> {
+    if !finite(&t) {
+        return Vec::new();
+    }
+    if trivially_inside(&t, g) {
         return alloc::vec![t];
     }
+    let planes = planes(g);
     let mut poly: Vec<Vertex<N>> = t.to_vec();
     for (i, p) in planes.iter().enumerate() {
         let bias = if i == 2 { W_EPS } else { 0.0 };

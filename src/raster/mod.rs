@@ -213,7 +213,10 @@ impl SpanBuffers {
             self.fogs.resize(n, 0.0);
         }
         let mut any_discard = false;
-        for start in (0..n).step_by(CHUNK) {
+        // A plain loop: `step_by` divides to size itself, which costs more
+        // than a short span's shading.
+        let mut start = 0;
+        while start < n {
             let end = (start + CHUNK).min(n);
             let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1), &self.w);
             if self.need_depth {
@@ -229,6 +232,7 @@ impl SpanBuffers {
             };
             shader.shade(&piece, &mut out);
             any_discard |= out.any_discard;
+            start = end;
         }
         any_discard
     }
@@ -261,13 +265,39 @@ fn for_each_setup<const N: usize>(
     stats: &mut DrawStats,
     mut f: impl FnMut(&setup::Setup<N>, Rect, &mut DrawStats) -> Result<(), Error>,
 ) -> Result<(), Error> {
+    let g = clip::guard_band(&raster.viewport);
+    // Cull, count and draw one set-up piece.
+    let mut piece = |setup: &setup::Setup<N>, bounds: Rect, stats: &mut DrawStats| -> Result<(), Error> {
+        let culled = match raster.cull {
+            Cull::None => false,
+            Cull::Back => !setup.front_facing,
+            Cull::Front => setup.front_facing,
+        };
+        if culled {
+            stats.discarded += 1;
+            return Ok(());
+        }
+        if matches!(raster.interpolation, Interpolation::Auto { .. }) && setup.interp == Interpolation::Affine {
+            stats.affine += 1;
+        }
+        f(setup, bounds, stats)
+    };
     for tri in vertices.chunks_exact(3) {
         stats.triangles += 1;
         let Some(bounds) = bounds else {
             stats.discarded += 1;
             continue;
         };
-        let polys = clip::clip_triangle([tri[0], tri[1], tri[2]], clip::guard_band(&raster.viewport));
+        let tri = [tri[0], tri[1], tri[2]];
+        if clip::trivially_inside(&tri, g) {
+            // Unclipped: one piece, set up in place.
+            match setup::Setup::new(&tri, raster, depth_res) {
+                Some(s) => piece(&s, bounds, stats)?,
+                None => stats.discarded += 1,
+            }
+            continue;
+        }
+        let polys = clip::clip_triangle(tri, g);
         if polys.is_empty() {
             stats.discarded += 1;
         }
@@ -276,19 +306,7 @@ fn for_each_setup<const N: usize>(
             stats.discarded += 1;
         }
         for setup in pieces {
-            let culled = match raster.cull {
-                Cull::None => false,
-                Cull::Back => !setup.front_facing,
-                Cull::Front => setup.front_facing,
-            };
-            if culled {
-                stats.discarded += 1;
-                continue;
-            }
-            if matches!(raster.interpolation, Interpolation::Auto { .. }) && setup.interp == Interpolation::Affine {
-                stats.affine += 1;
-            }
-            f(&setup, bounds, stats)?;
+            piece(&setup, bounds, stats)?;
         }
     }
     Ok(())

@@ -182,7 +182,8 @@ impl Texture {
             Lod::PerPoint(l) => n = n.min(l.len()),
             Lod::Fixed(_) => {}
         }
-        for start in (0..n).step_by(PIECE) {
+        let mut start = 0;
+        while start < n {
             let end = (start + PIECE).min(n);
             let piece_lod = match lod {
                 Lod::Grad(d) => Lod::Grad(d.map(|d| &d[start..end])),
@@ -190,6 +191,7 @@ impl Texture {
                 fixed => fixed,
             };
             self.sample_piece(&u[start..end], &v[start..end], piece_lod, s, &mut out[start..end], sc);
+            start = end;
         }
     }
 
