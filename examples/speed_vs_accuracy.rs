@@ -169,16 +169,19 @@ struct Point {
 }
 
 /// Times `f` (median of 5) in ns.
+/// Times `f` in ns: the fastest of at least 9 runs and 20 ms. On a noisy
+/// machine the minimum is the stable statistic (noise only adds time).
 fn time_ns(mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..5)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_nanos() as f64
-        })
-        .collect();
-    t.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    t[2]
+    let start = Instant::now();
+    let mut best = f64::INFINITY;
+    let mut runs = 0;
+    while runs < 9 || (start.elapsed().as_millis() < 20 && runs < 1000) {
+        let s = Instant::now();
+        f();
+        best = best.min(s.elapsed().as_nanos() as f64);
+        runs += 1;
+    }
+    best
 }
 
 fn point(scene: &'static str, method: &'static str, ns_per_px: f64, rmse: f64, max_err: f64) -> Point {
@@ -630,7 +633,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let bar = "#".repeat(done * 30 / total);
         eprint!("\r[{bar:<30}] {done}/{total} {what:<40}");
     };
+    // (scene, budget, largest deviation from exact trilinear) of the
+    // automatic mode.
+    let mut auto_rows: Vec<(&'static str, f32, u8)> = Vec::new();
     for (a, b) in s0.iter().zip(&s1) {
+        let mut exact: Option<Surface<Vec<u8>>> = None;
         progress(done, &format!("{}: ground truth", a.name));
         let (t0, t1) = (truth(a, &tex), truth(b, &tex));
         done += 2;
@@ -638,15 +645,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             progress(done, &format!("{}: {}", a.name, m.name));
             let (img, frags) = render(a, &tex, m);
             let (img1, _) = render(b, &tex, m);
-            // Time: median of 5 renders, per shaded fragment.
-            let mut times: Vec<f64> = (0..5)
-                .map(|_| {
-                    let t = Instant::now();
-                    std::hint::black_box(render(a, &tex, m));
-                    t.elapsed().as_nanos() as f64
-                })
-                .collect();
-            times.sort_by(|x, y| x.partial_cmp(y).unwrap());
+            if m.name == "trilinear" {
+                exact = Some(render(a, &tex, m).0);
+            }
+            if let (Shader::Auto(e), Some(ex)) = (m.shader, &exact) {
+                let worst = img
+                    .bytes()
+                    .iter()
+                    .zip(ex.bytes())
+                    .map(|(p, q)| p.abs_diff(*q))
+                    .max()
+                    .unwrap_or(0);
+                auto_rows.push((a.name, e, worst));
+            }
+            // Time per shaded fragment.
+            let time = time_ns(|| {
+                std::hint::black_box(render(a, &tex, m));
+            });
             let (mut se, mut max_err, mut flick) = (0.0, 0f64, 0.0);
             for y in 0..H {
                 for x in 0..W {
@@ -669,7 +684,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             points.push(Point {
                 scene: a.name,
                 method: m.name,
-                ns_per_px: times[2] / frags.max(1) as f64,
+                ns_per_px: time / frags.max(1) as f64,
                 psnr: 20.0 * (255.0 / rmse.max(1e-9)).log10(),
                 rmse,
                 max_err,
@@ -779,6 +794,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
              Methods off the front are beaten on both axes by a point on it.\n",
             best.method, best.rmse, cheapest_good.method, cheapest_good.ns_per_px
         );
+    }
+    doc += "\n## The automatic mode\n\n`Textured::auto(texture, sampler, budget)` draws trilinear to within `budget` 8-bit steps of \
+            exact trilinear at every pixel and channel (the bound is proved in its documentation and tested on every scene in \
+            tests/auto.rs), spending the budget where a scene allows: a brilinear band (one mip level instead of two near each \
+            level), one λ per group of pixels whose footprint provably varies little, and linear interpolation across pieces of \
+            rows at nearly constant depth. Exact trilinear already skips what is provably unneeded without changing a pixel \
+            (the LOD of magnified triangles and pieces), so what the automatic mode gains comes from the budget alone.\n\n\
+            | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment | speed-up |\n|---|---|---|---|---|---|\n";
+    for &(scene, e, worst) in &auto_rows {
+        let t = |name: &str| {
+            points
+                .iter()
+                .find(|p| p.scene == scene && p.method == name)
+                .map(|p| p.ns_per_px)
+        };
+        let auto_name = format!("trilinear, auto (within {e}/255)");
+        if let (Some(ta), Some(te)) = (t(&auto_name), t("trilinear")) {
+            doc += &format!(
+                "| {scene} | {e}/255 | {worst}/255 | {ta:.1} | {te:.1} | {:.2}× |\n",
+                te / ta
+            );
+        }
     }
     root.present()?;
     png_chart(&points, &names)?;

@@ -8,9 +8,9 @@ use std::f64::consts::PI;
 use rasterops::raster::{Mat4, Vertex};
 
 /// Image size.
-pub const W: u32 = 192;
+pub const W: u32 = 384;
 /// Image size.
-pub const H: u32 = 144;
+pub const H: u32 = 288;
 
 /// The texture coordinate where the ray through a window point meets the
 /// scene's surface.

@@ -39,25 +39,14 @@ fn magnified<const N: usize>(bounds: &[[f32; 2]; N], tex: &Texture, s: &Sampler)
     rho2.is_finite() && tex.lod_for_rho2(rho2, s) <= 0.0
 }
 
-/// λ below this (over a piece, by [`lambda_range`]) counts as provably
+/// Pieces shorter than this skip the per-piece bounds: the per-pixel LOD
+/// costs less than proving it unneeded.
+const BOUNDED_PIECE: usize = 16;
+
+/// λ below this (over a piece, from its footprint range) counts as provably
 /// magnified: the margin covers the gap between the exact derivatives the
 /// range bounds and the f32 ones a pixel's LOD is computed from.
 const MAGNIFIED_BELOW: f32 = -1.0 / 64.0;
-
-/// `(min, max)` of λ over pixels `start..end` of a piece, from the range
-/// of the (u, v) footprint there; `None` where no range is known.
-fn lambda_range<const N: usize>(
-    span: &SpanIn<'_, N>,
-    start: usize,
-    end: usize,
-    tex: &Texture,
-    s: &Sampler,
-) -> Option<(f32, f32)> {
-    let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
-    let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-    let [lo, hi] = span.footprint_range([0, 1], [tw, th], max_abs, start, end)?;
-    Some((tex.lod_for_rho2(lo, s), tex.lod_for_rho2(hi, s)))
-}
 
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
 /// only for samplers that need a LOD (mipmapped or anisotropic ones).
@@ -177,15 +166,15 @@ impl<'t> Textured<'t> {
     /// (3 for the blend weight and lerp, 2 for the bilinear weights) and
     /// the rest spent three ways:
     ///
-    /// - a quarter on **linear interpolation** of (u, v) across a piece
+    /// - an eighth on **linear interpolation** of (u, v) across a piece
     ///   of a row where the chord bound allows it
     ///   ([`SpanIn::varying_within`]; bilinear filtering moves by at most
     ///   R per texel of coordinate error);
-    /// - three eighths on **one level instead of two** near each mip
+    /// - three quarters on **one level instead of two** near each mip
     ///   level: [`LodMode::Brilinear`](crate::texture::LodMode) with a
     ///   band b such that R·b is that share (the weight moves by at most
-    ///   b);
-    /// - three eighths on **one λ per group of 16 pixels**: where the
+    ///   b): the saving that counts, a whole bilinear sample;
+    /// - an eighth on **one λ per group of 16 pixels**: where the
     ///   footprint's range (exact bounds along the row) keeps λ within δ,
     ///   the group uses the middle of the range and no per-pixel
     ///   derivative or LOD is computed; λ off by δ/2 moves the weight by
@@ -194,8 +183,8 @@ impl<'t> Textured<'t> {
     /// Applies to the `*_MIPMAP_LINEAR` filters (interpolation only to the
     /// bilinear one, where a coordinate error moves a sample
     /// continuously) without anisotropy or border texels; a `MaxAbs` or
-    /// `Brilinear` sampler keeps its LOD rule and spends the LOD shares
-    /// on λ alone. Other samplers, and budgets of 5 or less, draw as
+    /// `Brilinear` sampler keeps its LOD rule and spends the band's share
+    /// on λ too. Other samplers, and budgets of 5 or less, draw as
     /// [`Textured::new`]. Tested on the scene suite (tests/auto.rs).
     pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {
         use crate::texture::LodMode;
@@ -211,14 +200,17 @@ impl<'t> Textured<'t> {
         let range = tex.channel_range().max(1) as f32;
         let (tw, th) = tex.size();
         // Coordinate error in (u, v) units: R·(|Δu|·w + |Δv|·h) ≤ share.
-        let interp_share = if linear { 0.25 * spare } else { 0.0 };
+        let interp_share = if linear { spare / 8.0 } else { 0.0 };
         let coord_error = interp_share / (range * (tw.max(th) as f32) * 2.0);
         let mut lod_share = spare - interp_share;
         let mut s = *sampler;
         if s.lod_mode == LodMode::Exact {
+            // The band saves a whole bilinear sample; a shared λ only the
+            // LOD arithmetic: most of the budget goes to the band.
+            let band_share = 0.75 * spare;
             s.lod_mode = LodMode::Brilinear;
-            s.brilinear_band = (0.5 * lod_share / range).min(0.5);
-            lod_share *= 0.5;
+            s.brilinear_band = (band_share / range).min(0.5);
+            lod_share -= band_share;
         }
         let b = s.brilinear_band.max(0.0).min(0.5);
         let slope = if s.lod_mode == LodMode::Brilinear {
@@ -264,13 +256,26 @@ impl Textured<'_> {
         if self.needs_lod && self.cache.0 != span.triangle_id() {
             self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
         }
-        // A piece provably magnified throughout (λ ≤ 0 at every pixel, by
-        // the derivative ranges) samples level 0 with the mag filter: the
-        // full path's result, without per-pixel derivatives or LODs.
-        let magnified_piece = self.needs_lod
-            && !self.cache.1
-            && s.max_anisotropy <= 1.0
-            && lambda_range(span, 0, n, tex, s).is_some_and(|(_, hi)| hi <= MAGNIFIED_BELOW);
+        let lod_free = !self.needs_lod || self.cache.1;
+        // The footprint's range over the piece (or, for the automatic
+        // mode, over each group of it), from exact bounds along the row;
+        // only for pieces long enough to repay the bounds.
+        let mut groups = [[0f32; 2]; CHUNK / LOD_GROUP];
+        let mut ng = 0;
+        let mut magnified_piece = false;
+        if !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
+            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+            let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
+            let group = if self.flat_lod.is_some() { LOD_GROUP } else { n };
+            span.footprint_ranges([0, 1], [tw, th], max_abs, 0, n, group, &mut groups);
+            ng = n.div_ceil(group);
+            // A piece provably magnified throughout (λ ≤ 0 at every pixel)
+            // samples level 0 with the mag filter: the full path's result,
+            // without per-pixel derivatives or LODs.
+            let known = groups[..ng].iter().all(|g| g[1] >= 0.0);
+            let hi = groups[..ng].iter().fold(0f32, |m, g| m.max(g[1]));
+            magnified_piece = known && tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW;
+        }
         let TexturedScratch {
             u,
             v,
@@ -278,7 +283,8 @@ impl Textured<'_> {
             lambda,
             sampler,
         } = &mut *self.scratch;
-        let values = |u: &mut [f32], v: &mut [f32]| match self.coord_error {
+        let within = self.coord_error.filter(|_| n >= BOUNDED_PIECE);
+        let values = |u: &mut [f32], v: &mut [f32]| match within {
             Some(e) => {
                 span.varying_within(0, e, u);
                 span.varying_within(1, e, v);
@@ -288,18 +294,13 @@ impl Textured<'_> {
                 span.varying(1, v);
             }
         };
-        if !self.needs_lod || self.cache.1 || magnified_piece {
+        if lod_free || magnified_piece {
             values(u, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
         }
-        if let Some(ratio) = self.flat_lod {
+        if let (Some(ratio), true) = (self.flat_lod, ng > 0) {
             // Every group's footprint within a factor 2^(2δ), so its λ
             // within δ: one λ per group, the middle of its range.
-            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
-            let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let mut groups = [[0f32; 2]; CHUNK / LOD_GROUP];
-            span.footprint_ranges([0, 1], [tw, th], max_abs, 0, n, LOD_GROUP, &mut groups);
-            let ng = n.div_ceil(LOD_GROUP);
             let flat = groups[..ng].iter().all(|&[lo, hi]| lo > 0.0 && hi <= lo * ratio);
             if flat {
                 for (g, &[lo, hi]) in groups[..ng].iter().enumerate() {

@@ -220,35 +220,16 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
-    /// `[min, max]` over pixels `start..end` of the piece of the squared
-    /// texture footprint ρ² of varyings `ku`, `kv` (the texture
-    /// coordinates) scaled by `scale` (the texture's size): the square of
-    /// GL's scale factor, max(|∂(s·u, t·v)/∂x|, |…/∂y|)², or with
-    /// `max_abs` the largest derivative component squared. Exact bounds
-    /// of the interpolation's derivatives (see
-    /// [`FragmentIn::derivative_bounds`] for the argument), widened by
-    /// 1e-4 each way for the f32 derivatives a pixel computes. `None`
-    /// when unknown (a varying `≥ N`, an empty range, 1/w not positive).
-    pub fn footprint_range(
-        &self,
-        [ku, kv]: [usize; 2],
-        scale: [f32; 2],
-        max_abs: bool,
-        start: usize,
-        end: usize,
-    ) -> Option<[f32; 2]> {
-        let end = end.min(self.len);
-        if ku >= N || kv >= N || start >= end {
-            return None;
-        }
-        let mut r = [[0f32; 2]];
-        self.footprint_ranges([ku, kv], scale, max_abs, start, end, end - start, &mut r);
-        (r[0][1] >= 0.0).then_some(r[0])
-    }
-
-    /// [`SpanIn::footprint_range`] of each group of `group` pixels of
-    /// `start..end` (the last may be shorter) into `out`, one entry per
-    /// group; an unknown range is written as `[-1, -1]`.
+    /// `[min, max]` of the squared texture footprint ρ² of varyings `ku`,
+    /// `kv` (the texture coordinates) scaled by `scale` (the texture's
+    /// size) over each group of `group` pixels of `start..end` (the last
+    /// may be shorter), one entry per group into `out`: the square of GL's
+    /// scale factor max(|∂(s·u, t·v)/∂x|, |…/∂y|), or with `max_abs` the
+    /// largest derivative component squared. Exact bounds of the
+    /// interpolation's derivatives (see [`FragmentIn::derivative_bounds`]
+    /// for the argument), widened by 1e-4 each way for the f32
+    /// derivatives a pixel computes; an unknown range (a varying `≥ N`,
+    /// 1/w not positive) is written as `[-1, -1]`.
     pub fn footprint_ranges(
         &self,
         [ku, kv]: [usize; 2],
