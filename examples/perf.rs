@@ -562,23 +562,19 @@ fn raster_cases(t: &Timer) {
         (w * h) as f64,
     );
 
-    // The automatic mode (issue 5): within 8/255 of exact trilinear at
+    // The automatic mode (issue 5): within 32/255 of exact trilinear at
     // every pixel, against exact trilinear in the same run.
     let mut fb_c = Surface::new(w, h, Format::Rgba8888).unwrap();
-    let mut rs = RasterState::new(w, h);
-    // A sixty-fourth of a texel of the 512² texture.
-    rs.interpolation = Interpolation::Auto {
-        max_error: 1.0 / (64.0 * 512.0),
-    };
+    let rs = RasterState::new(w, h);
     let (auto, exact) = t.pair(
         || {
-            let sh = rasterops::raster::shaders::Textured::auto(&tex, &tri, 8.0);
+            let sh = rasterops::raster::shaders::Textured::auto(&tex, &tri, 32.0);
             draw_triangles_with(&mut fb_c, None, black_box(&verts), &rs, &fs, sh).unwrap();
         },
         || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
     );
     line(
-        "tri_floor_trilinear_auto8",
+        "tri_floor_trilinear_auto32",
         w,
         h,
         auto * (w * h) as f64 / px,

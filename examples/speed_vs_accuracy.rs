@@ -796,11 +796,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     doc += "\n## The automatic mode\n\n`Textured::auto(texture, sampler, budget)` draws trilinear to within `budget` 8-bit steps of \
-            exact trilinear at every pixel and channel (the bound is proved in its documentation and tested on every scene in \
-            tests/auto.rs), spending the budget where a scene allows: a brilinear band (one mip level instead of two near each \
-            level), one λ per group of pixels whose footprint provably varies little, and linear interpolation across pieces of \
-            rows at nearly constant depth. Exact trilinear already skips what is provably unneeded without changing a pixel \
-            (the LOD of magnified triangles and pieces), so what the automatic mode gains comes from the budget alone.\n\n\
+            exact trilinear at every pixel and channel (the bound is in its documentation and tested on every scene in \
+            tests/auto.rs) by spending the budget on a brilinear band: one mip level instead of two wherever λ is within the \
+            band of a level. Exact trilinear already skips, without changing a pixel, what is provably unneeded (the LOD and the \
+            second level of magnified triangles and pieces), so the automatic mode gains only what the budget buys. Times are \
+            as noisy as the rest of this page; callgrind instruction counts, which repeat, are in the closing note of issue 5.\n\n\
             | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment | speed-up |\n|---|---|---|---|---|---|\n";
     for &(scene, e, worst) in &auto_rows {
         let t = |name: &str| {

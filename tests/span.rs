@@ -127,6 +127,23 @@ fn span_sampler_equals_per_point_sampling() {
                 "case {case} lod {lambda}"
             );
         }
+        // A λ per point, smooth with jumps (and the special values).
+        let lambdas: Vec<f32> = (0..n)
+            .map(|i| match rng.next() % 30 {
+                0 => f32::NAN,
+                1 => f32::INFINITY,
+                _ => lambda.clamp(-50.0, 50.0) + i as f32 * 0.03,
+            })
+            .collect();
+        tex.sample_lambda_span_rgba8(&u, &v, &lambdas, &s, &mut got);
+        for i in 0..n {
+            assert_eq!(
+                got[i],
+                tex.sample_lod_rgba8(u[i], v[i], lambdas[i], &s),
+                "case {case} λ {}",
+                lambdas[i]
+            );
+        }
     }
 }
 

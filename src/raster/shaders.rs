@@ -107,35 +107,13 @@ pub struct Textured<'t> {
     cache: (u32, bool),
     /// Working arrays, kept for the whole draw (boxed: about 12 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
-    /// [`Textured::auto`]: the largest ratio of ρ² over a group of pixels
-    /// that may share one λ (2^(2δ) for a λ range of δ).
-    flat_lod: Option<f32>,
-    /// [`Textured::auto`]: the allowed error of u and v (their units) from
-    /// interpolating a piece linearly.
-    coord_error: Option<f32>,
 }
-
-/// 2^x for small x ≥ 0, by its series (without std).
-fn exp2(x: f32) -> f32 {
-    let z = x * core::f32::consts::LN_2;
-    let (mut term, mut sum) = (1.0f32, 1.0f32);
-    for n in 1..12 {
-        term *= z / n as f32;
-        sum += term;
-    }
-    sum
-}
-
-/// Pixels per group whose λ range [`Textured::auto`] bounds.
-const LOD_GROUP: usize = 16;
 
 struct TexturedScratch {
     u: [f32; CHUNK],
     v: [f32; CHUNK],
     /// ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
     d: [[f32; CHUNK]; 4],
-    /// λ per pixel ([`Textured::auto`]).
-    lambda: [f32; CHUNK],
     sampler: crate::texture::SpanScratch,
 }
 
@@ -151,77 +129,51 @@ impl<'t> Textured<'t> {
                 u: [0.0; CHUNK],
                 v: [0.0; CHUNK],
                 d: [[0.0; CHUNK]; 4],
-                lambda: [0.0; CHUNK],
                 sampler: crate::texture::SpanScratch::new(),
             }),
-            flat_lod: None,
-            coord_error: None,
         }
     }
 
     /// No more model than the scene needs: the pixels of [`Textured::new`]
     /// to within `max_error` 8-bit steps in every channel, cheaper. With R
     /// the texture's [`channel_range`](Texture::channel_range) (no two
-    /// filtered samples differ by more), 5 steps are kept for roundings
-    /// (3 for the blend weight and lerp, 2 for the bilinear weights) and
-    /// the rest spent three ways:
+    /// filtered samples differ by more) and 5 steps kept for roundings,
+    /// the budget buys **one mip level instead of two** near each level:
+    /// [`LodMode::Brilinear`](crate::texture::LodMode) with the band
+    /// b = (max_error − 5)/R, which moves the blend weight by at most b and
+    /// so the result by at most R·b. Where the band holds, a whole
+    /// bilinear sample is saved; the shortcuts that change no pixel
+    /// (magnified triangles and pieces) are the exact path's own.
     ///
-    /// - an eighth on **linear interpolation** of (u, v) across a piece
-    ///   of a row where the chord bound allows it
-    ///   ([`SpanIn::varying_within`]; bilinear filtering moves by at most
-    ///   R per texel of coordinate error);
-    /// - three quarters on **one level instead of two** near each mip
-    ///   level: [`LodMode::Brilinear`](crate::texture::LodMode) with a
-    ///   band b such that R·b is that share (the weight moves by at most
-    ///   b): the saving that counts, a whole bilinear sample;
-    /// - an eighth on **one λ per group of 16 pixels**: where the
-    ///   footprint's range (exact bounds along the row) keeps λ within δ,
-    ///   the group uses the middle of the range and no per-pixel
-    ///   derivative or LOD is computed; λ off by δ/2 moves the weight by
-    ///   the band's slope 1/(1 − 2b) times that.
-    ///
-    /// Applies to the `*_MIPMAP_LINEAR` filters (interpolation only to the
-    /// bilinear one, where a coordinate error moves a sample
-    /// continuously) without anisotropy or border texels; a `MaxAbs` or
-    /// `Brilinear` sampler keeps its LOD rule and spends the band's share
-    /// on λ too. Other samplers, and budgets of 5 or less, draw as
-    /// [`Textured::new`]. Tested on the scene suite (tests/auto.rs).
+    /// Applies to the `*_MIPMAP_LINEAR` filters with the exact LOD,
+    /// without anisotropy or border texels; other samplers, and budgets of
+    /// 5 or less, draw as [`Textured::new`]. Tested on the chart's scene
+    /// suite (tests/auto.rs). Sharing one λ over pixels whose footprint
+    /// provably varies little, and interpolating pieces linearly, were
+    /// tried and measured: they cost more in bounds than they saved.
     pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {
         use crate::texture::LodMode;
-        let linear = (sampler.min_filter, sampler.mag_filter) == (Filter::LinearMipmapLinear, Filter::Linear);
-        let blends =
-            linear || (sampler.min_filter, sampler.mag_filter) == (Filter::NearestMipmapLinear, Filter::Nearest);
+        let blends = matches!(
+            (sampler.min_filter, sampler.mag_filter),
+            (Filter::LinearMipmapLinear, Filter::Linear) | (Filter::NearestMipmapLinear, Filter::Nearest)
+        );
         let border = sampler.wrap_s == crate::texture::Wrap::ClampToBorder
             || sampler.wrap_t == crate::texture::Wrap::ClampToBorder;
         let spare = max_error - 5.0;
-        if !blends || border || sampler.max_anisotropy > 1.0 || !(spare > 0.0) {
+        if !blends
+            || border
+            || sampler.max_anisotropy > 1.0
+            || sampler.lod_mode != LodMode::Exact
+            || spare.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater)
+        {
             return Textured::new(tex, sampler);
         }
-        let range = tex.channel_range().max(1) as f32;
-        let (tw, th) = tex.size();
-        // Coordinate error in (u, v) units: R·(|Δu|·w + |Δv|·h) ≤ share.
-        let interp_share = if linear { spare / 8.0 } else { 0.0 };
-        let coord_error = interp_share / (range * (tw.max(th) as f32) * 2.0);
-        let mut lod_share = spare - interp_share;
-        let mut s = *sampler;
-        if s.lod_mode == LodMode::Exact {
-            // The band saves a whole bilinear sample; a shared λ only the
-            // LOD arithmetic: most of the budget goes to the band.
-            let band_share = 0.75 * spare;
-            s.lod_mode = LodMode::Brilinear;
-            s.brilinear_band = (band_share / range).min(0.5);
-            lod_share -= band_share;
-        }
-        let b = s.brilinear_band.max(0.0).min(0.5);
-        let slope = if s.lod_mode == LodMode::Brilinear {
-            1.0 / (1.0 - 2.0 * b)
-        } else {
-            1.0
+        let s = Sampler {
+            lod_mode: LodMode::Brilinear,
+            brilinear_band: (spare / tex.channel_range().max(1) as f32).min(0.5),
+            ..*sampler
         };
-        let delta = 2.0 * lod_share / (range * slope);
         Textured {
-            flat_lod: (delta > 0.0 && delta.is_finite()).then(|| exp2(2.0 * delta)),
-            coord_error: (coord_error > 0.0).then_some(coord_error),
             sampler: s,
             ..Textured::new(tex, sampler)
         }
@@ -256,61 +208,24 @@ impl Textured<'_> {
         if self.needs_lod && self.cache.0 != span.triangle_id() {
             self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
         }
+        // A piece provably magnified throughout (λ ≤ 0 at every pixel, from
+        // exact bounds of the footprint along the row) samples level 0 with
+        // the mag filter: the full path's result, without per-pixel
+        // derivatives or LODs. Only for pieces long enough to repay the
+        // bounds.
         let lod_free = !self.needs_lod || self.cache.1;
-        // The footprint's range over the piece (or, for the automatic
-        // mode, over each group of it), from exact bounds along the row;
-        // only for pieces long enough to repay the bounds.
-        let mut groups = [[0f32; 2]; CHUNK / LOD_GROUP];
-        let mut ng = 0;
-        let mut magnified_piece = false;
-        if !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
+        let magnified_piece = !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE && {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let group = if self.flat_lod.is_some() { LOD_GROUP } else { n };
-            span.footprint_ranges([0, 1], [tw, th], max_abs, 0, n, group, &mut groups);
-            ng = n.div_ceil(group);
-            // A piece provably magnified throughout (λ ≤ 0 at every pixel)
-            // samples level 0 with the mag filter: the full path's result,
-            // without per-pixel derivatives or LODs.
-            let known = groups[..ng].iter().all(|g| g[1] >= 0.0);
-            let hi = groups[..ng].iter().fold(0f32, |m, g| m.max(g[1]));
-            magnified_piece = known && tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW;
-        }
-        let TexturedScratch {
-            u,
-            v,
-            d,
-            lambda,
-            sampler,
-        } = &mut *self.scratch;
-        let within = self.coord_error.filter(|_| n >= BOUNDED_PIECE);
-        let values = |u: &mut [f32], v: &mut [f32]| match within {
-            Some(e) => {
-                span.varying_within(0, e, u);
-                span.varying_within(1, e, v);
-            }
-            None => {
-                span.varying(0, u);
-                span.varying(1, v);
-            }
+            let mut range = [[0f32; 2]];
+            span.footprint_ranges([0, 1], [tw, th], max_abs, n, &mut range);
+            range[0][1] >= 0.0 && tex.lod_for_rho2(range[0][1], s) <= MAGNIFIED_BELOW
         };
+        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {
-            values(u, v);
+            span.varying(0, u);
+            span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
-        }
-        if let (Some(ratio), true) = (self.flat_lod, ng > 0) {
-            // Every group's footprint within a factor 2^(2δ), so its λ
-            // within δ: one λ per group, the middle of its range.
-            let flat = groups[..ng].iter().all(|&[lo, hi]| lo > 0.0 && hi <= lo * ratio);
-            if flat {
-                for (g, &[lo, hi]) in groups[..ng].iter().enumerate() {
-                    // ½·log2 of the geometric mean: the middle of [λlo, λhi].
-                    let mid = tex.lod_for_rho2(super::math::sqrt(lo) * super::math::sqrt(hi), s);
-                    lambda[g * LOD_GROUP..((g + 1) * LOD_GROUP).min(n)].fill(mid);
-                }
-                values(u, v);
-                return tex.sample_lambda_span_rgba8_in(&u[..n], &v[..n], &lambda[..n], s, out.colors(), sampler);
-            }
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

@@ -146,16 +146,6 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
-    /// Varying `k` at each pixel into `out[..len()]`, to within
-    /// `max_error`: linearly between its exact values at the piece's ends
-    /// where that is provably close enough (see [`Interpolation::Auto`]),
-    /// else as [`SpanIn::varying`].
-    pub fn varying_within(&self, k: usize, max_error: f32, out: &mut [f32]) {
-        if !(k < N && self.perspective() && self.affine_within(k, max_error, out)) {
-            self.varying(k, out);
-        }
-    }
-
     /// [`Interpolation::Auto`] per piece: if interpolating varying `k`
     /// linearly between its exact values at the piece's ends is provably
     /// within `max_error` of perspective-correct, writes that and returns
@@ -176,7 +166,11 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let q = super::math::sqrt((va.max(vb) / va.min(vb)) as f32);
         let (a, b) = (s.persp_a(k, xa, fy, 1.0 / va), s.persp_a(k, xb, fy, 1.0 / vb));
         let bound = ((b - a).abs() as f32) * (q - 1.0) / (q + 1.0);
-        if !(bound <= max_error) {
+        // Not within (NaN included): exact.
+        if !matches!(
+            bound.partial_cmp(&max_error),
+            Some(core::cmp::Ordering::Less | core::cmp::Ordering::Equal)
+        ) {
             return false;
         }
         let step = (b - a) / (n - 1) as f64;
@@ -222,8 +216,8 @@ impl<'a, const N: usize> SpanIn<'a, N> {
 
     /// `[min, max]` of the squared texture footprint ρ² of varyings `ku`,
     /// `kv` (the texture coordinates) scaled by `scale` (the texture's
-    /// size) over each group of `group` pixels of `start..end` (the last
-    /// may be shorter), one entry per group into `out`: the square of GL's
+    /// size) over each group of `group` pixels of the piece (the last may
+    /// be shorter), one entry per group into `out`: the square of GL's
     /// scale factor max(|∂(s·u, t·v)/∂x|, |…/∂y|), or with `max_abs` the
     /// largest derivative component squared. Exact bounds of the
     /// interpolation's derivatives (see [`FragmentIn::derivative_bounds`]
@@ -235,12 +229,10 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         [ku, kv]: [usize; 2],
         scale: [f32; 2],
         max_abs: bool,
-        start: usize,
-        end: usize,
         group: usize,
         out: &mut [[f32; 2]],
     ) {
-        let end = end.min(self.len);
+        let (start, end) = (0, self.len);
         if ku >= N || kv >= N || start >= end || group == 0 {
             out.fill([-1.0; 2]);
             return;

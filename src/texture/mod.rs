@@ -326,7 +326,8 @@ impl Default for Sampler {
 /// 0 below b, 1 above 1 − b, linear between (b = 0.375 gives (f − ⅜)·4).
 #[inline(always)]
 fn brilinear(f: f32, b: f32) -> f32 {
-    // NaN bands act as 0 (max/min return the number).
+    // NaN bands act as 0 (max/min return the number; clamp would not).
+    #[allow(clippy::manual_clamp)]
     let b = b.max(0.0).min(0.5);
     if b >= 0.5 {
         return if f > 0.5 { 1.0 } else { 0.0 };

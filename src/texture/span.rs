@@ -108,19 +108,6 @@ impl Texture {
         self.sample_span(u, v, Lod::PerPoint(lambda), s, out, &mut SpanScratch::new())
     }
 
-    /// [`Texture::sample_lambda_span_rgba8`] with the caller's arrays.
-    pub(crate) fn sample_lambda_span_rgba8_in(
-        &self,
-        u: &[f32],
-        v: &[f32],
-        lambda: &[f32],
-        s: &Sampler,
-        out: &mut [[u8; 4]],
-        scratch: &mut SpanScratch,
-    ) {
-        self.sample_span(u, v, Lod::PerPoint(lambda), s, out, scratch)
-    }
-
     /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays.
     pub(crate) fn sample_lod_span_rgba8_in(
         &self,
