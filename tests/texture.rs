@@ -560,3 +560,19 @@ fn cube_map_lod_from_derivatives_and_seams_measured() {
         assert!((coarse[c] - direct[c]).abs() < 2.0 / 255.0, "{coarse:?} {direct:?}");
     }
 }
+
+#[test]
+fn anisotropy_past_the_limit_acts_as_sixteen() {
+    // A huge max_anisotropy on a very anisotropic footprint must not ask
+    // for billions of probes (it once did, through the fuzzer's floats).
+    let mut tex = Texture::from_texels(8, 8, (0..64u32).map(|i| [(i * 4) as u8, 0, 0, 255]).collect()).unwrap();
+    tex.generate_mipmaps(false);
+    let s = |a: f32| Sampler {
+        max_anisotropy: a,
+        ..Sampler::default()
+    };
+    let d = [1e3, 0.0, 0.0, 1e-30];
+    for a in [1e30, f32::INFINITY, 17.0] {
+        assert_eq!(tex.sample(0.3, 0.6, d, &s(a)), tex.sample(0.3, 0.6, d, &s(16.0)), "{a}");
+    }
+}

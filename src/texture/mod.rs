@@ -293,7 +293,8 @@ pub struct Sampler {
     pub min_lod: f32,
     /// See `min_lod`.
     pub max_lod: f32,
-    /// 1 = isotropic; up to 16 probes along the footprint's major axis.
+    /// 1 = isotropic; up to 16 probes along the footprint's major axis
+    /// (larger values act as 16, the implementation limit GL allows).
     pub max_anisotropy: f32,
     /// LOD computation.
     pub lod_mode: LodMode,
@@ -321,6 +322,10 @@ impl Default for Sampler {
         }
     }
 }
+
+/// The largest anisotropy a sampler gets (GL's
+/// `MAX_TEXTURE_MAX_ANISOTROPY`).
+pub const MAX_ANISOTROPY: f32 = 16.0;
 
 /// Brilinear's remapping of the blend weight `f` in [0, 1] for a band `b`:
 /// 0 below b, 1 above 1 − b, linear between (b = 0.375 gives (f − ⅜)·4).
@@ -597,10 +602,13 @@ impl Texture {
         } else {
             (ly, lx, (dudy, dvdy))
         };
+        // GL's MAX_TEXTURE_MAX_ANISOTROPY: 16 here, so that no sampler
+        // setting can ask for billions of probes.
+        let max_aniso = s.max_anisotropy.min(MAX_ANISOTROPY);
         let n = if minor > 0.0 {
-            (major / minor).min(s.max_anisotropy).max(1.0)
+            (major / minor).min(max_aniso).max(1.0)
         } else {
-            s.max_anisotropy
+            max_aniso
         };
         let n = (n + 0.999) as u32;
         let lambda = s.clamp_lod(log2f(major / n as f32) + s.lod_bias);

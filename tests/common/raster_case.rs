@@ -6,7 +6,9 @@
 
 use super::Rng;
 use rasterops::fragment::*;
+use rasterops::raster::shaders::Textured;
 use rasterops::raster::*;
+use rasterops::texture::{Filter, LodMode, Sampler, Texture, Wrap};
 use rasterops::{Format, Rect, Surface};
 
 fn float(rng: &mut Rng) -> f32 {
@@ -43,9 +45,10 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     rs.subpixel_bits = (rng.next() % 12) as u32;
     rs.cull = [Cull::None, Cull::Back, Cull::Front][(rng.next() % 3) as usize];
     rs.front_ccw = rng.next() % 2 == 0;
-    rs.interpolation = match rng.next() % 3 {
+    rs.interpolation = match rng.next() % 4 {
         0 => Interpolation::Perspective,
         1 => Interpolation::Affine,
+        2 => Interpolation::Auto { max_error: float(rng) },
         _ => Interpolation::PerspectiveEvery((rng.next() % 40) as u32),
     };
     rs.polygon_offset = (float(rng), float(rng));
@@ -87,7 +90,8 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     };
     let mut fb = Surface::new(w, h, Format::Rgba8888).map_err(|e| e.to_string())?;
     let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, true).map_err(|e| e.to_string())?;
-    draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
+    let plain =
+        draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
     if let Some(b) = check.bad.take() {
         return Err(b);
     }
@@ -103,6 +107,56 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     draw_triangles_ms(&mut ms, Some(&mut dsm), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
     if let Some(b) = check.bad {
         return Err(b);
+    }
+    // The span-at-a-time textured shader (and its automatic mode) over the
+    // same raw data: any texture size, sampler and budget; the same
+    // fragments as the closure.
+    let (tw, th) = (1 + (rng.next() % 9) as u32, 1 + (rng.next() % 9) as u32);
+    let mut tex = Texture::from_texels(
+        tw,
+        th,
+        (0..tw * th).map(|_| (rng.next() as u32).to_le_bytes()).collect(),
+    )
+    .map_err(|e| e.to_string())?;
+    if rng.next() % 2 == 0 {
+        tex.generate_mipmaps(rng.next() % 2 == 0);
+    }
+    let filters = [
+        Filter::Nearest,
+        Filter::Linear,
+        Filter::NearestMipmapNearest,
+        Filter::LinearMipmapNearest,
+        Filter::NearestMipmapLinear,
+        Filter::LinearMipmapLinear,
+    ];
+    let wraps = [
+        Wrap::Repeat,
+        Wrap::MirroredRepeat,
+        Wrap::ClampToEdge,
+        Wrap::ClampToBorder,
+    ];
+    let sampler = Sampler {
+        wrap_s: wraps[(rng.next() % 4) as usize],
+        wrap_t: wraps[(rng.next() % 4) as usize],
+        lod_bias: float(rng),
+        max_anisotropy: [1.0, 4.0, float(rng)][(rng.next() % 3) as usize],
+        brilinear_band: float(rng),
+        lod_mode: [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(rng.next() % 3) as usize],
+        ..Sampler::with_filter(filters[(rng.next() % 6) as usize])
+    };
+    let shader = if rng.next() % 2 == 0 {
+        Textured::new(&tex, &sampler)
+    } else {
+        Textured::auto(&tex, &sampler, float(rng) * 100.0)
+    };
+    let mut fb2 = Surface::new(w, h, Format::Rgba8888).map_err(|e| e.to_string())?;
+    let mut ds2 = DepthStencil::new(w, h, DepthFormat::D24S8, true).map_err(|e| e.to_string())?;
+    let st = draw_triangles_with(&mut fb2, Some(&mut ds2), &verts, &rs, &fs, shader).map_err(|e| e.to_string())?;
+    if st.fragments != plain.fragments {
+        return Err(format!(
+            "span shader: {} fragments, closure {}",
+            st.fragments, plain.fragments
+        ));
     }
     Ok(())
 }
