@@ -576,3 +576,24 @@ fn anisotropy_past_the_limit_acts_as_sixteen() {
         assert_eq!(tex.sample(0.3, 0.6, d, &s(a)), tex.sample(0.3, 0.6, d, &s(16.0)), "{a}");
     }
 }
+
+#[test]
+fn coordinates_past_i64_sample_without_overflow() {
+    // The fuzzer's find: u = 1e30 saturates the texel index at i64::MAX,
+    // and its right-hand neighbour must not overflow (overflow checks are
+    // on in debug builds and in the fuzzer).
+    let mut tex = Texture::from_texels(4, 4, vec![[9, 9, 9, 255]; 16]).unwrap();
+    tex.generate_mipmaps(false);
+    for wrap in [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge, Wrap::ClampToBorder] {
+        let s = Sampler {
+            wrap_s: wrap,
+            wrap_t: wrap,
+            ..Sampler::with_filter(Filter::Linear)
+        };
+        for u in [1e30f32, -1e30, 9.3e18, -9.3e18] {
+            let c = tex.sample(u, u, [0.0; 4], &s);
+            assert!(c.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x)), "{wrap:?} {u}: {c:?}");
+            let _ = tex.sample_rgba8(u, u, [0.0; 4], &s);
+        }
+    }
+}

@@ -412,6 +412,11 @@ pub fn wrap_index(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
 }
 
 fn floorf(x: f32) -> f32 {
+    // From 2^23 up every f32 is an integer (and the i64 trip below would
+    // saturate past 2^63).
+    if x.abs() >= 8_388_608.0 {
+        return x;
+    }
     let t = x as i64 as f32;
     if t > x {
         t - 1.0
@@ -473,8 +478,10 @@ impl Texture {
         let (a, b) = (x - x0, y - y0);
         let (i, j) = (x0 as i64, y0 as i64);
         // Wrap each axis once (two columns, two rows), not each texel.
-        let (c0, c1) = (wrap_fast(i, l.width, s.wrap_s), wrap_fast(i + 1, l.width, s.wrap_s));
-        let (r0, r1) = (wrap_fast(j, l.height, s.wrap_t), wrap_fast(j + 1, l.height, s.wrap_t));
+        // Saturating: a coordinate far past i64 (saturated above) must not
+        // overflow.
+        let (c0, c1) = (wrap_fast(i, l.width, s.wrap_s), wrap_fast(i.saturating_add(1), l.width, s.wrap_s));
+        let (r0, r1) = (wrap_fast(j, l.height, s.wrap_t), wrap_fast(j.saturating_add(1), l.height, s.wrap_t));
         let get = |c: Option<u32>, r: Option<u32>| match (c, r) {
             (Some(x), Some(y)) => texel_f32(l.at(x, y)),
             _ => s.border,
