@@ -584,7 +584,12 @@ fn coordinates_past_i64_sample_without_overflow() {
     // on in debug builds and in the fuzzer).
     let mut tex = Texture::from_texels(4, 4, vec![[9, 9, 9, 255]; 16]).unwrap();
     tex.generate_mipmaps(false);
-    for wrap in [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge, Wrap::ClampToBorder] {
+    for wrap in [
+        Wrap::Repeat,
+        Wrap::MirroredRepeat,
+        Wrap::ClampToEdge,
+        Wrap::ClampToBorder,
+    ] {
         let s = Sampler {
             wrap_s: wrap,
             wrap_t: wrap,
@@ -592,7 +597,10 @@ fn coordinates_past_i64_sample_without_overflow() {
         };
         for u in [1e30f32, -1e30, 9.3e18, -9.3e18] {
             let c = tex.sample(u, u, [0.0; 4], &s);
-            assert!(c.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x)), "{wrap:?} {u}: {c:?}");
+            assert!(
+                c.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x)),
+                "{wrap:?} {u}: {c:?}"
+            );
             let _ = tex.sample_rgba8(u, u, [0.0; 4], &s);
         }
     }

@@ -480,8 +480,14 @@ impl Texture {
         // Wrap each axis once (two columns, two rows), not each texel.
         // Saturating: a coordinate far past i64 (saturated above) must not
         // overflow.
-        let (c0, c1) = (wrap_fast(i, l.width, s.wrap_s), wrap_fast(i.saturating_add(1), l.width, s.wrap_s));
-        let (r0, r1) = (wrap_fast(j, l.height, s.wrap_t), wrap_fast(j.saturating_add(1), l.height, s.wrap_t));
+        let (c0, c1) = (
+            wrap_fast(i, l.width, s.wrap_s),
+            wrap_fast(i.saturating_add(1), l.width, s.wrap_s),
+        );
+        let (r0, r1) = (
+            wrap_fast(j, l.height, s.wrap_t),
+            wrap_fast(j.saturating_add(1), l.height, s.wrap_t),
+        );
         let get = |c: Option<u32>, r: Option<u32>| match (c, r) {
             (Some(x), Some(y)) => texel_f32(l.at(x, y)),
             _ => s.border,
