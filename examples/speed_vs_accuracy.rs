@@ -184,6 +184,24 @@ fn time_ns(mut f: impl FnMut()) -> f64 {
     best
 }
 
+/// Times `f` and `g` in ns, their runs interleaved (31 pairs and at least
+/// 40 ms): the fastest of each.
+fn time_pair(mut f: impl FnMut(), mut g: impl FnMut()) -> (f64, f64) {
+    let start = Instant::now();
+    let (mut bf, mut bg) = (f64::INFINITY, f64::INFINITY);
+    let mut runs = 0;
+    while runs < 31 || (start.elapsed().as_millis() < 40 && runs < 2000) {
+        let s = Instant::now();
+        f();
+        bf = bf.min(s.elapsed().as_nanos() as f64);
+        let s = Instant::now();
+        g();
+        bg = bg.min(s.elapsed().as_nanos() as f64);
+        runs += 1;
+    }
+    (bf, bg)
+}
+
 fn point(scene: &'static str, method: &'static str, ns_per_px: f64, rmse: f64, max_err: f64) -> Point {
     Point {
         scene,
@@ -635,7 +653,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     // (scene, budget, largest deviation from exact trilinear) of the
     // automatic mode.
-    let mut auto_rows: Vec<(&'static str, f32, u8)> = Vec::new();
+    let mut auto_rows: Vec<(&'static str, f32, u8, f64, f64)> = Vec::new();
     for (a, b) in s0.iter().zip(&s1) {
         let mut exact: Option<Surface<Vec<u8>>> = None;
         progress(done, &format!("{}: ground truth", a.name));
@@ -656,7 +674,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .map(|(p, q)| p.abs_diff(*q))
                     .max()
                     .unwrap_or(0);
-                auto_rows.push((a.name, e, worst));
+                // The speed-up from runs of the two interleaved, so that
+                // the machine's drift hits both alike.
+                let tri = ms.iter().find(|m| m.name == "trilinear").unwrap_or(m);
+                let (ta, te) = time_pair(
+                    || {
+                        std::hint::black_box(render(a, &tex, m));
+                    },
+                    || {
+                        std::hint::black_box(render(a, &tex, tri));
+                    },
+                );
+                let f = frags.max(1) as f64;
+                auto_rows.push((a.name, e, worst, ta / f, te / f));
             }
             // Time per shaded fragment.
             let time = time_ns(|| {
@@ -801,21 +831,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             band of a level. Exact trilinear already skips, without changing a pixel, what is provably unneeded (the LOD and the \
             second level of magnified triangles and pieces), so the automatic mode gains only what the budget buys. Times are \
             as noisy as the rest of this page; callgrind instruction counts, which repeat, are in the closing note of issue 5.\n\n\
-            | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment | speed-up |\n|---|---|---|---|---|---|\n";
-    for &(scene, e, worst) in &auto_rows {
-        let t = |name: &str| {
-            points
-                .iter()
-                .find(|p| p.scene == scene && p.method == name)
-                .map(|p| p.ns_per_px)
-        };
-        let auto_name = format!("trilinear, auto (within {e}/255)");
-        if let (Some(ta), Some(te)) = (t(&auto_name), t("trilinear")) {
-            doc += &format!(
-                "| {scene} | {e}/255 | {worst}/255 | {ta:.1} | {te:.1} | {:.2}× |\n",
-                te / ta
-            );
-        }
+            | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment (same run, interleaved) | speed-up |\n|---|---|---|---|---|---|\n";
+    for &(scene, e, worst, ta, te) in &auto_rows {
+        doc += &format!(
+            "| {scene} | {e}/255 | {worst}/255 | {ta:.1} | {te:.1} | {:.2}× |\n",
+            te / ta
+        );
     }
     root.present()?;
     png_chart(&points, &names)?;
