@@ -12,20 +12,8 @@ use rasterops::raster::*;
 use rasterops::texture::{Filter, LodMode, Sampler, Texture, Wrap};
 use rasterops::{Format, Surface};
 
-const FILTERS: [Filter; 6] = [
-    Filter::Nearest,
-    Filter::Linear,
-    Filter::NearestMipmapNearest,
-    Filter::LinearMipmapNearest,
-    Filter::NearestMipmapLinear,
-    Filter::LinearMipmapLinear,
-];
-const WRAPS: [Wrap; 4] = [
-    Wrap::Repeat,
-    Wrap::MirroredRepeat,
-    Wrap::ClampToEdge,
-    Wrap::ClampToBorder,
-];
+const FILTERS: [Filter; 6] = Filter::ALL;
+const WRAPS: [Wrap; 4] = Wrap::ALL;
 
 fn texture(rng: &mut Rng) -> Texture {
     let sizes = [1u32, 2, 3, 8, 16, 64, 100];

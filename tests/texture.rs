@@ -228,20 +228,8 @@ fn filtered_samples_lie_inside_the_allowed_interval() {
     let mut rng = Rng::new(77);
     let mut t = random_texture(&mut rng, 32, 16);
     t.generate_mipmaps(false);
-    let filters = [
-        Filter::Nearest,
-        Filter::Linear,
-        Filter::NearestMipmapNearest,
-        Filter::LinearMipmapNearest,
-        Filter::NearestMipmapLinear,
-        Filter::LinearMipmapLinear,
-    ];
-    let wraps = [
-        Wrap::Repeat,
-        Wrap::MirroredRepeat,
-        Wrap::ClampToEdge,
-        Wrap::ClampToBorder,
-    ];
+    let filters = Filter::ALL;
+    let wraps = Wrap::ALL;
     let mut checked = 0;
     for _ in 0..3000 {
         let f = filters[(rng.next() % 6) as usize];

@@ -153,6 +153,14 @@ pub struct DrawStats {
     pub affine: u64,
 }
 
+/// The target's rectangle under the scissor (`None`: nothing is drawn).
+fn scissored(fragment: &FragmentState, target: Rect) -> Option<Rect> {
+    match fragment.scissor {
+        Some(s) => s.intersect(target),
+        None => Some(target),
+    }
+}
+
 /// The depth step polygon offset's `units` scale by.
 fn depth_resolution(ds: Option<&DepthStencil>) -> f64 {
     ds.map(|d| d.format().resolution(0.5)).unwrap_or(1.0 / 16_777_216.0)
@@ -374,10 +382,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
-    let bounds = match fragment.scissor {
-        Some(s) => s.intersect(color.bounds()),
-        None => Some(color.bounds()),
-    };
+    let bounds = scissored(fragment, color.bounds());
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     for_each_setup(
@@ -428,11 +433,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
-    let full = Rect::from_size(ms.width(), ms.height());
-    let bounds = match fragment.scissor {
-        Some(s) => s.intersect(full),
-        None => Some(full),
-    };
+    let bounds = scissored(fragment, Rect::from_size(ms.width(), ms.height()));
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());

@@ -241,6 +241,16 @@ pub enum Wrap {
     ClampToBorder,
 }
 
+impl Wrap {
+    /// Every wrap mode, in GL's order.
+    pub const ALL: [Wrap; 4] = [
+        Wrap::Repeat,
+        Wrap::MirroredRepeat,
+        Wrap::ClampToEdge,
+        Wrap::ClampToBorder,
+    ];
+}
+
 /// A minification filter (magnification uses only `Nearest` / `Linear`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Filter {
@@ -256,6 +266,18 @@ pub enum Filter {
     NearestMipmapLinear,
     /// Bilinear on the two nearest levels, blended (trilinear).
     LinearMipmapLinear,
+}
+
+impl Filter {
+    /// Every filter, the two plain ones then the four mipmap modes.
+    pub const ALL: [Filter; 6] = [
+        Filter::Nearest,
+        Filter::Linear,
+        Filter::NearestMipmapNearest,
+        Filter::LinearMipmapNearest,
+        Filter::NearestMipmapLinear,
+        Filter::LinearMipmapLinear,
+    ];
 }
 
 /// How the LOD is computed.

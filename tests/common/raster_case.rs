@@ -121,20 +121,8 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     if rng.next() % 2 == 0 {
         tex.generate_mipmaps(rng.next() % 2 == 0);
     }
-    let filters = [
-        Filter::Nearest,
-        Filter::Linear,
-        Filter::NearestMipmapNearest,
-        Filter::LinearMipmapNearest,
-        Filter::NearestMipmapLinear,
-        Filter::LinearMipmapLinear,
-    ];
-    let wraps = [
-        Wrap::Repeat,
-        Wrap::MirroredRepeat,
-        Wrap::ClampToEdge,
-        Wrap::ClampToBorder,
-    ];
+    let filters = Filter::ALL;
+    let wraps = Wrap::ALL;
     let sampler = Sampler {
         wrap_s: wraps[(rng.next() % 4) as usize],
         wrap_t: wraps[(rng.next() % 4) as usize],
