@@ -283,6 +283,37 @@ impl SpanOut<'_> {
 
 /// A shader that shades a span at a time. Implement it for speed; any
 /// per-fragment closure serves through [`PerFragment`].
+///
+/// ```
+/// use rasterops::fragment::FragmentState;
+/// use rasterops::raster::{draw_triangles_with, RasterState, SpanIn, SpanOut, SpanShader, Vertex, CHUNK};
+/// use rasterops::{Format, Surface};
+///
+/// /// Varying 0 as grey, a whole piece per call.
+/// struct Grey;
+/// impl SpanShader<1> for Grey {
+///     fn shade(&mut self, span: &SpanIn<'_, 1>, out: &mut SpanOut<'_>) {
+///         let mut g = [0f32; CHUNK];
+///         span.varying(0, &mut g);
+///         for (c, g) in out.colors().iter_mut().zip(&g) {
+///             let v = (g.clamp(0.0, 1.0) * 255.0) as u8;
+///             *c = [v, v, v, 255];
+///         }
+///     }
+/// }
+///
+/// let mut fb = Surface::new(8, 8, Format::Rgba8888)?;
+/// let v = [
+///     Vertex::new([-1.0, -1.0, 0.0, 1.0], [0.0]),
+///     Vertex::new([3.0, -1.0, 0.0, 1.0], [1.0]),
+///     Vertex::new([-1.0, 3.0, 0.0, 1.0], [0.0]),
+/// ];
+/// let st = draw_triangles_with(&mut fb, None, &v, &RasterState::new(8, 8), &FragmentState::default(), Grey)?;
+/// assert_eq!(st.fragments, 64);
+/// // Varying 0 runs from 0 at the left edge to 0.5 at the right: pixel 7's centre is at 7.5/16.
+/// assert_eq!(fb.pixel(7, 0).map(|p| p & 0xff), Some((7.5f32 / 16.0 * 255.0) as u32));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
 pub trait SpanShader<const N: usize> {
     /// Writes the colour of every pixel of `span` into `out.colors()`
     /// (or discards it).
