@@ -255,3 +255,48 @@ fn resolve_fast_path_matches_the_general_one_and_srgb_differs() {
     ms.resolve_srgb(&mut out).unwrap();
     assert_eq!(Format::Rgba8888.channels(out.pixel(0, 0).unwrap())[0], 188);
 }
+
+#[test]
+fn plain_writes_skip_the_per_sample_stage_and_match_it() {
+    // Replace without tests or masks writes the fragment's bytes straight
+    // into its covered samples; Logic(COPY) gives the same bytes through
+    // the per-sample fragment stage. Random spans, coverage and fog.
+    let mut rng = Rng::new(41);
+    for samples in [1u32, 2, 4, 8, 16] {
+        let linear = Fog {
+            mode: FogMode::Linear { start: 0.0, end: 1.0 },
+            color: [200, 10, 10, 255],
+        };
+        for fog in [None, Some(linear)] {
+            let (w, h) = (23u32, 5u32);
+            let mut fast = Multisample::new(w, h, samples, Format::Rgba8888).unwrap();
+            let mut slow = Multisample::new(w, h, samples, Format::Rgba8888).unwrap();
+            for _ in 0..40 {
+                let n = 1 + (rng.next() % 30) as usize;
+                let (x, y) = ((rng.next() % 40) as i32 - 10, (rng.next() % 7) as i32 - 1);
+                let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+                let cover: Vec<u16> = (0..n).map(|_| rng.next() as u16).collect();
+                let depth: Vec<f32> = (0..n).map(|i| i as f32 / n as f32).collect();
+                let mut span = Span::new(x, y, &colors).with_depth(&depth);
+                if rng.next() % 3 != 0 {
+                    span.coverage = Some(&cover);
+                }
+                let state = FragmentState {
+                    fog,
+                    ..FragmentState::default()
+                };
+                fast.draw_span(None, &span, &state).unwrap();
+                let copy = FragmentState {
+                    color: ColorOp::Logic(rasterops::Rop::COPY),
+                    ..state
+                };
+                slow.draw_span(None, &span, &copy).unwrap();
+            }
+            assert!(
+                fast.samples_surface().bytes() == slow.samples_surface().bytes(),
+                "{samples} samples, fog {}",
+                fog.is_some()
+            );
+        }
+    }
+}

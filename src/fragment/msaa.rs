@@ -144,6 +144,43 @@ impl Multisample {
             (1u16 << self.samples) - 1
         };
         let y = row.y as u32;
+        // No tests, no blend, no mask, bytes stored as given: a covered
+        // sample takes the fragment's bytes, so write them straight into
+        // the samples instead of running the fragment stage per sample.
+        let plain = state.depth.is_none()
+            && state.stencil.is_none()
+            && state.color == super::ColorOp::Replace
+            && state.color_mask == [true; 4]
+            && !state.alpha_to_coverage
+            && matches!(self.color.format(), Format::Rgba8888 | Format::Rgba8888Premul);
+        if plain {
+            let samples = self.samples as usize;
+            let Some(line) = self.color.row_mut(y) else {
+                return Ok(());
+            };
+            for x in row.x as u32..row.right() as u32 {
+                let i = (x as i64 - span.x as i64) as usize;
+                let cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
+                if cov == 0 {
+                    continue;
+                }
+                let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
+                let fog_z = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
+                let src = match &state.fog {
+                    Some(f) => f.apply(span.color[i], fog_z),
+                    None => span.color[i],
+                };
+                let base = x as usize * samples * 4;
+                if let Some(px) = line.get_mut(base..base + samples * 4) {
+                    for (s, d) in px.chunks_exact_mut(4).enumerate() {
+                        if cov >> s & 1 != 0 {
+                            d.copy_from_slice(&src);
+                        }
+                    }
+                }
+            }
+            return Ok(());
+        }
         for x in row.x as u32..row.right() as u32 {
             let i = (x as i64 - span.x as i64) as usize;
             let mut cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
