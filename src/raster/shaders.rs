@@ -105,7 +105,7 @@ pub struct Textured<'t> {
     sampler: Sampler,
     needs_lod: bool,
     cache: (u32, bool),
-    /// Working arrays, kept for the whole draw (boxed: about 12 KiB).
+    /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
 
