@@ -122,6 +122,20 @@ impl<'a> Span<'a> {
         self.depth = Some(depth);
         self
     }
+
+    /// Fragment `i`'s window depth (0 without depths) and its colour after
+    /// `fog`, which reads the fog distance or else the depth.
+    pub(crate) fn depth_and_color(&self, i: usize, fog: Option<&Fog>) -> (f32, [u8; 4]) {
+        let z = self.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
+        let c = self.color[i];
+        match fog {
+            Some(f) => (
+                z,
+                f.apply(c, self.fog_coord.and_then(|d| d.get(i)).copied().unwrap_or(z)),
+            ),
+            None => (z, c),
+        }
+    }
 }
 
 /// The 4×4 Bayer matrix, thresholds in sixteenths.
@@ -207,12 +221,7 @@ pub fn draw_span<C: StorageMut>(
         if span.coverage.and_then(|c| c.get(i)).is_some_and(|&m| m & 1 == 0) {
             continue;
         }
-        let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
-        let mut src = span.color[i];
-        if let Some(fog) = &state.fog {
-            let fz = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
-            src = fog.apply(src, fz);
-        }
+        let (z, src) = span.depth_and_color(i, state.fog.as_ref());
         let ds = depth_stencil.as_deref_mut().map(|d| {
             let idx = d.index(x, y, 0);
             (d, idx)

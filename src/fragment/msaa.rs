@@ -164,12 +164,7 @@ impl Multisample {
                 if cov == 0 {
                     continue;
                 }
-                let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
-                let fog_z = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
-                let src = match &state.fog {
-                    Some(f) => f.apply(span.color[i], fog_z),
-                    None => span.color[i],
-                };
+                let (_, src) = span.depth_and_color(i, state.fog.as_ref());
                 let base = x as usize * samples * 4;
                 if let Some(px) = line.get_mut(base..base + samples * 4) {
                     for (s, d) in px.chunks_exact_mut(4).enumerate() {
@@ -190,12 +185,7 @@ impl Multisample {
             if cov == 0 {
                 continue;
             }
-            let z = span.depth.and_then(|d| d.get(i)).copied().unwrap_or(0.0);
-            let fog_z = span.fog_coord.and_then(|f| f.get(i)).copied().unwrap_or(z);
-            let src = match &state.fog {
-                Some(f) => f.apply(span.color[i], fog_z),
-                None => span.color[i],
-            };
+            let (z, src) = span.depth_and_color(i, state.fog.as_ref());
             for (s, &(sx, sy)) in pos.iter().enumerate() {
                 if cov >> s & 1 == 0 {
                     continue;
