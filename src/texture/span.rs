@@ -186,9 +186,10 @@ impl Texture {
     #[inline(always)]
     fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]], sc: &mut SpanScratch) {
         let n = out.len();
+        // The per-point path, for the cases the array loops do not cover.
         let per_point = |out: &mut [[u8; 4]]| {
-            for i in 0..n {
-                out[i] = match lod {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = match lod {
                     Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
                     Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
                     Lod::PerPoint(l) => self.sample_lod_rgba8(u[i], v[i], l[i], s),
@@ -227,6 +228,10 @@ impl Texture {
         let mut linear = [false; 2];
         let top = (self.levels.len() - 1) as u32;
         if fixed_filter {
+            // Level 0 alone. The arrays are kept between calls: clear them.
+            l1[..n].fill(0);
+            l2[..n].fill(0);
+            wt[..n].fill(0);
             linear[usize::from(s.min_filter == Filter::Linear)] = true;
         } else if let Some((mip_linear, lin)) = plain_mipmap(s) {
             match lod {
@@ -260,7 +265,11 @@ impl Texture {
                 && lv.width.is_power_of_two()
                 && lv.height.is_power_of_two()
         };
-        let mixed = linear[0] == linear[1];
+        if linear[0] == linear[1] {
+            // Both filters within the piece (the mag/min switch between
+            // NEAREST and LINEAR): per point.
+            return per_point(out);
+        }
         // Runs of points that read the same two levels go through the
         // array loops; a run is usually the whole piece.
         let mut start = 0;
@@ -274,9 +283,8 @@ impl Texture {
             while end < n && same(end) {
                 end += 1;
             }
-            if mixed || !fast_level(a) || !fast_level(b) {
-                // Mixed filters or slow wraps: per point, from the plan
-                // already made.
+            if !fast_level(a) || !fast_level(b) {
+                // Slow wraps: per point, from the plan already made.
                 for i in start..end {
                     let one = |l: u32| {
                         if linear[1] {
@@ -285,13 +293,7 @@ impl Texture {
                             self.nearest8(l as usize, u[i], v[i], s)
                         }
                     };
-                    out[i] = if mixed {
-                        match lod {
-                            Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
-                            Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
-                            Lod::PerPoint(l) => self.sample_lod_rgba8(u[i], v[i], l[i], s),
-                        }
-                    } else if wt[i] == 0 {
+                    out[i] = if wt[i] == 0 {
                         one(l1[i]).to_le_bytes()
                     } else {
                         lerp8(one(l1[i]), one(l2[i]), wt[i]).to_le_bytes()
