@@ -726,10 +726,7 @@ impl Texture {
         };
         match self.plan(lambda, s) {
             Plan::One(l, linear) => one(l, linear),
-            Plan::Two(l, linear, f) => {
-                let w = ((f * 256.0 + 0.5) as u32).min(256);
-                lerp8(one(l, linear), one(l + 1, linear), w)
-            }
+            Plan::Two(l, linear, f) => lerp8(one(l, linear), one(l + 1, linear), weight8(f)),
         }
     }
 
@@ -781,6 +778,12 @@ impl Texture {
         let bottom = lerp8(at(row1 + c0 as usize), at(row1 + c1 as usize), fx);
         lerp8(top, bottom, fy)
     }
+}
+
+/// A blend weight in [0, 1] as the 1/256 steps of [`lerp8`], rounded.
+#[inline(always)]
+fn weight8(f: f32) -> u32 {
+    ((f * 256.0 + 0.5) as u32).min(256)
 }
 
 /// `a + (b − a)·w/256` per byte of two RGBA8 words, rounded, with the even

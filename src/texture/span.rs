@@ -250,7 +250,7 @@ impl Texture {
                 };
                 let (a, b, w, lin) = match self.plan(lambda, s) {
                     Plan::One(l, lin) => (l as u32, (l as u32 + 1).min(top), 0, lin),
-                    Plan::Two(l, lin, f) => (l as u32, l as u32 + 1, ((f * 256.0 + 0.5) as u32).min(256), lin),
+                    Plan::Two(l, lin, f) => (l as u32, l as u32 + 1, super::weight8(f), lin),
                 };
                 l1[i] = a;
                 l2[i] = b;
@@ -389,6 +389,7 @@ fn plan_piece(
             if brilinear {
                 f = super::brilinear(f, band);
             }
+            // `weight8`, with the conversion that vectorizes (f is in [0, 1]).
             let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
             (to_i32(d) as u32, if d >= topf { 0 } else { w })
         } else {
