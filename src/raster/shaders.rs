@@ -217,9 +217,8 @@ impl Textured<'_> {
         let magnified_piece = !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE && {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let mut range = [[0f32; 2]];
-            span.footprint_ranges([0, 1], [tw, th], max_abs, n, &mut range);
-            range[0][1] >= 0.0 && tex.lod_for_rho2(range[0][1], s) <= MAGNIFIED_BELOW
+            span.footprint_range([0, 1], [tw, th], max_abs)
+                .is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW)
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {

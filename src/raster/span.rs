@@ -214,39 +214,24 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
-    /// `[min, max]` of the squared texture footprint ρ² of varyings `ku`,
-    /// `kv` (the texture coordinates) scaled by `scale` (the texture's
-    /// size) over each group of `group` pixels of the piece (the last may
-    /// be shorter), one entry per group into `out`: the square of GL's
-    /// scale factor max(|∂(s·u, t·v)/∂x|, |…/∂y|), or with `max_abs` the
-    /// largest derivative component squared. Exact bounds of the
-    /// interpolation's derivatives (see [`FragmentIn::derivative_bounds`]
-    /// for the argument), widened by 1e-4 each way for the f32
-    /// derivatives a pixel computes; an unknown range (a varying `≥ N`,
-    /// 1/w not positive) is written as `[-1, -1]`.
-    pub fn footprint_ranges(
-        &self,
-        [ku, kv]: [usize; 2],
-        scale: [f32; 2],
-        max_abs: bool,
-        group: usize,
-        out: &mut [[f32; 2]],
-    ) {
-        let (start, end) = (0, self.len);
-        if ku >= N || kv >= N || start >= end || group == 0 {
-            out.fill([-1.0; 2]);
-            return;
+    /// `[min, max]` over the piece of the squared texture footprint ρ² of
+    /// varyings `ku`, `kv` (the texture coordinates) scaled by `scale`
+    /// (the texture's size): the square of GL's scale factor
+    /// max(|∂(s·u, t·v)/∂x|, |…/∂y|), or with `max_abs` the largest
+    /// derivative component squared. Exact bounds of the interpolation's
+    /// derivatives (see [`FragmentIn::derivative_bounds`] for the
+    /// argument), widened by 1e-4 each way for the f32 derivatives a pixel
+    /// computes; `None` when unknown (a varying `≥ N`, an empty piece, 1/w
+    /// not positive).
+    pub fn footprint_range(&self, [ku, kv]: [usize; 2], scale: [f32; 2], max_abs: bool) -> Option<[f32; 2]> {
+        if ku >= N || kv >= N || self.len == 0 {
+            return None;
         }
         let sc = [scale[0] as f64, scale[1] as f64];
         let row = self.setup.row_footprint([ku, kv], sc, max_abs, self.y as f64);
-        let x = self.x as usize;
-        for (g, o) in (start..end).step_by(group).zip(out.iter_mut()) {
-            let (x0, x1) = ((x + g) as f64, (x + (g + group).min(end) - 1) as f64);
-            *o = match row.range(x0, x1) {
-                Some([lo, hi]) => [(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32],
-                None => [-1.0; 2],
-            };
-        }
+        let (x0, x1) = (self.x as f64, (self.x as usize + self.len - 1) as f64);
+        let [lo, hi] = row.range(x0, x1)?;
+        Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
     }
 
     /// Window depth at each pixel.
