@@ -346,19 +346,23 @@ fn run(job: Job<'_>) -> Result<(), Error> {
     let mut src = src;
     let mut bottom_up = false;
     let mut overlap = false;
+    let mono = matches!(src, Source::Mono { .. });
     if let Source::Surface { plane, x, y, .. } | Source::Mono { plane, x, y, .. } = &mut src {
         let (slo, shi) = plane.touched(*x, *y, w, rect.h);
         let (dlo, dhi) = dst.touched(rect.x as u32, rect.y as u32, w, rect.h);
         overlap = needs_s && slo < dhi && dlo < shi;
         if overlap {
-            if plane.stride == dst.stride {
+            if plane.stride == dst.stride && !mono {
                 // Rows of one stride: walk away from the overlap, each
                 // source row read into a temporary before its destination
                 // row is written (memmove's rule, row by row).
                 bottom_up = dlo > slo;
             } else {
                 // Different strides over the same bytes: no row order is
-                // safe in general; copy the source rectangle out first.
+                // safe in general; copy the source rectangle out first. A
+                // mono source (a glyph in video memory) is copied out too,
+                // whatever the strides: it is small, and the direct mono
+                // path below then never reads what it has written.
                 let (off0, phase, nb) = plane.span(*x, *y, w);
                 snapshot = vec![0u8; nb * rect.h as usize];
                 for r in 0..rect.h as usize {

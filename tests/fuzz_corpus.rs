@@ -50,3 +50,17 @@ fn raster_fuzz_corpus_replays_clean() {
     }
     assert!(n >= 8, "corpus holds {n} inputs");
 }
+
+#[test]
+fn alias_fuzz_corpus_replays_clean() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus/alias");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).expect("corpus directory").flatten() {
+        let data = std::fs::read(e.path()).unwrap();
+        if let Err(msg) = common::alias_case::run(&mut Rng::from_bytes(&data)) {
+            panic!("{}: {msg}", e.path().display());
+        }
+        n += 1;
+    }
+    assert!(n >= 8, "corpus holds {n} inputs");
+}

@@ -6,17 +6,17 @@
 use super::*;
 use rasterops::{blit, BlitOptions, Brush, Format, KeyRule, MonoOptions, RawBytes, Rect, Rop, Rop3, Surface};
 
-const FORMATS: [Format; 17] = Format::ALL;
+pub const FORMATS: [Format; 17] = Format::ALL;
 
-fn pick<T: Copy>(rng: &mut Rng, v: &[T]) -> T {
+pub fn pick<T: Copy>(rng: &mut Rng, v: &[T]) -> T {
     v[(rng.next() % v.len() as u64) as usize]
 }
 
-fn range(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
+pub fn range(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
     lo + (rng.next() % (hi - lo + 1) as u64) as i64
 }
 
-fn geo(rng: &mut Rng, format: Format) -> Geo {
+pub fn geo(rng: &mut Rng, format: Format) -> Geo {
     let w = range(rng, 1, 40) as u32;
     let h = range(rng, 1, 10) as u32;
     let bit_offset = if bpp(format) < 8 {
@@ -35,7 +35,7 @@ fn geo(rng: &mut Rng, format: Format) -> Geo {
     }
 }
 
-fn rect(rng: &mut Rng) -> (i32, i32, u32, u32) {
+pub fn rect(rng: &mut Rng) -> (i32, i32, u32, u32) {
     (
         range(rng, -12, 45) as i32,
         range(rng, -6, 12) as i32,
@@ -48,7 +48,7 @@ fn surface<'a>(g: &Geo, mem: &'a mut [u8]) -> Surface<&'a mut [u8]> {
     Surface::from_bytes_at_bit(mem, g.w, g.h, g.stride, g.format, g.bit_offset as u8).unwrap()
 }
 
-fn mask(rng: &mut Rng) -> u32 {
+pub fn mask(rng: &mut Rng) -> u32 {
     if rng.next() % 2 == 0 {
         u32::MAX
     } else {
@@ -56,12 +56,12 @@ fn mask(rng: &mut Rng) -> u32 {
     }
 }
 
-fn palette(rng: &mut Rng) -> Vec<u32> {
+pub fn palette(rng: &mut Rng) -> Vec<u32> {
     // Shorter than 256 on purpose: indices past the end read as black.
     (0..200).map(|_| rng.next() as u32).collect()
 }
 
-fn dst_format_for(rng: &mut Rng, sf: Format) -> Format {
+pub fn dst_format_for(rng: &mut Rng, sf: Format) -> Format {
     loop {
         let df = pick(rng, &FORMATS);
         if !is_indexed(df) || is_indexed(sf) {

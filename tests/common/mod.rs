@@ -2,6 +2,7 @@
 //! transfer, written from the published definitions, not from the library.
 #![allow(dead_code)]
 
+pub mod alias_case;
 pub mod cases;
 pub mod fragment_case;
 pub mod raster_case;

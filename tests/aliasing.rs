@@ -1,0 +1,76 @@
+//! Every block transfer between aliasing `RawBytes` views of one buffer
+//! behaves as if its whole source had been read first: random cases here,
+//! the fuzz corpus (`fuzz/corpus/alias`) in `tests/fuzz_corpus.rs`.
+
+mod common;
+use common::{alias_case, Rng};
+
+fn cases() -> u64 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+        * 40
+}
+
+#[test]
+fn every_operation_between_aliasing_views_reads_its_source_first() {
+    let n = cases();
+    let mut tried = [0u64; alias_case::OPS.len()];
+    for seed in 0..n {
+        for (op, t) in tried.iter_mut().enumerate() {
+            let mut rng = Rng::new(seed * 31 + op as u64);
+            if let Err(e) = alias_case::run_op(op, &mut rng) {
+                panic!("seed {seed}: {e}");
+            }
+            *t += 1;
+        }
+    }
+    for (name, t) in alias_case::OPS.iter().zip(tried) {
+        println!("aliasing {name}: {t} inputs, all as if the source were read first");
+    }
+}
+
+/// Item 1 of the reliability issue: a glyph held in video memory, colour
+/// expanded into the same video memory at the same pitch, the destination
+/// rows running into source rows not yet read.
+#[test]
+fn mono_expansion_from_video_memory_into_itself() {
+    let stride = 64;
+    let mut mem = vec![0u8; stride * 20];
+    for (i, b) in mem.iter_mut().enumerate() {
+        *b = (i as u8).wrapping_mul(37) ^ 0x5a;
+    }
+    let glyph = mem[..stride * 16].to_vec();
+    let mut want = mem.clone();
+    {
+        let src = rasterops::Surface::from_bytes(&glyph[..], 8, 16, stride, rasterops::Format::Index1Msb).unwrap();
+        // Destination: 8 pixels of 4 bytes, starting 40 bytes after the glyph: row i ends past
+        // the start of glyph row i + 1.
+        let mut dst = rasterops::Surface::from_bytes(
+            &mut want[40..40 + 15 * stride + 32],
+            8,
+            16,
+            stride,
+            rasterops::Format::Xrgb8888,
+        )
+        .unwrap();
+        let o = rasterops::MonoOptions::opaque(0x00ff_ffff, 0);
+        rasterops::blit::expand_mono(&src, src.bounds(), &mut dst, 0, 0, &o).unwrap();
+    }
+    let base = mem.as_mut_ptr();
+    // SAFETY: both views lie inside `mem`, which outlives them; no
+    // reference to `mem` is used while they are.
+    let (a, b) = unsafe {
+        (
+            rasterops::RawBytes::new(base, 16 * stride),
+            rasterops::RawBytes::new(base.add(40), 15 * stride + 32),
+        )
+    };
+    let src = rasterops::Surface::from_bytes(a, 8, 16, stride, rasterops::Format::Index1Msb).unwrap();
+    let mut dst = rasterops::Surface::from_bytes(b, 8, 16, stride, rasterops::Format::Xrgb8888).unwrap();
+    let o = rasterops::MonoOptions::opaque(0x00ff_ffff, 0);
+    rasterops::blit::expand_mono(&src, src.bounds(), &mut dst, 0, 0, &o).unwrap();
+    let first = mem.iter().zip(&want).position(|(a, b)| a != b);
+    assert!(first.is_none(), "first difference at byte {first:?}");
+}
