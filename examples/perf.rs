@@ -210,7 +210,11 @@ fn main() {
         paint.anti_alias = false;
         let rect = tiny_skia::Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap();
         let (ours, peer) = t.pair(
-            || Surface::from_pixmap_mut(&mut pm_ours).fill(black_box(r), 0xff56_3412),
+            || {
+                Surface::from_pixmap_mut(&mut pm_ours)
+                    .unwrap()
+                    .fill(black_box(r), 0xff56_3412)
+            },
             || pm_peer.fill_rect(black_box(rect), &paint, tiny_skia::Transform::identity(), None),
         );
         line("fill_rgba8", w, h, ours, "tiny-skia:fill_rect", peer, px);
@@ -227,8 +231,8 @@ fn main() {
         };
         let (ours, peer) = t.pair(
             || {
-                let s = Surface::from_pixmap(&spm);
-                let mut d = Surface::from_pixmap_mut(&mut pm_ours);
+                let s = Surface::from_pixmap(&spm).unwrap();
+                let mut d = Surface::from_pixmap_mut(&mut pm_ours).unwrap();
                 blit::copy(black_box(&s), r, &mut d, 0, 0, &BlitOptions::new()).unwrap()
             },
             || {
@@ -355,8 +359,8 @@ fn fragment_cases(t: &Timer) {
     let paint = tiny_skia::PixmapPaint::default(); // SourceOver
     let (ours, peer) = t.pair(
         || {
-            let s = Surface::from_pixmap(&src_pm);
-            let mut d = Surface::from_pixmap_mut(&mut dst_ours);
+            let s = Surface::from_pixmap(&src_pm).unwrap();
+            let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
             fragment::composite(black_box(&s), r, &mut d, 0, 0, &over).unwrap()
         },
         || {
@@ -388,7 +392,7 @@ fn fragment_cases(t: &Timer) {
     let premul = [100u8, 50, 25, 128];
     let (ours, peer) = t.pair(
         || {
-            let mut d = Surface::from_pixmap_mut(&mut dst_ours);
+            let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
             fragment::fill_rect(&mut d, black_box(r), premul, &over).unwrap()
         },
         || dst_peer.fill_rect(black_box(rect), &fill_paint, tiny_skia::Transform::identity(), None),

@@ -246,7 +246,7 @@ fn repeated_row(format: Format, raw: u32, n: usize) -> Vec<u8> {
     match format.bytes_per_pixel() {
         Some(bpp) => {
             let mut px = [0u8; 4];
-            format.store(raw, &mut px);
+            format.store_exact(raw, &mut px);
             for c in row.chunks_exact_mut(bpp) {
                 c.copy_from_slice(&px[..bpp]);
             }
@@ -848,8 +848,8 @@ fn solid_rows(dst: &Plane, rect: Rect, rop: Rop, row: &[u8]) {
 fn mono_direct(dst: &Plane, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
     let fmt = dst.format;
     let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
-    fmt.store(fg, &mut fgb);
-    fmt.store(bg.unwrap_or(0), &mut bgb);
+    fmt.store_exact(fg, &mut fgb);
+    fmt.store_exact(bg.unwrap_or(0), &mut bgb);
     let (d0, _) = row_range(dst, rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = row_range(src, sx, sy, rect.w, rect.h);
     let (_, phase, snb) = src.span(sx, sy, rect.w);

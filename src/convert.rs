@@ -15,14 +15,14 @@ pub(crate) type Encode = fn(argb: &[u32], out: &mut [u8], phase: usize);
 fn decode_bytes<P: Pixel>(src: &[u8], _phase: usize, out: &mut [u32], _palette: &[u32]) {
     let n = core::mem::size_of::<P>();
     for (o, c) in out.iter_mut().zip(src.chunks_exact(n)) {
-        *o = P::FORMAT.to_argb(P::FORMAT.load(c));
+        *o = P::FORMAT.to_argb(P::FORMAT.load_exact(c));
     }
 }
 
 fn encode_bytes<P: Pixel>(argb: &[u32], out: &mut [u8], _phase: usize) {
     let n = core::mem::size_of::<P>();
     for (c, &v) in out.chunks_exact_mut(n).zip(argb) {
-        P::FORMAT.store(P::FORMAT.from_argb(v).unwrap_or(0), c);
+        P::FORMAT.store_exact(P::FORMAT.from_argb(v).unwrap_or(0), c);
     }
 }
 

@@ -55,6 +55,11 @@ pub enum Error {
     /// A sub-rectangle view was asked for a rectangle that is empty after
     /// clipping.
     EmptyRect,
+    /// A multisample count other than 1, 2, 4, 8 or 16.
+    UnsupportedSampleCount {
+        /// The count that was given.
+        samples: u32,
+    },
 }
 
 impl fmt::Display for Error {
@@ -85,6 +90,9 @@ impl fmt::Display for Error {
                 write!(f, "bit offset {bit_offset} is not a pixel boundary in the first byte")
             }
             Error::EmptyRect => write!(f, "rectangle is empty after clipping"),
+            Error::UnsupportedSampleCount { samples } => {
+                write!(f, "{samples} samples per pixel: 1, 2, 4, 8 or 16 are supported")
+            }
         }
     }
 }

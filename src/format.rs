@@ -178,10 +178,47 @@ impl Format {
         matches!(self, Format::Rgba8888Premul)
     }
 
-    /// Reads the raw value of a whole-byte pixel from its bytes. For packed
-    /// formats returns the first byte.
+    /// Bytes [`Format::load`] reads and [`Format::store`] writes: the
+    /// pixel's bytes, or the one byte that holds a packed pixel.
+    pub const fn stored_bytes(self) -> usize {
+        match self.bits_per_pixel() {
+            16 => 2,
+            24 => 3,
+            32 => 4,
+            _ => 1,
+        }
+    }
+
+    /// Reads the raw value of a whole-byte pixel from the first
+    /// [`Format::stored_bytes`] bytes of `b` (for packed formats, the first
+    /// byte as it is); `None` when `b` is shorter.
+    ///
+    /// ```
+    /// use rasterops::Format;
+    /// assert_eq!(Format::Rgb565Be.load(&[0xf8, 0x00]), Some(0xf800));
+    /// assert_eq!(Format::Rgb888.load(&[1, 2]), None);
+    /// ```
     #[inline]
-    pub fn load(self, b: &[u8]) -> u32 {
+    pub fn load(self, b: &[u8]) -> Option<u32> {
+        b.get(..self.stored_bytes()).map(|b| self.load_exact(b))
+    }
+
+    /// Writes the raw value of a whole-byte pixel into the first
+    /// [`Format::stored_bytes`] bytes of `b`; a shorter `b` is left as it
+    /// is and gives [`Error::BufferTooShort`](crate::Error::BufferTooShort).
+    #[inline]
+    pub fn store(self, raw: u32, b: &mut [u8]) -> Result<(), crate::Error> {
+        let (len, needed) = (b.len(), self.stored_bytes());
+        let b = b
+            .get_mut(..needed)
+            .ok_or(crate::Error::BufferTooShort { len, needed })?;
+        self.store_exact(raw, b);
+        Ok(())
+    }
+
+    /// [`Format::load`] of a slice of at least `stored_bytes()` bytes.
+    #[inline]
+    pub(crate) fn load_exact(self, b: &[u8]) -> u32 {
         match self.bits_per_pixel() {
             8 | 1 | 2 | 4 => b[0] as u32,
             16 => {
@@ -196,9 +233,9 @@ impl Format {
         }
     }
 
-    /// Writes the raw value of a whole-byte pixel into its bytes.
+    /// [`Format::store`] into a slice of at least `stored_bytes()` bytes.
     #[inline]
-    pub fn store(self, raw: u32, b: &mut [u8]) {
+    pub(crate) fn store_exact(self, raw: u32, b: &mut [u8]) {
         match self.bits_per_pixel() {
             8 | 1 | 2 | 4 => b[0] = raw as u8,
             16 => {
@@ -419,12 +456,12 @@ macro_rules! byte_pixel {
         impl Pixel for $name {
             #[inline]
             fn raw(self) -> u32 {
-                Format::$name.load(&self.0)
+                Format::$name.load_exact(&self.0)
             }
             #[inline]
             fn from_raw(raw: u32) -> Self {
                 let mut b = [0u8; $n];
-                Format::$name.store(raw, &mut b);
+                Format::$name.store_exact(raw, &mut b);
                 $name(b)
             }
         }

@@ -11,8 +11,10 @@ use crate::{Error, Format, Surface, SurfaceMut, SurfaceRef};
 
 #[cfg(feature = "tiny-skia")]
 impl Surface<&[u8]> {
-    /// A zero-copy view of a tiny-skia pixmap.
-    pub fn from_pixmap(p: &tiny_skia::Pixmap) -> SurfaceRef<'_> {
+    /// A zero-copy view of a tiny-skia pixmap. tiny-skia allows widths up
+    /// to about 2^29; a side past [`crate::MAX_DIMENSION`] is
+    /// [`Error::TooLarge`].
+    pub fn from_pixmap(p: &tiny_skia::Pixmap) -> Result<SurfaceRef<'_>, Error> {
         // A pixmap is at least 1x1 and its data is exactly w*h*4 bytes.
         Surface::from_bytes(
             p.data(),
@@ -21,24 +23,23 @@ impl Surface<&[u8]> {
             p.width() as usize * 4,
             Format::Rgba8888Premul,
         )
-        .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
     }
 }
 
 #[cfg(feature = "tiny-skia")]
 impl<'a> Surface<&'a mut [u8]> {
-    /// A zero-copy mutable view of a tiny-skia pixmap.
-    pub fn from_pixmap_mut(p: &'a mut tiny_skia::Pixmap) -> SurfaceMut<'a> {
+    /// A zero-copy mutable view of a tiny-skia pixmap (errors as
+    /// [`Surface::from_pixmap`]).
+    pub fn from_pixmap_mut(p: &'a mut tiny_skia::Pixmap) -> Result<SurfaceMut<'a>, Error> {
         let (w, h) = (p.width(), p.height());
         Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
-            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
     }
 
-    /// A zero-copy mutable view of a tiny-skia `PixmapMut`.
-    pub fn from_pixmap_view(p: &'a mut tiny_skia::PixmapMut<'_>) -> SurfaceMut<'a> {
+    /// A zero-copy mutable view of a tiny-skia `PixmapMut` (errors as
+    /// [`Surface::from_pixmap`]).
+    pub fn from_pixmap_view(p: &'a mut tiny_skia::PixmapMut<'_>) -> Result<SurfaceMut<'a>, Error> {
         let (w, h) = (p.width(), p.height());
         Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
-            .expect("tiny-skia pixmaps are valid RGBA8 surfaces")
     }
 }
 
@@ -51,7 +52,7 @@ impl<C: crate::Storage> Surface<C> {
             width: self.width(),
             height: self.height(),
         })?;
-        let mut view = Surface::from_pixmap_mut(&mut p);
+        let mut view = Surface::from_pixmap_mut(&mut p)?;
         let mut o = crate::BlitOptions::new();
         o.palette = palette;
         crate::blit::copy(self, self.bounds(), &mut view, 0, 0, &o)?;

@@ -13,7 +13,7 @@ use crate::Format;
 pub(crate) fn get(format: Format, row: &[u8], bit_offset: u8, x: usize) -> u32 {
     let bpp = format.bits_per_pixel() as usize;
     if let Some(n) = format.bytes_per_pixel() {
-        return format.load(&row[x * n..x * n + n]);
+        return format.load_exact(&row[x * n..x * n + n]);
     }
     let k = bit_offset as usize + x * bpp;
     let byte = row[k / 8] as u32;
@@ -27,7 +27,7 @@ pub(crate) fn get(format: Format, row: &[u8], bit_offset: u8, x: usize) -> u32 {
 pub(crate) fn set(format: Format, row: &mut [u8], bit_offset: u8, x: usize, raw: u32) {
     let bpp = format.bits_per_pixel() as usize;
     if let Some(n) = format.bytes_per_pixel() {
-        format.store(raw, &mut row[x * n..x * n + n]);
+        format.store_exact(raw, &mut row[x * n..x * n + n]);
         return;
     }
     let k = bit_offset as usize + x * bpp;

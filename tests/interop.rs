@@ -18,7 +18,7 @@ fn pixmap_views_share_the_pixmaps_bytes() {
     );
     let want = pm.pixel(2, 1).unwrap();
     {
-        let view = Surface::from_pixmap(&pm);
+        let view = Surface::from_pixmap(&pm).unwrap();
         assert_eq!(view.bytes().as_ptr(), pm.data().as_ptr(), "a view, not a copy");
         assert_eq!(view.format(), Format::Rgba8888Premul);
         let raw = view.pixel(2, 1).unwrap();
@@ -26,12 +26,12 @@ fn pixmap_views_share_the_pixmaps_bytes() {
         assert_eq!(got, [want.red(), want.green(), want.blue(), want.alpha()]);
     }
     // Writes through a mutable view are what tiny-skia then sees.
-    let mut v = Surface::from_pixmap_mut(&mut pm);
+    let mut v = Surface::from_pixmap_mut(&mut pm).unwrap();
     v.fill(Rect::new(0, 0, 1, 1), 0x80_40_20_10);
     let p = pm.pixel(0, 0).unwrap();
     assert_eq!((p.red(), p.green(), p.blue(), p.alpha()), (0x10, 0x20, 0x40, 0x80));
     let mut pmm = pm.as_mut();
-    let v = Surface::from_pixmap_view(&mut pmm);
+    let v = Surface::from_pixmap_view(&mut pmm).unwrap();
     assert_eq!(v.pixel(0, 0), Some(0x8040_2010));
 }
 
@@ -52,8 +52,8 @@ fn copy_matches_tiny_skia_source_blend() {
         ..Default::default()
     };
     theirs.draw_pixmap(3, 2, src.as_ref(), &paint, tiny_skia::Transform::identity(), None);
-    let s = Surface::from_pixmap(&src);
-    let mut d = Surface::from_pixmap_mut(&mut ours);
+    let s = Surface::from_pixmap(&src).unwrap();
+    let mut d = Surface::from_pixmap_mut(&mut ours).unwrap();
     blit::copy(&s, s.bounds(), &mut d, 3, 2, &BlitOptions::new()).unwrap();
     assert_eq!(ours.data(), theirs.data());
 }

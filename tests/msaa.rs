@@ -196,7 +196,7 @@ fn alpha_to_coverage_averages_to_alpha() {
             let mut covered = 0u32;
             for y in 0..4 {
                 for x in 0..4 {
-                    let m = alpha_to_coverage(alpha, n, x, y);
+                    let m = alpha_to_coverage(alpha, n, x, y).unwrap();
                     assert!(n == 16 || m >> n == 0);
                     covered += m.count_ones();
                 }
@@ -207,8 +207,8 @@ fn alpha_to_coverage_averages_to_alpha() {
                 "{n}x alpha {alpha}: {mean}"
             );
         }
-        assert_eq!(alpha_to_coverage(0, n, 1, 2), 0);
-        assert_eq!(alpha_to_coverage(255, n, 3, 1).count_ones(), n);
+        assert_eq!(alpha_to_coverage(0, n, 1, 2), Ok(0));
+        assert_eq!(alpha_to_coverage(255, n, 3, 1).unwrap().count_ones(), n);
     }
 }
 

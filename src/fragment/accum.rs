@@ -7,15 +7,15 @@ use alloc::vec::Vec;
 
 use crate::{Error, Storage, StorageMut, Surface};
 
-/// One of the operations of `glAccum`.
+/// The operations of `glAccum` that change the accumulation buffer.
+/// `GL_RETURN`, the one that writes the colour surface instead, is
+/// [`AccumBuffer::return_to`]: it needs the surface writable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AccumOp {
     /// `acc += value · colour`.
     Accum(f32),
     /// `acc = value · colour`.
     Load(f32),
-    /// `colour = clamp(value · acc)`, rounded to the colour format.
-    Return(f32),
     /// `acc *= value`.
     Mult(f32),
     /// `acc += value`.
@@ -58,7 +58,7 @@ impl AccumBuffer {
 
     /// The accumulated value of a pixel (straight RGBA in 0..1 units).
     pub fn get(&self, x: u32, y: u32) -> Option<[f32; 4]> {
-        (x < self.width && y < self.height).then(|| self.data[(y * self.width + x) as usize])
+        (x < self.width && y < self.height).then(|| self.data[y as usize * self.width as usize + x as usize])
     }
 
     /// Sets every value (`glClearAccum`).
@@ -80,7 +80,7 @@ impl AccumBuffer {
                         let argb = color.pixel_argb(x, y, palette).unwrap_or(0);
                         let c =
                             [(argb >> 16) & 255, (argb >> 8) & 255, argb & 255, argb >> 24].map(|c| c as f32 / 255.0);
-                        let a = &mut self.data[(y * self.width + x) as usize];
+                        let a = &mut self.data[y as usize * self.width as usize + x as usize];
                         for i in 0..4 {
                             a[i] = if load { v * c[i] } else { a[i] + v * c[i] };
                         }
@@ -89,7 +89,6 @@ impl AccumBuffer {
             }
             AccumOp::Mult(v) => self.data.iter_mut().for_each(|a| a.iter_mut().for_each(|c| *c *= v)),
             AccumOp::Add(v) => self.data.iter_mut().for_each(|a| a.iter_mut().for_each(|c| *c += v)),
-            AccumOp::Return(_) => {}
         }
     }
 
@@ -101,7 +100,7 @@ impl AccumBuffer {
         let f = color.format();
         for y in 0..h {
             for x in 0..w {
-                let a = self.data[(y * self.width + x) as usize];
+                let a = self.data[y as usize * self.width as usize + x as usize];
                 let q = |c: f32| {
                     let v = (c * value).clamp(0.0, 1.0) * 255.0 + 0.5;
                     if v.is_nan() {

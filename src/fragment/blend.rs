@@ -87,9 +87,25 @@ impl BlendFactor {
         BlendFactor::SrcAlphaSaturate,
     ];
 
-    /// The factor for channel `c` (0..4 = R, G, B, A) times 255.
+    /// The factor for channel `c` (0..4 = R, G, B, A) times 255, from the
+    /// source colour `s`, the destination `d` and the constant colour `k`;
+    /// `None` for a channel past alpha.
+    ///
+    /// ```
+    /// use rasterops::fragment::BlendFactor;
+    /// let (s, d, k) = ([10, 20, 30, 40], [0, 0, 0, 200], [0; 4]);
+    /// assert_eq!(BlendFactor::OneMinusSrcAlpha.value(0, s, d, k), Some(215));
+    /// assert_eq!(BlendFactor::SrcAlphaSaturate.value(0, s, d, k), Some(40));
+    /// assert_eq!(BlendFactor::One.value(4, s, d, k), None);
+    /// ```
     #[inline(always)]
-    pub fn value(self, c: usize, s: [u8; 4], d: [u8; 4], k: [u8; 4]) -> u32 {
+    pub fn value(self, c: usize, s: [u8; 4], d: [u8; 4], k: [u8; 4]) -> Option<u32> {
+        (c < 4).then(|| self.value8(c, s, d, k))
+    }
+
+    /// [`BlendFactor::value`] for `c < 4`.
+    #[inline(always)]
+    fn value8(self, c: usize, s: [u8; 4], d: [u8; 4], k: [u8; 4]) -> u32 {
         self.eval(c, s.map(u32::from), d.map(u32::from), k.map(u32::from), 255)
     }
 
@@ -205,8 +221,8 @@ impl BlendState {
                 BlendEquation::Min => cs.min(cd),
                 BlendEquation::Max => cs.max(cd),
                 _ => {
-                    let a = cs * fs.value(c, s, d, k);
-                    let b = cd * fd.value(c, s, d, k);
+                    let a = cs * fs.value8(c, s, d, k);
+                    let b = cd * fd.value8(c, s, d, k);
                     let n = match eq {
                         BlendEquation::Add => a + b,
                         BlendEquation::Subtract => a.saturating_sub(b),

@@ -149,7 +149,10 @@ impl DepthStencil {
         Self::multisampled(width, height, 1, format, with_stencil)
     }
 
-    /// As [`DepthStencil::new`], with `samples` values per pixel.
+    /// As [`DepthStencil::new`], with `samples` values per pixel (1, 2, 4,
+    /// 8 or 16, else [`Error::UnsupportedSampleCount`]). The samples of a
+    /// row are stored as one row `width · samples` long, so `width ·
+    /// samples` may not pass [`crate::MAX_DIMENSION`] ([`Error::TooLarge`]).
     pub fn multisampled(
         width: u32,
         height: u32,
@@ -160,7 +163,12 @@ impl DepthStencil {
         if width == 0 || height == 0 || samples == 0 {
             return Err(Error::ZeroSize);
         }
-        if width > crate::MAX_DIMENSION || height > crate::MAX_DIMENSION || samples > 16 {
+        if super::sample_positions(samples).is_none() {
+            return Err(Error::UnsupportedSampleCount { samples });
+        }
+        // The samples of a row are one row of memory `width · samples`
+        // wide, cleared by the blit core: that row must be a valid surface.
+        if width > crate::MAX_DIMENSION / samples || height > crate::MAX_DIMENSION {
             return Err(Error::TooLarge { width, height });
         }
         let n = (width as usize)

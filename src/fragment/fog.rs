@@ -74,10 +74,19 @@ impl Fog {
     }
 }
 
-/// e^x without std (x ≤ 0 here): 2^(x / ln 2) by range reduction.
+/// e^x without std, by range reduction, for the fog factor: above zero
+/// (a negative distance, or a negative density) the factor is clamped to 1
+/// anyway (GL clamps f to [0, 1]), so e^x for x ≥ 0 answers 1 and never
+/// reaches the exponent arithmetic that would overflow.
 fn exp(x: f64) -> f64 {
     if x < -745.0 {
         return 0.0;
+    }
+    if x >= 0.0 {
+        return 1.0;
+    }
+    if x.is_nan() {
+        return x;
     }
     let y = x / core::f64::consts::LN_2;
     let i = floor(y);

@@ -69,7 +69,7 @@ impl Multisample {
     /// A zeroed buffer of `samples` (1, 2, 4, 8, 16) per pixel.
     pub fn new(width: u32, height: u32, samples: u32, format: Format) -> Result<Self, Error> {
         if sample_positions(samples).is_none() {
-            return Err(Error::UnsupportedConversion);
+            return Err(Error::UnsupportedSampleCount { samples });
         }
         if format.is_indexed() {
             return Err(Error::UnsupportedConversion);
@@ -180,7 +180,7 @@ impl Multisample {
             let i = (x as i64 - span.x as i64) as usize;
             let mut cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
             if state.alpha_to_coverage {
-                cov &= alpha_to_coverage(span.color[i][3], self.samples, x, y);
+                cov &= coverage_of_alpha(span.color[i][3], self.samples, x, y);
             }
             if cov == 0 {
                 continue;
@@ -288,7 +288,25 @@ fn resolve_row_rgba8(out: &mut [u8], src: &[u8], n: usize) {
 /// threshold that varies over a 4×4 pixel block, so that foliage and fences
 /// average to their alpha; which samples are chosen rotates with the
 /// position too.
-pub fn alpha_to_coverage(alpha: u8, samples: u32, x: u32, y: u32) -> u16 {
+///
+/// `samples` is 1, 2, 4, 8 or 16 (the counts [`sample_positions`] knows);
+/// any other count is [`Error::UnsupportedSampleCount`].
+///
+/// ```
+/// use rasterops::fragment::alpha_to_coverage;
+/// assert_eq!(alpha_to_coverage(255, 4, 0, 0), Ok(0b1111));
+/// assert_eq!(alpha_to_coverage(0, 4, 0, 0), Ok(0));
+/// assert!(alpha_to_coverage(255, 3, 0, 0).is_err());
+/// ```
+pub fn alpha_to_coverage(alpha: u8, samples: u32, x: u32, y: u32) -> Result<u16, Error> {
+    if sample_positions(samples).is_none() {
+        return Err(Error::UnsupportedSampleCount { samples });
+    }
+    Ok(coverage_of_alpha(alpha, samples, x, y))
+}
+
+/// [`alpha_to_coverage`] for a count already checked.
+fn coverage_of_alpha(alpha: u8, samples: u32, x: u32, y: u32) -> u16 {
     const BAYER4: [[u32; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
     let t = BAYER4[(y & 3) as usize][(x & 3) as usize];
     // floor(alpha·S/255 + (t + 0.5)/16), in integers.
@@ -321,15 +339,18 @@ pub fn downsample<S: crate::Storage, D: StorageMut>(
         (src.height() / fy).min(dst.height()),
     );
     let (sf, df) = (src.format(), dst.format());
-    let n = fx * fy;
+    // A block can hold up to 2^48 pixels (factors up to the surface
+    // limit): count and sum in u64. The pixels visited are at most the
+    // source's, so the loops end.
+    let n = fx as u64 * fy as u64;
     for y in 0..h {
         for x in 0..w {
-            let mut sum = [0u32; 4];
+            let mut sum = [0u64; 4];
             for j in 0..fy {
                 for i in 0..fx {
                     let c = sf.channels(src.pixel(x * fx + i, y * fy + j).unwrap_or(0));
                     for k in 0..4 {
-                        sum[k] += c[k] as u32;
+                        sum[k] += c[k] as u64;
                     }
                 }
             }

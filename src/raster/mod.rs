@@ -55,7 +55,48 @@ pub struct Viewport {
     pub far: f32,
 }
 
+/// The largest viewport side, and the largest render target side, of the
+/// 3D layer (GL's `GL_MAX_VIEWPORT_DIMS`). Viewports are clamped as GL
+/// clamps them ([`Viewport::clamped`]); a larger target is
+/// [`Error::TooLarge`]. The limit keeps every window coordinate inside the
+/// range where the fixed-point edge functions are exact.
+pub const MAX_VIEWPORT: u32 = 1 << 18;
+
 impl Viewport {
+    /// The viewport as it is used, following GL (§13.6.1): width and height
+    /// clamped to [`MAX_VIEWPORT`] in magnitude, `x` and `y` to the
+    /// viewport bounds range `[−2·MAX_VIEWPORT, 2·MAX_VIEWPORT]`. NaN stays
+    /// NaN (and draws nothing).
+    pub fn clamped(&self) -> Viewport {
+        let (m, b) = (MAX_VIEWPORT as f32, 2.0 * MAX_VIEWPORT as f32);
+        Viewport {
+            x: self.x.clamp(-b, b),
+            y: self.y.clamp(-b, b),
+            width: self.width.clamp(-m, m),
+            height: self.height.clamp(-m, m),
+            ..*self
+        }
+    }
+
+    /// The pixels whose centres lie inside the viewport: GL clips
+    /// primitives to the view volume, so nothing outside is drawn.
+    fn pixels(&self) -> Option<Rect> {
+        let (x0, x1) = (self.x.min(self.x + self.width), self.x.max(self.x + self.width));
+        let (y0, y1) = (self.y.min(self.y + self.height), self.y.max(self.y + self.height));
+        if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
+            return None;
+        }
+        // The first pixel whose centre is at or right of `v`: ceil(v − ½),
+        // for the clamped (small) magnitudes here.
+        let first = |v: f32| {
+            let t = v as f64 - 0.5;
+            let i = t as i64;
+            i + i64::from((i as f64) < t)
+        };
+        let (l, r, t, b) = (first(x0), first(x1), first(y0), first(y1));
+        (r > l && b > t).then(|| Rect::new(l as i32, t as i32, (r - l) as u32, (b - t) as u32))
+    }
+
     /// The whole of a `w × h` surface, depth range [0, 1].
     pub fn full(w: u32, h: u32) -> Self {
         Viewport {
@@ -153,12 +194,21 @@ pub struct DrawStats {
     pub affine: u64,
 }
 
-/// The target's rectangle under the scissor (`None`: nothing is drawn).
-fn scissored(fragment: &FragmentState, target: Rect) -> Option<Rect> {
-    match fragment.scissor {
+/// The target's rectangle under the scissor and the viewport (`None`:
+/// nothing is drawn); a target past [`MAX_VIEWPORT`] is an error.
+fn draw_bounds(fragment: &FragmentState, raster: &RasterState, target: Rect) -> Result<Option<Rect>, Error> {
+    if target.w > MAX_VIEWPORT || target.h > MAX_VIEWPORT {
+        return Err(Error::TooLarge {
+            width: target.w,
+            height: target.h,
+        });
+    }
+    let vp = raster.viewport.clamped().pixels();
+    Ok(match fragment.scissor {
         Some(s) => s.intersect(target),
         None => Some(target),
     }
+    .and_then(|r| vp.and_then(|v| v.intersect(r))))
 }
 
 /// The depth step polygon offset's `units` scale by.
@@ -273,6 +323,10 @@ fn for_each_setup<const N: usize>(
     stats: &mut DrawStats,
     mut f: impl FnMut(&setup::Setup<N>, Rect, &mut DrawStats) -> Result<(), Error>,
 ) -> Result<(), Error> {
+    let raster = &RasterState {
+        viewport: raster.viewport.clamped(),
+        ..*raster
+    };
     let g = clip::guard_band(&raster.viewport);
     // Cull, count and draw one set-up piece.
     let mut piece = |setup: &setup::Setup<N>, bounds: Rect, stats: &mut DrawStats| -> Result<(), Error> {
@@ -382,7 +436,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
-    let bounds = scissored(fragment, color.bounds());
+    let bounds = draw_bounds(fragment, raster, color.bounds())?;
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     for_each_setup(
@@ -433,7 +487,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
-    let bounds = scissored(fragment, Rect::from_size(ms.width(), ms.height()));
+    let bounds = draw_bounds(fragment, raster, Rect::from_size(ms.width(), ms.height()))?;
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());

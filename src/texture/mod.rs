@@ -19,6 +19,27 @@ use alloc::vec::Vec;
 
 use crate::{Error, Storage, Surface};
 
+/// The largest width or height of a texture, as GL's
+/// `GL_MAX_TEXTURE_SIZE` (32768 on current desktop hardware): larger sizes
+/// are [`Error::TooLarge`]. It keeps every texel index of a level, and the
+/// fixed-point texel coordinates of the samplers, inside 32 bits.
+pub const MAX_TEXTURE_SIZE: u32 = 1 << 15;
+
+/// Checks one level's size and texel count.
+fn check_level(width: u32, height: u32, texels: usize) -> Result<(), Error> {
+    if width == 0 || height == 0 {
+        return Err(Error::ZeroSize);
+    }
+    if width > MAX_TEXTURE_SIZE || height > MAX_TEXTURE_SIZE {
+        return Err(Error::TooLarge { width, height });
+    }
+    let needed = width as usize * height as usize;
+    if texels < needed {
+        return Err(Error::BufferTooShort { len: texels, needed });
+    }
+    Ok(())
+}
+
 /// One mip level: `width × height` RGBA8 texels, row-major.
 #[derive(Clone, Debug)]
 pub struct Level {
@@ -33,7 +54,7 @@ pub struct Level {
 impl Level {
     #[inline]
     fn at(&self, x: u32, y: u32) -> [u8; 4] {
-        self.texels[(y * self.width + x) as usize]
+        self.texels[y as usize * self.width as usize + x as usize]
     }
 }
 
@@ -63,11 +84,14 @@ fn channel_range(levels: &[Level]) -> u8 {
 
 impl Texture {
     /// A texture of one level from a surface (any direct-colour format; its
-    /// stored channels become the texels).
+    /// stored channels become the texels). Indexed formats are
+    /// [`Error::UnsupportedConversion`]; sides past [`MAX_TEXTURE_SIZE`]
+    /// are [`Error::TooLarge`].
     pub fn from_surface<C: Storage>(s: &Surface<C>) -> Result<Self, Error> {
         if s.format().is_indexed() {
             return Err(Error::UnsupportedConversion);
         }
+        check_level(s.width(), s.height(), usize::MAX)?;
         let f = s.format();
         let mut texels = Vec::new();
         texels
@@ -89,18 +113,11 @@ impl Texture {
         })
     }
 
-    /// A texture from texels (`width · height` of them).
+    /// A texture from texels (`width · height` of them, row-major).
+    /// Errors: [`Error::ZeroSize`], [`Error::TooLarge`] past
+    /// [`MAX_TEXTURE_SIZE`], [`Error::BufferTooShort`] for too few texels.
     pub fn from_texels(width: u32, height: u32, texels: Vec<[u8; 4]>) -> Result<Self, Error> {
-        if width == 0 || height == 0 {
-            return Err(Error::ZeroSize);
-        }
-        let n = width as usize * height as usize;
-        if texels.len() < n {
-            return Err(Error::BufferTooShort {
-                len: texels.len(),
-                needed: n,
-            });
-        }
+        check_level(width, height, texels.len())?;
         let levels = alloc::vec![Level { width, height, texels }];
         Ok(Texture {
             channel_range: channel_range(&levels),
@@ -111,7 +128,8 @@ impl Texture {
     /// Builds the full mip chain down to 1×1 (`glGenerateMipmap`): each
     /// level halves the size (rounding down, at least 1) and each texel is
     /// the area-weighted box average of the texels it covers, which is the
-    /// plain 2×2 average for even sizes. With `gamma_correct`, R, G, B are
+    /// plain 2×2 average for even sizes, computed exactly in integers and
+    /// rounded half up. With `gamma_correct`, R, G, B are
     /// averaged in linear light (sRGB-decoded) and re-encoded. Storage adds
     /// about 1/3 to level 0.
     pub fn generate_mipmaps(&mut self, gamma_correct: bool) {
@@ -128,23 +146,24 @@ impl Texture {
     }
 
     /// A texture from a whole chain of levels (level 0 first, each half the
-    /// previous, rounding down, at least 1).
+    /// previous, rounding down, at least 1, ending at or before 1×1).
+    /// Errors as [`Texture::from_texels`] for each level, and
+    /// [`Error::FormatMismatch`] for a level of the wrong size or one past
+    /// 1×1.
     pub fn from_levels(levels: Vec<Level>) -> Result<Self, Error> {
         let first = levels.first().ok_or(Error::ZeroSize)?;
         let (mut w, mut h) = (first.width, first.height);
         for (k, l) in levels.iter().enumerate() {
             if k > 0 {
+                if w == 1 && h == 1 {
+                    return Err(Error::FormatMismatch);
+                }
                 w = (w / 2).max(1);
                 h = (h / 2).max(1);
             }
-            if l.width != w || l.height != h || w == 0 || h == 0 {
+            check_level(l.width, l.height, l.texels.len())?;
+            if l.width != w || l.height != h {
                 return Err(Error::FormatMismatch);
-            }
-            if l.texels.len() < (w * h) as usize {
-                return Err(Error::BufferTooShort {
-                    len: l.texels.len(),
-                    needed: (w * h) as usize,
-                });
             }
         }
         Ok(Texture {
@@ -172,43 +191,45 @@ impl Texture {
 }
 
 /// Area-weighted box filter from `src` to `w × h`.
+///
+/// The weights are exact: measured in units of `1/w` (and `1/h`) of a
+/// source texel, output texel `x` covers `[x·W, (x+1)·W)` (`W` the source
+/// width) and source texel `t` covers `[t·w, (t+1)·w)`, so every overlap is
+/// an integer and the weights of one output texel sum to `W·H`. Linear
+/// channels are the integer weighted sum divided with round half up (a
+/// 2×2 block of mean 8.5 gives 9, of mean 0.5 gives 1); gamma-correct R,
+/// G, B average the decoded values with the same weights.
 fn box_downsample(src: &Level, w: u32, h: u32, gamma: bool) -> Level {
-    let (sx, sy) = (src.width as f64 / w as f64, src.height as f64 / h as f64);
-    let decode = |c: u8, k: usize| {
-        if gamma && k < 3 {
-            crate::fragment::srgb_to_linear(c) as f64
-        } else {
-            c as f64 / 255.0
-        }
-    };
-    let mut texels = Vec::with_capacity((w * h) as usize);
-    for y in 0..h {
-        let (y0, y1) = (y as f64 * sy, (y + 1) as f64 * sy);
-        for x in 0..w {
-            let (x0, x1) = (x as f64 * sx, (x + 1) as f64 * sx);
-            let mut acc = [0f64; 4];
-            let mut total = 0f64;
-            let mut ty = y0 as u32;
-            while (ty as f64) < y1 && ty < src.height {
-                let wy = (y1.min(ty as f64 + 1.0) - y0.max(ty as f64)).max(0.0);
-                let mut tx = x0 as u32;
-                while (tx as f64) < x1 && tx < src.width {
-                    let wx = (x1.min(tx as f64 + 1.0) - x0.max(tx as f64)).max(0.0);
-                    let t = src.at(tx, ty);
+    let (sw, sh) = (src.width as u64, src.height as u64);
+    let (w64, h64) = (w as u64, h as u64);
+    let total = sw * sh;
+    let mut texels = Vec::with_capacity(w as usize * h as usize);
+    for y in 0..h64 {
+        let (y0, y1) = (y * sh, (y + 1) * sh);
+        for x in 0..w64 {
+            let (x0, x1) = (x * sw, (x + 1) * sw);
+            let mut acc = [0u64; 4];
+            let mut lin = [0f64; 3];
+            for ty in y0 / h64..y1.div_ceil(h64).min(sh) {
+                let wy = y1.min((ty + 1) * h64) - y0.max(ty * h64);
+                for tx in x0 / w64..x1.div_ceil(w64).min(sw) {
+                    let wx = x1.min((tx + 1) * w64) - x0.max(tx * w64);
+                    let t = src.at(tx as u32, ty as u32);
                     for k in 0..4 {
-                        acc[k] += wx * wy * decode(t[k], k);
+                        acc[k] += wx * wy * t[k] as u64;
                     }
-                    total += wx * wy;
-                    tx += 1;
+                    if gamma {
+                        for k in 0..3 {
+                            lin[k] += (wx * wy) as f64 * crate::fragment::srgb_to_linear(t[k]) as f64;
+                        }
+                    }
                 }
-                ty += 1;
             }
             texels.push(core::array::from_fn(|k| {
-                let v = acc[k] / total;
                 if gamma && k < 3 {
-                    crate::fragment::linear_to_srgb(v as f32)
+                    crate::fragment::linear_to_srgb((lin[k] / total as f64) as f32)
                 } else {
-                    (v * 255.0 + 0.5) as u8
+                    ((2 * acc[k] + total) / (2 * total)) as u8
                 }
             }));
         }
@@ -416,6 +437,10 @@ fn wrap_fast(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
 /// for a border texel.
 #[inline]
 pub fn wrap_index(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
+    if size == 0 {
+        // A level without texels has nothing to address.
+        return None;
+    }
     let n = size as i64;
     Some(match wrap {
         Wrap::Repeat => i.rem_euclid(n) as u32,
@@ -733,7 +758,7 @@ impl Texture {
     #[inline]
     fn texel32(&self, level: usize, x: u32, y: u32) -> u32 {
         let l = &self.levels[level];
-        u32::from_le_bytes(l.texels[(y * l.width + x) as usize])
+        u32::from_le_bytes(l.texels[y as usize * l.width as usize + x as usize])
     }
 
     fn nearest8(&self, level: usize, u: f32, v: f32, s: &Sampler) -> u32 {
