@@ -19,7 +19,10 @@ pub const MAX_DIMENSION: u32 = 1 << 24;
 /// # Safety
 ///
 /// `bytes_ptr` must point to `bytes_len` initialised bytes that stay valid
-/// and unmoved while the value is borrowed.
+/// and unmoved while the value is borrowed. Pointer and length must not
+/// change for the life of the value: every call returns the same two
+/// values (a surface checks its layout against the length once, at
+/// construction, and relies on it from then on).
 pub unsafe trait Storage {
     /// Start of the bytes.
     fn bytes_ptr(&self) -> *const u8;
@@ -79,8 +82,15 @@ unsafe impl StorageMut for &mut [u8] {
 
 /// Raw memory that Rust does not own: emulated video RAM, a mapped
 /// framebuffer, a buffer shared with C. Two `RawBytes` may alias; block
-/// transfers between aliasing surfaces decide the copy direction from the
-/// addresses, like `memmove`.
+/// transfers between aliasing surfaces behave as if the whole source were
+/// read before anything is written, like `memmove`.
+///
+/// Reading a `RawBytes` surface through [`Surface::bytes`], [`Surface::row`]
+/// or [`Surface::view`] makes an ordinary Rust reference to its bytes:
+/// while that reference (or a view built on it) is in use, no other surface
+/// over the same bytes may write them, so such a view must not be the
+/// source of a blit into an aliasing `RawBytes` destination. Use
+/// [`Surface::raw_view`] (and [`RawBytes::sub`]) instead: they stay raw.
 #[derive(Clone, Copy, Debug)]
 pub struct RawBytes<'a> {
     ptr: *mut u8,
@@ -102,6 +112,42 @@ impl<'a> RawBytes<'a> {
             len,
             _life: PhantomData,
         }
+    }
+}
+
+impl<'a> RawBytes<'a> {
+    /// The `len` bytes from `offset` on, as raw bytes of their own (which
+    /// may alias `self`, as any two `RawBytes` may); `None` past the end.
+    ///
+    /// ```
+    /// use rasterops::RawBytes;
+    /// let mut vram = vec![0u8; 64];
+    /// // SAFETY: `vram` outlives `raw` and is not otherwise used meanwhile.
+    /// let raw = unsafe { RawBytes::new(vram.as_mut_ptr(), vram.len()) };
+    /// assert!(raw.sub(16, 48).is_some());
+    /// assert!(raw.sub(16, 49).is_none());
+    /// ```
+    pub fn sub(&self, offset: usize, len: usize) -> Option<RawBytes<'a>> {
+        if offset.checked_add(len)? > self.len {
+            return None;
+        }
+        Some(RawBytes {
+            // wrapping_add: in bounds by the check above, and no
+            // dereference happens here.
+            ptr: self.ptr.wrapping_add(offset),
+            len,
+            _life: PhantomData,
+        })
+    }
+
+    /// Number of bytes.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when there are no bytes.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
     }
 }
 
@@ -383,6 +429,31 @@ impl<C: Storage> Surface<C> {
             height: self.height,
             bit_offset: self.bit_offset,
         }
+    }
+}
+
+impl<'a> Surface<RawBytes<'a>> {
+    /// A view of `rect` (clipped) over the same raw bytes, that stays raw:
+    /// unlike [`Surface::view`] it makes no Rust reference, so it may be
+    /// the source or the destination of a blit between aliasing surfaces.
+    ///
+    /// ```
+    /// use rasterops::{blit, BlitOptions, Format, RawBytes, Rect, Surface};
+    /// let mut vram = vec![0u8; 16 * 16];
+    /// vram[0] = 7;
+    /// // SAFETY: `vram` outlives the surfaces and is not otherwise used meanwhile.
+    /// let raw = unsafe { RawBytes::new(vram.as_mut_ptr(), vram.len()) };
+    /// let screen = Surface::from_bytes(raw, 16, 16, 16, Format::Index8)?;
+    /// let src = screen.raw_view(Rect::new(0, 0, 4, 4))?;
+    /// let mut dst = screen.raw_view(Rect::new(1, 1, 4, 4))?;
+    /// blit::copy(&src, src.bounds(), &mut dst, 0, 0, &BlitOptions::new())?;
+    /// assert_eq!(screen.pixel(1, 1), Some(7));
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn raw_view(&self, rect: Rect) -> Result<Surface<RawBytes<'a>>, Error> {
+        let (start, bit, r) = self.sub(rect)?;
+        let bytes = self.data.sub(start, self.data.len() - start).ok_or(Error::EmptyRect)?;
+        Surface::from_bytes_at_bit(bytes, r.w, r.h, self.stride, self.format, bit)
     }
 }
 

@@ -17,6 +17,7 @@ fn check_within(format: Format, w: u32, h: u32, rop: Rop) {
         h,
         stride,
         bit_offset: 0,
+        guard: 0,
     };
     let mut rng = Rng::new(w as u64 * 31 + h as u64);
     for (dx, dy) in DIRS {
@@ -100,6 +101,7 @@ fn aliasing(format: Format, shift: isize, dst_stride_extra: usize, bit: u8) {
         h,
         stride: (bit as usize + w as usize * bpp).div_ceil(8) + 2,
         bit_offset: bit as usize,
+        guard: 0,
     };
     let dg = Geo {
         stride: sg.stride + dst_stride_extra,

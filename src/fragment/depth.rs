@@ -160,7 +160,7 @@ impl DepthStencil {
         format: DepthFormat,
         with_stencil: bool,
     ) -> Result<Self, Error> {
-        if width == 0 || height == 0 || samples == 0 {
+        if width == 0 || height == 0 {
             return Err(Error::ZeroSize);
         }
         if super::sample_positions(samples).is_none() {

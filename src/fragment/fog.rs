@@ -53,10 +53,11 @@ impl Fog {
                 exp(-t * t) as f32
             }
         };
-        if f.is_nan() {
-            0.0
+        // Clamped to [0, 1] (NaN, -0 and below give 0: full fog).
+        if f > 0.0 {
+            f.min(1.0)
         } else {
-            f.clamp(0.0, 1.0)
+            0.0
         }
     }
 

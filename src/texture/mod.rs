@@ -520,7 +520,12 @@ impl Texture {
 
     fn bilinear(&self, level: usize, u: f32, v: f32, s: &Sampler) -> [f32; 4] {
         let l = &self.levels[level];
-        let (x, y) = (u * l.width as f32 - 0.5, v * l.height as f32 - 0.5);
+        // Clamped (NaN-safe) to where every f32 is an integer: a coordinate
+        // that overflows to ±∞ would give ∞ − ∞ = NaN weights.
+        const FAR: f32 = (1u32 << 30) as f32;
+        #[allow(clippy::manual_clamp)] // NaN must map to a number, which clamp does not do
+        let far = |c: f32| c.max(-FAR).min(FAR);
+        let (x, y) = (far(u * l.width as f32 - 0.5), far(v * l.height as f32 - 0.5));
         let (x0, y0) = (floorf(x), floorf(y));
         let (a, b) = (x - x0, y - y0);
         let (i, j) = (x0 as i64, y0 as i64);

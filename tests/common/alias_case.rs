@@ -35,7 +35,10 @@ pub fn run_op(op: usize, rng: &mut Rng) -> Result<(), String> {
         2 => pick(rng, &FORMATS),
         _ => dst_format_for(rng, sf),
     };
+    // The views' offsets are the aliasing under test: no guards inside
+    // the shared buffer, one guard around it.
     let (mut sg, mut dg) = (geo(rng, sf), geo(rng, df));
+    (sg.guard, dg.guard) = (0, 0);
     if rng.next() % 2 == 0 {
         // One pitch for both, the emulator's case (one video memory).
         let st = sg.stride.max(dg.stride);
@@ -43,7 +46,7 @@ pub fn run_op(op: usize, rng: &mut Rng) -> Result<(), String> {
         dg.stride = st;
     }
     let (so, doff) = (range(rng, 0, 48) as usize, range(rng, 0, 48) as usize);
-    let total = (so + sg.len()).max(doff + dg.len()) + 8;
+    let total = (so + sg.len()).max(doff + dg.len()) + GUARD;
     let mem0 = rng.bytes(total);
     let r = rect(rng);
     let (dx, dy) = (r.0 + range(rng, -4, 4) as i32, r.1 + range(rng, -3, 3) as i32);

@@ -32,6 +32,7 @@ pub fn geo(rng: &mut Rng, format: Format) -> Geo {
         h,
         stride,
         bit_offset,
+        guard: GUARD,
     }
 }
 
@@ -45,7 +46,7 @@ pub fn rect(rng: &mut Rng) -> (i32, i32, u32, u32) {
 }
 
 fn surface<'a>(g: &Geo, mem: &'a mut [u8]) -> Surface<&'a mut [u8]> {
-    Surface::from_bytes_at_bit(mem, g.w, g.h, g.stride, g.format, g.bit_offset as u8).unwrap()
+    Surface::from_bytes_at_bit(g.inner_mut(mem), g.w, g.h, g.stride, g.format, g.bit_offset as u8).unwrap()
 }
 
 pub fn mask(rng: &mut Rng) -> u32 {
@@ -109,7 +110,7 @@ pub fn copy_between_surfaces(rng: &mut Rng) -> Result<(), String> {
         None,
     );
 
-    let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
+    let src = Surface::from_bytes_at_bit(sg.inner(&smem), sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
     let mut o = BlitOptions::new()
         .rop(Rop::from_code(code).unwrap())
@@ -121,6 +122,7 @@ pub fn copy_between_surfaces(rng: &mut Rng) -> Result<(), String> {
         RefKey::None => {}
     }
     blit::copy(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
+    guards_intact(&dg, &dmem, &want)?;
     check(
         dmem == want,
         format!(
@@ -164,6 +166,7 @@ pub fn copy_within_one_surface_is_a_copy_through_a_temporary(rng: &mut Rng) -> R
         &BlitOptions::new().rop(Rop::from_code(code).unwrap()).plane_mask(m),
     )
     .unwrap();
+    guards_intact(&g, &mem, &want)?;
     check(
         mem == want,
         format!(
@@ -212,8 +215,8 @@ pub fn copy_between_aliasing_raw_views(rng: &mut Rng) -> Result<(), String> {
     // Rust reference to `mem` is used while they are.
     let (a, b) = unsafe {
         (
-            RawBytes::new(base.add(so), sg.len()),
-            RawBytes::new(base.add(doff), dg.len()),
+            RawBytes::new(base.add(so + sg.guard), sg.span()),
+            RawBytes::new(base.add(doff + dg.guard), dg.span()),
         )
     };
     let src = Surface::from_bytes_at_bit(a, sg.w, sg.h, sg.stride, f, sg.bit_offset as u8).unwrap();
@@ -257,6 +260,7 @@ pub fn solid_fill(rng: &mut Rng) -> Result<(), String> {
         }
     }
     surface(&g, &mut mem).fill_rop(Rect::new(x, y, w, h), v, Rop::from_code(code).unwrap(), m);
+    guards_intact(&g, &mem, &want)?;
     check(
         mem == want,
         format!(
@@ -297,7 +301,7 @@ pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
     let mut want = dmem.clone();
     let r = rect(rng);
     let (dx, dy) = (range(rng, -12, 45) as i32, range(rng, -6, 12) as i32);
-    let tile = Surface::from_bytes_at_bit(&tmem[..], tg.w, tg.h, tg.stride, tf, tg.bit_offset as u8).unwrap();
+    let tile = Surface::from_bytes_at_bit(tg.inner(&tmem), tg.w, tg.h, tg.stride, tf, tg.bit_offset as u8).unwrap();
     let brush = Brush::Tile {
         tile: tile.view(tile.bounds()).unwrap(),
         origin,
@@ -318,7 +322,7 @@ pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
             &pal,
             Some(&pat),
         );
-        let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
+        let src = Surface::from_bytes_at_bit(sg.inner(&smem), sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
         let mut dst = surface(&dg, &mut dmem);
         blit::copy_rop3(
             &src,
@@ -347,6 +351,7 @@ pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
             .fill_pattern(Rect::new(x, y, w, h), &brush, Rop3(code), m)
             .unwrap();
     }
+    guards_intact(&dg, &dmem, &want)?;
     check(dmem == want, format!("{} dst {dg:?} tile {tg:?} src {sg:?} ({with_source}) rect {r:?} origin {origin:?} rop3 {code:#x} mask {m:#x}", diff(&dmem, &want)))
 }
 
@@ -399,7 +404,7 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
             );
         }
     }
-    let src = Surface::from_bytes_at_bit(&smem[..], sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
+    let src = Surface::from_bytes_at_bit(sg.inner(&smem), sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
     let o = MonoOptions {
         fg,
@@ -408,6 +413,7 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
         plane_mask: m,
     };
     blit::expand_mono(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
+    guards_intact(&dg, &dmem, &want)?;
     check(
         dmem == want,
         format!(
@@ -425,6 +431,16 @@ fn dst_format_for_src_of(rng: &mut Rng, df: Format) -> Format {
             return sf;
         }
     }
+}
+
+/// The guard bytes around a destination are as they were (the reference
+/// never writes them): anything else is a write out of bounds.
+pub fn guards_intact(g: &Geo, got: &[u8], want: &[u8]) -> Result<(), String> {
+    let (a, b) = (g.guard, g.guard + g.span());
+    if got[..a] != want[..a] || got[b..] != want[b..] {
+        return Err(format!("out of bounds: a guard byte around {g:?} changed"));
+    }
+    Ok(())
 }
 
 fn check(ok: bool, msg: String) -> Result<(), String> {

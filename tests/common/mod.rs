@@ -6,6 +6,7 @@ pub mod alias_case;
 pub mod cases;
 pub mod fragment_case;
 pub mod raster_case;
+pub mod states;
 
 use rasterops::Format;
 
@@ -56,7 +57,14 @@ pub fn lsb_first(f: Format) -> bool {
     matches!(f, Format::Index1Lsb | Format::Index2Lsb | Format::Index4Lsb)
 }
 
-/// A description of a surface's memory, independent of the library.
+/// Guard bytes the random cases put on each side of every buffer: the
+/// surface lies between them, the reference never writes them, so a
+/// whole-buffer comparison also catches a write out of bounds.
+pub const GUARD: usize = 16;
+
+/// A description of a surface's memory, independent of the library: the
+/// surface's bytes start `guard` bytes into its buffer and are followed by
+/// `guard` more.
 #[derive(Clone, Copy, Debug)]
 pub struct Geo {
     pub format: Format,
@@ -64,21 +72,34 @@ pub struct Geo {
     pub h: u32,
     pub stride: usize,
     pub bit_offset: usize,
+    pub guard: usize,
 }
 
 impl Geo {
     pub fn row_bytes(&self) -> usize {
         (self.bit_offset + self.w as usize * bpp(self.format)).div_ceil(8)
     }
-    pub fn len(&self) -> usize {
+    /// The bytes the surface spans.
+    pub fn span(&self) -> usize {
         (self.h as usize - 1) * self.stride + self.row_bytes()
+    }
+    /// The whole buffer: guards and span.
+    pub fn len(&self) -> usize {
+        self.span() + 2 * self.guard
+    }
+    /// The surface's bytes inside the buffer.
+    pub fn inner<'a>(&self, mem: &'a [u8]) -> &'a [u8] {
+        &mem[self.guard..self.guard + self.span()]
+    }
+    pub fn inner_mut<'a>(&self, mem: &'a mut [u8]) -> &'a mut [u8] {
+        &mut mem[self.guard..self.guard + self.span()]
     }
 }
 
 /// Reads pixel (x, y) bit by bit.
 pub fn ref_get(g: &Geo, mem: &[u8], x: u32, y: u32) -> u32 {
     let n = bpp(g.format);
-    let base = y as usize * g.stride;
+    let base = g.guard + y as usize * g.stride;
     if n >= 8 {
         let at = base + x as usize * (n / 8);
         let b = &mem[at..at + n / 8];
@@ -109,7 +130,7 @@ pub fn ref_get(g: &Geo, mem: &[u8], x: u32, y: u32) -> u32 {
 /// Writes pixel (x, y) bit by bit.
 pub fn ref_set(g: &Geo, mem: &mut [u8], x: u32, y: u32, v: u32) {
     let n = bpp(g.format);
-    let base = y as usize * g.stride;
+    let base = g.guard + y as usize * g.stride;
     if n >= 8 {
         let at = base + x as usize * (n / 8);
         match g.format {

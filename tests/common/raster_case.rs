@@ -4,32 +4,22 @@
 //! shaded fragment inside the target and the scissor, and no pixel shaded
 //! more often than there are triangles.
 
+use super::states::{self, float};
 use super::Rng;
 use rasterops::fragment::*;
 use rasterops::raster::shaders::Textured;
 use rasterops::raster::*;
 use rasterops::texture::{Filter, LodMode, Sampler, Texture, Wrap};
-use rasterops::{Format, Rect, Surface};
-
-fn float(rng: &mut Rng) -> f32 {
-    match rng.next() % 6 {
-        0 => f32::from_bits(rng.next() as u32),
-        1 => [
-            f32::NAN,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            0.0,
-            -0.0,
-            1e30,
-            -1e30,
-            1e-30,
-        ][(rng.next() % 8) as usize],
-        _ => (rng.next() % 4001) as f32 / 1000.0 - 2.0,
-    }
-}
+use rasterops::{Error, Format, Rect, Surface};
 
 pub fn run(rng: &mut Rng) -> Result<(), String> {
-    let (w, h) = (1 + (rng.next() % 40) as u32, 1 + (rng.next() % 30) as u32);
+    // Mostly small targets; sometimes a row or column up to the 3D
+    // layer's limit, where window coordinates reach their largest.
+    let (w, h) = match rng.next() % 32 {
+        0 => (MAX_VIEWPORT - (rng.next() % 3) as u32, 1 + (rng.next() % 2) as u32),
+        1 => (1 + (rng.next() % 2) as u32, MAX_VIEWPORT - (rng.next() % 3) as u32),
+        _ => (1 + (rng.next() % 40) as u32, 1 + (rng.next() % 30) as u32),
+    };
     let ntri = (rng.next() % 6) as usize;
     let verts: Vec<Vertex<2>> = (0..ntri * 3 + (rng.next() % 3) as usize)
         .map(|_| {
@@ -42,7 +32,11 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
         })
         .collect();
     let mut rs = RasterState::new(w, h);
-    rs.subpixel_bits = (rng.next() % 12) as u32;
+    rs.subpixel_bits = if rng.next() % 4 == 0 {
+        rng.next() as u32
+    } else {
+        (rng.next() % 12) as u32
+    };
     rs.cull = [Cull::None, Cull::Back, Cull::Front][(rng.next() % 3) as usize];
     rs.front_ccw = rng.next() % 2 == 0;
     rs.interpolation = match rng.next() % 4 {
@@ -70,17 +64,16 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
             (rng.next() % 60) as u32,
         )
     });
+    rs.fog_varying = (rng.next() % 2 == 0).then(|| (rng.next() % 3) as usize);
     let fs = FragmentState {
         scissor,
-        depth: (rng.next() % 2 == 0).then(|| DepthState {
-            func: CompareFunc::ALL[(rng.next() % 8) as usize],
-            write: rng.next() % 2 == 0,
-        }),
-        ..Default::default()
+        ..states::fragment_state(rng, 40)
     };
     let bounds = scissor
         .and_then(|s| s.intersect(Rect::from_size(w, h)))
-        .or((scissor.is_none()).then(|| Rect::from_size(w, h)));
+        .or((scissor.is_none()).then(|| Rect::from_size(w, h)))
+        .and_then(|b| viewport_pixels(&rs.viewport).and_then(|v| v.intersect(b)));
+    let dfmt = states::depth_format(rng);
     let mut check = Check {
         w,
         h,
@@ -89,7 +82,7 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
         bad: None,
     };
     let mut fb = Surface::new(w, h, Format::Rgba8888).map_err(|e| e.to_string())?;
-    let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, true).map_err(|e| e.to_string())?;
+    let mut ds = DepthStencil::new(w, h, dfmt, true).map_err(|e| e.to_string())?;
     let plain =
         draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
     if let Some(b) = check.bad.take() {
@@ -101,10 +94,19 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     if max as usize > ntri.max(1) {
         return Err(format!("a pixel was shaded {max} times by {ntri} triangles"));
     }
-    let samples = [1u32, 2, 4, 8, 16][(rng.next() % 5) as usize];
-    let mut ms = Multisample::new(w, h, samples, Format::Rgba8888).map_err(|e| e.to_string())?;
-    let mut dsm = DepthStencil::multisampled(w, h, samples, DepthFormat::D32F, false).map_err(|e| e.to_string())?;
-    draw_triangles_ms(&mut ms, Some(&mut dsm), &verts, &rs, &fs, |f| check.shade(f)).map_err(|e| e.to_string())?;
+    let samples = states::samples(rng);
+    match (
+        Multisample::new(w, h, samples, Format::Rgba8888),
+        DepthStencil::multisampled(w, h, samples, dfmt, rng.next() % 2 == 0),
+    ) {
+        (Ok(mut ms), Ok(mut dsm)) => {
+            draw_triangles_ms(&mut ms, Some(&mut dsm), &verts, &rs, &fs, |f| check.shade(f))
+                .map_err(|e| e.to_string())?;
+        }
+        (Err(Error::UnsupportedSampleCount { .. }), Err(Error::UnsupportedSampleCount { .. }))
+            if sample_positions(samples).is_none() => {}
+        (a, b) => return Err(format!("{samples} samples: {:?} / {:?}", a.err(), b.err())),
+    }
     if let Some(b) = check.bad {
         return Err(b);
     }
@@ -138,7 +140,7 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
         Textured::auto(&tex, &sampler, float(rng) * 100.0)
     };
     let mut fb2 = Surface::new(w, h, Format::Rgba8888).map_err(|e| e.to_string())?;
-    let mut ds2 = DepthStencil::new(w, h, DepthFormat::D24S8, true).map_err(|e| e.to_string())?;
+    let mut ds2 = DepthStencil::new(w, h, dfmt, true).map_err(|e| e.to_string())?;
     let st = draw_triangles_with(&mut fb2, Some(&mut ds2), &verts, &rs, &fs, shader).map_err(|e| e.to_string())?;
     if st.fragments != plain.fragments {
         return Err(format!(
@@ -172,4 +174,21 @@ impl Check {
 
 fn rng_bit(x: u32, y: u32) -> bool {
     (x.wrapping_mul(2654435761) ^ y.wrapping_mul(40503)) % 5 != 0
+}
+
+/// The pixels whose centres lie inside the viewport after GL's clamps
+/// (§13.6.1: sizes to MAX_VIEWPORT, origins to twice that), written from
+/// the definitions: a fragment outside it is outside the view volume.
+fn viewport_pixels(vp: &Viewport) -> Option<Rect> {
+    let m = MAX_VIEWPORT as f64;
+    let c = |v: f32, lim: f64| (v as f64).clamp(-lim, lim);
+    let (x, y, w, h) = (c(vp.x, 2.0 * m), c(vp.y, 2.0 * m), c(vp.width, m), c(vp.height, m));
+    if !(x.is_finite() && y.is_finite() && w.is_finite() && h.is_finite()) {
+        return None;
+    }
+    // Pixel i is inside when lo <= i + 0.5 < hi.
+    let first = |v: f64| (v - 0.5).ceil() as i64;
+    let (l, r) = (first(x.min(x + w)), first(x.max(x + w)));
+    let (t, b) = (first(y.min(y + h)), first(y.max(y + h)));
+    (r > l && b > t).then(|| Rect::new(l as i32, t as i32, (r - l) as u32, (b - t) as u32))
 }
