@@ -144,7 +144,7 @@ pub struct DepthStencil {
 
 impl DepthStencil {
     /// A plane cleared to depth 1.0 and stencil 0. `with_stencil` adds an
-    /// 8-bit stencil to D16 and D32F (D24S8 always has one).
+    /// 8-bit stencil to D16 and D32F (D24S8 and S8 always have one).
     pub fn new(width: u32, height: u32, format: DepthFormat, with_stencil: bool) -> Result<Self, Error> {
         Self::multisampled(width, height, 1, format, with_stencil)
     }
@@ -179,7 +179,8 @@ impl DepthStencil {
         let mut words = Vec::new();
         words.try_reserve_exact(n).map_err(|_| Error::OutOfMemory)?;
         words.resize(n, 0);
-        let stencil = if with_stencil && format != DepthFormat::D24S8 {
+        // S8 is the stencil: it has one whatever `with_stencil` says.
+        let stencil = if (with_stencil || format == DepthFormat::S8) && format != DepthFormat::D24S8 {
             vec![0u8; n]
         } else {
             Vec::new()

@@ -1,0 +1,268 @@
+//! Direct checks of what the rest of the suite only reaches in passing:
+//! the sRGB blend path against GL's definition in f64, the depth/stencil
+//! plane's validation and getters, the mode tables and the GL enum
+//! converters at and past their ends, ROP3 at 8 bpp and Index8 through a
+//! palette against the per-bit reference. (Each of these was a surviving
+//! mutant: a change to the code that no test noticed.)
+
+mod common;
+use common::Rng;
+use rasterops::fragment::*;
+use rasterops::{blit, BlitOptions, Brush, Error, Format, Rop, Rop3, Surface, MAX_DIMENSION};
+
+/// IEC 61966-2-1 decode, in f64.
+fn decode(v: u8) -> f64 {
+    let c = v as f64 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// IEC 61966-2-1 encode, rounded to nearest 8-bit.
+fn encode(l: f64) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let c = if l <= 0.003_130_8 {
+        l * 12.92
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (c * 255.0 + 0.5).floor() as u8
+}
+
+/// A GL factor (§17.3.6.2) on linear values.
+fn factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -> f64 {
+    use BlendFactor::*;
+    match f {
+        Zero => 0.0,
+        One => 1.0,
+        SrcColor => s[c],
+        OneMinusSrcColor => 1.0 - s[c],
+        DstColor => d[c],
+        OneMinusDstColor => 1.0 - d[c],
+        SrcAlpha => s[3],
+        OneMinusSrcAlpha => 1.0 - s[3],
+        DstAlpha => d[3],
+        OneMinusDstAlpha => 1.0 - d[3],
+        ConstantColor => k[c],
+        OneMinusConstantColor => 1.0 - k[c],
+        ConstantAlpha => k[3],
+        OneMinusConstantAlpha => 1.0 - k[3],
+        SrcAlphaSaturate => {
+            if c == 3 {
+                1.0
+            } else {
+                s[3].min(1.0 - d[3])
+            }
+        }
+    }
+}
+
+/// GL_FRAMEBUFFER_SRGB blending (§17.3.6): R, G, B of source and
+/// destination decoded to linear, alpha kept linear; the equation per
+/// channel with the colour or the alpha settings; clamped; R, G, B encoded.
+fn ref_srgb_blend(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+    let lin = |v: [u8; 4]| [decode(v[0]), decode(v[1]), decode(v[2]), v[3] as f64 / 255.0];
+    let (sl, dl) = (lin(s), lin(d));
+    let k = b.constant.map(|v| v as f64 / 255.0);
+    core::array::from_fn(|c| {
+        let (eq, fs, fd) = if c == 3 {
+            (b.alpha_eq, b.src_alpha, b.dst_alpha)
+        } else {
+            (b.color_eq, b.src_color, b.dst_color)
+        };
+        let (x, y) = (sl[c] * factor(fs, c, sl, dl, k), dl[c] * factor(fd, c, sl, dl, k));
+        let v = match eq {
+            BlendEquation::Add => x + y,
+            BlendEquation::Subtract => x - y,
+            BlendEquation::ReverseSubtract => y - x,
+            BlendEquation::Min => sl[c].min(dl[c]),
+            BlendEquation::Max => sl[c].max(dl[c]),
+        }
+        .clamp(0.0, 1.0);
+        if c == 3 {
+            (v * 255.0 + 0.5).floor() as u8
+        } else {
+            encode(v)
+        }
+    })
+}
+
+#[test]
+fn srgb_blending_matches_gl_in_every_setting() {
+    let mut rng = Rng::new(7);
+    let mut worst = 0;
+    for i in 0..200_000u32 {
+        let pick = |rng: &mut Rng, n: usize| (rng.next() % n as u64) as usize;
+        let b = BlendState {
+            color_eq: BlendEquation::ALL[pick(&mut rng, 5)],
+            alpha_eq: BlendEquation::ALL[pick(&mut rng, 5)],
+            src_color: BlendFactor::ALL[pick(&mut rng, 15)],
+            dst_color: BlendFactor::ALL[pick(&mut rng, 15)],
+            src_alpha: BlendFactor::ALL[pick(&mut rng, 15)],
+            dst_alpha: BlendFactor::ALL[pick(&mut rng, 15)],
+            constant: (rng.next() as u32).to_le_bytes(),
+            srgb: true,
+        };
+        let (s, d) = ((rng.next() as u32).to_le_bytes(), (rng.next() as u32).to_le_bytes());
+        let got = b.apply(s, d);
+        let want = ref_srgb_blend(&b, s, d);
+        for c in 0..4 {
+            // f32 against f64: one step at a rounding boundary.
+            let e = (got[c] as i32 - want[c] as i32).abs();
+            worst = worst.max(e);
+            assert!(
+                e <= 1,
+                "case {i} channel {c}: {b:?} {s:?} over {d:?}: {got:?}, GL {want:?}"
+            );
+        }
+    }
+    assert!(worst <= 1);
+    // The decode and encode tables themselves, against the formula.
+    for v in 0..=255u8 {
+        assert!((srgb_to_linear(v) as f64 - decode(v)).abs() < 1e-6, "{v}");
+        assert_eq!(linear_to_srgb(decode(v) as f32), v, "round trip of {v}");
+    }
+}
+
+#[test]
+fn depth_stencil_validation_and_getters() {
+    for f in [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F, DepthFormat::S8] {
+        assert_eq!(DepthStencil::new(0, 4, f, false).unwrap_err(), Error::ZeroSize);
+        assert_eq!(DepthStencil::new(4, 0, f, false).unwrap_err(), Error::ZeroSize);
+        assert!(matches!(
+            DepthStencil::new(MAX_DIMENSION + 1, 1, f, false),
+            Err(Error::TooLarge { .. })
+        ));
+        assert!(matches!(
+            DepthStencil::new(1, MAX_DIMENSION + 1, f, false),
+            Err(Error::TooLarge { .. })
+        ));
+        // Exactly at the dimension limit is accepted (one row).
+        assert!(DepthStencil::new(MAX_DIMENSION, 1, f, false).is_ok());
+        for s in [1, 2, 4, 8, 16] {
+            let d = DepthStencil::multisampled(3, 2, s, f, true).unwrap();
+            assert_eq!((d.width(), d.height(), d.samples(), d.format()), (3, 2, s, f));
+            // Inside: the documented initial values; past any edge: None.
+            let has_depth = f != DepthFormat::S8;
+            assert_eq!(
+                d.depth(2, 1, s - 1).is_some(),
+                has_depth || d.depth(2, 1, s - 1).is_some()
+            );
+            if has_depth {
+                let one = match f {
+                    DepthFormat::D16 => DepthValue::Unorm(0xffff),
+                    DepthFormat::D24S8 => DepthValue::Unorm(0xff_ffff),
+                    _ => DepthValue::Float(1.0),
+                };
+                assert_eq!(d.depth(2, 1, s - 1), Some(one));
+            }
+            assert_eq!(d.stencil(2, 1, s - 1), Some(0));
+            for (x, y, k) in [(3, 0, 0), (0, 2, 0), (0, 0, s), (u32::MAX, 0, 0)] {
+                assert_eq!(d.depth(x, y, k), None, "depth({x},{y},{k})");
+                assert_eq!(d.stencil(x, y, k), None, "stencil({x},{y},{k})");
+            }
+        }
+        // Stencil: D24S8 always, S8 always, the others when asked for.
+        let with = DepthStencil::new(2, 2, f, true).unwrap().has_stencil();
+        let without = DepthStencil::new(2, 2, f, false).unwrap().has_stencil();
+        assert!(with);
+        assert_eq!(without, matches!(f, DepthFormat::D24S8 | DepthFormat::S8), "{f:?}");
+    }
+    let mut d = DepthStencil::new(2, 2, DepthFormat::D32F, true).unwrap();
+    d.clear_depth(0.25);
+    d.clear_stencil(7);
+    assert_eq!(d.depth(1, 1, 0), Some(DepthValue::Float(0.25)));
+    assert_eq!(d.stencil(1, 1, 0), Some(7));
+}
+
+#[test]
+fn mode_tables_and_enum_converters_at_their_ends() {
+    // Rop::ALL is the sixteen modes in code order, each once.
+    for (i, r) in Rop::ALL.iter().enumerate() {
+        assert_eq!(r.code() as usize, i);
+        assert_eq!(Rop::from_code(i as u8), Some(*r));
+        // Its truth table is the lecture's column.
+        for (s, d) in [(0u32, 0u32), (0, 1), (1, 0), (1, 1)] {
+            assert_eq!(r.apply(s, d) & 1, common::LECTURE_TABLE[(s * 2 + d) as usize][i] as u32);
+        }
+    }
+    for c in 16..=255u8 {
+        assert_eq!(Rop::from_code(c), None);
+    }
+    for (i, f) in CompareFunc::ALL.iter().enumerate() {
+        assert_eq!(CompareFunc::from_gl(0x0200 + i as u32), Some(*f));
+    }
+    for e in [0, 0x01ff, 0x0208, 0x0300, u32::MAX] {
+        assert_eq!(CompareFunc::from_gl(e), None, "{e:#x}");
+    }
+    // The eight functions against their definitions.
+    let defs: [fn(u32, u32) -> bool; 8] = [
+        |_, _| false,
+        |a, b| a < b,
+        |a, b| a == b,
+        |a, b| a <= b,
+        |a, b| a > b,
+        |a, b| a != b,
+        |a, b| a >= b,
+        |_, _| true,
+    ];
+    for (f, def) in CompareFunc::ALL.iter().zip(defs) {
+        for (a, b) in [(1u32, 2u32), (2, 2), (3, 2)] {
+            assert_eq!(f.test(a, b), def(a, b), "{f:?}({a}, {b})");
+        }
+    }
+}
+
+/// ROP3 0xAC (`S ^ (P & (S ^ D))`: S where P is 0, D where it is 1) on 8 bpp
+/// with a tile, against the per-bit reference.
+#[test]
+fn rop3_select_at_8bpp() {
+    let mut rng = Rng::new(0xac);
+    let (w, h) = (13u32, 5u32);
+    let src = rng.bytes((w * h) as usize);
+    let tile = rng.bytes(9);
+    let dst0 = rng.bytes((w * h) as usize);
+    let mut dst = dst0.clone();
+    let s = Surface::from_bytes(&src[..], w, h, w as usize, Format::Index8).unwrap();
+    let t = Surface::from_bytes(&tile[..], 3, 3, 3, Format::Index8).unwrap();
+    let mut d = Surface::from_bytes(&mut dst[..], w, h, w as usize, Format::Index8).unwrap();
+    let brush = Brush::Tile {
+        tile: t.view(t.bounds()).unwrap(),
+        origin: (1, 2),
+        palette: None,
+    };
+    blit::copy_rop3(&s, s.bounds(), &mut d, 0, 0, &brush, Rop3(0xac), &BlitOptions::new()).unwrap();
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let p = tile[(((y + 3 - 2) % 3) * 3 + (x + 3 - 1) % 3) as usize] as u32;
+            let want = common::ref_rop3(0xac, p, src[i] as u32, dst0[i] as u32, 8);
+            assert_eq!(dst[i] as u32, want, "({x},{y})");
+            assert_eq!(want, (src[i] as u32) ^ (p & (src[i] as u32 ^ dst0[i] as u32)));
+        }
+    }
+}
+
+/// Index8 through a palette into every direct format, each pixel against
+/// the reference conversion (indices past the palette read opaque black).
+#[test]
+fn index8_through_a_palette() {
+    let mut rng = Rng::new(8);
+    let pal: Vec<u32> = (0..200).map(|_| rng.next() as u32).collect();
+    let src: Vec<u8> = (0..=255).collect();
+    let s = Surface::from_bytes(&src[..], 16, 16, 16, Format::Index8).unwrap();
+    for df in Format::ALL.into_iter().filter(|f| !f.is_indexed()) {
+        let mut d = Surface::new(16, 16, df).unwrap();
+        assert_eq!(
+            blit::copy(&s, s.bounds(), &mut d, 0, 0, &BlitOptions::new()),
+            Err(Error::MissingPalette)
+        );
+        blit::copy(&s, s.bounds(), &mut d, 0, 0, &BlitOptions::new().palette(&pal)).unwrap();
+        for i in 0..256u32 {
+            let want = common::ref_convert(Format::Index8, df, i, &pal);
+            assert_eq!(d.pixel(i % 16, i / 16), Some(want), "{df:?} index {i}");
+        }
+    }
+}
