@@ -15,11 +15,12 @@ use rasterops::{Error, Format, Rect, Surface};
 pub fn run(rng: &mut Rng) -> Result<(), String> {
     // Mostly small targets; sometimes a row or column up to the 3D
     // layer's limit, where window coordinates reach their largest.
-    let (w, h) = match rng.next() % 32 {
+    let (w, h) = match rng.next() % 64 {
         0 => (MAX_VIEWPORT - (rng.next() % 3) as u32, 1 + (rng.next() % 2) as u32),
         1 => (1 + (rng.next() % 2) as u32, MAX_VIEWPORT - (rng.next() % 3) as u32),
         _ => (1 + (rng.next() % 40) as u32, 1 + (rng.next() % 30) as u32),
     };
+    let big = w.max(h) > 64;
     let ntri = (rng.next() % 6) as usize;
     let verts: Vec<Vertex<2>> = (0..ntri * 3 + (rng.next() % 3) as usize)
         .map(|_| {
@@ -56,14 +57,25 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
             far: float(rng),
         };
     }
-    let scissor = (rng.next() % 3 == 0).then(|| {
+    // A large target is drawn through a small scissor somewhere along it
+    // (the window coordinates stay large, the work small).
+    let at = |rng: &mut Rng, n: u32| (rng.next() % n as u64) as i32 - 8;
+    let big_scissor = big.then(|| {
+        Rect::new(
+            at(rng, w),
+            at(rng, h),
+            1 + (rng.next() % 48) as u32,
+            1 + (rng.next() % 48) as u32,
+        )
+    });
+    let scissor = big_scissor.or((rng.next() % 3 == 0).then(|| {
         Rect::new(
             (rng.next() % 50) as i32 - 10,
             (rng.next() % 40) as i32 - 10,
             (rng.next() % 60) as u32,
             (rng.next() % 60) as u32,
         )
-    });
+    }));
     rs.fog_varying = (rng.next() % 2 == 0).then(|| (rng.next() % 3) as usize);
     let fs = FragmentState {
         scissor,
