@@ -38,7 +38,8 @@ impl<const N: usize> Vertex<N> {
     }
 }
 
-/// The viewport transform (`glViewport`, `glDepthRange`).
+/// The viewport transform (`glViewport`, `glDepthRange`). Values past
+/// GL's limits are clamped when drawing ([`Viewport::clamped`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Viewport {
     /// Left edge, pixels.
@@ -397,6 +398,12 @@ fn setups<const N: usize>(
 /// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
 /// partial triangle is ignored) into `color` and `depth_stencil`. The
 /// shader returns a fragment's RGBA8 colour, or `None` to discard it.
+///
+/// Only pixels inside the viewport (as [`Viewport::clamped`] gives it),
+/// the target and the scissor are drawn. A target wider or taller than
+/// [`MAX_VIEWPORT`] is [`Error::TooLarge`]; a depth/stencil plane smaller
+/// than the target, or blending into an indexed format, is the fragment
+/// stage's error ([`draw_span`]).
 ///
 /// ```
 /// use rasterops::raster::{draw_triangles, RasterState, Vertex};
