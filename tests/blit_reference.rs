@@ -46,3 +46,71 @@ proptest! {
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }
+
+/// Packed same-format rows through the general path (a plane mask turns
+/// the one-pass fast path off) at every pair of source and destination bit
+/// offsets, every width up to four bytes past a row, for both bit orders:
+/// every branch of the row shifter (whole-byte shift, a source that starts
+/// before the first output byte, the tail past the source's end) against
+/// the per-bit reference.
+#[test]
+fn packed_rows_at_every_pair_of_bit_offsets() {
+    use common::{ref_copy, rop3_of_sd, Geo, RefKey, GUARD};
+    use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
+    let mut rng = Rng::new(0x5b);
+    let mut tried = 0;
+    for f in [
+        Format::Index1Msb,
+        Format::Index1Lsb,
+        Format::Index2Msb,
+        Format::Index4Lsb,
+    ] {
+        let bpp = f.bits_per_pixel() as usize;
+        for sbit in (0..8).step_by(bpp) {
+            for dbit in (0..8).step_by(bpp) {
+                for w in 1..=(40 / bpp as u32) {
+                    let geo = |bit: usize| {
+                        let row = (bit + w as usize * bpp).div_ceil(8);
+                        Geo {
+                            format: f,
+                            w,
+                            h: 2,
+                            stride: row + 1,
+                            bit_offset: bit,
+                            guard: GUARD,
+                        }
+                    };
+                    let (sg, dg) = (geo(sbit), geo(dbit));
+                    let smem = rng.bytes(sg.len());
+                    let mut dmem = rng.bytes(dg.len());
+                    let mut want = dmem.clone();
+                    let mask = 0b1101 & ((1u32 << bpp) - 1) | 1;
+                    let (sx, dx) = ((rng.next() % 3) as i32, (rng.next() % 3) as i32);
+                    let r = (sx, 0, w, 2);
+                    ref_copy(
+                        &sg,
+                        &smem,
+                        r,
+                        &dg,
+                        &mut want,
+                        dx,
+                        0,
+                        rop3_of_sd(6),
+                        mask,
+                        RefKey::None,
+                        &[],
+                        None,
+                    );
+                    let s = Surface::from_bytes_at_bit(sg.inner(&smem), w, 2, sg.stride, f, sbit as u8).unwrap();
+                    let mut d =
+                        Surface::from_bytes_at_bit(dg.inner_mut(&mut dmem), w, 2, dg.stride, f, dbit as u8).unwrap();
+                    let o = BlitOptions::new().rop(Rop::XOR).plane_mask(mask);
+                    blit::copy(&s, Rect::new(r.0, 0, w, 2), &mut d, dx, 0, &o).unwrap();
+                    assert!(dmem == want, "{f:?} bits {sbit}->{dbit} width {w} from {sx} to {dx}");
+                    tried += 1;
+                }
+            }
+        }
+    }
+    assert!(tried > 500);
+}
