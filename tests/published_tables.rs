@@ -62,6 +62,41 @@ fn factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -> f6
 /// GL_FRAMEBUFFER_SRGB blending (§17.3.6): R, G, B of source and
 /// destination decoded to linear, alpha kept linear; the equation per
 /// channel with the colour or the alpha settings; clamped; R, G, B encoded.
+/// [`ref_srgb_blend`] and, per channel, whether its unrounded 8-bit value
+/// lies within 1e-3 of a rounding tie (where f32 and f64 may round apart).
+fn ref_srgb_blend_ties(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> ([u8; 4], [bool; 4]) {
+    let out = ref_srgb_blend(b, s, d);
+    let lin = |v: [u8; 4]| [decode(v[0]), decode(v[1]), decode(v[2]), v[3] as f64 / 255.0];
+    let (sl, dl) = (lin(s), lin(d));
+    let k = b.constant.map(|v| v as f64 / 255.0);
+    let near: [bool; 4] = core::array::from_fn(|c| {
+        let (eq, fs, fd) = if c == 3 {
+            (b.alpha_eq, b.src_alpha, b.dst_alpha)
+        } else {
+            (b.color_eq, b.src_color, b.dst_color)
+        };
+        let (x, y) = (sl[c] * factor(fs, c, sl, dl, k), dl[c] * factor(fd, c, sl, dl, k));
+        let v = match eq {
+            BlendEquation::Add => x + y,
+            BlendEquation::Subtract => x - y,
+            BlendEquation::ReverseSubtract => y - x,
+            BlendEquation::Min => sl[c].min(dl[c]),
+            BlendEquation::Max => sl[c].max(dl[c]),
+        }
+        .clamp(0.0, 1.0);
+        let e = if c == 3 {
+            v
+        } else if v <= 0.003_130_8 {
+            v * 12.92
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        };
+        let t = e * 255.0;
+        (t - t.floor() - 0.5).abs() < 1e-3
+    });
+    (out, near)
+}
+
 fn ref_srgb_blend(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
     let lin = |v: [u8; 4]| [decode(v[0]), decode(v[1]), decode(v[2]), v[3] as f64 / 255.0];
     let (sl, dl) = (lin(s), lin(d));
@@ -107,13 +142,14 @@ fn srgb_blending_matches_gl_in_every_setting() {
         };
         let (s, d) = ((rng.next() as u32).to_le_bytes(), (rng.next() as u32).to_le_bytes());
         let got = b.apply(s, d);
-        let want = ref_srgb_blend(&b, s, d);
+        let (want, near_tie) = ref_srgb_blend_ties(&b, s, d);
         for c in 0..4 {
-            // f32 against f64: one step at a rounding boundary.
+            // Exact, but for f32 against f64 right at a rounding tie.
             let e = (got[c] as i32 - want[c] as i32).abs();
             worst = worst.max(e);
+            let allowed = if near_tie[c] { 1 } else { 0 };
             assert!(
-                e <= 1,
+                e <= allowed,
                 "case {i} channel {c}: {b:?} {s:?} over {d:?}: {got:?}, GL {want:?}"
             );
         }
@@ -265,4 +301,20 @@ fn index8_through_a_palette() {
             assert_eq!(d.pixel(i % 16, i / 16), Some(want), "{df:?} index {i}");
         }
     }
+}
+
+/// The minimum resolvable difference polygon offset's `units` scale by
+/// (GL 4.6 §14.6.5): one LSB of a normalised format, 2^(e − 23) for a
+/// float depth whose exponent is e.
+#[test]
+fn depth_resolution_is_the_published_minimum_difference() {
+    assert_eq!(DepthFormat::D16.resolution(0.3), 1.0 / 65535.0);
+    assert_eq!(DepthFormat::D24S8.resolution(0.3), 1.0 / 16_777_215.0);
+    for (z, e) in [(0.5f32, -1), (0.75, -1), (1.0, 0), (0.25, -2), (0.1, -4)] {
+        assert_eq!(DepthFormat::D32F.resolution(z), 2f64.powi(e - 23), "z = {z}");
+    }
+    // Clamped to the depth range first.
+    assert_eq!(DepthFormat::D32F.resolution(7.0), 2f64.powi(-23));
+    assert_eq!(DepthFormat::D32F.resolution(-1.0), f32::from_bits(1) as f64);
+    assert_eq!(DepthFormat::S8.resolution(0.5), 1.0);
 }
