@@ -66,7 +66,10 @@ pub struct Multisample {
 }
 
 impl Multisample {
-    /// A zeroed buffer of `samples` (1, 2, 4, 8, 16) per pixel.
+    /// A zeroed buffer of `samples` (1, 2, 4, 8, 16) per pixel. Other
+    /// counts are [`Error::UnsupportedSampleCount`]; indexed formats
+    /// [`Error::UnsupportedConversion`] (samples are resolved by
+    /// averaging colours).
     pub fn new(width: u32, height: u32, samples: u32, format: Format) -> Result<Self, Error> {
         if sample_positions(samples).is_none() {
             return Err(Error::UnsupportedSampleCount { samples });
