@@ -318,3 +318,184 @@ fn depth_resolution_is_the_published_minimum_difference() {
     assert_eq!(DepthFormat::D32F.resolution(-1.0), f32::from_bits(1) as f64);
     assert_eq!(DepthFormat::S8.resolution(0.5), 1.0);
 }
+
+/// The size limit is inclusive: a texture exactly `MAX_TEXTURE_SIZE` wide
+/// (or tall) is a texture; one more is `TooLarge`.
+#[test]
+fn texture_size_limit_is_inclusive() {
+    use rasterops::texture::{Texture, MAX_TEXTURE_SIZE};
+    let n = MAX_TEXTURE_SIZE as usize;
+    assert!(Texture::from_texels(MAX_TEXTURE_SIZE, 1, vec![[0; 4]; n]).is_ok());
+    assert!(Texture::from_texels(1, MAX_TEXTURE_SIZE, vec![[0; 4]; n]).is_ok());
+    assert!(matches!(
+        Texture::from_texels(MAX_TEXTURE_SIZE + 1, 1, vec![[0; 4]; n + 1]),
+        Err(Error::TooLarge { .. })
+    ));
+}
+
+/// GL's λ = log2 ρ + bias (§8.14.1), ρ the longer derivative in texels,
+/// against f64 — subnormal and huge derivatives included, with biases
+/// large enough that a wrong log of a tiny ρ would show.
+#[test]
+fn lod_is_log2_of_the_scale_factor() {
+    use rasterops::texture::{Filter, Sampler, Texture};
+    let t = Texture::from_texels(64, 32, vec![[0; 4]; 64 * 32]).unwrap();
+    let mut rng = Rng::new(3);
+    for i in 0..20_000 {
+        let d: [f32; 4] = core::array::from_fn(|_| match rng.next() % 4 {
+            0 => f32::from_bits((rng.next() % 0x007f_ffff) as u32 + 1), // subnormal
+            1 => (rng.next() % 1000) as f32 * 1e-30,
+            _ => (rng.next() % 20001) as f32 / 1000.0 - 10.0,
+        });
+        let bias = if i % 2 == 0 { 0.0 } else { 150.0 };
+        let s = Sampler {
+            lod_bias: bias,
+            min_lod: -1000.0,
+            max_lod: 1000.0,
+            ..Sampler::with_filter(Filter::LinearMipmapLinear)
+        };
+        let (ux, vx, uy, vy) = (
+            d[0] as f64 * 64.0,
+            d[1] as f64 * 32.0,
+            d[2] as f64 * 64.0,
+            d[3] as f64 * 32.0,
+        );
+        let rho2 = (ux * ux + vx * vx).max(uy * uy + vy * vy);
+        if rho2 == 0.0 || (rho2 as f32) == 0.0 {
+            continue;
+        }
+        let want = 0.5 * rho2.log2() + bias as f64;
+        let got = t.lod(d[0], d[1], d[2], d[3], &s) as f64;
+        assert!((got - want).abs() < 1e-3, "{d:?} bias {bias}: {got}, want {want}");
+    }
+}
+
+/// Anisotropic filtering as documented (EXT_texture_filter_anisotropic):
+/// N = min(⌈ρmax/ρmin⌉, max_anisotropy) probes spread along the major
+/// axis at offsets (k + ½)/N − ½ of its derivative, each sampled at
+/// λ = log2(ρmax/N), averaged.
+#[test]
+fn anisotropic_sampling_averages_its_probes() {
+    use rasterops::texture::{Filter, Sampler, Texture};
+    let mut rng = Rng::new(16);
+    let texels: Vec<[u8; 4]> = (0..64 * 64).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let mut t = Texture::from_texels(64, 64, texels).unwrap();
+    t.generate_mipmaps(false);
+    for _ in 0..2000 {
+        let f = |rng: &mut Rng, s: f32| ((rng.next() % 2001) as f32 / 1000.0 - 1.0) * s;
+        let (u, v) = (f(&mut rng, 2.0), f(&mut rng, 2.0));
+        let d = [
+            f(&mut rng, 0.3),
+            f(&mut rng, 0.01),
+            f(&mut rng, 0.01),
+            f(&mut rng, 0.05),
+        ];
+        let s = Sampler {
+            max_anisotropy: 1.0 + (rng.next() % 16) as f32,
+            ..Sampler::with_filter(Filter::LinearMipmapLinear)
+        };
+        let len = |a: f32, b: f32| (((a * 64.0) as f64).powi(2) + ((b * 64.0) as f64).powi(2)).sqrt();
+        let (lx, ly) = (len(d[0], d[1]), len(d[2], d[3]));
+        let (major, minor, axis) = if lx >= ly {
+            (lx, ly, (d[0], d[1]))
+        } else {
+            (ly, lx, (d[2], d[3]))
+        };
+        let n = if minor > 0.0 {
+            (major / minor).min(s.max_anisotropy as f64).max(1.0)
+        } else {
+            s.max_anisotropy as f64
+        };
+        let n = n.ceil().max(1.0) as u32;
+        if major == 0.0 || (major / minor - (major / minor).round()).abs() < 1e-3 {
+            continue; // N right at an integer: f32 may round it either way
+        }
+        let lambda = (major / n as f64).log2() as f32;
+        let mut want = [0f64; 4];
+        for k in 0..n {
+            let tk = (k as f32 + 0.5) / n as f32 - 0.5;
+            let c = t.sample_lod(u + axis.0 * tk, v + axis.1 * tk, lambda, &s);
+            for i in 0..4 {
+                want[i] += c[i] as f64 / n as f64;
+            }
+        }
+        let got = t.sample(u, v, d, &s);
+        for i in 0..4 {
+            assert!(
+                (got[i] as f64 - want[i]).abs() < 2e-3,
+                "{u} {v} {d:?} n {n}: {got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+/// sRGB-correct mip levels: texels decoded to linear light, averaged with
+/// the exact area weights, encoded (GL's sRGB texture mipmap rule), against
+/// an f64 brute force over the refinement of both grids.
+#[test]
+fn gamma_correct_mipmaps() {
+    use rasterops::texture::Texture;
+    let mut rng = Rng::new(22);
+    for (sw, sh) in [(2u32, 2u32), (4, 2), (5, 3), (7, 7), (3, 1), (1, 6)] {
+        let texels: Vec<[u8; 4]> = (0..sw * sh).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        let mut t = Texture::from_texels(sw, sh, texels.clone()).unwrap();
+        t.generate_mipmaps(true);
+        let (w, h) = ((sw / 2).max(1), (sh / 2).max(1));
+        let mut acc = vec![[0f64; 4]; (w * h) as usize];
+        for cy in 0..sh * h {
+            for cx in 0..sw * w {
+                let tx = texels[((cy / h) * sw + cx / w) as usize];
+                let o = &mut acc[((cy / sh) * w + cx / sw) as usize];
+                for k in 0..3 {
+                    o[k] += decode(tx[k]);
+                }
+                o[3] += tx[3] as f64;
+            }
+        }
+        let cells = (sw * sh) as f64;
+        for (i, a) in acc.iter().enumerate() {
+            let got = t.levels()[1].texels[i];
+            for k in 0..3 {
+                let want = encode(a[k] / cells);
+                assert!(
+                    (got[k] as i32 - want as i32).abs() <= 1,
+                    "{sw}x{sh} texel {i} channel {k}: {got:?}"
+                );
+            }
+        }
+    }
+}
+
+/// The per-quad derivatives are the derivatives of the quad's top-left
+/// pixel, shared by its four pixels.
+#[test]
+fn quad_derivatives_are_the_top_left_pixels() {
+    use rasterops::raster::{draw_triangles, RasterState, Vertex};
+    use std::collections::HashMap;
+    let mut fb = Surface::new(16, 16, Format::Rgba8888).unwrap();
+    let v = |x: f32, y: f32, w: f32, a: f32| Vertex::new([x * w, y * w, 0.0, w], [a * w, a * a]);
+    let tri = [v(-1.0, -1.0, 1.0, 0.0), v(1.0, -1.0, 3.0, 5.0), v(-1.0, 1.0, 2.0, -4.0)];
+    let mut at = HashMap::new();
+    let mut quad = Vec::new();
+    draw_triangles(
+        &mut fb,
+        None,
+        &tri,
+        &RasterState::new(16, 16),
+        &FragmentState::default(),
+        |f| {
+            at.insert((f.x, f.y), f.derivatives());
+            quad.push(((f.x, f.y), f.quad_derivatives()));
+            Some([0; 4])
+        },
+    )
+    .unwrap();
+    let mut checked = 0;
+    for ((x, y), q) in quad {
+        if let Some(d) = at.get(&(x & !1, y & !1)) {
+            assert_eq!(&q, d, "({x},{y})");
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "{checked}");
+}
