@@ -175,8 +175,11 @@ fn depth_stencil_validation_and_getters() {
             DepthStencil::new(1, MAX_DIMENSION + 1, f, false),
             Err(Error::TooLarge { .. })
         ));
-        // Exactly at the dimension limit is accepted (one row).
+        // Exactly at the dimension limit is accepted (one row, one column).
         assert!(DepthStencil::new(MAX_DIMENSION, 1, f, false).is_ok());
+        if f == DepthFormat::D16 {
+            assert!(DepthStencil::new(1, MAX_DIMENSION, f, false).is_ok());
+        }
         for s in [1, 2, 4, 8, 16] {
             let d = DepthStencil::multisampled(3, 2, s, f, true).unwrap();
             assert_eq!((d.width(), d.height(), d.samples(), d.format()), (3, 2, s, f));
