@@ -502,3 +502,34 @@ fn quad_derivatives_are_the_top_left_pixels() {
     }
     assert!(checked > 50, "{checked}");
 }
+
+/// Brilinear with the widest band picks the nearer level, and at the exact
+/// midpoint the lower one, as GL's NEAREST_MIPMAP_* filters round their tie
+/// (§8.14.3: λ + ½ rounded up, minus one).
+#[test]
+fn widest_brilinear_band_rounds_the_midpoint_down() {
+    use rasterops::texture::{Filter, LodMode, Sampler, Texture};
+    let mut t = Texture::from_texels(2, 2, vec![[255; 4]; 4]).unwrap();
+    t.generate_mipmaps(false);
+    let t = Texture::from_levels(vec![
+        t.levels()[0].clone(),
+        rasterops::texture::Level {
+            width: 1,
+            height: 1,
+            texels: vec![[0, 0, 0, 255]],
+        },
+    ])
+    .unwrap();
+    let s = Sampler {
+        lod_mode: LodMode::Brilinear,
+        brilinear_band: 0.5,
+        ..Sampler::with_filter(Filter::LinearMipmapLinear)
+    };
+    let nearest = Sampler::with_filter(Filter::LinearMipmapNearest);
+    for (lambda, level0) in [(0.5f32, true), (0.49, true), (0.51, false), (1.0, false)] {
+        let c = t.sample_lod(0.5, 0.5, lambda, &s);
+        let n = t.sample_lod(0.5, 0.5, lambda, &nearest);
+        assert_eq!(c[0] == 1.0, level0, "λ = {lambda}: {c:?}");
+        assert_eq!(c, n, "λ = {lambda}: brilinear(0.5) against LINEAR_MIPMAP_NEAREST");
+    }
+}
