@@ -347,7 +347,8 @@ fn lod_is_log2_of_the_scale_factor() {
     for i in 0..20_000 {
         let d: [f32; 4] = core::array::from_fn(|_| match rng.next() % 4 {
             0 => f32::from_bits((rng.next() % 0x007f_ffff) as u32 + 1), // subnormal
-            1 => (rng.next() % 1000) as f32 * 1e-30,
+            // ρ² subnormal in f32: the log's renormalising path.
+            1 => (1 + rng.next() % 1000) as f32 * 1e-23,
             _ => (rng.next() % 20001) as f32 / 1000.0 - 10.0,
         });
         let bias = if i % 2 == 0 { 0.0 } else { 150.0 };
@@ -395,6 +396,7 @@ fn anisotropic_sampling_averages_its_probes() {
         ];
         let s = Sampler {
             max_anisotropy: 1.0 + (rng.next() % 16) as f32,
+            lod_bias: f(&mut rng, 2.0),
             ..Sampler::with_filter(Filter::LinearMipmapLinear)
         };
         let len = |a: f32, b: f32| (((a * 64.0) as f64).powi(2) + ((b * 64.0) as f64).powi(2)).sqrt();
@@ -413,7 +415,7 @@ fn anisotropic_sampling_averages_its_probes() {
         if major == 0.0 || (major / minor - (major / minor).round()).abs() < 1e-3 {
             continue; // N right at an integer: f32 may round it either way
         }
-        let lambda = (major / n as f64).log2() as f32;
+        let lambda = ((major / n as f64).log2() + s.lod_bias as f64) as f32;
         let mut want = [0f64; 4];
         for k in 0..n {
             let tk = (k as f32 + 0.5) / n as f32 - 0.5;
