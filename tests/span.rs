@@ -335,3 +335,51 @@ fn the_floor_scene_is_identical_span_and_per_fragment() {
         }
     }
 }
+
+/// The magnified-piece shortcut where it is closest to wrong: receding
+/// quads whose texel-per-pixel scale crosses 1 inside the triangle, with a
+/// linear magnification filter and a nearest minification one, so that a
+/// bound off in the unsafe direction (a minified pixel taken as magnified)
+/// changes pixels. The span shader must still draw per-pixel sampling's
+/// pixels exactly.
+#[test]
+fn magnification_shortcut_at_the_boundary() {
+    let mut rng = Rng::new(99);
+    let (w, h) = (128u32, 96u32);
+    for case in 0..300 {
+        let size = [8u32, 16, 32, 64][(rng.next() % 4) as usize];
+        let texels = (0..size * size).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        let mut tex = Texture::from_texels(size, size, texels).unwrap();
+        tex.generate_mipmaps(false);
+        let mut s = Sampler::with_filter([Filter::Nearest, Filter::NearestMipmapNearest][(rng.next() % 2) as usize]);
+        s.mag_filter = Filter::Linear;
+        s.lod_mode = [LodMode::Exact, LodMode::MaxAbs][(rng.next() % 2) as usize];
+        // Texels per pixel near 1 at the middle of the quad: its texture
+        // coordinates span about (pixels / size) times `k`.
+        let k = 0.6 + (rng.next() % 1000) as f32 / 1000.0;
+        let span = w as f32 / size as f32 * k;
+        let (wn, wf) = (1.0, 1.0 + (rng.next() % 300) as f32 / 100.0);
+        let skew = (rng.next() % 200) as f32 / 100.0 - 1.0;
+        let v = |x: f32, y: f32, ww: f32, uu: f32, vv: f32| Vertex::new([x * ww, y * ww, 0.5 * ww, ww], [uu, vv]);
+        let verts = vec![
+            v(-1.0, -1.0, wn, 0.0, 0.0),
+            v(1.0, -1.0, wn, span, 0.0),
+            v(1.0 + skew * 0.2, 1.0, wf, span, span * 0.75),
+            v(-1.0, -1.0, wn, 0.0, 0.0),
+            v(1.0 + skew * 0.2, 1.0, wf, span, span * 0.75),
+            v(-1.0, 1.0, wf, 0.0, span * 0.75),
+        ];
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = INTERPS[(rng.next() % 4) as usize];
+        let fs = FragmentState::default();
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut c = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
+        draw_triangles(&mut c, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
+        assert!(
+            a.bytes() == c.bytes(),
+            "case {case}: {s:?} size {size} k {k} far w {wf} {:?}",
+            rs.interpolation
+        );
+    }
+}
