@@ -8,55 +8,10 @@ use common::Rng;
 use rasterops::fragment::*;
 use rasterops::{Format, Rect, Rop, Surface};
 
-/// GL's blend factor in f64 (values in 0..1), written from the spec table.
-fn ref_factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -> f64 {
-    use BlendFactor::*;
-    match f {
-        Zero => 0.0,
-        One => 1.0,
-        SrcColor => s[c],
-        OneMinusSrcColor => 1.0 - s[c],
-        DstColor => d[c],
-        OneMinusDstColor => 1.0 - d[c],
-        SrcAlpha => s[3],
-        OneMinusSrcAlpha => 1.0 - s[3],
-        DstAlpha => d[3],
-        OneMinusDstAlpha => 1.0 - d[3],
-        ConstantColor => k[c],
-        OneMinusConstantColor => 1.0 - k[c],
-        ConstantAlpha => k[3],
-        OneMinusConstantAlpha => 1.0 - k[3],
-        SrcAlphaSaturate => {
-            if c == 3 {
-                1.0
-            } else {
-                s[3].min(1.0 - d[3])
-            }
-        }
-    }
-}
-
+/// GL's blend in f64 (`common::blend_ref`), rounded to 8 bits.
 fn ref_blend(b: &BlendState, s8: [u8; 4], d8: [u8; 4]) -> [u8; 4] {
     let n = |v: [u8; 4]| v.map(|x| x as f64 / 255.0);
-    let (s, d, k) = (n(s8), n(d8), n(b.constant));
-    let mut out = [0u8; 4];
-    for c in 0..4 {
-        let (eq, fs, fd) = if c == 3 {
-            (b.alpha_eq, b.src_alpha, b.dst_alpha)
-        } else {
-            (b.color_eq, b.src_color, b.dst_color)
-        };
-        let (a, bb) = (s[c] * ref_factor(fs, c, s, d, k), d[c] * ref_factor(fd, c, s, d, k));
-        let v = match eq {
-            BlendEquation::Add => a + bb,
-            BlendEquation::Subtract => a - bb,
-            BlendEquation::ReverseSubtract => bb - a,
-            BlendEquation::Min => s[c].min(d[c]),
-            BlendEquation::Max => s[c].max(d[c]),
-        };
-        out[c] = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-    }
-    out
+    common::blend_ref::blend(b, n(s8), n(d8)).map(|v| (v * 255.0).round() as u8)
 }
 
 fn rand4(rng: &mut Rng) -> [u8; 4] {

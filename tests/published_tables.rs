@@ -20,108 +20,35 @@ fn decode(v: u8) -> f64 {
     }
 }
 
-/// IEC 61966-2-1 encode, rounded to nearest 8-bit.
-fn encode(l: f64) -> u8 {
+/// IEC 61966-2-1 encode, in 8-bit steps before rounding.
+fn encode_unrounded(l: f64) -> f64 {
     let l = l.clamp(0.0, 1.0);
-    let c = if l <= 0.003_130_8 {
-        l * 12.92
-    } else {
-        1.055 * l.powf(1.0 / 2.4) - 0.055
-    };
-    (c * 255.0 + 0.5).floor() as u8
+    255.0
+        * if l <= 0.003_130_8 {
+            l * 12.92
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        }
 }
 
-/// A GL factor (§17.3.6.2) on linear values.
-fn factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -> f64 {
-    use BlendFactor::*;
-    match f {
-        Zero => 0.0,
-        One => 1.0,
-        SrcColor => s[c],
-        OneMinusSrcColor => 1.0 - s[c],
-        DstColor => d[c],
-        OneMinusDstColor => 1.0 - d[c],
-        SrcAlpha => s[3],
-        OneMinusSrcAlpha => 1.0 - s[3],
-        DstAlpha => d[3],
-        OneMinusDstAlpha => 1.0 - d[3],
-        ConstantColor => k[c],
-        OneMinusConstantColor => 1.0 - k[c],
-        ConstantAlpha => k[3],
-        OneMinusConstantAlpha => 1.0 - k[3],
-        SrcAlphaSaturate => {
-            if c == 3 {
-                1.0
-            } else {
-                s[3].min(1.0 - d[3])
-            }
-        }
-    }
+/// IEC 61966-2-1 encode, rounded to nearest 8-bit.
+fn encode(l: f64) -> u8 {
+    (encode_unrounded(l) + 0.5).floor() as u8
 }
 
 /// GL_FRAMEBUFFER_SRGB blending (§17.3.6): R, G, B of source and
-/// destination decoded to linear, alpha kept linear; the equation per
-/// channel with the colour or the alpha settings; clamped; R, G, B encoded.
-/// [`ref_srgb_blend`] and, per channel, whether its unrounded 8-bit value
-/// lies within 1e-3 of a rounding tie (where f32 and f64 may round apart).
-fn ref_srgb_blend_ties(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> ([u8; 4], [bool; 4]) {
-    let out = ref_srgb_blend(b, s, d);
+/// destination decoded to linear, alpha kept linear; blended
+/// (`common::blend_ref`); R, G, B encoded, all rounded to nearest. With
+/// each channel, whether its unrounded 8-bit value lies within 1e-3 of a
+/// rounding tie (where f32 and f64 may round apart).
+fn ref_srgb_blend(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> ([u8; 4], [bool; 4]) {
     let lin = |v: [u8; 4]| [decode(v[0]), decode(v[1]), decode(v[2]), v[3] as f64 / 255.0];
-    let (sl, dl) = (lin(s), lin(d));
-    let k = b.constant.map(|v| v as f64 / 255.0);
-    let near: [bool; 4] = core::array::from_fn(|c| {
-        let (eq, fs, fd) = if c == 3 {
-            (b.alpha_eq, b.src_alpha, b.dst_alpha)
-        } else {
-            (b.color_eq, b.src_color, b.dst_color)
-        };
-        let (x, y) = (sl[c] * factor(fs, c, sl, dl, k), dl[c] * factor(fd, c, sl, dl, k));
-        let v = match eq {
-            BlendEquation::Add => x + y,
-            BlendEquation::Subtract => x - y,
-            BlendEquation::ReverseSubtract => y - x,
-            BlendEquation::Min => sl[c].min(dl[c]),
-            BlendEquation::Max => sl[c].max(dl[c]),
-        }
-        .clamp(0.0, 1.0);
-        let e = if c == 3 {
-            v
-        } else if v <= 0.003_130_8 {
-            v * 12.92
-        } else {
-            1.055 * v.powf(1.0 / 2.4) - 0.055
-        };
-        let t = e * 255.0;
-        (t - t.floor() - 0.5).abs() < 1e-3
-    });
-    (out, near)
-}
-
-fn ref_srgb_blend(b: &BlendState, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
-    let lin = |v: [u8; 4]| [decode(v[0]), decode(v[1]), decode(v[2]), v[3] as f64 / 255.0];
-    let (sl, dl) = (lin(s), lin(d));
-    let k = b.constant.map(|v| v as f64 / 255.0);
-    core::array::from_fn(|c| {
-        let (eq, fs, fd) = if c == 3 {
-            (b.alpha_eq, b.src_alpha, b.dst_alpha)
-        } else {
-            (b.color_eq, b.src_color, b.dst_color)
-        };
-        let (x, y) = (sl[c] * factor(fs, c, sl, dl, k), dl[c] * factor(fd, c, sl, dl, k));
-        let v = match eq {
-            BlendEquation::Add => x + y,
-            BlendEquation::Subtract => x - y,
-            BlendEquation::ReverseSubtract => y - x,
-            BlendEquation::Min => sl[c].min(dl[c]),
-            BlendEquation::Max => sl[c].max(dl[c]),
-        }
-        .clamp(0.0, 1.0);
-        if c == 3 {
-            (v * 255.0 + 0.5).floor() as u8
-        } else {
-            encode(v)
-        }
-    })
+    let v = common::blend_ref::blend(b, lin(s), lin(d));
+    let t: [f64; 4] = core::array::from_fn(|c| if c == 3 { v[3] * 255.0 } else { encode_unrounded(v[c]) });
+    (
+        t.map(|t| (t + 0.5).floor() as u8),
+        t.map(|t| (t - t.floor() - 0.5).abs() < 1e-3),
+    )
 }
 
 #[test]
@@ -142,7 +69,7 @@ fn srgb_blending_matches_gl_in_every_setting() {
         };
         let (s, d) = ((rng.next() as u32).to_le_bytes(), (rng.next() as u32).to_le_bytes());
         let got = b.apply(s, d);
-        let (want, near_tie) = ref_srgb_blend_ties(&b, s, d);
+        let (want, near_tie) = ref_srgb_blend(&b, s, d);
         for c in 0..4 {
             // Exact, but for f32 against f64 right at a rounding tie.
             let e = (got[c] as i32 - want[c] as i32).abs();

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod alias_case;
+pub mod blend_ref;
 pub mod cases;
 pub mod fragment_case;
 pub mod raster_case;
