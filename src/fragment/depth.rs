@@ -163,9 +163,7 @@ impl DepthStencil {
         if width == 0 || height == 0 {
             return Err(Error::ZeroSize);
         }
-        if super::sample_positions(samples).is_none() {
-            return Err(Error::UnsupportedSampleCount { samples });
-        }
+        super::msaa::check_samples(samples)?;
         // The samples of a row are one row of memory `width · samples`
         // wide, cleared by the blit core: that row must be a valid surface.
         if width > crate::MAX_DIMENSION / samples || height > crate::MAX_DIMENSION {

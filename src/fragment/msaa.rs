@@ -71,9 +71,7 @@ impl Multisample {
     /// [`Error::UnsupportedConversion`] (samples are resolved by
     /// averaging colours).
     pub fn new(width: u32, height: u32, samples: u32, format: Format) -> Result<Self, Error> {
-        if sample_positions(samples).is_none() {
-            return Err(Error::UnsupportedSampleCount { samples });
-        }
+        check_samples(samples)?;
         if format.is_indexed() {
             return Err(Error::UnsupportedConversion);
         }
@@ -302,10 +300,17 @@ fn resolve_row_rgba8(out: &mut [u8], src: &[u8], n: usize) {
 /// assert!(alpha_to_coverage(255, 3, 0, 0).is_err());
 /// ```
 pub fn alpha_to_coverage(alpha: u8, samples: u32, x: u32, y: u32) -> Result<u16, Error> {
-    if sample_positions(samples).is_none() {
-        return Err(Error::UnsupportedSampleCount { samples });
-    }
+    check_samples(samples)?;
     Ok(coverage_of_alpha(alpha, samples, x, y))
+}
+
+/// [`Error::UnsupportedSampleCount`] unless [`sample_positions`] knows
+/// `samples`: the one check every multisampled constructor makes.
+pub(crate) fn check_samples(samples: u32) -> Result<(), Error> {
+    match sample_positions(samples) {
+        Some(_) => Ok(()),
+        None => Err(Error::UnsupportedSampleCount { samples }),
+    }
 }
 
 /// [`alpha_to_coverage`] for a count already checked.
