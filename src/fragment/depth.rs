@@ -266,8 +266,10 @@ impl DepthStencil {
         }
     }
 
-    pub(crate) fn words_mut(&mut self) -> &mut [u32] {
-        &mut self.words
+    /// The depth words and the separate stencil bytes (empty for D24S8
+    /// or without stencil), both indexed by [`DepthStencil::index`].
+    pub(crate) fn planes_mut(&mut self) -> (&mut [u32], &mut [u8]) {
+        (&mut self.words, &mut self.stencil)
     }
 
     /// Stored depth of sample `s` of pixel `(x, y)`, or `None` outside.

@@ -10,9 +10,9 @@
 mod accum;
 mod blend;
 mod depth;
-mod fast;
 mod fog;
 mod msaa;
+mod program;
 
 pub use accum::{AccumBuffer, AccumOp};
 pub use blend::{linear_to_srgb, srgb_to_linear, BlendEquation, BlendFactor, BlendState};
@@ -23,6 +23,7 @@ pub use fog::{Fog, FogMode};
 pub use msaa::{alpha_to_coverage, downsample, sample_positions, Multisample};
 
 use crate::{Error, Format, Rect, Rop, StorageMut, Surface};
+pub(crate) use program::SpanProgram;
 
 /// What the colour stage does with a fragment that passed the tests.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -142,6 +143,7 @@ impl<'a> Span<'a> {
 const BAYER4: [[u8; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
 
 /// Packs channels into `format`, dithering narrow channels at `(x, y)`.
+#[inline(always)]
 fn pack(format: Format, c: [u8; 4], dither: bool, x: u32, y: u32) -> u32 {
     let bits = match format {
         Format::Rgb565Le | Format::Rgb565Be => [5, 6, 5, 0],
@@ -183,26 +185,52 @@ fn pack(format: Format, c: [u8; 4], dither: bool, x: u32, y: u32) -> u32 {
 /// ```
 pub fn draw_span<C: StorageMut>(
     color: &mut Surface<C>,
-    mut depth_stencil: Option<&mut DepthStencil>,
+    depth_stencil: Option<&mut DepthStencil>,
     span: &Span<'_>,
     state: &FragmentState,
 ) -> Result<(), Error> {
-    let format = color.format();
-    if format.is_indexed() && !matches!(state.color, ColorOp::Logic(_) | ColorOp::Replace) {
+    draw_span_as(color, depth_stencil, span, state, false)
+}
+
+/// [`draw_span`] through the per-fragment reference path only, one
+/// fragment at a time: what the compiled span program is tested against.
+#[doc(hidden)]
+pub fn draw_span_reference<C: StorageMut>(
+    color: &mut Surface<C>,
+    depth_stencil: Option<&mut DepthStencil>,
+    span: &Span<'_>,
+    state: &FragmentState,
+) -> Result<(), Error> {
+    draw_span_as(color, depth_stencil, span, state, true)
+}
+
+fn draw_span_as<C: StorageMut>(
+    color: &mut Surface<C>,
+    depth_stencil: Option<&mut DepthStencil>,
+    span: &Span<'_>,
+    state: &FragmentState,
+    reference: bool,
+) -> Result<(), Error> {
+    check_target(color, depth_stencil.as_deref(), state)?;
+    let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference);
+    if let Some(row) = span_row(span, state, color.bounds()) {
+        program.run(color, depth_stencil, span, row);
+    }
+    Ok(())
+}
+
+/// The errors of the fragment stage, the same for every span of a draw: a
+/// blend into an indexed format, a depth/stencil plane smaller than the
+/// colour target.
+pub(crate) fn check_target<C: crate::Storage>(
+    color: &Surface<C>,
+    depth_stencil: Option<&DepthStencil>,
+    state: &FragmentState,
+) -> Result<(), Error> {
+    if color.format().is_indexed() && !matches!(state.color, ColorOp::Logic(_) | ColorOp::Replace) {
         return Err(Error::UnsupportedConversion);
     }
-    let n = span.color.len();
-    let mut row = Rect::new(span.x, span.y, n.min(u32::MAX as usize) as u32, 1);
-    if let Some(s) = state.scissor {
-        row = match row.intersect(s) {
-            Some(r) => r,
-            None => return Ok(()),
-        };
-    }
-    let Some(row) = row.intersect(color.bounds()) else {
-        return Ok(());
-    };
-    if let Some(ds) = &depth_stencil {
+    if let Some(ds) = depth_stencil {
         if ds.width() < color.width() || ds.height() < color.height() {
             return Err(Error::BufferTooShort {
                 len: ds.width() as usize * ds.height() as usize,
@@ -210,25 +238,17 @@ pub fn draw_span<C: StorageMut>(
             });
         }
     }
-    let y = row.y as u32;
-    if fast::try_span(color, depth_stencil.as_deref_mut(), span, state, row) {
-        return Ok(());
-    }
-    let raw_mask = color_mask_bits(format, state.color_mask);
-    for x in row.x as u32..row.right() as u32 {
-        let i = (x as i64 - span.x as i64) as usize;
-        // One sample: coverage bit 0 says whether the fragment exists.
-        if span.coverage.and_then(|c| c.get(i)).is_some_and(|&m| m & 1 == 0) {
-            continue;
-        }
-        let (z, src) = span.depth_and_color(i, state.fog.as_ref());
-        let ds = depth_stencil.as_deref_mut().map(|d| {
-            let idx = d.index(x, y, 0);
-            (d, idx)
-        });
-        process_fragment(color, ds, x, y, z, src, span.front_facing, state, raw_mask);
-    }
     Ok(())
+}
+
+/// The span's row cut to the scissor and to `bounds` (`None`: empty).
+pub(crate) fn span_row(span: &Span<'_>, state: &FragmentState, bounds: Rect) -> Option<Rect> {
+    let n = span.color.len();
+    let mut row = Rect::new(span.x, span.y, n.min(u32::MAX as usize) as u32, 1);
+    if let Some(s) = state.scissor {
+        row = row.intersect(s)?;
+    }
+    row.intersect(bounds)
 }
 
 /// A colour write mask as raw bits of `format`: the enabled channels'

@@ -19,7 +19,7 @@ pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;
 pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 
-use crate::fragment::{draw_span, DepthStencil, FragmentState, Span};
+use crate::fragment::{check_target, span_row, DepthStencil, FragmentState, Span, SpanProgram};
 use crate::{Error, Rect, StorageMut, Surface};
 
 /// A vertex: a clip-space position and `N` varyings.
@@ -403,7 +403,8 @@ fn setups<const N: usize>(
 /// the target and the scissor are drawn. A target wider or taller than
 /// [`MAX_VIEWPORT`] is [`Error::TooLarge`]; a depth/stencil plane smaller
 /// than the target, or blending into an indexed format, is the fragment
-/// stage's error ([`draw_span`]).
+/// stage's error ([`draw_span`](crate::fragment::draw_span)), checked before
+/// anything is drawn.
 ///
 /// ```
 /// use rasterops::raster::{draw_triangles, RasterState, Vertex};
@@ -444,6 +445,9 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let bounds = draw_bounds(fragment, raster, color.bounds())?;
+    check_target(color, depth_stencil.as_deref(), fragment)?;
+    // The fragment stage, compiled once for the whole draw.
+    let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), fragment, false);
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     for_each_setup(
@@ -459,9 +463,10 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
                 // Coverage only when something was discarded, so that full
                 // spans keep the fragment layer's fast paths.
                 let span = buf.span(setup, x0, y, any_discard);
-                // Errors here are the fragment layer's own validation
-                // (plane size, format), the same for every span.
-                draw_span(color, depth_stencil.as_deref_mut(), &span, fragment)
+                if let Some(row) = span_row(&span, fragment, color.bounds()) {
+                    program.run(color, depth_stencil.as_deref_mut(), &span, row);
+                }
+                Ok(())
             })
         },
     )?;

@@ -1,0 +1,194 @@
+//! The compiled span program against the per-fragment reference
+//! (`draw_span_reference`, the slow path that is always right): random
+//! states × colour formats × depth/stencil formats × spans with random
+//! coverage, depths and stored values, through both; every byte of the
+//! colour plane and every stored depth and stencil value must agree.
+
+mod common;
+use common::states::{self, pick};
+use common::Rng;
+use proptest::prelude::{any, prop_assert_eq, proptest};
+use rasterops::fragment::*;
+use rasterops::{Format, Rect, Rop, Surface};
+
+const FORMATS: [Format; 11] = [
+    Format::Rgba8888,
+    Format::Rgba8888Premul,
+    Format::Argb8888,
+    Format::Xrgb8888,
+    Format::Bgra8888,
+    Format::Rgb888,
+    Format::Rgb565Le,
+    Format::Rgb565Be,
+    Format::Xrgb1555Le,
+    Format::Xrgb1555Be,
+    Format::Index8,
+];
+
+/// A state biased towards the specialised loops (source-over, replace,
+/// full colour mask, no fog), with every other state mixed in.
+fn state(rng: &mut Rng) -> FragmentState {
+    let mut s = states::fragment_state(rng, 48);
+    s.alpha_to_coverage = false;
+    match rng.next() % 6 {
+        0 => s.color = ColorOp::Replace,
+        1 => s.color = ColorOp::Blend(BlendState::premultiplied_over()),
+        2 => s.color = ColorOp::Blend(BlendState::straight_over()),
+        _ => {}
+    }
+    if rng.next() % 2 == 0 {
+        s.color_mask = [true; 4];
+    }
+    if rng.next() % 2 == 0 {
+        s.fog = None;
+    }
+    if rng.next() % 2 == 0 {
+        s.scissor = None;
+    }
+    if rng.next() % 4 == 0 {
+        s.color = ColorOp::Logic(Rop::ALL[(rng.next() % 16) as usize]);
+    }
+    s
+}
+
+/// A depth in [0, 1] mostly (so that tests pass and fail alike), any
+/// float sometimes.
+fn depth(rng: &mut Rng) -> f32 {
+    match rng.next() % 8 {
+        0 => states::float(rng),
+        1 => 0.5,
+        _ => (rng.next() % 1025) as f32 / 1024.0,
+    }
+}
+
+fn run_case(seed: u64) -> Result<(), String> {
+    let mut rng = Rng::new(seed);
+    let format = pick(&mut rng, &FORMATS);
+    let w = if rng.next() % 4 == 0 {
+        300 + (rng.next() % 400) as u32
+    } else {
+        1 + (rng.next() % 40) as u32
+    };
+    let h = 1 + (rng.next() % 4) as u32;
+    let mut a = Surface::new(w, h, format).unwrap();
+    for b in a.bytes_mut() {
+        *b = rng.next() as u8;
+    }
+    let mut b = a.clone();
+    let mut ds_a = match rng.next() % 5 {
+        0 => None,
+        _ => Some(DepthStencil::new(w, h, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()),
+    };
+    if let Some(ds) = &mut ds_a {
+        for y in 0..h {
+            for x in 0..w {
+                let z = depth(&mut rng);
+                ds.clear_rect(
+                    Some(Rect::new(x as i32, y as i32, 1, 1)),
+                    Some(z),
+                    Some(rng.next() as u8),
+                    0xff,
+                );
+            }
+        }
+    }
+    let mut ds_b = ds_a.clone();
+    for _ in 0..1 + rng.next() % 5 {
+        let st = state(&mut rng);
+        let n = if rng.next() % 4 == 0 {
+            (rng.next() % (w as u64 + 40)) as usize
+        } else {
+            (rng.next() % 48) as usize
+        };
+        let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        // Some spans carry fewer depths, fog distances or coverage words
+        // than fragments: the missing ones read as the reference says.
+        let short = |rng: &mut Rng| if rng.next() % 8 == 0 { n / 2 } else { n };
+        let depths: Vec<f32> = (0..short(&mut rng)).map(|_| depth(&mut rng)).collect();
+        let fogs: Vec<f32> = (0..short(&mut rng)).map(|_| states::float(&mut rng)).collect();
+        let cov: Vec<u16> = (0..short(&mut rng))
+            .map(|_| if rng.next() % 4 == 0 { 0 } else { rng.next() as u16 | 1 })
+            .collect();
+        let x = (rng.next() % (w as u64 + 20)) as i32 - 10;
+        let y = (rng.next() % (h as u64 + 2)) as i32 - 1;
+        let mut span = Span::new(x, y, &colors);
+        if rng.next() % 4 != 0 {
+            span = span.with_depth(&depths);
+        }
+        span.coverage = (rng.next() % 3 == 0).then_some(&cov[..]);
+        span.fog_coord = (rng.next() % 3 == 0).then_some(&fogs[..]);
+        span.front_facing = rng.next() % 2 == 0;
+        let ra = draw_span(&mut a, ds_a.as_mut(), &span, &st);
+        let rb = draw_span_reference(&mut b, ds_b.as_mut(), &span, &st);
+        if ra != rb {
+            return Err(format!("results differ: {ra:?} vs {rb:?} for {st:?}"));
+        }
+        if a.bytes() != b.bytes() {
+            return Err(format!(
+                "colour differs in {format:?} {w}x{h}, plane {:?}, span x={x} y={y} n={n}, state {st:?}: {}",
+                ds_a.as_ref().map(|d| (d.format(), d.has_stencil())),
+                common::diff(a.bytes(), b.bytes())
+            ));
+        }
+        if let (Some(da), Some(db)) = (&ds_a, &ds_b) {
+            for yy in 0..h {
+                for xx in 0..w {
+                    let (za, zb) = (da.depth(xx, yy, 0), db.depth(xx, yy, 0));
+                    let (sa, sb) = (da.stencil(xx, yy, 0), db.stencil(xx, yy, 0));
+                    if za != zb || sa != sb {
+                        return Err(format!(
+                            "plane differs at ({xx},{yy}) in {:?}: depth {za:?} vs {zb:?}, stencil {sa:?} vs {sb:?}, state {st:?}",
+                            da.format()
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn span_program_matches_the_per_fragment_reference(seed in any::<u64>()) {
+        prop_assert_eq!(run_case(seed), Ok(()));
+    }
+}
+
+/// Many fixed seeds as well, so that the default case count still sweeps
+/// every format × plane × colour-op combination.
+#[test]
+fn span_program_matches_the_reference_on_fixed_seeds() {
+    for seed in 0..3000 {
+        if let Err(e) = run_case(seed) {
+            panic!("seed {seed}: {e}");
+        }
+    }
+}
+
+/// Source-over on byte-order RGBA through the vectorised loops against the
+/// reference, for every source alpha and colour byte and a sweep of
+/// destinations: straight and premultiplied.
+#[test]
+fn source_over_loops_exhaustively() {
+    for blend in [BlendState::premultiplied_over(), BlendState::straight_over()] {
+        let st = FragmentState {
+            color: ColorOp::Blend(blend),
+            ..Default::default()
+        };
+        for a in 0..=255u8 {
+            let colors: Vec<[u8; 4]> = (0..=255u8).map(|c| [c, 255 - c, c / 2, a]).collect();
+            let mut got = Surface::new(256, 4, Format::Rgba8888).unwrap();
+            for (i, p) in got.bytes_mut().iter_mut().enumerate() {
+                *p = (i as u32).wrapping_mul(2654435761).rotate_left(a as u32 % 32) as u8;
+            }
+            let mut want = got.clone();
+            for y in 0..4 {
+                let span = Span::new(0, y, &colors);
+                draw_span(&mut got, None, &span, &st).unwrap();
+                draw_span_reference(&mut want, None, &span, &st).unwrap();
+            }
+            assert_eq!(got.bytes(), want.bytes(), "alpha {a}, {blend:?}");
+        }
+    }
+}
