@@ -2,7 +2,7 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick] [-- --only raster]
+//! cargo run --release --example perf [-- --quick] [-- --only raster | states]
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -140,6 +140,11 @@ fn main() {
     let mut spin = 0u64;
     while warm.elapsed().as_millis() < 300 {
         spin = black_box(spin.wrapping_mul(6364136223846793005).wrapping_add(1));
+    }
+    if std::env::args().any(|a| a == "states") {
+        let (tex, verts) = (common::checker(512, 32), common::floor_vertices(1024, 1024));
+        floor_states(&t, &tex, &verts);
+        return;
     }
     if raster_only {
         raster_cases(&t);
@@ -587,6 +592,8 @@ fn raster_cases(t: &Timer) {
         (w * h) as f64,
     );
 
+    floor_states(t, &tex, &verts);
+
     // 10 000 small flat triangles of about 20 pixels.
     let mut small: Vec<Vertex<0>> = Vec::new();
     for i in 0..10_000u32 {
@@ -616,5 +623,196 @@ fn raster_cases(t: &Timer) {
         ours / frags as f64,
         fill / (w * h) as f64,
         (fill / (w * h) as f64) / (ours / frags as f64)
+    );
+}
+
+/// The floor scene in the fragment states of issue 10, each against the
+/// plain state (RGBA8, no depth) in the same run; every frame clears
+/// colour (and depth and stencil, when there is a plane) first.
+fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops::raster::Vertex<2>]) {
+    use rasterops::fragment::{
+        clear_color, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, Fog, FogMode,
+        FragmentState, Multisample, StencilFace, StencilOp, StencilState,
+    };
+    use rasterops::raster::{draw_triangles_ms_with, draw_triangles_with, shaders::Textured, RasterState};
+    use rasterops::texture::Sampler;
+    let (w, h) = (1024u32, 1024u32);
+    let rs = RasterState::new(w, h);
+    let tri = Sampler::default();
+    let less = Some(DepthState {
+        func: CompareFunc::Less,
+        write: true,
+    });
+    let over = ColorOp::Blend(BlendState::straight_over());
+    let stencil = Some(StencilState::both(StencilFace {
+        func: CompareFunc::Equal,
+        reference: 0,
+        pass: StencilOp::Incr,
+        ..Default::default()
+    }));
+    let fog = Some(Fog {
+        mode: FogMode::Linear { start: 0.9, end: 1.0 },
+        color: [128, 128, 140, 255],
+    });
+    let plain = FragmentState::default();
+    let cases: Vec<(&str, Format, Option<DepthFormat>, FragmentState)> = vec![
+        (
+            "rgba8_d24s8",
+            Format::Rgba8888,
+            Some(DepthFormat::D24S8),
+            FragmentState { depth: less, ..plain },
+        ),
+        (
+            "rgba8_d16",
+            Format::Rgba8888,
+            Some(DepthFormat::D16),
+            FragmentState { depth: less, ..plain },
+        ),
+        (
+            "rgba8_d32f",
+            Format::Rgba8888,
+            Some(DepthFormat::D32F),
+            FragmentState { depth: less, ..plain },
+        ),
+        ("xrgb8888", Format::Xrgb8888, None, plain),
+        (
+            "xrgb8888_d24s8",
+            Format::Xrgb8888,
+            Some(DepthFormat::D24S8),
+            FragmentState { depth: less, ..plain },
+        ),
+        ("rgb565", Format::Rgb565Le, None, plain),
+        (
+            "bgra8888_d24s8",
+            Format::Bgra8888,
+            Some(DepthFormat::D24S8),
+            FragmentState { depth: less, ..plain },
+        ),
+        (
+            "srcover",
+            Format::Rgba8888,
+            None,
+            FragmentState { color: over, ..plain },
+        ),
+        (
+            "srcover_d24s8",
+            Format::Rgba8888,
+            Some(DepthFormat::D24S8),
+            FragmentState {
+                color: over,
+                depth: less,
+                ..plain
+            },
+        ),
+        (
+            "stencil_equal_d24s8",
+            Format::Rgba8888,
+            Some(DepthFormat::D24S8),
+            FragmentState {
+                stencil,
+                depth: less,
+                ..plain
+            },
+        ),
+        (
+            "fog_linear_d24s8",
+            Format::Rgba8888,
+            Some(DepthFormat::D24S8),
+            FragmentState {
+                fog,
+                depth: less,
+                ..plain
+            },
+        ),
+    ];
+    let sky = [150u8, 190, 230, 255];
+    let mut ref_fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut covered = 0u64;
+    let mut reference = |covered: &mut u64| {
+        clear_color(&mut ref_fb, None, sky, [true; 4]);
+        let st = draw_triangles_with(
+            &mut ref_fb,
+            None,
+            black_box(verts),
+            &rs,
+            &plain,
+            Textured::new(tex, &tri),
+        )
+        .unwrap();
+        *covered = st.fragments;
+    };
+    reference(&mut covered);
+    let px = covered as f64;
+    for (name, format, depth, state) in cases {
+        let mut fb = Surface::new(w, h, format).unwrap();
+        let mut ds = depth.map(|d| DepthStencil::new(w, h, d, false).unwrap());
+        let (ours, peer) = t.pair(
+            || {
+                clear_color(&mut fb, None, sky, [true; 4]);
+                if let Some(ds) = &mut ds {
+                    ds.clear_rect(None, Some(1.0), Some(0), 0xff);
+                }
+                draw_triangles_with(
+                    &mut fb,
+                    ds.as_mut(),
+                    black_box(verts),
+                    &rs,
+                    &state,
+                    Textured::new(tex, &tri),
+                )
+                .unwrap();
+            },
+            || reference(&mut covered),
+        );
+        line(
+            &format!("tri_floor_state_{name}"),
+            w,
+            h,
+            ours,
+            "self:tri_floor_trilinear",
+            peer,
+            px,
+        );
+    }
+    // 4x MSAA with D24S8 depth against the 4x MSAA plain draw.
+    let mut ms = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
+    let mut ms_ref = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
+    let mut ds = DepthStencil::multisampled(w, h, 4, DepthFormat::D24S8, false).unwrap();
+    let depth_state = FragmentState { depth: less, ..plain };
+    let (ours, peer) = t.pair(
+        || {
+            ms.clear(sky);
+            ds.clear_rect(None, Some(1.0), Some(0), 0xff);
+            draw_triangles_ms_with(
+                &mut ms,
+                Some(&mut ds),
+                black_box(verts),
+                &rs,
+                &depth_state,
+                Textured::new(tex, &tri),
+            )
+            .unwrap();
+        },
+        || {
+            ms_ref.clear(sky);
+            draw_triangles_ms_with(
+                &mut ms_ref,
+                None,
+                black_box(verts),
+                &rs,
+                &plain,
+                Textured::new(tex, &tri),
+            )
+            .unwrap();
+        },
+    );
+    line(
+        "tri_floor_state_msaa4_d24s8",
+        w,
+        h,
+        ours,
+        "self:tri_floor_msaa4",
+        peer,
+        px,
     );
 }

@@ -148,10 +148,106 @@ fn run_case(seed: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// The same over multisampled targets: every sample count, coverage
+/// masks, alpha to coverage, per-sample depth from the slope.
+fn run_ms_case(seed: u64) -> Result<(), String> {
+    let mut rng = Rng::new(seed);
+    let format = pick(&mut rng, &FORMATS[..10]);
+    let samples = pick(&mut rng, &[1, 2, 4, 8, 16]);
+    let (w, h) = (1 + (rng.next() % 70) as u32, 1 + (rng.next() % 3) as u32);
+    let mut a = Multisample::new(w, h, samples, format).unwrap();
+    a.clear((rng.next() as u32).to_le_bytes());
+    let mut b = a.clone();
+    let mut ds_a = (rng.next() % 4 != 0).then(|| {
+        DepthStencil::multisampled(w, h, samples, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()
+    });
+    if let Some(ds) = &mut ds_a {
+        for y in 0..h {
+            for x in 0..w {
+                let z = depth(&mut rng);
+                ds.clear_rect(
+                    Some(Rect::new(x as i32, y as i32, 1, 1)),
+                    Some(z),
+                    Some(rng.next() as u8),
+                    0xff,
+                );
+            }
+        }
+    }
+    let mut ds_b = ds_a.clone();
+    for _ in 0..1 + rng.next() % 4 {
+        let mut st = state(&mut rng);
+        st.alpha_to_coverage = rng.next() % 3 == 0;
+        let n = (rng.next() % (w as u64 + 10)) as usize;
+        let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        let depths: Vec<f32> = (0..n).map(|_| depth(&mut rng)).collect();
+        let cov: Vec<u16> = (0..n)
+            .map(|_| {
+                if rng.next() % 3 == 0 {
+                    u16::MAX
+                } else {
+                    rng.next() as u16
+                }
+            })
+            .collect();
+        let mut span = Span::new(
+            (rng.next() % (w as u64 + 10)) as i32 - 5,
+            (rng.next() % (h as u64 + 1)) as i32,
+            &colors,
+        )
+        .with_depth(&depths);
+        span.coverage = (rng.next() % 4 != 0).then_some(&cov[..]);
+        span.depth_slope = [
+            (rng.next() % 200) as f32 / 1000.0 - 0.1,
+            (rng.next() % 200) as f32 / 1000.0 - 0.1,
+        ];
+        span.front_facing = rng.next() % 2 == 0;
+        let ra = a.draw_span(ds_a.as_mut(), &span, &st);
+        let rb = b.draw_span_reference(ds_b.as_mut(), &span, &st);
+        if ra != rb {
+            return Err(format!("results differ: {ra:?} vs {rb:?}"));
+        }
+        if a.samples_surface().bytes() != b.samples_surface().bytes() {
+            return Err(format!(
+                "samples differ in {format:?} x{samples} {w}x{h}, plane {:?}, state {st:?}: {}",
+                ds_a.as_ref().map(|d| (d.format(), d.has_stencil())),
+                common::diff(a.samples_surface().bytes(), b.samples_surface().bytes())
+            ));
+        }
+        if let (Some(da), Some(db)) = (&ds_a, &ds_b) {
+            for yy in 0..h {
+                for xx in 0..w {
+                    for s in 0..samples {
+                        if da.depth(xx, yy, s) != db.depth(xx, yy, s) || da.stencil(xx, yy, s) != db.stencil(xx, yy, s)
+                        {
+                            return Err(format!("plane differs at ({xx},{yy}) sample {s}, state {st:?}"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #[test]
     fn span_program_matches_the_per_fragment_reference(seed in any::<u64>()) {
         prop_assert_eq!(run_case(seed), Ok(()));
+    }
+
+    #[test]
+    fn multisampled_span_program_matches_the_reference(seed in any::<u64>()) {
+        prop_assert_eq!(run_ms_case(seed), Ok(()));
+    }
+}
+
+#[test]
+fn multisampled_span_program_matches_the_reference_on_fixed_seeds() {
+    for seed in 0..1500 {
+        if let Err(e) = run_ms_case(seed) {
+            panic!("seed {seed}: {e}");
+        }
     }
 }
 

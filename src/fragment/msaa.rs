@@ -6,7 +6,7 @@
 
 use alloc::vec::Vec;
 
-use super::{process_fragment, FragmentState, Span};
+use super::{FragmentState, Span};
 use crate::{Error, Format, Rect, StorageMut, Surface};
 
 const P1: [(f32, f32); 1] = [(0.5, 0.5)];
@@ -117,96 +117,65 @@ impl Multisample {
     /// fragment's alpha (see [`alpha_to_coverage`]).
     pub fn draw_span(
         &mut self,
-        mut depth_stencil: Option<&mut super::DepthStencil>,
+        depth_stencil: Option<&mut super::DepthStencil>,
         span: &Span<'_>,
         state: &FragmentState,
     ) -> Result<(), Error> {
-        if let Some(ds) = &depth_stencil {
-            if ds.samples() != self.samples || ds.width() < self.width || ds.height() < self.height {
-                return Err(Error::FormatMismatch);
-            }
-        }
-        let n = span.color.len().min(u32::MAX as usize) as u32;
-        let mut row = Rect::new(span.x, span.y, n, 1);
-        if let Some(s) = state.scissor {
-            let Some(r) = row.intersect(s) else {
-                return Ok(());
-            };
-            row = r;
-        }
-        let Some(row) = row.intersect(Rect::from_size(self.width, self.height)) else {
-            return Ok(());
-        };
-        let pos = sample_positions(self.samples).unwrap_or(&P1);
-        let raw_mask = super::color_mask_bits(self.color.format(), state.color_mask);
-        let all = if self.samples == 16 {
-            0xffff
-        } else {
-            (1u16 << self.samples) - 1
-        };
-        let y = row.y as u32;
-        // No tests, no blend, no mask, bytes stored as given: a covered
-        // sample takes the fragment's bytes, so write them straight into
-        // the samples instead of running the fragment stage per sample.
-        let plain = state.depth.is_none()
-            && state.stencil.is_none()
-            && state.color == super::ColorOp::Replace
-            && state.color_mask == [true; 4]
-            && !state.alpha_to_coverage
-            && matches!(self.color.format(), Format::Rgba8888 | Format::Rgba8888Premul);
-        if plain {
-            let samples = self.samples as usize;
-            let Some(line) = self.color.row_mut(y) else {
-                return Ok(());
-            };
-            for x in row.x as u32..row.right() as u32 {
-                let i = (x as i64 - span.x as i64) as usize;
-                let cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
-                if cov == 0 {
-                    continue;
-                }
-                let (_, src) = span.depth_and_color(i, state.fog.as_ref());
-                let base = x as usize * samples * 4;
-                if let Some(px) = line.get_mut(base..base + samples * 4) {
-                    for (s, d) in px.chunks_exact_mut(4).enumerate() {
-                        if cov >> s & 1 != 0 {
-                            d.copy_from_slice(&src);
-                        }
-                    }
-                }
-            }
-            return Ok(());
-        }
-        for x in row.x as u32..row.right() as u32 {
-            let i = (x as i64 - span.x as i64) as usize;
-            let mut cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
-            if state.alpha_to_coverage {
-                cov &= coverage_of_alpha(span.color[i][3], self.samples, x, y);
-            }
-            if cov == 0 {
-                continue;
-            }
-            let (z, src) = span.depth_and_color(i, state.fog.as_ref());
-            for (s, &(sx, sy)) in pos.iter().enumerate() {
-                if cov >> s & 1 == 0 {
-                    continue;
-                }
-                let zs = z + span.depth_slope[0] * (sx - 0.5) + span.depth_slope[1] * (sy - 0.5);
-                let ds_index = depth_stencil.as_deref().map(|d| d.index(x, y, s as u32));
-                process_fragment(
-                    &mut self.color,
-                    depth_stencil.as_deref_mut().zip(ds_index),
-                    x * self.samples + s as u32,
-                    y,
-                    zs,
-                    src,
-                    span.front_facing,
-                    state,
-                    raw_mask,
-                );
-            }
-        }
+        self.check(depth_stencil.as_deref())?;
+        let program = self.program(depth_stencil.as_deref(), state, false);
+        self.run(&program, depth_stencil, span, state);
         Ok(())
+    }
+
+    /// [`Multisample::draw_span`] through the per-sample reference path
+    /// only: what the compiled span program is tested against.
+    #[doc(hidden)]
+    pub fn draw_span_reference(
+        &mut self,
+        depth_stencil: Option<&mut super::DepthStencil>,
+        span: &Span<'_>,
+        state: &FragmentState,
+    ) -> Result<(), Error> {
+        self.check(depth_stencil.as_deref())?;
+        let program = self.program(depth_stencil.as_deref(), state, true);
+        self.run(&program, depth_stencil, span, state);
+        Ok(())
+    }
+
+    /// The plane must have this buffer's sample count and cover it.
+    pub(crate) fn check(&self, ds: Option<&super::DepthStencil>) -> Result<(), Error> {
+        match ds {
+            Some(ds) if ds.samples() != self.samples || ds.width() < self.width || ds.height() < self.height => {
+                Err(Error::FormatMismatch)
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The fragment stage compiled for this buffer and `ds`.
+    pub(crate) fn program(
+        &self,
+        ds: Option<&super::DepthStencil>,
+        state: &FragmentState,
+        reference: bool,
+    ) -> super::SpanProgram {
+        super::SpanProgram::with_samples(self.color.format(), ds, state, self.samples, reference)
+    }
+
+    /// Runs `span` through `program` (built by [`Multisample::program`]
+    /// for `state`), cut to the scissor and the buffer.
+    pub(crate) fn run(
+        &mut self,
+        program: &super::SpanProgram,
+        depth_stencil: Option<&mut super::DepthStencil>,
+        span: &Span<'_>,
+        state: &FragmentState,
+    ) {
+        let bounds = Rect::from_size(self.width, self.height);
+        if let Some(row) = super::span_row(span, state, bounds) {
+            let pos = sample_positions(self.samples).unwrap_or(&P1);
+            program.run_ms(&mut self.color, depth_stencil, span, row, pos);
+        }
     }
 
     /// Averages each pixel's samples into `dst` (a box filter on the
@@ -314,7 +283,7 @@ pub(crate) fn check_samples(samples: u32) -> Result<(), Error> {
 }
 
 /// [`alpha_to_coverage`] for a count already checked.
-fn coverage_of_alpha(alpha: u8, samples: u32, x: u32, y: u32) -> u16 {
+pub(super) fn coverage_of_alpha(alpha: u8, samples: u32, x: u32, y: u32) -> u16 {
     const BAYER4: [[u32; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
     let t = BAYER4[(y & 3) as usize][(x & 3) as usize];
     // floor(alpha·S/255 + (t + 0.5)/16), in integers.

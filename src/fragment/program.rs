@@ -34,7 +34,7 @@ use crate::{Format, Rect, Rop, StorageMut, Surface};
 pub(crate) const CHUNK: usize = 256;
 
 /// A fragment's fate in the live mask: all ones alive, zero dead.
-const LIVE: u8 = 0xff;
+const LIVE: u32 = u32::MAX;
 
 /// The stencil face as tables over the stored value: test result and the
 /// new stored value (write mask applied) after each of the three ops.
@@ -55,7 +55,7 @@ impl FaceTables {
         };
         for s in 0..=255u8 {
             let i = s as usize;
-            t.test[i] = if f.test(s) { LIVE } else { 0 };
+            t.test[i] = f.test(s) as u8;
             t.fail[i] = f.update(s, f.fail);
             t.zfail[i] = f.update(s, f.depth_fail);
             t.zpass[i] = f.update(s, f.pass);
@@ -65,12 +65,45 @@ impl FaceTables {
 }
 
 /// The tests stage: updates the plane's words (and separate stencil bytes)
-/// and clears the live bit of each fragment that fails.
-type TestFn = fn(words: &mut [u32], stencil: &mut [u8], z: &[f32], live: &mut [u8], face: &FaceTables);
+/// and clears the live mask of each fragment that fails; returns how many
+/// stay live.
+///
+/// Unsafe to call only because it may be compiled for AVX2: the program
+/// picks such a loop only after detecting AVX2 on the CPU.
+type TestFn = unsafe fn(words: &mut [u32], stencil: &mut [u8], z: &[f32], live: &mut [u32], face: &FaceTables) -> usize;
 
 /// The colour stage over one row piece: `dst` holds the pixels, `src` the
 /// fragment colours, `live` which fragments write (`None`: all).
-type ColorFn = fn(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, x0: u32, y: u32, ctx: &ColorCtx);
+/// Unsafe to call for the reason [`TestFn`] is.
+type ColorFn = unsafe fn(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x0: u32, y: u32, ctx: &ColorCtx);
+
+/// Whether the loops may be the AVX2 twins (decided once per program).
+fn has_avx2() -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        return true;
+    }
+    false
+}
+
+/// The AVX2 twin of a loop when `$avx2` (detected once per program), else
+/// the baseline loop, as the fn pointer type `$ty`.
+macro_rules! twin {
+    ($avx2:expr, $base:ident, $fast:ident, [$($g:tt)*], $ty:ty) => {{
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        let f: $ty = if $avx2 { $fast::<$($g)*> } else { $base::<$($g)*> };
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        let f: $ty = {
+            let _ = $avx2;
+            $base::<$($g)*>
+        };
+        f
+    }};
+}
+
+// The AVX2 twins below run the same bodies (so the same bits) compiled
+// with 8 lanes of 32 bits where the baseline has 4; without `std` or off
+// x86-64 the program never picks them.
 
 /// What the colour loops read from the state.
 pub(crate) struct ColorCtx {
@@ -102,10 +135,23 @@ impl SpanProgram {
     /// Compiles `state` for colour `format` and the plane `ds` (its format
     /// and stencil; the plane itself is passed to [`SpanProgram::run`]).
     pub(crate) fn new(format: Format, ds: Option<&DepthStencil>, state: &FragmentState, reference: bool) -> Self {
+        Self::with_samples(format, ds, state, 1, reference)
+    }
+
+    /// As [`SpanProgram::new`] for a target of `samples` per pixel (see
+    /// [`SpanProgram::run_ms`]).
+    pub(crate) fn with_samples(
+        format: Format,
+        ds: Option<&DepthStencil>,
+        state: &FragmentState,
+        samples: u32,
+        reference: bool,
+    ) -> Self {
         let plane = ds.map(|d| (d.format(), d.has_stencil()));
         let stencil_on = state.stencil.is_some() && plane.is_some_and(|p| p.1);
         let depth = state.depth.filter(|_| plane.is_some_and(|p| p.0.has_depth()));
-        let tests = plane.and_then(|(df, _)| pick_tests(df, depth, stencil_on));
+        let avx2 = has_avx2();
+        let tests = plane.and_then(|(df, _)| pick_tests(df, depth, stencil_on, avx2));
         let faces = stencil_on
             .then(|| {
                 state
@@ -113,16 +159,16 @@ impl SpanProgram {
                     .map(|s| Box::new([FaceTables::new(&s.front), FaceTables::new(&s.back)]))
             })
             .flatten();
-        // The contiguous loops index one sample per pixel; a multisampled
-        // plane under a single-sample target takes the reference path.
+        // The loops walk samples side by side in the colour row and the
+        // plane; a plane of another sample count takes the reference path.
         let reference = reference
             || format.is_indexed()
             || format.bytes_per_pixel().is_none()
-            || ds.is_some_and(|d| d.samples() != 1);
+            || ds.is_some_and(|d| d.samples() != samples);
         let color = if state.color_mask == [false; 4] || reference {
             None
         } else {
-            pick_color(format, state)
+            pick_color(format, state, avx2)
         };
         SpanProgram {
             state: *state,
@@ -163,12 +209,7 @@ impl SpanProgram {
         if self.reference {
             return self.run_reference(color, ds, span, row);
         }
-        let bpp = self.format.bytes_per_pixel().unwrap_or(4);
-        let face = self
-            .faces
-            .as_deref()
-            .map(|f| if span.front_facing { &f[0] } else { &f[1] });
-        let face = face.unwrap_or(&NO_FACE);
+        let face = self.face(span.front_facing);
         let mut live = [LIVE; CHUNK];
         let mut z = [0f32; CHUNK];
         let mut fogged = [[0u8; 4]; CHUNK];
@@ -196,35 +237,213 @@ impl SpanProgram {
             } else {
                 &z[..n]
             };
-            // 2. Stencil and depth tests.
-            if let (Some(test), Some(ds)) = (self.tests, ds.as_deref_mut()) {
-                let start = ds.index(x, y, 0);
-                let (words, stencil) = ds.planes_mut();
-                let words = words.get_mut(start..start + n).unwrap_or(&mut []);
-                let stencil = stencil.get_mut(start..start + n).unwrap_or(&mut []);
-                test(words, stencil, z, &mut live[..n], face);
-                all_live = live[..n].iter().all(|&l| l != 0);
-                if !all_live && live[..n].iter().all(|&l| l == 0) {
-                    x += n as u32;
+            let ds_start = ds.as_deref().map_or(0, |d| d.index(x, y, 0));
+            let colors = &span.color[i0..i0 + n];
+            let fog =
+                self.state.fog.as_ref().map(|fog| {
+                    move |out: &mut [[u8; 4]]| fog_span(fog, colors, z, span.fog_coord.map(|d| (d, i0)), out)
+                });
+            self.stages(
+                color,
+                ds.as_deref_mut(),
+                (x, y, ds_start),
+                colors,
+                fog,
+                &mut fogged,
+                z,
+                &mut live[..n],
+                all_live,
+                face,
+            );
+            x += n as u32;
+        }
+    }
+
+    /// Runs `span` inside `row` into a multisampled target: `color` holds
+    /// `samples` colours per pixel side by side (sample `s` of pixel `x`
+    /// at column `x·samples + s`) and `ds` as many values, in the same
+    /// order. Each pixel's colour is computed once (fog included) and
+    /// stands for a fragment at each sample its coverage enables, whose
+    /// depth is the pixel's plus the depth slope times the sample's offset
+    /// from the centre. So the samples of a row are one longer row of
+    /// fragments, and the same stages run over it.
+    pub(crate) fn run_ms(
+        &self,
+        color: &mut Surface<alloc::vec::Vec<u8>>,
+        mut ds: Option<&mut DepthStencil>,
+        span: &Span<'_>,
+        row: Rect,
+        pos: &[(f32, f32)],
+    ) {
+        let y = row.y as u32;
+        let samples = pos.len().max(1);
+        let all: u16 = if samples >= 16 { 0xffff } else { (1u16 << samples) - 1 };
+        if self.reference {
+            return self.run_ms_reference(color, ds, span, row, pos, all);
+        }
+        let face = self.face(span.front_facing);
+        // The per-sample depth offsets, summed as the reference sums them.
+        let mut offsets = [(0f32, 0f32); 16];
+        for (o, &(sx, sy)) in offsets.iter_mut().zip(pos) {
+            *o = (span.depth_slope[0] * (sx - 0.5), span.depth_slope[1] * (sy - 0.5));
+        }
+        let mut live = [LIVE; CHUNK];
+        let mut z = [0f32; CHUNK];
+        let mut src = [[0u8; 4]; CHUNK];
+        let mut fogged = [[0u8; 4]; CHUNK];
+        let per_chunk = (CHUNK / samples).max(1);
+        let mut x = row.x as u32;
+        let end = row.right() as u32;
+        while x < end {
+            let np = ((end - x) as usize).min(per_chunk);
+            let n = np * samples;
+            let mut count = 0;
+            for p in 0..np {
+                let i = (x as i64 - span.x as i64) as usize + p;
+                let px = x + p as u32;
+                let mut cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
+                if self.state.alpha_to_coverage {
+                    cov &= super::msaa::coverage_of_alpha(span.color[i][3], samples as u32, px, y);
+                }
+                let (zp, c) = if cov == 0 {
+                    (0.0, [0; 4])
+                } else {
+                    span.depth_and_color(i, self.state.fog.as_ref())
+                };
+                for (s, &(ox, oy)) in offsets[..samples].iter().enumerate() {
+                    let k = p * samples + s;
+                    let on = cov >> s & 1 != 0;
+                    live[k] = if on { LIVE } else { 0 };
+                    count += on as usize;
+                    z[k] = zp + ox + oy;
+                    src[k] = c;
+                }
+            }
+            if count > 0 {
+                let ds_start = ds.as_deref().map_or(0, |d| d.index(x, y, 0));
+                let cols = (x * samples as u32, y, ds_start);
+                let no_fog = None::<fn(&mut [[u8; 4]])>;
+                let (z, src) = (&z[..n], &src[..n]);
+                self.stages(
+                    color,
+                    ds.as_deref_mut(),
+                    cols,
+                    src,
+                    no_fog,
+                    &mut fogged,
+                    z,
+                    &mut live[..n],
+                    count == n,
+                    face,
+                );
+            }
+            x += np as u32;
+        }
+    }
+
+    /// The reference of [`SpanProgram::run_ms`]: `process_fragment` per
+    /// covered sample.
+    fn run_ms_reference(
+        &self,
+        color: &mut Surface<alloc::vec::Vec<u8>>,
+        mut depth_stencil: Option<&mut DepthStencil>,
+        span: &Span<'_>,
+        row: Rect,
+        pos: &[(f32, f32)],
+        all: u16,
+    ) {
+        let y = row.y as u32;
+        let samples = pos.len() as u32;
+        for x in row.x as u32..row.right() as u32 {
+            let i = (x as i64 - span.x as i64) as usize;
+            let mut cov = span.coverage.and_then(|c| c.get(i)).copied().unwrap_or(all) & all;
+            if self.state.alpha_to_coverage {
+                cov &= super::msaa::coverage_of_alpha(span.color[i][3], samples, x, y);
+            }
+            if cov == 0 {
+                continue;
+            }
+            let (z, src) = span.depth_and_color(i, self.state.fog.as_ref());
+            for (s, &(sx, sy)) in pos.iter().enumerate() {
+                if cov >> s & 1 == 0 {
                     continue;
                 }
+                let zs = z + span.depth_slope[0] * (sx - 0.5) + span.depth_slope[1] * (sy - 0.5);
+                let ds_index = depth_stencil.as_deref().map(|d| d.index(x, y, s as u32));
+                super::process_fragment(
+                    color,
+                    depth_stencil.as_deref_mut().zip(ds_index),
+                    x * samples + s as u32,
+                    y,
+                    zs,
+                    src,
+                    span.front_facing,
+                    &self.state,
+                    self.ctx.raw_mask,
+                );
             }
-            // 3. Fog, 4. colour.
-            if let Some(write) = self.color {
-                let src = &span.color[i0..i0 + n];
-                let src = match &self.state.fog {
-                    Some(fog) => {
-                        fog_span(fog, src, z, span.fog_coord.map(|d| (d, i0)), &mut fogged[..n]);
-                        &fogged[..n]
-                    }
-                    None => src,
-                };
-                if let Some(line) = color.row_mut(y) {
-                    let dst = &mut line[x as usize * bpp..(x as usize + n) * bpp];
-                    write(dst, src, (!all_live).then_some(&live[..n]), x, y, &self.ctx);
-                }
+        }
+    }
+
+    /// The tables of the face `front_facing` selects.
+    fn face(&self, front_facing: bool) -> &FaceTables {
+        self.faces
+            .as_deref()
+            .map(|f| if front_facing { &f[0] } else { &f[1] })
+            .unwrap_or(&NO_FACE)
+    }
+
+    /// Stages 2 to 4 over `live.len()` fragments that lie side by side in
+    /// the colour row and in the plane: the first at column `x` of row `y`
+    /// and at plane index `ds_start`. `fog`, if any, writes the fogged
+    /// colours of `colors` into its argument; it runs only if a fragment
+    /// survives the tests.
+    #[allow(clippy::too_many_arguments)]
+    fn stages<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        ds: Option<&mut DepthStencil>,
+        (x, y, ds_start): (u32, u32, usize),
+        colors: &[[u8; 4]],
+        fog: Option<impl FnOnce(&mut [[u8; 4]])>,
+        fogged: &mut [[u8; 4]; CHUNK],
+        z: &[f32],
+        live: &mut [u32],
+        mut all_live: bool,
+        face: &FaceTables,
+    ) {
+        let n = live.len();
+        // 2. Stencil and depth tests.
+        if let (Some(test), Some(ds)) = (self.tests, ds) {
+            let (words, stencil) = ds.planes_mut();
+            let words = words.get_mut(ds_start..ds_start + n).unwrap_or(&mut []);
+            let stencil = stencil.get_mut(ds_start..ds_start + n).unwrap_or(&mut []);
+            // SAFETY: `test` is a baseline loop or an AVX2 twin that `new`
+            // picked only on a CPU with AVX2.
+            let count = unsafe { test(words, stencil, z, live, face) };
+            all_live = count == n;
+            if count == 0 {
+                return;
             }
-            x += n as u32;
+        }
+        // 3. Fog, 4. colour.
+        let Some(write) = self.color else {
+            return;
+        };
+        let src = match fog {
+            Some(fog) => {
+                fog(&mut fogged[..n]);
+                &fogged[..n]
+            }
+            None => colors,
+        };
+        let bpp = self.format.bytes_per_pixel().unwrap_or(4);
+        if let Some(dst) = color
+            .row_mut(y)
+            .and_then(|line| line.get_mut(x as usize * bpp..(x as usize + n) * bpp))
+        {
+            // SAFETY: as for `test`.
+            unsafe { write(dst, src, (!all_live).then_some(live), x, y, &self.ctx) };
         }
     }
 
@@ -264,15 +483,18 @@ impl SpanProgram {
 
 /// The tables of a face that is never read (no stencil test).
 static NO_FACE: FaceTables = FaceTables {
-    test: [LIVE; 256],
+    test: [1; 256],
     fail: [0; 256],
     zfail: [0; 256],
     zpass: [0; 256],
 };
 
 /// `out[k]` = `src[i0 + k]`, or 0 where `src` is missing or short.
-fn fill_or_zero<'a>(out: &'a mut [f32], src: Option<&[f32]>, i0: usize) -> &'a [f32] {
+fn fill_or_zero<'a>(out: &'a mut [f32], src: Option<&'a [f32]>, i0: usize) -> &'a [f32] {
     let have = src.and_then(|d| d.get(i0..)).unwrap_or(&[]);
+    if have.len() >= out.len() {
+        return &have[..out.len()];
+    }
     let k = have.len().min(out.len());
     out[..k].copy_from_slice(&have[..k]);
     out[k..].fill(0.0);
@@ -304,6 +526,18 @@ fn clamp01(z: f32) -> f32 {
     }
 }
 
+/// [`DepthFormat::quantize`] of a unorm format with `M` = 2^n − 1:
+/// `floor(z·M + 0.5)`, computed so that it vectorises. `z·M` is exact in
+/// f64 (24 × 24 bits), and adding 2^52 rounds it to the nearest integer in
+/// the low mantissa bits; that equals `floor(z·M + 0.5)` except on a tie
+/// with an even lower neighbour, and the only tie in [0, 1] is z = ½
+/// (z·M = k + ½ needs z = j/2 with j odd, since M is odd), where k =
+/// (M − 1)/2 is odd. Tested against `quantize` over every f32 in [0, 1].
+#[inline(always)]
+fn unorm<const M: u32>(z: f32) -> u32 {
+    (clamp01(z) as f64 * M as f64 + 4_503_599_627_370_496.0).to_bits() as u32
+}
+
 struct NoDepth;
 struct D16;
 struct D24;
@@ -331,7 +565,7 @@ impl DepthKind for D16 {
     const ON: bool = true;
     #[inline(always)]
     fn quantize(z: f32) -> u32 {
-        (clamp01(z) as f64 * 65535.0 + 0.5) as u32
+        unorm::<65535>(z)
     }
     #[inline(always)]
     fn key(q: u32) -> u32 {
@@ -352,7 +586,7 @@ impl DepthKind for D24 {
     const ON: bool = true;
     #[inline(always)]
     fn quantize(z: f32) -> u32 {
-        (clamp01(z) as f64 * 16_777_215.0 + 0.5) as u32
+        unorm::<16_777_215>(z)
     }
     #[inline(always)]
     fn key(q: u32) -> u32 {
@@ -411,19 +645,34 @@ const ST_NONE: u8 = 0;
 const ST_WORD: u8 = 1;
 const ST_BYTES: u8 = 2;
 
+/// [`tests`] compiled for AVX2.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn tests_avx2<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
+    words: &mut [u32],
+    stencil: &mut [u8],
+    z: &[f32],
+    live: &mut [u32],
+    face: &FaceTables,
+) -> usize {
+    tests::<D, F, WRITE, ST>(words, stencil, z, live, face)
+}
+
 /// Stencil test, depth test, then the updates, in GL's order (§17.3.3,
 /// §17.3.4), for each live fragment.
+#[inline(always)]
 fn tests<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
     words: &mut [u32],
     stencil: &mut [u8],
     z: &[f32],
-    live: &mut [u8],
+    live: &mut [u32],
     face: &FaceTables,
-) {
+) -> usize {
     let n = live.len();
     if (D::ON || ST == ST_WORD) && words.len() < n || ST == ST_BYTES && stencil.len() < n || z.len() < n {
-        return;
+        return n;
     }
+    let mut count = 0;
     for i in 0..n {
         let w = if D::ON || ST == ST_WORD { words[i] } else { 0 };
         let s = match ST {
@@ -460,11 +709,13 @@ fn tests<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
             words[i] = nw;
         }
         live[i] = if pass { LIVE } else { 0 };
+        count += pass as usize;
     }
+    count
 }
 
 /// The tests loop for a plane format, an optional depth test and stencil.
-fn pick_tests(df: DepthFormat, depth: Option<super::DepthState>, stencil: bool) -> Option<TestFn> {
+fn pick_tests(df: DepthFormat, depth: Option<super::DepthState>, stencil: bool, avx2: bool) -> Option<TestFn> {
     let st = match (stencil, df) {
         (false, _) => ST_NONE,
         (true, DepthFormat::D24S8) => ST_WORD,
@@ -485,9 +736,9 @@ fn pick_tests(df: DepthFormat, depth: Option<super::DepthState>, stencil: bool) 
         };
         (@st $d:ty, $f:literal, $write:literal, $st:expr) => {
             match $st {
-                ST_NONE => tests::<$d, $f, $write, ST_NONE> as TestFn,
-                ST_WORD => tests::<$d, $f, $write, ST_WORD> as TestFn,
-                _ => tests::<$d, $f, $write, ST_BYTES> as TestFn,
+                ST_NONE => twin!(avx2, tests, tests_avx2, [$d, $f, $write, ST_NONE], TestFn),
+                ST_WORD => twin!(avx2, tests, tests_avx2, [$d, $f, $write, ST_WORD], TestFn),
+                _ => twin!(avx2, tests, tests_avx2, [$d, $f, $write, ST_BYTES], TestFn),
             }
         };
     }
@@ -503,8 +754,8 @@ fn pick_tests(df: DepthFormat, depth: Option<super::DepthState>, stencil: bool) 
     Some(match (depth, df) {
         (None, _) if st == ST_NONE => return None,
         (None, _) => match st {
-            ST_WORD => tests::<NoDepth, 7, false, ST_WORD>,
-            _ => tests::<NoDepth, 7, false, ST_BYTES>,
+            ST_WORD => twin!(avx2, tests, tests_avx2, [NoDepth, 7, false, ST_WORD], TestFn),
+            _ => twin!(avx2, tests, tests_avx2, [NoDepth, 7, false, ST_BYTES], TestFn),
         },
         (Some(d), DepthFormat::D16) => by_write!(D16, d),
         (Some(d), DepthFormat::D24S8) => by_write!(D24, d),
@@ -588,11 +839,26 @@ impl ColorKind for Logic {
     }
 }
 
+/// [`color_span`] compiled for AVX2.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn color_span_avx2<P: Pixel, K: ColorKind, const DITHER: bool>(
+    dst: &mut [u8],
+    src: &[[u8; 4]],
+    live: Option<&[u32]>,
+    x0: u32,
+    y: u32,
+    ctx: &ColorCtx,
+) {
+    color_span::<P, K, DITHER>(dst, src, live, x0, y, ctx)
+}
+
 /// The colour loop for pixel type `P` and operation `K`.
+#[inline(always)]
 fn color_span<P: Pixel, K: ColorKind, const DITHER: bool>(
     dst: &mut [u8],
     src: &[[u8; 4]],
-    live: Option<&[u8]>,
+    live: Option<&[u32]>,
     x0: u32,
     y: u32,
     ctx: &ColorCtx,
@@ -625,7 +891,7 @@ fn color_span<P: Pixel, K: ColorKind, const DITHER: bool>(
 
 /// Byte-order RGBA, colour replaced, every channel written: the fragment
 /// colours are the stored bytes.
-fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, _: u32, _: u32, _: &ColorCtx) {
+fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let src: &[u8] = bytemuck::cast_slice(src);
     let n = dst.len().min(src.len());
     match live {
@@ -644,7 +910,8 @@ fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, _: u32, _: u3
 /// exactly rounded: `d' = s + round(d · (255 − a) / 255)`, as
 /// [`PremulOver`]. Two channels per 32-bit lane (pixman's way), so that the
 /// loop vectorises.
-fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, _: u32, _: u32, _: &ColorCtx) {
+#[inline(always)]
+fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let Ok(d) = bytemuck::try_cast_slice_mut::<u8, [u8; 4]>(dst) else {
         return;
     };
@@ -669,7 +936,8 @@ fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, _: u32, _
 /// Straight-alpha source-over on byte-order RGBA (`SrcAlpha,
 /// OneMinusSrcAlpha` for colour, `One, OneMinusSrcAlpha` for alpha), every
 /// channel written, exactly rounded as [`StraightOver`].
-fn straight_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u8]>, _: u32, _: u32, _: &ColorCtx) {
+#[inline(always)]
+fn straight_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let Ok(d) = bytemuck::try_cast_slice_mut::<u8, [u8; 4]>(dst) else {
         return;
     };
@@ -720,7 +988,7 @@ fn over_premul_word(s: u32, d: u32) -> u32 {
 }
 
 /// The colour loop for `format` and the state's colour operation.
-fn pick_color(format: Format, state: &FragmentState) -> Option<ColorFn> {
+fn pick_color(format: Format, state: &FragmentState, avx2: bool) -> Option<ColorFn> {
     let full = state.color_mask == [true; 4];
     let rgba = matches!(format, Format::Rgba8888 | Format::Rgba8888Premul);
     let dither = state.dither && matches!(format.bits_per_pixel(), 16);
@@ -735,19 +1003,37 @@ fn pick_color(format: Format, state: &FragmentState) -> Option<ColorFn> {
     if rgba && full {
         match kind {
             0 => return Some(copy_rgba),
-            1 => return Some(src_over_rgba),
-            2 => return Some(straight_over_rgba),
+            1 => return Some(twin!(avx2, src_over_rgba, src_over_rgba_avx2, [], ColorFn)),
+            2 => return Some(twin!(avx2, straight_over_rgba, straight_over_rgba_avx2, [], ColorFn)),
             _ => {}
         }
     }
     macro_rules! by_kind {
         ($p:ty, $dither:literal) => {
             match kind {
-                0 => color_span::<$p, Replace, $dither> as ColorFn,
-                1 => color_span::<$p, PremulOver, $dither>,
-                2 => color_span::<$p, StraightOver, $dither>,
-                3 => color_span::<$p, AnyBlend, $dither>,
-                _ => color_span::<$p, Logic, $dither>,
+                0 => twin!(avx2, color_span, color_span_avx2, [$p, Replace, $dither], ColorFn),
+                1 => twin!(
+                    avx2,
+                    color_span,
+                    color_span_avx2,
+                    [$p, PremulOver, $dither],
+                    ColorFn
+                ),
+                2 => twin!(
+                    avx2,
+                    color_span,
+                    color_span_avx2,
+                    [$p, StraightOver, $dither],
+                    ColorFn
+                ),
+                3 => twin!(
+                    avx2,
+                    color_span,
+                    color_span_avx2,
+                    [$p, AnyBlend, $dither],
+                    ColorFn
+                ),
+                _ => twin!(avx2, color_span, color_span_avx2, [$p, Logic, $dither], ColorFn),
             }
         };
     }
@@ -765,4 +1051,53 @@ fn pick_color(format: Format, state: &FragmentState) -> Option<ColorFn> {
         Rgb888, Xrgb8888, Argb8888, Bgra8888, Rgba8888, Rgba8888Premul;
         Rgb565Le, Rgb565Be, Xrgb1555Le, Xrgb1555Be
     ))
+}
+
+/// [`src_over_rgba`] compiled for AVX2.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
+    src_over_rgba(dst, src, live, x, y, ctx)
+}
+
+/// [`straight_over_rgba`] compiled for AVX2.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn straight_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
+    straight_over_rgba(dst, src, live, x, y, ctx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `unorm` against `DepthFormat::quantize` on every f32 in [0, 1]
+    /// (every 61st in debug builds), and on the values around the ties.
+    #[test]
+    fn unorm_depth_equals_quantize() {
+        let step = if cfg!(debug_assertions) { 61 } else { 1 };
+        let one = 1.0f32.to_bits();
+        let check = |bits: u32| {
+            let z = f32::from_bits(bits);
+            assert_eq!(
+                super::super::DepthValue::Unorm(unorm::<65535>(z)),
+                DepthFormat::D16.quantize(z),
+                "D16 at {z}"
+            );
+            assert_eq!(
+                super::super::DepthValue::Unorm(unorm::<16_777_215>(z)),
+                DepthFormat::D24S8.quantize(z),
+                "D24 at {z}"
+            );
+        };
+        for bits in (0..=one).step_by(step) {
+            check(bits);
+        }
+        for z in [0.5f32, 1.0, 0.0, -0.0, f32::NAN, -1.0, 2.0, f32::INFINITY] {
+            for d in 0..4u32 {
+                check(z.to_bits().wrapping_add(d));
+                check(z.to_bits().wrapping_sub(d));
+            }
+        }
+    }
 }

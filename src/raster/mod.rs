@@ -500,6 +500,8 @@ pub fn draw_triangles_ms_with<const N: usize>(
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let bounds = draw_bounds(fragment, raster, Rect::from_size(ms.width(), ms.height()))?;
+    ms.check(depth_stencil.as_deref())?;
+    let program = ms.program(depth_stencil.as_deref(), fragment, false);
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
@@ -516,7 +518,8 @@ pub fn draw_triangles_ms_with<const N: usize>(
                 buf.shade(setup, y, x0, x1, &mut shader, |i| m[i]);
                 stats.fragments += (x1 - x0) as u64;
                 let span = buf.span(setup, x0, y, true);
-                ms.draw_span(depth_stencil.as_deref_mut(), &span, fragment)
+                ms.run(&program, depth_stencil.as_deref_mut(), &span, fragment);
+                Ok(())
             })
         },
     )?;

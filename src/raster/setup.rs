@@ -405,6 +405,18 @@ impl<const N: usize> Setup<N> {
         (Self::eval(&self.z_plane, x, y) + self.depth_offset) as f32
     }
 
+    /// [`Setup::depth_at`] of pixels `x0 + i` of row `y`, the same
+    /// operations in the same order, in a loop that vectorises (`x0 + i`
+    /// fits in an i32: targets are at most `MAX_VIEWPORT` wide).
+    pub(super) fn depth_row(&self, y: f64, x0: u32, out: &mut [f32]) {
+        let [a, b, c] = self.z_plane;
+        let (by, off) = (b * y, self.depth_offset);
+        for (i, o) in out.iter_mut().enumerate() {
+            let x = (x0 as i32).wrapping_add(i as i32) as f64;
+            *o = ((a * x + by) + c + off) as f32;
+        }
+    }
+
     /// The fragment at pixel `(x, y)` of the run `[x0, x1)`.
     #[inline]
     pub(crate) fn fragment(&self, x: u32, y: u32, x0: u32, x1: u32) -> FragmentIn<'_, N> {

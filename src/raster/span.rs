@@ -236,10 +236,8 @@ impl<'a, const N: usize> SpanIn<'a, N> {
 
     /// Window depth at each pixel.
     pub fn depth(&self, out: &mut [f32]) {
-        let (s, fy, x0) = (self.setup, self.y as f64, self.x as usize);
-        for (i, o) in out.iter_mut().take(self.len).enumerate() {
-            *o = s.depth_at((x0 + i) as f64, fy);
-        }
+        let n = out.len().min(self.len);
+        self.setup.depth_row(self.y as f64, self.x, &mut out[..n]);
     }
 }
 
