@@ -744,6 +744,9 @@ fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops
     reference(&mut covered);
     let px = covered as f64;
     for (name, format, depth, state) in cases {
+        if std::env::var("ONLY").is_ok_and(|o| o != name) {
+            continue;
+        }
         let mut fb = Surface::new(w, h, format).unwrap();
         let mut ds = depth.map(|d| DepthStencil::new(w, h, d, false).unwrap());
         let (ours, peer) = t.pair(
@@ -775,6 +778,9 @@ fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops
         );
     }
     // 4x MSAA with D24S8 depth against the 4x MSAA plain draw.
+    if std::env::var("ONLY").is_ok_and(|o| o != "msaa4_d24s8") {
+        return;
+    }
     let mut ms = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
     let mut ms_ref = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
     let mut ds = DepthStencil::multisampled(w, h, 4, DepthFormat::D24S8, false).unwrap();

@@ -36,17 +36,7 @@ impl Fog {
     /// distance, whichever the caller feeds in); 1 means no fog.
     pub fn factor(&self, z: f32) -> f32 {
         let f = match self.mode {
-            FogMode::Linear { start, end } => {
-                if end == start {
-                    if z < end {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                } else {
-                    (end - z) / (end - start)
-                }
-            }
+            FogMode::Linear { start, end } => linear(start, end, z),
             FogMode::Exp { density } => exp(-(density * z) as f64) as f32,
             FogMode::Exp2 { density } => {
                 let t = (density * z) as f64;
@@ -54,24 +44,64 @@ impl Fog {
             }
         };
         // Clamped to [0, 1] (NaN, -0 and below give 0: full fog).
-        if f > 0.0 {
-            f.min(1.0)
-        } else {
-            0.0
+        clamp_factor(f)
+    }
+
+    /// Fogs `colors` into `out`, fragment `k` at fog distance `dist(k)`:
+    /// [`Fog::apply`] of each, with linear fog in a loop that vectorises.
+    pub(crate) fn apply_span(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
+        let FogMode::Linear { start, end } = self.mode else {
+            for (k, (o, &c)) in out.iter_mut().zip(colors).enumerate() {
+                *o = self.apply(c, dist(k));
+            }
+            return;
+        };
+        // Factors first, then the mix: two loops without branches.
+        let mut f = [0f32; 64];
+        for (k0, (out, colors)) in out.chunks_mut(64).zip(colors.chunks(64)).enumerate() {
+            let f = &mut f[..out.len().min(colors.len())];
+            for (k, v) in f.iter_mut().enumerate() {
+                *v = dist(k0 * 64 + k);
+            }
+            if end == start {
+                for v in f.iter_mut() {
+                    *v = clamp_factor(linear(start, end, *v));
+                }
+            } else {
+                for v in f.iter_mut() {
+                    *v = clamp_factor((end - *v) / (end - start));
+                }
+            }
+            for ((o, &c), &f) in out.iter_mut().zip(colors).zip(f.iter()) {
+                *o = self.mix(c, f);
+            }
         }
     }
 
     /// Fogs one colour at distance `z`: R, G, B blend towards the fog
     /// colour, rounded to nearest; alpha is kept.
     pub fn apply(&self, c: [u8; 4], z: f32) -> [u8; 4] {
-        let f = self.factor(z);
-        let mix = |s: u8, k: u8| (f * s as f32 + (1.0 - f) * k as f32 + 0.5).clamp(0.0, 255.0) as u8;
-        [
-            mix(c[0], self.color[0]),
-            mix(c[1], self.color[1]),
-            mix(c[2], self.color[2]),
-            c[3],
-        ]
+        self.mix(c, self.factor(z))
+    }
+
+    /// `f·c + (1 − f)·fog colour` for R, G, B, rounded; alpha kept.
+    #[inline(always)]
+    fn mix(&self, c: [u8; 4], f: f32) -> [u8; 4] {
+        // All four lanes alike (alpha's is dropped), so that the compiler
+        // makes one vector of them. max/min differ from `clamp` only on
+        // NaN, which they turn into 0 as the saturating `as u8` of the
+        // clamped NaN does.
+        let g = 1.0 - f;
+        let v: [f32; 4] =
+            core::array::from_fn(|i| (f * c[i] as f32 + g * self.color[i] as f32 + 0.5).max(0.0).min(255.0));
+        // SAFETY: each lane is finite and in [0, 255] (max/min above), so
+        // it truncates to an i32 without overflow; this is the conversion
+        // `as` makes, minus the range checks that keep it from
+        // vectorising (the fog benchmark, tri_floor_state_fog_linear_*).
+        // tests/fragment_program.rs drives it with NaN, infinite and huge
+        // fog distances and parameters.
+        let t = |x: f32| unsafe { x.to_int_unchecked::<i32>() } as u8;
+        [t(v[0]), t(v[1]), t(v[2]), c[3]]
     }
 }
 
@@ -79,6 +109,31 @@ impl Fog {
 /// (a negative distance, or a negative density) the factor is clamped to 1
 /// anyway (GL clamps f to [0, 1]), so e^x for x ≥ 0 answers 1 and never
 /// reaches the exponent arithmetic that would overflow.
+/// GL's linear fog factor before the clamp; a zero-length range is a step
+/// at `end`.
+#[inline(always)]
+fn linear(start: f32, end: f32, z: f32) -> f32 {
+    if end == start {
+        if z < end {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        (end - z) / (end - start)
+    }
+}
+
+/// The factor clamped to [0, 1], NaN and −0 to +0.
+#[inline(always)]
+fn clamp_factor(f: f32) -> f32 {
+    if f > 0.0 {
+        f.min(1.0)
+    } else {
+        0.0
+    }
+}
+
 fn exp(x: f64) -> f64 {
     if x < -745.0 {
         return 0.0;

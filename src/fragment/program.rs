@@ -771,9 +771,13 @@ fn pick_tests(df: DepthFormat, depth: Option<super::DepthState>, stencil: bool, 
 /// Fog of each colour by its fog distance (`fog_coord` from index `i0`),
 /// or else its depth, as [`super::Fog::apply`].
 fn fog_span(fog: &super::Fog, src: &[[u8; 4]], z: &[f32], fog_coord: Option<(&[f32], usize)>, out: &mut [[u8; 4]]) {
-    for (k, (o, &c)) in out.iter_mut().zip(src).enumerate() {
-        let d = fog_coord.and_then(|(d, i0)| d.get(i0 + k)).copied().unwrap_or(z[k]);
-        *o = fog.apply(c, d);
+    match fog_coord.and_then(|(d, i0)| d.get(i0..i0 + out.len())) {
+        Some(d) => fog.apply_span(src, |k| d[k], out),
+        None => fog.apply_span(
+            src,
+            |k| fog_coord.and_then(|(d, i0)| d.get(i0 + k)).copied().unwrap_or(z[k]),
+            out,
+        ),
     }
 }
 
