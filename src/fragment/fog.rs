@@ -92,6 +92,7 @@ impl Fog {
         // NaN, which they turn into 0 as the saturating `as u8` of the
         // clamped NaN does.
         let g = 1.0 - f;
+        #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
         let v: [f32; 4] =
             core::array::from_fn(|i| (f * c[i] as f32 + g * self.color[i] as f32 + 0.5).max(0.0).min(255.0));
         // SAFETY: each lane is finite and in [0, 255] (max/min above), so
