@@ -2,7 +2,7 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick] [-- --only raster | states]
+//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment]
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -140,6 +140,10 @@ fn main() {
     let mut spin = 0u64;
     while warm.elapsed().as_millis() < 300 {
         spin = black_box(spin.wrapping_mul(6364136223846793005).wrapping_add(1));
+    }
+    if std::env::args().any(|a| a == "fragment") {
+        fragment_cases(&t);
+        return;
     }
     if std::env::args().any(|a| a == "states") {
         let (tex, verts) = (common::checker(512, 32), common::floor_vertices(1024, 1024));
@@ -435,6 +439,23 @@ fn fragment_cases(t: &Timer) {
         },
     );
     line("span_depth_less_d32f", w, h, ours, "memcpy", peer, px);
+    // The same spans over GL's default depth format.
+    let mut ds24 = DepthStencil::new(w, h, DepthFormat::D24S8, false).unwrap();
+    ds24.clear_depth(0.5);
+    let (ours, peer) = t.pair(
+        || {
+            for y in 0..h as i32 {
+                let span = Span::new(0, y, &colors).with_depth(black_box(&depths));
+                fragment::draw_span(&mut color, Some(&mut ds24), &span, &less).unwrap();
+            }
+        },
+        || {
+            for row in peer_dst.chunks_exact_mut((w * 4) as usize) {
+                row.copy_from_slice(black_box(&src_bytes));
+            }
+        },
+    );
+    line("span_depth_less_d24s8", w, h, ours, "memcpy", peer, px);
 
     // 4x MSAA resolve against a plain 2x2 box downsample of the same bytes.
     let mut ms = fragment::Multisample::new(w, h, 4, Format::Rgba8888).unwrap();

@@ -369,17 +369,23 @@ pub fn composite<S: crate::Storage, D: StorageMut>(
         return Ok(());
     };
     let f = src.format();
+    check_target(dst, None, state)?;
+    let program = SpanProgram::new(dst.format(), None, state, false);
     let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::with_capacity(s.w as usize);
     for r in 0..s.h {
         let row = src.row(s.y as u32 + r).ok_or(Error::EmptyRect)?;
-        colors.clear();
-        if matches!(f, Format::Rgba8888 | Format::Rgba8888Premul) {
-            let bytes = &row[s.x as usize * 4..(s.x as usize + s.w as usize) * 4];
-            colors.extend(bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]));
+        // Byte-order RGBA rows are the span's colours as they are.
+        let colors: &[[u8; 4]] = if matches!(f, Format::Rgba8888 | Format::Rgba8888Premul) {
+            bytemuck::cast_slice(&row[s.x as usize * 4..(s.x as usize + s.w as usize) * 4])
         } else {
+            colors.clear();
             colors.extend((0..s.w).map(|i| f.channels(src.pixel(s.x as u32 + i, s.y as u32 + r).unwrap_or(0))));
+            &colors
+        };
+        let span = Span::new(dx, dy + r as i32, colors);
+        if let Some(row) = span_row(&span, state, dst.bounds()) {
+            program.run(dst, None, &span, row);
         }
-        draw_span(dst, None, &Span::new(dx, dy + r as i32, &colors), state)?;
     }
     Ok(())
 }
@@ -395,9 +401,14 @@ pub fn fill_rect<D: StorageMut>(
     let Some(r) = rect.intersect(dst.bounds()) else {
         return Ok(());
     };
+    check_target(dst, None, state)?;
+    let program = SpanProgram::new(dst.format(), None, state, false);
     let colors = alloc::vec![rgba; r.w as usize];
     for y in r.y..r.bottom() as i32 {
-        draw_span(dst, None, &Span::new(r.x, y, &colors), state)?;
+        let span = Span::new(r.x, y, &colors);
+        if let Some(row) = span_row(&span, state, dst.bounds()) {
+            program.run(dst, None, &span, row);
+        }
     }
     Ok(())
 }

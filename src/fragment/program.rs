@@ -129,6 +129,17 @@ pub(crate) struct SpanProgram {
     needs_depth: bool,
     /// Per-fragment reference path instead (indexed targets, or forced).
     reference: bool,
+    /// The stages' working arrays, allocated once per program rather than
+    /// initialised on the stack for every span.
+    scratch: core::cell::RefCell<Box<Scratch>>,
+}
+
+/// Live masks, depths and colours of one chunk.
+struct Scratch {
+    live: [u32; CHUNK],
+    z: [f32; CHUNK],
+    src: [[u8; 4]; CHUNK],
+    fogged: [[u8; 4]; CHUNK],
 }
 
 impl SpanProgram {
@@ -190,6 +201,12 @@ impl SpanProgram {
             },
             needs_depth: tests.is_some() && depth.is_some() || state.fog.is_some(),
             reference,
+            scratch: core::cell::RefCell::new(Box::new(Scratch {
+                live: [LIVE; CHUNK],
+                z: [0.0; CHUNK],
+                src: [[0; 4]; CHUNK],
+                fogged: [[0; 4]; CHUNK],
+            })),
         }
     }
 
@@ -210,9 +227,8 @@ impl SpanProgram {
             return self.run_reference(color, ds, span, row);
         }
         let face = self.face(span.front_facing);
-        let mut live = [LIVE; CHUNK];
-        let mut z = [0f32; CHUNK];
-        let mut fogged = [[0u8; 4]; CHUNK];
+        let mut scratch = self.scratch.borrow_mut();
+        let Scratch { live, z, fogged, .. } = &mut **scratch;
         let mut x = row.x as u32;
         let end = row.right() as u32;
         while x < end {
@@ -249,7 +265,7 @@ impl SpanProgram {
                 (x, y, ds_start),
                 colors,
                 fog,
-                &mut fogged,
+                fogged,
                 z,
                 &mut live[..n],
                 all_live,
@@ -287,10 +303,8 @@ impl SpanProgram {
         for (o, &(sx, sy)) in offsets.iter_mut().zip(pos) {
             *o = (span.depth_slope[0] * (sx - 0.5), span.depth_slope[1] * (sy - 0.5));
         }
-        let mut live = [LIVE; CHUNK];
-        let mut z = [0f32; CHUNK];
-        let mut src = [[0u8; 4]; CHUNK];
-        let mut fogged = [[0u8; 4]; CHUNK];
+        let mut scratch = self.scratch.borrow_mut();
+        let Scratch { live, z, src, fogged } = &mut **scratch;
         let per_chunk = (CHUNK / samples).max(1);
         let mut x = row.x as u32;
         let end = row.right() as u32;
@@ -330,7 +344,7 @@ impl SpanProgram {
                     cols,
                     src,
                     no_fog,
-                    &mut fogged,
+                    fogged,
                     z,
                     &mut live[..n],
                     count == n,
@@ -913,7 +927,8 @@ fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u
 /// Premultiplied source-over on byte-order RGBA, every channel written,
 /// exactly rounded: `d' = s + round(d · (255 − a) / 255)`, as
 /// [`PremulOver`]. Two channels per 32-bit lane (pixman's way), so that the
-/// loop vectorises.
+/// loop vectorises; `round(x / 255) = (t + (t >> 8)) >> 8` with `t = x +
+/// 128` for every product `x` of two bytes.
 #[inline(always)]
 fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let Ok(d) = bytemuck::try_cast_slice_mut::<u8, [u8; 4]>(dst) else {
@@ -1057,11 +1072,51 @@ fn pick_color(format: Format, state: &FragmentState, avx2: bool) -> Option<Color
     ))
 }
 
-/// [`src_over_rgba`] compiled for AVX2.
+/// [`src_over_rgba`] compiled for AVX2, with the all-written case in
+/// explicit vector code: 8 pixels per step, the same arithmetic in 16-bit
+/// lanes (`vpmullw`), byte shuffles for the alpha, saturating adds.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[target_feature(enable = "avx2")]
 fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
-    src_over_rgba(dst, src, live, x, y, ctx)
+    use core::arch::x86_64::*;
+    if live.is_some() {
+        return src_over_rgba(dst, src, live, x, y, ctx);
+    }
+    let n = (dst.len() / 4).min(src.len());
+    let src_bytes: &[u8] = bytemuck::cast_slice(&src[..n]);
+    let body = n / 8 * 32;
+    let (d_body, d_tail) = dst[..n * 4].split_at_mut(body);
+    let (s_body, s_tail) = src_bytes.split_at(body);
+    // Byte i of a pixel takes that pixel's alpha (byte 3); the shuffle
+    // stays inside each 128-bit lane, as the pixels do.
+    let alpha = _mm256_setr_epi8(
+        3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15, 3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15,
+    );
+    let ones = _mm256_set1_epi8(-1);
+    let zero = _mm256_setzero_si256();
+    let half = _mm256_set1_epi16(128);
+    for (d, s) in d_body.chunks_exact_mut(32).zip(s_body.chunks_exact(32)) {
+        // SAFETY: `d` and `s` are 32 bytes each (chunks_exact); unaligned
+        // loads and stores of exactly those 32 bytes.
+        let (dv, sv) = unsafe {
+            (
+                _mm256_loadu_si256(d.as_ptr() as *const __m256i),
+                _mm256_loadu_si256(s.as_ptr() as *const __m256i),
+            )
+        };
+        let inv = _mm256_xor_si256(_mm256_shuffle_epi8(sv, alpha), ones);
+        let lane = |dl: __m256i, il: __m256i| {
+            let t = _mm256_add_epi16(_mm256_mullo_epi16(dl, il), half);
+            _mm256_srli_epi16(_mm256_add_epi16(t, _mm256_srli_epi16(t, 8)), 8)
+        };
+        let lo = lane(_mm256_unpacklo_epi8(dv, zero), _mm256_unpacklo_epi8(inv, zero));
+        let hi = lane(_mm256_unpackhi_epi8(dv, zero), _mm256_unpackhi_epi8(inv, zero));
+        let out = _mm256_adds_epu8(_mm256_packus_epi16(lo, hi), sv);
+        // SAFETY: as for the loads.
+        unsafe { _mm256_storeu_si256(d.as_mut_ptr() as *mut __m256i, out) };
+    }
+    let tail: &[[u8; 4]] = bytemuck::cast_slice(s_tail);
+    src_over_rgba(d_tail, tail, None, x, y, ctx)
 }
 
 /// [`straight_over_rgba`] compiled for AVX2.
