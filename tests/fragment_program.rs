@@ -91,6 +91,10 @@ fn run_case(seed: u64) -> Result<(), String> {
                 );
             }
         }
+        // A flat stencil plane too (the tests loop has a path for it).
+        if rng.next() % 3 == 0 {
+            ds.clear_stencil(rng.next() as u8);
+        }
     }
     let mut ds_b = ds_a.clone();
     for _ in 0..1 + rng.next() % 5 {
@@ -172,6 +176,10 @@ fn run_ms_case(seed: u64) -> Result<(), String> {
                     0xff,
                 );
             }
+        }
+        // A flat stencil plane too (the tests loop has a path for it).
+        if rng.next() % 3 == 0 {
+            ds.clear_stencil(rng.next() as u8);
         }
     }
     let mut ds_b = ds_a.clone();

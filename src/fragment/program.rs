@@ -25,7 +25,7 @@
 
 use alloc::boxed::Box;
 
-use super::{BlendState, ColorOp, DepthFormat, DepthStencil, FragmentState, Span, StencilFace};
+use super::{BlendState, ColorOp, DepthFormat, DepthStencil, FragmentState, Span, StencilFace, StencilOp};
 use crate::format::{self as f, Pixel};
 use crate::{Format, Rect, Rop, StorageMut, Surface};
 
@@ -36,31 +36,105 @@ pub(crate) const CHUNK: usize = 256;
 /// A fragment's fate in the live mask: all ones alive, zero dead.
 const LIVE: u32 = u32::MAX;
 
-/// The stencil face as tables over the stored value: test result and the
-/// new stored value (write mask applied) after each of the three ops.
-struct FaceTables {
-    test: [u8; 256],
-    fail: [u8; 256],
-    zfail: [u8; 256],
-    zpass: [u8; 256],
+/// A stencil op as masks that pick its result among the candidates
+/// (all ones for the op's own candidate, zero for the others), so that a
+/// loop applies any op without branching on it.
+#[derive(Clone, Copy)]
+struct OpSelect {
+    keep: u32,
+    replace: u32,
+    incr: u32,
+    incr_wrap: u32,
+    decr: u32,
+    decr_wrap: u32,
+    invert: u32,
 }
 
-impl FaceTables {
-    fn new(f: &StencilFace) -> Self {
-        let mut t = FaceTables {
-            test: [0; 256],
-            fail: [0; 256],
-            zfail: [0; 256],
-            zpass: [0; 256],
-        };
-        for s in 0..=255u8 {
-            let i = s as usize;
-            t.test[i] = f.test(s) as u8;
-            t.fail[i] = f.update(s, f.fail);
-            t.zfail[i] = f.update(s, f.depth_fail);
-            t.zpass[i] = f.update(s, f.pass);
+impl OpSelect {
+    const NONE: OpSelect = OpSelect {
+        keep: 0,
+        replace: 0,
+        incr: 0,
+        incr_wrap: 0,
+        decr: 0,
+        decr_wrap: 0,
+        invert: 0,
+    };
+
+    fn new(op: StencilOp) -> Self {
+        let m = |o: StencilOp| if op == o { u32::MAX } else { 0 };
+        OpSelect {
+            keep: m(StencilOp::Keep),
+            replace: m(StencilOp::Replace),
+            incr: m(StencilOp::Incr),
+            incr_wrap: m(StencilOp::IncrWrap),
+            decr: m(StencilOp::Decr),
+            decr_wrap: m(StencilOp::DecrWrap),
+            invert: m(StencilOp::Invert),
         }
-        t
+    }
+
+    /// [`StencilOp::apply`] of stored `s` with reference `r` (both < 256).
+    #[inline(always)]
+    fn apply(&self, s: u32, r: u32) -> u32 {
+        (s & self.keep)
+            | (r & self.replace)
+            | ((s + (s != 255) as u32) & self.incr)
+            | ((s + 1) & 0xff & self.incr_wrap)
+            | ((s - (s != 0) as u32) & self.decr)
+            | (s.wrapping_sub(1) & 0xff & self.decr_wrap)
+            | (!s & 0xff & self.invert)
+        // Zero is no candidate: all masks zero.
+    }
+}
+
+/// A stencil face for the tests loop: [`StencilFace::test`] as masks over
+/// the three orderings (every compare function is a union of <, =, >),
+/// and its three ops.
+struct Face {
+    /// `reference & read_mask`, the incoming value of the test.
+    incoming: u32,
+    read_mask: u32,
+    reference: u32,
+    write_mask: u32,
+    less: u32,
+    equal: u32,
+    greater: u32,
+    fail: OpSelect,
+    depth_fail: OpSelect,
+    pass: OpSelect,
+}
+
+impl Face {
+    fn new(f: &StencilFace) -> Self {
+        let passes = |stored: u8, incoming: u8| if f.func.test(incoming, stored) { u32::MAX } else { 0 };
+        Face {
+            incoming: (f.reference & f.read_mask) as u32,
+            read_mask: f.read_mask as u32,
+            reference: f.reference as u32,
+            write_mask: f.write_mask as u32,
+            // The function's verdict on each ordering of incoming and stored.
+            less: passes(1, 0),
+            equal: passes(0, 0),
+            greater: passes(0, 1),
+            fail: OpSelect::new(f.fail),
+            depth_fail: OpSelect::new(f.depth_fail),
+            pass: OpSelect::new(f.pass),
+        }
+    }
+
+    /// Whether stored value `s` passes the test.
+    #[inline(always)]
+    fn test(&self, s: u32) -> bool {
+        let (a, b) = (self.incoming, s & self.read_mask);
+        let m = |c: bool| 0u32.wrapping_sub(c as u32);
+        (m(a < b) & self.less | m(a == b) & self.equal | m(a > b) & self.greater) != 0
+    }
+
+    /// The stored value after `op`, through the write mask.
+    #[inline(always)]
+    fn update(&self, s: u32, op: &OpSelect) -> u32 {
+        (op.apply(s, self.reference) & self.write_mask) | (s & !self.write_mask)
     }
 }
 
@@ -70,7 +144,7 @@ impl FaceTables {
 ///
 /// Unsafe to call only because it may be compiled for AVX2: the program
 /// picks such a loop only after detecting AVX2 on the CPU.
-type TestFn = unsafe fn(words: &mut [u32], stencil: &mut [u8], z: &[f32], live: &mut [u32], face: &FaceTables) -> usize;
+type TestFn = unsafe fn(words: &mut [u32], stencil: &mut [u8], z: &[f32], live: &mut [u32], face: &Face) -> usize;
 
 /// The colour stage over one row piece: `dst` holds the pixels, `src` the
 /// fragment colours, `live` which fragments write (`None`: all).
@@ -121,7 +195,7 @@ pub(crate) struct SpanProgram {
     plane: Option<(DepthFormat, bool)>,
     tests: Option<TestFn>,
     /// Front and back stencil faces.
-    faces: Option<Box<[FaceTables; 2]>>,
+    faces: Option<Box<[Face; 2]>>,
     /// `None`: nothing to write (colour mask all off).
     color: Option<ColorFn>,
     ctx: ColorCtx,
@@ -167,7 +241,7 @@ impl SpanProgram {
             .then(|| {
                 state
                     .stencil
-                    .map(|s| Box::new([FaceTables::new(&s.front), FaceTables::new(&s.back)]))
+                    .map(|s| Box::new([Face::new(&s.front), Face::new(&s.back)]))
             })
             .flatten();
         // The loops walk samples side by side in the colour row and the
@@ -400,7 +474,7 @@ impl SpanProgram {
     }
 
     /// The tables of the face `front_facing` selects.
-    fn face(&self, front_facing: bool) -> &FaceTables {
+    fn face(&self, front_facing: bool) -> &Face {
         self.faces
             .as_deref()
             .map(|f| if front_facing { &f[0] } else { &f[1] })
@@ -424,7 +498,7 @@ impl SpanProgram {
         z: &[f32],
         live: &mut [u32],
         mut all_live: bool,
-        face: &FaceTables,
+        face: &Face,
     ) {
         let n = live.len();
         // 2. Stencil and depth tests.
@@ -495,12 +569,18 @@ impl SpanProgram {
     }
 }
 
-/// The tables of a face that is never read (no stencil test).
-static NO_FACE: FaceTables = FaceTables {
-    test: [1; 256],
-    fail: [0; 256],
-    zfail: [0; 256],
-    zpass: [0; 256],
+/// The face of a program without stencil test (never read).
+static NO_FACE: Face = Face {
+    incoming: 0,
+    read_mask: 0,
+    reference: 0,
+    write_mask: 0,
+    less: 0,
+    equal: 0,
+    greater: 0,
+    fail: OpSelect::NONE,
+    depth_fail: OpSelect::NONE,
+    pass: OpSelect::NONE,
 };
 
 /// `out[k]` = `src[i0 + k]`, or 0 where `src` is missing or short.
@@ -667,7 +747,7 @@ fn tests_avx2<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
     stencil: &mut [u8],
     z: &[f32],
     live: &mut [u32],
-    face: &FaceTables,
+    face: &Face,
 ) -> usize {
     tests::<D, F, WRITE, ST>(words, stencil, z, live, face)
 }
@@ -680,22 +760,60 @@ fn tests<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
     stencil: &mut [u8],
     z: &[f32],
     live: &mut [u32],
-    face: &FaceTables,
+    face: &Face,
 ) -> usize {
     let n = live.len();
     if (D::ON || ST == ST_WORD) && words.len() < n || ST == ST_BYTES && stencil.len() < n || z.len() < n {
         return n;
     }
+    // A stencil plane is mostly flat (cleared, or one mask value per
+    // region): where every stored value of the chunk is the same, the test
+    // and the three outcomes are computed once.
+    if ST != ST_NONE {
+        let s0 = match ST {
+            ST_WORD => words[0] & 0xff,
+            _ => stencil[0] as u32,
+        };
+        let flat = match ST {
+            ST_WORD => words[..n].iter().fold(true, |f, &w| f & (w & 0xff == s0)),
+            _ => stencil[..n].iter().fold(true, |f, &v| f & (v as u32 == s0)),
+        };
+        if flat {
+            let once = [
+                face.test(s0) as u32,
+                face.update(s0, &face.fail),
+                face.update(s0, &face.depth_fail),
+                face.update(s0, &face.pass),
+            ];
+            return tests_loop::<D, F, WRITE, ST, true>(words, stencil, z, live, face, once);
+        }
+    }
+    tests_loop::<D, F, WRITE, ST, false>(words, stencil, z, live, face, [0; 4])
+}
+
+/// The loop of [`tests`]; with `FLAT`, every stored stencil value is the
+/// same and `once` holds its test result and its fail, depth-fail and
+/// pass outcomes.
+#[inline(always)]
+fn tests_loop<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8, const FLAT: bool>(
+    words: &mut [u32],
+    stencil: &mut [u8],
+    z: &[f32],
+    live: &mut [u32],
+    face: &Face,
+    once: [u32; 4],
+) -> usize {
+    let n = live.len();
     let mut count = 0;
     for i in 0..n {
         let w = if D::ON || ST == ST_WORD { words[i] } else { 0 };
         let s = match ST {
-            ST_WORD => w as u8,
-            ST_BYTES => stencil[i],
+            ST_WORD => w & 0xff,
+            ST_BYTES => stencil[i] as u32,
             _ => 0,
         };
         let alive = live[i] != 0;
-        let s_pass = ST == ST_NONE || face.test[s as usize] != 0;
+        let s_pass = ST == ST_NONE || if FLAT { once[0] != 0 } else { face.test(s) };
         let q = D::quantize(z[i]);
         let z_pass = !D::ON || compare::<F, D::Key>(D::key(q), D::stored(w));
         let pass = alive & s_pass & z_pass;
@@ -704,18 +822,23 @@ fn tests<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
             nw = D::store(nw, q);
         }
         if ST != ST_NONE {
-            let t = if !s_pass {
-                &face.fail
-            } else if z_pass {
-                &face.zpass
+            // All three outcomes, then a select: no branch on the data.
+            let (on_fail, on_zfail, on_pass) = if FLAT {
+                (once[1], once[2], once[3])
             } else {
-                &face.zfail
+                (
+                    face.update(s, &face.fail),
+                    face.update(s, &face.depth_fail),
+                    face.update(s, &face.pass),
+                )
             };
-            let ns = if alive { t[s as usize] } else { s };
+            let t = if z_pass { on_pass } else { on_zfail };
+            let t = if s_pass { t } else { on_fail };
+            let ns = if alive { t } else { s };
             if ST == ST_WORD {
-                nw = (nw & !0xff) | ns as u32;
+                nw = (nw & !0xff) | ns;
             } else {
-                stencil[i] = ns;
+                stencil[i] = ns as u8;
             }
         }
         // A read-only depth test stores no word back.
