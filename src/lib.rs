@@ -22,9 +22,9 @@
 //!   written through [`fragment`].
 //!
 //! Where is a pixel written? A blit in the byte kernels of `src/kernel.rs`
-//! (called from the engine in `src/blit.rs`); a fragment in
-//! `process_fragment` of `src/fragment/mod.rs` or its fast paths in
-//! `src/fragment/fast.rs`.
+//! (called from the engine in `src/blit.rs`); a fragment by the span
+//! program of `src/fragment/program.rs`, compiled once per draw, whose
+//! reference is `process_fragment` in `src/fragment/mod.rs`.
 //!
 //! ```
 //! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
