@@ -1218,6 +1218,7 @@ fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: 
     let ones = _mm256_set1_epi8(-1);
     let zero = _mm256_setzero_si256();
     let half = _mm256_set1_epi16(128);
+    let m257 = _mm256_set1_epi16(257);
     for (d, s) in d_body.chunks_exact_mut(32).zip(s_body.chunks_exact(32)) {
         // SAFETY: `d` and `s` are 32 bytes each (chunks_exact); unaligned
         // loads and stores of exactly those 32 bytes.
@@ -1228,9 +1229,11 @@ fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: 
             )
         };
         let inv = _mm256_xor_si256(_mm256_shuffle_epi8(sv, alpha), ones);
+        // (t + (t >> 8)) >> 8 = (t · 257) >> 16 for t < 2^16: one
+        // high-half multiply.
         let lane = |dl: __m256i, il: __m256i| {
             let t = _mm256_add_epi16(_mm256_mullo_epi16(dl, il), half);
-            _mm256_srli_epi16(_mm256_add_epi16(t, _mm256_srli_epi16(t, 8)), 8)
+            _mm256_mulhi_epu16(t, m257)
         };
         let lo = lane(_mm256_unpacklo_epi8(dv, zero), _mm256_unpacklo_epi8(inv, zero));
         let hi = lane(_mm256_unpackhi_epi8(dv, zero), _mm256_unpackhi_epi8(inv, zero));
