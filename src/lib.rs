@@ -51,6 +51,7 @@ mod convert;
 #[cfg(feature = "embedded-graphics")]
 pub mod eg;
 mod error;
+mod float;
 pub mod format;
 pub mod fragment;
 mod kernel;

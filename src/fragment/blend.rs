@@ -279,7 +279,7 @@ pub fn srgb_to_linear(v: u8) -> f32 {
     if c <= 0.04045 {
         c / 12.92
     } else {
-        libm_powf((c + 0.055) / 1.055, 2.4)
+        crate::float::powf((c + 0.055) / 1.055, 2.4)
     }
 }
 
@@ -289,58 +289,7 @@ pub fn linear_to_srgb(l: f32) -> u8 {
     let c = if l <= 0.003_130_8 {
         l * 12.92
     } else {
-        1.055 * libm_powf(l, 1.0 / 2.4) - 0.055
+        1.055 * crate::float::powf(l, 1.0 / 2.4) - 0.055
     };
     (c * 255.0 + 0.5) as u8
-}
-
-/// `x^y` for x in (0, 1], without std: exp2(y·log2 x) in f64.
-fn libm_powf(x: f32, y: f32) -> f32 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    exp2(y as f64 * log2(x as f64)) as f32
-}
-
-fn log2(x: f64) -> f64 {
-    // x = m · 2^e with m in [1, 2); log2 m by the atanh series.
-    let bits = x.to_bits();
-    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    let mut term = t;
-    let mut sum = 0.0;
-    let mut k = 1.0;
-    while k < 40.0 {
-        sum += term / k;
-        term *= t2;
-        k += 2.0;
-    }
-    e as f64 + 2.0 * sum / core::f64::consts::LN_2
-}
-
-fn exp2(x: f64) -> f64 {
-    // 2^x = 2^i · e^(f ln 2), f in [0, 1).
-    let i = floor(x);
-    let f = (x - i) * core::f64::consts::LN_2;
-    let mut term = 1.0;
-    let mut sum = 1.0;
-    let mut n = 1.0;
-    while n < 30.0 {
-        term *= f / n;
-        sum += term;
-        n += 1.0;
-    }
-    sum * f64::from_bits(((i as i64 + 1023) as u64) << 52)
-}
-
-/// `x.floor()` without std, for |x| < 2^63.
-fn floor(x: f64) -> f64 {
-    let t = x as i64 as f64;
-    if t > x {
-        t - 1.0
-    } else {
-        t
-    }
 }

@@ -37,10 +37,10 @@ impl Fog {
     pub fn factor(&self, z: f32) -> f32 {
         let f = match self.mode {
             FogMode::Linear { start, end } => linear(start, end, z),
-            FogMode::Exp { density } => exp(-(density * z) as f64) as f32,
+            FogMode::Exp { density } => crate::float::exp(-(density * z) as f64) as f32,
             FogMode::Exp2 { density } => {
                 let t = (density * z) as f64;
-                exp(-t * t) as f32
+                crate::float::exp(-t * t) as f32
             }
         };
         // Clamped to [0, 1] (NaN, -0 and below give 0: full fog).
@@ -132,41 +132,5 @@ fn clamp_factor(f: f32) -> f32 {
         f.min(1.0)
     } else {
         0.0
-    }
-}
-
-fn exp(x: f64) -> f64 {
-    if x < -745.0 {
-        return 0.0;
-    }
-    if x >= 0.0 {
-        return 1.0;
-    }
-    if x.is_nan() {
-        return x;
-    }
-    let y = x / core::f64::consts::LN_2;
-    let i = floor(y);
-    let f = (y - i) * core::f64::consts::LN_2;
-    let (mut term, mut sum, mut n) = (1.0, 1.0, 1.0);
-    while n < 30.0 {
-        term *= f / n;
-        sum += term;
-        n += 1.0;
-    }
-    let e = i as i64 + 1023;
-    if e <= 0 {
-        return 0.0;
-    }
-    sum * f64::from_bits((e as u64) << 52)
-}
-
-/// `x.floor()` without std, for |x| < 2^63.
-fn floor(x: f64) -> f64 {
-    let t = x as i64 as f64;
-    if t > x {
-        t - 1.0
-    } else {
-        t
     }
 }

@@ -1,6 +1,8 @@
 //! The little linear algebra the 3D layer needs: column-major 4×4
 //! matrices as OpenGL lays them out, and the lecture's projections.
 
+pub use crate::float::{cos, sin, sqrt, tan};
+
 /// A 4-vector.
 pub type Vec4 = [f32; 4];
 
@@ -113,44 +115,4 @@ pub fn normalize(a: [f32; 3]) -> [f32; 3] {
     } else {
         a
     }
-}
-
-/// √x without std (Newton's method from the exponent-halved guess).
-pub fn sqrt(x: f32) -> f32 {
-    if x <= 0.0 || !x.is_finite() {
-        return if x == f32::INFINITY { x } else { 0.0 };
-    }
-    let mut y = f32::from_bits((x.to_bits() >> 1) + 0x1fc0_0000);
-    for _ in 0..4 {
-        y = 0.5 * (y + x / y);
-    }
-    y
-}
-
-/// sin without std (range reduction to [−π, π], then a Taylor series).
-pub fn sin(x: f32) -> f32 {
-    let tau = core::f64::consts::TAU;
-    let mut v = x as f64 % tau;
-    if v > core::f64::consts::PI {
-        v -= tau;
-    } else if v < -core::f64::consts::PI {
-        v += tau;
-    }
-    let (mut term, mut sum, mut n) = (v, v, 1.0);
-    while n < 30.0 {
-        term *= -v * v / ((n + 1.0) * (n + 2.0));
-        sum += term;
-        n += 2.0;
-    }
-    sum as f32
-}
-
-/// cos without std.
-pub fn cos(x: f32) -> f32 {
-    sin(x + core::f32::consts::FRAC_PI_2)
-}
-
-/// tan without std.
-pub fn tan(x: f32) -> f32 {
-    sin(x) / cos(x)
 }

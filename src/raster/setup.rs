@@ -141,7 +141,7 @@ impl<const N: usize> Setup<N> {
             if !(wx.abs() <= lim && wy.abs() <= lim) {
                 return None;
             }
-            let snap = |v: f64| (v * (1u64 << s) as f64 + 0.5).floor_() as i64 * 2;
+            let snap = |v: f64| crate::float::floor(v * (1u64 << s) as f64 + 0.5) as i64 * 2;
             x[i] = snap(wx);
             y[i] = snap(wy);
             z[i] = vp.near as f64 + (vp.far as f64 - vp.near as f64) * (nz + 1.0) * 0.5;
@@ -234,7 +234,7 @@ impl<const N: usize> Setup<N> {
                         inv_w.iter().cloned().fold(f64::MIN, f64::max),
                     );
                     let r = (hi / lo) as f32;
-                    let q = super::math::sqrt(r);
+                    let q = crate::float::sqrt(r);
                     let range = (0..N).map(|k| {
                         let v = [var[0][k], var[1][k], var[2][k]];
                         v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
@@ -312,8 +312,8 @@ impl<const N: usize> Setup<N> {
         pos.iter()
             .map(|&(x, y)| {
                 (
-                    ((x - 0.5) * u + 0.5).floor_() as i64,
-                    ((y - 0.5) * u + 0.5).floor_() as i64,
+                    crate::float::floorf((x - 0.5) * u + 0.5) as i64,
+                    crate::float::floorf((y - 0.5) * u + 0.5) as i64,
                 )
             })
             .collect()
@@ -605,30 +605,5 @@ impl RowFootprint {
         };
         let r = [num_lo / sq(sq(vhi)), num_hi / sq(sq(vlo))];
         (r[0].is_finite() && r[1].is_finite()).then_some(r)
-    }
-}
-
-/// `floor` without std, for the magnitudes snapping sees (< 2^62).
-trait FloorExt {
-    fn floor_(self) -> Self;
-}
-impl FloorExt for f64 {
-    fn floor_(self) -> f64 {
-        let t = self as i64 as f64;
-        if t > self {
-            t - 1.0
-        } else {
-            t
-        }
-    }
-}
-impl FloorExt for f32 {
-    fn floor_(self) -> f32 {
-        let t = self as i64 as f32;
-        if t > self {
-            t - 1.0
-        } else {
-            t
-        }
     }
 }

@@ -62,7 +62,7 @@ pub fn phong(n: [f32; 3], l: [f32; 3], v: [f32; 3], m: &Material) -> f32 {
     let nl = dot(n, l);
     let r = crate::texture::reflect([-l[0], -l[1], -l[2]], n);
     let spec = if nl > 0.0 {
-        powf(dot(r, v).max(0.0), m.shininess)
+        crate::float::powf_by_squaring(dot(r, v).max(0.0), m.shininess)
     } else {
         0.0
     };
@@ -74,45 +74,9 @@ pub fn blinn_phong(n: [f32; 3], l: [f32; 3], v: [f32; 3], m: &Material) -> f32 {
     let nl = dot(n, l);
     let hv = normalize([l[0] + v[0], l[1] + v[1], l[2] + v[2]]);
     let spec = if nl > 0.0 {
-        powf(dot(n, hv).max(0.0), m.shininess)
+        crate::float::powf_by_squaring(dot(n, hv).max(0.0), m.shininess)
     } else {
         0.0
     };
     m.ambient + m.diffuse * nl.max(0.0) + m.specular * spec
-}
-
-/// `x^y` for x in [0, 1] (by repeated squaring of the integer part and a
-/// series for the fraction), without std.
-fn powf(x: f32, y: f32) -> f32 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    let (mut r, mut b, mut e) = (1.0f64, x as f64, y as u32);
-    while e > 0 {
-        if e & 1 == 1 {
-            r *= b;
-        }
-        b *= b;
-        e >>= 1;
-    }
-    let frac = y - y as u32 as f32;
-    if frac > 0.0 {
-        // x^f = exp(f·ln x), ln by the atanh series.
-        let t = (x as f64 - 1.0) / (x as f64 + 1.0);
-        let (mut term, mut sum, mut k) = (t, 0.0, 1.0);
-        while k < 60.0 {
-            sum += term / k;
-            term *= t * t;
-            k += 2.0;
-        }
-        let z = frac as f64 * 2.0 * sum;
-        let (mut term, mut ex, mut n) = (1.0, 1.0, 1.0);
-        while n < 30.0 {
-            term *= z / n;
-            ex += term;
-            n += 1.0;
-        }
-        r *= ex;
-    }
-    r as f32
 }

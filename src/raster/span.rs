@@ -163,7 +163,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         if !(va > 0.0 && vb > 0.0) {
             return false;
         }
-        let q = super::math::sqrt((va.max(vb) / va.min(vb)) as f32);
+        let q = crate::float::sqrt((va.max(vb) / va.min(vb)) as f32);
         let (a, b) = (s.persp_a(k, xa, fy, 1.0 / va), s.persp_a(k, xb, fy, 1.0 / vb));
         let bound = ((b - a).abs() as f32) * (q - 1.0) / (q + 1.0);
         // Not within (NaN included): exact.

@@ -124,7 +124,7 @@ pub fn reflect(i: [f32; 3], n: [f32; 3]) -> [f32; 3] {
 /// `(s, t) = (r_x/m + ½, r_y/m + ½)`.
 pub fn sphere_map_gl(u: [f32; 3], n: [f32; 3]) -> (f32, f32) {
     let r = reflect(u, n);
-    let m = 2.0 * crate::raster::math::sqrt(r[0] * r[0] + r[1] * r[1] + (r[2] + 1.0) * (r[2] + 1.0));
+    let m = 2.0 * crate::float::sqrt(r[0] * r[0] + r[1] * r[1] + (r[2] + 1.0) * (r[2] + 1.0));
     if m == 0.0 {
         return (0.5, 0.5);
     }
@@ -140,7 +140,7 @@ pub fn sphere_map_gl(u: [f32; 3], n: [f32; 3]) -> (f32, f32) {
 pub fn sphere_map_lecture(e: [f32; 3], n: [f32; 3]) -> (f32, f32) {
     let d = 2.0 * (n[0] * e[0] + n[1] * e[1] + n[2] * e[2]);
     let r = [-e[0] + d * n[0], -e[1] + d * n[1], -e[2] + d * n[2]];
-    let m = crate::raster::math::sqrt(r[0] * r[0] + r[1] * r[1] + (r[2] - 1.0) * (r[2] - 1.0));
+    let m = crate::float::sqrt(r[0] * r[0] + r[1] * r[1] + (r[2] - 1.0) * (r[2] - 1.0));
     if m == 0.0 {
         return (0.5, 0.5);
     }

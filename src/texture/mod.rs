@@ -17,6 +17,7 @@ pub use two_part::{box_map, cylinder_map, sphere_map_uv};
 
 use alloc::vec::Vec;
 
+use crate::float::{floorf, log2f};
 use crate::{Error, Storage, Surface};
 
 /// The largest width or height of a texture, as GL's
@@ -458,47 +459,6 @@ pub fn wrap_index(i: i64, size: u32, wrap: Wrap) -> Option<u32> {
     })
 }
 
-fn floorf(x: f32) -> f32 {
-    // From 2^23 up every f32 is an integer (and the i64 trip below would
-    // saturate past 2^63).
-    if x.abs() >= 8_388_608.0 {
-        return x;
-    }
-    let t = x as i64 as f32;
-    if t > x {
-        t - 1.0
-    } else {
-        t
-    }
-}
-
-/// log2 for the LOD: the exponent from the bits, the mantissa's log by a
-/// degree-5 polynomial (error below 1e-5, far inside the LOD range the
-/// spec allows).
-fn log2f(x: f32) -> f32 {
-    if x.is_nan() || x <= 0.0 {
-        return f32::NEG_INFINITY;
-    }
-    if x == f32::INFINITY {
-        return x;
-    }
-    let bits = x.to_bits();
-    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
-    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000); // [1, 2)
-    if e == -127 {
-        // Subnormal: renormalise.
-        let y = x * (1u64 << 32) as f32;
-        let b = y.to_bits();
-        e = ((b >> 23) & 0xff) as i32 - 127 - 32;
-        m = f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000);
-    }
-    // log2(m) on [1, 2) via t = (m − 1)/(m + 1): 2/ln2 · (t + t³/3 + t⁵/5 + t⁷/7).
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    let p = t * (2.885_39 + t2 * (0.961_797 + t2 * (0.577_078 + t2 * 0.412_198)));
-    e as f32 + p
-}
-
 impl Texture {
     fn fetch(&self, level: usize, i: i64, j: i64, s: &Sampler) -> [f32; 4] {
         let l = &self.levels[level];
@@ -660,8 +620,8 @@ impl Texture {
     fn sample_aniso(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [f32; 4] {
         let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
         let [dudx, dvdx, dudy, dvdy] = d;
-        let lx = crate::raster::math::sqrt((dudx * w).powi_(2) + (dvdx * h).powi_(2));
-        let ly = crate::raster::math::sqrt((dudy * w).powi_(2) + (dvdy * h).powi_(2));
+        let lx = crate::float::sqrt((dudx * w).powi_(2) + (dvdx * h).powi_(2));
+        let ly = crate::float::sqrt((dudy * w).powi_(2) + (dvdy * h).powi_(2));
         let (major, minor, axis) = if lx >= ly {
             (lx, ly, (dudx, dvdx))
         } else {

@@ -6,6 +6,8 @@
 
 use core::f64::consts::PI;
 
+use crate::float::{acos, atan2, sqrt64};
+
 /// A cylinder about the y axis from `y0` to `y1`: `s` the angle round the
 /// axis (0 at +x, increasing towards −z), `t` the height.
 pub fn cylinder_map(p: [f32; 3], y0: f32, y1: f32) -> (f32, f32) {
@@ -23,7 +25,7 @@ pub fn cylinder_map(p: [f32; 3], y0: f32, y1: f32) -> (f32, f32) {
 /// from +y (0) to −y (1).
 pub fn sphere_map_uv(p: [f32; 3]) -> (f32, f32) {
     let (x, y, z) = (p[0] as f64, p[1] as f64, p[2] as f64);
-    let r = (x * x + y * y + z * z).sqrt_();
+    let r = sqrt64(x * x + y * y + z * z);
     if r == 0.0 {
         return (0.0, 0.0);
     }
@@ -46,58 +48,4 @@ fn wrap01(x: f64) -> f64 {
     } else {
         x
     }
-}
-
-trait Sqrt {
-    fn sqrt_(self) -> f64;
-}
-impl Sqrt for f64 {
-    fn sqrt_(self) -> f64 {
-        if self <= 0.0 {
-            return 0.0;
-        }
-        let mut y = f64::from_bits((self.to_bits() >> 1) + 0x1ff8_0000_0000_0000);
-        for _ in 0..6 {
-            y = 0.5 * (y + self / y);
-        }
-        y
-    }
-}
-
-/// atan for |x| ≤ 1 by the series of atan((x)/(1+√(1+x²))) doubled.
-fn atan(x: f64) -> f64 {
-    if x.abs() > 1.0 {
-        return (if x > 0.0 { PI / 2.0 } else { -PI / 2.0 }) - atan(1.0 / x);
-    }
-    // Halve the angle twice so the series converges fast.
-    let mut v = x;
-    for _ in 0..2 {
-        v /= 1.0 + (1.0 + v * v).sqrt_();
-    }
-    let (mut term, mut sum, mut k) = (v, 0.0, 1.0);
-    while k < 40.0 {
-        sum += term / k;
-        term *= -v * v;
-        k += 2.0;
-    }
-    4.0 * sum
-}
-
-fn atan2(y: f64, x: f64) -> f64 {
-    if x > 0.0 {
-        atan(y / x)
-    } else if x < 0.0 {
-        atan(y / x) + if y >= 0.0 { PI } else { -PI }
-    } else if y > 0.0 {
-        PI / 2.0
-    } else if y < 0.0 {
-        -PI / 2.0
-    } else {
-        0.0
-    }
-}
-
-fn acos(x: f64) -> f64 {
-    // acos x = atan2(√(1 − x²), x).
-    atan2((1.0 - x * x).max(0.0).sqrt_(), x)
 }
