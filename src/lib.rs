@@ -56,6 +56,7 @@ pub mod format;
 pub mod fragment;
 mod kernel;
 mod packed;
+mod plane;
 pub mod raster;
 mod rect;
 mod rop;

@@ -419,15 +419,22 @@ impl<C: Storage> Surface<C> {
         Ok(Surface { format, ..self })
     }
 
-    pub(crate) fn plane(&self) -> crate::blit::Plane {
-        crate::blit::Plane {
-            ptr: self.data.bytes_ptr() as *mut u8,
+    pub(crate) fn layout(&self) -> crate::plane::Layout {
+        crate::plane::Layout {
             len: self.span(),
             stride: self.stride,
             format: self.format,
             width: self.width,
             height: self.height,
             bit_offset: self.bit_offset,
+        }
+    }
+
+    /// The surface as a plane the blit engine reads.
+    pub(crate) fn plane(&self) -> crate::plane::Plane {
+        crate::plane::Plane {
+            ptr: self.data.bytes_ptr(),
+            layout: self.layout(),
         }
     }
 }
@@ -505,9 +512,11 @@ impl<C: StorageMut> Surface<C> {
         Surface::from_bytes_at_bit(bytes, r.w, r.h, stride, format, bit)
     }
 
-    pub(crate) fn plane_mut(&mut self) -> crate::blit::Plane {
-        let mut p = self.plane();
-        p.ptr = self.data.bytes_mut_ptr();
-        p
+    /// The surface as a plane the blit engine writes.
+    pub(crate) fn plane_mut(&mut self) -> crate::plane::PlaneMut {
+        crate::plane::PlaneMut {
+            ptr: self.data.bytes_mut_ptr(),
+            layout: self.layout(),
+        }
     }
 }

@@ -3,46 +3,56 @@
 //! rectangles (negative and out of range too), Rops, masks and keys. The
 //! cases live in `common/cases.rs`, shared with the fuzz target.
 //!
+//! Each case runs twice, through the fast paths and with them switched
+//! off (the general row loop alone), and both must match the reference.
+//!
 //! Case count: proptest's default (256) or `PROPTEST_CASES`.
 
 mod common;
 use common::{cases, Rng};
 use proptest::prelude::{any, prop_assert, proptest};
 
+/// `case` on the seed's inputs through the fast paths, then through the
+/// general path alone.
+fn both(seed: u64, case: fn(&mut Rng) -> Result<(), String>) -> Result<(), String> {
+    case(&mut Rng::new(seed)).map_err(|e| format!("fast paths on: {e}"))?;
+    rasterops::blit::with_general_path(|| case(&mut Rng::new(seed))).map_err(|e| format!("general path: {e}"))
+}
+
 proptest! {
     #[test]
     fn copy_between_surfaces(seed in any::<u64>()) {
-        let r = cases::copy_between_surfaces(&mut Rng::new(seed));
+        let r = both(seed, cases::copy_between_surfaces);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
     fn copy_within_one_surface_is_a_copy_through_a_temporary(seed in any::<u64>()) {
-        let r = cases::copy_within_one_surface_is_a_copy_through_a_temporary(&mut Rng::new(seed));
+        let r = both(seed, cases::copy_within_one_surface_is_a_copy_through_a_temporary);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
     fn copy_between_aliasing_raw_views(seed in any::<u64>()) {
-        let r = cases::copy_between_aliasing_raw_views(&mut Rng::new(seed));
+        let r = both(seed, cases::copy_between_aliasing_raw_views);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
     fn solid_fill(seed in any::<u64>()) {
-        let r = cases::solid_fill(&mut Rng::new(seed));
+        let r = both(seed, cases::solid_fill);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
     fn pattern_fill_and_rop3_blit(seed in any::<u64>()) {
-        let r = cases::pattern_fill_and_rop3_blit(&mut Rng::new(seed));
+        let r = both(seed, cases::pattern_fill_and_rop3_blit);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
     fn mono_expansion(seed in any::<u64>()) {
-        let r = cases::mono_expansion(&mut Rng::new(seed));
+        let r = both(seed, cases::mono_expansion);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }

@@ -1,0 +1,577 @@
+//! Block transfers: copy, fill, pattern fill, mono colour expansion, colour
+//! key, under any [`Rop`] or [`Rop3`] and a plane mask.
+//!
+//! Every operation is one `Job` for one engine, in three parts: the
+//! *plan* (`plan.rs`) looks at the clipped job once (operands, overlap,
+//! conversion) and picks one strategy from a table of fast paths
+//! (`rows.rs`) with the general row loop (`general.rs`) as the fallback;
+//! the general loop fetches source and pattern rows in the destination's
+//! format and alignment and a writer hands each row to the byte kernels of
+//! `src/kernel.rs`. That is where every pixel of a blit is written.
+//!
+//! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
+//! the plane mask (a raw value of the destination format) and `f` the Rop.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::packed;
+use crate::plane::{Plane, PlaneMut};
+use crate::surface::{Storage, StorageMut};
+use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
+
+mod general;
+mod plan;
+mod rows;
+
+/// Which colour a colour key is compared with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KeyRule {
+    /// Skip destination pixels whose *source* pixel equals the key, the key
+    /// being a raw value of the source format (SDL's `SDL_SetColorKey`).
+    Source,
+    /// Skip destination pixels whose *Rop result* equals the key, the key
+    /// being a raw value of the destination format (the transparent blits of
+    /// emulated Cirrus Logic blitters).
+    Result,
+}
+
+/// A transparent colour for [`copy`]. Only [`Format::color_mask`] bits take
+/// part in the comparison: padding bits never decide it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ColorKey {
+    /// The raw value that is transparent.
+    pub value: u32,
+    /// What it is compared against.
+    pub rule: KeyRule,
+}
+
+/// Options of a source-to-destination block transfer.
+///
+/// ```
+/// use rasterops::{BlitOptions, Rop};
+/// let o = BlitOptions::new().rop(Rop::XOR).plane_mask(0x00ff_ffff);
+/// assert_eq!(o.rop, Rop::XOR);
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct BlitOptions<'a> {
+    /// The write mode (default [`Rop::COPY`]).
+    pub rop: Rop,
+    /// Plane (write) mask, a raw value of the destination format: bits that
+    /// are zero keep the destination (default all ones).
+    pub plane_mask: u32,
+    /// Transparent colour, if any.
+    pub color_key: Option<ColorKey>,
+    /// Palette (straight `0xAARRGGBB`) for an indexed source blitted to
+    /// direct colour.
+    pub palette: Option<&'a [u32]>,
+}
+
+impl Default for BlitOptions<'_> {
+    fn default() -> Self {
+        BlitOptions {
+            rop: Rop::COPY,
+            plane_mask: u32::MAX,
+            color_key: None,
+            palette: None,
+        }
+    }
+}
+
+impl<'a> BlitOptions<'a> {
+    /// Copy mode, every plane, no key.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// With this mode.
+    pub fn rop(mut self, rop: Rop) -> Self {
+        self.rop = rop;
+        self
+    }
+    /// With this plane mask.
+    pub fn plane_mask(mut self, mask: u32) -> Self {
+        self.plane_mask = mask;
+        self
+    }
+    /// With this colour key.
+    pub fn color_key(mut self, value: u32, rule: KeyRule) -> Self {
+        self.color_key = Some(ColorKey { value, rule });
+        self
+    }
+    /// With this palette.
+    pub fn palette(mut self, palette: &'a [u32]) -> Self {
+        self.palette = Some(palette);
+        self
+    }
+}
+
+/// A pattern for [`Surface::fill_pattern`] and [`copy_rop3`]: a solid
+/// colour, or a surface of any size and format tiled from an origin.
+#[derive(Clone, Debug)]
+pub enum Brush<'a> {
+    /// A raw value of the destination format.
+    Solid(u32),
+    /// A tile: destination pixel `(x, y)` takes tile pixel
+    /// `((x - origin.0) mod w, (y - origin.1) mod h)`, as X11's tile origin.
+    Tile {
+        /// The tile, converted to the destination format once per call.
+        tile: crate::SurfaceRef<'a>,
+        /// Destination point where tile pixel (0, 0) lies.
+        origin: (i32, i32),
+        /// Palette for an indexed tile drawn on direct colour.
+        palette: Option<&'a [u32]>,
+    },
+}
+
+/// Options of a mono colour expansion ([`expand_mono`]).
+#[derive(Clone, Copy, Debug)]
+pub struct MonoOptions {
+    /// Raw value (destination format) drawn where the source bit is 1.
+    pub fg: u32,
+    /// Raw value drawn where the bit is 0, or `None` for a transparent
+    /// background (only the set bits are written).
+    pub bg: Option<u32>,
+    /// The write mode applied to the expanded colour.
+    pub rop: Rop,
+    /// Plane mask (destination raw value).
+    pub plane_mask: u32,
+}
+
+impl MonoOptions {
+    /// Foreground on a transparent background, copy mode.
+    pub fn transparent(fg: u32) -> Self {
+        MonoOptions {
+            fg,
+            bg: None,
+            rop: Rop::COPY,
+            plane_mask: u32::MAX,
+        }
+    }
+    /// Foreground and background, copy mode.
+    pub fn opaque(fg: u32, bg: u32) -> Self {
+        MonoOptions {
+            bg: Some(bg),
+            ..Self::transparent(fg)
+        }
+    }
+}
+
+enum Source<'a> {
+    None,
+    Solid(u32),
+    Surface {
+        plane: Plane,
+        x: u32,
+        y: u32,
+        palette: Option<&'a [u32]>,
+    },
+    Mono {
+        plane: Plane,
+        x: u32,
+        y: u32,
+        fg: u32,
+        bg: Option<u32>,
+    },
+}
+
+enum Pattern {
+    None,
+    Solid(u32),
+    /// A tile in the destination format, rows of `stride` bytes, bit offset 0.
+    Tile {
+        data: Vec<u8>,
+        w: u32,
+        h: u32,
+        stride: usize,
+        ox: i32,
+        oy: i32,
+    },
+}
+
+struct Job<'a> {
+    dst: PlaneMut,
+    /// Destination rectangle, already inside `dst`.
+    rect: Rect,
+    src: Source<'a>,
+    pat: Pattern,
+    rop: Rop3,
+    plane_mask: u32,
+    key: Option<ColorKey>,
+}
+
+#[cfg(feature = "std")]
+std::thread_local! {
+    static FAST_PATHS: core::cell::Cell<bool> = const { core::cell::Cell::new(true) };
+}
+
+/// Whether the plan may pick a fast path on this thread.
+fn fast_paths_enabled() -> bool {
+    #[cfg(feature = "std")]
+    return FAST_PATHS.with(|f| f.get());
+    #[cfg(not(feature = "std"))]
+    true
+}
+
+/// Runs `f` with every blit fast path switched off on this thread, so that
+/// each operation takes the general row loop (pixman's `PIXMAN_DISABLE`
+/// in spirit): for differential tests of the fast paths against it.
+#[doc(hidden)]
+#[cfg(feature = "std")]
+pub fn with_general_path<R>(f: impl FnOnce() -> R) -> R {
+    let before = FAST_PATHS.with(|c| c.replace(false));
+    let r = f();
+    FAST_PATHS.with(|c| c.set(before));
+    r
+}
+
+/// Runs one job: its plan, then the strategy the plan picks.
+fn run(job: Job<'_>) -> Result<(), Error> {
+    let Some(plan) = plan::Plan::new(job)? else {
+        return Ok(());
+    };
+    let (rect, dst) = (plan.rect, &plan.dst);
+    match (plan.strategy(), &plan.src) {
+        (plan::Strategy::MonoDirect, Source::Mono { plane, x, y, fg, bg }) => {
+            rows::mono_direct(dst, rect, plane, *x, *y, *fg, *bg)
+        }
+        (plan::Strategy::SameFormat(r), Source::Surface { plane, x, y, .. }) => {
+            rows::same_format_rows(dst, rect, plane, *x, *y, r, plan.overlap, plan.bottom_up)
+        }
+        (plan::Strategy::Solid(r), Source::Solid(v)) => {
+            let row = repeated_row(dst.format, *v, dst.span(rect.x as u32, rect.y as u32, rect.w).2);
+            rows::solid_rows(dst, rect, r, &row)
+        }
+        (plan::Strategy::Packed(r), Source::Surface { plane, x, y, .. }) => {
+            rows::packed_rows(dst, rect, plane, *x, *y, r)
+        }
+        _ => general::run(&plan),
+    }
+    Ok(())
+}
+
+/// A row where every pixel holds `raw`, `n` bytes long (packed formats
+/// replicate the value across each byte).
+fn repeated_row(format: Format, raw: u32, n: usize) -> Vec<u8> {
+    let mut row = vec![0u8; n];
+    match format.bytes_per_pixel() {
+        Some(bpp) => {
+            let mut px = [0u8; 4];
+            format.store_exact(raw, &mut px);
+            for c in row.chunks_exact_mut(bpp) {
+                c.copy_from_slice(&px[..bpp]);
+            }
+        }
+        None => {
+            let bpp = format.bits_per_pixel();
+            let v = (raw & format.value_mask()) as u8;
+            let mut b = 0u8;
+            for i in 0..8 / bpp {
+                b |= v << (i * bpp);
+            }
+            row.fill(b);
+        }
+    }
+    row
+}
+
+/// Writes `n` pixels of a tile row, starting at tile column `px0` and
+/// wrapping, into `out` from stream bit `phase`.
+fn tile_into(fmt: Format, tile_row: &[u8], pw: usize, px0: usize, out: &mut [u8], phase: usize, n: usize) {
+    match fmt.bytes_per_pixel() {
+        Some(b) => {
+            // Whole pixels: copy runs of the tile row.
+            let mut done = 0;
+            let mut px = px0;
+            while done < n {
+                let run = (pw - px).min(n - done);
+                out[done * b..(done + run) * b].copy_from_slice(&tile_row[px * b..(px + run) * b]);
+                done += run;
+                px = 0;
+            }
+        }
+        None => {
+            for i in 0..n {
+                let v = packed::get(fmt, tile_row, 0, (px0 + i) % pw);
+                packed::set(fmt, out, phase as u8, i, v);
+            }
+        }
+    }
+}
+
+fn src_source<S: Storage>(src: &Surface<S>, r: Rect) -> (Plane, u32, u32) {
+    (src.plane(), r.x as u32, r.y as u32)
+}
+
+/// Copies `src_rect` of `src` to `(dst_x, dst_y)` of `dst` under
+/// `opts`: Rop, plane mask, colour key and the palette of an indexed
+/// source. Formats are converted as [`crate::format`] describes. Both
+/// rectangles are clipped to their surfaces; an empty result does nothing.
+///
+/// The two surfaces may share memory ([`crate::RawBytes`] views of one
+/// buffer): the engine compares the addresses and copies as `memmove`
+/// does.
+///
+/// ```
+/// use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
+/// let mut a = Surface::new(8, 8, Format::Xrgb8888)?;
+/// let mut b = Surface::new(8, 8, Format::Xrgb8888)?;
+/// a.fill(Rect::new(0, 0, 8, 8), 0x00ff00ff);
+/// b.fill(Rect::new(0, 0, 8, 8), 0x00ffff00);
+/// blit::copy(&a, Rect::new(0, 0, 4, 4), &mut b, 2, 2, &BlitOptions::new().rop(Rop::XOR))?;
+/// assert_eq!(b.pixel(2, 2), Some(0x0000ffff));
+/// assert_eq!(b.pixel(0, 0), Some(0x00ffff00));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn copy<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    dst_x: i32,
+    dst_y: i32,
+    opts: &BlitOptions<'_>,
+) -> Result<(), Error> {
+    // Mode 5 and an empty plane mask write nothing: done before any work.
+    if opts.rop == Rop::NOOP || opts.plane_mask & dst.format().value_mask() == 0 {
+        return check_conversion(src.format(), dst.format(), opts.palette.is_some());
+    }
+    surface_job(
+        src,
+        src_rect,
+        dst,
+        (dst_x, dst_y),
+        Pattern::None,
+        opts.rop.to_rop3(),
+        opts,
+    )
+}
+
+/// Clips a surface-to-surface transfer and runs it (copy and ternary
+/// blits alike); a clipped-away blit still reports a bad format pair.
+fn surface_job<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    (dst_x, dst_y): (i32, i32),
+    pat: Pattern,
+    rop: Rop3,
+    opts: &BlitOptions<'_>,
+) -> Result<(), Error> {
+    let size = (dst.width(), dst.height());
+    let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) else {
+        return check_conversion(src.format(), dst.format(), opts.palette.is_some());
+    };
+    let (plane, x, y) = src_source(src, s);
+    run(Job {
+        dst: dst.plane_mut(),
+        rect: Rect::new(dx, dy, s.w, s.h),
+        src: Source::Surface {
+            plane,
+            x,
+            y,
+            palette: opts.palette,
+        },
+        pat,
+        rop,
+        plane_mask: opts.plane_mask,
+        key: opts.color_key,
+    })
+}
+
+/// The same errors for a clipped-away blit as for a visible one, so that
+/// a bad combination is found whatever the geometry.
+fn check_conversion(sf: Format, df: Format, has_palette: bool) -> Result<(), Error> {
+    if sf != df {
+        if df.is_indexed() && !sf.is_indexed() {
+            return Err(Error::UnsupportedConversion);
+        }
+        if !df.is_indexed() && sf.is_indexed() && !has_palette {
+            return Err(Error::MissingPalette);
+        }
+    }
+    Ok(())
+}
+
+/// A ternary blit: `dst = rop3(pattern, src, dst)` over the clipped
+/// rectangle, the pattern tiled in destination coordinates.
+#[allow(clippy::too_many_arguments)]
+pub fn copy_rop3<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    dst_x: i32,
+    dst_y: i32,
+    brush: &Brush<'_>,
+    rop: Rop3,
+    opts: &BlitOptions<'_>,
+) -> Result<(), Error> {
+    let pat = pattern_for(brush, dst.format())?;
+    surface_job(src, src_rect, dst, (dst_x, dst_y), pat, rop, opts)
+}
+
+fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
+    Ok(match brush {
+        Brush::Solid(v) => Pattern::Solid(*v),
+        Brush::Tile { tile, origin, palette } => {
+            let palette = *palette;
+            // Convert the tile to the destination format once.
+            let mut t = Surface::new(tile.width(), tile.height(), fmt)?;
+            let opts = BlitOptions {
+                palette,
+                ..BlitOptions::default()
+            };
+            copy(tile, tile.bounds(), &mut t, 0, 0, &opts)?;
+            Pattern::Tile {
+                w: tile.width(),
+                h: tile.height(),
+                stride: t.stride(),
+                data: t.into_bytes(),
+                ox: origin.0,
+                oy: origin.1,
+            }
+        }
+    })
+}
+
+/// Draws the 1 bpp `src_rect` of `src` (a glyph, a cursor mask) at
+/// `(dst_x, dst_y)`: set bits in `opts.fg`, clear bits in `opts.bg` or left
+/// alone when `bg` is `None`, under `opts.rop` and the plane mask.
+///
+/// ```
+/// use rasterops::{blit, Format, MonoOptions, Rect, Surface};
+/// let glyph = [0b1000_0001u8];
+/// let src = Surface::from_bytes(&glyph[..], 8, 1, 1, Format::Index1Msb)?;
+/// let mut dst = Surface::new(8, 1, Format::Xrgb8888)?;
+/// blit::expand_mono(&src, src.bounds(), &mut dst, 0, 0, &MonoOptions::transparent(0xffffff))?;
+/// assert_eq!((dst.pixel(0, 0), dst.pixel(1, 0), dst.pixel(7, 0)), (Some(0xffffff), Some(0), Some(0xffffff)));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn expand_mono<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    dst_x: i32,
+    dst_y: i32,
+    opts: &MonoOptions,
+) -> Result<(), Error> {
+    if src.format().bits_per_pixel() != 1 {
+        return Err(Error::NotMono);
+    }
+    let Some((s, dx, dy)) = clip_blit(
+        src_rect,
+        (src.width(), src.height()),
+        dst_x,
+        dst_y,
+        (dst.width(), dst.height()),
+    ) else {
+        return Ok(());
+    };
+    let (plane, x, y) = src_source(src, s);
+    run(Job {
+        dst: dst.plane_mut(),
+        rect: Rect::new(dx, dy, s.w, s.h),
+        src: Source::Mono {
+            plane,
+            x,
+            y,
+            fg: opts.fg,
+            bg: opts.bg,
+        },
+        pat: Pattern::None,
+        rop: opts.rop.to_rop3(),
+        plane_mask: opts.plane_mask,
+        key: None,
+    })
+}
+
+impl<C: StorageMut> Surface<C> {
+    /// Fills `rect` (clipped) with the raw value `raw`, in copy mode.
+    pub fn fill(&mut self, rect: Rect, raw: u32) {
+        self.fill_rop(rect, raw, Rop::COPY, u32::MAX);
+    }
+
+    /// Fills `rect` (clipped) with `raw` under a Rop and a plane mask (an
+    /// XOR cursor is `fill_rop(r, 0xffffff, Rop::XOR, !0)`).
+    pub fn fill_rop(&mut self, rect: Rect, raw: u32, rop: Rop, plane_mask: u32) {
+        let Some(r) = rect.intersect(self.bounds()) else {
+            return;
+        };
+        // A solid source cannot fail: no conversion, no palette.
+        let _ = run(Job {
+            dst: self.plane_mut(),
+            rect: r,
+            src: Source::Solid(raw),
+            pat: Pattern::None,
+            rop: rop.to_rop3(),
+            plane_mask,
+            key: None,
+        });
+    }
+
+    /// Fills `rect` (clipped) with a brush under a ternary code over
+    /// pattern and destination (`Rop3::PATCOPY`, `Rop3::PATINVERT`, ...;
+    /// a code that reads the source sees zero).
+    ///
+    /// ```
+    /// use rasterops::{Brush, Format, Rect, Rop3, Surface};
+    /// let tile = Surface::from_bytes(&[0xaa, 0x55][..], 2, 1, 2, Format::Index8)?;
+    /// let mut s = Surface::new(5, 1, Format::Index8)?;
+    /// let brush = Brush::Tile { tile: tile.view(tile.bounds())?, origin: (1, 0), palette: None };
+    /// s.fill_pattern(s.bounds(), &brush, Rop3::PATCOPY, !0)?;
+    /// assert_eq!(s.row(0).unwrap(), &[0x55, 0xaa, 0x55, 0xaa, 0x55]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn fill_pattern(&mut self, rect: Rect, brush: &Brush<'_>, rop: Rop3, plane_mask: u32) -> Result<(), Error> {
+        let pat = pattern_for(brush, self.format())?;
+        let Some(r) = rect.intersect(self.bounds()) else {
+            return Ok(());
+        };
+        run(Job {
+            dst: self.plane_mut(),
+            rect: r,
+            src: Source::None,
+            pat,
+            rop,
+            plane_mask,
+            key: None,
+        })
+    }
+
+    /// Copies `src_rect` of this surface to `(dst_x, dst_y)` of itself,
+    /// overlap-safe in every direction (scrolling), under `opts`.
+    ///
+    /// ```
+    /// use rasterops::{BlitOptions, Format, Rect, Surface};
+    /// let mut s = Surface::new(4, 1, Format::Index8)?;
+    /// s.bytes_mut().copy_from_slice(&[1, 2, 3, 4]);
+    /// s.copy_within(Rect::new(0, 0, 3, 1), 1, 0, &BlitOptions::new())?;
+    /// assert_eq!(s.row(0).unwrap(), &[1, 1, 2, 3]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn copy_within(&mut self, src_rect: Rect, dst_x: i32, dst_y: i32, opts: &BlitOptions<'_>) -> Result<(), Error> {
+        let size = (self.width(), self.height());
+        let Some((s, dx, dy)) = clip_blit(src_rect, size, dst_x, dst_y, size) else {
+            return Ok(());
+        };
+        // The same bytes, read through one plane and written through the
+        // other; the plan sees the overlap.
+        let dst = self.plane_mut();
+        let plane = Plane {
+            ptr: dst.ptr,
+            layout: dst.layout,
+        };
+        run(Job {
+            dst,
+            rect: Rect::new(dx, dy, s.w, s.h),
+            src: Source::Surface {
+                plane,
+                x: s.x as u32,
+                y: s.y as u32,
+                palette: opts.palette,
+            },
+            pat: Pattern::None,
+            rop: opts.rop.to_rop3(),
+            plane_mask: opts.plane_mask,
+            key: opts.color_key,
+        })
+    }
+}

@@ -1,0 +1,198 @@
+//! The plan of one blit: the validated, clipped job looked at once. Which
+//! operands the Rop needs, whether source and destination share bytes (and
+//! the snapshot or the row order that makes it safe, decided here for
+//! every strategy), the conversion, and the one strategy that runs it,
+//! picked from [`Plan::strategy`]'s table of fast paths with the general
+//! row loop as the fallback.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use super::{ColorKey, Job, KeyRule, Pattern, Source};
+use crate::convert::{self, Decode, Encode};
+use crate::plane::{Plane, PlaneMut};
+use crate::{Error, Rect, Rop, Rop3};
+
+/// How the boolean function is evaluated, decided once per call.
+#[derive(Clone, Copy)]
+pub(super) enum Class {
+    /// Two operands, source and destination.
+    Sd(Rop),
+    /// Two operands, pattern and destination.
+    Pd(Rop),
+    /// All three.
+    Psd(Rop3),
+}
+
+/// The loop that runs a plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Strategy {
+    /// Glyphs in copy mode straight into a byte format.
+    MonoDirect,
+    /// Whole-byte pixels of one format under a two-operand mode.
+    SameFormat(Rop),
+    /// A solid source into whole-byte pixels under a two-operand mode.
+    Solid(Rop),
+    /// Packed pixels of one format at any bit offsets (the original BitBlt).
+    Packed(Rop),
+    /// Anything, row by row: the path that is always right.
+    General,
+}
+
+/// A job looked at once.
+pub(super) struct Plan<'a> {
+    pub dst: PlaneMut,
+    pub rect: Rect,
+    pub src: Source<'a>,
+    pub pat: Pattern,
+    pub class: Class,
+    /// The plane mask, cut to the format's bits.
+    pub plane_mask: u32,
+    pub key: Option<ColorKey>,
+    pub needs_s: bool,
+    pub needs_p: bool,
+    /// Source and destination rows share bytes (same stride): each source
+    /// row is read aside before its destination row is written.
+    pub overlap: bool,
+    /// Rows walk bottom up (the destination lies after the source).
+    pub bottom_up: bool,
+    /// Decoder and encoder of a converting source.
+    pub encode: Option<(Decode, Encode)>,
+    /// The source rectangle, copied out when no row order is safe; the
+    /// source plane then points into it.
+    _snapshot: Vec<u8>,
+}
+
+impl<'a> Plan<'a> {
+    /// The plan of `job`, or `None` when it writes nothing.
+    pub fn new(job: Job<'a>) -> Result<Option<Plan<'a>>, Error> {
+        let Job {
+            dst,
+            rect,
+            src,
+            pat,
+            rop,
+            plane_mask,
+            key,
+        } = job;
+        let fmt = dst.format;
+        let plane_mask = plane_mask & fmt.value_mask();
+        // D stays D: mode 5, or a mask that lets nothing through, never writes.
+        if rop == Rop3::NOP || plane_mask == 0 || rect.is_empty() {
+            return Ok(None);
+        }
+        let class = if !rop.uses_pattern() {
+            Class::Sd(rop.as_rop_sd().unwrap_or(Rop::NOOP))
+        } else if !rop.uses_source() {
+            Class::Pd(rop.as_rop_pd().unwrap_or(Rop::NOOP))
+        } else {
+            Class::Psd(rop)
+        };
+        // The source is read when the function needs it, and also when it
+        // decides which pixels are written (mono transparency, source key).
+        let source_key = matches!(
+            key,
+            Some(ColorKey {
+                rule: KeyRule::Source,
+                ..
+            })
+        );
+        let needs_s = rop.uses_source() || matches!(src, Source::Mono { bg: None, .. }) || source_key;
+        let mut plan = Plan {
+            dst,
+            rect,
+            src,
+            pat,
+            class,
+            plane_mask,
+            key,
+            needs_s,
+            needs_p: rop.uses_pattern(),
+            overlap: false,
+            bottom_up: false,
+            encode: None,
+            _snapshot: Vec::new(),
+        };
+        plan.decide_overlap();
+        plan.check_conversion()?;
+        Ok(Some(plan))
+    }
+
+    /// Whether the source touches the destination's bytes, and what makes
+    /// reading it safe: a row order for rows of one stride, else a copy of
+    /// the whole source rectangle. A mono source (a glyph in video memory)
+    /// is always copied out: it is small, and the direct mono loop then
+    /// never reads what it has written.
+    fn decide_overlap(&mut self) {
+        let (w, h) = (self.rect.w, self.rect.h);
+        let (dlo, dhi) = self.dst.addresses(self.rect.x as u32, self.rect.y as u32, w, h);
+        let mono = matches!(self.src, Source::Mono { .. });
+        let dst_stride = self.dst.stride;
+        let needs_s = self.needs_s;
+        let (Source::Surface { plane, x, y, .. } | Source::Mono { plane, x, y, .. }) = &mut self.src else {
+            return;
+        };
+        let (slo, shi) = plane.addresses(*x, *y, w, h);
+        if !(needs_s && slo < dhi && dlo < shi) {
+            return;
+        }
+        if plane.stride == dst_stride && !mono {
+            // Walk away from the overlap (memmove's rule, row by row).
+            self.overlap = true;
+            self.bottom_up = dlo > slo;
+            return;
+        }
+        let (off0, phase, nb) = plane.span(*x, *y, w);
+        let mut snapshot = vec![0u8; nb * h as usize];
+        for (r, row) in snapshot.chunks_exact_mut(nb).enumerate() {
+            // SAFETY: the row lies inside the plane (validated by its
+            // surface); `snapshot` is our own allocation.
+            unsafe { core::ptr::copy_nonoverlapping(plane.ptr.add(off0 + r * plane.stride), row.as_mut_ptr(), nb) };
+        }
+        *plane = Plane {
+            ptr: snapshot.as_ptr(),
+            layout: crate::plane::Layout {
+                len: snapshot.len(),
+                stride: nb,
+                format: plane.format,
+                width: w,
+                height: h,
+                bit_offset: phase as u8,
+            },
+        };
+        (*x, *y) = (0, 0);
+        // The heap buffer does not move with the plan.
+        self._snapshot = snapshot;
+    }
+
+    /// A surface source must convert to the destination's format.
+    fn check_conversion(&mut self) -> Result<(), Error> {
+        let fmt = self.dst.format;
+        if let Source::Surface { plane, palette, .. } = &self.src {
+            super::check_conversion(plane.format, fmt, palette.is_some())?;
+            if plane.format != fmt && !fmt.is_indexed() {
+                self.encode = Some((convert::decoder(plane.format), convert::encoder(fmt)?));
+            }
+        }
+        Ok(())
+    }
+
+    /// The strategy, from one table: the first fast path whose conditions
+    /// hold, else the general loop (always, with fast paths switched off).
+    pub fn strategy(&self) -> Strategy {
+        if !super::fast_paths_enabled() {
+            return Strategy::General;
+        }
+        let fmt = self.dst.format;
+        let plain = self.plane_mask == fmt.value_mask() && self.key.is_none();
+        let same = matches!(&self.src, Source::Surface { plane, .. } if plane.format == fmt);
+        let packed = fmt.is_packed();
+        match (self.class, &self.src) {
+            (Class::Sd(Rop::COPY), Source::Mono { .. }) if plain && !packed => Strategy::MonoDirect,
+            (Class::Sd(r), Source::Surface { .. }) if plain && same && !packed => Strategy::SameFormat(r),
+            (Class::Sd(r), Source::Solid(_)) if plain && !packed => Strategy::Solid(r),
+            (Class::Sd(r), Source::Surface { .. }) if plain && same && packed && !self.overlap => Strategy::Packed(r),
+            _ => Strategy::General,
+        }
+    }
+}

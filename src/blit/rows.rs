@@ -1,0 +1,398 @@
+//! The fast strategies of the plan (`plan::Strategy`), each a tight loop
+//! over whole rows, tested against the general loop with the fast paths
+//! switched off (tests/blit_reference.rs).
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::kernel::{rop_kernel, rop_kernel_masked};
+use crate::packed::byte_mask;
+use crate::plane::{Plane, PlaneMut};
+use crate::{Rect, Rop};
+
+/// Same-format copy of whole-byte pixels under a two-operand mode.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn same_format_rows(
+    dst: &PlaneMut,
+    rect: Rect,
+    src: &Plane,
+    sx: u32,
+    sy: u32,
+    rop: Rop,
+    overlap: bool,
+    bottom_up: bool,
+) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    let kern = rop_kernel(rop);
+    // Rows that follow each other without a gap (full-width rectangles of
+    // tight surfaces) are one long row: one memcpy or memmove, not h.
+    let (nb, h) = if src.stride == nb && dst.stride == nb && (rop == Rop::COPY || !overlap) {
+        (nb * rect.h as usize, 1)
+    } else {
+        (nb, rect.h as usize)
+    };
+    let mut tmp = if overlap && rop != Rop::COPY {
+        vec![0u8; nb]
+    } else {
+        Vec::new()
+    };
+    for i in 0..h {
+        let r = if bottom_up { h - 1 - i } else { i };
+        // SAFETY: rows 0 and h-1 were bounds-checked by `rows`, rows
+        // between lie between them (a merged row spans exactly those bytes,
+        // each stride being one row). Overlapping rows are never borrowed
+        // as slices at the same time: `ptr::copy` is memmove, and the other
+        // modes read the source row into `tmp` first.
+        unsafe {
+            let sp = src.ptr.add(s0 + r * src.stride);
+            let dp = dst.ptr.add(d0 + r * dst.stride);
+            if rop == Rop::COPY {
+                // memcpy / memmove straight, the bandwidth limit.
+                if overlap {
+                    core::ptr::copy(sp, dp, nb);
+                } else {
+                    core::ptr::copy_nonoverlapping(sp, dp, nb);
+                }
+            } else if overlap {
+                core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
+                kern(core::slice::from_raw_parts_mut(dp, nb), &tmp);
+            } else {
+                kern(
+                    core::slice::from_raw_parts_mut(dp, nb),
+                    core::slice::from_raw_parts(sp, nb),
+                );
+            }
+        }
+    }
+}
+
+/// Same-format copy of packed pixels (1, 2, 4 bpp) from any bit offset to
+/// any bit offset under a two-operand mode. The source stream is shifted by
+/// a constant number of bits into the destination's alignment, 64 bytes at
+/// a time through a stack buffer, and combined by the mode's kernel; the
+/// partial first and last bytes are merged under their edge masks.
+pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, snb) = src.rows(sx, sy, rect.w, rect.h);
+    let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
+    let (_, sphase, _) = src.span(sx, sy, rect.w);
+    let msb = dst.format.msb_first();
+    let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
+    let end = dphase + bits - 8 * (nb - 1);
+    let (first_m, last_m) = if nb == 1 {
+        (byte_mask(msb, dphase, end), 0xff)
+    } else {
+        (byte_mask(msb, dphase, 8), byte_mask(msb, 0, end))
+    };
+    let kern = rop_kernel(rop);
+    let masked = rop_kernel_masked(rop);
+    // Destination byte j holds source stream bits from base + 8j.
+    let base = sphase as isize - dphase as isize;
+    let (k0, sh) = (base.div_euclid(8), base.rem_euclid(8) as u32);
+    let mut buf = [0u8; 64];
+    for r in 0..rect.h as usize {
+        // SAFETY: rows 0 and h-1 of both planes were bounds-checked, rows
+        // between lie between them, and the caller checked that the source
+        // does not overlap the destination.
+        let (d, s) = unsafe {
+            (
+                core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb),
+                core::slice::from_raw_parts(src.ptr.add(s0 + r * src.stride), snb),
+            )
+        };
+        let e0 = shifted_byte(s, k0, sh, msb);
+        if rop == Rop::COPY {
+            d[0] = (e0 & first_m) | (d[0] & !first_m);
+        } else {
+            masked(&mut d[..1], &[e0], &[first_m]);
+        }
+        if nb > 1 {
+            let e1 = shifted_byte(s, k0 + nb as isize - 1, sh, msb);
+            let l = nb - 1;
+            if rop == Rop::COPY {
+                d[l] = (e1 & last_m) | (d[l] & !last_m);
+            } else {
+                masked(&mut d[l..], &[e1], &[last_m]);
+            }
+        }
+        if nb <= 2 {
+            continue;
+        }
+        // The middle: every bit it needs lies inside the source span, so
+        // bytes k0+j and k0+j+1 exist for 1 <= j <= nb-2 (k0 >= -1).
+        let mid = &mut d[1..nb - 1];
+        let at = (k0 + 1) as usize;
+        let x = &s[at..at + mid.len()];
+        if sh == 0 {
+            kern(mid, x);
+            continue;
+        }
+        let y = &s[at + 1..at + 1 + mid.len()];
+        if rop == Rop::COPY {
+            shift_pair(mid, x, y, sh, msb);
+        } else {
+            for ((m, x), y) in mid.chunks_mut(64).zip(x.chunks(64)).zip(y.chunks(64)) {
+                let t = &mut buf[..m.len()];
+                shift_pair(t, x, y, sh, msb);
+                kern(m, t);
+            }
+        }
+    }
+}
+
+/// Source stream byte `k` shifted by `sh` bits into the destination's
+/// alignment (bytes outside `s` read as zero: the edge bytes may reach
+/// one past either end).
+fn shifted_byte(s: &[u8], k: isize, sh: u32, msb: bool) -> u8 {
+    let get = |i: isize| {
+        if i >= 0 && (i as usize) < s.len() {
+            s[i as usize]
+        } else {
+            0
+        }
+    };
+    let (x, y) = (get(k), get(k + 1));
+    if sh == 0 {
+        x
+    } else if msb {
+        (x << sh) | (y >> (8 - sh))
+    } else {
+        (x >> sh) | (y << (8 - sh))
+    }
+}
+
+/// `o[j]` = bytes `x[j]`, `y[j]` shifted by `sh` (1..=7) bits.
+fn shift_pair(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
+    if msb {
+        for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
+            *o = (x << sh) | (y >> (8 - sh));
+        }
+    } else {
+        for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
+            *o = (x >> sh) | (y << (8 - sh));
+        }
+    }
+}
+
+/// Solid fill of whole-byte pixels under a two-operand mode.
+pub(super) fn solid_rows(dst: &PlaneMut, rect: Rect, rop: Rop, row: &[u8]) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let kern = rop_kernel(rop);
+    for r in 0..rect.h as usize {
+        // SAFETY: as in `same_format_rows`; the solid row is our own.
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
+        kern(d, &row[..nb]);
+    }
+}
+
+/// Mono expansion in copy mode, full plane mask, whole-byte destination.
+pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
+    let fmt = dst.format;
+    let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
+    fmt.store_exact(fg, &mut fgb);
+    fmt.store_exact(bg.unwrap_or(0), &mut bgb);
+    let (d0, _) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    let (_, phase, snb) = src.span(sx, sy, rect.w);
+    let rows = MonoRows {
+        // SAFETY: `rows` checked both first rows in bounds.
+        dst: unsafe { dst.ptr.add(d0) },
+        dst_stride: dst.stride,
+        src: unsafe { src.ptr.add(s0) },
+        src_stride: src.stride,
+        src_bytes: snb,
+        h: rect.h as usize,
+        w: rect.w as usize,
+        phase,
+        fg: fgb,
+        bg: bgb,
+    };
+    // Dispatch once per call; each loop is specialised for its case.
+    macro_rules! go {
+        ($n:literal) => {
+            match (bg.is_some(), src.format.msb_first()) {
+                (true, true) => rows.run::<$n, true, true>(),
+                (true, false) => rows.run::<$n, true, false>(),
+                (false, true) => rows.run::<$n, false, true>(),
+                (false, false) => rows.run::<$n, false, false>(),
+            }
+        };
+    }
+    match fmt.bytes_per_pixel() {
+        Some(4) => go!(4),
+        Some(3) => go!(3),
+        Some(2) => go!(2),
+        _ => go!(1),
+    }
+}
+
+/// The rows of one mono expansion, as raw parts checked by the caller.
+struct MonoRows {
+    dst: *mut u8,
+    dst_stride: usize,
+    src: *const u8,
+    src_stride: usize,
+    src_bytes: usize,
+    h: usize,
+    w: usize,
+    phase: usize,
+    fg: [u8; 4],
+    bg: [u8; 4],
+}
+
+/// For each source byte, which of its eight pixels are set: lane `j` is
+/// all ones when bit `7 - j` is (the order `bits8` delivers).
+static BYTE_MASKS: [[u32; 8]; 256] = {
+    let mut t = [[0u32; 8]; 256];
+    let mut n = 0;
+    while n < 256 {
+        let mut j = 0;
+        while j < 8 {
+            if (n >> (7 - j)) & 1 == 1 {
+                t[n][j] = u32::MAX;
+            }
+            j += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+impl MonoRows {
+    fn run<const N: usize, const OPAQUE: bool, const MSB: bool>(&self) {
+        let fg32 = u32::from_ne_bytes(self.fg);
+        let bg32 = u32::from_ne_bytes(self.bg);
+        let fg: [u8; N] = core::array::from_fn(|i| self.fg[i]);
+        let bg: [u8; N] = core::array::from_fn(|i| self.bg[i]);
+        let groups = self.w / 8;
+        // Large opaque 32 bpp expansions look each source byte's eight
+        // pixels up in a table built once (8 KiB): one load and one store
+        // per eight pixels.
+        let table: Vec<[u32; 8]> = if N == 4 && OPAQUE && groups * self.h >= 2048 {
+            BYTE_MASKS
+                .iter()
+                .map(|m| core::array::from_fn(|k| (fg32 & m[k]) | (bg32 & !m[k])))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for r in 0..self.h {
+            // SAFETY: the first and last rows of both planes were
+            // bounds-checked (`row_range`), rows between lie between them,
+            // and the caller guarantees that source and destination do not
+            // overlap.
+            let (d, s) = unsafe {
+                (
+                    core::slice::from_raw_parts_mut(self.dst.add(r * self.dst_stride), self.w * N),
+                    core::slice::from_raw_parts(self.src.add(r * self.src_stride), self.src_bytes),
+                )
+            };
+            let (head, tail) = d.split_at_mut(groups * 8 * N);
+            if N == 4 && !table.is_empty() && self.phase == 0 {
+                // Byte-aligned source, the common glyph and bitmap case:
+                // each source byte indexes its eight pixels directly.
+                for (out, &b) in head.chunks_exact_mut(32).zip(s) {
+                    let b = if MSB { b } else { b.reverse_bits() };
+                    out.copy_from_slice(bytemuck::bytes_of(&table[b as usize]));
+                }
+            } else if N == 4 && self.phase == 0 {
+                // Byte-aligned, small or transparent: a lane mask per byte.
+                for (out, &b) in head.chunks_exact_mut(32).zip(s) {
+                    let m = &BYTE_MASKS[if MSB { b } else { b.reverse_bits() } as usize];
+                    let old: [u32; 8] = if OPAQUE {
+                        [bg32; 8]
+                    } else {
+                        bytemuck::pod_read_unaligned(out)
+                    };
+                    let px: [u32; 8] = core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]));
+                    out.copy_from_slice(bytemuck::bytes_of(&px));
+                }
+            } else {
+                self.groups::<N, OPAQUE, MSB>(head, s, &table, fg32, bg32, fg, bg);
+            }
+            self.tail::<N, OPAQUE, MSB>(tail, s, groups, fg, bg);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn groups<const N: usize, const OPAQUE: bool, const MSB: bool>(
+        &self,
+        head: &mut [u8],
+        s: &[u8],
+        table: &[[u32; 8]],
+        fg32: u32,
+        bg32: u32,
+        fg: [u8; N],
+        bg: [u8; N],
+    ) {
+        for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
+            let bits = bits8(s, self.phase + g * 8, MSB);
+            if N == 4 && !table.is_empty() {
+                out.copy_from_slice(bytemuck::bytes_of(&table[bits as usize]));
+            } else if N == 4 {
+                // Eight lane-wise selects: vector code.
+                let m = &BYTE_MASKS[bits as usize];
+                let mut px = [0u32; 8];
+                let old: [u32; 8] = if OPAQUE {
+                    [bg32; 8]
+                } else {
+                    bytemuck::pod_read_unaligned(out)
+                };
+                for k in 0..8 {
+                    px[k] = (fg32 & m[k]) | (old[k] & !m[k]);
+                }
+                out.copy_from_slice(bytemuck::bytes_of(&px));
+            } else {
+                for j in 0..8 {
+                    let m = 0u8.wrapping_sub((bits >> (7 - j)) & 1);
+                    for c in 0..N {
+                        let o = &mut out[j * N + c];
+                        let other = if OPAQUE { bg[c] } else { *o };
+                        *o = (fg[c] & m) | (other & !m);
+                    }
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn tail<const N: usize, const OPAQUE: bool, const MSB: bool>(
+        &self,
+        tail: &mut [u8],
+        s: &[u8],
+        groups: usize,
+        fg: [u8; N],
+        bg: [u8; N],
+    ) {
+        for (j, out) in tail.chunks_exact_mut(N).enumerate() {
+            let k = self.phase + groups * 8 + j;
+            let byte = s[k / 8];
+            let set = if MSB {
+                byte >> (7 - k % 8) & 1
+            } else {
+                byte >> (k % 8) & 1
+            };
+            let m = 0u8.wrapping_sub(set);
+            for c in 0..N {
+                let other = if OPAQUE { bg[c] } else { out[c] };
+                out[c] = (fg[c] & m) | (other & !m);
+            }
+        }
+    }
+}
+
+/// Eight source bits from stream position `k`, pixel `j` of the group in
+/// bit `7 - j` (so both bit orders share one expansion loop).
+#[inline(always)]
+fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
+    let (i, sh) = (k / 8, (k % 8) as u32);
+    let a = s[i];
+    let b = if sh != 0 { s[i + 1] } else { 0 };
+    if msb {
+        (((a as u16) << 8 | b as u16) << sh >> 8) as u8
+    } else {
+        ((((b as u16) << 8 | a as u16) >> sh) as u8).reverse_bits()
+    }
+}
