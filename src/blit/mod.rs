@@ -226,9 +226,11 @@ pub fn with_general_path<R>(f: impl FnOnce() -> R) -> R {
 
 /// Runs one job: its plan, then the strategy the plan picks.
 fn run(job: Job<'_>) -> Result<(), Error> {
-    let Some(plan) = plan::Plan::new(job)? else {
+    let mut plan = plan::Plan::new(job);
+    if !plan.writes {
         return Ok(());
-    };
+    }
+    plan.prepare()?;
     let (rect, dst) = (plan.rect, &plan.dst);
     match (plan.strategy(), &plan.src) {
         (plan::Strategy::MonoDirect, Source::Mono { plane, x, y, fg, bg }) => {

@@ -51,6 +51,8 @@ pub(super) struct Plan<'a> {
     pub key: Option<ColorKey>,
     pub needs_s: bool,
     pub needs_p: bool,
+    /// False when the job writes nothing (mode 5, an empty mask or rect).
+    pub writes: bool,
     /// Source and destination rows share bytes (same stride): each source
     /// row is read aside before its destination row is written.
     pub overlap: bool,
@@ -64,23 +66,11 @@ pub(super) struct Plan<'a> {
 }
 
 impl<'a> Plan<'a> {
-    /// The plan of `job`, or `None` when it writes nothing.
-    pub fn new(job: Job<'a>) -> Result<Option<Plan<'a>>, Error> {
-        let Job {
-            dst,
-            rect,
-            src,
-            pat,
-            rop,
-            plane_mask,
-            key,
-        } = job;
-        let fmt = dst.format;
-        let plane_mask = plane_mask & fmt.value_mask();
-        // D stays D: mode 5, or a mask that lets nothing through, never writes.
-        if rop == Rop3::NOP || plane_mask == 0 || rect.is_empty() {
-            return Ok(None);
-        }
+    /// The plan of `job`, before [`Plan::prepare`]. Built in place in its
+    /// caller (a glyph's whole blit costs little more than its plan).
+    #[inline(always)]
+    pub fn new(job: Job<'a>) -> Plan<'a> {
+        let rop = job.rop;
         let class = if !rop.uses_pattern() {
             Class::Sd(rop.as_rop_sd().unwrap_or(Rop::NOOP))
         } else if !rop.uses_source() {
@@ -91,31 +81,39 @@ impl<'a> Plan<'a> {
         // The source is read when the function needs it, and also when it
         // decides which pixels are written (mono transparency, source key).
         let source_key = matches!(
-            key,
+            job.key,
             Some(ColorKey {
                 rule: KeyRule::Source,
                 ..
             })
         );
-        let needs_s = rop.uses_source() || matches!(src, Source::Mono { bg: None, .. }) || source_key;
-        let mut plan = Plan {
-            dst,
-            rect,
-            src,
-            pat,
+        let needs_s = rop.uses_source() || matches!(job.src, Source::Mono { bg: None, .. }) || source_key;
+        // D stays D: mode 5, or a mask that lets nothing through, never writes.
+        let plane_mask = job.plane_mask & job.dst.format.value_mask();
+        let writes = rop != Rop3::NOP && plane_mask != 0 && !job.rect.is_empty();
+        Plan {
+            dst: job.dst,
+            rect: job.rect,
+            src: job.src,
+            pat: job.pat,
             class,
             plane_mask,
-            key,
+            key: job.key,
             needs_s,
             needs_p: rop.uses_pattern(),
+            writes,
             overlap: false,
             bottom_up: false,
             encode: None,
             _snapshot: Vec::new(),
-        };
-        plan.decide_overlap();
-        plan.check_conversion()?;
-        Ok(Some(plan))
+        }
+    }
+
+    /// The overlap decision and the conversion check.
+    #[inline(always)]
+    pub fn prepare(&mut self) -> Result<(), Error> {
+        self.decide_overlap();
+        self.check_conversion()
     }
 
     /// Whether the source touches the destination's bytes, and what makes
