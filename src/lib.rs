@@ -21,10 +21,11 @@
 //!   the top-left rule, interpolated perspective-correctly, shaded, and
 //!   written through [`fragment`].
 //!
-//! Where is a pixel written? A blit in the byte kernels of `src/kernel.rs`
-//! (called from the engine in `src/blit.rs`); a fragment by the span
-//! program of `src/fragment/program.rs`, compiled once per draw, whose
-//! reference is `process_fragment` in `src/fragment/mod.rs`.
+//! Where is a pixel written? A blit by the strategy its plan picks in
+//! `src/blit/plan.rs` (fast rows in `src/blit/rows.rs`, the general loop in
+//! `src/blit/general.rs`), through the byte kernels of `src/kernel.rs`; a
+//! fragment by the span program of `src/fragment/program.rs`, compiled once
+//! per draw, whose reference is `process_fragment` in `src/fragment/mod.rs`.
 //!
 //! ```
 //! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
