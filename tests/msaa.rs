@@ -300,3 +300,33 @@ fn plain_writes_skip_the_per_sample_stage_and_match_it() {
         }
     }
 }
+
+/// Targets one pixel wide or tall are covered like any other: a quad over
+/// the whole target writes every sample of a 1×3 and a 3×1 buffer.
+#[test]
+fn one_pixel_wide_targets_are_drawn() {
+    use rasterops::raster::{draw_triangles_ms, RasterState, Vertex};
+    for (w, h) in [(1u32, 3u32), (3, 1), (1, 1)] {
+        let mut ms = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
+        let quad = [
+            [-1.0, -1.0],
+            [1.0, -1.0],
+            [1.0, 1.0],
+            [-1.0, -1.0],
+            [1.0, 1.0],
+            [-1.0, 1.0],
+        ]
+        .map(|[x, y]| Vertex::new([x, y, 0.0, 1.0], []));
+        draw_triangles_ms(
+            &mut ms,
+            None,
+            &quad,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            |_| Some([9, 8, 7, 255]),
+        )
+        .unwrap();
+        let b = ms.samples_surface().bytes();
+        assert!(b.chunks_exact(4).all(|p| p == [9, 8, 7, 255]), "{w}x{h}: {b:?}");
+    }
+}

@@ -593,3 +593,37 @@ fn coordinates_past_i64_sample_without_overflow() {
         }
     }
 }
+
+/// The channel range covers every texel of every level: an extreme value
+/// in the last texel of a level (past the first `w + h` texels) counts.
+#[test]
+fn channel_range_sees_the_last_texel() {
+    let mut t = vec![[100u8, 100, 100, 255]; 16 * 16];
+    assert_eq!(Texture::from_texels(16, 16, t.clone()).unwrap().channel_range(), 0);
+    t[16 * 16 - 1] = [100, 100, 190, 255];
+    let tex = Texture::from_texels(16, 16, t).unwrap();
+    // Level 0 holds 100 and 190; the mips average them, so 90 is the range.
+    assert_eq!(tex.channel_range(), 90);
+}
+
+/// The RGBA8 sampler with anisotropic filtering is the float sampler
+/// rounded: the fixed-point shortcut must not be taken for it.
+#[test]
+fn rgba8_sampling_with_anisotropy_is_the_float_sampler_rounded() {
+    let mut rng = Rng::new(7);
+    let tex = random_texture(&mut rng, 32, 32);
+    let s = Sampler {
+        max_anisotropy: 8.0,
+        ..Sampler::default()
+    };
+    for i in 0..200 {
+        let (u, v) = ((i as f32 * 0.137).fract(), (i as f32 * 0.291).fract());
+        // A footprint 8x longer in u than in v.
+        let d = [0.25, 0.0, 0.0, 0.03125];
+        assert_eq!(
+            tex.sample_rgba8(u, v, d, &s),
+            to_rgba8(tex.sample(u, v, d, &s)),
+            "at ({u}, {v})"
+        );
+    }
+}
