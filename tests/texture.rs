@@ -627,3 +627,92 @@ fn rgba8_sampling_with_anisotropy_is_the_float_sampler_rounded() {
         );
     }
 }
+
+/// The GL/Vulkan cube map table (face, s_c, t_c, |r_c|), typed in for the
+/// tests below.
+fn gl_face_st(face: usize, d: [f32; 3]) -> (f32, f32) {
+    let [x, y, z] = d;
+    let (sc, tc, ma) = match face {
+        0 => (-z, -y, x),
+        1 => (z, -y, -x),
+        2 => (x, z, y),
+        3 => (x, -z, -y),
+        4 => (x, -y, z),
+        _ => (-x, -y, -z),
+    };
+    (0.5 * sc / ma.abs() + 0.5, 0.5 * tc / ma.abs() + 0.5)
+}
+
+/// `sample_grad` picks the LOD from the derivatives of (s, t) on the
+/// selected face, by the GL table: on every face, with footprints from
+/// magnified to far minified, it equals `sample` at the LOD computed from
+/// the table's (s, t) at d, d + ddx and d + ddy.
+#[test]
+fn cube_map_gradients_follow_the_face_table() {
+    let mut rng = Rng::new(11);
+    let faces = core::array::from_fn(|_| {
+        let mut t = random_texture(&mut rng, 32, 32);
+        t.generate_mipmaps(false);
+        t
+    });
+    let cube = CubeMap { faces };
+    let s = Sampler::default();
+    // A direction well inside each face, and small steps across it.
+    let dirs = [
+        [1.0, 0.2, -0.3],
+        [-1.0, -0.25, 0.35],
+        [0.3, 1.0, -0.2],
+        [-0.2, -1.0, 0.3],
+        [0.25, -0.3, 1.0],
+        [-0.35, 0.2, -1.0],
+    ];
+    for (f, &d) in dirs.iter().enumerate() {
+        assert_eq!(cube_face(d).unwrap().0 as usize, f);
+        for k in 0..6 {
+            let e = 0.002 * (1 << k) as f32;
+            let (ddx, ddy) = ([e, 0.7 * e, -0.4 * e], [-0.3 * e, e, 0.6 * e]);
+            let add = |a: [f32; 3], b: [f32; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+            let (u, v) = gl_face_st(f, d);
+            let (ux, vx) = gl_face_st(f, add(d, ddx));
+            let (uy, vy) = gl_face_st(f, add(d, ddy));
+            let lambda = cube.faces[f].lod(ux - u, vx - v, uy - u, vy - v, &s);
+            assert_eq!(
+                cube.sample_grad(d, ddx, ddy, &s),
+                cube.sample(d, lambda, &s),
+                "face {f}, step {e}"
+            );
+        }
+    }
+}
+
+/// Each face is sampled clamped to its edges whatever the sampler's wrap
+/// (faces do not repeat into themselves): near an edge, a Repeat sampler
+/// gives the ClampToEdge result.
+#[test]
+fn cube_faces_clamp_whatever_the_wrap() {
+    let mut rng = Rng::new(12);
+    let faces = core::array::from_fn(|_| random_texture(&mut rng, 8, 8));
+    let cube = CubeMap { faces };
+    let clamp = Sampler {
+        min_filter: Filter::Linear,
+        mag_filter: Filter::Linear,
+        wrap_s: Wrap::ClampToEdge,
+        wrap_t: Wrap::ClampToEdge,
+        ..Sampler::default()
+    };
+    for wrap in [Wrap::Repeat, Wrap::MirroredRepeat] {
+        let rep = Sampler {
+            wrap_s: wrap,
+            wrap_t: wrap,
+            ..clamp
+        };
+        // Directions whose (s, t) on +x lie near each edge of the face.
+        for &(a, b) in &[(0.99, 0.0), (-0.99, 0.0), (0.0, 0.99), (0.0, -0.99), (0.99, 0.99)] {
+            let d = [1.0, a, b];
+            let got = cube.sample(d, 0.0, &rep);
+            let (s, t) = gl_face_st(0, d);
+            let want = cube.faces[0].sample_lod(s, t, 0.0, &clamp);
+            assert_eq!(got, want, "{wrap:?} at {d:?}");
+        }
+    }
+}
