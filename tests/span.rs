@@ -53,7 +53,9 @@ fn sampler(rng: &mut Rng) -> Sampler {
 
 fn coord(rng: &mut Rng) -> f32 {
     match rng.next() % 20 {
-        0 => [f32::NAN, f32::INFINITY, -1e30, 1e30, 3e9][(rng.next() % 5) as usize],
+        // Non-finite and huge values, and ones whose texel coordinates in
+        // 1/256 pass 2^31 only at the larger levels (the fast loops' limit).
+        0 => [f32::NAN, f32::INFINITY, -1e30, 1e30, 3e9, 3e5, -1e6, 4e7][(rng.next() % 8) as usize],
         _ => (rng.next() % 20001) as f32 / 1000.0 - 10.0,
     }
 }

@@ -716,3 +716,15 @@ fn cube_faces_clamp_whatever_the_wrap() {
         }
     }
 }
+
+/// The cylinder's angle on the axes themselves (atan2 with x = 0): the
+/// point at +z is a quarter turn before +x closes the circle (s = 3/4, as
+/// the angle grows towards −z), the point at −z a quarter turn after it.
+#[test]
+fn cylinder_map_on_the_axes() {
+    let s_of = |p: [f32; 3]| cylinder_map(p, -1.0, 1.0).0;
+    assert_eq!(s_of([1.0, 0.0, 0.0]), 0.0);
+    assert!((s_of([0.0, 0.0, -1.0]) - 0.25).abs() < 1e-6);
+    assert!((s_of([-1.0, 0.0, 0.0]) - 0.5).abs() < 1e-6);
+    assert!((s_of([0.0, 0.0, 1.0]) - 0.75).abs() < 1e-6);
+}
