@@ -318,7 +318,9 @@ impl SpanProgram {
                     };
                 }
                 all_live = live[..n].iter().all(|&l| l != 0);
-            } else {
+            } else if self.tests.is_some() {
+                // Only the tests read an all-live mask (the colour stage is
+                // told that every fragment lives).
                 live[..n].fill(LIVE);
             }
             // Depths (missing ones read 0, as in the reference).
