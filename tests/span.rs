@@ -385,3 +385,76 @@ fn magnification_shortcut_at_the_boundary() {
         );
     }
 }
+
+/// A shader that checks `footprint_range` against the footprint each
+/// pixel of the piece computes from its own derivatives: the range must
+/// hold every pixel's ρ² (with the documented 1e-4 widening); how loose
+/// it is at worst is printed.
+struct FootprintChecker {
+    scale: [f32; 2],
+    max_abs: bool,
+    pieces: usize,
+    worst_tightness: f64,
+}
+
+impl SpanShader<3> for FootprintChecker {
+    fn shade(&mut self, span: &SpanIn<'_, 3>, _out: &mut SpanOut<'_>) {
+        let n = span.len();
+        let Some([lo, hi]) = span.footprint_range([0, 1], self.scale, self.max_abs) else {
+            return;
+        };
+        let mut v = [0f32; CHUNK];
+        let (mut ux, mut uy, mut vx, mut vy) = ([0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK]);
+        span.varying_with_derivatives(0, &mut v, &mut ux, &mut uy);
+        span.varying_with_derivatives(1, &mut v, &mut vx, &mut vy);
+        let (su, sv) = (self.scale[0] as f64, self.scale[1] as f64);
+        let (mut pmin, mut pmax) = (f64::MAX, 0f64);
+        for i in 0..n {
+            let (a, b, c, d) = (
+                ux[i] as f64 * su,
+                vx[i] as f64 * sv,
+                uy[i] as f64 * su,
+                vy[i] as f64 * sv,
+            );
+            let rho2 = if self.max_abs {
+                [a * a, b * b, c * c, d * d].into_iter().fold(0.0, f64::max)
+            } else {
+                (a * a + b * b).max(c * c + d * d)
+            };
+            assert!(
+                rho2 >= lo as f64 * (1.0 - 1e-3) && rho2 <= hi as f64 * (1.0 + 1e-3),
+                "pixel {i} of {n}: rho² {rho2} outside [{lo}, {hi}]"
+            );
+            pmin = pmin.min(rho2);
+            pmax = pmax.max(rho2);
+        }
+        let t = (hi as f64 / pmax.max(1e-30)).max(pmin / (lo as f64).max(1e-30));
+        self.worst_tightness = self.worst_tightness.max(t);
+        self.pieces += 1;
+    }
+}
+
+#[test]
+fn footprint_ranges_bound_every_pixel() {
+    let mut rng = Rng::new(21);
+    let (w, h) = (48u32, 40u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut checker = FootprintChecker {
+        scale: [64.0, 32.0],
+        max_abs: false,
+        pieces: 0,
+        worst_tightness: 0.0,
+    };
+    for case in 0..400 {
+        checker.max_abs = case % 2 == 1;
+        checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
+        let tri = triangle(&mut rng);
+        let rs = RasterState::new(w, h);
+        draw_triangles_with(&mut fb, None, &tri, &rs, &FragmentState::default(), &mut checker).unwrap();
+    }
+    eprintln!(
+        "{} pieces, worst tightness {:.4}",
+        checker.pieces, checker.worst_tightness
+    );
+    assert!(checker.pieces > 1000);
+}
