@@ -124,3 +124,37 @@ fn packed_rows_at_every_pair_of_bit_offsets() {
     }
     assert!(tried > 500);
 }
+
+/// Terminal glyphs (8 pixels wide, byte-aligned, 32 bpp) take a row loop
+/// of their own: against the general path, opaque and transparent, both
+/// bit orders, glyphs at every row of a font and anywhere on the screen.
+#[test]
+fn eight_pixel_glyphs_match_the_general_path() {
+    use rasterops::{blit, Format, MonoOptions, Rect, Surface};
+    let mut rng = Rng::new(5);
+    for mono in [Format::Index1Msb, Format::Index1Lsb] {
+        let mut font = Surface::new(8, 16 * 16, mono).unwrap();
+        for b in font.bytes_mut() {
+            *b = rng.next() as u8;
+        }
+        for dst_format in [Format::Xrgb8888, Format::Argb8888, Format::Rgba8888] {
+            for opts in [
+                MonoOptions::opaque(0x00ff_8040, 0x0010_2030),
+                MonoOptions::transparent(0x0080_ff10),
+            ] {
+                let mut fast = Surface::new(37, 40, dst_format).unwrap();
+                for b in fast.bytes_mut() {
+                    *b = rng.next() as u8;
+                }
+                let mut general = fast.clone();
+                for g in 0..40 {
+                    let src = Rect::new(0, (g % 16) * 16, 8, 16);
+                    let (x, y) = ((rng.next() % 40) as i32 - 4, (rng.next() % 36) as i32 - 4);
+                    blit::expand_mono(&font, src, &mut fast, x, y, &opts).unwrap();
+                    blit::with_general_path(|| blit::expand_mono(&font, src, &mut general, x, y, &opts)).unwrap();
+                }
+                assert_eq!(fast.bytes(), general.bytes(), "{mono:?} -> {dst_format:?}");
+            }
+        }
+    }
+}

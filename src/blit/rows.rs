@@ -277,6 +277,9 @@ impl MonoRows {
         } else {
             Vec::new()
         };
+        if N == 4 && self.w == 8 && self.phase == 0 && table.is_empty() {
+            return self.glyph8::<OPAQUE, MSB>(fg32, bg32);
+        }
         for r in 0..self.h {
             // SAFETY: the first and last rows of both planes were
             // bounds-checked (`row_range`), rows between lie between them,
@@ -312,6 +315,29 @@ impl MonoRows {
                 self.groups::<N, OPAQUE, MSB>(head, s, &table, fg32, bg32, fg, bg);
             }
             self.tail::<N, OPAQUE, MSB>(tail, s, groups, fg, bg);
+        }
+    }
+
+    /// Eight pixels of 32 bits per row from one byte-aligned source byte:
+    /// the 8×N glyph of a terminal, one lane-wise select and one 32-byte
+    /// store per row, no per-row slicing.
+    #[inline(always)]
+    fn glyph8<const OPAQUE: bool, const MSB: bool>(&self, fg32: u32, bg32: u32) {
+        for r in 0..self.h {
+            // SAFETY: the first and last rows of both planes were
+            // bounds-checked (`rows`): each destination row holds 32 bytes
+            // (w = 8 pixels of 4) from `dst + r·stride`, each source row
+            // at least one byte; rows between lie between them, and the
+            // planes do not overlap (the plan copies an overlapping mono
+            // source out first).
+            unsafe {
+                let b = *self.src.add(r * self.src_stride);
+                let m = &BYTE_MASKS[if MSB { b } else { b.reverse_bits() } as usize];
+                let out = self.dst.add(r * self.dst_stride) as *mut [u32; 8];
+                let old: [u32; 8] = if OPAQUE { [bg32; 8] } else { out.read_unaligned() };
+                let px: [u32; 8] = core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]));
+                out.write_unaligned(px);
+            }
         }
     }
 
