@@ -792,3 +792,29 @@ fn derivative_bounds_hold_over_every_fragment() {
     // The bound is attained (at a vertex) on some triangle: not vacuous.
     assert!(tight > 0.9, "bounds never approached: {tight}");
 }
+
+/// Snapping is the same on both sides of the window origin: a triangle
+/// whose vertex lies left of the window (x < 0) and whose long edge runs
+/// through pixel centres covers the same pixels as its copy moved 8 pixels
+/// right, where every vertex is on screen.
+#[test]
+fn snapping_is_translation_invariant_across_the_origin() {
+    let (w, h) = (32u32, 16u32);
+    for dx in [-3.5f64, -0.5, -7.25] {
+        // The long edge has slope 1 (or a quarter-pixel offset from it).
+        let t = |ox: f64| [(dx + ox, 0.5), (dx + ox + 12.0, 12.5), (dx + ox, 12.5)];
+        let rs = RasterState::new(w, h);
+        let left = coverage_counts(w, h, &[t(0.0)], &rs);
+        let right = coverage_counts(w, h, &[t(8.0)], &rs);
+        for y in 0..h {
+            for x in 0..w - 8 {
+                assert_eq!(
+                    left[(y * w + x) as usize],
+                    right[(y * w + x + 8) as usize],
+                    "pixel ({x},{y}) for a vertex at x = {dx}"
+                );
+            }
+        }
+        assert!(left.iter().sum::<u32>() > 5, "{dx}: {}", left.iter().sum::<u32>());
+    }
+}
