@@ -331,6 +331,26 @@ fn main() {
         fill_per_px,
         fill_per_px / (ours / px)
     );
+    // The same text through one batched call.
+    let text: Vec<(Rect, i32, i32)> = (0..n)
+        .map(|i| {
+            let c = (i * 37) % 256;
+            let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
+            (Rect::new(c as i32 * 8, 0, 8, 16), x as i32, y as i32)
+        })
+        .collect();
+    let (ours, fill) = t.pair(
+        || blit::expand_mono_many(&font, black_box(&text), &mut screen, &mo).unwrap(),
+        || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
+    );
+    let fill_per_px = fill / (1024.0 * 1024.0);
+    println!(
+        "{{\"case\":\"glyphs_8x16_batched\",\"w\":8,\"h\":16,\"count\":{n},\"glyphs_per_s\":{:.0},\"ours_ns_per_px\":{:.4},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.3}}}",
+        n as f64 / (ours * 1e-9),
+        ours / px,
+        fill_per_px,
+        fill_per_px / (ours / px)
+    );
 }
 
 /// The write-model cases (issue 3), 1024x1024.

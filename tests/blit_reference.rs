@@ -158,3 +158,67 @@ fn eight_pixel_glyphs_match_the_general_path() {
         }
     }
 }
+
+/// The batched glyph call draws what one `expand_mono` per glyph draws:
+/// random fonts, glyph lists (clipped, off-screen, overlapping each
+/// other), destination formats, Rops, plane masks and backgrounds, through
+/// the fast paths and the general path alike.
+#[test]
+fn batched_glyphs_equal_one_call_per_glyph() {
+    use rasterops::{blit, Format, MonoOptions, Rect, Rop, Surface};
+    let mut rng = Rng::new(8);
+    let formats = [
+        Format::Xrgb8888,
+        Format::Rgb565Le,
+        Format::Rgb888,
+        Format::Index8,
+        Format::Index4Msb,
+    ];
+    for case in 0..300 {
+        let mono = if case % 2 == 0 {
+            Format::Index1Msb
+        } else {
+            Format::Index1Lsb
+        };
+        let mut font = Surface::new(8 + (rng.next() % 24) as u32, 64, mono).unwrap();
+        for b in font.bytes_mut() {
+            *b = rng.next() as u8;
+        }
+        let df = formats[case % formats.len()];
+        let mut one = Surface::new(40, 30, df).unwrap();
+        for b in one.bytes_mut() {
+            *b = rng.next() as u8;
+        }
+        let mut batch = one.clone();
+        let mut opts = if rng.next() % 2 == 0 {
+            MonoOptions::opaque(rng.next() as u32, rng.next() as u32)
+        } else {
+            MonoOptions::transparent(rng.next() as u32)
+        };
+        if rng.next() % 3 == 0 {
+            opts.rop = Rop::ALL[(rng.next() % 16) as usize];
+        }
+        if rng.next() % 3 == 0 {
+            opts.plane_mask = rng.next() as u32;
+        }
+        let glyphs: Vec<(Rect, i32, i32)> = (0..1 + rng.next() % 30)
+            .map(|_| {
+                let r = Rect::new(
+                    (rng.next() % 12) as i32 - 2,
+                    (rng.next() % 60) as i32 - 2,
+                    (rng.next() % 12) as u32,
+                    (rng.next() % 20) as u32,
+                );
+                (r, (rng.next() % 50) as i32 - 5, (rng.next() % 40) as i32 - 5)
+            })
+            .collect();
+        for &(r, x, y) in &glyphs {
+            blit::expand_mono(&font, r, &mut one, x, y, &opts).unwrap();
+        }
+        let mut general = batch.clone();
+        blit::expand_mono_many(&font, &glyphs, &mut batch, &opts).unwrap();
+        blit::with_general_path(|| blit::expand_mono_many(&font, &glyphs, &mut general, &opts)).unwrap();
+        assert_eq!(batch.bytes(), one.bytes(), "case {case}: {df:?} {opts:?}");
+        assert_eq!(general.bytes(), one.bytes(), "case {case}, general path");
+    }
+}

@@ -485,6 +485,74 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     })
 }
 
+/// Draws many glyphs from one 1 bpp source, in order: each `(source
+/// rectangle, destination x, destination y)` exactly as [`expand_mono`]
+/// would draw it, with the checks and the choice of loop made once for the
+/// batch (a terminal redraw pays the setup once, not per character).
+///
+/// ```
+/// use rasterops::{blit, Format, MonoOptions, Rect, Surface};
+/// let font = [0xffu8, 0x81, 0x81, 0xff]; // two 8x2 glyphs, one above the other
+/// let src = Surface::from_bytes(&font[..], 8, 4, 1, Format::Index1Msb)?;
+/// let mut screen = Surface::new(16, 2, Format::Xrgb8888)?;
+/// let text = [(Rect::new(0, 0, 8, 2), 0, 0), (Rect::new(0, 2, 8, 2), 8, 0)];
+/// blit::expand_mono_many(&src, &text, &mut screen, &MonoOptions::opaque(0xffffff, 0))?;
+/// // Row 1: the first glyph's 0x81 (pixel 1 clear), the second's 0xff.
+/// assert_eq!((screen.pixel(1, 1), screen.pixel(9, 1)), (Some(0), Some(0xffffff)));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn expand_mono_many<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    glyphs: &[(Rect, i32, i32)],
+    dst: &mut Surface<D>,
+    opts: &MonoOptions,
+) -> Result<(), Error> {
+    if src.format().bits_per_pixel() != 1 {
+        return Err(Error::NotMono);
+    }
+    let (sp, dp) = (src.plane(), dst.plane_mut());
+    let (ssize, dsize) = ((src.width(), src.height()), (dst.width(), dst.height()));
+    let fmt = dp.format;
+    // The plan's direct mono entry, decided once: copy mode, every plane,
+    // whole-byte pixels. Only the overlap is left to check per glyph.
+    let direct = fast_paths_enabled()
+        && opts.rop == Rop::COPY
+        && opts.plane_mask & fmt.value_mask() == fmt.value_mask()
+        && !fmt.is_packed();
+    for &(r, x, y) in glyphs {
+        let Some((s, dx, dy)) = clip_blit(r, ssize, x, y, dsize) else {
+            continue;
+        };
+        let rect = Rect::new(dx, dy, s.w, s.h);
+        let (sx, sy) = (s.x as u32, s.y as u32);
+        if direct {
+            let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
+            let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
+            if shi <= dlo || dhi <= slo {
+                rows::mono_direct(&dp, rect, &sp, sx, sy, opts.fg, opts.bg);
+                continue;
+            }
+        }
+        let src = Source::Mono {
+            plane: sp,
+            x: sx,
+            y: sy,
+            fg: opts.fg,
+            bg: opts.bg,
+        };
+        run(Job {
+            dst: dp,
+            rect,
+            src,
+            pat: Pattern::None,
+            rop: opts.rop.to_rop3(),
+            plane_mask: opts.plane_mask,
+            key: None,
+        })?;
+    }
+    Ok(())
+}
+
 impl<C: StorageMut> Surface<C> {
     /// Fills `rect` (clipped) with the raw value `raw`, in copy mode.
     pub fn fill(&mut self, rect: Rect, raw: u32) {
