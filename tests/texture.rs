@@ -728,3 +728,42 @@ fn cylinder_map_on_the_axes() {
     assert!((s_of([-1.0, 0.0, 0.0]) - 0.5).abs() < 1e-6);
     assert!((s_of([0.0, 0.0, 1.0]) - 0.75).abs() < 1e-6);
 }
+
+/// A mip chain must halve both sides: a level of the right width and the
+/// wrong height (or the reverse) is refused, as GL's completeness rule.
+#[test]
+fn mip_levels_of_the_wrong_shape_are_refused() {
+    let level = |w: u32, h: u32| Level {
+        width: w,
+        height: h,
+        texels: vec![[1, 2, 3, 4]; (w * h) as usize],
+    };
+    assert!(Texture::from_levels(vec![level(4, 4), level(2, 2), level(1, 1)]).is_ok());
+    for bad in [level(2, 1), level(1, 2), level(2, 4), level(4, 2)] {
+        let r = Texture::from_levels(vec![level(4, 4), bad.clone()]);
+        assert!(r.is_err(), "{}x{} accepted after 4x4", bad.width, bad.height);
+    }
+}
+
+/// The RGBA8 sampler at an explicit LOD treats a non-finite coordinate as
+/// the float sampler does, whichever of u and v it is.
+#[test]
+fn rgba8_sampling_of_non_finite_coordinates_is_the_float_sampler_rounded() {
+    let mut rng = Rng::new(13);
+    let tex = random_texture(&mut rng, 16, 16);
+    let s = Sampler::default();
+    for (u, v) in [
+        (f32::NAN, 0.5),
+        (0.5, f32::NAN),
+        (f32::INFINITY, 0.25),
+        (0.25, f32::NEG_INFINITY),
+    ] {
+        for lambda in [0.0, 1.5] {
+            assert_eq!(
+                tex.sample_lod_rgba8(u, v, lambda, &s),
+                to_rgba8(tex.sample_lod(u, v, lambda, &s)),
+                "({u}, {v}) at {lambda}"
+            );
+        }
+    }
+}
