@@ -458,3 +458,34 @@ fn footprint_ranges_bound_every_pixel() {
     );
     assert!(checker.pieces > 1000);
 }
+
+/// A footprint whose ρ² is subnormal, lifted into the mip range by a large
+/// LOD bias: the span sampler's branch-free log2 must renormalise as the
+/// per-point one does.
+#[test]
+fn subnormal_footprints_under_a_large_bias() {
+    let mut rng = Rng::new(17);
+    let tex = texture(&mut rng);
+    let (w, _) = tex.size();
+    for bias in [60.0f32, 64.0, 66.0, 70.0] {
+        let s = Sampler {
+            lod_bias: bias,
+            ..Sampler::default()
+        };
+        let n = 16;
+        let u: Vec<f32> = (0..n).map(|i| 0.1 + 0.05 * i as f32).collect();
+        let v: Vec<f32> = (0..n).map(|i| 0.7 - 0.03 * i as f32).collect();
+        // ρ = g·size, ρ² between 1e-45 and 1e-38: subnormal in f32.
+        let d: Vec<f32> = (0..n).map(|i| 1e-21 * (1.0 + i as f32) / w as f32).collect();
+        let zero = vec![0.0f32; n];
+        let mut got = vec![[0u8; 4]; n];
+        tex.sample_grad_span_rgba8(&u, &v, [&d, &zero, &zero, &d], &s, &mut got);
+        for i in 0..n {
+            assert_eq!(
+                got[i],
+                tex.sample_rgba8(u[i], v[i], [d[i], 0.0, 0.0, d[i]], &s),
+                "bias {bias}, point {i}"
+            );
+        }
+    }
+}
