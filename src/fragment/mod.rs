@@ -213,9 +213,7 @@ fn draw_span_as<C: StorageMut>(
 ) -> Result<(), Error> {
     check_target(color, depth_stencil.as_deref(), state)?;
     let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference);
-    if let Some(row) = span_row(span, state, color.bounds()) {
-        program.run(color, depth_stencil, span, row);
-    }
+    program.run(color, depth_stencil, span);
     Ok(())
 }
 
@@ -242,7 +240,7 @@ pub(crate) fn check_target<C: crate::Storage>(
 }
 
 /// The span's row cut to the scissor and to `bounds` (`None`: empty).
-pub(crate) fn span_row(span: &Span<'_>, state: &FragmentState, bounds: Rect) -> Option<Rect> {
+fn span_row(span: &Span<'_>, state: &FragmentState, bounds: Rect) -> Option<Rect> {
     let n = span.color.len();
     let mut row = Rect::new(span.x, span.y, n.min(u32::MAX as usize) as u32, 1);
     if let Some(s) = state.scissor {
@@ -382,10 +380,7 @@ pub fn composite<S: crate::Storage, D: StorageMut>(
             colors.extend((0..s.w).map(|i| f.channels(src.pixel(s.x as u32 + i, s.y as u32 + r).unwrap_or(0))));
             &colors
         };
-        let span = Span::new(dx, dy + r as i32, colors);
-        if let Some(row) = span_row(&span, state, dst.bounds()) {
-            program.run(dst, None, &span, row);
-        }
+        program.run(dst, None, &Span::new(dx, dy + r as i32, colors));
     }
     Ok(())
 }
@@ -405,10 +400,7 @@ pub fn fill_rect<D: StorageMut>(
     let program = SpanProgram::new(dst.format(), None, state, false);
     let colors = alloc::vec![rgba; r.w as usize];
     for y in r.y..r.bottom() as i32 {
-        let span = Span::new(r.x, y, &colors);
-        if let Some(row) = span_row(&span, state, dst.bounds()) {
-            program.run(dst, None, &span, row);
-        }
+        program.run(dst, None, &Span::new(r.x, y, &colors));
     }
     Ok(())
 }

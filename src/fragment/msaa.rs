@@ -7,7 +7,7 @@
 use alloc::vec::Vec;
 
 use super::{FragmentState, Span};
-use crate::{Error, Format, Rect, StorageMut, Surface};
+use crate::{Error, Format, StorageMut, Surface};
 
 const P1: [(f32, f32); 1] = [(0.5, 0.5)];
 const P2: [(f32, f32); 2] = [(0.75, 0.75), (0.25, 0.25)];
@@ -121,10 +121,7 @@ impl Multisample {
         span: &Span<'_>,
         state: &FragmentState,
     ) -> Result<(), Error> {
-        self.check(depth_stencil.as_deref())?;
-        let program = self.program(depth_stencil.as_deref(), state, false);
-        self.run(&program, depth_stencil, span, state);
-        Ok(())
+        self.draw_span_as(depth_stencil, span, state, false)
     }
 
     /// [`Multisample::draw_span`] through the per-sample reference path
@@ -136,9 +133,19 @@ impl Multisample {
         span: &Span<'_>,
         state: &FragmentState,
     ) -> Result<(), Error> {
+        self.draw_span_as(depth_stencil, span, state, true)
+    }
+
+    fn draw_span_as(
+        &mut self,
+        depth_stencil: Option<&mut super::DepthStencil>,
+        span: &Span<'_>,
+        state: &FragmentState,
+        reference: bool,
+    ) -> Result<(), Error> {
         self.check(depth_stencil.as_deref())?;
-        let program = self.program(depth_stencil.as_deref(), state, true);
-        self.run(&program, depth_stencil, span, state);
+        let program = self.program(depth_stencil.as_deref(), state, reference);
+        self.run(&program, depth_stencil, span);
         Ok(())
     }
 
@@ -162,20 +169,15 @@ impl Multisample {
         super::SpanProgram::with_samples(self.color.format(), ds, state, self.samples, reference)
     }
 
-    /// Runs `span` through `program` (built by [`Multisample::program`]
-    /// for `state`), cut to the scissor and the buffer.
+    /// Runs `span` through `program` (built by [`Multisample::program`]).
     pub(crate) fn run(
         &mut self,
         program: &super::SpanProgram,
         depth_stencil: Option<&mut super::DepthStencil>,
         span: &Span<'_>,
-        state: &FragmentState,
     ) {
-        let bounds = Rect::from_size(self.width, self.height);
-        if let Some(row) = super::span_row(span, state, bounds) {
-            let pos = sample_positions(self.samples).unwrap_or(&P1);
-            program.run_ms(&mut self.color, depth_stencil, span, row, pos);
-        }
+        let pos = sample_positions(self.samples).unwrap_or(&P1);
+        program.run_ms(&mut self.color, depth_stencil, span, pos);
     }
 
     /// Averages each pixel's samples into `dst` (a box filter on the

@@ -284,18 +284,20 @@ impl SpanProgram {
         }
     }
 
-    /// Runs the fragments of `span` inside `row` (the span's row already
-    /// clipped to the scissor and the surface) into `color` and `ds`,
-    /// which must be in the format and plane the program was built for.
+    /// Runs the fragments of `span` that lie inside the scissor and the
+    /// surface into `color` and `ds`, which must be in the format and
+    /// plane the program was built for.
     pub(crate) fn run<C: StorageMut>(
         &self,
         color: &mut Surface<C>,
         mut ds: Option<&mut DepthStencil>,
         span: &Span<'_>,
-        row: Rect,
     ) {
         debug_assert_eq!(color.format(), self.format);
         debug_assert_eq!(ds.as_deref().map(|d| (d.format(), d.has_stencil())), self.plane);
+        let Some(row) = super::span_row(span, &self.state, color.bounds()) else {
+            return;
+        };
         let y = row.y as u32;
         if self.reference {
             return self.run_reference(color, ds, span, row);
@@ -351,7 +353,8 @@ impl SpanProgram {
         }
     }
 
-    /// Runs `span` inside `row` into a multisampled target: `color` holds
+    /// Runs `span` (cut to the scissor and the target) into a multisampled
+    /// target: `color` holds
     /// `samples` colours per pixel side by side (sample `s` of pixel `x`
     /// at column `x·samples + s`) and `ds` as many values, in the same
     /// order. Each pixel's colour is computed once (fog included) and
@@ -364,11 +367,15 @@ impl SpanProgram {
         color: &mut Surface<alloc::vec::Vec<u8>>,
         mut ds: Option<&mut DepthStencil>,
         span: &Span<'_>,
-        row: Rect,
         pos: &[(f32, f32)],
     ) {
-        let y = row.y as u32;
         let samples = pos.len().max(1);
+        // The pixels: `samples` columns of the colour surface each.
+        let pixels = Rect::from_size(color.width() / samples as u32, color.height());
+        let Some(row) = super::span_row(span, &self.state, pixels) else {
+            return;
+        };
+        let y = row.y as u32;
         let all: u16 = if samples >= 16 { 0xffff } else { (1u16 << samples) - 1 };
         if self.reference {
             return self.run_ms_reference(color, ds, span, row, pos, all);

@@ -19,7 +19,7 @@ pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;
 pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 
-use crate::fragment::{check_target, span_row, DepthStencil, FragmentState, Span, SpanProgram};
+use crate::fragment::{check_target, DepthStencil, FragmentState, Span, SpanProgram};
 use crate::{Error, Rect, StorageMut, Surface};
 
 /// A vertex: a clip-space position and `N` varyings.
@@ -463,9 +463,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
                 // Coverage only when something was discarded, so that full
                 // spans keep the fragment layer's fast paths.
                 let span = buf.span(setup, x0, y, any_discard);
-                if let Some(row) = span_row(&span, fragment, color.bounds()) {
-                    program.run(color, depth_stencil.as_deref_mut(), &span, row);
-                }
+                program.run(color, depth_stencil.as_deref_mut(), &span);
                 Ok(())
             })
         },
@@ -518,7 +516,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
                 buf.shade(setup, y, x0, x1, &mut shader, |i| m[i]);
                 stats.fragments += (x1 - x0) as u64;
                 let span = buf.span(setup, x0, y, true);
-                ms.run(&program, depth_stencil.as_deref_mut(), &span, fragment);
+                ms.run(&program, depth_stencil.as_deref_mut(), &span);
                 Ok(())
             })
         },
