@@ -19,6 +19,8 @@ pub(super) fn run(plan: &Plan<'_>) {
     let fmt = plan.dst.format;
     let (w, h) = (plan.rect.w, plan.rect.h);
     let max_nb = (7 + w as usize * fmt.bits_per_pixel() as usize).div_ceil(8) + 1;
+    // One zero row stands for an unused operand, source or pattern.
+    let zero = vec![0u8; max_nb];
     let mut src = SourceRows::new(plan, max_nb);
     let mut pat = PatternRows::new(plan, max_nb);
     let mut out = Writer::new(plan, max_nb);
@@ -26,8 +28,8 @@ pub(super) fn run(plan: &Plan<'_>) {
         let r = if plan.bottom_up { h - 1 - i } else { i };
         let dy = plan.rect.y as u32 + r;
         let (doff, phase, nb) = plan.dst.span(plan.rect.x as u32, dy, w);
-        let (s_row, selects) = src.fetch(plan, r, phase, nb, &mut out.wmask);
-        let p_row = pat.fetch(plan, dy, phase, nb);
+        let (s_row, selects) = src.fetch(plan, &zero, r, phase, nb, &mut out.wmask);
+        let p_row = pat.fetch(plan, &zero, dy, phase, nb);
         // SAFETY: the destination span lies inside the destination's
         // validated bytes. Source bytes that overlap it were copied out
         // (here or in the plan); the pattern and temporaries are our own.
@@ -38,7 +40,6 @@ pub(super) fn run(plan: &Plan<'_>) {
 
 /// Source rows in the destination's format and alignment.
 struct SourceRows {
-    zero: Vec<u8>,
     solid: Vec<u8>,
     /// The converted, expanded or shifted row.
     temp: Vec<u8>,
@@ -50,7 +51,6 @@ struct SourceRows {
 impl SourceRows {
     fn new(plan: &Plan<'_>, max_nb: usize) -> Self {
         SourceRows {
-            zero: vec![0u8; max_nb],
             solid: match plan.src {
                 Source::Solid(v) => repeated_row(plan.dst.format, v, max_nb),
                 _ => Vec::new(),
@@ -61,20 +61,22 @@ impl SourceRows {
         }
     }
 
-    /// Source row `r`, `nb` bytes at the destination's bit `phase`; fills
+    /// Source row `r`, `nb` bytes at the destination's bit `phase` (`zero`
+    /// where the source is not read); fills
     /// `keep` and says so when the source decides which pixels are written
     /// (mono transparency, a source colour key).
     fn fetch<'s>(
         &'s mut self,
         plan: &'s Plan<'_>,
+        zero: &'s [u8],
         r: u32,
         phase: usize,
         nb: usize,
         keep: &mut Vec<u8>,
     ) -> (&'s [u8], bool) {
         let (plane, x, y) = match &plan.src {
-            _ if !plan.needs_s => return (&self.zero[..nb], false),
-            Source::None => return (&self.zero[..nb], false),
+            _ if !plan.needs_s => return (&zero[..nb], false),
+            Source::None => return (&zero[..nb], false),
             Source::Solid(_) => return (&self.solid[..nb], false),
             Source::Surface { plane, x, y, .. } | Source::Mono { plane, x, y, .. } => (plane, *x, *y),
         };
@@ -144,14 +146,13 @@ impl SourceRows {
                 }
                 (&self.temp[..nb], selects)
             }
-            _ => (&self.zero[..nb], selects),
+            _ => (&zero[..nb], selects),
         }
     }
 }
 
 /// Pattern rows in the destination's format and alignment.
 struct PatternRows {
-    zero: Vec<u8>,
     solid: Vec<u8>,
     temp: Vec<u8>,
 }
@@ -159,7 +160,6 @@ struct PatternRows {
 impl PatternRows {
     fn new(plan: &Plan<'_>, max_nb: usize) -> Self {
         PatternRows {
-            zero: vec![0u8; max_nb],
             solid: match plan.pat {
                 Pattern::Solid(v) if plan.needs_p => repeated_row(plan.dst.format, v, max_nb),
                 _ => Vec::new(),
@@ -169,10 +169,10 @@ impl PatternRows {
     }
 
     /// The pattern under destination row `dy`.
-    fn fetch(&mut self, plan: &Plan<'_>, dy: u32, phase: usize, nb: usize) -> &[u8] {
+    fn fetch<'s>(&'s mut self, plan: &Plan<'_>, zero: &'s [u8], dy: u32, phase: usize, nb: usize) -> &'s [u8] {
         match &plan.pat {
-            _ if !plan.needs_p => &self.zero[..nb],
-            Pattern::None => &self.zero[..nb],
+            _ if !plan.needs_p => &zero[..nb],
+            Pattern::None => &zero[..nb],
             Pattern::Solid(_) => &self.solid[..nb],
             Pattern::Tile {
                 data,
