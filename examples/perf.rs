@@ -445,37 +445,25 @@ fn fragment_cases(t: &Timer) {
     };
     let src_bytes = vec![7u8; (w * 4) as usize];
     let mut peer_dst = vec![0u8; (w * h * 4) as usize];
-    let (ours, peer) = t.pair(
-        || {
-            for y in 0..h as i32 {
-                let span = Span::new(0, y, &colors).with_depth(black_box(&depths));
-                fragment::draw_span(&mut color, Some(&mut ds), &span, &less).unwrap();
-            }
-        },
-        || {
-            for row in peer_dst.chunks_exact_mut((w * 4) as usize) {
-                row.copy_from_slice(black_box(&src_bytes));
-            }
-        },
-    );
-    line("span_depth_less_d32f", w, h, ours, "memcpy", peer, px);
-    // The same spans over GL's default depth format.
+    // D32F, then GL's default depth format, against one memcpy per row.
     let mut ds24 = DepthStencil::new(w, h, DepthFormat::D24S8, false).unwrap();
     ds24.clear_depth(0.5);
-    let (ours, peer) = t.pair(
-        || {
-            for y in 0..h as i32 {
-                let span = Span::new(0, y, &colors).with_depth(black_box(&depths));
-                fragment::draw_span(&mut color, Some(&mut ds24), &span, &less).unwrap();
-            }
-        },
-        || {
-            for row in peer_dst.chunks_exact_mut((w * 4) as usize) {
-                row.copy_from_slice(black_box(&src_bytes));
-            }
-        },
-    );
-    line("span_depth_less_d24s8", w, h, ours, "memcpy", peer, px);
+    for (name, ds) in [("span_depth_less_d32f", &mut ds), ("span_depth_less_d24s8", &mut ds24)] {
+        let (ours, peer) = t.pair(
+            || {
+                for y in 0..h as i32 {
+                    let span = Span::new(0, y, &colors).with_depth(black_box(&depths));
+                    fragment::draw_span(&mut color, Some(&mut *ds), &span, &less).unwrap();
+                }
+            },
+            || {
+                for row in peer_dst.chunks_exact_mut((w * 4) as usize) {
+                    row.copy_from_slice(black_box(&src_bytes));
+                }
+            },
+        );
+        line(name, w, h, ours, "memcpy", peer, px);
+    }
 
     // 4x MSAA resolve against a plain 2x2 box downsample of the same bytes.
     let mut ms = fragment::Multisample::new(w, h, 4, Format::Rgba8888).unwrap();

@@ -61,6 +61,25 @@ fn depth(rng: &mut Rng) -> f32 {
     }
 }
 
+/// Random stored depth and stencil for every pixel (all its samples), and
+/// sometimes a flat stencil plane (the tests loop has a path for it).
+fn random_plane(ds: &mut DepthStencil, rng: &mut Rng) {
+    for y in 0..ds.height() {
+        for x in 0..ds.width() {
+            let z = depth(rng);
+            ds.clear_rect(
+                Some(Rect::new(x as i32, y as i32, 1, 1)),
+                Some(z),
+                Some(rng.next() as u8),
+                0xff,
+            );
+        }
+    }
+    if rng.next() % 3 == 0 {
+        ds.clear_stencil(rng.next() as u8);
+    }
+}
+
 fn run_case(seed: u64) -> Result<(), String> {
     let mut rng = Rng::new(seed);
     let format = pick(&mut rng, &FORMATS);
@@ -80,21 +99,7 @@ fn run_case(seed: u64) -> Result<(), String> {
         _ => Some(DepthStencil::new(w, h, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()),
     };
     if let Some(ds) = &mut ds_a {
-        for y in 0..h {
-            for x in 0..w {
-                let z = depth(&mut rng);
-                ds.clear_rect(
-                    Some(Rect::new(x as i32, y as i32, 1, 1)),
-                    Some(z),
-                    Some(rng.next() as u8),
-                    0xff,
-                );
-            }
-        }
-        // A flat stencil plane too (the tests loop has a path for it).
-        if rng.next() % 3 == 0 {
-            ds.clear_stencil(rng.next() as u8);
-        }
+        random_plane(ds, &mut rng);
     }
     let mut ds_b = ds_a.clone();
     for _ in 0..1 + rng.next() % 5 {
@@ -166,21 +171,7 @@ fn run_ms_case(seed: u64) -> Result<(), String> {
         DepthStencil::multisampled(w, h, samples, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()
     });
     if let Some(ds) = &mut ds_a {
-        for y in 0..h {
-            for x in 0..w {
-                let z = depth(&mut rng);
-                ds.clear_rect(
-                    Some(Rect::new(x as i32, y as i32, 1, 1)),
-                    Some(z),
-                    Some(rng.next() as u8),
-                    0xff,
-                );
-            }
-        }
-        // A flat stencil plane too (the tests loop has a path for it).
-        if rng.next() % 3 == 0 {
-            ds.clear_stencil(rng.next() as u8);
-        }
+        random_plane(ds, &mut rng);
     }
     let mut ds_b = ds_a.clone();
     for _ in 0..1 + rng.next() % 4 {
