@@ -387,9 +387,12 @@ fn magnification_shortcut_at_the_boundary() {
 }
 
 /// A shader that checks `footprint_range` against the footprint each
-/// pixel of the piece computes from its own derivatives: the range must
-/// hold every pixel's ρ² (with the documented 1e-4 widening); how loose
-/// it is at worst is printed.
+/// pixel of the piece computes from its own derivatives. The range must
+/// hold every pixel's ρ² (with the documented 1e-4 widening), and it must
+/// be as tight as its construction promises: ρ² = N(x)/V(x)⁴ with V = 1/w,
+/// and the range is [min N / max V⁴, max N / min V⁴] with each factor's
+/// extreme exact. Varying 2 carries each vertex's w, so the shader reads
+/// w(x) = 1/V(x) at every pixel and measures N and V itself.
 struct FootprintChecker {
     scale: [f32; 2],
     max_abs: bool,
@@ -403,12 +406,17 @@ impl SpanShader<3> for FootprintChecker {
         let Some([lo, hi]) = span.footprint_range([0, 1], self.scale, self.max_abs) else {
             return;
         };
+        let (lo, hi) = (lo as f64, hi as f64);
         let mut v = [0f32; CHUNK];
         let (mut ux, mut uy, mut vx, mut vy) = ([0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK]);
         span.varying_with_derivatives(0, &mut v, &mut ux, &mut uy);
         span.varying_with_derivatives(1, &mut v, &mut vx, &mut vy);
+        let mut wv = [0f32; CHUNK];
+        span.varying(2, &mut wv);
         let (su, sv) = (self.scale[0] as f64, self.scale[1] as f64);
         let (mut pmin, mut pmax) = (f64::MAX, 0f64);
+        // Per pixel: V⁴, the x part and the y part of the numerator.
+        let (mut v4, mut nx, mut ny) = (Vec::new(), Vec::new(), Vec::new());
         for i in 0..n {
             let (a, b, c, d) = (
                 ux[i] as f64 * su,
@@ -416,19 +424,63 @@ impl SpanShader<3> for FootprintChecker {
                 uy[i] as f64 * su,
                 vy[i] as f64 * sv,
             );
-            let rho2 = if self.max_abs {
-                [a * a, b * b, c * c, d * d].into_iter().fold(0.0, f64::max)
+            let (x2, y2, rho2) = if self.max_abs {
+                let (x2, y2) = ((a * a).max(b * b), (c * c).max(d * d));
+                (x2, y2, x2.max(y2))
             } else {
-                (a * a + b * b).max(c * c + d * d)
+                let (x2, y2) = (a * a + b * b, c * c + d * d);
+                (x2, y2, x2.max(y2))
             };
             assert!(
-                rho2 >= lo as f64 * (1.0 - 1e-3) && rho2 <= hi as f64 * (1.0 + 1e-3),
+                rho2 >= lo * (1.0 - 1e-3) && rho2 <= hi * (1.0 + 1e-3),
                 "pixel {i} of {n}: rho² {rho2} outside [{lo}, {hi}]"
             );
             pmin = pmin.min(rho2);
             pmax = pmax.max(rho2);
+            let q = (1.0 / wv[i] as f64).powi(4);
+            v4.push(q);
+            nx.push(x2 * q);
+            ny.push(y2 * q);
         }
-        let t = (hi as f64 / pmax.max(1e-30)).max(pmin / (lo as f64).max(1e-30));
+        let fold = |s: &[f64], f: fn(f64, f64) -> f64, z: f64| s.iter().copied().fold(z, f);
+        let (v4_min, v4_max) = (fold(&v4, f64::min, f64::MAX), fold(&v4, f64::max, 0.0));
+        let num: Vec<f64> = nx.iter().zip(&ny).map(|(a, b)| a.max(*b)).collect();
+        let (num_min, num_max) = (fold(&num, f64::min, f64::MAX), fold(&num, f64::max, 0.0));
+        // The largest numerator sits at an end and V⁴ is extreme at the
+        // ends: the upper bound is attained, up to f32 derivatives.
+        let hi_ref = num_max / v4_min;
+        let tol = 2e-3;
+        assert!(
+            (hi - hi_ref).abs() <= tol * hi_ref + 1e-30,
+            "piece of {n}: upper bound {hi}, max N / min V⁴ = {hi_ref}"
+        );
+        // Lower bound: no lower than the smallest numerator the piece can
+        // reach between its pixel centres over the largest V⁴. The x part
+        // is constant along a row; the y part, in the sum form, is a
+        // convex quadratic in x whose minimum between unit-spaced samples
+        // lies at most A/4 below the smallest sample (A its x² coefficient,
+        // half its second difference).
+        let x_part = fold(&nx, f64::max, 0.0);
+        let mut y_floor = 0.0;
+        if !self.max_abs && n >= 3 {
+            let a2 = (1..n - 1)
+                .map(|i| (ny[i + 1] - 2.0 * ny[i] + ny[i - 1]) / 2.0)
+                .fold(0.0, f64::max);
+            y_floor = fold(&ny, f64::min, f64::MAX) - a2 / 4.0;
+        } else if n == 1 {
+            y_floor = ny[0];
+        }
+        let lo_floor = x_part.max(y_floor) / v4_max;
+        assert!(
+            lo >= lo_floor * (1.0 - tol) - 1e-6 * hi_ref,
+            "piece of {n}: lower bound {lo} below {lo_floor}"
+        );
+        assert!(
+            lo <= num_min / v4_max * (1.0 + tol) + 1e-30,
+            "piece of {n}: lower bound {lo} above min N / max V⁴ = {}",
+            num_min / v4_max
+        );
+        let t = (hi / pmax.max(1e-30)).max(pmin / lo.max(1e-30));
         self.worst_tightness = self.worst_tightness.max(t);
         self.pieces += 1;
     }
@@ -448,12 +500,15 @@ fn footprint_ranges_bound_every_pixel() {
     for case in 0..400 {
         checker.max_abs = case % 2 == 1;
         checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
-        let tri = triangle(&mut rng);
+        let mut tri = triangle(&mut rng);
+        for v in &mut tri {
+            v.varyings[2] = v.position[3];
+        }
         let rs = RasterState::new(w, h);
         draw_triangles_with(&mut fb, None, &tri, &rs, &FragmentState::default(), &mut checker).unwrap();
     }
     eprintln!(
-        "{} pieces, worst tightness {:.4}",
+        "{} pieces, worst tightness against the pixels {:.4}",
         checker.pieces, checker.worst_tightness
     );
     assert!(checker.pieces > 1000);

@@ -743,6 +743,22 @@ fn mip_levels_of_the_wrong_shape_are_refused() {
         let r = Texture::from_levels(vec![level(4, 4), bad.clone()]);
         assert!(r.is_err(), "{}x{} accepted after 4x4", bad.width, bad.height);
     }
+    // Non-square chains halve each side to 1 on its own; nothing follows 1×1.
+    for (w, h) in [(1, 4), (4, 1), (8, 2), (2, 8)] {
+        let mut chain = vec![level(w, h)];
+        let (mut cw, mut ch) = (w, h);
+        while cw > 1 || ch > 1 {
+            (cw, ch) = ((cw / 2).max(1), (ch / 2).max(1));
+            chain.push(level(cw, ch));
+        }
+        let n = chain.len();
+        assert!(Texture::from_levels(chain.clone()).is_ok(), "{w}x{h} chain of {n}");
+        chain.push(level(1, 1));
+        assert!(
+            Texture::from_levels(chain).is_err(),
+            "{w}x{h}: a level past 1x1 accepted"
+        );
+    }
 }
 
 /// The RGBA8 sampler at an explicit LOD treats a non-finite coordinate as
