@@ -765,3 +765,107 @@ fn depth_stencil_clears_every_format_and_sample_count_inside_the_scissor() {
         }
     }
 }
+
+/// Whole-plane clears are recorded and written row by row as draws touch
+/// the rows: a random mix of whole and scissored clears (full and partial
+/// stencil masks, depth or stencil alone) and single-fragment writes must
+/// read back, at every sample, as a plain per-sample model of `glClear`
+/// and of a depth ALWAYS / stencil REPLACE write.
+#[test]
+fn recorded_clears_read_as_written_ones() {
+    let mut rng = Rng::new(91);
+    let mut next = move || rng.next() as u32;
+    for format in [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F, DepthFormat::S8] {
+        for samples in [1u32, 4] {
+            let (w, h) = (5u32, 6u32);
+            let mut ds = DepthStencil::multisampled(w, h, samples, format, true).unwrap();
+            let mut c = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let mut ms = Multisample::new(w, h, samples, Format::Rgba8888).unwrap();
+            let n = (w * h * samples) as usize;
+            let mut depth = vec![format.quantize(1.0); n];
+            let mut stencil = vec![0u8; n];
+            let idx = |x: u32, y: u32, s: u32| ((y * w + x) * samples + s) as usize;
+            for step in 0..300 {
+                match next() % 3 {
+                    0 => {
+                        let rect = (next() % 2 == 0).then(|| {
+                            let (x, y) = (next() % w, next() % h);
+                            Rect::new(x as i32, y as i32, 1 + next() % (w - x), 1 + next() % (h - y))
+                        });
+                        let z = (next() % 3 != 0).then(|| (next() % 1000) as f32 / 999.0);
+                        let s = (next() % 3 != 0).then(|| next() as u8);
+                        let mask = if next() % 2 == 0 { 0xff } else { next() as u8 };
+                        ds.clear_rect(rect, z, s, mask);
+                        let r = rect.unwrap_or(Rect::new(0, 0, w, h));
+                        for y in r.y as u32..r.bottom() as u32 {
+                            for x in r.x as u32..r.right() as u32 {
+                                for smp in 0..samples {
+                                    let i = idx(x, y, smp);
+                                    if let Some(z) = z.filter(|_| format.has_depth()) {
+                                        depth[i] = format.quantize(z);
+                                    }
+                                    if let Some(s) = s {
+                                        stencil[i] = (s & mask) | (stencil[i] & !mask);
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    _ => {
+                        let (x, y) = (next() % w, next() % h);
+                        let z = (next() % 1000) as f32 / 999.0;
+                        let reference = next() as u8;
+                        let state = FragmentState {
+                            depth: format.has_depth().then_some(DepthState {
+                                func: CompareFunc::Always,
+                                write: true,
+                            }),
+                            stencil: Some(StencilState::both(StencilFace {
+                                func: CompareFunc::Always,
+                                reference,
+                                pass: StencilOp::Replace,
+                                ..Default::default()
+                            })),
+                            ..Default::default()
+                        };
+                        let zs = [z];
+                        let span = Span::new(x as i32, y as i32, &[[9; 4]]).with_depth(&zs);
+                        // The span program and the per-fragment reference
+                        // both make the row ready before they touch it.
+                        let reference_path = next() % 2 == 0;
+                        if samples == 1 {
+                            if reference_path {
+                                draw_span_reference(&mut c, Some(&mut ds), &span, &state).unwrap();
+                            } else {
+                                draw_span(&mut c, Some(&mut ds), &span, &state).unwrap();
+                            }
+                        } else if reference_path {
+                            ms.draw_span_reference(Some(&mut ds), &span, &state).unwrap();
+                        } else {
+                            ms.draw_span(Some(&mut ds), &span, &state).unwrap();
+                        }
+                        for smp in 0..samples {
+                            let i = idx(x, y, smp);
+                            if format.has_depth() {
+                                depth[i] = format.quantize(z);
+                            }
+                            stencil[i] = reference;
+                        }
+                    }
+                }
+                for y in 0..h {
+                    for x in 0..w {
+                        for smp in 0..samples {
+                            let i = idx(x, y, smp);
+                            let at = format!("{format:?}×{samples} step {step} ({x}, {y}, {smp})");
+                            if format.has_depth() {
+                                assert_eq!(ds.depth(x, y, smp), Some(depth[i]), "depth {at}");
+                            }
+                            assert_eq!(ds.stencil(x, y, smp), Some(stencil[i]), "stencil {at}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -130,6 +130,11 @@ pub enum DepthValue {
 /// value per pixel (or per sample, for multisampled targets: see
 /// `samples`). Stencil is packed in the word for D24S8 and kept in its own
 /// bytes otherwise.
+///
+/// A clear of the whole plane (every depth and stencil bit) is recorded,
+/// not written: each row is written with the clear values when a draw
+/// first touches it, while it is in cache anyway, and rows no draw
+/// touches are never written. Reads see the cleared values either way.
 #[derive(Clone, Debug)]
 pub struct DepthStencil {
     format: DepthFormat,
@@ -140,6 +145,19 @@ pub struct DepthStencil {
     words: Vec<u32>,
     /// Separate stencil for D16 and D32F (empty when there is none).
     stencil: Vec<u8>,
+    /// A whole-plane clear not yet written to every row.
+    pending: Option<PendingClear>,
+}
+
+/// A recorded whole-plane clear: rows whose flag is set read as `word` and
+/// `stencil` whatever their memory holds.
+#[derive(Clone, Debug)]
+struct PendingClear {
+    word: u32,
+    stencil: u8,
+    rows: Vec<bool>,
+    /// How many flags are still set.
+    left: u32,
 }
 
 impl DepthStencil {
@@ -190,8 +208,9 @@ impl DepthStencil {
             samples,
             words,
             stencil,
+            pending: None,
         };
-        p.clear_depth(1.0);
+        p.clear_rect(None, Some(1.0), Some(0), 0xff);
         Ok(p)
     }
 
@@ -222,15 +241,64 @@ impl DepthStencil {
         (y as usize * self.width as usize + x as usize) * self.samples as usize + s as usize
     }
 
-    /// The stored depth at an index.
+    /// Writes the recorded clear into row `y` if it is still pending.
+    /// Crate code calls it before it touches a row's words or stencil.
     #[inline]
-    pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
+    pub(crate) fn ready_row(&mut self, y: u32) {
+        if let Some(p) = &mut self.pending {
+            if p.rows.get(y as usize).copied().unwrap_or(false) {
+                self.write_pending_row(y);
+            }
+        }
+    }
+
+    #[cold]
+    fn write_pending_row(&mut self, y: u32) {
+        let Some(p) = &mut self.pending else {
+            return;
+        };
+        let len = self.width as usize * self.samples as usize;
+        let range = y as usize * len..(y as usize + 1) * len;
+        if let Some(w) = self.words.get_mut(range.clone()) {
+            w.fill(p.word);
+        }
+        if let Some(st) = self.stencil.get_mut(range) {
+            st.fill(p.stencil);
+        }
+        p.rows[y as usize] = false;
+        p.left -= 1;
+        if p.left == 0 {
+            self.pending = None;
+        }
+    }
+
+    /// Writes every pending row.
+    fn ready_all(&mut self) {
+        for y in 0..self.height {
+            self.ready_row(y);
+        }
+    }
+
+    /// The pending clear that row `y` still reads as, if any.
+    fn pending_on(&self, y: u32) -> Option<&PendingClear> {
+        self.pending
+            .as_ref()
+            .filter(|p| p.rows.get(y as usize).copied().unwrap_or(false))
+    }
+
+    fn decode_depth(&self, word: u32) -> DepthValue {
         match self.format {
-            DepthFormat::D16 => DepthValue::Unorm(self.words[i]),
-            DepthFormat::D24S8 => DepthValue::Unorm(self.words[i] >> 8),
-            DepthFormat::D32F => DepthValue::Float(f32::from_bits(self.words[i])),
+            DepthFormat::D16 => DepthValue::Unorm(word),
+            DepthFormat::D24S8 => DepthValue::Unorm(word >> 8),
+            DepthFormat::D32F => DepthValue::Float(f32::from_bits(word)),
             DepthFormat::S8 => DepthValue::Unorm(0),
         }
+    }
+
+    /// The stored depth at an index (of a row made ready).
+    #[inline]
+    pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
+        self.decode_depth(self.words.get(i).copied().unwrap_or(0))
     }
 
     #[inline]
@@ -246,10 +314,11 @@ impl DepthStencil {
         }
     }
 
+    /// The stored stencil at an index (of a row made ready).
     #[inline]
     pub(crate) fn stencil_at(&self, i: usize) -> u8 {
         match self.format {
-            DepthFormat::D24S8 => self.words[i] as u8,
+            DepthFormat::D24S8 => self.words.get(i).copied().unwrap_or(0) as u8,
             _ => self.stencil.get(i).copied().unwrap_or(0),
         }
     }
@@ -257,7 +326,11 @@ impl DepthStencil {
     #[inline]
     pub(crate) fn set_stencil_at(&mut self, i: usize, s: u8) {
         match self.format {
-            DepthFormat::D24S8 => self.words[i] = (self.words[i] & !0xff) | s as u32,
+            DepthFormat::D24S8 => {
+                if let Some(w) = self.words.get_mut(i) {
+                    *w = (*w & !0xff) | s as u32;
+                }
+            }
             _ => {
                 if let Some(v) = self.stencil.get_mut(i) {
                     *v = s;
@@ -267,19 +340,38 @@ impl DepthStencil {
     }
 
     /// The depth words and the separate stencil bytes (empty for D24S8
-    /// or without stencil), both indexed by [`DepthStencil::index`].
-    pub(crate) fn planes_mut(&mut self) -> (&mut [u32], &mut [u8]) {
-        (&mut self.words, &mut self.stencil)
+    /// or without stencil) of row `y`, made ready, both indexed from the
+    /// row's first sample.
+    pub(crate) fn row_mut(&mut self, y: u32) -> (&mut [u32], &mut [u8]) {
+        self.ready_row(y);
+        let len = self.width as usize * self.samples as usize;
+        let range = y as usize * len..(y as usize + 1) * len;
+        let words = self.words.get_mut(range.clone()).unwrap_or(&mut []);
+        let stencil = self.stencil.get_mut(range).unwrap_or(&mut []);
+        (words, stencil)
     }
 
     /// Stored depth of sample `s` of pixel `(x, y)`, or `None` outside.
     pub fn depth(&self, x: u32, y: u32, s: u32) -> Option<DepthValue> {
-        (x < self.width && y < self.height && s < self.samples).then(|| self.depth_at(self.index(x, y, s)))
+        if !(x < self.width && y < self.height && s < self.samples) {
+            return None;
+        }
+        Some(match self.pending_on(y) {
+            Some(p) => self.decode_depth(p.word),
+            None => self.depth_at(self.index(x, y, s)),
+        })
     }
 
     /// Stored stencil of sample `s` of pixel `(x, y)`, or `None` outside.
     pub fn stencil(&self, x: u32, y: u32, s: u32) -> Option<u8> {
-        (x < self.width && y < self.height && s < self.samples).then(|| self.stencil_at(self.index(x, y, s)))
+        if !(x < self.width && y < self.height && s < self.samples) {
+            return None;
+        }
+        Some(match (self.pending_on(y), self.has_stencil()) {
+            (_, false) => 0,
+            (Some(p), true) => p.stencil,
+            (None, true) => self.stencil_at(self.index(x, y, s)),
+        })
     }
 
     /// Sets every depth to `z` (quantized), stencil untouched.
@@ -301,6 +393,10 @@ impl DepthStencil {
             return;
         };
         let dv = z.map(|z| self.format.quantize(z));
+        if r == all && self.record_clear(dv, s, stencil_write_mask) {
+            return;
+        }
+        self.ready_all();
         // The planes are rectangles of memory like any surface: clear them
         // with the blit core's fill, the write masks as plane masks. Sample
         // k of pixel x is column x·samples + k.
@@ -353,6 +449,42 @@ impl DepthStencil {
                 }
             }
         }
+    }
+}
+
+impl DepthStencil {
+    /// Records a clear that sets every bit of every sample (depth if the
+    /// format has it, stencil with a full mask if it has one), in place
+    /// of writing it; false (nothing done) for any other clear.
+    fn record_clear(&mut self, dv: Option<DepthValue>, s: Option<u8>, mask: u8) -> bool {
+        let depth_word = match (self.format, dv) {
+            (DepthFormat::S8, _) => Some(0),
+            (DepthFormat::D16, Some(DepthValue::Unorm(d))) => Some(d & 0xffff),
+            (DepthFormat::D24S8, Some(DepthValue::Unorm(d))) => Some((d & 0xff_ffff) << 8),
+            (DepthFormat::D32F, Some(DepthValue::Float(f))) => Some(f.to_bits()),
+            _ => None,
+        };
+        let stencil = match s {
+            _ if !self.has_stencil() => Some(0),
+            Some(v) if mask == 0xff => Some(v),
+            _ => None,
+        };
+        let (Some(mut word), Some(stencil)) = (depth_word, stencil) else {
+            return false;
+        };
+        if self.format == DepthFormat::D24S8 {
+            word |= stencil as u32;
+        }
+        let mut rows = self.pending.take().map(|p| p.rows).unwrap_or_default();
+        rows.clear();
+        rows.resize(self.height as usize, true);
+        self.pending = Some(PendingClear {
+            word,
+            stencil,
+            rows,
+            left: self.height,
+        });
+        true
     }
 }
 

@@ -279,6 +279,7 @@ pub(crate) fn process_fragment<C: StorageMut>(
 ) {
     let format = color.format();
     if let Some((ds, idx)) = ds {
+        ds.ready_row(y);
         let face = state.stencil.map(|s| if front_facing { s.front } else { s.back });
         let stencil = face.filter(|_| ds.has_stencil());
         let sv = ds.stencil_at(idx);

@@ -512,9 +512,10 @@ impl SpanProgram {
         let n = live.len();
         // 2. Stencil and depth tests.
         if let (Some(test), Some(ds)) = (self.tests, ds) {
-            let (words, stencil) = ds.planes_mut();
-            let words = words.get_mut(ds_start..ds_start + n).unwrap_or(&mut []);
-            let stencil = stencil.get_mut(ds_start..ds_start + n).unwrap_or(&mut []);
+            let start = ds_start - ds.index(0, y, 0);
+            let (words, stencil) = ds.row_mut(y);
+            let words = words.get_mut(start..start + n).unwrap_or(&mut []);
+            let stencil = stencil.get_mut(start..start + n).unwrap_or(&mut []);
             // SAFETY: `test` is a baseline loop or an AVX2 twin that `new`
             // picked only on a CPU with AVX2.
             let count = unsafe { test(words, stencil, z, live, face) };
