@@ -783,3 +783,180 @@ fn rgba8_sampling_of_non_finite_coordinates_is_the_float_sampler_rounded() {
         }
     }
 }
+
+/// sRGB decode and encode as the sRGB specification writes them (IEC
+/// 61966-2-1), in f64.
+fn srgb_decode(c: u8) -> f64 {
+    let c = c as f64 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn srgb_encode(l: f64) -> f64 {
+    let l = l.clamp(0.0, 1.0);
+    255.0
+        * if l <= 0.003_130_8 {
+            12.92 * l
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        }
+}
+
+/// Gamma-correct mipmaps average R, G, B in linear light and A plainly:
+/// each level against the 2×2 means of the level above, decoded and
+/// re-encoded by the formulas, within the 8-bit rounding of the tables.
+#[test]
+fn gamma_correct_mipmaps_average_in_linear_light() {
+    let mut rng = Rng::new(41);
+    let mut t = random_texture(&mut rng, 16, 8);
+    t.generate_mipmaps(true);
+    let l = t.levels();
+    let mut differs_from_plain = 0;
+    for k in 1..l.len() {
+        let (p, c) = (&l[k - 1], &l[k]);
+        for y in 0..c.height {
+            for x in 0..c.width {
+                let at = |xx: u32, yy: u32| p.texels[(yy.min(p.height - 1) * p.width + xx) as usize];
+                let quad = if p.height == 1 {
+                    vec![at(2 * x, 0), at(2 * x + 1, 0)]
+                } else {
+                    vec![
+                        at(2 * x, 2 * y),
+                        at(2 * x + 1, 2 * y),
+                        at(2 * x, 2 * y + 1),
+                        at(2 * x + 1, 2 * y + 1),
+                    ]
+                };
+                let got = c.texels[(y * c.width + x) as usize];
+                let n = quad.len() as f64;
+                for ch in 0..3 {
+                    let mean = quad.iter().map(|t| srgb_decode(t[ch])).sum::<f64>() / n;
+                    let want = srgb_encode(mean);
+                    assert!(
+                        (got[ch] as f64 - want).abs() <= 1.0,
+                        "level {k} ({x},{y}) ch {ch}: {} vs {want:.2}",
+                        got[ch]
+                    );
+                    let plain = quad.iter().map(|t| t[ch] as f64).sum::<f64>() / n;
+                    differs_from_plain += ((got[ch] as f64 - plain).abs() > 2.0) as u32;
+                }
+                // Alpha: the integer mean, rounded half up.
+                let sum: u32 = quad.iter().map(|t| t[3] as u32).sum();
+                let want = (2 * sum + quad.len() as u32) / (2 * quad.len() as u32);
+                assert_eq!(got[3] as u32, want, "level {k} ({x},{y}) alpha");
+            }
+        }
+    }
+    assert!(
+        differs_from_plain > 20,
+        "gamma-correct means look plain: {differs_from_plain}"
+    );
+}
+
+/// λ computed from the derivatives is clamped to [min_lod, max_lod] (GL
+/// 4.6 §8.14.1), below as above, in both samplers. (`sample_lod` takes
+/// the final λ.)
+#[test]
+fn lod_is_clamped_to_min_and_max_lod() {
+    let mut rng = Rng::new(43);
+    let size = 32u32;
+    let mut t = random_texture(&mut rng, size, size);
+    t.generate_mipmaps(false);
+    let s = Sampler {
+        min_filter: Filter::LinearMipmapLinear,
+        min_lod: 1.25,
+        max_lod: 3.5,
+        ..Sampler::default()
+    };
+    for (u, v) in [(0.13, 0.71), (0.5, 0.5), (0.91, 0.07)] {
+        for (lambda, clamped) in [
+            (0.0f32, 1.25f32),
+            (0.75, 1.25),
+            (1.0, 1.25),
+            (2.0, 2.0),
+            (4.0, 3.5),
+            (4.5, 3.5),
+        ] {
+            // An isotropic footprint of 2^λ texels.
+            let d = lambda.exp2() / size as f32;
+            let g = [d, 0.0, 0.0, d];
+            assert_eq!(t.sample(u, v, g, &s), t.sample_lod(u, v, clamped, &s), "λ {lambda}");
+            assert_eq!(
+                t.sample_rgba8(u, v, g, &s),
+                t.sample_lod_rgba8(u, v, clamped, &s),
+                "RGBA8 λ {lambda}"
+            );
+        }
+    }
+}
+
+/// Brilinear blends the two levels with the weight remapped as documented:
+/// 0 below the band b, 1 above 1 − b, linear between; b = 0.5 picks the
+/// nearer level. Against a blend of the two levels sampled alone.
+#[test]
+fn brilinear_weights_are_the_documented_remap() {
+    let mut rng = Rng::new(47);
+    let mut t = random_texture(&mut rng, 64, 64);
+    t.generate_mipmaps(false);
+    for band in [0.0f32, 0.125, 0.375, 0.5] {
+        let s = Sampler {
+            min_filter: Filter::LinearMipmapLinear,
+            lod_mode: LodMode::Brilinear,
+            brilinear_band: band,
+            ..Sampler::default()
+        };
+        for level in 0..4 {
+            for f in [0.05f32, 0.2, 0.3, 0.45, 0.55, 0.7, 0.8, 0.95] {
+                let w = if band >= 0.5 {
+                    (f > 0.5) as u32 as f32
+                } else {
+                    ((f - band) / (1.0 - 2.0 * band)).clamp(0.0, 1.0)
+                };
+                let (u, v) = (0.37, 0.61);
+                let a = t.sample_lod(u, v, level as f32, &s);
+                let b = t.sample_lod(u, v, level as f32 + 1.0, &s);
+                let got = t.sample_lod(u, v, level as f32 + f, &s);
+                for k in 0..4 {
+                    let want = a[k] * (1.0 - w) + b[k] * w;
+                    assert!(
+                        (got[k] - want).abs() < 1e-5,
+                        "band {band} level {level} f {f} ch {k}: {} vs {want}",
+                        got[k]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Level sizes: each side up to MAX_TEXTURE_SIZE, and at least w·h texels.
+#[test]
+fn level_sizes_and_texel_counts_are_checked() {
+    let max = MAX_TEXTURE_SIZE;
+    let texels = |n: u32| vec![[7u8; 4]; n as usize];
+    assert!(Texture::from_texels(max, 1, texels(max)).is_ok());
+    assert!(Texture::from_texels(1, max, texels(max)).is_ok());
+    for (w, h) in [(max + 1, 1), (1, max + 1)] {
+        assert!(
+            matches!(
+                Texture::from_texels(w, h, texels(w * h)),
+                Err(rasterops::Error::TooLarge { .. })
+            ),
+            "{w}x{h} accepted"
+        );
+    }
+    for (w, h) in [(3u32, 5u32), (5, 3), (1, 9), (9, 1)] {
+        assert!(Texture::from_texels(w, h, texels(w * h)).is_ok());
+        assert!(
+            matches!(
+                Texture::from_texels(w, h, texels(w * h - 1)),
+                Err(rasterops::Error::BufferTooShort { .. })
+            ),
+            "{w}x{h} with {} texels accepted",
+            w * h - 1
+        );
+    }
+}
