@@ -124,6 +124,8 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     // `--only raster`: just the 3D layer's cases (for iterating on them).
     let raster_only = std::env::args().any(|a| a == "raster");
+    // `--only blit`: the blit core's and the glyph cases.
+    let blit_only = std::env::args().any(|a| a == "blit");
     let t = if quick {
         Timer {
             samples: 5,
@@ -295,8 +297,10 @@ fn main() {
         }
     }
 
-    fragment_cases(&t);
-    raster_cases(&t);
+    if !blit_only {
+        fragment_cases(&t);
+        raster_cases(&t);
+    }
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
     let font = filled(8 * 256, 16, Format::Index1Msb, 9);

@@ -125,6 +125,73 @@ fn packed_rows_at_every_pair_of_bit_offsets() {
     assert!(tried > 500);
 }
 
+/// Packed same-format copies on the fast path (full plane mask, no
+/// overlap) at every pair of bit offsets, for rows from one byte to past
+/// a hundred: the row shifter's byte loop, its 64-bit words (with the
+/// overlapping last word, and the one-word short row) and its 32-byte
+/// SIMD steps (with the overlapping last step), in COPY and through a
+/// Rop's kernel, both bit orders, against the per-bit reference.
+#[test]
+fn packed_fast_path_rows_of_every_length() {
+    use common::{ref_copy, rop3_of_sd, Geo, RefKey, GUARD};
+    use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
+    let mut rng = Rng::new(0x5c);
+    let mut tried = 0;
+    for f in [Format::Index1Msb, Format::Index1Lsb, Format::Index4Msb] {
+        let bpp = f.bits_per_pixel() as usize;
+        let widths: Vec<u32> = (1..=(96 / bpp as u32))
+            .chain((97..=900).step_by(23).map(|w| w / bpp as u32))
+            .collect();
+        for sbit in (0..8).step_by(bpp) {
+            for dbit in (0..8).step_by(bpp) {
+                for &w in &widths {
+                    let rop = if rng.next() % 2 == 0 { Rop::COPY } else { Rop::XOR };
+                    let mut geo = |bit: usize| Geo {
+                        format: f,
+                        w: w + 2,
+                        h: 2,
+                        stride: (bit + (w as usize + 2) * bpp).div_ceil(8) + (rng.next() % 3) as usize,
+                        bit_offset: bit,
+                        guard: GUARD,
+                    };
+                    let (sg, dg) = (geo(sbit), geo(dbit));
+                    let smem = rng.bytes(sg.len());
+                    let mut dmem = rng.bytes(dg.len());
+                    let mut want = dmem.clone();
+                    let (sx, dx) = ((rng.next() % 3) as i32, (rng.next() % 3) as i32);
+                    let r = (sx, 0, w, 2);
+                    let code = if rop == Rop::COPY { 3 } else { 6 };
+                    ref_copy(
+                        &sg,
+                        &smem,
+                        r,
+                        &dg,
+                        &mut want,
+                        dx,
+                        0,
+                        rop3_of_sd(code),
+                        (1u32 << bpp) - 1,
+                        RefKey::None,
+                        &[],
+                        None,
+                    );
+                    let s = Surface::from_bytes_at_bit(sg.inner(&smem), w + 2, 2, sg.stride, f, sbit as u8).unwrap();
+                    let mut d = Surface::from_bytes_at_bit(dg.inner_mut(&mut dmem), w + 2, 2, dg.stride, f, dbit as u8)
+                        .unwrap();
+                    let o = BlitOptions::new().rop(rop);
+                    blit::copy(&s, Rect::new(r.0, 0, w, 2), &mut d, dx, 0, &o).unwrap();
+                    assert!(
+                        dmem == want,
+                        "{f:?} {rop:?} bits {sbit}->{dbit} width {w} from {sx} to {dx}"
+                    );
+                    tried += 1;
+                }
+            }
+        }
+    }
+    assert!(tried > 5000, "{tried}");
+}
+
 /// Terminal glyphs (8 pixels wide, byte-aligned, 32 bpp) take a row loop
 /// of their own: against the general path, opaque and transparent, both
 /// bit orders, glyphs at every row of a font and anywhere on the screen.

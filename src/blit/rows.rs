@@ -73,6 +73,23 @@ pub(super) fn same_format_rows(
 /// a time through a stack buffer, and combined by the mode's kernel; the
 /// partial first and last bytes are merged under their edge masks.
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has just been found to have AVX2.
+        return unsafe { packed_rows_avx2(dst, rect, src, sx, sy, rop) };
+    }
+    packed_rows_body::<false>(dst, rect, src, sx, sy, rop)
+}
+
+/// [`packed_rows`] compiled for AVX2, with the AVX2 shifter inlined.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn packed_rows_avx2(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    packed_rows_body::<true>(dst, rect, src, sx, sy, rop)
+}
+
+#[inline(always)]
+fn packed_rows_body<const AVX2: bool>(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, snb) = src.rows(sx, sy, rect.w, rect.h);
     let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
@@ -128,13 +145,12 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
             kern(mid, x);
             continue;
         }
-        let y = &s[at + 1..at + 1 + mid.len()];
         if rop == Rop::COPY {
-            shift_pair(mid, x, y, sh, msb);
+            shift_pair::<AVX2>(mid, s, at, sh, msb);
         } else {
-            for ((m, x), y) in mid.chunks_mut(64).zip(x.chunks(64)).zip(y.chunks(64)) {
+            for (c, m) in mid.chunks_mut(64).enumerate() {
                 let t = &mut buf[..m.len()];
-                shift_pair(t, x, y, sh, msb);
+                shift_pair::<AVX2>(t, s, at + 64 * c, sh, msb);
                 kern(m, t);
             }
         }
@@ -162,16 +178,104 @@ fn shifted_byte(s: &[u8], k: isize, sh: u32, msb: bool) -> u8 {
     }
 }
 
-/// `o[j]` = bytes `x[j]`, `y[j]` shifted by `sh` (1..=7) bits.
-fn shift_pair(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
-    if msb {
-        for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
-            *o = (x << sh) | (y >> (8 - sh));
+/// `o[j]` = source bytes `s[at + j]` and `s[at + j + 1]` shifted by `sh`
+/// (1..=7) bits, for the `j` whose bytes `s` holds (`s` needs `at +
+/// o.len() + 1` bytes for all of them).
+#[inline(always)]
+fn shift_pair<const AVX2: bool>(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
+    let n = o.len().min(s.len().saturating_sub(at + 1));
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if AVX2 && n >= 32 {
+        // SAFETY: AVX2 is true only inside `packed_rows_avx2`, which runs
+        // only on a CPU with AVX2.
+        return unsafe { shift_pair_avx2(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb) };
+    }
+    shift_pair_words(&mut o[..n], s, at, sh, msb)
+}
+
+/// [`shift_pair`] with AVX2, for 32 bytes or more, 32 per step. x86 has no
+/// byte shifts, so each byte is shifted inside 16-bit lanes and the bits
+/// that crossed into its neighbour byte are masked off; a last step ending
+/// at the row's end overlaps the one before (writing the same values).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
+    use core::arch::x86_64::*;
+    let n = o.len().min(x.len()).min(y.len());
+    if n < 32 {
+        return;
+    }
+    let (up, down) = if msb { (sh, 8 - sh) } else { (8 - sh, sh) };
+    // `a` supplies the bits shifted up in each byte, `b` those shifted
+    // down: x and y for MSB-first, y and x for LSB-first.
+    let (a, b) = if msb { (x, y) } else { (y, x) };
+    let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
+    let mu = _mm256_set1_epi8((0xffu8 << up) as i8);
+    let md = _mm256_set1_epi8((0xffu8 >> down) as i8);
+    let mut step = |j: usize| {
+        // SAFETY: every j passed is at most n − 32, and n is at most the
+        // length of o, a and b; o is the destination row, which the
+        // packed strategy only runs on when it does not overlap the source.
+        unsafe {
+            let va = _mm256_loadu_si256(a.as_ptr().add(j) as *const __m256i);
+            let vb = _mm256_loadu_si256(b.as_ptr().add(j) as *const __m256i);
+            let hi = _mm256_and_si256(_mm256_sll_epi16(va, cu), mu);
+            let lo = _mm256_and_si256(_mm256_srl_epi16(vb, cd), md);
+            _mm256_storeu_si256(o.as_mut_ptr().add(j) as *mut __m256i, _mm256_or_si256(hi, lo));
         }
-    } else {
-        for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
-            *o = (x >> sh) | (y << (8 - sh));
+    };
+    let mut j = 0;
+    while j + 32 <= n {
+        step(j);
+        j += 32;
+    }
+    if j < n {
+        step(n - 32);
+    }
+}
+
+/// [`shift_pair`] without SIMD: eight bytes per step as one 64-bit word
+/// (big-endian for MSB-first rows, so that the stream runs from the
+/// word's top bit) with the next byte's bits shifted in; a last step
+/// ending at the row's end overlaps the one before. Under 8 bytes, one
+/// step into a scratch word when `s` has the 9 bytes it reads, else a
+/// byte at a time. `o.len()` must not exceed `s.len() − at − 1`.
+#[inline(always)]
+fn shift_pair_words(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
+    let n = o.len();
+    let word = |j: usize| -> [u8; 8] {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(&s[at + j..at + j + 8]);
+        let next = s[at + j + 8] as u64;
+        if msb {
+            ((u64::from_be_bytes(a) << sh) | (next >> (8 - sh))).to_be_bytes()
+        } else {
+            ((u64::from_le_bytes(a) >> sh) | (next << (64 - sh))).to_le_bytes()
         }
+    };
+    if n < 8 {
+        if s.len() >= at + 9 {
+            o.copy_from_slice(&word(0)[..n]);
+            return;
+        }
+        for (j, o) in o.iter_mut().enumerate() {
+            let (x, y) = (s[at + j], s[at + j + 1]);
+            *o = if msb {
+                (x << sh) | (y >> (8 - sh))
+            } else {
+                (x >> sh) | (y << (8 - sh))
+            };
+        }
+        return;
+    }
+    let mut j = 0;
+    while j + 8 <= n {
+        o[j..j + 8].copy_from_slice(&word(j));
+        j += 8;
+    }
+    if j < n {
+        o[n - 8..].copy_from_slice(&word(n - 8));
     }
 }
 
