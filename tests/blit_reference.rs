@@ -125,6 +125,90 @@ fn packed_rows_at_every_pair_of_bit_offsets() {
     assert!(tried > 500);
 }
 
+/// A terminal redraw through the batched call: runs of 8-pixel glyphs
+/// along a text line (drawn rows outermost), broken by a glyph that steps
+/// back or overlaps, a change of row or height, a glyph clipped at the
+/// screen's edge or read at a bit offset; opaque and transparent, both bit
+/// orders; and a font kept in the screen's own rows, which the glyphs draw
+/// over (where lines are off). Against one general-path call per glyph.
+#[test]
+fn batched_terminal_lines_equal_one_call_per_glyph() {
+    use rasterops::{blit, Format, MonoOptions, RawBytes, Rect, Surface};
+    let mut rng = Rng::new(0x7e);
+    for case in 0..300 {
+        let mono = if case % 2 == 0 {
+            Format::Index1Msb
+        } else {
+            Format::Index1Lsb
+        };
+        let df = [Format::Xrgb8888, Format::Rgba8888, Format::Bgra8888][case % 3];
+        let (sw, sh) = (96u32, 64u32);
+        let stride = sw as usize * 4;
+        // 64 glyphs of 8x16 in one row of a font, 65 bytes a row.
+        let (font_w, font_stride) = (8 * 64 + 8, 65usize);
+        let font_len = font_stride * 16;
+        let mut buf: Vec<u8> = (0..stride * sh as usize + font_len).map(|_| rng.next() as u8).collect();
+        let opts = if rng.next() % 2 == 0 {
+            MonoOptions::opaque(rng.next() as u32, rng.next() as u32)
+        } else {
+            MonoOptions::transparent(rng.next() as u32)
+        };
+        let mut glyphs = Vec::new();
+        let (mut x, mut y, mut h) = (-4i32, (rng.next() % 40) as i32, 16u32);
+        // Batches both sides of the opaque lookup table's threshold (64).
+        for _ in 0..[40, 90][case % 2] {
+            let c = (rng.next() % 64) as i32;
+            // Mostly byte-aligned sources; sometimes one at a bit offset.
+            let sx = 8 * c + if rng.next() % 6 == 0 { 3 } else { 0 };
+            glyphs.push((Rect::new(sx, 0, 8, h), x, y));
+            match rng.next() % 12 {
+                0 => x -= 8,
+                1 => x += 4,
+                2 => x -= 4,
+                3 => (x, y) = (-4 + (rng.next() % 3) as i32, y + 16),
+                4 => h = 8 + (rng.next() % 9) as u32,
+                5 => y += 4,
+                6 => y = sh as i32 - 10,
+                _ => x += 8,
+            }
+            if x > sw as i32 {
+                (x, y) = (-3, (rng.next() % 60) as i32);
+            }
+        }
+        // The font at `font_at` bytes into the buffer: past the screen, or
+        // inside its last rows (where glyphs land).
+        for font_at in [stride * sh as usize, stride * (sh as usize - 20) + 12] {
+            let draw = |buf: &mut Vec<u8>, batched: bool| {
+                let p = buf.as_mut_ptr();
+                // SAFETY: both views lie inside `buf`, which outlives them
+                // and is not used otherwise while they exist.
+                let (screen, font) = unsafe {
+                    (
+                        RawBytes::new(p, stride * sh as usize),
+                        RawBytes::new(p.add(font_at), font_len),
+                    )
+                };
+                let font = Surface::from_bytes(font, font_w as u32, 16, font_stride, mono).unwrap();
+                let mut screen = Surface::from_bytes(screen, sw, sh, stride, df).unwrap();
+                if batched {
+                    blit::expand_mono_many(&font, &glyphs, &mut screen, &opts).unwrap();
+                } else {
+                    blit::with_general_path(|| {
+                        for &(r, x, y) in &glyphs {
+                            blit::expand_mono(&font, r, &mut screen, x, y, &opts).unwrap();
+                        }
+                    });
+                }
+            };
+            let (mut want, mut got) = (buf.clone(), buf.clone());
+            draw(&mut want, false);
+            draw(&mut got, true);
+            assert!(got == want, "case {case}: {df:?} {mono:?} {opts:?}, font at {font_at}");
+        }
+        buf.clear();
+    }
+}
+
 /// Packed same-format copies on the fast path (full plane mask, no
 /// overlap) at every pair of bit offsets, for rows from one byte to past
 /// a hundred: the row shifter's byte loop, its 64-bit words (with the

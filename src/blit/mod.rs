@@ -455,34 +455,7 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &MonoOptions,
 ) -> Result<(), Error> {
-    if src.format().bits_per_pixel() != 1 {
-        return Err(Error::NotMono);
-    }
-    let Some((s, dx, dy)) = clip_blit(
-        src_rect,
-        (src.width(), src.height()),
-        dst_x,
-        dst_y,
-        (dst.width(), dst.height()),
-    ) else {
-        return Ok(());
-    };
-    let (plane, x, y) = src_source(src, s);
-    run(Job {
-        dst: dst.plane_mut(),
-        rect: Rect::new(dx, dy, s.w, s.h),
-        src: Source::Mono {
-            plane,
-            x,
-            y,
-            fg: opts.fg,
-            bg: opts.bg,
-        },
-        pat: Pattern::None,
-        rop: opts.rop.to_rop3(),
-        plane_mask: opts.plane_mask,
-        key: None,
-    })
+    expand_mono_many(src, &[(src_rect, dst_x, dst_y)], dst, opts)
 }
 
 /// Draws many glyphs from one 1 bpp source, in order: each `(source
@@ -519,12 +492,44 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
         && opts.rop == Rop::COPY
         && opts.plane_mask & fmt.value_mask() == fmt.value_mask()
         && !fmt.is_packed();
+    // 8-pixel glyphs onto 32 bpp, from a font that does not share memory
+    // with the screen, gather into lines drawn rows outermost.
+    let (sa, da) = (sp.ptr as usize, dp.ptr as usize);
+    let lines =
+        direct && fmt.bytes_per_pixel() == Some(4) && dp.bit_offset == 0 && (sa + sp.len <= da || da + dp.len <= sa);
+    let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
+    fmt.store_exact(opts.fg, &mut fgb);
+    fmt.store_exact(opts.bg.unwrap_or(0), &mut bgb);
+    let (bg, msb) = (opts.bg.map(|_| bgb), sp.format.msb_first());
+    let mut line = rows::GlyphLine::new(dp.stride, sp.stride, fgb, bg, msb, glyphs.len());
+    // A line is a run of glyphs with one top row and one height: drawn a
+    // screen row at a time, glyphs in their order along each row, it
+    // leaves every pixel as drawing them one after another would (two
+    // glyphs of the line that overlap do so in the same glyph rows).
     for &(r, x, y) in glyphs {
         let Some((s, dx, dy)) = clip_blit(r, ssize, x, y, dsize) else {
             continue;
         };
         let rect = Rect::new(dx, dy, s.w, s.h);
         let (sx, sy) = (s.x as u32, s.y as u32);
+        // A glyph's first source byte and destination pixel, and its last
+        // rows' ends, computed and checked here: a glyph is too small to
+        // pay for the general span checks.
+        let sbit = sp.bit_offset as usize + sx as usize;
+        let (s0, d0, last) = (
+            sy as usize * sp.stride + sbit / 8,
+            dy as usize * dp.stride + dx as usize * 4,
+            s.h as usize - 1,
+        );
+        if lines && s.w == 8 && sbit % 8 == 0 && s0 + last * sp.stride < sp.len && d0 + last * dp.stride + 32 <= dp.len
+        {
+            // SAFETY: both offsets are inside their planes (checked above
+            // for the last row, so for every row before it), and `lines`
+            // holds only if the planes do not share memory.
+            unsafe { line.push(dp.ptr.add(d0), sp.ptr.add(s0), s.h as usize, dy) };
+            continue;
+        }
+        line.flush();
         if direct {
             let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
             let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
@@ -550,6 +555,7 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
             key: None,
         })?;
     }
+    line.flush();
     Ok(())
 }
 

@@ -2,6 +2,7 @@
 //! over whole rows, tested against the general loop with the fast paths
 //! switched off (tests/blit_reference.rs).
 
+use alloc::boxed::Box;
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -328,6 +329,153 @@ pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         Some(3) => go!(3),
         Some(2) => go!(2),
         _ => go!(1),
+    }
+}
+
+/// One line of 8-pixel glyphs of a batch ([`super::expand_mono_many`]):
+/// rows outermost, so that the line's screen rows are written one after
+/// another (a glyph at a time, each of its rows lands in its own cache
+/// line, and rows 4 KiB apart share an L1 set), 32 bpp, byte-aligned
+/// sources.
+/// Glyphs per [`GlyphLine`]: a longer line is written in pieces.
+const LINE: usize = 16;
+
+pub(super) struct GlyphLine {
+    /// `(destination, source)` of each glyph's first row, in drawing
+    /// order, all with the same top row and height; both planes' first and
+    /// last rows were bounds-checked for each, and the planes do not share
+    /// memory. Only the first `n` are in use.
+    glyphs: [(*mut u8, *const u8); LINE],
+    n: usize,
+    /// The line's glyph height and top row.
+    h: usize,
+    y: i32,
+    dst_stride: usize,
+    src_stride: usize,
+    fg32: u32,
+    /// `None`: transparent.
+    bg32: Option<u32>,
+    msb: bool,
+    /// Opaque batches of many glyphs: each source byte's eight pixels,
+    /// built once per call (8 KiB), so that a row is one load and one
+    /// store.
+    table: Option<Box<[[u32; 8]; 256]>>,
+}
+
+impl GlyphLine {
+    /// An empty line for a batch of `count` glyphs of 32-bit pixels `fg`
+    /// and `bg` (native byte order), from an MSB-first font if `msb`.
+    pub fn new(
+        dst_stride: usize,
+        src_stride: usize,
+        fg: [u8; 4],
+        bg: Option<[u8; 4]>,
+        msb: bool,
+        count: usize,
+    ) -> Self {
+        let (fg32, bg32) = (u32::from_ne_bytes(fg), bg.map(u32::from_ne_bytes));
+        let table = bg32.filter(|_| count >= 64).map(|b| {
+            let mut t = Box::new([[0u32; 8]; 256]);
+            for (row, m) in t.iter_mut().zip(BYTE_MASKS.iter()) {
+                *row = core::array::from_fn(|k| (fg32 & m[k]) | (b & !m[k]));
+            }
+            t
+        });
+        GlyphLine {
+            glyphs: [(core::ptr::null_mut(), core::ptr::null()); LINE],
+            n: 0,
+            h: 0,
+            y: 0,
+            dst_stride,
+            src_stride,
+            fg32,
+            bg32,
+            msb,
+            table,
+        }
+    }
+
+    /// Adds a glyph of height `h` whose top row is `y`, its first
+    /// destination and source bytes at `dst` and `src` (see `glyphs`),
+    /// writing the line first if the glyph does not continue it.
+    ///
+    /// # Safety
+    /// `dst` must hold 32 bytes in each of `h` rows `dst_stride` apart, and
+    /// `src` one byte in each of `h` rows `src_stride` apart, in planes
+    /// that do not share memory.
+    pub unsafe fn push(&mut self, dst: *mut u8, src: *const u8, h: usize, y: i32) {
+        if self.n == LINE || self.n > 0 && (h != self.h || y != self.y) {
+            self.flush();
+        }
+        self.glyphs[self.n] = (dst, src);
+        (self.n, self.h, self.y) = (self.n + 1, h, y);
+    }
+
+    /// Writes the line and empties it.
+    pub fn flush(&mut self) {
+        if self.n == 0 {
+            return;
+        }
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has just been found to have AVX2.
+            unsafe { self.write_avx2() };
+            self.n = 0;
+            return;
+        }
+        self.write();
+        self.n = 0;
+    }
+
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn write_avx2(&self) {
+        self.write()
+    }
+
+    #[inline(always)]
+    fn write(&self) {
+        match (self.bg32, self.msb) {
+            (Some(_), true) => self.rows::<true, true>(),
+            (Some(_), false) => self.rows::<true, false>(),
+            (None, true) => self.rows::<false, true>(),
+            (None, false) => self.rows::<false, false>(),
+        }
+    }
+
+    #[inline(always)]
+    fn rows<const OPAQUE: bool, const MSB: bool>(&self) {
+        // A line of one glyph (a single `expand_mono`) without the inner loop.
+        match self.n {
+            1 => self.rows_of::<OPAQUE, MSB>(&self.glyphs[..1]),
+            n => self.rows_of::<OPAQUE, MSB>(&self.glyphs[..n]),
+        }
+    }
+
+    #[inline(always)]
+    fn rows_of<const OPAQUE: bool, const MSB: bool>(&self, glyphs: &[(*mut u8, *const u8)]) {
+        let (fg32, bg32) = (self.fg32, self.bg32.unwrap_or(0));
+        for r in 0..self.h {
+            for &(d, s) in glyphs {
+                // SAFETY: as in `MonoRows::glyph8`, for each glyph (see
+                // `glyphs`): row r of 8 pixels of 4 bytes from `d`, and one
+                // source byte at `s`, lie between the checked end rows.
+                unsafe {
+                    let b = *s.add(r * self.src_stride);
+                    let b = if MSB { b } else { b.reverse_bits() } as usize;
+                    let out = d.add(r * self.dst_stride) as *mut [u32; 8];
+                    let px = match &self.table {
+                        Some(t) if OPAQUE => t[b],
+                        _ => {
+                            let m = &BYTE_MASKS[b];
+                            let old: [u32; 8] = if OPAQUE { [bg32; 8] } else { out.read_unaligned() };
+                            core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]))
+                        }
+                    };
+                    out.write_unaligned(px);
+                }
+            }
+        }
     }
 }
 
