@@ -5,14 +5,16 @@
 //! ray-plane / ray-cylinder / ray-sphere intersection in f64, the texture
 //! integrated over each pixel by 16×16 supersampling (box filter).
 //!
-//! Writes docs/speed-vs-accuracy.csv, docs/speed-vs-accuracy.svg (one
-//! panel per scene, time per pixel against RMS error, the Pareto front
-//! marked) and docs/ACCURACY.md.
+//! Writes docs/speed-vs-accuracy.csv, the chart as .svg and .png (see
+//! `common/chart.rs`) and docs/ACCURACY.md.
 //!
 //! cargo run --release --example speed_vs_accuracy
+//! cargo run --release --example speed_vs_accuracy -- --plot   (the chart from the CSV)
 
 #![allow(clippy::needless_range_loop)]
 
+#[path = "common/chart.rs"]
+mod chart;
 mod common;
 #[path = "common/scenes.rs"]
 mod scenes;
@@ -578,69 +580,100 @@ fn fog_points() -> Vec<Point> {
     v
 }
 
-/// The same chart as a PNG, drawn with this library itself: points as
-/// small squares, the Pareto front as a polyline, labels in the examples'
-/// bitmap font.
-fn png_chart(points: &[Point], names: &[&str]) -> Result<(), Box<dyn std::error::Error>> {
-    use rasterops::{MonoOptions, Rect};
-    let (pw, ph) = (400i32, 330i32);
-    let mut img = Surface::new(3 * pw as u32, 3 * ph as u32, Format::Rgba8888)?;
-    img.fill(img.bounds(), 0xffff_ffff);
-    let font = common::Font::new(2);
-    let small = common::Font::new(1);
-    let black = MonoOptions::transparent(0xff00_0000);
-    for (n, name) in names.iter().enumerate() {
-        let (ox, oy) = ((n as i32 % 3) * pw, (n as i32 / 3) * ph);
-        let pts: Vec<&Point> = points.iter().filter(|p| p.scene == *name).collect();
-        let (tmax, emax) = pts
-            .iter()
-            .fold((0f64, 0f64), |(t, e), p| (t.max(p.ns_per_px), e.max(p.rmse)));
-        let (x0, y0, x1, y1) = (ox + 50, oy + 40, ox + pw - 20, oy + ph - 40);
-        let map = |t: f64, e: f64| {
-            (
-                x0 + ((t / (tmax * 1.05)) * (x1 - x0) as f64) as i32,
-                y1 - ((e / (emax * 1.05).max(1e-9)) * (y1 - y0) as f64) as i32,
-            )
-        };
-        img.fill(Rect::new(x0, y1, (x1 - x0) as u32, 1), 0xff00_0000);
-        img.fill(Rect::new(x0, y0, 1, (y1 - y0) as u32), 0xff00_0000);
-        font.draw(&mut img, x0, oy + 12, &name.to_uppercase(), &black);
-        small.draw(&mut img, x1 - 90, y1 + 8, "NS PER FRAGMENT", &black);
-        small.draw(&mut img, ox + 4, y0 - 10, "ERROR", &black);
-        let mut front: Vec<&&Point> = pts
-            .iter()
-            .filter(|p| !pts.iter().any(|q| q.ns_per_px < p.ns_per_px && q.rmse < p.rmse))
-            .collect();
-        front.sort_by(|a, b| a.ns_per_px.partial_cmp(&b.ns_per_px).unwrap());
-        for w in front.windows(2) {
-            let (a, b) = (map(w[0].ns_per_px, w[0].rmse), map(w[1].ns_per_px, w[1].rmse));
-            let steps = (b.0 - a.0).abs().max((b.1 - a.1).abs()).max(1);
-            for k in 0..=steps {
-                let (x, y) = (a.0 + (b.0 - a.0) * k / steps, a.1 + (b.1 - a.1) * k / steps);
-                img.fill(Rect::new(x, y, 2, 2), u32::from_le_bytes([220, 40, 40, 255]));
-            }
-        }
-        for p in &pts {
-            let (x, y) = map(p.ns_per_px, p.rmse);
-            img.fill(Rect::new(x - 2, y - 2, 5, 5), u32::from_le_bytes([40, 70, 200, 255]));
-        }
-        for p in &front {
-            let (x, y) = map(p.ns_per_px, p.rmse);
-            small.draw(
-                &mut img,
-                x + 5,
-                y - 3,
-                p.method,
-                &MonoOptions::transparent(u32::from_le_bytes([160, 20, 20, 255])),
-            );
-        }
+/// Registers a TrueType font for the chart's text and returns its family
+/// name: `CHART_FONT` if set, else DejaVu Sans where Debian and most Linux
+/// distributions install it.
+fn chart_font() -> Result<&'static str, Box<dyn std::error::Error>> {
+    let path = std::env::var("CHART_FONT").unwrap_or_else(|_| "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".into());
+    let bytes = std::fs::read(&path)
+        .map_err(|e| format!("the chart needs a TrueType font: {path}: {e} (set CHART_FONT to a .ttf file)"))?;
+    let family = "DejaVu Sans";
+    plotters::style::register_font(family, FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
+        .map_err(|_| format!("{path}: not a font plotters can read"))?;
+    Ok(family)
+}
+
+/// Writes docs/speed-vs-accuracy.svg and .png from the points.
+fn write_charts(points: &[Point], names: &[&str]) -> Result<(), Box<dyn std::error::Error>> {
+    let font = chart_font()?;
+    let measured: Vec<chart::Measured> = points
+        .iter()
+        .map(|p| chart::Measured {
+            scene: p.scene,
+            method: p.method,
+            ns: p.ns_per_px,
+            rms: p.rmse,
+            max: p.max_err,
+        })
+        .collect();
+    let size = chart::size(names.len());
+    let svg = SVGBackend::new("docs/speed-vs-accuracy.svg", size).into_drawing_area();
+    chart::draw(&svg, &measured, names, font)?;
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let png = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        chart::draw(&png, &measured, names, font)?;
     }
-    img.save_png("docs/speed-vs-accuracy.png", None)?;
+    image::save_buffer(
+        "docs/speed-vs-accuracy.png",
+        &rgb,
+        size.0,
+        size.1,
+        image::ExtendedColorType::Rgb8,
+    )?;
     Ok(())
+}
+
+/// The points of docs/speed-vs-accuracy.csv (for `--plot`: the charts
+/// redrawn without measuring again).
+fn read_csv() -> Result<Vec<Point>, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string("docs/speed-vs-accuracy.csv")?;
+    let leak = |s: &str| -> &'static str { Box::leak(s.to_string().into_boxed_str()) };
+    let mut out = Vec::new();
+    for line in text.lines().skip(1) {
+        // "scene","method",numbers…: the names are quoted and may hold commas.
+        let mut parts = line.split('"').filter(|s| !s.is_empty() && *s != ",");
+        let (Some(scene), Some(method), Some(rest)) = (parts.next(), parts.next(), parts.next()) else {
+            return Err(format!("bad CSV line: {line}").into());
+        };
+        let v: Vec<f64> = rest
+            .trim_start_matches(',')
+            .split(',')
+            .map(str::parse)
+            .collect::<Result<_, _>>()?;
+        let [ns_per_px, psnr, rmse, max_err, flicker] = v[..] else {
+            return Err(format!("bad CSV line: {line}").into());
+        };
+        out.push(Point {
+            scene: leak(scene),
+            method: leak(method),
+            ns_per_px,
+            psnr,
+            rmse,
+            max_err,
+            flicker,
+        });
+    }
+    Ok(out)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("docs")?;
+    if std::env::args().any(|a| a == "--plot") {
+        let points = read_csv()?;
+        let mut names: Vec<&str> = Vec::new();
+        for p in &points {
+            if !names.contains(&p.scene) {
+                names.push(p.scene);
+            }
+        }
+        write_charts(&points, &names)?;
+        println!(
+            "redrew docs/speed-vs-accuracy.svg and .png from the CSV ({} points)",
+            points.len()
+        );
+        return Ok(());
+    }
     let tex = common::checker(256, 8);
     let (s0, s1) = (scenes(0.0), scenes(0.3));
     let ms = methods();
@@ -749,9 +782,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "64 translucent layers",
         "fog",
     ]);
-    let root = SVGBackend::new("docs/speed-vs-accuracy.svg", (1500, 1350)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let panels = root.split_evenly((3, 3));
     let mut doc = String::from(
         "# Speed against accuracy\n\nGenerated by `cargo run --release --example speed_vs_accuracy` (do not edit by hand).\n\n\
          Every texture-filtering and interpolation method of the 3D layer, on the same four scenes, against a ground truth no \
@@ -761,44 +791,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          ![chart](speed-vs-accuracy.png)\n\nThe same as SVG: [speed-vs-accuracy.svg](speed-vs-accuracy.svg); the numbers: \
          [speed-vs-accuracy.csv](speed-vs-accuracy.csv).\n",
     );
-    for (panel, name) in panels.iter().zip(&names) {
+    for name in &names {
         let pts: Vec<&Point> = points.iter().filter(|p| p.scene == *name).collect();
-        let (tmax, emax) = pts
-            .iter()
-            .fold((0f64, 0f64), |(t, e), p| (t.max(p.ns_per_px), e.max(p.rmse)));
-        let mut chart = ChartBuilder::on(panel)
-            .caption(*name, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(48)
-            .build_cartesian_2d(0.0..tmax * 1.1, 0.0..emax * 1.1)?;
-        chart
-            .configure_mesh()
-            .x_desc("ns per fragment")
-            .y_desc(if name.contains("depth") {
-                "% pixels wrong"
-            } else {
-                "RMS error"
-            })
-            .draw()?;
-        chart.draw_series(pts.iter().map(|p| Circle::new((p.ns_per_px, p.rmse), 4, BLUE.filled())))?;
-        // Pareto front: no other point both faster and more accurate.
         let mut front: Vec<&&Point> = pts
             .iter()
             .filter(|p| !pts.iter().any(|q| q.ns_per_px < p.ns_per_px && q.rmse < p.rmse))
             .collect();
         front.sort_by(|a, b| a.ns_per_px.partial_cmp(&b.ns_per_px).unwrap());
-        chart.draw_series(LineSeries::new(
-            front.iter().map(|p| (p.ns_per_px, p.rmse)),
-            RED.stroke_width(2),
-        ))?;
-        for p in &front {
-            chart.draw_series(std::iter::once(Text::new(
-                p.method.to_string(),
-                (p.ns_per_px, p.rmse),
-                ("sans-serif", 12),
-            )))?;
-        }
         doc += &format!("\n## {name}\n\n| method | ns/fragment | PSNR dB | RMS | max error | excess flicker | Pareto |\n|---|---|---|---|---|---|---|\n");
         for p in &pts {
             let on = front.iter().any(|q| q.method == p.method);
@@ -838,8 +837,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             te / ta
         );
     }
-    root.present()?;
-    png_chart(&points, &names)?;
+    write_charts(&points, &names)?;
     std::fs::write("docs/ACCURACY.md", doc)?;
     println!(
         "wrote docs/speed-vs-accuracy.svg, docs/speed-vs-accuracy.csv, docs/ACCURACY.md ({} points)",
