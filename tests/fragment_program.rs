@@ -287,3 +287,49 @@ fn source_over_loops_exhaustively() {
         }
     }
 }
+
+/// `fill_rect`'s solid source-over loop (a cache line per step, and the
+/// byte loop for the rest) against one reference span per row: every
+/// alpha, every destination byte value, rows of every length to past two
+/// cache lines, clipped rectangles and a scissor, both RGBA formats; and a
+/// state it does not serve (fog) still going through the span program.
+#[test]
+fn solid_fill_over_matches_the_reference() {
+    let mut rng = Rng::new(0x50);
+    for (i, a) in (0..=255u8).enumerate() {
+        let format = [Format::Rgba8888, Format::Rgba8888Premul][i % 2];
+        let rgba = [
+            (rng.next() as u8).min(a),
+            (rng.next() as u8).min(a),
+            rng.next() as u8,
+            a,
+        ];
+        let w = 1 + (rng.next() % 40) as u32;
+        let mut got = Surface::new(w, 4, format).unwrap();
+        for (k, p) in got.bytes_mut().iter_mut().enumerate() {
+            *p = (k as u8).wrapping_mul(31).wrapping_add(a);
+        }
+        let mut want = got.clone();
+        let mut st = FragmentState {
+            color: ColorOp::Blend(BlendState::premultiplied_over()),
+            ..Default::default()
+        };
+        if i % 5 == 0 {
+            st.scissor = Some(Rect::new(1, 1, w / 2 + 1, 2));
+        }
+        if i % 7 == 0 {
+            st.fog = Some(Fog {
+                mode: FogMode::Linear { start: 0.0, end: 1.0 },
+                color: [9, 8, 7, 255],
+            });
+        }
+        let rect = Rect::new((rng.next() % 3) as i32 - 1, -1, w + 1, 6);
+        fill_rect(&mut got, rect, rgba, &st).unwrap();
+        let r = rect.intersect(want.bounds()).unwrap();
+        let colors = vec![rgba; r.w as usize];
+        for y in r.y..r.bottom() as i32 {
+            draw_span_reference(&mut want, None, &Span::new(r.x, y, &colors), &st).unwrap();
+        }
+        assert_eq!(got.bytes(), want.bytes(), "alpha {a}, width {w}, {format:?}, {st:?}");
+    }
+}

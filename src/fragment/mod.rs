@@ -398,6 +398,20 @@ pub fn fill_rect<D: StorageMut>(
         return Ok(());
     };
     check_target(dst, None, state)?;
+    if let Some(solid) = program::solid_over(dst.format(), state) {
+        let Some(r) = state.scissor.map_or(Some(r), |s| s.intersect(r)) else {
+            return Ok(());
+        };
+        let (x0, x1) = (r.x as usize * 4, r.right() as usize * 4);
+        for y in r.y as u32..r.bottom() as u32 {
+            if let Some(row) = dst.row_mut(y).and_then(|row| row.get_mut(x0..x1)) {
+                // SAFETY: `solid_over` picks the AVX2 twin only on a CPU
+                // with AVX2.
+                unsafe { solid(row, rgba) };
+            }
+        }
+        return Ok(());
+    }
     let program = SpanProgram::new(dst.format(), None, state, false);
     let colors = alloc::vec![rgba; r.w as usize];
     for y in r.y..r.bottom() as i32 {

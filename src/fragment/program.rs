@@ -1139,6 +1139,66 @@ fn over_premul_word(s: u32, d: u32) -> u32 {
     sat(sum_lo) | sat(sum_hi) << 8
 }
 
+/// A row loop that composites one premultiplied colour over every pixel
+/// of a byte-order RGBA row: [`src_over_rgba`] with the source known to be
+/// the same everywhere.
+pub(crate) type SolidFn = unsafe fn(row: &mut [u8], rgba: [u8; 4]);
+
+/// The solid-colour loop of `fill_rect` for `state` on `format`, where one
+/// exists: premultiplied source-over into byte-order RGBA with every
+/// channel written and nothing else per fragment (no fog, no alpha to
+/// coverage; a fill has no depth or stencil plane).
+pub(crate) fn solid_over(format: Format, state: &FragmentState) -> Option<SolidFn> {
+    let plain = state.color == ColorOp::Blend(BlendState::premultiplied_over())
+        && state.color_mask == [true; 4]
+        && state.fog.is_none()
+        && !state.alpha_to_coverage
+        && matches!(format, Format::Rgba8888 | Format::Rgba8888Premul);
+    plain.then(|| twin!(has_avx2(), solid_over_rgba, solid_over_rgba_avx2, [], SolidFn))
+}
+
+/// [`SolidFn`] without SIMD: [`over_premul_word`] of each pixel.
+fn solid_over_rgba(row: &mut [u8], rgba: [u8; 4]) {
+    let s = u32::from_le_bytes(rgba);
+    for p in row.chunks_exact_mut(4) {
+        let d = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);
+        p.copy_from_slice(&over_premul_word(s, d).to_le_bytes());
+    }
+}
+
+/// [`SolidFn`] with AVX2: [`src_over_rgba_avx2`]'s arithmetic with the
+/// source and its inverse alpha hoisted out of the loop, a cache line (16
+/// pixels) per step.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn solid_over_rgba_avx2(row: &mut [u8], rgba: [u8; 4]) {
+    use core::arch::x86_64::*;
+    let sv = _mm256_set1_epi32(i32::from_le_bytes(rgba));
+    let inv = _mm256_set1_epi16(255 - rgba[3] as i16);
+    let zero = _mm256_setzero_si256();
+    let half = _mm256_set1_epi16(128);
+    let m257 = _mm256_set1_epi16(257);
+    let over = |dv: __m256i| {
+        let lane = |dl: __m256i| _mm256_mulhi_epu16(_mm256_add_epi16(_mm256_mullo_epi16(dl, inv), half), m257);
+        let lo = lane(_mm256_unpacklo_epi8(dv, zero));
+        let hi = lane(_mm256_unpackhi_epi8(dv, zero));
+        _mm256_adds_epu8(_mm256_packus_epi16(lo, hi), sv)
+    };
+    let body = row.len() / 64 * 64;
+    let (main, tail) = row.split_at_mut(body);
+    for d in main.chunks_exact_mut(64) {
+        // SAFETY: `d` is 64 bytes (chunks_exact); two unaligned 32-byte
+        // loads and stores inside it.
+        unsafe {
+            let p = d.as_mut_ptr() as *mut __m256i;
+            let (a, b) = (_mm256_loadu_si256(p), _mm256_loadu_si256(p.add(1)));
+            _mm256_storeu_si256(p, over(a));
+            _mm256_storeu_si256(p.add(1), over(b));
+        }
+    }
+    solid_over_rgba(tail, rgba)
+}
+
 /// The colour loop for `format` and the state's colour operation.
 fn pick_color(format: Format, state: &FragmentState, avx2: bool) -> Option<ColorFn> {
     let full = state.color_mask == [true; 4];
