@@ -960,3 +960,112 @@ fn level_sizes_and_texel_counts_are_checked() {
         );
     }
 }
+
+/// Anisotropic filtering as documented (EXT_texture_filter_anisotropic's
+/// scheme): N = min(⌈ρ_max/ρ_min⌉, max_anisotropy, 16) probes spread evenly
+/// along the major axis's derivative, each mip-filtered at λ = log2(ρ_max
+/// / N), averaged. The reference computes N, λ and the probe positions in
+/// f64 and samples each probe with `sample_lod`.
+#[test]
+fn anisotropic_filtering_is_the_documented_probe_average() {
+    let mut rng = Rng::new(53);
+    let size = 64u32;
+    let mut t = random_texture(&mut rng, size, size);
+    t.generate_mipmaps(false);
+    let (w, h) = (size as f64, size as f64);
+    let mut checked = 0;
+    for max_aniso in [2.0f32, 4.0, 8.0, 16.0, 64.0] {
+        let s = Sampler {
+            min_filter: Filter::LinearMipmapLinear,
+            max_anisotropy: max_aniso,
+            ..Sampler::default()
+        };
+        // Footprints with ratios away from whole numbers (N is a ceiling).
+        for (ratio, angle, major) in [
+            (2.5, 0.3, 3.0),
+            (3.7, 1.2, 9.0),
+            (7.3, 2.0, 20.0),
+            (30.5, 0.7, 40.0),
+            (1.6, 2.8, 1.5),
+        ] {
+            let (u, v) = (0.31f32, 0.67f32);
+            // Major axis along x on screen at `angle` in texture space,
+            // minor along y, perpendicular.
+            let (ca, sa) = (f64::cos(angle), f64::sin(angle));
+            let d = [
+                (major * ca / w) as f32,
+                (major * sa / h) as f32,
+                (-major / ratio * sa / w) as f32,
+                (major / ratio * ca / h) as f32,
+            ];
+            let lx = ((d[0] as f64 * w).powi(2) + (d[1] as f64 * h).powi(2)).sqrt();
+            let ly = ((d[2] as f64 * w).powi(2) + (d[3] as f64 * h).powi(2)).sqrt();
+            let (rmax, rmin, axis) = if lx >= ly {
+                (lx, ly, (d[0], d[1]))
+            } else {
+                (ly, lx, (d[2], d[3]))
+            };
+            let n = (rmax / rmin).min(max_aniso.min(16.0) as f64).max(1.0).ceil() as u32;
+            let lambda = (rmax / n as f64).log2() as f32;
+            let mut want = [0f64; 4];
+            for k in 0..n {
+                let tk = (k as f64 + 0.5) / n as f64 - 0.5;
+                let c = t.sample_lod(u + axis.0 * tk as f32, v + axis.1 * tk as f32, lambda, &s);
+                for i in 0..4 {
+                    want[i] += c[i] as f64 / n as f64;
+                }
+            }
+            let got = t.sample(u, v, d, &s);
+            for i in 0..4 {
+                assert!(
+                    (got[i] as f64 - want[i]).abs() < 2e-4,
+                    "max {max_aniso}, ratio {ratio}, major {major}: channel {i} {} vs {} (N {n}, λ {lambda})",
+                    got[i],
+                    want[i]
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 25);
+}
+
+/// `lod_for_rho2` is GL's λ from a squared scale factor: ½·log2(ρ²) plus
+/// the bias, clamped to [min_lod, max_lod].
+#[test]
+fn lod_for_rho2_is_half_log2_plus_bias_clamped() {
+    let mut t = random_texture(&mut Rng::new(59), 16, 16);
+    t.generate_mipmaps(false);
+    for (bias, min_lod, max_lod) in [(0.0f32, -1000.0f32, 1000.0f32), (0.75, -0.5, 3.0), (-1.5, 0.25, 2.5)] {
+        let s = Sampler {
+            lod_bias: bias,
+            min_lod,
+            max_lod,
+            ..Sampler::default()
+        };
+        for rho2 in [0.01f32, 0.3, 1.0, 2.0, 5.5, 16.0, 300.0, 1e6] {
+            let want = (0.5 * (rho2 as f64).log2() + bias as f64).clamp(min_lod as f64, max_lod as f64);
+            let got = t.lod_for_rho2(rho2, &s) as f64;
+            assert!((got - want).abs() < 1e-4, "ρ² {rho2}, bias {bias}: {got} vs {want}");
+        }
+    }
+}
+
+/// A non-finite u or v alone samples the border colour (the float path's
+/// rule), whatever the other coordinate is.
+#[test]
+fn one_non_finite_coordinate_samples_the_border() {
+    let t = random_texture(&mut Rng::new(61), 8, 8);
+    let s = Sampler {
+        border: [0.25, 0.5, 0.75, 1.0],
+        ..Sampler::default()
+    };
+    for (u, v) in [
+        (f32::NAN, 0.5),
+        (0.5, f32::NAN),
+        (f32::INFINITY, 0.5),
+        (0.5, f32::NEG_INFINITY),
+    ] {
+        assert_eq!(t.sample(u, v, [0.1, 0.0, 0.0, 0.1], &s), s.border, "({u}, {v})");
+    }
+}
