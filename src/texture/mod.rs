@@ -7,6 +7,7 @@
 //! is done in f32 and the result returned as RGBA f32 in [0, 1].
 
 mod env;
+mod levels;
 mod span;
 mod two_part;
 
@@ -19,6 +20,7 @@ use alloc::vec::Vec;
 
 use crate::float::{floorf, log2f};
 use crate::{Error, Storage, Surface};
+use levels::LevelRule;
 
 /// The largest width or height of a texture, as GL's
 /// `GL_MAX_TEXTURE_SIZE` (32768 on current desktop hardware): larger sizes
@@ -562,55 +564,13 @@ impl Texture {
         }
     }
 
-    /// Which level(s) and filter a sample at λ reads (GL 4.6 §8.14.3):
-    /// magnification below c (0.5 for a LINEAR mag with a NEAREST_MIPMAP
-    /// min filter, else 0); NEAREST_MIPMAP_* take level λ ≤ ½ ? 0 :
-    /// ⌈λ + ½⌉ − 1; *_MIPMAP_LINEAR blend ⌊λ⌋ and ⌊λ⌋ + 1 (brilinear only
-    /// near the midpoint); everything clamped to the chain.
+    /// Which level(s) and filter a sample at λ reads: [`LevelRule`].
     fn plan(&self, lambda: f32, s: &Sampler) -> Plan {
-        let c = if s.mag_filter == Filter::Linear
-            && matches!(s.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
-        {
-            0.5
+        let (d, f, linear) = LevelRule::new(s, self.levels.len()).levels(lambda);
+        if f == 0.0 {
+            Plan::One(d as usize, linear)
         } else {
-            0.0
-        };
-        let lambda = if lambda.is_nan() { 0.0 } else { lambda };
-        let top = (self.levels.len() - 1) as f32;
-        if lambda <= c {
-            return Plan::One(
-                0,
-                matches!(
-                    s.mag_filter,
-                    Filter::Linear | Filter::LinearMipmapNearest | Filter::LinearMipmapLinear
-                ),
-            );
-        }
-        match s.min_filter {
-            Filter::Nearest => Plan::One(0, false),
-            Filter::Linear => Plan::One(0, true),
-            Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
-                let d = if lambda <= 0.5 {
-                    0.0
-                } else {
-                    (floorf(lambda + 0.5) + if (lambda + 0.5).fract_() == 0.0 { -1.0 } else { 0.0 }).max(0.0)
-                };
-                Plan::One(d.min(top) as usize, s.min_filter == Filter::LinearMipmapNearest)
-            }
-            Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
-                let linear = s.min_filter == Filter::LinearMipmapLinear;
-                let l = lambda.min(top);
-                let d1 = floorf(l);
-                let mut f = l - d1;
-                if s.lod_mode == LodMode::Brilinear {
-                    f = brilinear(f, s.brilinear_band);
-                }
-                if f == 0.0 || d1 >= top {
-                    Plan::One(d1 as usize, linear)
-                } else {
-                    Plan::Two(d1 as usize, linear, f)
-                }
-            }
+            Plan::Two(d as usize, linear, f)
         }
     }
 
@@ -650,13 +610,9 @@ impl Texture {
 }
 
 trait FloatExt {
-    fn fract_(self) -> f32;
     fn powi_(self, n: i32) -> f32;
 }
 impl FloatExt for f32 {
-    fn fract_(self) -> f32 {
-        self - floorf(self)
-    }
     fn powi_(self, n: i32) -> f32 {
         (0..n).fold(1.0, |a, _| a * self)
     }

@@ -6,7 +6,7 @@
 //! piece whose points straddle mip levels, mixed filters, anisotropy,
 //! borders, non-finite coordinates) take the per-point path.
 
-use super::{lerp8, Filter, Level, Plan, Sampler, Texture, Wrap};
+use super::{lerp8, Filter, Level, LevelRule, Sampler, Texture, Wrap};
 
 /// Points per internal piece (the arrays live on the stack).
 const PIECE: usize = 128;
@@ -233,29 +233,20 @@ impl Texture {
             l2[..n].fill(0);
             wt[..n].fill(0);
             linear[usize::from(s.min_filter == Filter::Linear)] = true;
-        } else if let Some((mip_linear, lin)) = plain_mipmap(s) {
+        } else {
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
-                Lod::Fixed(l) => lambda.fill(l),
-                Lod::PerPoint(l) => lambda[..n].copy_from_slice(l),
+                Lod::Fixed(l) => lambda[..n].fill(l),
+                Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
             }
-            plan_piece(&lambda[..n], top, mip_linear, s, l1, l2, wt);
-            linear[usize::from(lin)] = true;
-        } else {
-            for i in 0..n {
-                let lambda = match lod {
-                    Lod::Grad(d) => self.lod(d[0][i], d[1][i], d[2][i], d[3][i], s),
-                    Lod::Fixed(l) => l,
-                    Lod::PerPoint(l) => l[i],
-                };
-                let (a, b, w, lin) = match self.plan(lambda, s) {
-                    Plan::One(l, lin) => (l as u32, (l as u32 + 1).min(top), 0, lin),
-                    Plan::Two(l, lin, f) => (l as u32, l as u32 + 1, super::weight8(f), lin),
-                };
-                l1[i] = a;
-                l2[i] = b;
-                wt[i] = w;
-                linear[usize::from(lin)] = true;
+            let rule = LevelRule::new(s, self.levels.len());
+            plan_piece(&lambda[..n], &rule, top, l1, l2, wt);
+            if rule.one_filter() {
+                linear[usize::from(rule.levels(0.0).2)] = true;
+            } else {
+                for &lam in &lambda[..n] {
+                    linear[usize::from(rule.levels(lam).2)] = true;
+                }
             }
         }
         let fast_level = |l: u32| {
@@ -349,66 +340,36 @@ impl Texture {
     }
 }
 
-/// For the min filters whose mag filter matches (so that λ picks levels
-/// but never the filter): `(blends levels?, bilinear?)`.
-fn plain_mipmap(s: &Sampler) -> Option<(bool, bool)> {
-    match (s.min_filter, s.mag_filter) {
-        (Filter::LinearMipmapLinear, Filter::Linear) => Some((true, true)),
-        (Filter::NearestMipmapLinear, Filter::Nearest) => Some((true, false)),
-        (Filter::LinearMipmapNearest, Filter::Linear) => Some((false, true)),
-        (Filter::NearestMipmapNearest, Filter::Nearest) => Some((false, false)),
-        _ => None,
-    }
-}
-
-/// `Texture::plan` for [`plain_mipmap`] filters (magnification below λ = 0),
-/// without branches: the first level, the second (the next one up, or the
-/// same at the top) and the second's weight in 1/256.
+/// [`LevelRule::levels`] of every λ of a piece, in a loop without branches:
+/// the first level, the second (the next one up, or the same at the top
+/// level `top`)
+/// and the second's weight in 1/256 (`weight8`).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn plan_piece(
     lambda: &[f32],
+    rule: &LevelRule,
     top: u32,
-    mip_linear: bool,
-    s: &Sampler,
     l1: &mut [u32; PIECE],
     l2: &mut [u32; PIECE],
     wt: &mut [u32; PIECE],
 ) {
-    let topf = top as f32;
-    let (brilinear, band) = (s.lod_mode == super::LodMode::Brilinear, s.brilinear_band);
     let n = lambda.len().min(PIECE);
     let (lambda, l1, l2, wt) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n]);
-    for (i, &lam) in lambda.iter().enumerate() {
-        let lam = if lam.is_nan() { 0.0 } else { lam };
-        let (d, w) = if mip_linear {
-            // ⌊λ⌋ and its fraction, λ clamped to [0, top] (0 is the
-            // magnified case: level 0 alone).
-            let l = lam.max(0.0).min(topf);
-            let d = to_i32(l) as f32;
-            let mut f = l - d;
-            if brilinear {
-                f = super::brilinear(f, band);
-            }
+    rule.each(
+        |i, (d, f, _)| {
             // `weight8`, with the conversion that vectorizes (f is in [0, 1]).
             let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
-            (to_i32(d) as u32, if d >= topf { 0 } else { w })
-        } else {
-            // ⌈λ + ½⌉ − 1 above λ = ½, else level 0; λ clamped first to
-            // [0, top + 1], which changes no level after the clamp to top.
-            let t = lam.max(0.0).min(topf + 1.0) + 0.5;
-            let fl = to_i32(t) as f32;
-            let d = if t - fl == 0.0 { fl - 1.0 } else { fl }.max(0.0);
-            let d = if lam <= 0.5 { 0.0 } else { d };
-            (to_i32(d.min(topf)) as u32, 0)
-        };
-        // A full weight reads the second level alone: lerp8(a, b, 256) is
-        // b exactly, so start from it (runs of weight 0 skip a level).
-        let full = w == 256;
-        let d = d + u32::from(full);
-        l1[i] = d;
-        l2[i] = (d + 1).min(top);
-        wt[i] = if full { 0 } else { w };
-    }
+            // A full weight reads the second level alone: lerp8(a, b, 256)
+            // is b exactly, so start from it (runs of weight 0 skip a level).
+            let full = w == 256;
+            let d = d + u32::from(full);
+            l1[i] = d;
+            l2[i] = (d + 1).min(top);
+            wt[i] = if full { 0 } else { w };
+        },
+        lambda,
+    );
 }
 
 /// `x as i32` for `x` inside i32's range, as the plain truncating
@@ -416,7 +377,7 @@ fn plan_piece(
 /// Outside the range (or NaN) the result is clamped, not `as`'s: callers
 /// check their range first.
 #[inline(always)]
-fn to_i32(x: f32) -> i32 {
+pub(super) fn to_i32(x: f32) -> i32 {
     // max/min return the non-NaN operand: c is a number in range (clamp
     // would pass NaN through).
     #[allow(clippy::manual_clamp)]
