@@ -793,6 +793,174 @@ fn derivative_bounds_hold_over_every_fragment() {
     assert!(tight > 0.9, "bounds never approached: {tight}");
 }
 
+/// Least squares over `(t, value)` of `value = a·t + b`: `[a, b]`.
+fn fit_line(pts: &[(f64, f64)]) -> [f64; 2] {
+    let n = pts.len() as f64;
+    let (st, sv) = pts.iter().fold((0.0, 0.0), |(a, b), &(t, v)| (a + t, b + v));
+    let (mt, mv) = (st / n, sv / n);
+    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), &(t, v)| {
+        (a + (t - mt) * (v - mv), b + (t - mt) * (t - mt))
+    });
+    let a = if den > 0.0 { num / den } else { 0.0 };
+    [a, mv - a * mt]
+}
+
+/// Least squares over `(x, y, value)` of `value = a·x + b·y + c`.
+fn fit_plane(pts: &[(f64, f64, f64)]) -> [f64; 3] {
+    // Normal equations, solved by Cramer's rule.
+    let mut m = [[0f64; 3]; 3];
+    let mut r = [0f64; 3];
+    for &(x, y, v) in pts {
+        let row = [x, y, 1.0];
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += row[i] * row[j];
+            }
+            r[i] += row[i] * v;
+        }
+    }
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(m);
+    core::array::from_fn(|k| {
+        let mut mk = m;
+        for i in 0..3 {
+            mk[i][k] = r[i];
+        }
+        det(mk) / d
+    })
+}
+
+/// (x, y, V, ∂a/∂x, ∂a/∂y) of a fragment, for a = varyings 0 and 1.
+type Sample = (f64, f64, f64, [f64; 2], [f64; 2]);
+
+/// The derivative bounds are what they claim to be, no looser: with
+/// perspective, max over the vertices of |L| over the least V² at a
+/// vertex (∂a/∂x = L_x/V², L_x linear in y; ∂a/∂y = L_y/V², L_y linear in
+/// x; V = 1/w linear). The test measures V (a varying carrying w gives
+/// 1/V at each pixel), L_x and L_y at every fragment, fits their lines and
+/// plane, evaluates them at the vertices, and compares the bound with that;
+/// affine bounds are the constant derivatives themselves.
+#[test]
+fn derivative_bounds_are_the_vertex_formula() {
+    let (w, h) = (64u32, 64u32);
+    let mut rng = Rng::new(23);
+    let mut compared = 0;
+    for case in 0..150 {
+        let verts: Vec<Vertex<3>> = (0..3)
+            .map(|_| {
+                let wv = 0.5 + (rng.next() % 1000) as f32 / 100.0;
+                let (x, y) = (
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                );
+                Vertex::new(
+                    [x * wv, y * wv, 0.0, wv],
+                    [(rng.next() % 100) as f32, (rng.next() % 100) as f32, wv],
+                )
+            })
+            .collect();
+        let affine = case % 4 == 3;
+        let mut rs = RasterState::new(w, h);
+        if affine {
+            rs.interpolation = Interpolation::Affine;
+        }
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut bounds = [[0f32; 2]; 3];
+        let mut frags: Vec<Sample> = Vec::new();
+        draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+            bounds = *f.derivative_bounds();
+            let (dx, dy) = f.derivatives();
+            frags.push((
+                f.x as f64,
+                f.y as f64,
+                1.0 / f.varyings[2] as f64,
+                [dx[0] as f64, dx[1] as f64],
+                [dy[0] as f64, dy[1] as f64],
+            ));
+            Some([0; 4])
+        })
+        .unwrap();
+        let rows = frags
+            .iter()
+            .map(|f| f.1 as i64)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        let cols = frags
+            .iter()
+            .map(|f| f.0 as i64)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        if frags.len() < 30 || rows < 4 || cols < 4 {
+            continue;
+        }
+        if affine {
+            for k in 0..2 {
+                let (bx, by) = (bounds[k][0] as f64, bounds[k][1] as f64);
+                assert!(
+                    (bx - frags[0].3[k].abs()).abs() <= 1e-5 * bx.max(1e-3),
+                    "affine x bound {bx}"
+                );
+                assert!(
+                    (by - frags[0].4[k].abs()).abs() <= 1e-5 * by.max(1e-3),
+                    "affine y bound {by}"
+                );
+            }
+            compared += 1;
+            continue;
+        }
+        let vplane = fit_plane(&frags.iter().map(|f| (f.0, f.1, f.2)).collect::<Vec<_>>());
+        // The vertices in the fragments' coordinates: window position, y up
+        // or down, pixel centres at whole numbers or halves; the right
+        // choice puts V at each vertex at 1/w.
+        let at = |p: &[f64; 3], x: f64, y: f64| p[0] * x + p[1] * y + p[2];
+        let candidates: Vec<Vec<(f64, f64)>> = [(false, 0.0), (false, -0.5), (true, 0.0), (true, -0.5)]
+            .iter()
+            .map(|&(flip, off)| {
+                verts
+                    .iter()
+                    .map(|v| {
+                        let (nx, ny) = (v.position[0] / v.position[3], v.position[1] / v.position[3]);
+                        let wy = if flip { (1.0 - ny) * 0.5 } else { (ny + 1.0) * 0.5 };
+                        ((nx as f64 + 1.0) * 0.5 * w as f64 + off, wy as f64 * h as f64 + off)
+                    })
+                    .collect()
+            })
+            .collect();
+        let miss = |c: &Vec<(f64, f64)>| {
+            c.iter()
+                .zip(&verts)
+                .map(|(&(x, y), v)| (at(&vplane, x, y) - 1.0 / v.position[3] as f64).abs() * v.position[3] as f64)
+                .fold(0.0, f64::max)
+        };
+        let best = candidates.iter().min_by(|a, b| miss(a).total_cmp(&miss(b))).unwrap();
+        // Vertices snap to the sub-pixel grid: V there is 1/w to within that.
+        assert!(miss(best) < 1e-2, "no vertex placement fits V: {}", miss(best));
+        let vmin = best.iter().map(|&(x, y)| at(&vplane, x, y)).fold(f64::MAX, f64::min);
+        for k in 0..2 {
+            // L_x = ∂a/∂x · V² is linear in y, L_y = ∂a/∂y · V² in x.
+            let lx = fit_line(&frags.iter().map(|f| (f.1, f.3[k] * f.2 * f.2)).collect::<Vec<_>>());
+            let ly = fit_line(&frags.iter().map(|f| (f.0, f.4[k] * f.2 * f.2)).collect::<Vec<_>>());
+            let mx = best.iter().map(|&(_, y)| (lx[0] * y + lx[1]).abs()).fold(0.0, f64::max);
+            let my = best.iter().map(|&(x, _)| (ly[0] * x + ly[1]).abs()).fold(0.0, f64::max);
+            let (want_x, want_y) = (mx / (vmin * vmin), my / (vmin * vmin));
+            let (bx, by) = (bounds[k][0] as f64, bounds[k][1] as f64);
+            assert!(
+                (bx - want_x).abs() <= 1e-2 * want_x + 1e-6,
+                "case {case} varying {k}: x bound {bx}, vertex formula {want_x}"
+            );
+            assert!(
+                (by - want_y).abs() <= 1e-2 * want_y + 1e-6,
+                "case {case} varying {k}: y bound {by}, vertex formula {want_y}"
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 60, "only {compared} triangles compared");
+}
+
 /// Snapping is the same on both sides of the window origin: a triangle
 /// whose vertex lies left of the window (x < 0) and whose long edge runs
 /// through pixel centres covers the same pixels as its copy moved 8 pixels

@@ -396,6 +396,9 @@ fn magnification_shortcut_at_the_boundary() {
 struct FootprintChecker {
     scale: [f32; 2],
     max_abs: bool,
+    /// Affine interpolation: V = 1 (varying 2 is then w interpolated
+    /// linearly, not 1/V).
+    affine: bool,
     pieces: usize,
     worst_tightness: f64,
 }
@@ -437,7 +440,7 @@ impl SpanShader<3> for FootprintChecker {
             );
             pmin = pmin.min(rho2);
             pmax = pmax.max(rho2);
-            let q = (1.0 / wv[i] as f64).powi(4);
+            let q = if self.affine { 1.0 } else { (1.0 / wv[i] as f64).powi(4) };
             v4.push(q);
             nx.push(x2 * q);
             ny.push(y2 * q);
@@ -494,6 +497,7 @@ fn footprint_ranges_bound_every_pixel() {
     let mut checker = FootprintChecker {
         scale: [64.0, 32.0],
         max_abs: false,
+        affine: false,
         pieces: 0,
         worst_tightness: 0.0,
     };
@@ -504,7 +508,12 @@ fn footprint_ranges_bound_every_pixel() {
         for v in &mut tri {
             v.varyings[2] = v.position[3];
         }
-        let rs = RasterState::new(w, h);
+        let mut rs = RasterState::new(w, h);
+        // Every fifth triangle affine: ρ² is then constant (V = 1).
+        checker.affine = case % 5 == 4;
+        if checker.affine {
+            rs.interpolation = Interpolation::Affine;
+        }
         draw_triangles_with(&mut fb, None, &tri, &rs, &FragmentState::default(), &mut checker).unwrap();
     }
     eprintln!(
