@@ -746,24 +746,33 @@ fn fog_reaches_the_write_model_from_a_varying_or_the_depth() {
     }
 }
 
+/// A triangle inside the view volume (no clipping), w from 0.5 to 10.5:
+/// two varyings in [0, 100), and w itself as varying 2.
+fn in_view_triangle(rng: &mut Rng) -> Vec<Vertex<3>> {
+    (0..3)
+        .map(|_| {
+            let wv = 0.5 + (rng.next() % 1000) as f32 / 100.0;
+            let (x, y) = (
+                (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+                (rng.next() % 2000) as f32 / 1000.0 - 1.0,
+            );
+            Vertex::new(
+                [x * wv, y * wv, 0.0, wv],
+                [(rng.next() % 100) as f32, (rng.next() % 100) as f32, wv],
+            )
+        })
+        .collect()
+}
+
 #[test]
 fn derivative_bounds_hold_over_every_fragment() {
     let (w, h) = (64u32, 64u32);
     let mut rng = Rng::new(21);
     let mut tight = 0f64;
     for _ in 0..200 {
-        let verts: Vec<Vertex<2>> = (0..3)
-            .map(|_| {
-                let wv = 0.5 + (rng.next() % 1000) as f32 / 100.0;
-                let (x, y) = (
-                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
-                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
-                );
-                Vertex::new(
-                    [x * wv, y * wv, 0.0, wv],
-                    [(rng.next() % 100) as f32, (rng.next() % 100) as f32],
-                )
-            })
+        let verts: Vec<Vertex<2>> = in_view_triangle(&mut rng)
+            .into_iter()
+            .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
             .collect();
         for interp in [Interpolation::Perspective, Interpolation::Affine] {
             let mut rs = RasterState::new(w, h);
@@ -849,19 +858,7 @@ fn derivative_bounds_are_the_vertex_formula() {
     let mut rng = Rng::new(23);
     let mut compared = 0;
     for case in 0..150 {
-        let verts: Vec<Vertex<3>> = (0..3)
-            .map(|_| {
-                let wv = 0.5 + (rng.next() % 1000) as f32 / 100.0;
-                let (x, y) = (
-                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
-                    (rng.next() % 2000) as f32 / 1000.0 - 1.0,
-                );
-                Vertex::new(
-                    [x * wv, y * wv, 0.0, wv],
-                    [(rng.next() % 100) as f32, (rng.next() % 100) as f32, wv],
-                )
-            })
-            .collect();
+        let verts = in_view_triangle(&mut rng);
         let affine = case % 4 == 3;
         let mut rs = RasterState::new(w, h);
         if affine {
