@@ -330,3 +330,75 @@ fn one_pixel_wide_targets_are_drawn() {
         assert!(b.chunks_exact(4).all(|p| p == [9, 8, 7, 255]), "{w}x{h}: {b:?}");
     }
 }
+
+/// Rasterized multisampling covers sample s of pixel (x, y) exactly when
+/// the single-sample rasterizer, with the triangle moved so that the
+/// sample lands on the pixel centre, covers (x, y): the same top-left rule
+/// at every sample. Vertices and standard sample positions lie on a 1/16
+/// pixel grid, so the moved triangle is exact and edges pass through
+/// samples often.
+#[test]
+fn rasterized_samples_follow_the_top_left_rule() {
+    use rasterops::raster::{draw_triangles, draw_triangles_ms, RasterState, Vertex};
+    let (w, h) = (12u32, 10u32);
+    let clip = |x: f64, y: f64| -> [f32; 4] {
+        [
+            (x / w as f64 * 2.0 - 1.0) as f32,
+            (1.0 - y / h as f64 * 2.0) as f32,
+            0.0,
+            1.0,
+        ]
+    };
+    let mut rng = Rng::new(77);
+    let mut edge_samples = 0;
+    for case in 0..300 {
+        let n = [2u32, 4, 8, 16][case % 4];
+        // On the 1/16 grid, often on whole or half pixels.
+        let coord = |rng: &mut Rng, size: u32| {
+            let k = (rng.next() % ((size as u64 + 4) * 16)) as f64 / 16.0 - 2.0;
+            if rng.next() % 3 == 0 {
+                (k * 2.0).round() / 2.0
+            } else {
+                k
+            }
+        };
+        let tri: Vec<(f64, f64)> = (0..3).map(|_| (coord(&mut rng, w), coord(&mut rng, h))).collect();
+        let rs = RasterState::new(w, h);
+        let mut ms = Multisample::new(w, h, n, Format::Rgba8888).unwrap();
+        ms.clear([0, 0, 0, 255]);
+        let verts: Vec<Vertex<0>> = tri.iter().map(|&(x, y)| Vertex::new(clip(x, y), [])).collect();
+        draw_triangles_ms(&mut ms, None, &verts, &rs, &FragmentState::default(), |_| {
+            Some([255; 4])
+        })
+        .unwrap();
+        for (s, &(sx, sy)) in sample_positions(n).unwrap().iter().enumerate() {
+            let (dx, dy) = (0.5 - sx as f64, 0.5 - sy as f64);
+            let moved: Vec<Vertex<0>> = tri
+                .iter()
+                .map(|&(x, y)| Vertex::new(clip(x + dx, y + dy), []))
+                .collect();
+            let mut one = Surface::new(w, h, Format::Rgba8888).unwrap();
+            draw_triangles(&mut one, None, &moved, &rs, &FragmentState::default(), |_| {
+                Some([255; 4])
+            })
+            .unwrap();
+            for y in 0..h {
+                for x in 0..w {
+                    let want = one.pixel(x, y).unwrap() != 0;
+                    let got = ms.samples_surface().pixel(x * n + s as u32, y).unwrap() != 0xff00_0000;
+                    assert_eq!(
+                        got, want,
+                        "case {case}: {n}x sample {s} of ({x}, {y}), triangle {tri:?}"
+                    );
+                    // A sample on an edge line (a tie the rule decides).
+                    let (px, py) = (x as f64 + sx as f64, y as f64 + sy as f64);
+                    for i in 0..3 {
+                        let (a, b) = (tri[i], tri[(i + 1) % 3]);
+                        edge_samples += ((b.0 - a.0) * (py - a.1) - (b.1 - a.1) * (px - a.0) == 0.0) as u32;
+                    }
+                }
+            }
+        }
+    }
+    assert!(edge_samples > 100, "only {edge_samples} samples on edges");
+}

@@ -262,8 +262,9 @@ impl<const N: usize> Setup<N> {
         core::array::from_fn(|i| self.a[i] * cx + self.b[i] * cy + self.c[i])
     }
 
-    /// Calls `f(y, x0, x1, masks)` for each row's run of pixels with at
-    /// least one covered sample, `masks[i]` the coverage of pixel `x0 + i`
+    /// Calls `f(y, x0, x1, masks)` for each run of pixels with at least one
+    /// covered sample (a row can hold several), `masks[i]` the coverage of
+    /// pixel `x0 + i`
     /// (bit s = sample s at `offsets[s]`, in units from the pixel centre).
     pub(crate) fn for_each_span_ms<E>(
         &self,
@@ -281,6 +282,10 @@ impl<const N: usize> Setup<N> {
             return Ok(());
         }
         for py in by0..=by1 {
+            // Each sample's covered pixels form one run of the row, but
+            // runs of samples at different heights need not touch (a thin
+            // sliver crosses the row at a slant): `f` gets every run of
+            // covered pixels, left to right.
             masks.clear();
             let mut start: Option<i64> = None;
             for px in bx0..=bx1 {
@@ -293,13 +298,13 @@ impl<const N: usize> Setup<N> {
                 if m != 0 {
                     start.get_or_insert(px);
                     masks.push(m);
-                } else if start.is_some() {
-                    break;
+                } else if let Some(s) = start.take() {
+                    f(py as u32, s as u32, s as u32 + masks.len() as u32, masks)?;
+                    masks.clear();
                 }
             }
             if let Some(s) = start {
-                let n = masks.len() as u32;
-                f(py as u32, s as u32, s as u32 + n, masks)?;
+                f(py as u32, s as u32, s as u32 + masks.len() as u32, masks)?;
             }
         }
         Ok(())
