@@ -983,3 +983,110 @@ fn snapping_is_translation_invariant_across_the_origin() {
         assert!(left.iter().sum::<u32>() > 5, "{dx}: {}", left.iter().sum::<u32>());
     }
 }
+
+/// `Interpolation::PerspectiveEvery(n)` as documented: exact at every
+/// n-th pixel of a span (counted from the span's first pixel, and at its
+/// last), affine between. Against the exact values of the same triangle
+/// drawn with `Perspective`, per fragment.
+#[test]
+fn perspective_every_n_is_exact_at_anchors_and_affine_between() {
+    use std::collections::HashMap;
+    let (w, h) = (48u32, 40u32);
+    let mut rng = Rng::new(29);
+    let mut compared = 0;
+    for case in 0..60 {
+        let n = [2u32, 4, 7, 16][case % 4];
+        let verts = in_view_triangle(&mut rng);
+        let draw = |interp: Interpolation| {
+            let mut rs = RasterState::new(w, h);
+            rs.interpolation = interp;
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let mut at: HashMap<(u32, u32), [f32; 3]> = HashMap::new();
+            draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+                at.insert((f.x, f.y), f.varyings);
+                Some([0; 4])
+            })
+            .unwrap();
+            at
+        };
+        let (exact, every) = (
+            draw(Interpolation::Perspective),
+            draw(Interpolation::PerspectiveEvery(n)),
+        );
+        assert_eq!(exact.len(), every.len());
+        for (&(x, y), got) in &every {
+            // The span of row y: its first and one past its last pixel.
+            let x0 = (0..=x)
+                .rev()
+                .take_while(|&c| every.contains_key(&(c, y)))
+                .last()
+                .unwrap();
+            let x1 = (x..w).take_while(|&c| every.contains_key(&(c, y))).last().unwrap() + 1;
+            let xa = x0 + (x - x0) / n * n;
+            let xb = (xa + n).min(x1 - 1);
+            for k in 0..3 {
+                let want = if xb <= xa {
+                    exact[&(xa, y)][k] as f64
+                } else {
+                    let (a, b) = (exact[&(xa, y)][k] as f64, exact[&(xb, y)][k] as f64);
+                    a + (b - a) * (x - xa) as f64 / (xb - xa) as f64
+                };
+                assert!(
+                    (got[k] as f64 - want).abs() <= 1e-4 * want.abs().max(1.0),
+                    "case {case}, every {n}: ({x}, {y}) varying {k}: {} vs {want} (span {x0}..{x1})",
+                    got[k]
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared > 5000, "{compared}");
+}
+
+/// Polygon offset moves the depth each fragment sees by one constant per
+/// triangle, upward for a positive factor and units (GL 4.6 §14.6.5).
+#[test]
+fn polygon_offset_moves_fragment_depths_as_span_depths() {
+    let (w, h) = (40u32, 32u32);
+    let mut rng = Rng::new(31);
+    for case in 0..40 {
+        let verts = in_view_triangle(&mut rng);
+        let verts: Vec<Vertex<3>> = verts
+            .into_iter()
+            .map(|mut v| {
+                v.position[2] = ((rng.next() % 100) as f32 / 200.0) * v.position[3];
+                v
+            })
+            .collect();
+        let depths = |offset: (f32, f32)| {
+            let mut rs = RasterState::new(w, h);
+            rs.polygon_offset = offset;
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let mut per_fragment = Vec::new();
+            draw_triangles(&mut fb, None, &verts, &rs, &FragmentState::default(), |f| {
+                per_fragment.push(((f.x, f.y), f.depth as f64));
+                Some([0; 4])
+            })
+            .unwrap();
+            per_fragment.sort_by_key(|p| p.0);
+            per_fragment
+        };
+        let (plain, moved) = (depths((0.0, 0.0)), depths((1.5, 8.0)));
+        assert_eq!(plain.len(), moved.len());
+        if plain.is_empty() {
+            continue;
+        }
+        let shift = moved[0].1 - plain[0].1;
+        assert!(shift > 0.0, "case {case}: offset {shift}");
+        for (p, m) in plain.iter().zip(&moved) {
+            assert_eq!(p.0, m.0);
+            assert!(
+                ((m.1 - p.1) - shift).abs() <= 1e-6,
+                "case {case}: ({}, {}) moved by {} not {shift}",
+                p.0 .0,
+                p.0 .1,
+                m.1 - p.1
+            );
+        }
+    }
+}
