@@ -1069,3 +1069,30 @@ fn one_non_finite_coordinate_samples_the_border() {
         assert_eq!(t.sample(u, v, [0.1, 0.0, 0.0, 0.1], &s), s.border, "({u}, {v})");
     }
 }
+
+/// A max_anisotropy of exactly 1 is isotropic filtering: the sampler's own
+/// LOD rule (here the max-abs one) decides λ, not the anisotropic
+/// scheme's Euclidean lengths.
+#[test]
+fn anisotropy_one_is_isotropic_under_every_lod_rule() {
+    let size = 32u32;
+    let mut t = random_texture(&mut Rng::new(67), size, size);
+    t.generate_mipmaps(false);
+    let s = Sampler {
+        min_filter: Filter::LinearMipmapLinear,
+        max_anisotropy: 1.0,
+        lod_mode: LodMode::MaxAbs,
+        ..Sampler::default()
+    };
+    // Diagonal derivatives: max-abs and Euclidean λ differ by ½·log2(2).
+    for g in [0.05f32, 0.11, 0.2] {
+        let d = [g, g, -g, g];
+        let lambda = ((g * size as f32) as f64).log2() as f32;
+        let (u, v) = (0.4, 0.55);
+        let got = t.sample(u, v, d, &s);
+        let want = t.sample_lod(u, v, lambda, &s);
+        for k in 0..4 {
+            assert!((got[k] - want[k]).abs() < 1e-5, "g {g}: {got:?} vs {want:?}");
+        }
+    }
+}
