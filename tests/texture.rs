@@ -781,6 +781,14 @@ fn rgba8_sampling_of_non_finite_coordinates_is_the_float_sampler_rounded() {
                 "({u}, {v}) at {lambda}"
             );
         }
+        // And with derivatives (the sampler that picks λ itself).
+        for d in [[0.01f32, 0.0, 0.0, 0.01], [0.2, 0.1, -0.1, 0.2]] {
+            assert_eq!(
+                tex.sample_rgba8(u, v, d, &s),
+                to_rgba8(tex.sample(u, v, d, &s)),
+                "({u}, {v}) with derivatives {d:?}"
+            );
+        }
     }
 }
 
