@@ -15,7 +15,7 @@ proptest! {
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }
-use rasterops::fragment::FragmentState;
+use rasterops::fragment::{CompareFunc, DepthFormat, DepthState, DepthStencil, DepthValue, FragmentState};
 use rasterops::raster::*;
 use rasterops::{Format, Surface};
 
@@ -1078,6 +1078,28 @@ fn polygon_offset_moves_fragment_depths_as_span_depths() {
         }
         let shift = moved[0].1 - plain[0].1;
         assert!(shift > 0.0, "case {case}: offset {shift}");
+        // The span path's depths (what the depth test stores) move alike.
+        let mut rs = RasterState::new(w, h);
+        rs.polygon_offset = (1.5, 8.0);
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut ds = DepthStencil::new(w, h, DepthFormat::D32F, false).unwrap();
+        let always = FragmentState {
+            depth: Some(DepthState {
+                func: CompareFunc::Always,
+                write: true,
+            }),
+            ..Default::default()
+        };
+        draw_triangles(&mut fb, Some(&mut ds), &verts, &rs, &always, |_| Some([0; 4])).unwrap();
+        for &((x, y), z) in &moved {
+            let Some(DepthValue::Float(stored)) = ds.depth(x, y, 0) else {
+                panic!("no D32F depth at ({x}, {y})");
+            };
+            assert!(
+                (stored as f64 - z.clamp(0.0, 1.0)).abs() <= 1e-6,
+                "case {case}: ({x}, {y}) stored {stored}, fragment depth {z}"
+            );
+        }
         for (p, m) in plain.iter().zip(&moved) {
             assert_eq!(p.0, m.0);
             assert!(
