@@ -553,3 +553,42 @@ fn subnormal_footprints_under_a_large_bias() {
         }
     }
 }
+
+/// A texture whose first levels are not powers of two and whose last are
+/// (12×12, 6×6, 3×3, 1×1): blends between a slow-wrap level and a
+/// power-of-two one must take the per-point fixed-point path for both, as
+/// `sample_lod_rgba8` does. Every λ from 0 to 3.5, both mip filters.
+#[test]
+fn span_sampling_across_non_power_of_two_and_power_of_two_levels() {
+    let mut rng = Rng::new(19);
+    let texels: Vec<[u8; 4]> = (0..144).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let mut tex = Texture::from_texels(12, 12, texels).unwrap();
+    tex.generate_mipmaps(false);
+    assert_eq!(tex.levels().len(), 4);
+    for min_filter in [Filter::LinearMipmapLinear, Filter::NearestMipmapLinear] {
+        let s = Sampler {
+            min_filter,
+            mag_filter: if min_filter == Filter::LinearMipmapLinear {
+                Filter::Linear
+            } else {
+                Filter::Nearest
+            },
+            ..Sampler::default()
+        };
+        let n = 40;
+        let u: Vec<f32> = (0..n).map(|i| 0.013 + 0.024 * i as f32).collect();
+        let v: Vec<f32> = (0..n).map(|i| 0.9 - 0.021 * i as f32).collect();
+        for k in 0..=14 {
+            let lambda = k as f32 * 0.25;
+            let mut got = vec![[0u8; 4]; n];
+            tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
+            for i in 0..n {
+                assert_eq!(
+                    got[i],
+                    tex.sample_lod_rgba8(u[i], v[i], lambda, &s),
+                    "{min_filter:?} at λ {lambda}, point {i}"
+                );
+            }
+        }
+    }
+}
