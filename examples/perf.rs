@@ -308,34 +308,7 @@ fn main() {
     let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
     let n = 10_000u32;
     let mut fill_screen = filled(1024, 1024, Format::Xrgb8888, 11);
-    let (ours, fill) = t.pair(
-        || {
-            for i in 0..n {
-                let c = (i * 37) % 256;
-                let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
-                blit::expand_mono(
-                    &font,
-                    Rect::new(c as i32 * 8, 0, 8, 16),
-                    &mut screen,
-                    x as i32,
-                    y as i32,
-                    &mo,
-                )
-                .unwrap();
-            }
-        },
-        || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
-    );
-    let px = (n * 8 * 16) as f64;
-    let fill_per_px = fill / (1024.0 * 1024.0);
-    println!(
-        "{{\"case\":\"glyphs_8x16\",\"w\":8,\"h\":16,\"count\":{n},\"glyphs_per_s\":{:.0},\"ours_ns_per_px\":{:.4},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.3}}}",
-        n as f64 / (ours * 1e-9),
-        ours / px,
-        fill_per_px,
-        fill_per_px / (ours / px)
-    );
-    // The same text through one batched call.
+    // 128 glyphs a text line, lines one under another, wrapping at the bottom.
     let text: Vec<(Rect, i32, i32)> = (0..n)
         .map(|i| {
             let c = (i * 37) % 256;
@@ -343,18 +316,32 @@ fn main() {
             (Rect::new(c as i32 * 8, 0, 8, 16), x as i32, y as i32)
         })
         .collect();
+    let px = (n * 8 * 16) as f64;
+    let glyph_line = |name: &str, ours: f64, fill: f64| {
+        let fill_per_px = fill / (1024.0 * 1024.0);
+        println!(
+            "{{\"case\":\"{name}\",\"w\":8,\"h\":16,\"count\":{n},\"glyphs_per_s\":{:.0},\"ours_ns_per_px\":{:.4},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.3}}}",
+            n as f64 / (ours * 1e-9),
+            ours / px,
+            fill_per_px,
+            fill_per_px / (ours / px)
+        );
+    };
+    // One call a glyph, then the same text through one batched call.
+    let (ours, fill) = t.pair(
+        || {
+            for &(r, x, y) in black_box(&text) {
+                blit::expand_mono(&font, r, &mut screen, x, y, &mo).unwrap();
+            }
+        },
+        || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
+    );
+    glyph_line("glyphs_8x16", ours, fill);
     let (ours, fill) = t.pair(
         || blit::expand_mono_many(&font, black_box(&text), &mut screen, &mo).unwrap(),
         || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
     );
-    let fill_per_px = fill / (1024.0 * 1024.0);
-    println!(
-        "{{\"case\":\"glyphs_8x16_batched\",\"w\":8,\"h\":16,\"count\":{n},\"glyphs_per_s\":{:.0},\"ours_ns_per_px\":{:.4},\"peer\":\"self:fill_xrgb8888\",\"peer_ns_per_px\":{:.4},\"ratio\":{:.3}}}",
-        n as f64 / (ours * 1e-9),
-        ours / px,
-        fill_per_px,
-        fill_per_px / (ours / px)
-    );
+    glyph_line("glyphs_8x16_batched", ours, fill);
 }
 
 /// The write-model cases (issue 3), 1024x1024.
