@@ -643,12 +643,34 @@ fn gl_face_st(face: usize, d: [f32; 3]) -> (f32, f32) {
     (0.5 * sc / ma.abs() + 0.5, 0.5 * tc / ma.abs() + 0.5)
 }
 
+/// The derivative of the table's (s, t) at `d` along `dd`, by a central
+/// difference in f64 with a step small enough to stay on the face.
+fn face_st_slope(face: usize, d: [f32; 3], dd: [f32; 3]) -> (f64, f64) {
+    let st = |h: f64| {
+        let [x, y, z] = [0, 1, 2].map(|i| d[i] as f64 + h * dd[i] as f64);
+        let (sc, tc, ma) = match face {
+            0 => (-z, -y, x),
+            1 => (z, -y, -x),
+            2 => (x, z, y),
+            3 => (x, -z, -y),
+            4 => (x, -y, z),
+            _ => (-x, -y, -z),
+        };
+        (0.5 * sc / ma.abs(), 0.5 * tc / ma.abs())
+    };
+    let h = 1e-6;
+    let ((s0, t0), (s1, t1)) = (st(-h), st(h));
+    ((s1 - s0) / (2.0 * h), (t1 - t0) / (2.0 * h))
+}
+
 /// `sample_grad` picks the LOD from the derivatives of (s, t) on the
-/// selected face, by the GL table: on every face, with footprints from
-/// magnified to far minified, it equals `sample` at the LOD computed from
-/// the table's (s, t) at d, d + ddx and d + ddy.
+/// selected face, the projection differentiated at d (GL 4.6 §8.13.4,
+/// Vulkan's cube map derivatives): on every face, with footprints from
+/// magnified to far minified, and with derivatives long enough to cross
+/// the face's plane, each channel lies between `sample` at the LOD of the
+/// numerically differentiated table ± 10⁻³.
 #[test]
-fn cube_map_gradients_follow_the_face_table() {
+fn cube_map_gradients_are_the_derivatives_of_the_face_table() {
     let mut rng = Rng::new(11);
     let faces = core::array::from_fn(|_| {
         let mut t = random_texture(&mut rng, 32, 32);
@@ -657,7 +679,7 @@ fn cube_map_gradients_follow_the_face_table() {
     });
     let cube = CubeMap { faces };
     let s = Sampler::default();
-    // A direction well inside each face, and small steps across it.
+    // A direction well inside each face.
     let dirs = [
         [1.0, 0.2, -0.3],
         [-1.0, -0.25, 0.35],
@@ -668,19 +690,27 @@ fn cube_map_gradients_follow_the_face_table() {
     ];
     for (f, &d) in dirs.iter().enumerate() {
         assert_eq!(cube_face(d).unwrap().0 as usize, f);
-        for k in 0..6 {
+        for k in 0..11 {
+            // Up to 2: d + ddx then points through the opposite face.
             let e = 0.002 * (1 << k) as f32;
             let (ddx, ddy) = ([e, 0.7 * e, -0.4 * e], [-0.3 * e, e, 0.6 * e]);
-            let add = |a: [f32; 3], b: [f32; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-            let (u, v) = gl_face_st(f, d);
-            let (ux, vx) = gl_face_st(f, add(d, ddx));
-            let (uy, vy) = gl_face_st(f, add(d, ddy));
-            let lambda = cube.faces[f].lod(ux - u, vx - v, uy - u, vy - v, &s);
-            assert_eq!(
-                cube.sample_grad(d, ddx, ddy, &s),
-                cube.sample(d, lambda, &s),
-                "face {f}, step {e}"
-            );
+            let mut dd = [ddx, ddy];
+            dd[k % 2][f / 2] = if f % 2 == 0 { -e } else { e };
+            let (sx, tx) = face_st_slope(f, d, dd[0]);
+            let (sy, ty) = face_st_slope(f, d, dd[1]);
+            let n = 32.0;
+            let rho = (sx * sx + tx * tx).max(sy * sy + ty * ty).sqrt() * n;
+            let lambda = (rho.log2() as f32).clamp(s.min_lod, s.max_lod);
+            let got = cube.sample_grad(d, dd[0], dd[1], &s);
+            let (lo, hi) = (cube.sample(d, lambda - 1e-3, &s), cube.sample(d, lambda + 1e-3, &s));
+            for c in 0..4 {
+                let (a, b) = (lo[c].min(hi[c]), lo[c].max(hi[c]));
+                assert!(
+                    got[c] >= a - 1e-5 && got[c] <= b + 1e-5,
+                    "face {f}, step {e}, channel {c}: {} not in [{a}, {b}] (λ {lambda})",
+                    got[c]
+                );
+            }
         }
     }
 }

@@ -53,20 +53,33 @@ pub fn cube_face(d: [f32; 3]) -> Option<(CubeFace, f32, f32)> {
     Some((face, 0.5 * sc / ma + 0.5, 0.5 * tc / ma + 0.5))
 }
 
-/// `(s, t)` of a direction on a given face (its table row, whatever the
-/// major axis), for derivatives across one face.
-fn face_st(face: CubeFace, d: [f32; 3]) -> (f32, f32) {
+/// The face table's `(s_c, t_c, m_a)` of a vector, for a given face, with
+/// `m_a` the major coordinate signed so that it is positive on that face.
+/// The table is linear, so it maps a derivative of the direction to the
+/// derivative of the three.
+fn face_coords(face: CubeFace, d: [f32; 3]) -> [f32; 3] {
     let [x, y, z] = d;
-    let (sc, tc, ma) = match face {
-        CubeFace::PosX => (-z, -y, x),
-        CubeFace::NegX => (z, -y, -x),
-        CubeFace::PosY => (x, z, y),
-        CubeFace::NegY => (x, -z, -y),
-        CubeFace::PosZ => (x, -y, z),
-        CubeFace::NegZ => (-x, -y, -z),
-    };
-    let ma = if ma.abs() < 1e-30 { 1e-30 } else { ma.abs() };
-    (0.5 * sc / ma + 0.5, 0.5 * tc / ma + 0.5)
+    match face {
+        CubeFace::PosX => [-z, -y, x],
+        CubeFace::NegX => [z, -y, -x],
+        CubeFace::PosY => [x, z, y],
+        CubeFace::NegY => [x, -z, -y],
+        CubeFace::PosZ => [x, -y, z],
+        CubeFace::NegZ => [-x, -y, -z],
+    }
+}
+
+/// The derivatives of the face coordinates `(s, t)` along a derivative
+/// `dd` of the direction `d` (GL 4.6 §8.13.4, Vulkan "Cube Map Derivative
+/// Calculation"): the quotient rule on `s = ½·s_c/|m_a| + ½`,
+/// `∂s = ½·(∂s_c·|m_a| − s_c·∂|m_a|)/m_a²`, and the same for t. On the
+/// selected face `m_a` is positive and at least as large as the other two,
+/// so the division is safe for every direction [`cube_face`] accepts.
+fn face_st_derivative(face: CubeFace, d: [f32; 3], dd: [f32; 3]) -> (f32, f32) {
+    let [sc, tc, ma] = face_coords(face, d);
+    let [dsc, dtc, dma] = face_coords(face, dd);
+    let q = 0.5 / (ma * ma);
+    (q * (dsc * ma - sc * dma), q * (dtc * ma - tc * dma))
 }
 
 /// A cube map: six square textures in [`CubeFace`] order.
@@ -97,17 +110,18 @@ impl CubeMap {
 
 impl CubeMap {
     /// Samples with the LOD from the screen-space derivatives of the
-    /// direction (`textureGrad` on a cube): the derivatives of (s, t) are
-    /// taken on the selected face.
+    /// direction (`textureGrad` on a cube): the derivatives of (s, t) on
+    /// the selected face are the analytic ones of GL and Vulkan (the
+    /// projection differentiated at `d`, not a difference of two
+    /// projections), so a derivative that would cross the face's plane
+    /// still gives a finite LOD.
     pub fn sample_grad(&self, d: [f32; 3], ddx: [f32; 3], ddy: [f32; 3], s: &Sampler) -> [f32; 4] {
-        let Some((f, u, v)) = cube_face(d) else {
+        let Some((f, _, _)) = cube_face(d) else {
             return s.border;
         };
-        let add = |a: [f32; 3], b: [f32; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-        let (ux, vx) = face_st(f, add(d, ddx));
-        let (uy, vy) = face_st(f, add(d, ddy));
-        let tex = &self.faces[f as usize];
-        let lambda = tex.lod(ux - u, vx - v, uy - u, vy - v, s);
+        let (dudx, dvdx) = face_st_derivative(f, d, ddx);
+        let (dudy, dvdy) = face_st_derivative(f, d, ddy);
+        let lambda = self.faces[f as usize].lod(dudx, dvdx, dudy, dvdy, s);
         self.sample(d, lambda, s)
     }
 }
