@@ -1134,3 +1134,102 @@ fn anisotropy_one_is_isotropic_under_every_lod_rule() {
         }
     }
 }
+
+/// The fixed-point filters written out per channel, for the test below:
+/// texel centres at half texels, positions quantised to 1/256 texel
+/// (truncated, as `as i32` does), each blend `(a·(256 − w) + b·w + 128) >> 8`.
+mod fixed_ref {
+    use rasterops::texture::{wrap_index, Level, Wrap};
+
+    fn texel(l: &Level, i: i64, j: i64, ws: Wrap, wt: Wrap) -> [u32; 4] {
+        let x = wrap_index(i, l.width, ws).unwrap();
+        let y = wrap_index(j, l.height, wt).unwrap();
+        l.texels[(y * l.width + x) as usize].map(u32::from)
+    }
+
+    pub fn lerp(a: [u32; 4], b: [u32; 4], w: u32) -> [u32; 4] {
+        core::array::from_fn(|c| (a[c] * (256 - w) + b[c] * w + 128) >> 8)
+    }
+
+    pub fn nearest(l: &Level, u: f32, v: f32, ws: Wrap, wt: Wrap) -> [u32; 4] {
+        let i = (u * l.width as f32).floor() as i64;
+        let j = (v * l.height as f32).floor() as i64;
+        texel(l, i, j, ws, wt)
+    }
+
+    pub fn bilinear(l: &Level, u: f32, v: f32, ws: Wrap, wt: Wrap) -> [u32; 4] {
+        let x = (u * l.width as f32 * 256.0 - 128.0) as i32;
+        let y = (v * l.height as f32 * 256.0 - 128.0) as i32;
+        let (i, j) = ((x >> 8) as i64, (y >> 8) as i64);
+        let (fx, fy) = ((x & 255) as u32, (y & 255) as u32);
+        let top = lerp(texel(l, i, j, ws, wt), texel(l, i + 1, j, ws, wt), fx);
+        let bottom = lerp(texel(l, i, j + 1, ws, wt), texel(l, i + 1, j + 1, ws, wt), fx);
+        lerp(top, bottom, fy)
+    }
+}
+
+/// The fixed-point sampler, one point at a time and a span at a time,
+/// against the filters written out per channel: power-of-two and other
+/// sizes, every wrap but the border's (which is the float sampler's), both
+/// filters, *_MIPMAP_LINEAR at λ across the chain (levels ⌊λ⌋ and ⌊λ⌋ + 1,
+/// the second weighted by λ's fraction in 1/256, rounded).
+#[test]
+fn fixed_point_sampling_is_the_per_channel_formula() {
+    let mut rng = Rng::new(91);
+    let wraps = [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat];
+    let mut checked = 0;
+    for (w, h) in [(16, 8), (12, 10), (7, 16), (1, 5)] {
+        let mut t = random_texture(&mut rng, w, h);
+        t.generate_mipmaps(false);
+        let top = t.levels().len() - 1;
+        for &ws in &wraps {
+            for &wt in &wraps {
+                for linear in [false, true] {
+                    let mut s = Sampler::with_filter(if linear {
+                        Filter::LinearMipmapLinear
+                    } else {
+                        Filter::NearestMipmapLinear
+                    });
+                    s.mag_filter = if linear { Filter::Linear } else { Filter::Nearest };
+                    s.wrap_s = ws;
+                    s.wrap_t = wt;
+                    let n = 150;
+                    let r = |rng: &mut Rng| (rng.next() % 1_000_000) as f32 / 1_000_000.0;
+                    let u: Vec<f32> = (0..n).map(|_| r(&mut rng) * 5.0 - 2.0).collect();
+                    let v: Vec<f32> = (0..n).map(|_| r(&mut rng) * 5.0 - 2.0).collect();
+                    // λ from just above 0 (minified) past the top level.
+                    let lambda: Vec<f32> = (0..n).map(|_| 0.001 + r(&mut rng) * (top as f32 + 1.0)).collect();
+                    let mut span = vec![[0u8; 4]; n];
+                    t.sample_lambda_span_rgba8(&u, &v, &lambda, &s, &mut span);
+                    for i in 0..n {
+                        let one = |lvl: usize| {
+                            let l = &t.levels()[lvl];
+                            if linear {
+                                fixed_ref::bilinear(l, u[i], v[i], ws, wt)
+                            } else {
+                                fixed_ref::nearest(l, u[i], v[i], ws, wt)
+                            }
+                        };
+                        let d = (lambda[i].floor() as usize).min(top);
+                        let want = if d == top {
+                            one(top)
+                        } else {
+                            let f = lambda[i] - d as f32;
+                            let wgt = ((f * 256.0 + 0.5) as u32).min(256);
+                            fixed_ref::lerp(one(d), one(d + 1), wgt)
+                        }
+                        .map(|c| c as u8);
+                        let ctx = format!(
+                            "{w}×{h} {ws:?}/{wt:?} linear {linear} at ({}, {}) λ {}",
+                            u[i], v[i], lambda[i]
+                        );
+                        assert_eq!(t.sample_lod_rgba8(u[i], v[i], lambda[i], &s), want, "one point, {ctx}");
+                        assert_eq!(span[i], want, "span, {ctx}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 4 * 9 * 2 * 150);
+}

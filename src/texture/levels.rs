@@ -63,12 +63,6 @@ impl LevelRule {
         }
     }
 
-    /// True when λ can only pick one filter (the mag filter is the min
-    /// filter's, so magnification changes nothing but the level).
-    pub fn one_filter(&self) -> bool {
-        self.c == 0.0 && self.mag_linear == self.min_linear
-    }
-
     /// For λ (NaN reads 0): the first level, the weight in [0, 1) of the
     /// level above it (0: the first alone), and whether the filter is
     /// bilinear. Magnification (λ ≤ c) reads level 0 with the mag filter;

@@ -3,8 +3,15 @@
 //! anisotropic filtering, LOD from screen-space derivatives with bias and
 //! clamps, and the cheaper LOD approximations real CPU rasterizers use.
 //!
-//! Texels are RGBA8 (the stored channels of the source surface); filtering
-//! is done in f32 and the result returned as RGBA f32 in [0, 1].
+//! Texels are RGBA8 (the stored channels of the source surface). There are
+//! two samplers, and GL's choice of levels is written once for both
+//! (`levels.rs`):
+//! - the float sampler ([`Texture::sample`], [`Texture::sample_lod`]):
+//!   filtering in f32, RGBA f32 in [0, 1] out; it also serves borders,
+//!   anisotropy and non-finite or huge coordinates;
+//! - the fixed-point sampler (`span.rs`: [`Texture::sample_rgba8`] and the
+//!   `*_span_rgba8` calls): 1/256-texel weights, RGBA8 out, many points a
+//!   call (a single point is a span of one).
 
 mod env;
 mod levels;
@@ -633,103 +640,24 @@ impl Texture {
         s.clamp_lod(0.5 * log2f(rho2) + s.lod_bias)
     }
 
-    /// The fixed-point path at an explicit λ.
+    /// [`Texture::sample_lod`] in fixed point, RGBA8 out: the span
+    /// sampler on one point.
     pub fn sample_lod_rgba8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [u8; 4] {
-        if !(u.is_finite() && v.is_finite()) || s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder {
-            return to_rgba8(self.sample_lod(u, v, lambda, s));
-        }
-        self.sample_lod8(u, v, lambda, s).to_le_bytes()
+        let mut out = [[0u8; 4]];
+        self.sample_lod_span_rgba8_in(&[u], &[v], lambda, s, &mut out, &mut SpanScratch::<1>::new());
+        out[0]
     }
 
     /// Samples like [`Texture::sample`], returning RGBA8 from fixed-point
-    /// filtering: the fast path for shaders that write 8-bit colour.
+    /// filtering (the span sampler on one point): the path for shaders
+    /// that write 8-bit colour.
     pub fn sample_rgba8(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [u8; 4] {
-        if !(u.is_finite() && v.is_finite())
-            || s.max_anisotropy > 1.0
-            || s.wrap_s == Wrap::ClampToBorder
-            || s.wrap_t == Wrap::ClampToBorder
-        {
-            return to_rgba8(self.sample(u, v, d, s));
-        }
-        let px = match (s.min_filter, s.mag_filter) {
-            (Filter::Nearest, Filter::Nearest) => self.nearest8(0, u, v, s),
-            (Filter::Linear, Filter::Linear) => self.bilinear8(0, u, v, s),
-            _ => {
-                let lambda = self.lod(d[0], d[1], d[2], d[3], s);
-                self.sample_lod8(u, v, lambda, s)
-            }
-        };
-        px.to_le_bytes()
+        let mut out = [[0u8; 4]];
+        let d = d.map(|x| [x]);
+        let grads = [&d[0][..], &d[1][..], &d[2][..], &d[3][..]];
+        self.sample_grad_span_rgba8_in(&[u], &[v], grads, s, &mut out, &mut SpanScratch::<1>::new());
+        out[0]
     }
-
-    fn sample_lod8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> u32 {
-        let one = |lvl: usize, linear: bool| {
-            if linear {
-                self.bilinear8(lvl, u, v, s)
-            } else {
-                self.nearest8(lvl, u, v, s)
-            }
-        };
-        match self.plan(lambda, s) {
-            Plan::One(l, linear) => one(l, linear),
-            Plan::Two(l, linear, f) => lerp8(one(l, linear), one(l + 1, linear), weight8(f)),
-        }
-    }
-
-    #[inline]
-    fn texel32(&self, level: usize, x: u32, y: u32) -> u32 {
-        let l = &self.levels[level];
-        u32::from_le_bytes(l.texels[y as usize * l.width as usize + x as usize])
-    }
-
-    fn nearest8(&self, level: usize, u: f32, v: f32, s: &Sampler) -> u32 {
-        let l = &self.levels[level];
-        let i = floorf(u * l.width as f32) as i64;
-        let j = floorf(v * l.height as f32) as i64;
-        match (wrap_fast(i, l.width, s.wrap_s), wrap_fast(j, l.height, s.wrap_t)) {
-            (Some(x), Some(y)) => self.texel32(level, x, y),
-            _ => 0,
-        }
-    }
-
-    fn bilinear8(&self, level: usize, u: f32, v: f32, s: &Sampler) -> u32 {
-        let l = &self.levels[level];
-        // Texel coordinates in 1/256 texel, centres at half texels (`as`
-        // saturates far outside).
-        let x = (u * l.width as f32 * 256.0 - 128.0) as i32;
-        let y = (v * l.height as f32 * 256.0 - 128.0) as i32;
-        let (i, j) = ((x >> 8) as i64, (y >> 8) as i64);
-        let (fx, fy) = ((x & 255) as u32, (y & 255) as u32);
-        let (c0, c1, r0, r1) = if s.wrap_s == Wrap::Repeat
-            && s.wrap_t == Wrap::Repeat
-            && l.width.is_power_of_two()
-            && l.height.is_power_of_two()
-        {
-            // The common case: wrap by masks.
-            let (mw, mh) = (l.width - 1, l.height - 1);
-            let (c0, r0) = (i as u32 & mw, j as u32 & mh);
-            (c0, (c0 + 1) & mw, r0, (r0 + 1) & mh)
-        } else {
-            (
-                wrap_fast(i, l.width, s.wrap_s).unwrap_or(0),
-                wrap_fast(i + 1, l.width, s.wrap_s).unwrap_or(0),
-                wrap_fast(j, l.height, s.wrap_t).unwrap_or(0),
-                wrap_fast(j + 1, l.height, s.wrap_t).unwrap_or(0),
-            )
-        };
-        let t = &l.texels;
-        let (row0, row1) = ((r0 * l.width) as usize, (r1 * l.width) as usize);
-        let at = |k: usize| t.get(k).map_or(0, |p| u32::from_le_bytes(*p));
-        let top = lerp8(at(row0 + c0 as usize), at(row0 + c1 as usize), fx);
-        let bottom = lerp8(at(row1 + c0 as usize), at(row1 + c1 as usize), fx);
-        lerp8(top, bottom, fy)
-    }
-}
-
-/// A blend weight in [0, 1] as the 1/256 steps of [`lerp8`], rounded.
-#[inline(always)]
-fn weight8(f: f32) -> u32 {
-    ((f * 256.0 + 0.5) as u32).min(256)
 }
 
 /// `a + (b − a)·w/256` per byte of two RGBA8 words, rounded, with the even

@@ -1,46 +1,50 @@
-//! Sampling many points at once: the fixed-point RGBA8 path of
-//! [`Texture::sample_rgba8`] laid out as loops over arrays (coordinates,
-//! then texel fetches, then byte-wise filtering) that the compiler turns
-//! into SIMD. Every result is bit-for-bit the per-point path's; points the
-//! fast loops do not cover (non-power-of-two or non-repeating levels, a
-//! piece whose points straddle mip levels, mixed filters, anisotropy,
-//! borders, non-finite coordinates) take the per-point path.
+//! The fixed-point RGBA8 sampler, the only one: many points at once, as
+//! loops over arrays (coordinates, then level choice, then texel fetches,
+//! then byte-wise filtering) that the compiler turns into SIMD. A single
+//! point ([`Texture::sample_rgba8`]) is a span of one, through the same
+//! code with one-element arrays. Samples the 8-bit filters do not serve
+//! (borders, anisotropy, non-finite or huge coordinates) are the float
+//! sampler's, rounded.
 
-use super::{lerp8, Filter, Level, LevelRule, Sampler, Texture, Wrap};
+use super::{lerp8, to_rgba8, wrap_index, Filter, Level, LevelRule, Sampler, Texture, Wrap};
 
 /// Points per internal piece (the arrays live on the stack).
 const PIECE: usize = 128;
 
 /// The span sampler's working arrays, kept between calls: zeroing them
 /// for every piece cost more than some of the loops that use them.
-pub(crate) struct SpanScratch {
-    l1: [u32; PIECE],
-    l2: [u32; PIECE],
-    wt: [u32; PIECE],
-    lambda: [f32; PIECE],
-    first: [u32; PIECE],
-    second: [u32; PIECE],
-    bil: BilinearScratch,
+/// `N` is the longest piece: [`PIECE`] for spans, 1 for a single point.
+pub(crate) struct SpanScratch<const N: usize = PIECE> {
+    l1: [u32; N],
+    l2: [u32; N],
+    wt: [u32; N],
+    /// 1 where the point's filter is bilinear.
+    lin: [u32; N],
+    lambda: [f32; N],
+    first: [u32; N],
+    second: [u32; N],
+    bil: BilinearScratch<N>,
 }
 
-struct BilinearScratch {
+struct BilinearScratch<const N: usize> {
     /// Texel indices (nearest filtering).
-    idx: [u32; PIECE],
-    fx: [u32; PIECE],
-    fy: [u32; PIECE],
-    right: [u32; PIECE],
-    bottom: [u32; PIECE],
-    corner: [u32; PIECE],
+    idx: [u32; N],
+    fx: [u32; N],
+    fy: [u32; N],
+    right: [u32; N],
+    bottom: [u32; N],
+    corner: [u32; N],
 }
 
-impl SpanScratch {
+impl<const N: usize> SpanScratch<N> {
     pub(crate) fn new() -> Self {
-        let z = [0u32; PIECE];
+        let z = [0u32; N];
         SpanScratch {
             l1: z,
             l2: z,
             wt: z,
-            lambda: [0.0; PIECE],
+            lin: z,
+            lambda: [0.0; N],
             first: z,
             second: z,
             bil: BilinearScratch {
@@ -70,7 +74,7 @@ impl Texture {
     /// [`Texture::sample_rgba8`] at `n` points: `out[i]` is the sample at
     /// `(u[i], v[i])` with derivatives `d[0][i]` = ∂u/∂x, `d[1][i]` =
     /// ∂v/∂x, `d[2][i]` = ∂u/∂y, `d[3][i]` = ∂v/∂y; `n` the shortest
-    /// length given. The results equal the per-point calls exactly.
+    /// length given. A point gives what it gives alone.
     ///
     /// ```
     /// use rasterops::texture::{Sampler, Texture};
@@ -85,49 +89,57 @@ impl Texture {
     /// # Ok::<(), rasterops::Error>(())
     /// ```
     pub fn sample_grad_span_rgba8(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::Grad(d), s, out, &mut SpanScratch::new())
+        self.sample_span(u, v, Lod::Grad(d), s, out, &mut SpanScratch::<PIECE>::new())
     }
 
     /// [`Texture::sample_grad_span_rgba8`] with working arrays the caller
     /// keeps between calls.
-    pub(crate) fn sample_grad_span_rgba8_in(
+    pub(crate) fn sample_grad_span_rgba8_in<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         d: [&[f32]; 4],
         s: &Sampler,
         out: &mut [[u8; 4]],
-        scratch: &mut SpanScratch,
+        scratch: &mut SpanScratch<N>,
     ) {
         self.sample_span(u, v, Lod::Grad(d), s, out, scratch)
     }
 
     /// [`Texture::sample_lod_rgba8`] at `n` points, point `i` at level of
-    /// detail `lambda[i]`; the results equal the per-point calls exactly.
+    /// detail `lambda[i]`; each point gives what it gives alone.
     pub fn sample_lambda_span_rgba8(&self, u: &[f32], v: &[f32], lambda: &[f32], s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::PerPoint(lambda), s, out, &mut SpanScratch::new())
+        self.sample_span(u, v, Lod::PerPoint(lambda), s, out, &mut SpanScratch::<PIECE>::new())
     }
 
     /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays.
-    pub(crate) fn sample_lod_span_rgba8_in(
+    pub(crate) fn sample_lod_span_rgba8_in<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         lambda: f32,
         s: &Sampler,
         out: &mut [[u8; 4]],
-        scratch: &mut SpanScratch,
+        scratch: &mut SpanScratch<N>,
     ) {
         self.sample_span(u, v, Lod::Fixed(lambda), s, out, scratch)
     }
 
     /// [`Texture::sample_lod_rgba8`] at `n` points, all at level of detail
-    /// `lambda`; the results equal the per-point calls exactly.
+    /// `lambda`; each point gives what it gives alone.
     pub fn sample_lod_span_rgba8(&self, u: &[f32], v: &[f32], lambda: f32, s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::Fixed(lambda), s, out, &mut SpanScratch::new())
+        self.sample_span(u, v, Lod::Fixed(lambda), s, out, &mut SpanScratch::<PIECE>::new())
     }
 
-    fn sample_span(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]], sc: &mut SpanScratch) {
+    fn sample_span<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch<N>,
+    ) {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         if std::is_x86_feature_detected!("avx2") {
             // SAFETY: the function only enables AVX2 for the compiler, and
@@ -141,27 +153,27 @@ impl Texture {
     /// baseline has 4): same operations, so the same bits.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[target_feature(enable = "avx2")]
-    fn sample_span_avx2(
+    fn sample_span_avx2<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         lod: Lod<'_>,
         s: &Sampler,
         out: &mut [[u8; 4]],
-        sc: &mut SpanScratch,
+        sc: &mut SpanScratch<N>,
     ) {
         self.sample_span_any(u, v, lod, s, out, sc)
     }
 
     #[inline(always)]
-    fn sample_span_any(
+    fn sample_span_any<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         lod: Lod<'_>,
         s: &Sampler,
         out: &mut [[u8; 4]],
-        sc: &mut SpanScratch,
+        sc: &mut SpanScratch<N>,
     ) {
         let mut n = u.len().min(v.len()).min(out.len());
         match lod {
@@ -171,7 +183,7 @@ impl Texture {
         }
         let mut start = 0;
         while start < n {
-            let end = (start + PIECE).min(n);
+            let end = (start + N).min(n);
             let piece_lod = match lod {
                 Lod::Grad(d) => Lod::Grad(d.map(|d| &d[start..end])),
                 Lod::PerPoint(l) => Lod::PerPoint(&l[start..end]),
@@ -182,57 +194,75 @@ impl Texture {
         }
     }
 
-    /// One piece of at most [`PIECE`] points.
+    /// One piece of at most `N` points.
     #[inline(always)]
-    fn sample_piece(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]], sc: &mut SpanScratch) {
-        let n = out.len();
-        // The per-point path, for the cases the array loops do not cover.
-        let per_point = |out: &mut [[u8; 4]]| {
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = match lod {
-                    Lod::Grad(d) => self.sample_rgba8(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
-                    Lod::Fixed(l) => self.sample_lod_rgba8(u[i], v[i], l, s),
-                    Lod::PerPoint(l) => self.sample_lod_rgba8(u[i], v[i], l[i], s),
-                };
-            }
-        };
-        // The cases the per-point path itself sends to the f32 filters.
-        let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
-        // Finite, and within the range where the fast loops' conversions
-        // equal the per-point path's saturating ones (texel coordinates in
-        // 1/256 below 2^31 at level 0, the largest).
+    fn sample_piece<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch<N>,
+    ) {
+        let n = out.len().min(N);
+        let out = &mut out[..n];
+        // Finite, and within the range where the loops' conversions are
+        // exact (texel coordinates in 1/256 below 2^31 at level 0, the
+        // largest); borders and anisotropy are the float filters' too.
         let l0 = &self.levels[0];
         let big = |c: &[f32], size: u32| c.iter().fold(0f32, |m, x| m.max(x.abs())) * size as f32 * 256.0 >= 2.0e9;
         let finite =
             u.iter().chain(v).fold(true, |ok, x| ok & x.is_finite()) && !big(u, l0.width) && !big(v, l0.height);
+        let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
         let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
-        if border || !finite || aniso {
-            return per_point(out);
+        if !finite && n > 1 && !border && !aniso {
+            // Some points are not the loops': each point on its own.
+            let mut one = SpanScratch::<1>::new();
+            for i in 0..n {
+                let lod = match lod {
+                    Lod::Grad(d) => Lod::Grad(d.map(|d| &d[i..i + 1])),
+                    Lod::PerPoint(l) => Lod::PerPoint(&l[i..i + 1]),
+                    fixed => fixed,
+                };
+                self.sample_piece(&u[i..i + 1], &v[i..i + 1], lod, s, &mut out[i..i + 1], &mut one);
+            }
+            return;
         }
-        // (first level, second level, weight of the second in 1/256) per
-        // point: the per-point path's `plan`, or level 0 without a LOD when
-        // the filters make λ irrelevant (as `sample_rgba8` does).
+        if border || !finite || aniso {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = to_rgba8(match lod {
+                    Lod::Grad(d) => self.sample(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
+                    Lod::Fixed(l) => self.sample_lod(u[i], v[i], l, s),
+                    Lod::PerPoint(l) => self.sample_lod(u[i], v[i], l[i], s),
+                });
+            }
+            return;
+        }
         let SpanScratch {
             l1,
             l2,
             wt,
+            lin,
             lambda,
             first,
             second,
             bil,
         } = sc;
+        // Per point: the first level, the second, the second's weight in
+        // 1/256 and the filter (GL's rule, `LevelRule`). With one filter
+        // both ways and no mipmaps λ decides nothing: level 0, no LOD.
         let fixed_filter = matches!(
             (s.min_filter, s.mag_filter),
             (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
         );
-        let mut linear = [false; 2];
         let top = (self.levels.len() - 1) as u32;
         if fixed_filter {
-            // Level 0 alone. The arrays are kept between calls: clear them.
+            // The arrays are kept between calls: clear them.
             l1[..n].fill(0);
             l2[..n].fill(0);
             wt[..n].fill(0);
-            linear[usize::from(s.min_filter == Filter::Linear)] = true;
+            lin[..n].fill(u32::from(s.min_filter == Filter::Linear));
         } else {
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
@@ -240,79 +270,59 @@ impl Texture {
                 Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
             }
             let rule = LevelRule::new(s, self.levels.len());
-            plan_piece(&lambda[..n], &rule, top, l1, l2, wt);
-            if rule.one_filter() {
-                linear[usize::from(rule.levels(0.0).2)] = true;
-            } else {
-                for &lam in &lambda[..n] {
-                    linear[usize::from(rule.levels(lam).2)] = true;
-                }
-            }
+            plan_piece(&lambda[..n], &rule, top, l1, l2, wt, lin);
         }
-        let fast_level = |l: u32| {
-            let lv = &self.levels[l as usize];
-            s.wrap_s == Wrap::Repeat
-                && s.wrap_t == Wrap::Repeat
-                && lv.width.is_power_of_two()
-                && lv.height.is_power_of_two()
-        };
-        if linear[0] == linear[1] {
-            // Both filters within the piece (the mag/min switch between
-            // NEAREST and LINEAR): per point.
-            return per_point(out);
-        }
-        // Runs of points that read the same two levels go through the
-        // array loops; a run is usually the whole piece.
+        // Runs of points that read the same two levels with one filter go
+        // through the array loops; a run is usually the whole piece.
         let mut start = 0;
         while start < n {
-            let (a, b) = (l1[start], l2[start]);
+            let (a, b, f) = (l1[start], l2[start], lin[start]);
             // The common case, a whole uniform piece, in one vectorized
             // pass; else find the run's end point by point.
-            let same = |i: usize| (l1[i] == a) & (l2[i] == b);
+            let same = |i: usize| (l1[i] == a) & (l2[i] == b) & (lin[i] == f);
             let uniform = (start..n).fold(true, |ok, i| ok & same(i));
             let mut end = if uniform { n } else { start + 1 };
             while end < n && same(end) {
                 end += 1;
             }
-            if !fast_level(a) || !fast_level(b) {
-                // Slow wraps: per point, from the plan already made.
-                for i in start..end {
-                    let one = |l: u32| {
-                        if linear[1] {
-                            self.bilinear8(l as usize, u[i], v[i], s)
-                        } else {
-                            self.nearest8(l as usize, u[i], v[i], s)
-                        }
-                    };
-                    out[i] = if wt[i] == 0 {
-                        one(l1[i]).to_le_bytes()
-                    } else {
-                        lerp8(one(l1[i]), one(l2[i]), wt[i]).to_le_bytes()
-                    };
-                }
-            } else {
-                let (u, v, r) = (&u[start..end], &v[start..end], start..end);
-                // Direct calls (no closure or function pointer), so that
-                // they inline into the AVX2 copy.
-                let level = |l: u32| &self.levels[l as usize];
-                if linear[1] {
-                    bilinear_piece(level(a), u, v, &mut first[r.clone()], bil);
-                } else {
-                    nearest_piece(level(a), u, v, &mut first[r.clone()], &mut bil.idx);
-                }
-                if wt[r.clone()].iter().any(|&w| w != 0) {
-                    if linear[1] {
-                        bilinear_piece(level(b), u, v, &mut second[r.clone()], bil);
-                    } else {
-                        nearest_piece(level(b), u, v, &mut second[r.clone()], &mut bil.idx);
-                    }
-                    lerp_words(&mut first[r.clone()], &second[r.clone()], &wt[r.clone()]);
-                }
-                for (o, &p) in out[r.clone()].iter_mut().zip(&first[r]) {
-                    *o = p.to_le_bytes();
-                }
+            let (u, v, r) = (&u[start..end], &v[start..end], start..end);
+            let linear = f != 0;
+            self.filter_level(a, linear, u, v, s, &mut first[r.clone()], bil);
+            if wt[r.clone()].iter().any(|&w| w != 0) {
+                self.filter_level(b, linear, u, v, s, &mut second[r.clone()], bil);
+                lerp_words(&mut first[r.clone()], &second[r.clone()], &wt[r.clone()]);
+            }
+            for (o, &p) in out[r.clone()].iter_mut().zip(&first[r]) {
+                *o = p.to_le_bytes();
             }
             start = end;
+        }
+    }
+
+    /// One level's samples of a run: the masked loops for a power-of-two
+    /// repeating level, the general wraps otherwise.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn filter_level<const N: usize>(
+        &self,
+        level: u32,
+        linear: bool,
+        u: &[f32],
+        v: &[f32],
+        s: &Sampler,
+        out: &mut [u32],
+        bil: &mut BilinearScratch<N>,
+    ) {
+        let l = &self.levels[level as usize];
+        let masked = s.wrap_s == Wrap::Repeat
+            && s.wrap_t == Wrap::Repeat
+            && l.width.is_power_of_two()
+            && l.height.is_power_of_two();
+        match (masked, linear) {
+            (true, true) => bilinear_piece(l, u, v, out, bil),
+            (true, false) => nearest_piece(l, u, v, out, &mut bil.idx),
+            (false, true) => bilinear_wrapped(l, u, v, s, out),
+            (false, false) => nearest_wrapped(l, u, v, s, out),
         }
     }
 }
@@ -343,21 +353,23 @@ impl Texture {
 /// [`LevelRule::levels`] of every λ of a piece, in a loop without branches:
 /// the first level, the second (the next one up, or the same at the top
 /// level `top`)
-/// and the second's weight in 1/256 (`weight8`).
+/// the second's weight in 1/256 (`a + (b − a)·w/256` of [`lerp8`], rounded)
+/// and 1 for a bilinear filter.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn plan_piece(
+fn plan_piece<const N: usize>(
     lambda: &[f32],
     rule: &LevelRule,
     top: u32,
-    l1: &mut [u32; PIECE],
-    l2: &mut [u32; PIECE],
-    wt: &mut [u32; PIECE],
+    l1: &mut [u32; N],
+    l2: &mut [u32; N],
+    wt: &mut [u32; N],
+    lin: &mut [u32; N],
 ) {
-    let n = lambda.len().min(PIECE);
-    let (lambda, l1, l2, wt) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n]);
+    let n = lambda.len().min(N);
+    let (lambda, l1, l2, wt, lin) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n], &mut lin[..n]);
     rule.each(
-        |i, (d, f, _)| {
+        |i, (d, f, linear)| {
             // `weight8`, with the conversion that vectorizes (f is in [0, 1]).
             let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
             // A full weight reads the second level alone: lerp8(a, b, 256)
@@ -367,6 +379,7 @@ fn plan_piece(
             l1[i] = d;
             l2[i] = (d + 1).min(top);
             wt[i] = if full { 0 } else { w };
+            lin[i] = u32::from(linear);
         },
         lambda,
     );
@@ -416,13 +429,13 @@ fn log2_branchless(x: f32) -> f32 {
 
 /// Nearest texels of a power-of-two, repeating level.
 #[inline(always)]
-fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], idx: &mut [u32; PIECE]) {
+fn nearest_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], idx: &mut [u32; N]) {
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
     let n = out.len();
     let (u, v) = (&u[..n], &v[..n]);
     for i in 0..n {
-        // The per-point path's floor, then the repeat mask: only the low
+        // The float sampler's floor, then the repeat mask: only the low
         // bits of the texel index matter.
         let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
         idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
@@ -433,9 +446,10 @@ fn nearest_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], idx: &mut [u3
 }
 
 /// Bilinear samples of a power-of-two, repeating level, in 1/256 texel
-/// weights (the per-point `bilinear8`).
+/// weights: texel centres at half texels, the four around a point blended
+/// by the 1/256 fractions of its position between them.
 #[inline(always)]
-fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut BilinearScratch) {
+fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut BilinearScratch<N>) {
     let n = out.len();
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
@@ -481,6 +495,37 @@ fn bilinear_piece(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut Bil
     lerp_words(out, &right[..n], &fx[..n]);
     lerp_words(&mut bottom[..n], &corner[..n], &fx[..n]);
     lerp_words(out, &bottom[..n], &fy[..n]);
+}
+
+/// Nearest texels of any level under any wrap but the border's (the
+/// float sampler's): the same floor, then `wrap_index` on each axis.
+fn nearest_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32]) {
+    let (wf, hf) = (l.width as f32, l.height as f32);
+    for ((o, &u), &v) in out.iter_mut().zip(u).zip(v) {
+        let x = wrap_index(floor_i32(u * wf) as i64, l.width, s.wrap_s).unwrap_or(0);
+        let y = wrap_index(floor_i32(v * hf) as i64, l.height, s.wrap_t).unwrap_or(0);
+        *o = u32::from_le_bytes(l.at(x, y));
+    }
+}
+
+/// [`bilinear_piece`] for any level under any wrap but the border's: the
+/// same 1/256 positions, each corner's column and row through
+/// `wrap_index`.
+fn bilinear_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32]) {
+    let (wf, hf) = (l.width as f32, l.height as f32);
+    let pair = |k: i32, size: u32, wrap: Wrap| {
+        let at = |i: i64| wrap_index(i, size, wrap).unwrap_or(0);
+        (at((k >> 8) as i64), at((k >> 8) as i64 + 1))
+    };
+    for ((o, &u), &v) in out.iter_mut().zip(u).zip(v) {
+        let x = to_i32(u * wf * 256.0 - 128.0);
+        let y = to_i32(v * hf * 256.0 - 128.0);
+        let ((c0, c1), (r0, r1)) = (pair(x, l.width, s.wrap_s), pair(y, l.height, s.wrap_t));
+        let at = |c: u32, r: u32| u32::from_le_bytes(l.at(c, r));
+        let top = lerp8(at(c0, r0), at(c1, r0), (x & 255) as u32);
+        let bottom = lerp8(at(c0, r1), at(c1, r1), (x & 255) as u32);
+        *o = lerp8(top, bottom, (y & 255) as u32);
+    }
 }
 
 /// `a ← lerp8(a, b, w)` for every word: `a + (b − a)·w/256` per byte,
