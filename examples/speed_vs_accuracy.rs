@@ -826,7 +826,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     doc += "\n## The automatic mode\n\n`Textured::auto(texture, sampler, budget)` draws trilinear to within `budget` 8-bit steps of \
             exact trilinear at every pixel and channel (the bound is in its documentation and tested on every scene in \
-            tests/auto.rs) by spending the budget on a brilinear band: one mip level instead of two wherever λ is within the \
+            tests/suite/auto.rs) by spending the budget on a brilinear band: one mip level instead of two wherever λ is within the \
             band of a level. Exact trilinear already skips, without changing a pixel, what is provably unneeded (the LOD and the \
             second level of magnified triangles and pieces), so the automatic mode gains only what the budget buys. Times are \
             as noisy as the rest of this page; callgrind instruction counts, which repeat, are in the closing note of issue 5.\n\n\

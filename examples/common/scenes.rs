@@ -1,5 +1,5 @@
 //! The scene suite of the speed-against-accuracy chart (issue 5), shared
-//! by examples/speed_vs_accuracy.rs and tests/auto.rs: each scene a mesh
+//! by examples/speed_vs_accuracy.rs and tests/suite/auto.rs: each scene a mesh
 //! and the analytic texture coordinate where a window ray meets it.
 #![allow(dead_code)]
 

@@ -1,10 +1,10 @@
 //! Every block transfer between aliasing `RawBytes` views of one buffer,
 //! compared with the same call after the source was copied out first.
-//! `cargo +nightly fuzz run alias`; `tests/fuzz_corpus.rs` replays
+//! `cargo +nightly fuzz run alias`; `tests/suite/fuzz_corpus.rs` replays
 //! `corpus/alias` on stable.
 #![no_main]
 
-#[path = "../../tests/common/mod.rs"]
+#[path = "../../tests/suite/common/mod.rs"]
 mod common;
 
 use libfuzzer_sys::fuzz_target;

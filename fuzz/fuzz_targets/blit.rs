@@ -1,11 +1,11 @@
 //! Arbitrary geometry, strides, bit offsets, formats, Rops, masks and keys
 //! through every block transfer, compared with the per-pixel reference of
-//! `tests/common`. The first byte picks the operation; the rest feed its
-//! choices. `cargo +nightly fuzz run blit`; `tests/fuzz_corpus.rs` replays
+//! `tests/suite/common`. The first byte picks the operation; the rest feed its
+//! choices. `cargo +nightly fuzz run blit`; `tests/suite/fuzz_corpus.rs` replays
 //! `corpus/blit` on stable.
 #![no_main]
 
-#[path = "../../tests/common/mod.rs"]
+#[path = "../../tests/suite/common/mod.rs"]
 mod common;
 
 use libfuzzer_sys::fuzz_target;

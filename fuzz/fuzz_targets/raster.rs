@@ -1,10 +1,10 @@
 //! Raw vertex data (any float bits) and any raster and fragment state
 //! through the 3D layer, plain and multisampled: no panic, no fragment
 //! outside the target or the scissor. `cargo +nightly fuzz run raster`;
-//! `tests/fuzz_corpus.rs` replays `corpus/raster` on stable.
+//! `tests/suite/fuzz_corpus.rs` replays `corpus/raster` on stable.
 #![no_main]
 
-#[path = "../../tests/common/mod.rs"]
+#[path = "../../tests/suite/common/mod.rs"]
 mod common;
 
 use libfuzzer_sys::fuzz_target;

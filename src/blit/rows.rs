@@ -1,6 +1,6 @@
 //! The fast strategies of the plan (`plan::Strategy`), each a tight loop
 //! over whole rows, tested against the general loop with the fast paths
-//! switched off (tests/blit_reference.rs).
+//! switched off (tests/suite/blit_reference.rs).
 
 use alloc::boxed::Box;
 use alloc::vec;

@@ -118,7 +118,7 @@ impl Fog {
         // it truncates to an i32 without overflow; this is the conversion
         // `as` makes, minus the range checks that keep it from
         // vectorising (the fog benchmark, tri_floor_state_fog_linear_*).
-        // tests/fragment_program.rs drives it with NaN, infinite and huge
+        // tests/suite/fragment_program.rs drives it with NaN, infinite and huge
         // fog distances and parameters.
         let t = |x: f32| unsafe { x.to_int_unchecked::<i32>() } as u8;
         [t(v[0]), t(v[1]), t(v[2]), c[3]]

@@ -21,7 +21,7 @@
 //! fragments; the loops carry no per-pixel decisions about the state.
 //! `process_fragment` in `mod.rs` is the reference, one fragment at a time:
 //! indexed targets use it, and [`super::draw_span_reference`] forces it so
-//! that tests can compare the two (tests/fragment_program.rs).
+//! that tests can compare the two (tests/suite/fragment_program.rs).
 
 use alloc::boxed::Box;
 

@@ -136,7 +136,7 @@ pub enum Interpolation {
     /// provably within `max_error` (in the varyings' own units) of exact,
     /// perspective-correct elsewhere. The bound: between depths w and r·w
     /// affine interpolation is off by at most (√r − 1)/(√r + 1) of a
-    /// varying's range across the triangle (tests/failure_regimes.rs).
+    /// varying's range across the triangle (tests/suite/failure_regimes.rs).
     Auto {
         /// The largest allowed error of any varying.
         max_error: f32,

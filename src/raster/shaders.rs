@@ -148,7 +148,7 @@ impl<'t> Textured<'t> {
     /// Applies to the `*_MIPMAP_LINEAR` filters with the exact LOD,
     /// without anisotropy or border texels; other samplers, and budgets of
     /// 5 or less, draw as [`Textured::new`]. Tested on the chart's scene
-    /// suite (tests/auto.rs). Sharing one λ over pixels whose footprint
+    /// suite (tests/suite/auto.rs). Sharing one λ over pixels whose footprint
     /// provably varies little, and interpolating pieces linearly, were
     /// tried and measured: they cost more in bounds than they saved.
     pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {

@@ -5,7 +5,7 @@
 //!
 //! A per-fragment closure is one such shader ([`PerFragment`]); the
 //! values a [`SpanIn`] hands out are bit-for-bit the ones the same pixel's
-//! [`FragmentIn`] carries (tests/span.rs checks it).
+//! [`FragmentIn`] carries (tests/suite/span.rs checks it).
 
 use core::cell::{Cell, Ref, RefCell};
 
@@ -150,7 +150,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     /// linearly between its exact values at the piece's ends is provably
     /// within `max_error` of perspective-correct, writes that and returns
     /// true. Between depths w and r·w the chord is off by at most
-    /// (√r − 1)/(√r + 1) of the ends' difference (tests/failure_regimes.rs);
+    /// (√r − 1)/(√r + 1) of the ends' difference (tests/suite/failure_regimes.rs);
     /// along a row of constant depth, r = 1 and the chord is exact.
     #[inline(always)]
     fn affine_within(&self, k: usize, max_error: f32, out: &mut [f32]) -> bool {

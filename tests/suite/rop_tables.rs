@@ -1,7 +1,7 @@
 //! The write modes against the published tables.
 #![allow(clippy::type_complexity, clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::*;
 use rasterops::{Rop, Rop3};
 

@@ -1,7 +1,7 @@
 //! tiny-skia and image interop: zero-copy views, converting paths, PNG.
 #![cfg(all(feature = "tiny-skia", feature = "png"))]
 
-mod common;
+use crate::common;
 use common::{ref_convert, Rng};
 use rasterops::{blit, BlitOptions, Format, Rect, Surface};
 

@@ -2,7 +2,7 @@
 #![allow(clippy::needless_range_loop)]
 //! the single-sample path.
 
-mod common;
+use crate::common;
 use common::Rng;
 use rasterops::fragment::*;
 use rasterops::{Format, Surface};

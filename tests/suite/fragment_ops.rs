@@ -3,7 +3,7 @@
 //! blend formula in f64, stencil and depth rules written from the spec,
 //! tiny-skia's compositing, and the lecture's translucency ordering.
 
-mod common;
+use crate::common;
 use common::Rng;
 use rasterops::fragment::*;
 use rasterops::{Format, Rect, Rop, Surface};

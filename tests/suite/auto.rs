@@ -2,7 +2,7 @@
 //! the chart's suite: within its budget at every pixel and channel, and
 //! actually approximating when the budget allows it.
 
-#[path = "../examples/common/scenes.rs"]
+#[path = "../../examples/common/scenes.rs"]
 mod scenes;
 
 use rasterops::fragment::FragmentState;

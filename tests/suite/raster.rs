@@ -4,7 +4,7 @@
 //! geometry that must not panic or wrap around.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::Rng;
 use proptest::prelude::{any, prop_assert, proptest};
 

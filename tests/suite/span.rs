@@ -3,7 +3,7 @@
 //! `Textured` shader against the `textured` closure, and the span sampler
 //! against per-point sampling.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use rasterops::fragment::FragmentState;

@@ -2,7 +2,7 @@
 //! within one surface and through two aliasing views, against a copy made
 //! through a temporary buffer.
 
-mod common;
+use crate::common;
 use common::{ref_copy, rop3_of_sd, Geo, RefKey, Rng};
 use rasterops::{blit, BlitOptions, Format, RawBytes, Rect, Rop, Surface};
 

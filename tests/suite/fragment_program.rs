@@ -4,7 +4,7 @@
 //! coverage, depths and stored values, through both; every byte of the
 //! colour plane and every stored depth and stencil value must agree.
 
-mod common;
+use crate::common;
 use common::states::{self, pick};
 use common::Rng;
 use proptest::prelude::{any, prop_assert_eq, proptest};

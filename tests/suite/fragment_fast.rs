@@ -3,7 +3,7 @@
 //! spans must give the same channels and the same depth plane. Also: no
 //! state combination panics.
 
-mod common;
+use crate::common;
 use common::Rng;
 use proptest::prelude::{any, prop_assert, proptest};
 use rasterops::fragment::*;

@@ -5,7 +5,7 @@
 //! palette against the per-bit reference. (Each of these was a surviving
 //! mutant: a change to the code that no test noticed.)
 
-mod common;
+use crate::common;
 use common::Rng;
 use rasterops::fragment::*;
 use rasterops::{blit, BlitOptions, Brush, Error, Format, Rop, Rop3, Surface, MAX_DIMENSION};

@@ -8,7 +8,7 @@
 //!
 //! Case count: proptest's default (256) or `PROPTEST_CASES`.
 
-mod common;
+use crate::common;
 use common::{cases, Rng};
 use proptest::prelude::{any, prop_assert, proptest};
 

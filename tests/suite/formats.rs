@@ -1,7 +1,7 @@
 //! Pixel formats against the reference conversions in `common`, the
 //! padding-bit rule, and the static pixel types.
 
-mod common;
+use crate::common;
 use common::*;
 use rasterops::format::{Argb8888, Bgra8888, Rgb565Be, Rgb565Le, Rgb888, Xrgb1555Be, Xrgb8888};
 use rasterops::{blit, BlitOptions, Format, KeyRule, Pixel, Rect, Rop, Surface};

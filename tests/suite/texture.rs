@@ -4,7 +4,7 @@
 //! filtered samples.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::Rng;
 use rasterops::texture::*;
 

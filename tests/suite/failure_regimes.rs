@@ -3,7 +3,7 @@
 //! bound on both sides of it.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::Rng;
 use rasterops::fragment::*;
 use rasterops::raster::*;

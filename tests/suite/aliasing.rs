@@ -1,8 +1,8 @@
 //! Every block transfer between aliasing `RawBytes` views of one buffer
 //! behaves as if its whole source had been read first: random cases here,
-//! the fuzz corpus (`fuzz/corpus/alias`) in `tests/fuzz_corpus.rs`.
+//! the fuzz corpus (`fuzz/corpus/alias`) in `tests/suite/fuzz_corpus.rs`.
 
-mod common;
+use crate::common;
 use common::{alias_case, Rng};
 
 fn cases() -> u64 {

@@ -9,7 +9,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use common::states::{self, float, pick};
 use common::{alias_case, cases, fragment_case, raster_case, Rng, GUARD};
 use rasterops::fragment::*;
@@ -81,7 +81,7 @@ fn class(name: &str, n: u64, mut one: impl FnMut(&mut Rng) -> Result<Outcome, St
     assert!(t.panic == 0 && t.out_of_bounds == 0 && t.wrong == 0, "{name}: {t:?}");
 }
 
-/// Outcome of a random case of `tests/common` (which checks against the
+/// Outcome of a random case of `tests/suite/common` (which checks against the
 /// per-bit reference): correct or failing.
 fn case(r: Result<(), String>) -> Result<Outcome, String> {
     r.map(|()| Outcome::Correct)

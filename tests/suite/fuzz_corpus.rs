@@ -1,7 +1,7 @@
 //! Replays the fuzz corpora (`fuzz/corpus/<target>`) on the stable
 //! toolchain, through the same cases the fuzz targets run.
 
-mod common;
+use crate::common;
 use common::{cases, Rng};
 
 /// Runs `case` on every input of one target's corpus, in name order;

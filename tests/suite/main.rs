@@ -1,0 +1,30 @@
+//! The integration tests, one binary: each file is a module, and the
+//! references they share (`common`) are compiled once.
+//!
+//! `cargo test --release` runs them all; `cargo test --release --test
+//! suite -- texture::` one file's.
+
+mod common;
+
+mod aliasing;
+mod auto;
+mod blit_reference;
+mod bounds;
+mod embedded_graphics;
+mod failure_regimes;
+mod formats;
+mod fragment_fast;
+mod fragment_ops;
+mod fragment_program;
+mod fuzz_corpus;
+mod hostile;
+mod interop;
+mod msaa;
+mod never_writes;
+mod overlap;
+mod published_tables;
+mod raster;
+mod rop_tables;
+mod shading;
+mod span;
+mod texture;
