@@ -8,51 +8,53 @@
 //!
 //! Case count: proptest's default (256) or `PROPTEST_CASES`.
 
+use crate::case_inputs;
 use crate::common;
 use common::{cases, Rng};
-use proptest::prelude::{any, prop_assert, proptest};
+use proptest::prelude::{prop_assert, proptest};
 
-/// `case` on the seed's inputs through the fast paths, then through the
-/// general path alone.
-fn both(seed: u64, case: fn(&mut Rng) -> Result<(), String>) -> Result<(), String> {
-    case(&mut Rng::new(seed)).map_err(|e| format!("fast paths on: {e}"))?;
-    rasterops::blit::with_general_path(|| case(&mut Rng::new(seed))).map_err(|e| format!("general path: {e}"))
+/// `case` on the generated choices through the fast paths, then through
+/// the general path alone.
+fn both((fields, seed): (Vec<u64>, u64), case: fn(&mut Rng) -> Result<(), String>) -> Result<(), String> {
+    let rng = || Rng::from_fields(&fields, seed);
+    case(&mut rng()).map_err(|e| format!("fast paths on: {e}"))?;
+    rasterops::blit::with_general_path(|| case(&mut rng())).map_err(|e| format!("general path: {e}"))
 }
 
 proptest! {
     #[test]
-    fn copy_between_surfaces(seed in any::<u64>()) {
-        let r = both(seed, cases::copy_between_surfaces);
+    fn copy_between_surfaces(input in case_inputs()) {
+        let r = both(input, cases::copy_between_surfaces);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
-    fn copy_within_one_surface_is_a_copy_through_a_temporary(seed in any::<u64>()) {
-        let r = both(seed, cases::copy_within_one_surface_is_a_copy_through_a_temporary);
+    fn copy_within_one_surface_is_a_copy_through_a_temporary(input in case_inputs()) {
+        let r = both(input, cases::copy_within_one_surface_is_a_copy_through_a_temporary);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
-    fn copy_between_aliasing_raw_views(seed in any::<u64>()) {
-        let r = both(seed, cases::copy_between_aliasing_raw_views);
+    fn copy_between_aliasing_raw_views(input in case_inputs()) {
+        let r = both(input, cases::copy_between_aliasing_raw_views);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
-    fn solid_fill(seed in any::<u64>()) {
-        let r = both(seed, cases::solid_fill);
+    fn solid_fill(input in case_inputs()) {
+        let r = both(input, cases::solid_fill);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
-    fn pattern_fill_and_rop3_blit(seed in any::<u64>()) {
-        let r = both(seed, cases::pattern_fill_and_rop3_blit);
+    fn pattern_fill_and_rop3_blit(input in case_inputs()) {
+        let r = both(input, cases::pattern_fill_and_rop3_blit);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
-    fn mono_expansion(seed in any::<u64>()) {
-        let r = both(seed, cases::mono_expansion);
+    fn mono_expansion(input in case_inputs()) {
+        let r = both(input, cases::mono_expansion);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }

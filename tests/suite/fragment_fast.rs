@@ -3,9 +3,10 @@
 //! spans must give the same channels and the same depth plane. Also: no
 //! state combination panics.
 
+use crate::case_inputs;
 use crate::common;
 use common::Rng;
-use proptest::prelude::{any, prop_assert, proptest};
+use proptest::prelude::{prop_assert, proptest};
 use rasterops::fragment::*;
 use rasterops::{Format, Rect, Rop, Surface};
 
@@ -78,8 +79,8 @@ fn rand_depths(rng: &mut Rng, n: usize) -> Vec<f32> {
 
 proptest! {
     #[test]
-    fn fast_paths_match_the_general_loop(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn fast_paths_match_the_general_loop((fields, seed) in case_inputs()) {
+        let mut rng = Rng::from_fields(&fields, seed);
         let (w, h) = (1 + (rng.next() % 24) as u32, 1 + (rng.next() % 4) as u32);
         let mut fast = Surface::new(w, h, Format::Rgba8888Premul).unwrap();
         let bytes = rng.bytes(fast.bytes().len());
@@ -100,7 +101,7 @@ proptest! {
         for _ in 0..4 {
             let state = rand_state(&mut rng, false);
             let n = (rng.next() % 40) as usize;
-            let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+            let colors: Vec<[u8; 4]> = rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect();
             let depths = rand_depths(&mut rng, n);
             let span = Span::new(rng.next() as i32 % 30 - 8, (rng.next() % (h as u64 + 2)) as i32 - 1, &colors).with_depth(&depths);
             draw_span(&mut fast, use_ds.then_some(&mut ds_fast), &span, &state).unwrap();
@@ -117,8 +118,8 @@ proptest! {
     }
 
     #[test]
-    fn no_state_combination_panics(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn no_state_combination_panics((fields, seed) in case_inputs()) {
+        let mut rng = Rng::from_fields(&fields, seed);
         let formats = [Format::Rgb565Le, Format::Xrgb1555Be, Format::Rgb888, Format::Xrgb8888, Format::Bgra8888, Format::Rgba8888, Format::Index8, Format::Index1Msb];
         let f = formats[(rng.next() % formats.len() as u64) as usize];
         let (w, h) = (1 + (rng.next() % 16) as u32, 1 + (rng.next() % 4) as u32);
@@ -130,7 +131,7 @@ proptest! {
         for _ in 0..6 {
             let state = rand_state(&mut rng, true);
             let n = (rng.next() % 40) as usize;
-            let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+            let colors: Vec<[u8; 4]> = rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect();
             let depths = rand_depths(&mut rng, n / 2);
             let mut span = Span::new((rng.next() % 64) as i32 - 32, (rng.next() % 8) as i32 - 2, &colors).with_depth(&depths);
             span.front_facing = rng.next() % 2 == 0;

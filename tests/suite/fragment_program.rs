@@ -4,10 +4,11 @@
 //! coverage, depths and stored values, through both; every byte of the
 //! colour plane and every stored depth and stencil value must agree.
 
+use crate::case_inputs;
 use crate::common;
 use common::states::{self, pick};
 use common::Rng;
-use proptest::prelude::{any, prop_assert_eq, proptest};
+use proptest::prelude::{prop_assert_eq, proptest};
 use rasterops::fragment::*;
 use rasterops::{Format, Rect, Rop, Surface};
 
@@ -81,8 +82,11 @@ fn random_plane(ds: &mut DepthStencil, rng: &mut Rng) {
 }
 
 fn run_case(seed: u64) -> Result<(), String> {
-    let mut rng = Rng::new(seed);
-    let format = pick(&mut rng, &FORMATS);
+    run_case_with(&mut Rng::new(seed))
+}
+
+fn run_case_with(rng: &mut Rng) -> Result<(), String> {
+    let format = pick(rng, &FORMATS);
     let w = if rng.next() % 4 == 0 {
         300 + (rng.next() % 400) as u32
     } else {
@@ -96,26 +100,26 @@ fn run_case(seed: u64) -> Result<(), String> {
     let mut b = a.clone();
     let mut ds_a = match rng.next() % 5 {
         0 => None,
-        _ => Some(DepthStencil::new(w, h, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()),
+        _ => Some(DepthStencil::new(w, h, states::depth_format(rng), rng.next() % 2 == 0).unwrap()),
     };
     if let Some(ds) = &mut ds_a {
-        random_plane(ds, &mut rng);
+        random_plane(ds, rng);
     }
     let mut ds_b = ds_a.clone();
     for _ in 0..1 + rng.next() % 5 {
-        let st = state(&mut rng);
+        let st = state(rng);
         let n = if rng.next() % 4 == 0 {
             (rng.next() % (w as u64 + 40)) as usize
         } else {
             (rng.next() % 48) as usize
         };
-        let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        let colors: Vec<[u8; 4]> = rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect();
         // Some spans carry fewer depths, fog distances or coverage words
         // than fragments: the missing ones read as the reference says.
         let short = |rng: &mut Rng| if rng.next() % 8 == 0 { n / 2 } else { n };
-        let depths: Vec<f32> = (0..short(&mut rng)).map(|_| depth(&mut rng)).collect();
-        let fogs: Vec<f32> = (0..short(&mut rng)).map(|_| states::float(&mut rng)).collect();
-        let cov: Vec<u16> = (0..short(&mut rng))
+        let depths: Vec<f32> = (0..short(rng)).map(|_| depth(rng)).collect();
+        let fogs: Vec<f32> = (0..short(rng)).map(|_| states::float(rng)).collect();
+        let cov: Vec<u16> = (0..short(rng))
             .map(|_| if rng.next() % 4 == 0 { 0 } else { rng.next() as u16 | 1 })
             .collect();
         let x = (rng.next() % (w as u64 + 20)) as i32 - 10;
@@ -136,7 +140,8 @@ fn run_case(seed: u64) -> Result<(), String> {
             return Err(format!(
                 "colour differs in {format:?} {w}x{h}, plane {:?}, span x={x} y={y} n={n}, state {st:?}: {}",
                 ds_a.as_ref().map(|d| (d.format(), d.has_stencil())),
-                common::diff(a.bytes(), b.bytes())
+                common::pixel_window(w, h, |x, y| a.pixel(x, y).unwrap(), |x, y| b.pixel(x, y).unwrap())
+                    .unwrap_or_default()
             ));
         }
         if let (Some(da), Some(db)) = (&ds_a, &ds_b) {
@@ -160,26 +165,28 @@ fn run_case(seed: u64) -> Result<(), String> {
 /// The same over multisampled targets: every sample count, coverage
 /// masks, alpha to coverage, per-sample depth from the slope.
 fn run_ms_case(seed: u64) -> Result<(), String> {
-    let mut rng = Rng::new(seed);
-    let format = pick(&mut rng, &FORMATS[..10]);
-    let samples = pick(&mut rng, &[1, 2, 4, 8, 16]);
+    run_ms_case_with(&mut Rng::new(seed))
+}
+
+fn run_ms_case_with(rng: &mut Rng) -> Result<(), String> {
+    let format = pick(rng, &FORMATS[..10]);
+    let samples = pick(rng, &[1, 2, 4, 8, 16]);
     let (w, h) = (1 + (rng.next() % 70) as u32, 1 + (rng.next() % 3) as u32);
     let mut a = Multisample::new(w, h, samples, format).unwrap();
     a.clear((rng.next() as u32).to_le_bytes());
     let mut b = a.clone();
-    let mut ds_a = (rng.next() % 4 != 0).then(|| {
-        DepthStencil::multisampled(w, h, samples, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap()
-    });
+    let mut ds_a = (rng.next() % 4 != 0)
+        .then(|| DepthStencil::multisampled(w, h, samples, states::depth_format(rng), rng.next() % 2 == 0).unwrap());
     if let Some(ds) = &mut ds_a {
-        random_plane(ds, &mut rng);
+        random_plane(ds, rng);
     }
     let mut ds_b = ds_a.clone();
     for _ in 0..1 + rng.next() % 4 {
-        let mut st = state(&mut rng);
+        let mut st = state(rng);
         st.alpha_to_coverage = rng.next() % 3 == 0;
         let n = (rng.next() % (w as u64 + 10)) as usize;
-        let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
-        let depths: Vec<f32> = (0..n).map(|_| depth(&mut rng)).collect();
+        let colors: Vec<[u8; 4]> = rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect();
+        let depths: Vec<f32> = (0..n).map(|_| depth(rng)).collect();
         let cov: Vec<u16> = (0..n)
             .map(|_| {
                 if rng.next() % 3 == 0 {
@@ -231,13 +238,13 @@ fn run_ms_case(seed: u64) -> Result<(), String> {
 
 proptest! {
     #[test]
-    fn span_program_matches_the_per_fragment_reference(seed in any::<u64>()) {
-        prop_assert_eq!(run_case(seed), Ok(()));
+    fn span_program_matches_the_per_fragment_reference((fields, seed) in case_inputs()) {
+        prop_assert_eq!(run_case_with(&mut Rng::from_fields(&fields, seed)), Ok(()));
     }
 
     #[test]
-    fn multisampled_span_program_matches_the_reference(seed in any::<u64>()) {
-        prop_assert_eq!(run_ms_case(seed), Ok(()));
+    fn multisampled_span_program_matches_the_reference((fields, seed) in case_inputs()) {
+        prop_assert_eq!(run_ms_case_with(&mut Rng::from_fields(&fields, seed)), Ok(()));
     }
 }
 

@@ -6,6 +6,13 @@
 
 mod common;
 
+/// What the property tests generate: a case's choices and a seed (see
+/// `Rng::from_fields`); proptest shrinks both.
+pub fn case_inputs() -> impl proptest::strategy::Strategy<Value = (Vec<u64>, u64)> {
+    use proptest::prelude::{any, prop};
+    (prop::collection::vec(any::<u64>(), 0..160), any::<u64>())
+}
+
 mod aliasing;
 mod auto;
 mod blit_reference;

@@ -4,14 +4,15 @@
 //! geometry that must not panic or wrap around.
 #![allow(clippy::needless_range_loop)]
 
+use crate::case_inputs;
 use crate::common;
 use common::Rng;
-use proptest::prelude::{any, prop_assert, proptest};
+use proptest::prelude::{prop_assert, proptest};
 
 proptest! {
     #[test]
-    fn random_triangles_and_states_never_misbehave(seed in any::<u64>()) {
-        let r = common::raster_case::run(&mut Rng::new(seed));
+    fn random_triangles_and_states_never_misbehave((fields, seed) in case_inputs()) {
+        let r = common::raster_case::run(&mut Rng::from_fields(&fields, seed));
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }

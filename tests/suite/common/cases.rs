@@ -59,7 +59,7 @@ pub fn mask(rng: &mut Rng) -> u32 {
 
 pub fn palette(rng: &mut Rng) -> Vec<u32> {
     // Shorter than 256 on purpose: indices past the end read as black.
-    (0..200).map(|_| rng.next() as u32).collect()
+    rng.words(200).into_iter().map(|w| w as u32).collect()
 }
 
 pub fn dst_format_for(rng: &mut Rng, sf: Format) -> Format {
@@ -127,7 +127,7 @@ pub fn copy_between_surfaces(rng: &mut Rng) -> Result<(), String> {
         dmem == want,
         format!(
             "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x} key {key:?}",
-            diff(&dmem, &want)
+            pixel_diff(&dg, &dmem, &want)
         ),
     )
 }
@@ -171,7 +171,7 @@ pub fn copy_within_one_surface_is_a_copy_through_a_temporary(rng: &mut Rng) -> R
         mem == want,
         format!(
             "{} {g:?} rect {r:?} to ({dx},{dy}) rop {code} mask {m:#x}",
-            diff(&mem, &want)
+            pixel_diff(&g, &mem, &want)
         ),
     )
 }
@@ -265,7 +265,7 @@ pub fn solid_fill(rng: &mut Rng) -> Result<(), String> {
         mem == want,
         format!(
             "{} {g:?} rect {:?} value {v:#x} rop {code} mask {m:#x}",
-            diff(&mem, &want),
+            pixel_diff(&g, &mem, &want),
             (x, y, w, h)
         ),
     )
@@ -352,7 +352,7 @@ pub fn pattern_fill_and_rop3_blit(rng: &mut Rng) -> Result<(), String> {
             .unwrap();
     }
     guards_intact(&dg, &dmem, &want)?;
-    check(dmem == want, format!("{} dst {dg:?} tile {tg:?} src {sg:?} ({with_source}) rect {r:?} origin {origin:?} rop3 {code:#x} mask {m:#x}", diff(&dmem, &want)))
+    check(dmem == want, format!("{} dst {dg:?} tile {tg:?} src {sg:?} ({with_source}) rect {r:?} origin {origin:?} rop3 {code:#x} mask {m:#x}", pixel_diff(&dg, &dmem, &want)))
 }
 
 pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
@@ -418,7 +418,7 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
         dmem == want,
         format!(
             "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) fg {fg:#x} bg {bg:?} rop {code} mask {m:#x}",
-            diff(&dmem, &want)
+            pixel_diff(&dg, &dmem, &want)
         ),
     )
 }

@@ -44,10 +44,10 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     let mut ds1 = DepthStencil::new(w, h, dfmt, true).map_err(|e| e.to_string())?;
     for _ in 0..(rng.next() % 8) {
         let n = (rng.next() % 48) as usize;
-        let colors: Vec<[u8; 4]> = (0..n).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+        let colors: Vec<[u8; 4]> = rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect();
         let depths: Vec<f32> = (0..n).map(|_| float(rng)).collect();
         let fogs: Vec<f32> = (0..n).map(|_| float(rng)).collect();
-        let cov: Vec<u16> = (0..n).map(|_| rng.next() as u16).collect();
+        let cov: Vec<u16> = rng.words(n).into_iter().map(|w| w as u16).collect();
         let state = states::fragment_state(rng, 40);
         if let Some(fog) = &state.fog {
             for &z in depths.iter().chain(&fogs) {

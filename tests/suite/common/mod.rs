@@ -348,12 +348,17 @@ pub fn ref_copy(
 }
 
 /// The test cases' source of choices: a deterministic generator
-/// (xorshift) from a seed, or the bytes of a fuzz input followed by the
-/// generator, so that proptest and the fuzzer drive the same cases.
+/// (xorshift) from a seed; or the bytes of a fuzz input followed by the
+/// generator, so that proptest and the fuzzer drive the same cases; or
+/// (for proptest, which shrinks them) a list of choices followed by the
+/// generator, with buffer contents from a generator of their own.
 pub struct Rng {
     state: u64,
     data: Vec<u8>,
     pos: usize,
+    fields: Vec<u64>,
+    field: usize,
+    contents: Option<u64>,
 }
 impl Rng {
     pub fn new(seed: u64) -> Rng {
@@ -361,6 +366,9 @@ impl Rng {
             state: seed | 1,
             data: Vec::new(),
             pos: 0,
+            fields: Vec::new(),
+            field: 0,
+            contents: None,
         }
     }
     pub fn from_bytes(data: &[u8]) -> Rng {
@@ -368,25 +376,93 @@ impl Rng {
             (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
         });
         Rng {
-            state: seed | 1,
             data: data.to_vec(),
-            pos: 0,
+            ..Rng::new(seed)
+        }
+    }
+    /// The case's choices (format, sizes, rectangle, mode, ...) are
+    /// `fields` in order, then 0, 1, 2, ... (small, so the first options,
+    /// and changing, so that a case that draws until a choice fits ends);
+    /// buffer contents ([`Rng::bytes`],
+    /// [`Rng::words`]) come from a generator seeded by `seed`, so that they
+    /// do not use up the fields. A field of 0 is each choice's first or
+    /// smallest option, so proptest's shrinking (fields toward 0, fewer
+    /// fields) shrinks the case itself.
+    pub fn from_fields(fields: &[u64], seed: u64) -> Rng {
+        Rng {
+            fields: fields.to_vec(),
+            contents: Some(seed ^ 0x5851_f42d_4c95_7f2d | 1),
+            ..Rng::new(seed)
         }
     }
     pub fn next(&mut self) -> u64 {
+        if self.contents.is_some() {
+            self.field += 1;
+            let past = (self.field - 1).saturating_sub(self.fields.len()) as u64;
+            return self.fields.get(self.field - 1).copied().unwrap_or(past);
+        }
         if self.pos + 8 <= self.data.len() {
             let v = u64::from_le_bytes(self.data[self.pos..self.pos + 8].try_into().unwrap());
             self.pos += 8;
             return v;
         }
-        self.state ^= self.state << 13;
-        self.state ^= self.state >> 7;
-        self.state ^= self.state << 17;
-        self.state
+        xorshift(&mut self.state)
     }
+    /// `n` bytes of contents.
     pub fn bytes(&mut self, n: usize) -> Vec<u8> {
-        (0..n).map(|_| self.next() as u8).collect()
+        self.words(n).into_iter().map(|w| w as u8).collect()
     }
+    /// `n` words of contents (colours, palettes, coverage).
+    pub fn words(&mut self, n: usize) -> Vec<u64> {
+        match &mut self.contents {
+            Some(c) => (0..n).map(|_| xorshift(c)).collect(),
+            None => (0..n).map(|_| self.next()).collect(),
+        }
+    }
+}
+
+fn xorshift(s: &mut u64) -> u64 {
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    *s
+}
+
+/// The first pixel, in row order, where `got` and `want` differ on a
+/// `w × h` grid, and the pixels around it (up to 2 either side, 1 above and
+/// below) as rows of `want` and `got`, for failure messages; `None` when
+/// every pixel agrees.
+pub fn pixel_window(w: u32, h: u32, got: impl Fn(u32, u32) -> u32, want: impl Fn(u32, u32) -> u32) -> Option<String> {
+    let (x, y) = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .find(|&(x, y)| got(x, y) != want(x, y))?;
+    let mut out = format!(
+        "first wrong pixel ({x}, {y}): got {:#x}, want {:#x}",
+        got(x, y),
+        want(x, y)
+    );
+    let (x0, x1) = (x.saturating_sub(2), (x + 2).min(w - 1));
+    out += &format!("\n  columns {x0}..={x1}, * marks a difference");
+    for yy in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+        let row = |f: &dyn Fn(u32, u32) -> u32| {
+            (x0..=x1)
+                .map(|xx| {
+                    let mark = if got(xx, yy) != want(xx, yy) { "*" } else { " " };
+                    format!("{:>10}{mark}", format!("{:#x}", f(xx, yy)))
+                })
+                .collect::<String>()
+        };
+        out += &format!("\n  y {yy:>3} want {}\n        got  {}", row(&want), row(&got));
+    }
+    Some(out)
+}
+
+/// [`pixel_window`] of two buffers laid out as `g` (pixels read bit by bit
+/// with [`ref_get`]); the first differing byte when the pixels agree (a
+/// padding or guard byte).
+pub fn pixel_diff(g: &Geo, got: &[u8], want: &[u8]) -> String {
+    pixel_window(g.w, g.h, |x, y| ref_get(g, got, x, y), |x, y| ref_get(g, want, x, y))
+        .unwrap_or_else(|| diff(got, want))
 }
 
 /// Where two buffers first differ, for failure messages.

@@ -129,7 +129,10 @@ pub fn run(rng: &mut Rng) -> Result<(), String> {
     let mut tex = Texture::from_texels(
         tw,
         th,
-        (0..tw * th).map(|_| (rng.next() as u32).to_le_bytes()).collect(),
+        rng.words((tw * th) as usize)
+            .into_iter()
+            .map(|w| (w as u32).to_le_bytes())
+            .collect(),
     )
     .map_err(|e| e.to_string())?;
     if rng.next() % 2 == 0 {
