@@ -123,6 +123,42 @@ impl Rop {
         reverse4(self.0) as u32 + 1
     }
 
+    /// From a Cirrus Logic GD54xx BitBLT ROP code (register GR32), as
+    /// emulators program it; `None` for the 240 bytes that are not one.
+    ///
+    /// The chip's 16 codes are not a truth table. Sources disagree on two
+    /// of them: QEMU names 0x90 NOTSRC_OR_NOTDST and 0xDA
+    /// NOTSRC_AND_NOTDST, Bochs and the X.org Cirrus driver the opposite.
+    /// The codes' structure decides: swapping a code's two nibbles inverts
+    /// the source in every pair whose meaning nobody disputes (0x0D/0xD0
+    /// S/¬S, 0x05/0x50 S∧D/¬S∧D, 0x6D/0xD6 S∨D/¬S∨D, 0x59/0x95 S⊕D/¬(S⊕D)),
+    /// so 0x90, the swap of 0x09 (S∧¬D), is ¬S∧¬D ([`Rop::NOR`]), and 0xDA,
+    /// the swap of 0xAD (S∨¬D), is ¬S∨¬D ([`Rop::NAND`]): Bochs' and X.org's
+    /// reading.
+    ///
+    /// ```
+    /// use rasterops::Rop;
+    /// assert_eq!(Rop::from_cirrus(0x0d), Some(Rop::COPY));
+    /// assert_eq!(Rop::from_cirrus(0x90), Some(Rop::NOR));
+    /// assert_eq!(Rop::XOR.to_cirrus(), 0x59);
+    /// assert_eq!(Rop::from_cirrus(0x42), None);
+    /// ```
+    pub const fn from_cirrus(code: u8) -> Option<Rop> {
+        let mut i = 0;
+        while i < 16 {
+            if CIRRUS[i] == code {
+                return Some(Rop(i as u8));
+            }
+            i += 1;
+        }
+        None
+    }
+
+    /// The Cirrus GD54xx ROP code of this mode (see [`Rop::from_cirrus`]).
+    pub const fn to_cirrus(self) -> u8 {
+        CIRRUS[self.0 as usize & 15]
+    }
+
     /// The Rop3 that applies this mode to source and destination and
     /// ignores the pattern.
     pub const fn to_rop3(self) -> Rop3 {
@@ -182,6 +218,11 @@ impl Rop {
         (ones(c, 3) & !s & !d) | (ones(c, 2) & !s & d) | (ones(c, 1) & s & !d) | (ones(c, 0) & s & d)
     }
 }
+
+/// The Cirrus GD54xx code of each mode, indexed by our code.
+const CIRRUS: [u8; 16] = [
+    0x00, 0x05, 0x09, 0x0d, 0x50, 0x06, 0x59, 0x6d, 0x90, 0x95, 0x0b, 0xad, 0xd0, 0xd6, 0xda, 0x0e,
+];
 
 /// `Rop::to_rop3` of every mode, computed at compile time.
 const SD_AS_ROP3: [u8; 16] = {

@@ -146,6 +146,55 @@ fn win32_r2_codes_match_wingdi() {
     assert_eq!(Rop::from_win32_r2(17), None);
 }
 
+/// The Cirrus GD54xx ROP codes (GR32), each against its boolean formula
+/// written out, with the reading of 0x90 and 0xDA that the codes'
+/// nibble-swap structure gives (see `Rop::from_cirrus`).
+#[test]
+fn cirrus_rop_codes_match_their_formulas() {
+    let codes: [(u8, fn(u32, u32) -> u32); 16] = [
+        (0x00, |_, _| 0),        // 0
+        (0x05, |s, d| s & d),    // SRC_AND_DST
+        (0x06, |_, d| d),        // NOP
+        (0x09, |s, d| s & !d),   // SRC_AND_NOTDST
+        (0x0b, |_, d| !d),       // NOTDST
+        (0x0d, |s, _| s),        // SRC
+        (0x0e, |_, _| u32::MAX), // 1
+        (0x50, |s, d| !s & d),   // NOTSRC_AND_DST
+        (0x59, |s, d| s ^ d),    // SRC_XOR_DST
+        (0x6d, |s, d| s | d),    // SRC_OR_DST
+        (0x90, |s, d| !s & !d),  // NOTSRC_AND_NOTDST
+        (0x95, |s, d| !(s ^ d)), // SRC_NOTXOR_DST
+        (0xad, |s, d| s | !d),   // SRC_OR_NOTDST
+        (0xd0, |s, _| !s),       // NOTSRC
+        (0xd6, |s, d| !s | d),   // NOTSRC_OR_DST
+        (0xda, |s, d| !s | !d),  // NOTSRC_OR_NOTDST
+    ];
+    let mut rng = Rng::new(8);
+    let mut seen = [false; 16];
+    for (code, f) in codes {
+        let rop = Rop::from_cirrus(code).unwrap_or_else(|| panic!("{code:#04x}"));
+        assert_eq!(rop.to_cirrus(), code);
+        seen[rop.code() as usize] = true;
+        for _ in 0..64 {
+            let (s, d) = (rng.next() as u32, rng.next() as u32);
+            assert_eq!(rop.apply(s, d), f(s, d), "Cirrus {code:#04x}");
+        }
+        // The structure: the nibble swap inverts the source, where the
+        // swapped code is one.
+        if let Some(swapped) = Rop::from_cirrus(code.rotate_left(4)) {
+            for _ in 0..16 {
+                let (s, d) = (rng.next() as u32, rng.next() as u32);
+                assert_eq!(swapped.apply(!s, d), f(s, d), "swap of {code:#04x}");
+            }
+        }
+    }
+    assert!(seen.iter().all(|&b| b), "every mode has a code");
+    let defined: Vec<u8> = codes.iter().map(|c| c.0).collect();
+    for b in 0..=255u8 {
+        assert_eq!(Rop::from_cirrus(b).is_some(), defined.contains(&b), "{b:#04x}");
+    }
+}
+
 #[test]
 fn named_rop3_codes_match_their_published_formulas() {
     // From the Win32 "Ternary Raster Operations" table.
