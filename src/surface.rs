@@ -106,6 +106,11 @@ impl<'a> RawBytes<'a> {
     /// For `'a`, the bytes must be valid for reads and writes, and no Rust
     /// reference to them may be in use while a surface over them is read or
     /// written. Other `RawBytes` over the same bytes are allowed.
+    ///
+    /// `RawBytes` is [`Send`] (a guest framebuffer can be handed to a
+    /// display thread), and it is `Copy`: the caller also guarantees that
+    /// no two threads access the same bytes at the same time while either
+    /// writes them (a data race), whichever copies or surfaces they use.
     pub unsafe fn new(ptr: *mut u8, len: usize) -> RawBytes<'a> {
         RawBytes {
             ptr,
@@ -150,6 +155,10 @@ impl<'a> RawBytes<'a> {
         self.len == 0
     }
 }
+
+// SAFETY: the bytes are valid for 'a wherever the value goes, and the
+// constructor's contract rules out two threads racing on them.
+unsafe impl Send for RawBytes<'_> {}
 
 // SAFETY: the constructor's contract guarantees validity for 'a.
 unsafe impl Storage for RawBytes<'_> {

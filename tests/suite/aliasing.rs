@@ -74,3 +74,40 @@ fn mono_expansion_from_video_memory_into_itself() {
     let first = mem.iter().zip(&want).position(|(a, b)| a != b);
     assert!(first.is_none(), "first difference at byte {first:?}");
 }
+
+/// A surface over raw memory is `Send`: a guest framebuffer drawn on one
+/// thread and read on another (each half of the buffer by one thread, as
+/// `RawBytes`' contract asks), with the bytes each wrote seen after the
+/// join.
+#[test]
+fn raw_surfaces_move_to_other_threads() {
+    fn send<T: Send>(t: T) -> T {
+        t
+    }
+    let (w, h) = (16u32, 8u32);
+    let mut vram = vec![0u8; (w * h * 4) as usize];
+    let half = vram.len() / 2;
+    let base = vram.as_mut_ptr();
+    // SAFETY: `vram` outlives both views and is not touched until the
+    // scope ends; the two views cover disjoint halves, one thread each.
+    let (top, bottom) = unsafe {
+        (
+            rasterops::RawBytes::new(base, half),
+            rasterops::RawBytes::new(base.add(half), half),
+        )
+    };
+    std::thread::scope(|sc| {
+        for (raw, value) in [(top, 0x0011_2233u32), (bottom, 0x0044_5566)] {
+            let mut s = send(
+                rasterops::Surface::from_bytes(raw, w, h / 2, (w * 4) as usize, rasterops::Format::Xrgb8888).unwrap(),
+            );
+            sc.spawn(move || s.fill(rasterops::Rect::new(0, 0, w, h / 2), value));
+        }
+    });
+    let words: Vec<u32> = vram
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    assert!(words[..words.len() / 2].iter().all(|&p| p == 0x0011_2233));
+    assert!(words[words.len() / 2..].iter().all(|&p| p == 0x0044_5566));
+}
