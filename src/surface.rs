@@ -308,7 +308,7 @@ impl<C: Storage> Surface<C> {
         bit_offset: u8,
     ) -> Result<Self, Error> {
         let bpp = format.bits_per_pixel() as u8;
-        if bit_offset >= 8 || bit_offset % bpp.min(8) != 0 {
+        if bit_offset >= 8 || !bit_offset.is_multiple_of(bpp.min(8)) {
             return Err(Error::BadBitOffset { bit_offset });
         }
         layout(format, width, height, stride, bit_offset, data.bytes_len())?;

@@ -163,7 +163,7 @@ pub fn checker(n: u32, sq: u32) -> rasterops::texture::Texture {
     let t: Vec<[u8; 4]> = (0..n * n)
         .map(|i| {
             let (x, y) = (i % n, i / n);
-            if (x / sq + y / sq) % 2 == 0 {
+            if (x / sq + y / sq).is_multiple_of(2) {
                 [235, 235, 235, 255]
             } else {
                 [40, 60, 120, 255]

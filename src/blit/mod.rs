@@ -521,7 +521,11 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
             dy as usize * dp.stride + dx as usize * 4,
             s.h as usize - 1,
         );
-        if lines && s.w == 8 && sbit % 8 == 0 && s0 + last * sp.stride < sp.len && d0 + last * dp.stride + 32 <= dp.len
+        if lines
+            && s.w == 8
+            && sbit.is_multiple_of(8)
+            && s0 + last * sp.stride < sp.len
+            && d0 + last * dp.stride + 32 <= dp.len
         {
             // SAFETY: both offsets are inside their planes (checked above
             // for the last row, so for every row before it), and `lines`

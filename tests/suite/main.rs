@@ -4,6 +4,9 @@
 //! `cargo test --release` runs them all; `cargo test --release --test
 //! suite -- texture::` one file's.
 
+// `x % 2 == 0` reads as the coin flip it is in the random cases.
+#![allow(clippy::manual_is_multiple_of)]
+
 mod common;
 
 /// What the property tests generate: a case's choices and a seed (see
