@@ -27,6 +27,12 @@ use crate::{Rect, StorageMut, Surface};
 /// A surface as an embedded-graphics draw target.
 pub struct EgTarget<'a, C>(pub &'a mut Surface<C>);
 
+impl<C: crate::Storage> core::fmt::Debug for EgTarget<'_, C> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_tuple("EgTarget").field(&*self.0).finish()
+    }
+}
+
 impl<C: StorageMut> EgTarget<'_, C> {
     fn raw(&self, c: Rgb888) -> u32 {
         let f = self.0.format();

@@ -60,6 +60,11 @@ pub enum Error {
         /// The count that was given.
         samples: u32,
     },
+    /// A number that names no write mode (`Rop` codes are 0 to 15).
+    UnknownRop {
+        /// The number that was given.
+        code: u32,
+    },
 }
 
 impl fmt::Display for Error {
@@ -93,6 +98,7 @@ impl fmt::Display for Error {
             Error::UnsupportedSampleCount { samples } => {
                 write!(f, "{samples} samples per pixel: 1, 2, 4, 8 or 16 are supported")
             }
+            Error::UnknownRop { code } => write!(f, "{code} is not a write mode (0 to 15)"),
         }
     }
 }

@@ -40,6 +40,7 @@
 //! Without default features the crate is `#![no_std]` with `alloc`.
 //! Features: `std`, `tiny-skia` (pixmap interop), `png` (the `image`
 //! crate), all on by default; `embedded-graphics` (a `DrawTarget`).
+#![warn(missing_debug_implementations)]
 #![no_std]
 #![deny(missing_docs)]
 

@@ -22,6 +22,13 @@ pub struct Rect {
     pub h: u32,
 }
 
+impl From<(i32, i32, u32, u32)> for Rect {
+    /// `(x, y, w, h)`.
+    fn from((x, y, w, h): (i32, i32, u32, u32)) -> Rect {
+        Rect::new(x, y, w, h)
+    }
+}
+
 impl Rect {
     /// A rectangle from its top-left corner and size.
     pub const fn new(x: i32, y: i32, w: u32, h: u32) -> Rect {

@@ -219,6 +219,23 @@ impl Rop {
     }
 }
 
+impl From<Rop> for Rop3 {
+    /// [`Rop::to_rop3`]: the mode on source and destination, the pattern
+    /// ignored.
+    fn from(rop: Rop) -> Rop3 {
+        rop.to_rop3()
+    }
+}
+
+impl TryFrom<u8> for Rop {
+    type Error = crate::Error;
+    /// [`Rop::from_code`], with [`Error::UnknownRop`](crate::Error::UnknownRop)
+    /// for codes past 15.
+    fn try_from(code: u8) -> Result<Rop, crate::Error> {
+        Rop::from_code(code).ok_or(crate::Error::UnknownRop { code: code as u32 })
+    }
+}
+
 /// The Cirrus GD54xx code of each mode, indexed by our code.
 const CIRRUS: [u8; 16] = [
     0x00, 0x05, 0x09, 0x0d, 0x50, 0x06, 0x59, 0x6d, 0x90, 0x95, 0x0b, 0xad, 0xd0, 0xd6, 0xda, 0x0e,

@@ -19,10 +19,12 @@ pub const MAX_DIMENSION: u32 = 1 << 24;
 /// # Safety
 ///
 /// `bytes_ptr` must point to `bytes_len` initialised bytes that stay valid
-/// and unmoved while the value is borrowed. Pointer and length must not
-/// change for the life of the value: every call returns the same two
-/// values (a surface checks its layout against the length once, at
-/// construction, and relies on it from then on).
+/// and unmoved while the value is borrowed. The length must not change for
+/// the life of the value (a surface checks its layout against it once, at
+/// construction, and relies on it from then on), and the pointer must not
+/// change while the value is borrowed: every call made under one borrow
+/// returns the same pointer (an array's bytes move with it, which no
+/// borrow outlives).
 pub unsafe trait Storage {
     /// Start of the bytes.
     fn bytes_ptr(&self) -> *const u8;
@@ -51,6 +53,38 @@ unsafe impl Storage for Vec<u8> {
 }
 // SAFETY: as above, and a Vec is writable through &mut.
 unsafe impl StorageMut for Vec<u8> {
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.as_mut_ptr()
+    }
+}
+// SAFETY: a boxed slice's pointer and length describe its bytes, fixed
+// for its life.
+unsafe impl Storage for alloc::boxed::Box<[u8]> {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.as_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        self.len()
+    }
+}
+// SAFETY: as above, and a box is writable through &mut.
+unsafe impl StorageMut for alloc::boxed::Box<[u8]> {
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.as_mut_ptr()
+    }
+}
+// SAFETY: an array's bytes are its N bytes; they only move with the
+// array, which cannot happen while it is borrowed.
+unsafe impl<const N: usize> Storage for [u8; N] {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.as_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        N
+    }
+}
+// SAFETY: as above, and an array is writable through &mut.
+unsafe impl<const N: usize> StorageMut for [u8; N] {
     fn bytes_mut_ptr(&mut self) -> *mut u8 {
         self.as_mut_ptr()
     }
@@ -193,7 +227,7 @@ unsafe impl StorageMut for RawBytes<'_> {
 /// assert_eq!(view.stride(), 256);
 /// # Ok::<(), rasterops::Error>(())
 /// ```
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Surface<C> {
     data: C,
     format: Format,
@@ -201,6 +235,21 @@ pub struct Surface<C> {
     height: u32,
     stride: usize,
     bit_offset: u8,
+}
+
+/// A summary, not the pixels: size, format, stride, bit offset and the
+/// byte count of the storage.
+impl<C: Storage> core::fmt::Debug for Surface<C> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Surface")
+            .field("width", &self.width)
+            .field("height", &self.height)
+            .field("format", &self.format)
+            .field("stride", &self.stride)
+            .field("bit_offset", &self.bit_offset)
+            .field("bytes", &self.data.bytes_len())
+            .finish()
+    }
 }
 
 /// An owned surface.

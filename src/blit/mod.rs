@@ -84,21 +84,25 @@ impl<'a> BlitOptions<'a> {
         Self::default()
     }
     /// With this mode.
+    #[must_use]
     pub fn rop(mut self, rop: Rop) -> Self {
         self.rop = rop;
         self
     }
     /// With this plane mask.
+    #[must_use]
     pub fn plane_mask(mut self, mask: u32) -> Self {
         self.plane_mask = mask;
         self
     }
     /// With this colour key.
+    #[must_use]
     pub fn color_key(mut self, value: u32, rule: KeyRule) -> Self {
         self.color_key = Some(ColorKey { value, rule });
         self
     }
     /// With this palette.
+    #[must_use]
     pub fn palette(mut self, palette: &'a [u32]) -> Self {
         self.palette = Some(palette);
         self

@@ -119,6 +119,7 @@ impl<'a> Span<'a> {
     }
 
     /// With per-fragment depths.
+    #[must_use]
     pub fn with_depth(mut self, depth: &'a [f32]) -> Self {
         self.depth = Some(depth);
         self

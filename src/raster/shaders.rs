@@ -109,6 +109,16 @@ pub struct Textured<'t> {
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
 
+/// The texture's size and the sampler, not the texels or working arrays.
+impl core::fmt::Debug for Textured<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Textured")
+            .field("texture_size", &self.tex.size())
+            .field("sampler", &self.sampler)
+            .finish_non_exhaustive()
+    }
+}
+
 struct TexturedScratch {
     u: [f32; CHUNK],
     v: [f32; CHUNK],

@@ -32,6 +32,17 @@ pub struct SpanIn<'a, const N: usize> {
     w: &'a WCache,
 }
 
+impl<const N: usize> core::fmt::Debug for SpanIn<'_, N> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("SpanIn")
+            .field("y", &self.y)
+            .field("x", &self.x)
+            .field("len", &self.len)
+            .field("run", &self.run)
+            .finish_non_exhaustive()
+    }
+}
+
 /// The per-pixel `w` of a piece, in storage that outlives the pieces (so
 /// that it is not zeroed for each).
 pub(super) struct WCache {
@@ -243,6 +254,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
 
 /// What a [`SpanShader`] writes: a colour per pixel, and which pixels it
 /// discards.
+#[derive(Debug)]
 pub struct SpanOut<'a> {
     pub(super) colors: &'a mut [[u8; 4]],
     pub(super) cover: &'a mut [u16],
@@ -306,6 +318,12 @@ pub trait SpanShader<const N: usize> {
 /// A per-fragment shader as a [`SpanShader`]: the closure runs once per
 /// pixel with that pixel's [`FragmentIn`]; `None` discards.
 pub struct PerFragment<F>(pub F);
+
+impl<F> core::fmt::Debug for PerFragment<F> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("PerFragment(..)")
+    }
+}
 
 impl<const N: usize, F: FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>> SpanShader<N> for PerFragment<F> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {

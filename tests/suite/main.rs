@@ -20,6 +20,7 @@ mod aliasing;
 mod auto;
 mod blit_reference;
 mod bounds;
+mod conventions;
 mod embedded_graphics;
 mod failure_regimes;
 mod formats;
