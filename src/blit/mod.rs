@@ -127,7 +127,14 @@ pub enum Brush<'a> {
     },
 }
 
-/// Options of a mono colour expansion ([`expand_mono`]).
+/// Options of a mono colour expansion ([`expand_mono`]), built like
+/// [`BlitOptions`]:
+///
+/// ```
+/// use rasterops::{MonoOptions, Rop};
+/// let o = MonoOptions::opaque(0xffffff, 0).rop(Rop::XOR).plane_mask(0xff00ff).invert_source(true);
+/// assert_eq!((o.fg, o.bg, o.rop, o.plane_mask, o.invert_source), (0xffffff, Some(0), Rop::XOR, 0xff00ff, true));
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct MonoOptions {
     /// Raw value (destination format) drawn where the source bit is 1.
@@ -139,6 +146,12 @@ pub struct MonoOptions {
     pub rop: Rop,
     /// Plane mask (destination raw value).
     pub plane_mask: u32,
+    /// Complement every source bit before expanding it (Cirrus Logic's
+    /// colour-expansion inversion, `BLTMODEEXT` bit 1): `fg` is drawn where
+    /// the stored bit is 0, and `bg` (or nothing) where it is 1. The chip
+    /// draws its *background* colour in transparent inverted mode: pass
+    /// that colour as `fg`.
+    pub invert_source: bool,
 }
 
 impl MonoOptions {
@@ -149,6 +162,7 @@ impl MonoOptions {
             bg: None,
             rop: Rop::COPY,
             plane_mask: u32::MAX,
+            invert_source: false,
         }
     }
     /// Foreground and background, copy mode.
@@ -157,6 +171,24 @@ impl MonoOptions {
             bg: Some(bg),
             ..Self::transparent(fg)
         }
+    }
+    /// The write mode applied to the expanded colour.
+    #[must_use]
+    pub fn rop(mut self, rop: Rop) -> Self {
+        self.rop = rop;
+        self
+    }
+    /// The planes written (destination raw value).
+    #[must_use]
+    pub fn plane_mask(mut self, mask: u32) -> Self {
+        self.plane_mask = mask;
+        self
+    }
+    /// Complement the source bits first ([`MonoOptions::invert_source`]).
+    #[must_use]
+    pub fn invert_source(mut self, invert: bool) -> Self {
+        self.invert_source = invert;
+        self
     }
 }
 
@@ -487,6 +519,9 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
     if src.format().bits_per_pixel() != 1 {
         return Err(Error::NotMono);
     }
+    if opts.invert_source {
+        return expand_inverted(src, glyphs, dst, opts);
+    }
     let (sp, dp) = (src.plane(), dst.plane_mut());
     let (ssize, dsize) = ((src.width(), src.height()), (dst.width(), dst.height()));
     let fmt = dp.format;
@@ -565,6 +600,40 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
     }
     line.flush();
     Ok(())
+}
+
+/// [`expand_mono_many`] with the source bits complemented: with a
+/// background, the same as swapping the two colours; transparent, an
+/// expansion of a complemented copy of the source (one copy per call).
+fn expand_inverted<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    glyphs: &[(Rect, i32, i32)],
+    dst: &mut Surface<D>,
+    opts: &MonoOptions,
+) -> Result<(), Error> {
+    let plain = MonoOptions {
+        invert_source: false,
+        ..*opts
+    };
+    if let Some(bg) = opts.bg {
+        let swapped = MonoOptions {
+            fg: bg,
+            bg: Some(opts.fg),
+            ..plain
+        };
+        return expand_mono_many(src, glyphs, dst, &swapped);
+    }
+    let (w, h) = (src.width(), src.height());
+    let mut inverted = Surface::new(w, h, src.format())?;
+    copy(
+        src,
+        Rect::from_size(w, h),
+        &mut inverted,
+        0,
+        0,
+        &BlitOptions::new().rop(Rop::COPY_INVERTED),
+    )?;
+    expand_mono_many(&inverted, glyphs, dst, &plain)
 }
 
 impl<C: StorageMut> Surface<C> {

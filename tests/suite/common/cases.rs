@@ -379,6 +379,9 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
         (rng.next() % 16) as u8
     };
     let m = mask(rng);
+    // Drawn last, so that the fuzz corpus's earlier choices keep their
+    // meaning: Cirrus' inversion complements each source bit.
+    let invert = rng.next() % 4 == 0;
     for j in 0..r.3 as i64 {
         for i in 0..r.2 as i64 {
             let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
@@ -388,7 +391,7 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
             if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 {
                 continue;
             }
-            let bit = ref_get(&sg, &smem, sx as u32, sy as u32);
+            let bit = ref_get(&sg, &smem, sx as u32, sy as u32) ^ u32::from(invert);
             let s = match (bit, bg) {
                 (1, _) => fg,
                 (_, Some(b)) => b,
@@ -411,13 +414,14 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
         bg,
         rop: Rop::from_code(code).unwrap(),
         plane_mask: m,
+        invert_source: invert,
     };
     blit::expand_mono(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
     guards_intact(&dg, &dmem, &want)?;
     check(
         dmem == want,
         format!(
-            "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) fg {fg:#x} bg {bg:?} rop {code} mask {m:#x}",
+            "{} {sg:?} -> {dg:?} rect {r:?} to ({dx},{dy}) fg {fg:#x} bg {bg:?} rop {code} mask {m:#x} invert {invert}",
             pixel_diff(&dg, &dmem, &want)
         ),
     )
