@@ -21,11 +21,11 @@
 //!   the top-left rule, interpolated perspective-correctly, shaded, and
 //!   written through [`fragment`].
 //!
-//! Where is a pixel written? A blit by the strategy its plan picks in
-//! `src/blit/plan.rs` (fast rows in `src/blit/rows.rs`, the general loop in
-//! `src/blit/general.rs`), through the byte kernels of `src/kernel.rs`; a
-//! fragment by the span program of `src/fragment/program.rs`, compiled once
-//! per draw, whose reference is `process_fragment` in `src/fragment/mod.rs`.
+//! Where is a pixel written? A blit looks at its clipped job once and picks
+//! one loop for it (a fast row loop, or the general one that is always
+//! right), ending in one byte loop per write mode; a fragment goes through
+//! a per-draw program of the GL fragment stages ([`fragment::draw_span`]),
+//! tested against the one-fragment-at-a-time [`fragment::draw_span_reference`].
 //!
 //! ```
 //! use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};

@@ -6,7 +6,7 @@
 
 /// One of the 16 boolean functions `d' = f(s, d)`, applied bit by bit.
 ///
-/// The code is the column of the lecture's table: the results for
+/// The code is the column of the write-mode truth table: the results for
 /// `(s, d) = (0,0), (0,1), (1,0), (1,1)` are bits 3, 2, 1, 0 of the code. This
 /// is the order of X11's `GXclear..GXset` and of OpenGL's
 /// `GL_CLEAR..GL_SET`, so those map one to one.
@@ -65,7 +65,7 @@ impl Rop {
         a
     };
 
-    /// The mode with this code (0..=15, the lecture's column).
+    /// The mode with this code (0..=15, the truth-table column).
     pub const fn from_code(code: u8) -> Option<Rop> {
         if code < 16 {
             Some(Rop(code))

@@ -610,7 +610,7 @@ impl StencilState {
 pub struct DepthState {
     /// The compare function (`Less` by default, `Greater` for reversed-Z).
     pub func: CompareFunc,
-    /// False makes depth read-only (the lecture's translucent pass).
+    /// False makes depth read-only (a translucent pass drawn after the opaque one).
     pub write: bool,
 }
 

@@ -1,4 +1,4 @@
-//! Fog (the lecture; OpenGL 1.x §3.10): `C' = f·Cs + (1 − f)·Cf`.
+//! Fog (OpenGL 1.x §3.10): `C' = f·Cs + (1 − f)·Cf`.
 
 /// How the fog factor falls off with distance.
 #[derive(Clone, Copy, Debug, PartialEq)]

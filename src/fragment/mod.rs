@@ -1,4 +1,4 @@
-//! The write model per fragment (DESIGN.md, "fragment" and "planes"):
+//! The write model per fragment:
 //! scissor → stencil test → depth test → stencil and depth updates →
 //! blend or logic op → colour write mask → write, in OpenGL's order.
 //!

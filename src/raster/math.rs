@@ -1,5 +1,5 @@
 //! The little linear algebra the 3D layer needs: column-major 4×4
-//! matrices as OpenGL lays them out, and the lecture's projections.
+//! matrices as OpenGL lays them out, and GL's projections.
 
 pub use crate::float::{cos, sin, sqrt, tan};
 
@@ -30,8 +30,8 @@ impl Mat4 {
         Mat4(core::array::from_fn(|c| self.apply(o.0[c])))
     }
 
-    /// `glFrustum(l, r, b, t, n, f)`: the perspective projection of the
-    /// lecture, mapping the view frustum to the clip cube.
+    /// `glFrustum(l, r, b, t, n, f)`: the perspective projection,
+    /// mapping the view frustum to the clip cube.
     pub fn frustum(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
         Mat4([
             [2.0 * n / (r - l), 0.0, 0.0, 0.0],

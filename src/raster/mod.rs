@@ -127,7 +127,7 @@ pub enum Cull {
 pub enum Interpolation {
     /// `a/w` and `1/w` interpolated in screen space, divided per pixel.
     Perspective,
-    /// Linear in screen space (the lecture's distorted case).
+    /// Linear in screen space (affine texture mapping, distorted under perspective).
     Affine,
     /// Exact at every `n`-th pixel of a span, affine between (the classic
     /// software-renderer trade).

@@ -1,11 +1,11 @@
 //! Per-pixel shading helpers for fragment shaders: bump mapping from a
-//! height map (the lecture's formula), tangent-space normal maps, and
+//! height map (Blinn's formula), tangent-space normal maps, and
 //! Phong / Blinn-Phong lighting. Shaders call only what they need.
 
 use super::math::{cross, dot, normalize};
 use crate::texture::{Sampler, Texture};
 
-/// The lecture's bump-mapped normal: `N′ ≈ N + b_u (N × P_v) + b_v (P_u × N)`,
+/// Blinn's bump-mapped normal (1978): `N′ ≈ N + b_u (N × P_v) + b_v (P_u × N)`,
 /// normalized, where `P_u`, `P_v` are the surface's partial derivatives and
 /// `b_u`, `b_v` the height's. For `P_u`, `P_v` orthonormal with `N` this is
 /// the exact normal of the displaced surface to first order.

@@ -1,5 +1,5 @@
 //! Environment mapping: cube maps indexed by a direction (GL's face
-//! table), sphere maps (GL's texgen and the lecture's formula), reflection.
+//! table), sphere maps (GL's texgen, and the same map in a z-forward eye space), reflection.
 
 use super::{Sampler, Texture};
 
@@ -145,11 +145,11 @@ pub fn sphere_map_gl(u: [f32; 3], n: [f32; 3]) -> (f32, f32) {
     (r[0] / m + 0.5, r[1] / m + 0.5)
 }
 
-/// The lecture's sphere map: `r = −e′ + 2(n′·e′)n′`,
+/// The sphere map, written for a z-forward eye space: `r = −e′ + 2(n′·e′)n′`,
 /// `m = √(r_x² + r_y² + (r_z − 1)²)`, `(s, t) = (r_x/2m + ½, r_y/2m + ½)`,
 /// with `e′` the unit vector from the point to the eye and `n′` the
 /// normal, both in an eye space whose z points into the scene (the
-/// DirectX-style frame the lecture's samples come from: GL's z negated).
+/// DirectX-style frame: GL's z negated).
 /// It names the same texel as [`sphere_map_gl`] for the same direction.
 pub fn sphere_map_lecture(e: [f32; 3], n: [f32; 3]) -> (f32, f32) {
     let d = 2.0 * (n[0] * e[0] + n[1] * e[1] + n[2] * e[2]);

@@ -1,4 +1,4 @@
-//! Two-part mapping (the lecture): a texture is first mapped onto a simple
+//! Two-part mapping (Bier and Sloan, 1986): a texture is first mapped onto a simple
 //! intermediate surface (cylinder, sphere, box), which is then mapped onto
 //! the object by projecting each object point (or its normal) onto it.
 //! Each function takes a point relative to the surface's centre and
