@@ -76,6 +76,6 @@ pub struct ReadmeDoctests;
 pub use blit::{BlitOptions, Brush, ColorKey, KeyRule, MonoOptions};
 pub use error::Error;
 pub use format::{Format, Pixel, PixelFormat};
-pub use rect::{clip_blit, Rect};
+pub use rect::{clip_blit, exposed, Exposed, Rect};
 pub use rop::{Rop, Rop3};
 pub use surface::{OwnedSurface, RawBytes, Storage, StorageMut, Surface, SurfaceMut, SurfaceRef, MAX_DIMENSION};

@@ -119,3 +119,65 @@ pub fn clip_blit(
         y0 as i32,
     ))
 }
+
+/// The destination rectangles of a block transfer that receive no source
+/// pixel, because their source lies outside the source surface: X11's
+/// `GraphicsExpose` rectangles of `XCopyArea`, at most four, in its band
+/// order (the band above the copied part, then left and right of it, then
+/// the band below), none overlapping. What [`exposed`] returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Exposed {
+    rects: [Rect; 4],
+    len: usize,
+}
+
+impl Exposed {
+    fn push(&mut self, x0: i64, y0: i64, x1: i64, y1: i64) {
+        if x1 > x0 && y1 > y0 {
+            // Inside the destination surface, so the casts are exact.
+            self.rects[self.len] = Rect::new(x0 as i32, y0 as i32, (x1 - x0) as u32, (y1 - y0) as u32);
+            self.len += 1;
+        }
+    }
+}
+
+impl core::ops::Deref for Exposed {
+    type Target = [Rect];
+    fn deref(&self) -> &[Rect] {
+        &self.rects[..self.len]
+    }
+}
+
+/// The destination rectangles that a copy of `src_rect` (of a source
+/// `src_size`) to `(dst_x, dst_y)` (of a destination `dst_size`) leaves
+/// without source, clipped to the destination: see [`Exposed`]. With the
+/// arguments of [`clip_blit`].
+///
+/// ```
+/// use rasterops::{exposed, Rect};
+/// // The source hangs 4 columns off the left of a 16×16 source surface.
+/// let e = exposed(Rect::new(-4, 0, 10, 10), (16, 16), 0, 0, (16, 16));
+/// assert_eq!(&e[..], &[Rect::new(0, 0, 4, 10)]);
+/// ```
+pub fn exposed(src_rect: Rect, src_size: (u32, u32), dst_x: i32, dst_y: i32, dst_size: (u32, u32)) -> Exposed {
+    let mut out = Exposed::default();
+    // The whole destination of the copy, clipped to the destination.
+    let (dx0, dy0) = ((dst_x as i64).max(0), (dst_y as i64).max(0));
+    let dx1 = (dst_x as i64 + src_rect.w as i64).min(dst_size.0 as i64);
+    let dy1 = (dst_y as i64 + src_rect.h as i64).min(dst_size.1 as i64);
+    if dx1 <= dx0 || dy1 <= dy0 {
+        return out;
+    }
+    // The part of it that receives source pixels.
+    let Some((s, rx, ry)) = clip_blit(src_rect, src_size, dst_x, dst_y, dst_size) else {
+        out.push(dx0, dy0, dx1, dy1);
+        return out;
+    };
+    let (rx0, ry0) = (rx as i64, ry as i64);
+    let (rx1, ry1) = (rx0 + s.w as i64, ry0 + s.h as i64);
+    out.push(dx0, dy0, dx1, ry0);
+    out.push(dx0, ry0, rx0, ry1);
+    out.push(rx1, ry0, dx1, ry1);
+    out.push(dx0, ry1, dx1, dy1);
+    out
+}

@@ -383,6 +383,33 @@ pub fn copy<S: Storage, D: StorageMut>(
     )
 }
 
+/// [`copy`], also returning the destination rectangles that received no
+/// source because it lay outside the source surface (X11's
+/// `GraphicsExpose` rectangles, in their band order; see [`crate::exposed`]),
+/// so that a server or a compositor can repaint them.
+///
+/// ```
+/// use rasterops::{blit, BlitOptions, Format, Rect, Surface};
+/// let src = Surface::new(8, 8, Format::Xrgb8888)?;
+/// let mut dst = Surface::new(8, 8, Format::Xrgb8888)?;
+/// // Two rows of the source rectangle lie below the source.
+/// let e = blit::copy_exposing(&src, Rect::new(0, 4, 8, 6), &mut dst, 0, 0, &BlitOptions::new())?;
+/// assert_eq!(&e[..], &[Rect::new(0, 4, 8, 2)]);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub fn copy_exposing<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    dst_x: i32,
+    dst_y: i32,
+    opts: &BlitOptions<'_>,
+) -> Result<crate::Exposed, Error> {
+    copy(src, src_rect, dst, dst_x, dst_y, opts)?;
+    let (ss, ds) = ((src.width(), src.height()), (dst.width(), dst.height()));
+    Ok(crate::exposed(src_rect, ss, dst_x, dst_y, ds))
+}
+
 /// Clips a surface-to-surface transfer and runs it (copy and ternary
 /// blits alike); a clipped-away blit still reports a bad format pair.
 fn surface_job<S: Storage, D: StorageMut>(
@@ -687,6 +714,20 @@ impl<C: StorageMut> Surface<C> {
             plane_mask,
             key: None,
         })
+    }
+
+    /// [`Surface::copy_within`], also returning the destination rectangles
+    /// whose source lay outside the surface ([`copy_exposing`]).
+    pub fn copy_within_exposing(
+        &mut self,
+        src_rect: Rect,
+        dst_x: i32,
+        dst_y: i32,
+        opts: &BlitOptions<'_>,
+    ) -> Result<crate::Exposed, Error> {
+        self.copy_within(src_rect, dst_x, dst_y, opts)?;
+        let size = (self.width(), self.height());
+        Ok(crate::exposed(src_rect, size, dst_x, dst_y, size))
     }
 
     /// Copies `src_rect` of this surface to `(dst_x, dst_y)` of itself,

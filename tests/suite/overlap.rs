@@ -167,3 +167,73 @@ fn aliasing_views_are_copied_by_address() {
         aliasing(Format::Index1Lsb, -1, 0, bit);
     }
 }
+
+/// X11's GraphicsExpose rectangles: the destination pixels of a copy whose
+/// source pixel lies outside the source surface, exactly, as at most four
+/// disjoint rectangles in band order (above, left, right, below the copied
+/// part); and the copy itself is `copy`'s.
+#[test]
+fn exposed_rectangles_are_the_pixels_without_source() {
+    let mut rng = Rng::new(0xe7);
+    let mut shapes = [0usize; 5];
+    for _ in 0..3000 {
+        let r = |rng: &mut Rng, lo: i64, hi: i64| lo + (rng.next() % (hi - lo + 1) as u64) as i64;
+        let (sw, sh) = (r(&mut rng, 1, 12) as u32, r(&mut rng, 1, 12) as u32);
+        let (dw, dh) = (r(&mut rng, 1, 12) as u32, r(&mut rng, 1, 12) as u32);
+        let src_rect = Rect::new(
+            r(&mut rng, -8, 14) as i32,
+            r(&mut rng, -8, 14) as i32,
+            r(&mut rng, 0, 16) as u32,
+            r(&mut rng, 0, 16) as u32,
+        );
+        let (dx, dy) = (r(&mut rng, -8, 14) as i32, r(&mut rng, -8, 14) as i32);
+        let within = rng.next() % 4 == 0;
+        let (sw, sh) = if within { (dw, dh) } else { (sw, sh) };
+        let mut src = Surface::new(sw, sh, Format::Xrgb8888).unwrap();
+        for y in 0..sh {
+            for x in 0..sw {
+                src.set_pixel(x, y, 1 + y * 64 + x);
+            }
+        }
+        let o = BlitOptions::new();
+        // Within one surface the destination starts as the source.
+        let mut dst = if within {
+            src.clone()
+        } else {
+            Surface::new(dw, dh, Format::Xrgb8888).unwrap()
+        };
+        let mut want_pixels = dst.clone();
+        let e = if within {
+            want_pixels.copy_within(src_rect, dx, dy, &o).unwrap();
+            dst.copy_within_exposing(src_rect, dx, dy, &o).unwrap()
+        } else {
+            blit::copy(&src, src_rect, &mut want_pixels, dx, dy, &o).unwrap();
+            blit::copy_exposing(&src, src_rect, &mut dst, dx, dy, &o).unwrap()
+        };
+        assert_eq!(dst.bytes(), want_pixels.bytes());
+        shapes[e.len()] += 1;
+        // Per pixel: exposed iff in the copy's destination and its source
+        // pixel is outside the source surface.
+        for y in 0..dh as i64 {
+            for x in 0..dw as i64 {
+                let (i, j) = (x - dx as i64, y - dy as i64);
+                let in_dest = i >= 0 && j >= 0 && i < src_rect.w as i64 && j < src_rect.h as i64;
+                let (sx, sy) = (src_rect.x as i64 + i, src_rect.y as i64 + j);
+                let has_src = sx >= 0 && sy >= 0 && sx < sw as i64 && sy < sh as i64;
+                let want = in_dest && !has_src;
+                let hits = e.iter().filter(|r| r.contains(x as i32, y as i32)).count();
+                assert_eq!(
+                    hits,
+                    usize::from(want),
+                    "({x},{y}) {src_rect:?} {sw}x{sh} -> ({dx},{dy}) {dw}x{dh}: {e:?}"
+                );
+            }
+        }
+        // Band order: by top edge, and left before right within a band.
+        for p in e.windows(2) {
+            assert!((p[0].y, p[0].x) < (p[1].y, p[1].x), "{e:?}");
+        }
+    }
+    // Every count from none to four occurred.
+    assert!(shapes.iter().all(|&n| n > 0), "{shapes:?}");
+}
