@@ -259,6 +259,22 @@ fn main() {
         );
         line("blit_copy_rgba8", w, h, ours, "tiny-skia:draw_pixmap_source", peer, px);
 
+        // An XRGB8888 framebuffer presented in a pixmap, against the plain
+        // byte loop a toolkit would write (B, G, R, X to R, G, B, 255).
+        let (ours, peer) = t.pair(
+            || src.copy_into_pixmap(&mut pm_ours, None).unwrap(),
+            || {
+                for (d, s) in pm_peer
+                    .data_mut()
+                    .chunks_exact_mut(4)
+                    .zip(black_box(src.bytes()).chunks_exact(4))
+                {
+                    d.copy_from_slice(&[s[2], s[1], s[0], 255]);
+                }
+            },
+        );
+        line("copy_into_pixmap_xrgb8888", w, h, ours, "plain_loop", peer, px);
+
         // 1 bpp at bit offset 3 to bit offset 5.
         let mono_s = filled(w + 8, h, Format::Index1Msb, 3);
         let mut mono_d = filled(w + 8, h, Format::Index1Msb, 4);

@@ -88,3 +88,38 @@ pub(crate) fn reindex(sf: Format, src: &[u8], sphase: usize, df: Format, out: &m
         packed::set(df, out, dphase as u8, i, v);
     }
 }
+
+/// Where a 32-bit, 8-bit-channel format keeps R, G, B and A (byte index,
+/// `NONE` for an X byte) and whether its colour is premultiplied.
+fn byte_channels(f: Format) -> Option<([u8; 4], bool)> {
+    Some(match f {
+        Format::Xrgb8888 => ([2, 1, 0, NONE], false),
+        Format::Argb8888 => ([2, 1, 0, 3], false),
+        Format::Bgra8888 => ([1, 2, 3, 0], false),
+        Format::Rgba8888 => ([0, 1, 2, 3], false),
+        Format::Rgba8888Premul => ([0, 1, 2, 3], true),
+        _ => return None,
+    })
+}
+
+const NONE: u8 = 4;
+
+/// When converting `src` to `dst` moves whole bytes only: for each
+/// destination byte, the source byte it copies, or 4 for a constant 0xFF
+/// (an X byte, or the alpha of a source without one). That holds between
+/// the 32-bit formats whose alpha means the same (both straight, or the
+/// source opaque, where premultiplying changes nothing); `None` otherwise.
+pub(crate) fn byte_permutation(src: Format, dst: Format) -> Option<[u8; 4]> {
+    let (sc, sp) = byte_channels(src)?;
+    let (dc, dp) = byte_channels(dst)?;
+    if sp != dp && sc[3] != NONE {
+        return None;
+    }
+    let mut t = [NONE; 4];
+    for c in 0..4 {
+        if dc[c] != NONE {
+            t[dc[c] as usize] = sc[c];
+        }
+    }
+    Some(t)
+}

@@ -60,6 +60,45 @@ impl<C: crate::Storage> Surface<C> {
     }
 }
 
+#[cfg(feature = "tiny-skia")]
+impl<C: crate::Storage> Surface<C> {
+    /// Converts this surface into an existing pixmap at its top-left
+    /// corner (clipped to the pixmap), without allocating: the per-frame
+    /// path of a toolkit that presents an emulator's framebuffer. Between
+    /// the 32-bit formats whose alpha means the same (XRGB8888 among them)
+    /// this only moves bytes.
+    ///
+    /// ```
+    /// use rasterops::{Format, Rect, Surface};
+    /// let mut fb = Surface::new(4, 4, Format::Xrgb8888)?;
+    /// fb.fill(Rect::new(0, 0, 4, 4), 0x00_12_34_56);
+    /// let mut pm = tiny_skia::Pixmap::new(4, 4).unwrap();
+    /// fb.copy_into_pixmap(&mut pm, None)?;
+    /// assert_eq!(&pm.data()[..4], &[0x12, 0x34, 0x56, 0xff]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn copy_into_pixmap(&self, pixmap: &mut tiny_skia::Pixmap, palette: Option<&[u32]>) -> Result<(), Error> {
+        let mut view = Surface::from_pixmap_mut(pixmap)?;
+        let mut o = crate::BlitOptions::new();
+        o.palette = palette;
+        crate::blit::copy(self, self.bounds(), &mut view, 0, 0, &o)
+    }
+}
+
+/// The raw [`Format::Rgba8888Premul`] value (tiny-skia's pixel) of a
+/// straight-alpha colour: `Format::Rgba8888Premul.from_argb` without the
+/// `Option`, for filling pixmap views.
+///
+/// ```
+/// use rasterops::{interop::premultiplied, Format};
+/// assert_eq!(premultiplied(255, 0, 0, 128), Format::Rgba8888Premul.from_argb(0x80ff0000).unwrap());
+/// ```
+pub fn premultiplied(r: u8, g: u8, b: u8, a: u8) -> u32 {
+    let argb = (a as u32) << 24 | (r as u32) << 16 | (g as u32) << 8 | b as u32;
+    // Rgba8888Premul encodes every ARGB value.
+    Format::Rgba8888Premul.from_argb(argb).unwrap_or(0)
+}
+
 #[cfg(feature = "png")]
 impl Surface<&[u8]> {
     /// A zero-copy view of an `image::RgbaImage` (straight alpha).
@@ -126,4 +165,11 @@ impl core::fmt::Display for ImageError {
 }
 
 #[cfg(feature = "png")]
-impl std::error::Error for ImageError {}
+impl std::error::Error for ImageError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ImageError::Image(e) => Some(e),
+            ImageError::Surface(e) => Some(e),
+        }
+    }
+}

@@ -282,6 +282,9 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         (plan::Strategy::Packed(r), Source::Surface { plane, x, y, .. }) => {
             rows::packed_rows(dst, rect, plane, *x, *y, r)
         }
+        (plan::Strategy::Permute(t), Source::Surface { plane, x, y, .. }) => {
+            rows::permuted_rows(dst, rect, plane, *x, *y, t)
+        }
         _ => general::run(&plan),
     }
     Ok(())

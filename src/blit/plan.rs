@@ -35,6 +35,10 @@ pub(super) enum Strategy {
     Solid(Rop),
     /// Packed pixels of one format at any bit offsets (the original BitBlt).
     Packed(Rop),
+    /// A copy between 32-bit formats that only moves bytes (see
+    /// `convert::byte_permutation`): the source byte of each destination
+    /// byte, 4 for 0xFF.
+    Permute([u8; 4]),
     /// Anything, row by row: the path that is always right.
     General,
 }
@@ -185,8 +189,17 @@ impl<'a> Plan<'a> {
         let plain = self.plane_mask == fmt.value_mask() && self.key.is_none();
         let same = matches!(&self.src, Source::Surface { plane, .. } if plane.format == fmt);
         let packed = fmt.is_packed();
+        let permute = match &self.src {
+            Source::Surface {
+                plane, palette: None, ..
+            } if plain && !self.overlap && plane.format != fmt => convert::byte_permutation(plane.format, fmt),
+            _ => None,
+        };
         match (self.class, &self.src) {
             (Class::Sd(Rop::COPY), Source::Mono { .. }) if plain && !packed => Strategy::MonoDirect,
+            (Class::Sd(Rop::COPY), Source::Surface { .. }) if permute.is_some() => {
+                Strategy::Permute(permute.unwrap_or_default())
+            }
             (Class::Sd(r), Source::Surface { .. }) if plain && same && !packed => Strategy::SameFormat(r),
             (Class::Sd(r), Source::Solid(_)) if plain && !packed => Strategy::Solid(r),
             (Class::Sd(r), Source::Surface { .. }) if plain && same && packed && !self.overlap => Strategy::Packed(r),

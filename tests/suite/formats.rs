@@ -208,3 +208,60 @@ fn palette_expansion_to_direct_colour() {
     let got: Vec<u32> = (0..4).map(|x| dst.pixel(x, 0).unwrap()).collect();
     assert_eq!(got, vec![0x0000, 0xf800, 0x07e0, 0x001f]);
 }
+
+/// Copies between every pair of 32-bit formats, fast paths on and off,
+/// equal the documented conversion per pixel (`from_argb(to_argb(p))`):
+/// the byte-moving fast path serves the pairs whose alpha means the same,
+/// the general loop the rest, and both must agree with the formula.
+#[test]
+fn copies_between_32_bit_formats_are_the_per_pixel_conversion() {
+    let formats = [
+        Format::Xrgb8888,
+        Format::Argb8888,
+        Format::Bgra8888,
+        Format::Rgba8888,
+        Format::Rgba8888Premul,
+    ];
+    let mut rng = Rng::new(0x32);
+    for sf in formats {
+        for df in formats {
+            let (w, h) = (37, 5);
+            let mut src = Surface::new(w, h, sf).unwrap();
+            for y in 0..h {
+                for x in 0..w {
+                    // Valid stored values: premultiplied colour never exceeds alpha.
+                    let argb = rng.next() as u32;
+                    src.set_pixel(x, y, sf.from_argb(argb).unwrap());
+                }
+            }
+            for general in [false, true] {
+                let mut dst = Surface::new(w + 3, h + 2, df).unwrap();
+                dst.fill(dst.bounds(), 0x5a5a_5a5a & df.value_mask());
+                let before = dst.clone();
+                let run = |dst: &mut Surface<Vec<u8>>| {
+                    blit::copy(&src, Rect::new(1, 0, w - 1, h), dst, 2, 1, &BlitOptions::new()).unwrap()
+                };
+                if general {
+                    blit::with_general_path(|| run(&mut dst));
+                } else {
+                    run(&mut dst);
+                }
+                for y in 0..h + 2 {
+                    for x in 0..w + 3 {
+                        let inside = (2..w + 1).contains(&x) && (1..h + 1).contains(&y);
+                        let want = if inside {
+                            df.from_argb(sf.to_argb(src.pixel(x - 1, y - 1).unwrap())).unwrap()
+                        } else {
+                            before.pixel(x, y).unwrap()
+                        };
+                        assert_eq!(
+                            dst.pixel(x, y),
+                            Some(want),
+                            "{sf:?} -> {df:?} ({x},{y}) general {general}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -112,3 +112,71 @@ fn rgba_image_in_zero_copy_and_png_round_trip() {
     assert_eq!(back.bytes(), s.to_rgba_image(None).unwrap().as_raw().as_slice());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `copy_into_pixmap` writes what `to_pixmap` allocates, for every format
+/// (indexed ones through a palette), into a pixmap of the same size, and
+/// clips into a smaller or larger one without touching the rest.
+#[test]
+fn copy_into_pixmap_is_to_pixmap_without_the_allocation() {
+    let mut rng = common::Rng::new(0x9e);
+    let palette: Vec<u32> = (0..256).map(|_| rng.next() as u32 | 0xff00_0000).collect();
+    for f in rasterops::Format::ALL {
+        let (w, h) = (13, 7);
+        let mut s = rasterops::Surface::new(w, h, f).unwrap();
+        let bytes = rng.bytes(s.bytes().len());
+        s.bytes_mut().copy_from_slice(&bytes);
+        // Stored values every format can decode (premultiplied colour ≤ alpha).
+        for y in 0..h {
+            for x in 0..w {
+                let p = s.pixel(x, y).unwrap();
+                if let Some(v) = f.from_argb(f.to_argb(p)) {
+                    s.set_pixel(x, y, v);
+                }
+            }
+        }
+        let pal = f.is_indexed().then_some(&palette[..]);
+        let want = s.to_pixmap(pal).unwrap();
+        let mut same = tiny_skia::Pixmap::new(w, h).unwrap();
+        s.copy_into_pixmap(&mut same, pal).unwrap();
+        assert_eq!(same.data(), want.data(), "{f:?}");
+        // A larger pixmap: the surface's corner written, the rest kept.
+        let mut big = tiny_skia::Pixmap::new(w + 5, h + 2).unwrap();
+        big.data_mut().fill(0x11);
+        s.copy_into_pixmap(&mut big, pal).unwrap();
+        for y in 0..h + 2 {
+            for x in 0..w + 5 {
+                let i = ((y * (w + 5) + x) * 4) as usize;
+                let got = &big.data()[i..i + 4];
+                if x < w && y < h {
+                    let j = ((y * w + x) * 4) as usize;
+                    assert_eq!(got, &want.data()[j..j + 4], "{f:?} ({x},{y})");
+                } else {
+                    assert_eq!(got, &[0x11; 4], "{f:?} ({x},{y})");
+                }
+            }
+        }
+        // A smaller one: clipped.
+        let mut small = tiny_skia::Pixmap::new(4, 3).unwrap();
+        s.copy_into_pixmap(&mut small, pal).unwrap();
+        assert_eq!(&small.data()[..16], &want.data()[..16], "{f:?}");
+    }
+}
+
+#[test]
+fn premultiplied_colours_and_image_error_sources() {
+    let mut rng = common::Rng::new(0x9f);
+    for _ in 0..2000 {
+        let c = (rng.next() as u32).to_le_bytes();
+        let argb = u32::from_le_bytes([c[2], c[1], c[0], c[3]]);
+        assert_eq!(
+            rasterops::interop::premultiplied(c[0], c[1], c[2], c[3]),
+            rasterops::Format::Rgba8888Premul.from_argb(argb).unwrap()
+        );
+    }
+    use std::error::Error as _;
+    let e = rasterops::interop::ImageError::Surface(rasterops::Error::ZeroSize);
+    assert_eq!(
+        e.source().map(|s| s.to_string()),
+        Some(rasterops::Error::ZeroSize.to_string())
+    );
+}
