@@ -688,7 +688,10 @@ fn cube_map_gradients_are_the_derivatives_of_the_face_table() {
         [0.25, -0.3, 1.0],
         [-0.35, 0.2, -1.0],
     ];
+    // Lengths other than 1: the quotient rule divides by m_a².
+    let lengths = [0.37f32, 2.5, 1.0, 4.0, 0.8, 1.6];
     for (f, &d) in dirs.iter().enumerate() {
+        let d = d.map(|c| c * lengths[f]);
         assert_eq!(cube_face(d).unwrap().0 as usize, f);
         for k in 0..11 {
             // Up to 2: d + ddx then points through the opposite face.
