@@ -30,33 +30,34 @@ pub fn cube_face(d: [f32; 3]) -> Option<(CubeFace, f32, f32)> {
         return None;
     }
     let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
-    let (face, sc, tc, ma) = if az >= ax && az >= ay {
+    let face = if az >= ax && az >= ay {
         if az == 0.0 {
             return None;
         }
         if z >= 0.0 {
-            (CubeFace::PosZ, x, -y, az)
+            CubeFace::PosZ
         } else {
-            (CubeFace::NegZ, -x, -y, az)
+            CubeFace::NegZ
         }
     } else if ay >= ax {
         if y >= 0.0 {
-            (CubeFace::PosY, x, z, ay)
+            CubeFace::PosY
         } else {
-            (CubeFace::NegY, x, -z, ay)
+            CubeFace::NegY
         }
     } else if x >= 0.0 {
-        (CubeFace::PosX, -z, -y, ax)
+        CubeFace::PosX
     } else {
-        (CubeFace::NegX, z, -y, ax)
+        CubeFace::NegX
     };
+    let [sc, tc, ma] = face_coords(face, d);
     Some((face, 0.5 * sc / ma + 0.5, 0.5 * tc / ma + 0.5))
 }
 
 /// The face table's `(s_c, t_c, m_a)` of a vector, for a given face, with
-/// `m_a` the major coordinate signed so that it is positive on that face.
-/// The table is linear, so it maps a derivative of the direction to the
-/// derivative of the three.
+/// `m_a` the major coordinate signed so that it is positive on that face
+/// (GL 4.6 Table 8.19). The table is linear, so it also maps a derivative
+/// of the direction to the derivative of the three.
 fn face_coords(face: CubeFace, d: [f32; 3]) -> [f32; 3] {
     let [x, y, z] = d;
     match face {

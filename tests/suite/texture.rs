@@ -1236,3 +1236,45 @@ fn fixed_point_sampling_is_the_per_channel_formula() {
     }
     assert_eq!(checked, 4 * 9 * 2 * 150);
 }
+
+/// NEAREST and LINEAR minification read level 0 whatever the chain holds
+/// (GL 4.6 §8.14.2): with the other filter for magnification, a mipmapped
+/// texture minified at any λ samples as its level 0 alone, in both
+/// samplers, and magnified it uses the mag filter.
+#[test]
+fn non_mipmap_min_filters_read_level_zero_only() {
+    let mut rng = Rng::new(61);
+    let texels: Vec<[u8; 4]> = (0..16 * 8).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let base = Texture::from_texels(16, 8, texels.clone()).unwrap();
+    let mut chain = Texture::from_texels(16, 8, texels).unwrap();
+    chain.generate_mipmaps(false);
+    assert!(chain.levels().len() > 1);
+    for (min, mag) in [(Filter::Linear, Filter::Nearest), (Filter::Nearest, Filter::Linear)] {
+        let s = Sampler {
+            min_filter: min,
+            mag_filter: mag,
+            ..Sampler::default()
+        };
+        for _ in 0..300 {
+            let (u, v) = ((rng.next() % 1000) as f32 / 731.0, (rng.next() % 1000) as f32 / 587.0);
+            for lambda in [0.25f32, 1.0, 1.5, 3.0, 9.0] {
+                assert_eq!(
+                    chain.sample_lod_rgba8(u, v, lambda, &s),
+                    base.sample_lod_rgba8(u, v, lambda, &s)
+                );
+                assert_eq!(chain.sample_lod(u, v, lambda, &s), base.sample_lod(u, v, lambda, &s));
+                let one = Sampler { mag_filter: min, ..s };
+                assert_eq!(
+                    chain.sample_lod_rgba8(u, v, lambda, &s),
+                    chain.sample_lod_rgba8(u, v, lambda, &one)
+                );
+            }
+            // Magnified: the mag filter.
+            let as_mag = Sampler { min_filter: mag, ..s };
+            assert_eq!(
+                chain.sample_lod_rgba8(u, v, -1.0, &s),
+                chain.sample_lod_rgba8(u, v, -1.0, &as_mag)
+            );
+        }
+    }
+}
