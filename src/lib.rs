@@ -73,7 +73,7 @@ pub mod interop;
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
 
-pub use blit::{BlitOptions, Brush, ColorKey, KeyRule, MonoOptions};
+pub use blit::{BlitOptions, Brush, ColorKey, KeyRule, MonoOptions, Walk};
 pub use error::Error;
 pub use format::{Format, Pixel, PixelFormat};
 pub use rect::{clip_blit, exposed, Exposed, Rect};

@@ -65,6 +65,44 @@ pub struct BlitOptions<'a> {
     /// Palette (straight `0xAARRGGBB`) for an indexed source blitted to
     /// direct colour.
     pub palette: Option<&'a [u32]>,
+    /// The order in which overlapping source and destination bytes are
+    /// walked ([`Walk`]); `Memmove` unless set.
+    pub walk: Walk,
+}
+
+/// How a copy whose source and destination share bytes reads them.
+///
+/// The default, `Memmove`, is what every other operation does: the result
+/// is as if the whole source were read before anything is written.
+/// Blitter hardware (the Cirrus GD54xx among it) instead walks memory in
+/// address order, one byte after the other, reading bytes the copy itself
+/// has already written: copying a row one byte onto itself replicates its
+/// first byte. `Forward` walks rows top to bottom and bytes left to right,
+/// `Backward` bottom to top and right to left (a chip's backward blit,
+/// given here by its top-left corner like any other).
+///
+/// ```
+/// use rasterops::{blit::Walk, BlitOptions, Format, Rect, Surface};
+/// let mut row = Surface::from_bytes(vec![7u8, 1, 2, 3, 4, 5], 6, 1, 6, Format::Index8)?;
+/// let o = BlitOptions::new().walk(Walk::Forward);
+/// row.copy_within(Rect::new(0, 0, 5, 1), 1, 0, &o)?;
+/// assert_eq!(row.bytes(), &[7, 7, 7, 7, 7, 7]); // the chip's fill
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+///
+/// Walks apply to copies and two-operand modes between surfaces of one
+/// format with whole-byte pixels, under any plane mask and without a
+/// colour key; other operations, and walks over bytes that do not
+/// overlap, give the `Memmove` result (which is then the same).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Walk {
+    /// As if the whole source were read first.
+    #[default]
+    Memmove,
+    /// Increasing addresses, reading what was just written.
+    Forward,
+    /// Decreasing addresses, reading what was just written.
+    Backward,
 }
 
 impl Default for BlitOptions<'_> {
@@ -74,6 +112,7 @@ impl Default for BlitOptions<'_> {
             plane_mask: u32::MAX,
             color_key: None,
             palette: None,
+            walk: Walk::Memmove,
         }
     }
 }
@@ -105,6 +144,12 @@ impl<'a> BlitOptions<'a> {
     #[must_use]
     pub fn palette(mut self, palette: &'a [u32]) -> Self {
         self.palette = Some(palette);
+        self
+    }
+    /// With this walk order for overlapping bytes ([`Walk`]).
+    #[must_use]
+    pub fn walk(mut self, walk: Walk) -> Self {
+        self.walk = walk;
         self
     }
 }
@@ -233,6 +278,7 @@ struct Job<'a> {
     rop: Rop3,
     plane_mask: u32,
     key: Option<ColorKey>,
+    walk: Walk,
 }
 
 #[cfg(feature = "std")]
@@ -284,6 +330,9 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         }
         (plan::Strategy::Permute(t), Source::Surface { plane, x, y, .. }) => {
             rows::permuted_rows(dst, rect, plane, *x, *y, t)
+        }
+        (plan::Strategy::Walked(r, forward), Source::Surface { plane, x, y, .. }) => {
+            rows::walked_rows(dst, rect, plane, *x, *y, r, plan.plane_mask, forward)
         }
         _ => general::run(&plan),
     }
@@ -442,6 +491,7 @@ fn surface_job<S: Storage, D: StorageMut>(
         rop,
         plane_mask: opts.plane_mask,
         key: opts.color_key,
+        walk: opts.walk,
     })
 }
 
@@ -626,6 +676,7 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
             rop: opts.rop.to_rop3(),
             plane_mask: opts.plane_mask,
             key: None,
+            walk: Walk::Memmove,
         })?;
     }
     line.flush();
@@ -687,6 +738,7 @@ impl<C: StorageMut> Surface<C> {
             rop: rop.to_rop3(),
             plane_mask,
             key: None,
+            walk: Walk::Memmove,
         });
     }
 
@@ -716,6 +768,7 @@ impl<C: StorageMut> Surface<C> {
             rop,
             plane_mask,
             key: None,
+            walk: Walk::Memmove,
         })
     }
 
@@ -769,6 +822,7 @@ impl<C: StorageMut> Surface<C> {
             rop: opts.rop.to_rop3(),
             plane_mask: opts.plane_mask,
             key: opts.color_key,
+            walk: opts.walk,
         })
     }
 }

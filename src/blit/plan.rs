@@ -35,6 +35,10 @@ pub(super) enum Strategy {
     Solid(Rop),
     /// Packed pixels of one format at any bit offsets (the original BitBlt).
     Packed(Rop),
+    /// Bytes shared by source and destination walked in address order,
+    /// forward if true (`Walk::Forward`/`Backward`): semantics, not a
+    /// shortcut, so it is taken with the fast paths off too.
+    Walked(Rop, bool),
     /// A copy between 32-bit formats that only moves bytes (see
     /// `convert::byte_permutation`): the source byte of each destination
     /// byte, 4 for 0xFF.
@@ -64,6 +68,10 @@ pub(super) struct Plan<'a> {
     pub bottom_up: bool,
     /// Decoder and encoder of a converting source.
     pub encode: Option<(Decode, Encode)>,
+    /// The caller's walk order, and whether it applies (shared bytes of
+    /// one whole-byte format, two operands, no key).
+    walk: super::Walk,
+    walked: bool,
     /// The source rectangle, copied out when no row order is safe; the
     /// source plane then points into it.
     _snapshot: Vec<u8>,
@@ -109,6 +117,8 @@ impl<'a> Plan<'a> {
             overlap: false,
             bottom_up: false,
             encode: None,
+            walk: job.walk,
+            walked: false,
             _snapshot: Vec::new(),
         }
     }
@@ -137,6 +147,14 @@ impl<'a> Plan<'a> {
         let (slo, shi) = plane.addresses(*x, *y, w, h);
         if !(needs_s && slo < dhi && dlo < shi) {
             return;
+        }
+        let whole_bytes = plane.format == self.dst.format && plane.format.bytes_per_pixel().is_some();
+        if self.walk != super::Walk::Memmove && whole_bytes && !mono && self.key.is_none() {
+            if let Class::Sd(_) = self.class {
+                // Read in address order, what was written included.
+                self.walked = true;
+                return;
+            }
         }
         if plane.stride == dst_stride && !mono {
             // Walk away from the overlap (memmove's rule, row by row).
@@ -182,6 +200,9 @@ impl<'a> Plan<'a> {
     /// The strategy, from one table: the first fast path whose conditions
     /// hold, else the general loop (always, with fast paths switched off).
     pub fn strategy(&self) -> Strategy {
+        if let (true, Class::Sd(r)) = (self.walked, self.class) {
+            return Strategy::Walked(r, self.walk == super::Walk::Forward);
+        }
         if !super::fast_paths_enabled() {
             return Strategy::General;
         }

@@ -280,6 +280,45 @@ fn shift_pair_words(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
     }
 }
 
+/// A two-operand blit over bytes that source and destination share,
+/// walked in address order one byte at a time (forward: rows top to bottom,
+/// bytes left to right; else the reverse), each byte read from memory as
+/// the walk has left it: blitter hardware's order (`Walk`).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn walked_rows(
+    dst: &PlaneMut,
+    rect: Rect,
+    src: &Plane,
+    sx: u32,
+    sy: u32,
+    rop: Rop,
+    mask: u32,
+    forward: bool,
+) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
+    // The plane mask's bytes in the format's byte order.
+    let mut m = [0u8; 4];
+    dst.format.store_exact(mask & dst.format.value_mask(), &mut m);
+    let (h, n) = (rect.h as usize, nb);
+    for i in 0..h * n {
+        let k = if forward { i } else { h * n - 1 - i };
+        let (r, b) = (k / n, k % n);
+        // SAFETY: byte b of row r lies inside both planes (`rows` checked
+        // their first and last rows; b < nb). The bytes may alias, so they
+        // are read and written through raw pointers, one at a time, and no
+        // reference to them is made.
+        unsafe {
+            let sp = src.ptr.add(s0 + r * src.stride + b);
+            let dp = dst.ptr.add(d0 + r * dst.stride + b);
+            let (s, d) = (sp.read(), dp.read());
+            let mb = m[b % bpp];
+            dp.write((rop.apply(s as u32, d as u32) as u8 & mb) | (d & !mb));
+        }
+    }
+}
+
 /// A copy between 32-bit formats that only moves bytes: destination byte
 /// `k` of each pixel is source byte `t[k]`, or 0xFF where `t[k]` is 4.
 pub(super) fn permuted_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, t: [u8; 4]) {

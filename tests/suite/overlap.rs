@@ -237,3 +237,95 @@ fn exposed_rectangles_are_the_pixels_without_source() {
     // Every count from none to four occurred.
     assert!(shapes.iter().all(|&n| n > 0), "{shapes:?}");
 }
+
+/// `Walk::Forward` / `Backward` against a literal walk of the bytes in
+/// address order, each read as the walk left it (what a blitter chip
+/// does): one surface and two aliasing raw views of one buffer, whole-byte
+/// formats, every two-operand mode, random plane masks; bytes outside the
+/// rectangle untouched. Without overlap a walk changes nothing.
+#[test]
+fn walked_copies_are_the_chip_s_byte_order() {
+    use rasterops::blit::Walk;
+    let mut rng = Rng::new(0x3a1c);
+    let formats = [Format::Index8, Format::Rgb565Le, Format::Rgb888, Format::Xrgb8888];
+    let mut overlapping = 0;
+    for case in 0..1500 {
+        let f = formats[case % formats.len()];
+        let bpp = f.bytes_per_pixel().unwrap();
+        let r = |rng: &mut Rng, lo: u64, hi: u64| lo + rng.next() % (hi - lo + 1);
+        let (w, h) = (r(&mut rng, 1, 9) as u32, r(&mut rng, 1, 6) as u32);
+        let row = w as usize * bpp;
+        let (ss, ds) = (row + r(&mut rng, 0, 5) as usize, row + r(&mut rng, 0, 5) as usize);
+        let same_stride = rng.next() % 2 == 0;
+        let ds = if same_stride { ss } else { ds };
+        let mem_len = 160;
+        let (so, doff) = (r(&mut rng, 0, 40) as usize, r(&mut rng, 0, 40) as usize);
+        if so + (h as usize - 1) * ss + row > mem_len || doff + (h as usize - 1) * ds + row > mem_len {
+            continue;
+        }
+        let rop = Rop::from_code((rng.next() % 16) as u8).unwrap();
+        let mask = if rng.next() % 2 == 0 {
+            u32::MAX
+        } else {
+            rng.next() as u32
+        };
+        let walk = if rng.next() % 2 == 0 {
+            Walk::Forward
+        } else {
+            Walk::Backward
+        };
+        let mut mem: Vec<u8> = (0..mem_len).map(|_| rng.next() as u8).collect();
+        // The literal walk.
+        let mut want = mem.clone();
+        let mut mb = [0u8; 4];
+        f.store(mask & f.value_mask(), &mut mb).unwrap();
+        let n = h as usize * row;
+        for i in 0..n {
+            let k = if walk == Walk::Forward { i } else { n - 1 - i };
+            let (y, b) = (k / row, k % row);
+            let (sa, da) = (so + y * ss + b, doff + y * ds + b);
+            let (s, d) = (want[sa] as u32, want[da] as u32);
+            let m = mb[b % bpp];
+            want[da] = (rop.apply(s, d) as u8 & m) | (want[da] & !m);
+        }
+        let o = BlitOptions::new().rop(rop).plane_mask(mask).walk(walk);
+        let base = mem.as_mut_ptr();
+        // SAFETY: both views lie inside `mem`, which outlives them; `mem`
+        // is not used while they are.
+        let (a, b) = unsafe {
+            (
+                rasterops::RawBytes::new(base.add(so), mem_len - so),
+                rasterops::RawBytes::new(base.add(doff), mem_len - doff),
+            )
+        };
+        {
+            let src = Surface::from_bytes(a, w, h, ss, f).unwrap();
+            let mut dst = Surface::from_bytes(b, w, h, ds, f).unwrap();
+            blit::copy(&src, Rect::new(0, 0, w, h), &mut dst, 0, 0, &o).unwrap();
+        }
+        let shares = so < doff + (h as usize - 1) * ds + row && doff < so + (h as usize - 1) * ss + row;
+        overlapping += usize::from(shares);
+        if !shares {
+            // No overlap: the memmove result, which is the walk's too.
+            assert_eq!(mem, want, "case {case}");
+            continue;
+        }
+        assert_eq!(
+            mem, want,
+            "case {case}: {f:?} {w}x{h} src @{so}/{ss} dst @{doff}/{ds} {rop:?} mask {mask:#x} {walk:?}"
+        );
+    }
+    assert!(overlapping > 300, "{overlapping}");
+    // The fill trick within one surface, and the default unchanged.
+    let mut s = Surface::from_bytes(vec![9u8, 1, 2, 3, 4], 5, 1, 5, Format::Index8).unwrap();
+    s.copy_within(Rect::new(0, 0, 4, 1), 1, 0, &BlitOptions::new().walk(Walk::Forward))
+        .unwrap();
+    assert_eq!(s.bytes(), &[9, 9, 9, 9, 9]);
+    let mut s = Surface::from_bytes(vec![9u8, 1, 2, 3, 4], 5, 1, 5, Format::Index8).unwrap();
+    s.copy_within(Rect::new(0, 0, 4, 1), 1, 0, &BlitOptions::new()).unwrap();
+    assert_eq!(s.bytes(), &[9, 9, 1, 2, 3]);
+    let mut s = Surface::from_bytes(vec![0u8, 1, 2, 3, 9], 5, 1, 5, Format::Index8).unwrap();
+    s.copy_within(Rect::new(1, 0, 4, 1), 0, 0, &BlitOptions::new().walk(Walk::Backward))
+        .unwrap();
+    assert_eq!(s.bytes(), &[9, 9, 9, 9, 9]);
+}
