@@ -1278,3 +1278,49 @@ fn non_mipmap_min_filters_read_level_zero_only() {
         }
     }
 }
+
+/// A span whose points switch between the mag and the min filter (λ
+/// either side of 0, with a NEAREST mag filter and a LINEAR mipmap min
+/// filter, or the reverse) samples each point with its own filter: the
+/// span gives what each point gives alone.
+#[test]
+fn spans_that_switch_filters_point_to_point() {
+    let mut rng = Rng::new(62);
+    let mut t = random_texture(&mut rng, 16, 16);
+    t.generate_mipmaps(false);
+    for (min, mag) in [
+        (Filter::LinearMipmapLinear, Filter::Nearest),
+        (Filter::NearestMipmapLinear, Filter::Linear),
+        (Filter::LinearMipmapNearest, Filter::Nearest),
+    ] {
+        let s = Sampler {
+            min_filter: min,
+            mag_filter: mag,
+            ..Sampler::default()
+        };
+        let n = 200;
+        let u: Vec<f32> = (0..n).map(|_| (rng.next() % 4096) as f32 / 4096.0).collect();
+        let v: Vec<f32> = (0..n).map(|_| (rng.next() % 4096) as f32 / 4096.0).collect();
+        // Alternating sides of λ = 0, close to it: both filters, the same
+        // levels, in one piece.
+        let lambda: Vec<f32> = (0..n)
+            .map(|i| {
+                if i % 3 == 0 {
+                    -0.01
+                } else {
+                    0.01 + (i % 5) as f32 * 0.05
+                }
+            })
+            .collect();
+        let mut span = vec![[0u8; 4]; n];
+        t.sample_lambda_span_rgba8(&u, &v, &lambda, &s, &mut span);
+        for i in 0..n {
+            assert_eq!(
+                span[i],
+                t.sample_lod_rgba8(u[i], v[i], lambda[i], &s),
+                "{min:?}/{mag:?} point {i} λ {}",
+                lambda[i]
+            );
+        }
+    }
+}
