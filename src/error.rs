@@ -60,6 +60,9 @@ pub enum Error {
         /// The count that was given.
         samples: u32,
     },
+    /// A transparent stipple brush with a mode that reads the source (it
+    /// has no colour where its bits are 0 to combine).
+    TransparentStipple,
     /// A number that names no write mode (`Rop` codes are 0 to 15).
     UnknownRop {
         /// The number that was given.
@@ -97,6 +100,12 @@ impl fmt::Display for Error {
             Error::EmptyRect => write!(f, "rectangle is empty after clipping"),
             Error::UnsupportedSampleCount { samples } => {
                 write!(f, "{samples} samples per pixel: 1, 2, 4, 8 or 16 are supported")
+            }
+            Error::TransparentStipple => {
+                write!(
+                    f,
+                    "a transparent stipple needs a mode of the pattern and the destination only"
+                )
             }
             Error::UnknownRop { code } => write!(f, "{code} is not a write mode (0 to 15)"),
         }

@@ -170,6 +170,33 @@ pub enum Brush<'a> {
         /// Palette for an indexed tile drawn on direct colour.
         palette: Option<&'a [u32]>,
     },
+    /// A 1 bpp stipple tiled from `origin` like a tile: `fg` where its bit
+    /// is 1, and `bg` where it is 0, or, with `bg` `None`, nothing there
+    /// (X11's FillOpaqueStippled and FillStippled, a chip's 8×8 mono
+    /// pattern), without a destination-sized bitmap. A transparent stipple
+    /// needs a mode of the pattern and the destination alone
+    /// ([`Surface::fill_pattern`]); a ternary blit takes opaque ones.
+    ///
+    /// ```
+    /// use rasterops::{Brush, Format, Rect, Rop3, Surface};
+    /// let bits = [0b1010_0000u8, 0b0101_0000];
+    /// let stipple = Surface::from_bytes(&bits[..], 4, 2, 1, Format::Index1Msb)?;
+    /// let mut s = Surface::new(8, 2, Format::Index8)?;
+    /// let brush = Brush::Stipple { bits: stipple, fg: 7, bg: None, origin: (0, 0) };
+    /// s.fill_pattern(Rect::new(0, 0, 8, 2), &brush, Rop3::PATCOPY, !0)?;
+    /// assert_eq!(s.bytes(), &[7, 0, 7, 0, 7, 0, 7, 0, 0, 7, 0, 7, 0, 7, 0, 7]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    Stipple {
+        /// The bits (a 1 bpp surface of any size).
+        bits: crate::SurfaceRef<'a>,
+        /// Raw value where a bit is 1.
+        fg: u32,
+        /// Raw value where a bit is 0, or `None` to leave those pixels.
+        bg: Option<u32>,
+        /// Destination point where stipple pixel (0, 0) lies.
+        origin: (i32, i32),
+    },
 }
 
 /// Options of a mono colour expansion ([`expand_mono`]), built like
@@ -547,7 +574,67 @@ fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
                 oy: origin.1,
             }
         }
+        Brush::Stipple { bits, fg, bg, origin } => {
+            let Some(bg) = bg else {
+                return Err(Error::TransparentStipple);
+            };
+            // An opaque stipple is a tile of its two colours.
+            let mut t = Surface::new(bits.width(), bits.height(), fmt)?;
+            expand_mono(bits, bits.bounds(), &mut t, 0, 0, &MonoOptions::opaque(*fg, *bg))?;
+            Pattern::Tile {
+                w: bits.width(),
+                h: bits.height(),
+                stride: t.stride(),
+                data: t.into_bytes(),
+                ox: origin.0,
+                oy: origin.1,
+            }
+        }
     })
+}
+
+/// A transparent stipple over `r` (inside `dst`): its set bits expanded
+/// tile by tile, one batch of glyphs, under the two-operand mode.
+fn fill_transparent_stipple<D: StorageMut>(
+    dst: &mut Surface<D>,
+    r: Rect,
+    bits: &crate::SurfaceRef<'_>,
+    fg: u32,
+    origin: (i32, i32),
+    rop: Rop,
+    plane_mask: u32,
+) -> Result<(), Error> {
+    if bits.format().bits_per_pixel() != 1 {
+        return Err(Error::NotMono);
+    }
+    let (w, h) = (bits.width() as i64, bits.height() as i64);
+    // The first tile corner at or before the rectangle, on each axis.
+    let first = |lo: i64, o: i64, n: i64| lo - (lo - o).rem_euclid(n);
+    let (x0, y0) = (
+        first(r.x as i64, origin.0 as i64, w),
+        first(r.y as i64, origin.1 as i64, h),
+    );
+    let mut glyphs = Vec::new();
+    let mut ty = y0;
+    while ty < r.bottom() {
+        let mut tx = x0;
+        while tx < r.right() {
+            // The tile's part inside r, as a source rectangle and its place.
+            let (cx0, cy0) = (tx.max(r.x as i64), ty.max(r.y as i64));
+            let (cx1, cy1) = ((tx + w).min(r.right()), (ty + h).min(r.bottom()));
+            let src = Rect::new(
+                (cx0 - tx) as i32,
+                (cy0 - ty) as i32,
+                (cx1 - cx0) as u32,
+                (cy1 - cy0) as u32,
+            );
+            glyphs.push((src, cx0 as i32, cy0 as i32));
+            tx += w;
+        }
+        ty += h;
+    }
+    let opts = MonoOptions::transparent(fg).rop(rop).plane_mask(plane_mask);
+    expand_mono_many(bits, &glyphs, dst, &opts)
 }
 
 /// Draws the 1 bpp `src_rect` of `src` (a glyph, a cursor mask) at
@@ -756,6 +843,21 @@ impl<C: StorageMut> Surface<C> {
     /// # Ok::<(), rasterops::Error>(())
     /// ```
     pub fn fill_pattern(&mut self, rect: Rect, brush: &Brush<'_>, rop: Rop3, plane_mask: u32) -> Result<(), Error> {
+        if let Brush::Stipple {
+            bits,
+            fg,
+            bg: None,
+            origin,
+        } = brush
+        {
+            let Some(pd) = rop.as_rop_pd() else {
+                return Err(Error::TransparentStipple);
+            };
+            let Some(r) = rect.intersect(self.bounds()) else {
+                return Ok(());
+            };
+            return fill_transparent_stipple(self, r, bits, *fg, *origin, pd, plane_mask);
+        }
         let pat = pattern_for(brush, self.format())?;
         let Some(r) = rect.intersect(self.bounds()) else {
             return Ok(());

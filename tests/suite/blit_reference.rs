@@ -375,3 +375,121 @@ fn batched_glyphs_equal_one_call_per_glyph() {
         assert_eq!(general.bytes(), one.bytes(), "case {case}, general path");
     }
 }
+
+/// Stipple brushes against the per-pixel rule: destination pixel (x, y)
+/// takes `fg` where stipple bit ((x − ox) mod w, (y − oy) mod h) is 1,
+/// `bg` where it is 0, or is left alone there when `bg` is `None`, under
+/// any pattern/destination mode and plane mask; ternary blits take opaque
+/// stipples, and refuse transparent ones.
+#[test]
+fn stipple_brushes_follow_the_per_pixel_rule() {
+    use rasterops::{Brush, Error, Format, Rect, Rop3, Surface};
+    let mut rng = Rng::new(0x571);
+    let formats = [
+        Format::Index8,
+        Format::Rgb565Le,
+        Format::Xrgb8888,
+        Format::Index4Msb,
+        Format::Index1Lsb,
+    ];
+    for case in 0..600 {
+        let f = formats[case % formats.len()];
+        let r = |rng: &mut Rng, lo: i64, hi: i64| lo + (rng.next() % (hi - lo + 1) as u64) as i64;
+        let (sw, sh) = (r(&mut rng, 1, 11) as u32, r(&mut rng, 1, 9) as u32);
+        let sfmt = if rng.next() % 2 == 0 {
+            Format::Index1Msb
+        } else {
+            Format::Index1Lsb
+        };
+        let mut bits = Surface::new(sw, sh, sfmt).unwrap();
+        for y in 0..sh {
+            for x in 0..sw {
+                bits.set_pixel(x, y, (rng.next() % 2) as u32);
+            }
+        }
+        let (w, h) = (r(&mut rng, 1, 30) as u32, r(&mut rng, 1, 12) as u32);
+        let mut dst = Surface::new(w, h, f).unwrap();
+        for y in 0..h {
+            for x in 0..w {
+                dst.set_pixel(x, y, rng.next() as u32 & f.value_mask());
+            }
+        }
+        let rect = Rect::new(
+            r(&mut rng, -5, 20) as i32,
+            r(&mut rng, -4, 8) as i32,
+            r(&mut rng, 0, 30) as u32,
+            r(&mut rng, 0, 12) as u32,
+        );
+        let origin = (r(&mut rng, -20, 20) as i32, r(&mut rng, -20, 20) as i32);
+        let (fg, bg) = (
+            rng.next() as u32 & f.value_mask(),
+            (rng.next() % 2 == 0).then(|| rng.next() as u32 & f.value_mask()),
+        );
+        // A mode of P and D alone (bit p·4 + s·2 + d the same for s = 0, 1).
+        let pd = [
+            0x00, 0xF0, 0x5A, 0x0F, 0xA0, 0xFA, 0x50, 0xAA, 0xA5, 0x05, 0xAF, 0xF5, 0x0A, 0x5F, 0x55, 0xFF,
+        ];
+        let rop = Rop3(pd[(rng.next() % 16) as usize]);
+        assert!(rop.as_rop_pd().is_some());
+        let mask = if rng.next() % 2 == 0 {
+            u32::MAX
+        } else {
+            rng.next() as u32
+        };
+        let mut want = dst.clone();
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                if !Rect::new(rect.x, rect.y, rect.w, rect.h).contains(x as i32, y as i32) {
+                    continue;
+                }
+                let (bx, by) = (
+                    (x - origin.0 as i64).rem_euclid(sw as i64),
+                    (y - origin.1 as i64).rem_euclid(sh as i64),
+                );
+                let p = match (bits.pixel(bx as u32, by as u32).unwrap(), bg) {
+                    (1, _) => fg,
+                    (_, Some(b)) => b,
+                    _ => continue,
+                };
+                let d = want.pixel(x as u32, y as u32).unwrap();
+                let m = mask & f.value_mask();
+                want.set_pixel(x as u32, y as u32, (rop.apply(p, 0, d) & m) | (d & !m));
+            }
+        }
+        let brush = Brush::Stipple {
+            bits: bits.view(bits.bounds()).unwrap(),
+            fg,
+            bg,
+            origin,
+        };
+        dst.fill_pattern(rect, &brush, rop, mask).unwrap();
+        assert_eq!(dst.bytes(), want.bytes(), "case {case}: {f:?} {sw}x{sh} stipple at {origin:?}, rect {rect:?}, fg {fg:#x} bg {bg:?} {rop:?} mask {mask:#x}");
+    }
+    // Transparent stipples need a P/D mode, in fills and ternary blits.
+    let bits = Surface::new(8, 8, Format::Index1Msb).unwrap();
+    let brush = Brush::Stipple {
+        bits: bits.view(bits.bounds()).unwrap(),
+        fg: 1,
+        bg: None,
+        origin: (0, 0),
+    };
+    let mut dst = Surface::new(8, 8, Format::Index8).unwrap();
+    assert_eq!(
+        dst.fill_pattern(dst.bounds(), &brush, Rop3(0xCA), !0),
+        Err(Error::TransparentStipple)
+    );
+    let src = Surface::new(8, 8, Format::Index8).unwrap();
+    assert_eq!(
+        rasterops::blit::copy_rop3(
+            &src,
+            src.bounds(),
+            &mut dst,
+            0,
+            0,
+            &brush,
+            Rop3(0xCA),
+            &rasterops::BlitOptions::new()
+        ),
+        Err(Error::TransparentStipple)
+    );
+}
