@@ -103,10 +103,11 @@ impl SourceRows {
             Some(ColorKey {
                 value,
                 rule: KeyRule::Source,
+                mask,
             }),
         ) = (&plan.src, plan.key)
         {
-            let cm = sf.color_mask();
+            let cm = sf.color_mask() & mask;
             keep.resize(nb, 0);
             pixel_mask(fmt, keep, phase, w, |i| {
                 packed::get(sf, raw, sphase as u8, i) & cm != value & cm
@@ -234,7 +235,8 @@ impl Writer {
             Some(ColorKey {
                 value,
                 rule: KeyRule::Result,
-            }) => Some(value),
+                mask,
+            }) => Some((value, mask)),
             _ => None,
         };
         if selects || result_key.is_some() {
@@ -273,7 +275,7 @@ impl Writer {
         p: &[u8],
         s: &[u8],
         selects: bool,
-        result_key: Option<u32>,
+        result_key: Option<(u32, u32)>,
         phase: usize,
         (first_m, last_m): (u8, u8),
     ) {
@@ -286,8 +288,8 @@ impl Writer {
             self.wmask.resize(nb, 0);
             self.wmask.fill(0xff);
         }
-        if let Some(value) = result_key {
-            let cm = fmt.color_mask();
+        if let Some((value, mask)) = result_key {
+            let cm = fmt.color_mask() & mask;
             for i in 0..plan.rect.w as usize {
                 if packed::get(fmt, &self.temp, phase as u8, i) & cm == value & cm {
                     packed::set(fmt, &mut self.wmask, phase as u8, i, 0);

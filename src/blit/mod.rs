@@ -44,6 +44,10 @@ pub struct ColorKey {
     pub value: u32,
     /// What it is compared against.
     pub rule: KeyRule,
+    /// The bits compared (a raw value of the compared format; all ones
+    /// compares every colour bit): Cirrus' transparent-colour mask
+    /// (GR38/39), where a 0 bit matches whatever the pixel holds.
+    pub mask: u32,
 }
 
 /// Options of a source-to-destination block transfer.
@@ -137,7 +141,29 @@ impl<'a> BlitOptions<'a> {
     /// With this colour key.
     #[must_use]
     pub fn color_key(mut self, value: u32, rule: KeyRule) -> Self {
-        self.color_key = Some(ColorKey { value, rule });
+        self.color_key = Some(ColorKey {
+            value,
+            rule,
+            mask: u32::MAX,
+        });
+        self
+    }
+    /// With a colour key that compares only the bits set in `mask`: a
+    /// pixel is transparent when `pixel & mask == value & mask`.
+    ///
+    /// ```
+    /// use rasterops::{blit, BlitOptions, Format, KeyRule, Rect, Surface};
+    /// let src = Surface::from_bytes(vec![0x12u8, 0x34, 0x1f], 3, 1, 3, Format::Index8)?;
+    /// let mut dst = Surface::from_bytes(vec![0u8; 3], 3, 1, 3, Format::Index8)?;
+    /// // Only the high nibble is compared: 0x12 and 0x1f are transparent.
+    /// let o = BlitOptions::new().color_key_masked(0x10, 0xf0, KeyRule::Source);
+    /// blit::copy(&src, src.bounds(), &mut dst, 0, 0, &o)?;
+    /// assert_eq!(dst.bytes(), &[0, 0x34, 0]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    #[must_use]
+    pub fn color_key_masked(mut self, value: u32, mask: u32, rule: KeyRule) -> Self {
+        self.color_key = Some(ColorKey { value, rule, mask });
         self
     }
     /// With this palette.

@@ -493,3 +493,54 @@ fn stipple_brushes_follow_the_per_pixel_rule() {
         Err(Error::TransparentStipple)
     );
 }
+
+/// Colour keys with a compare mask (Cirrus GR38/39): a pixel is
+/// transparent when its compared bits equal the key's, against the
+/// per-pixel rule, for source and result keys, fast paths on and off.
+#[test]
+fn masked_colour_keys_compare_only_their_bits() {
+    use rasterops::{blit, BlitOptions, Format, KeyRule, Rect, Rop, Surface};
+    let mut rng = Rng::new(0xc38);
+    for case in 0..800 {
+        let f = [Format::Index8, Format::Rgb565Le, Format::Xrgb8888, Format::Index4Lsb][case % 4];
+        let (w, h) = (1 + (rng.next() % 20) as u32, 1 + (rng.next() % 5) as u32);
+        let vm = f.value_mask();
+        let (mut src, mut dst) = (Surface::new(w, h, f).unwrap(), Surface::new(w, h, f).unwrap());
+        // Few distinct values, so that keys match often.
+        for y in 0..h {
+            for x in 0..w {
+                src.set_pixel(x, y, ((rng.next() % 7) as u32 * 0x0101_0101) & vm);
+                dst.set_pixel(x, y, rng.next() as u32 & vm);
+            }
+        }
+        let (value, mask) = (((rng.next() % 7) as u32 * 0x0101_0101) & vm, rng.next() as u32);
+        let rule = if rng.next() % 2 == 0 {
+            KeyRule::Source
+        } else {
+            KeyRule::Result
+        };
+        let rop = if rng.next() % 2 == 0 { Rop::COPY } else { Rop::XOR };
+        let cm = f.color_mask() & mask;
+        let mut want = dst.clone();
+        for y in 0..h {
+            for x in 0..w {
+                let (s, d) = (src.pixel(x, y).unwrap(), dst.pixel(x, y).unwrap());
+                let r = rop.apply(s, d) & vm;
+                let compared = if rule == KeyRule::Source { s } else { r };
+                if compared & cm != value & cm {
+                    want.set_pixel(x, y, r);
+                }
+            }
+        }
+        let o = BlitOptions::new().rop(rop).color_key_masked(value, mask, rule);
+        let mut general = dst.clone();
+        blit::copy(&src, Rect::new(0, 0, w, h), &mut dst, 0, 0, &o).unwrap();
+        blit::with_general_path(|| blit::copy(&src, Rect::new(0, 0, w, h), &mut general, 0, 0, &o).unwrap());
+        assert_eq!(
+            dst.bytes(),
+            want.bytes(),
+            "case {case}: {f:?} key {value:#x}/{mask:#x} {rule:?} {rop:?}"
+        );
+        assert_eq!(general.bytes(), want.bytes(), "case {case} (general path)");
+    }
+}
