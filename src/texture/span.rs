@@ -16,7 +16,6 @@ const PIECE: usize = 128;
 /// `N` is the longest piece: [`PIECE`] for spans, 1 for a single point.
 pub(crate) struct SpanScratch<const N: usize = PIECE> {
     l1: [u32; N],
-    l2: [u32; N],
     wt: [u32; N],
     /// 1 where the point's filter is bilinear.
     lin: [u32; N],
@@ -41,7 +40,6 @@ impl<const N: usize> SpanScratch<N> {
         let z = [0u32; N];
         SpanScratch {
             l1: z,
-            l2: z,
             wt: z,
             lin: z,
             lambda: [0.0; N],
@@ -241,7 +239,6 @@ impl Texture {
         }
         let SpanScratch {
             l1,
-            l2,
             wt,
             lin,
             lambda,
@@ -260,7 +257,6 @@ impl Texture {
         if fixed_filter {
             // The arrays are kept between calls: clear them.
             l1[..n].fill(0);
-            l2[..n].fill(0);
             wt[..n].fill(0);
             lin[..n].fill(u32::from(s.min_filter == Filter::Linear));
         } else {
@@ -270,16 +266,19 @@ impl Texture {
                 Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
             }
             let rule = LevelRule::new(s, self.levels.len());
-            plan_piece(&lambda[..n], &rule, top, l1, l2, wt, lin);
+            plan_piece(&lambda[..n], &rule, l1, wt, lin);
         }
         // Runs of points that read the same two levels with one filter go
         // through the array loops; a run is usually the whole piece.
         let mut start = 0;
         while start < n {
-            let (a, b, f) = (l1[start], l2[start], lin[start]);
+            // The second level is the next one up (the top one alone reads
+            // with weight 0).
+            let (a, f) = (l1[start], lin[start]);
+            let b = (a + 1).min(top);
             // The common case, a whole uniform piece, in one vectorized
             // pass; else find the run's end point by point.
-            let same = |i: usize| (l1[i] == a) & (l2[i] == b) & (lin[i] == f);
+            let same = |i: usize| (l1[i] == a) & (lin[i] == f);
             let uniform = (start..n).fold(true, |ok, i| ok & same(i));
             let mut end = if uniform { n } else { start + 1 };
             while end < n && same(end) {
@@ -351,23 +350,18 @@ impl Texture {
 }
 
 /// [`LevelRule::levels`] of every λ of a piece, in a loop without branches:
-/// the first level, the second (the next one up, or the same at the top
-/// level `top`)
-/// the second's weight in 1/256 (`a + (b − a)·w/256` of [`lerp8`], rounded)
-/// and 1 for a bilinear filter.
+/// the first level, the weight in 1/256 of the level above it
+/// (`a + (b − a)·w/256` of [`lerp8`], rounded) and 1 for a bilinear filter.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn plan_piece<const N: usize>(
     lambda: &[f32],
     rule: &LevelRule,
-    top: u32,
     l1: &mut [u32; N],
-    l2: &mut [u32; N],
     wt: &mut [u32; N],
     lin: &mut [u32; N],
 ) {
     let n = lambda.len().min(N);
-    let (lambda, l1, l2, wt, lin) = (&lambda[..n], &mut l1[..n], &mut l2[..n], &mut wt[..n], &mut lin[..n]);
+    let (lambda, l1, wt, lin) = (&lambda[..n], &mut l1[..n], &mut wt[..n], &mut lin[..n]);
     rule.each(
         |i, (d, f, linear)| {
             // `weight8`, with the conversion that vectorizes (f is in [0, 1]).
@@ -377,7 +371,6 @@ fn plan_piece<const N: usize>(
             let full = w == 256;
             let d = d + u32::from(full);
             l1[i] = d;
-            l2[i] = (d + 1).min(top);
             wt[i] = if full { 0 } else { w };
             lin[i] = u32::from(linear);
         },
