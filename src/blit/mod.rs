@@ -798,7 +798,9 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
 
 /// [`expand_mono_many`] with the source bits complemented: with a
 /// background, the same as swapping the two colours; transparent, an
-/// expansion of a complemented copy of the source (one copy per call).
+/// expansion of a complemented copy of the part of the source the glyphs
+/// read (one copy per call, the size of their bounding box, not of the
+/// source: that may be a whole video memory).
 fn expand_inverted<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     glyphs: &[(Rect, i32, i32)],
@@ -817,17 +819,43 @@ fn expand_inverted<S: Storage, D: StorageMut>(
         };
         return expand_mono_many(src, glyphs, dst, &swapped);
     }
-    let (w, h) = (src.width(), src.height());
-    let mut inverted = Surface::new(w, h, src.format())?;
+    // The bounding box of what the glyphs read, inside the source.
+    let bounds = src.bounds();
+    let Some(bx) = glyphs
+        .iter()
+        .filter_map(|(r, _, _)| r.intersect(bounds))
+        .reduce(|a, b| {
+            let (x0, y0) = (a.x.min(b.x), a.y.min(b.y));
+            let (x1, y1) = (a.right().max(b.right()), a.bottom().max(b.bottom()));
+            // Inside the source, so the sizes fit u32.
+            Rect::new(x0, y0, (x1 - x0 as i64) as u32, (y1 - y0 as i64) as u32)
+        })
+    else {
+        return Ok(());
+    };
+    let mut inverted = Surface::new(bx.w, bx.h, src.format())?;
     copy(
         src,
-        Rect::from_size(w, h),
+        bx,
         &mut inverted,
         0,
         0,
         &BlitOptions::new().rop(Rop::COPY_INVERTED),
     )?;
-    expand_mono_many(&inverted, glyphs, dst, &plain)
+    // The same glyphs read from the copy, each clipped to the source first
+    // with its destination moved along (as `clip_blit` does), so that the
+    // shift into the box cannot overflow. A destination pushed past i32
+    // lies outside every surface.
+    let moved: Vec<(Rect, i32, i32)> = glyphs
+        .iter()
+        .filter_map(|&(r, x, y)| {
+            let c = r.intersect(bounds)?;
+            let dx = i32::try_from(x as i64 + (c.x as i64 - r.x as i64)).ok()?;
+            let dy = i32::try_from(y as i64 + (c.y as i64 - r.y as i64)).ok()?;
+            Some((Rect::new(c.x - bx.x, c.y - bx.y, c.w, c.h), dx, dy))
+        })
+        .collect();
+    expand_mono_many(&inverted, &moved, dst, &plain)
 }
 
 impl<C: StorageMut> Surface<C> {

@@ -544,3 +544,44 @@ fn masked_colour_keys_compare_only_their_bits() {
         assert_eq!(general.bytes(), want.bytes(), "case {case} (general path)");
     }
 }
+
+/// Transparent inverted expansion reads only the glyphs' part of the
+/// source; glyph rectangles far outside it (extreme coordinates included)
+/// draw what the same glyphs draw from a complemented copy of the whole
+/// source.
+#[test]
+fn inverted_transparent_expansion_matches_a_complemented_source() {
+    use rasterops::{blit, BlitOptions, Format, MonoOptions, Rect, Rop, Surface};
+    let mut rng = Rng::new(0x1e7);
+    let mut font = Surface::new(40, 9, Format::Index1Msb).unwrap();
+    for y in 0..9 {
+        for x in 0..40 {
+            font.set_pixel(x, y, (rng.next() % 2) as u32);
+        }
+    }
+    let mut complemented = Surface::new(40, 9, Format::Index1Msb).unwrap();
+    blit::copy(
+        &font,
+        font.bounds(),
+        &mut complemented,
+        0,
+        0,
+        &BlitOptions::new().rop(Rop::COPY_INVERTED),
+    )
+    .unwrap();
+    let glyphs = [
+        (Rect::new(3, 1, 8, 7), 2, 1),
+        (Rect::new(-5, -2, 12, 6), 20, 3),
+        (Rect::new(35, 4, 20, 9), -3, 0),
+        (Rect::new(i32::MIN + 1, 0, u32::MAX, 9), i32::MAX - 4, 2),
+        (Rect::new(12, 2, 6, 3), i32::MIN, i32::MIN),
+        (Rect::new(100, 100, 5, 5), 0, 0),
+    ];
+    let o = MonoOptions::transparent(0x00ab_cdef).rop(Rop::XOR);
+    let mut got = Surface::new(48, 12, Format::Xrgb8888).unwrap();
+    got.fill(got.bounds(), 0x0012_3456);
+    let mut want = got.clone();
+    blit::expand_mono_many(&font, &glyphs, &mut got, &o.invert_source(true)).unwrap();
+    blit::expand_mono_many(&complemented, &glyphs, &mut want, &o).unwrap();
+    assert_eq!(got.bytes(), want.bytes());
+}
