@@ -216,14 +216,14 @@ impl<'a> Plan<'a> {
             } if plain && !self.overlap && plane.format != fmt => convert::byte_permutation(plane.format, fmt),
             _ => None,
         };
-        match (self.class, &self.src) {
-            (Class::Sd(Rop::COPY), Source::Mono { .. }) if plain && !packed => Strategy::MonoDirect,
-            (Class::Sd(Rop::COPY), Source::Surface { .. }) if permute.is_some() => {
-                Strategy::Permute(permute.unwrap_or_default())
+        match (self.class, &self.src, permute) {
+            (Class::Sd(Rop::COPY), Source::Mono { .. }, _) if plain && !packed => Strategy::MonoDirect,
+            (Class::Sd(Rop::COPY), Source::Surface { .. }, Some(t)) => Strategy::Permute(t),
+            (Class::Sd(r), Source::Surface { .. }, _) if plain && same && !packed => Strategy::SameFormat(r),
+            (Class::Sd(r), Source::Solid(_), _) if plain && !packed => Strategy::Solid(r),
+            (Class::Sd(r), Source::Surface { .. }, _) if plain && same && packed && !self.overlap => {
+                Strategy::Packed(r)
             }
-            (Class::Sd(r), Source::Surface { .. }) if plain && same && !packed => Strategy::SameFormat(r),
-            (Class::Sd(r), Source::Solid(_)) if plain && !packed => Strategy::Solid(r),
-            (Class::Sd(r), Source::Surface { .. }) if plain && same && packed && !self.overlap => Strategy::Packed(r),
             _ => Strategy::General,
         }
     }
