@@ -684,7 +684,92 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &MonoOptions,
 ) -> Result<(), Error> {
+    // A single 8-pixel glyph, the commonest call, skips the batch's line.
+    if src.format().bits_per_pixel() == 1 && !opts.invert_source {
+        let (sp, dp) = (src.plane(), dst.plane_mut());
+        let entry = MonoEntry::new(&sp, &dp, opts);
+        if entry.lines {
+            let ssize = (src.width(), src.height());
+            let Some((s, dx, dy)) = clip_blit(src_rect, ssize, dst_x, dst_y, (dp.width, dp.height)) else {
+                return Ok(());
+            };
+            if let Some((s0, d0)) = entry.line_glyph(&sp, &dp, s, dx, dy) {
+                let (fg, bg) = (u32::from_ne_bytes(entry.fg), entry.bg.map(u32::from_ne_bytes));
+                // SAFETY: `line_glyph` checked both end rows inside their
+                // planes, and `lines` that the planes share no memory.
+                unsafe {
+                    rows::glyph8(
+                        (dp.ptr.add(d0), dp.stride),
+                        (sp.ptr.add(s0), sp.stride),
+                        s.h as usize,
+                        fg,
+                        bg,
+                        entry.msb,
+                    )
+                };
+                return Ok(());
+            }
+        }
+    }
     expand_mono_many(src, &[(src_rect, dst_x, dst_y)], dst, opts)
+}
+
+/// What a batch of glyphs decides once, before its first glyph.
+struct MonoEntry {
+    /// The plan's direct mono entry: copy mode, every plane, whole-byte
+    /// pixels. Only the overlap is left to check per glyph.
+    direct: bool,
+    /// 8-pixel glyphs onto 32 bpp, from a font that does not share memory
+    /// with the screen, go by [`rows::GlyphLine`] (or [`rows::glyph8`]).
+    lines: bool,
+    /// The colours as the destination stores them.
+    fg: [u8; 4],
+    bg: Option<[u8; 4]>,
+    msb: bool,
+}
+
+impl MonoEntry {
+    fn new(sp: &Plane, dp: &PlaneMut, opts: &MonoOptions) -> Self {
+        let fmt = dp.format;
+        let direct = fast_paths_enabled()
+            && opts.rop == Rop::COPY
+            && opts.plane_mask & fmt.value_mask() == fmt.value_mask()
+            && !fmt.is_packed();
+        let (sa, da) = (sp.ptr as usize, dp.ptr as usize);
+        let lines = direct
+            && fmt.bytes_per_pixel() == Some(4)
+            && dp.bit_offset == 0
+            && (sa + sp.len <= da || da + dp.len <= sa);
+        let (mut fg, mut bg) = ([0u8; 4], [0u8; 4]);
+        fmt.store_exact(opts.fg, &mut fg);
+        fmt.store_exact(opts.bg.unwrap_or(0), &mut bg);
+        MonoEntry {
+            direct,
+            lines,
+            fg,
+            bg: opts.bg.map(|_| bg),
+            msb: sp.format.msb_first(),
+        }
+    }
+
+    /// The offsets of a clipped glyph's first source byte and destination
+    /// pixel if it goes by lines: 8 pixels wide, byte-aligned, both end
+    /// rows checked inside their planes (a glyph is too small to pay for
+    /// the general span checks).
+    fn line_glyph(&self, sp: &Plane, dp: &PlaneMut, s: Rect, dx: i32, dy: i32) -> Option<(usize, usize)> {
+        let sbit = sp.bit_offset as usize + s.x as usize;
+        let (s0, d0, last) = (
+            s.y as usize * sp.stride + sbit / 8,
+            dy as usize * dp.stride + dx as usize * 4,
+            s.h as usize - 1,
+        );
+        (self.lines
+            && s.w == 8
+            && sbit.is_multiple_of(8)
+            && s0 + last * sp.stride < sp.len
+            && d0 + last * dp.stride + 32 <= dp.len)
+            .then_some((s0, d0))
+    }
 }
 
 /// Draws many glyphs from one 1 bpp source, in order: each `(source
@@ -717,23 +802,8 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
     }
     let (sp, dp) = (src.plane(), dst.plane_mut());
     let (ssize, dsize) = ((src.width(), src.height()), (dst.width(), dst.height()));
-    let fmt = dp.format;
-    // The plan's direct mono entry, decided once: copy mode, every plane,
-    // whole-byte pixels. Only the overlap is left to check per glyph.
-    let direct = fast_paths_enabled()
-        && opts.rop == Rop::COPY
-        && opts.plane_mask & fmt.value_mask() == fmt.value_mask()
-        && !fmt.is_packed();
-    // 8-pixel glyphs onto 32 bpp, from a font that does not share memory
-    // with the screen, gather into lines drawn rows outermost.
-    let (sa, da) = (sp.ptr as usize, dp.ptr as usize);
-    let lines =
-        direct && fmt.bytes_per_pixel() == Some(4) && dp.bit_offset == 0 && (sa + sp.len <= da || da + dp.len <= sa);
-    let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
-    fmt.store_exact(opts.fg, &mut fgb);
-    fmt.store_exact(opts.bg.unwrap_or(0), &mut bgb);
-    let (bg, msb) = (opts.bg.map(|_| bgb), sp.format.msb_first());
-    let mut line = rows::GlyphLine::new(dp.stride, sp.stride, fgb, bg, msb, glyphs.len());
+    let entry = MonoEntry::new(&sp, &dp, opts);
+    let mut line = rows::GlyphLine::new(dp.stride, sp.stride, entry.fg, entry.bg, entry.msb, glyphs.len());
     // A line is a run of glyphs with one top row and one height: drawn a
     // screen row at a time, glyphs in their order along each row, it
     // leaves every pixel as drawing them one after another would (two
@@ -744,29 +814,15 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
         };
         let rect = Rect::new(dx, dy, s.w, s.h);
         let (sx, sy) = (s.x as u32, s.y as u32);
-        // A glyph's first source byte and destination pixel, and its last
-        // rows' ends, computed and checked here: a glyph is too small to
-        // pay for the general span checks.
-        let sbit = sp.bit_offset as usize + sx as usize;
-        let (s0, d0, last) = (
-            sy as usize * sp.stride + sbit / 8,
-            dy as usize * dp.stride + dx as usize * 4,
-            s.h as usize - 1,
-        );
-        if lines
-            && s.w == 8
-            && sbit.is_multiple_of(8)
-            && s0 + last * sp.stride < sp.len
-            && d0 + last * dp.stride + 32 <= dp.len
-        {
-            // SAFETY: both offsets are inside their planes (checked above
-            // for the last row, so for every row before it), and `lines`
-            // holds only if the planes do not share memory.
+        if let Some((s0, d0)) = entry.line_glyph(&sp, &dp, s, dx, dy) {
+            // SAFETY: `line_glyph` checked both end rows inside their
+            // planes (so every row between), and `lines` that the planes
+            // do not share memory.
             unsafe { line.push(dp.ptr.add(d0), sp.ptr.add(s0), s.h as usize, dy) };
             continue;
         }
         line.flush();
-        if direct {
+        if entry.direct {
             let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
             let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
             if shi <= dlo || dhi <= slo {

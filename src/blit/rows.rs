@@ -526,41 +526,139 @@ impl GlyphLine {
 
     #[inline(always)]
     fn write(&self) {
-        match (self.bg32, self.msb) {
-            (Some(_), true) => self.rows::<true, true>(),
-            (Some(_), false) => self.rows::<true, false>(),
-            (None, true) => self.rows::<false, true>(),
-            (None, false) => self.rows::<false, false>(),
+        let g = GlyphRows {
+            h: self.h,
+            dst_stride: self.dst_stride,
+            src_stride: self.src_stride,
+            fg32: self.fg32,
+            bg32: self.bg32.unwrap_or(0),
+            table: self.table.as_deref(),
+        };
+        let (opaque, msb) = (self.bg32.is_some(), self.msb);
+        // SAFETY: every glyph of the line was checked as `push` requires.
+        // A line of one glyph gets a loop without the inner loop.
+        unsafe {
+            match self.n {
+                1 => g.dispatch(&self.glyphs[..1], opaque, msb),
+                n => g.dispatch(&self.glyphs[..n], opaque, msb),
+            }
+        }
+    }
+}
+
+/// One 8-pixel-wide glyph of `h` rows onto 32 bpp pixels: a line of one,
+/// without the line's bookkeeping, for a single [`super::expand_mono`].
+///
+/// # Safety
+/// As for [`GlyphLine::push`].
+pub(super) unsafe fn glyph8(
+    dst: (*mut u8, usize),
+    src: (*const u8, usize),
+    h: usize,
+    fg32: u32,
+    bg32: Option<u32>,
+    msb: bool,
+) {
+    let g = GlyphRows {
+        h,
+        dst_stride: dst.1,
+        src_stride: src.1,
+        fg32,
+        bg32: bg32.unwrap_or(0),
+        table: None,
+    };
+    let one = [(dst.0, src.0)];
+    // Text is drawn left to right, a glyph at a time: each of its rows
+    // lands in its own cache line, which no hardware prefetcher follows.
+    // Ask for the lines of the glyph after next (the next 64 bytes of each
+    // row) now, so they are in L1 when it comes (1.6x at a 4000-byte
+    // stride; at a 4 KiB stride the rows share an L1 set and it does not
+    // help).
+    #[cfg(target_arch = "x86_64")]
+    for r in 0..h {
+        let ahead = dst.0.wrapping_add(r * dst.1 + 64) as *const i8;
+        // SAFETY: a prefetch is a hint that never faults, whatever the
+        // address; `wrapping_add` forms it without pointer arithmetic
+        // past the plane.
+        unsafe { core::arch::x86_64::_mm_prefetch(ahead, core::arch::x86_64::_MM_HINT_T0) };
+    }
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(g: &GlyphRows, one: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
+            // SAFETY: the caller's contract, passed on.
+            unsafe { g.dispatch(one, opaque, msb) }
+        }
+        // SAFETY: the CPU has just been found to have AVX2; the glyph is
+        // as the caller promised.
+        unsafe { avx2(&g, &one, bg32.is_some(), msb) };
+        return;
+    }
+    // SAFETY: the caller's contract, passed on.
+    unsafe { g.dispatch(&one, bg32.is_some(), msb) }
+}
+
+/// The row loop of 8-pixel glyphs onto 32 bpp, shared by a line of a batch
+/// and a single glyph.
+struct GlyphRows<'a> {
+    h: usize,
+    dst_stride: usize,
+    src_stride: usize,
+    fg32: u32,
+    bg32: u32,
+    /// Each source byte's eight opaque pixels (see [`GlyphLine::table`]).
+    table: Option<&'a [[u32; 8]; 256]>,
+}
+
+impl GlyphRows<'_> {
+    /// # Safety
+    /// Each glyph as [`GlyphLine::push`] requires, for `self.h` rows.
+    #[inline(always)]
+    unsafe fn dispatch(&self, glyphs: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
+        // SAFETY: the caller's contract, passed on.
+        unsafe {
+            match (opaque, msb) {
+                (true, true) => self.write::<true, true>(glyphs),
+                (true, false) => self.write::<true, false>(glyphs),
+                (false, true) => self.write::<false, true>(glyphs),
+                (false, false) => self.write::<false, false>(glyphs),
+            }
         }
     }
 
+    /// # Safety
+    /// Each glyph as [`GlyphLine::push`] requires, for `self.h` rows.
     #[inline(always)]
-    fn rows<const OPAQUE: bool, const MSB: bool>(&self) {
-        // A line of one glyph (a single `expand_mono`) without the inner loop.
-        match self.n {
-            1 => self.rows_of::<OPAQUE, MSB>(&self.glyphs[..1]),
-            n => self.rows_of::<OPAQUE, MSB>(&self.glyphs[..n]),
-        }
-    }
-
-    #[inline(always)]
-    fn rows_of<const OPAQUE: bool, const MSB: bool>(&self, glyphs: &[(*mut u8, *const u8)]) {
-        let (fg32, bg32) = (self.fg32, self.bg32.unwrap_or(0));
-        for r in 0..self.h {
+    unsafe fn write<const OPAQUE: bool, const MSB: bool>(&self, glyphs: &[(*mut u8, *const u8)]) {
+        let (fg32, bg32) = (self.fg32, self.bg32);
+        // A single glyph in the second half of its 64-byte lines writes
+        // its rows bottom up: the lines the glyph before it (the first
+        // half) wrote last are then still in L1 when their turn comes,
+        // even where all the rows share one L1 set (a 4 KiB stride).
+        let rev = glyphs.len() == 1 && (glyphs[0].0 as usize) & 32 != 0;
+        for r0 in 0..self.h {
+            let r = if rev { self.h - 1 - r0 } else { r0 };
             for &(d, s) in glyphs {
-                // SAFETY: as in `MonoRows::glyph8`, for each glyph (see
-                // `glyphs`): row r of 8 pixels of 4 bytes from `d`, and one
-                // source byte at `s`, lie between the checked end rows.
+                // SAFETY: row r of 8 pixels of 4 bytes from `d`, and one
+                // source byte at `s`, lie between the glyph's checked
+                // first and last rows.
                 unsafe {
                     let b = *s.add(r * self.src_stride);
                     let b = if MSB { b } else { b.reverse_bits() } as usize;
                     let out = d.add(r * self.dst_stride) as *mut [u32; 8];
-                    let px = match &self.table {
+                    let px = match self.table {
                         Some(t) if OPAQUE => t[b],
                         _ => {
+                            // old ^ ((fg ^ old) & m): fg where m is set,
+                            // old elsewhere, in two operations a lane.
                             let m = &BYTE_MASKS[b];
-                            let old: [u32; 8] = if OPAQUE { [bg32; 8] } else { out.read_unaligned() };
-                            core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]))
+                            if OPAQUE {
+                                let x = fg32 ^ bg32;
+                                core::array::from_fn(|k| bg32 ^ (x & m[k]))
+                            } else {
+                                let old = out.read_unaligned();
+                                core::array::from_fn(|k| old[k] ^ ((fg32 ^ old[k]) & m[k]))
+                            }
                         }
                     };
                     out.write_unaligned(px);
