@@ -131,6 +131,8 @@ impl<const N: usize> Setup<N> {
         let mut y = [0i64; 3];
         let mut z = [0f64; 3];
         let mut inv_w = [0f64; 3];
+        // The exact window positions, for the attribute planes.
+        let (mut fx, mut fy) = ([0f64; 3], [0f64; 3]);
         for i in 0..3 {
             let p = t[i].position;
             let w = p[3] as f64;
@@ -144,6 +146,7 @@ impl<const N: usize> Setup<N> {
             let snap = |v: f64| crate::float::floor(v * (1u64 << s) as f64 + 0.5) as i64 * 2;
             x[i] = snap(wx);
             y[i] = snap(wy);
+            (fx[i], fy[i]) = (wx, wy);
             z[i] = vp.near as f64 + (vp.far as f64 - vp.near as f64) * (nz + 1.0) * 0.5;
             inv_w[i] = 1.0 / w;
         }
@@ -160,6 +163,8 @@ impl<const N: usize> Setup<N> {
         if area2 < 0 {
             x.swap(1, 2);
             y.swap(1, 2);
+            fx.swap(1, 2);
+            fy.swap(1, 2);
             z.swap(1, 2);
             inv_w.swap(1, 2);
             var.swap(1, 2);
@@ -195,11 +200,33 @@ impl<const N: usize> Setup<N> {
                 (a[i] as f64 * (unit / 2) as f64 + b[i] as f64 * (unit / 2) as f64 + c[i] as f64) / ar,
             ]
         });
-        let plane = |q: [f64; 3]| -> [f64; 3] { core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum()) };
-        let inv_w_plane = plane(inv_w);
-        let u_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
-        let a_plane = core::array::from_fn(|k| plane(core::array::from_fn(|i| var[i][k] as f64)));
-        let z_plane = plane(z);
+        let plane = |lam: &[[f64; 3]; 3], q: [f64; 3]| -> [f64; 3] {
+            core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum())
+        };
+        // Coverage and depth follow the snapped vertices (watertight edges,
+        // exact depth slopes); the varyings follow the exact ones, so that
+        // snapping moves no texture coordinate (on a floor to the horizon a
+        // 1/512-pixel move is many texel rows). A covered pixel centre is
+        // then at most the snapping move outside the exact triangle, and
+        // the planes extrapolate that far. A triangle that snapping
+        // flattens to under half its area (a far sliver) would make that
+        // extrapolation steep: it keeps the snapped planes.
+        let exact_area = (fx[1] - fx[0]) * (fy[2] - fy[0]) - (fy[1] - fy[0]) * (fx[2] - fx[0]);
+        let snapped_area = area2 as f64 / (unit * unit) as f64;
+        let exact_lam = (exact_area >= snapped_area / 2.0).then(|| {
+            core::array::from_fn(|i| {
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let (dx, dy) = (fx[k] - fx[j], fy[k] - fy[j]);
+                let (a, b, c) = (-dy, dx, dy * fx[j] - dx * fy[j]);
+                // At pixel index (px, py), the centre (px + ½, py + ½).
+                [a / exact_area, b / exact_area, (a * 0.5 + b * 0.5 + c) / exact_area]
+            })
+        });
+        let vary = exact_lam.as_ref().unwrap_or(&lam);
+        let inv_w_plane = plane(vary, inv_w);
+        let u_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
+        let a_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| var[i][k] as f64)));
+        let z_plane = plane(&lam, z);
         let vertex_px: [(f64, f64); 3] =
             core::array::from_fn(|i| (x[i] as f64 / unit as f64 - 0.5, y[i] as f64 / unit as f64 - 0.5));
         Some(Setup {

@@ -2,15 +2,12 @@
 //! the chart's suite: within its budget at every pixel and channel, and
 //! actually approximating when the budget allows it.
 
-#[path = "../../examples/common/scenes.rs"]
-mod scenes;
-
+use crate::scenes::{scenes, H, W};
 use rasterops::fragment::FragmentState;
 use rasterops::raster::shaders::Textured;
 use rasterops::raster::{draw_triangles_with, Interpolation, RasterState};
 use rasterops::texture::{Filter, LodMode, Sampler, Texture};
 use rasterops::{Format, Surface};
-use scenes::{scenes, H, W};
 
 /// The chart's texture: a 256² checker of 8-texel squares, two colours
 /// far apart (channel range 195).

@@ -8,6 +8,10 @@
 #![allow(clippy::manual_is_multiple_of)]
 
 mod common;
+/// The chart's scene suite: meshes and the analytic texture coordinate
+/// where a window ray meets each.
+#[path = "../../examples/common/scenes.rs"]
+mod scenes;
 
 /// What the property tests generate: a case's choices and a seed (see
 /// `Rng::from_fields`); proptest shrinks both.

@@ -1113,3 +1113,69 @@ fn polygon_offset_moves_fragment_depths_as_span_depths() {
         }
     }
 }
+
+/// Snapping moves coverage, not texture coordinates: on the chart's floor
+/// to the horizon under NEAREST / REPEAT, every covered pixel whose exact
+/// texel (the ray through its centre meets the floor there) lies more than
+/// 1e-3 texel from a texel edge reads exactly that texel. Planes built from
+/// the snapped vertices move the coordinate by up to 1/512 pixel, which
+/// near the horizon is many texels.
+#[test]
+fn floor_pixels_sample_the_texel_their_ray_hits() {
+    use crate::scenes::{scenes, H, W};
+    use rasterops::raster::shaders::Textured;
+    use rasterops::texture::{Filter, Sampler, Texture, Wrap};
+    // Each texel names itself: red its column, green its row.
+    let n = 256u32;
+    let texels = (0..n * n).map(|i| [(i % n) as u8, (i / n) as u8, 0, 255]).collect();
+    let tex = Texture::from_texels(n, n, texels).unwrap();
+    let s = Sampler {
+        min_filter: Filter::Nearest,
+        mag_filter: Filter::Nearest,
+        wrap_s: Wrap::Repeat,
+        wrap_t: Wrap::Repeat,
+        ..Sampler::default()
+    };
+    let floor = &scenes(0.0)[0];
+    assert_eq!(floor.name, "floor");
+    let mut fb = Surface::new(W, H, Format::Rgba8888).unwrap();
+    let rs = RasterState::new(W, H);
+    draw_triangles_with(
+        &mut fb,
+        None,
+        &floor.mesh,
+        &rs,
+        &FragmentState::default(),
+        Textured::new(&tex, &s),
+    )
+    .unwrap();
+    let (mut checked, mut wrong) = (0usize, Vec::new());
+    for y in 0..H {
+        for x in 0..W {
+            let Some((u, v)) = (floor.hit)(x as f64 + 0.5, y as f64 + 0.5) else {
+                continue;
+            };
+            let (tu, tv) = (u * n as f64, v * n as f64);
+            let edge = |t: f64| (t - t.round()).abs();
+            let p = &fb.bytes()[((y * W + x) * 4) as usize..][..4];
+            if edge(tu).min(edge(tv)) <= 1e-3 || p[3] == 0 {
+                continue;
+            }
+            checked += 1;
+            let want = (
+                tu.floor().rem_euclid(n as f64) as u8,
+                tv.floor().rem_euclid(n as f64) as u8,
+            );
+            if (p[0], p[1]) != want {
+                wrong.push((x, y, (p[0], p[1]), want, tu, tv));
+            }
+        }
+    }
+    assert!(checked > 50_000, "only {checked} pixels checked");
+    assert!(
+        wrong.is_empty(),
+        "{} of {checked} pixels read another texel, first (x, y, got, want, exact u, v): {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(4)]
+    );
+}
