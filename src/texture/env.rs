@@ -91,21 +91,117 @@ pub struct CubeMap {
 }
 
 impl CubeMap {
-    /// Samples the face a direction selects at level-of-detail `lambda`
-    /// (each face filtered on its own, clamped at its edges: seams between
-    /// faces are not filtered across, as with GL's non-seamless cube maps).
+    /// Samples the face a direction selects at level-of-detail `lambda`.
+    ///
+    /// Each face is filtered on its own, clamped at its edges, unless the
+    /// sampler asks for [`Sampler::seamless_cube`]: then a bilinear
+    /// footprint that reaches past an edge takes its outside texels from
+    /// the adjacent face (GL 4.6 §8.13.1 with `TEXTURE_CUBE_MAP_SEAMLESS`,
+    /// Vulkan's cube map edge handling): the texel whose centre direction
+    /// continues the face's grid across the edge. Where the footprint
+    /// leaves the face across a corner, the missing texel is the average
+    /// of the three texels that meet there (Vulkan's rule; GL leaves the
+    /// corner to the implementation). Nearest filtering never leaves the
+    /// face, so it is the same in both modes.
+    ///
+    /// ```
+    /// use rasterops::texture::{CubeMap, Sampler, Texture};
+    /// // Six 4x4 faces of one grey level each: 0, 50, 100, ... 250.
+    /// let faces = core::array::from_fn(|f| Texture::from_texels(4, 4, vec![[50 * f as u8; 4]; 16]).unwrap());
+    /// let cube = CubeMap { faces };
+    /// let seamless = Sampler { seamless_cube: true, ..Sampler::default() };
+    /// // Exactly on the edge between +x (0) and +z (200): their average.
+    /// let d = [1.0, 0.0, 1.0 - 1e-6];
+    /// assert!((cube.sample(d, 0.0, &seamless)[0] - 100.0 / 255.0).abs() < 1e-3);
+    /// // Clamped, +x alone.
+    /// assert_eq!(cube.sample(d, 0.0, &Sampler::default())[0], 0.0);
+    /// ```
     pub fn sample(&self, d: [f32; 3], lambda: f32, s: &Sampler) -> [f32; 4] {
-        match cube_face(d) {
-            Some((f, u, v)) => {
-                let clamp = Sampler {
-                    wrap_s: super::Wrap::ClampToEdge,
-                    wrap_t: super::Wrap::ClampToEdge,
-                    ..*s
-                };
-                self.faces[f as usize].sample_lod(u, v, lambda, &clamp)
-            }
-            None => s.border,
+        let Some((f, u, v)) = cube_face(d) else {
+            return s.border;
+        };
+        let face = &self.faces[f as usize];
+        let clamp = Sampler {
+            wrap_s: super::Wrap::ClampToEdge,
+            wrap_t: super::Wrap::ClampToEdge,
+            ..*s
+        };
+        if !s.seamless_cube {
+            return face.sample_lod(u, v, lambda, &clamp);
         }
+        let one = |l: usize, linear: bool| {
+            if linear {
+                self.seamless_bilinear(f, l, u, v)
+            } else {
+                face.nearest(l, u, v, &clamp)
+            }
+        };
+        match face.plan(lambda, s) {
+            super::Plan::One(l, linear) => one(l, linear),
+            super::Plan::Two(l, linear, w) => {
+                let (a, b) = (one(l, linear), one(l + 1, linear));
+                core::array::from_fn(|k| a[k] * (1.0 - w) + b[k] * w)
+            }
+        }
+    }
+
+    /// Bilinear at `(u, v)` on level `l` of face `f`, the footprint's
+    /// texels outside the face read across its edges.
+    fn seamless_bilinear(&self, f: CubeFace, l: usize, u: f32, v: f32) -> [f32; 4] {
+        let lv = &self.faces[f as usize].levels[l];
+        let (w, h) = (lv.width as i64, lv.height as i64);
+        // (u, v) are in [0, 1], so the texel indices are small.
+        let (x, y) = (u * lv.width as f32 - 0.5, v * lv.height as f32 - 0.5);
+        let (x0, y0) = (crate::float::floorf(x), crate::float::floorf(y));
+        let (a, b) = (x - x0, y - y0);
+        let (i, j) = (x0 as i64, y0 as i64);
+        let texel = |i: i64, j: i64| -> [f32; 4] {
+            let (out_i, out_j) = (!(0..w).contains(&i), !(0..h).contains(&j));
+            let (ci, cj) = (i.clamp(0, w - 1), j.clamp(0, h - 1));
+            match (out_i, out_j) {
+                (false, false) => super::texel_f32(lv.at(ci as u32, cj as u32)),
+                (true, true) => {
+                    let t = [
+                        super::texel_f32(lv.at(ci as u32, cj as u32)),
+                        self.across(f, l, i, cj, w, h),
+                        self.across(f, l, ci, j, w, h),
+                    ];
+                    core::array::from_fn(|k| (t[0][k] + t[1][k] + t[2][k]) / 3.0)
+                }
+                _ => self.across(f, l, i, j, w, h),
+            }
+        };
+        let t = [texel(i, j), texel(i + 1, j), texel(i, j + 1), texel(i + 1, j + 1)];
+        let (wa, wb, wc, wd) = ((1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b);
+        core::array::from_fn(|k| wa * t[0][k] + wb * t[1][k] + wc * t[2][k] + wd * t[3][k])
+    }
+
+    /// The texel of level `l` that continues face `f`'s `w × h` grid at
+    /// `(i, j)`, one step outside it: the texel of the face that the
+    /// direction of `(i, j)`'s centre selects.
+    fn across(&self, f: CubeFace, l: usize, i: i64, j: i64, w: i64, h: i64) -> [f32; 4] {
+        let sc = (2 * i + 1) as f32 / w as f32 - 1.0;
+        let tc = (2 * j + 1) as f32 / h as f32 - 1.0;
+        let Some((g, u, v)) = cube_face(face_direction(f, sc, tc)) else {
+            return [0.0; 4];
+        };
+        let face = &self.faces[g as usize];
+        let lv = &face.levels[l.min(face.levels.len() - 1)];
+        let at = |c: f32, n: u32| (crate::float::floorf(c * n as f32) as i64).clamp(0, n as i64 - 1) as u32;
+        super::texel_f32(lv.at(at(u, lv.width), at(v, lv.height)))
+    }
+}
+
+/// The direction whose face-table coordinates on `face` are `(s_c, t_c)`
+/// with `m_a = 1`: [`face_coords`] inverted.
+fn face_direction(face: CubeFace, sc: f32, tc: f32) -> [f32; 3] {
+    match face {
+        CubeFace::PosX => [1.0, -tc, -sc],
+        CubeFace::NegX => [-1.0, -tc, sc],
+        CubeFace::PosY => [sc, 1.0, tc],
+        CubeFace::NegY => [sc, -1.0, -tc],
+        CubeFace::PosZ => [sc, -tc, 1.0],
+        CubeFace::NegZ => [-sc, -tc, -1.0],
     }
 }
 

@@ -356,6 +356,11 @@ pub struct Sampler {
     /// 0.5 picks the nearer level); 0.375 by default, blending only
     /// within ±1/8 of the midpoint.
     pub brilinear_band: f32,
+    /// Cube maps only: bilinear footprints that reach past a face's edge
+    /// read the adjacent face (`GL_TEXTURE_CUBE_MAP_SEAMLESS`, and
+    /// Vulkan's only behaviour), instead of clamping to the edge within
+    /// the face (GL's default, `false`). See [`CubeMap::sample`].
+    pub seamless_cube: bool,
 }
 
 impl Default for Sampler {
@@ -372,6 +377,7 @@ impl Default for Sampler {
             max_anisotropy: 1.0,
             lod_mode: LodMode::Exact,
             brilinear_band: 0.375,
+            seamless_cube: false,
         }
     }
 }

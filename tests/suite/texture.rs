@@ -1324,3 +1324,169 @@ fn spans_that_switch_filters_point_to_point() {
         }
     }
 }
+
+/// The twelve edges of the cube, each as the directions along it: a point
+/// on the edge is `p(a) = c + a·e` for a in (−1, 1), with `n1`, `n2` the
+/// unit directions from the edge into its two faces (in the cube's
+/// surface, perpendicular to the edge).
+fn cube_edges() -> Vec<[[f32; 3]; 4]> {
+    let mut out = Vec::new();
+    // An edge lies where two coordinates are ±1 and the third runs.
+    for run in 0..3 {
+        let (p, q) = ((run + 1) % 3, (run + 2) % 3);
+        for sp in [-1.0f32, 1.0] {
+            for sq in [-1.0f32, 1.0] {
+                let mut c = [0.0; 3];
+                (c[p], c[q]) = (sp, sq);
+                let mut e = [0.0; 3];
+                e[run] = 1.0;
+                // Into the face x_p = sp: move x_q back inside; and the other.
+                let mut n1 = [0.0; 3];
+                n1[q] = -sq;
+                let mut n2 = [0.0; 3];
+                n2[p] = -sp;
+                out.push([c, e, n1, n2]);
+            }
+        }
+    }
+    out
+}
+
+fn solid_cube(colours: [u8; 6], n: u32) -> CubeMap {
+    CubeMap {
+        faces: core::array::from_fn(|f| {
+            let mut t = Texture::from_texels(n, n, vec![[colours[f], 0, 0, 255]; (n * n) as usize]).unwrap();
+            t.generate_mipmaps(false);
+            t
+        }),
+    }
+}
+
+/// Seamless filtering on faces of one colour each, at every level: on an
+/// edge the footprint is half on each face, so the sample is the two
+/// colours' average; at a corner it is the three faces' average (the
+/// footprint's missing fourth texel is itself their average). Clamped
+/// filtering gives one face's colour there: its seam error is half the
+/// colours' difference.
+#[test]
+fn seamless_cube_edges_and_corners_average_their_faces() {
+    let colours = [10u8, 60, 110, 160, 210, 250];
+    let cube = solid_cube(colours, 8);
+    let face_of = |d: [f32; 3]| {
+        let (_, i) = (0..3)
+            .map(|k| (d[k].abs(), k))
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+        2 * i + usize::from(d[i] < 0.0)
+    };
+    let seamless = |min_filter| Sampler {
+        min_filter,
+        seamless_cube: true,
+        ..Sampler::default()
+    };
+    let mut clamped_err = 0f32;
+    for [c, e, n1, n2] in cube_edges() {
+        for k in 1..16 {
+            let a = -1.0 + k as f32 / 8.0;
+            let d: [f32; 3] = core::array::from_fn(|i| c[i] + a * e[i]);
+            // The faces either side: a step into each.
+            let f1 = face_of(core::array::from_fn(|i| d[i] + 0.1 * n1[i]));
+            let f2 = face_of(core::array::from_fn(|i| d[i] + 0.1 * n2[i]));
+            assert_ne!(f1, f2);
+            let want = (colours[f1] as f32 + colours[f2] as f32) / 2.0 / 255.0;
+            // Each filter and λ with the smallest level it reads: the
+            // footprint stays clear of the corners while the point is half
+            // a texel of that level from them.
+            for (filter, lambda, size) in [
+                (Filter::Linear, 0.0, 8.0),
+                (Filter::LinearMipmapNearest, 1.2, 4.0),
+                (Filter::LinearMipmapLinear, 1.5, 2.0),
+            ] {
+                if a.abs() > 1.0 - 1.0 / size {
+                    continue;
+                }
+                let got = cube.sample(d, lambda, &seamless(filter))[0];
+                assert!(
+                    (got - want).abs() < 1e-5,
+                    "edge point {d:?}, {filter:?} at λ {lambda}: {got}, want {want}"
+                );
+            }
+            let clamped = cube.sample(d, 0.0, &Sampler::default())[0];
+            clamped_err = clamped_err.max((clamped - want).abs());
+        }
+    }
+    for corner in 0..8 {
+        let d = [0, 1, 2].map(|k| if corner >> k & 1 == 1 { 1.0f32 } else { -1.0 });
+        let faces = [0, 1, 2].map(|k| 2 * k + usize::from(d[k] < 0.0));
+        let want = faces.iter().map(|&f| colours[f] as f32).sum::<f32>() / 3.0 / 255.0;
+        // Every level, down to the 1x1 one.
+        for lambda in [0.0, 1.0, 2.5, 9.0] {
+            let got = cube.sample(d, lambda, &seamless(Filter::LinearMipmapLinear))[0];
+            assert!(
+                (got - want).abs() < 1e-5,
+                "corner {d:?} at λ {lambda}: {got}, want {want}"
+            );
+        }
+    }
+    // The clamped mode's seam error, for the record: up to half of the
+    // largest difference of two adjacent faces' colours.
+    assert!(clamped_err > 0.3, "clamped seams should show: {clamped_err}");
+}
+
+/// Seamless filtering of random faces is continuous across every edge: two
+/// directions a step `ε` either side of an edge point sample within the
+/// bilinear slope of each other, where clamped filtering jumps by up to
+/// a whole texel's difference. Away from the edges both modes agree.
+#[test]
+fn seamless_cube_sampling_is_continuous_across_edges() {
+    let mut rng = Rng::new(31);
+    let n = 8u32;
+    let cube = CubeMap {
+        faces: core::array::from_fn(|_| {
+            let t = (0..n * n)
+                .map(|_| [rng.next() as u8, rng.next() as u8, 0, 255])
+                .collect();
+            Texture::from_texels(n, n, t).unwrap()
+        }),
+    };
+    let seamless = Sampler {
+        min_filter: Filter::Linear,
+        seamless_cube: true,
+        ..Sampler::default()
+    };
+    let clamped = Sampler {
+        seamless_cube: false,
+        ..seamless
+    };
+    let eps = 1e-4f32;
+    let (mut worst_seamless, mut worst_clamped) = (0f32, 0f32);
+    for [c, e, n1, n2] in cube_edges() {
+        for _ in 0..200 {
+            let a = (rng.next() % 19_000) as f32 / 10_000.0 - 0.95;
+            let d: [f32; 3] = core::array::from_fn(|i| c[i] + a * e[i]);
+            let d1: [f32; 3] = core::array::from_fn(|i| d[i] + eps * n1[i]);
+            let d2: [f32; 3] = core::array::from_fn(|i| d[i] + eps * n2[i]);
+            for (s, worst) in [(&seamless, &mut worst_seamless), (&clamped, &mut worst_clamped)] {
+                let (p, q) = (cube.sample(d1, 0.0, s), cube.sample(d2, 0.0, s));
+                let jump = (0..2).map(|k| (p[k] - q[k]).abs()).fold(0.0, f32::max);
+                *worst = worst.max(jump);
+            }
+        }
+    }
+    eprintln!("largest jump across an edge, ε = {eps}: seamless {worst_seamless:.2e}, clamped {worst_clamped:.3}");
+    // ε moves the coordinate by ε·n/2 texel on each face: the jump is at
+    // most twice that times a full channel difference.
+    assert!(
+        worst_seamless <= eps * n as f32 + 1e-5,
+        "seamless jump {worst_seamless}"
+    );
+    assert!(worst_clamped > 0.5, "clamped jump only {worst_clamped}");
+    // Footprints inside one face: the same sample either way.
+    for _ in 0..2000 {
+        let d = [0, 1, 2].map(|_| (rng.next() % 2001) as f32 / 1000.0 - 1.0);
+        let Some((_, u, v)) = cube_face(d) else { continue };
+        let inside = |t: f32| (1.0 / n as f32..=1.0 - 1.0 / n as f32).contains(&t);
+        if inside(u) && inside(v) {
+            assert_eq!(cube.sample(d, 0.0, &seamless), cube.sample(d, 0.0, &clamped), "{d:?}");
+        }
+    }
+}
