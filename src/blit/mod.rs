@@ -23,6 +23,9 @@ use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
 mod general;
 mod plan;
 mod rows;
+mod shared;
+
+pub use shared::{copy_in, copy_rop3_in, expand_mono_in, Region};
 
 /// Which colour a colour key is compared with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

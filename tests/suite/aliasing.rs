@@ -111,3 +111,176 @@ fn raw_surfaces_move_to_other_threads() {
     assert!(words[..words.len() / 2].iter().all(|&p| p == 0x0011_2233));
     assert!(words[words.len() / 2..].iter().all(|&p| p == 0x0044_5566));
 }
+
+/// Regions of one buffer (`blit::copy_in`, `copy_rop3_in`,
+/// `expand_mono_in`), overlapping or not, against the per-pixel
+/// references applied as if the whole source were read first: random
+/// formats (packed ones at bit offsets too), strides, offsets, modes,
+/// plane masks and solid patterns; bytes outside the destination untouched.
+#[test]
+fn regions_of_one_buffer_match_the_references() {
+    use common::cases::{geo, pick, range, rect};
+    use common::{all_bits, ref_copy, ref_get, ref_pixel, ref_set, rop3_of_sd, RefKey};
+    use rasterops::blit::{self, Region};
+    use rasterops::{BlitOptions, Brush, Format, MonoOptions, Rect, Rop, Rop3};
+    let formats = [
+        Format::Index8,
+        Format::Rgb565Le,
+        Format::Rgb888,
+        Format::Xrgb8888,
+        Format::Index4Msb,
+        Format::Index1Lsb,
+    ];
+    let mut rng = Rng::new(0x5e91);
+    let mut overlapping = 0;
+    for case in 0..3000 {
+        let op = case % 3;
+        let df = pick(&mut rng, &formats);
+        let sf = if op == 2 {
+            pick(&mut rng, &[Format::Index1Msb, Format::Index1Lsb])
+        } else {
+            df
+        };
+        let (mut sg, mut dg) = (geo(&mut rng, sf), geo(&mut rng, df));
+        (sg.guard, dg.guard) = (0, 0);
+        let (so, doff) = (range(&mut rng, 0, 48) as usize, range(&mut rng, 0, 48) as usize);
+        let total = (so + sg.span()).max(doff + dg.span()) + range(&mut rng, 0, 3) as usize;
+        let mut mem = rng.bytes(total);
+        let snapshot = mem.clone();
+        let mut want = mem.clone();
+        let r = rect(&mut rng);
+        let (dx, dy) = (r.0 + range(&mut rng, -3, 3) as i32, r.1 + range(&mut rng, -2, 2) as i32);
+        let code = (rng.next() % 16) as u8;
+        let m = common::cases::mask(&mut rng);
+        let p = rng.next() as u32 & all_bits(df);
+        let rop3 = (rng.next() % 256) as u8;
+        let src = Region::new(so, sg.w, sg.h, sg.stride, sf).at_bit(sg.bit_offset as u8);
+        let dst = Region::new(doff, dg.w, dg.h, dg.stride, df).at_bit(dg.bit_offset as u8);
+        let rr = Rect::new(r.0, r.1, r.2, r.3);
+        let o = BlitOptions::new().rop(Rop::from_code(code).unwrap()).plane_mask(m);
+        match op {
+            0 => {
+                ref_copy(
+                    &sg,
+                    &snapshot[so..],
+                    r,
+                    &dg,
+                    &mut want[doff..],
+                    dx,
+                    dy,
+                    rop3_of_sd(code),
+                    m,
+                    RefKey::None,
+                    &[],
+                    None,
+                );
+                blit::copy_in(&mut mem, &src, rr, &dst, dx, dy, &o).unwrap();
+            }
+            1 => {
+                let pat = move |_: i64, _: i64| p;
+                ref_copy(
+                    &sg,
+                    &snapshot[so..],
+                    r,
+                    &dg,
+                    &mut want[doff..],
+                    dx,
+                    dy,
+                    rop3,
+                    m,
+                    RefKey::None,
+                    &[],
+                    Some(&pat),
+                );
+                let o = BlitOptions::new().plane_mask(m);
+                blit::copy_rop3_in(&mut mem, &src, rr, &dst, dx, dy, &Brush::Solid(p), Rop3(rop3), &o).unwrap();
+            }
+            _ => {
+                let (fg, bg) = (rng.next() as u32, (rng.next() % 2 == 0).then(|| rng.next() as u32));
+                for j in 0..r.3 as i64 {
+                    for i in 0..r.2 as i64 {
+                        let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
+                        let inside = |x: i64, y: i64, w: u32, h: u32| x >= 0 && y >= 0 && x < w as i64 && y < h as i64;
+                        if !inside(sx, sy, sg.w, sg.h) || !inside(tx, ty, dg.w, dg.h) {
+                            continue;
+                        }
+                        let s = match (ref_get(&sg, &snapshot[so..], sx as u32, sy as u32), bg) {
+                            (1, _) => fg,
+                            (_, Some(b)) => b,
+                            _ => continue,
+                        };
+                        let d = ref_get(&dg, &want[doff..], tx as u32, ty as u32);
+                        let v = ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m);
+                        ref_set(&dg, &mut want[doff..], tx as u32, ty as u32, v);
+                    }
+                }
+                let o = MonoOptions {
+                    fg,
+                    bg,
+                    rop: Rop::from_code(code).unwrap(),
+                    plane_mask: m,
+                    invert_source: false,
+                };
+                blit::expand_mono_in(&mut mem, &src, rr, &dst, dx, dy, &o).unwrap();
+            }
+        }
+        overlapping += usize::from(so < doff + dg.span() && doff < so + sg.span());
+        assert!(
+            mem == want,
+            "case {case} op {op}: {sg:?}@{so} -> {dg:?}@{doff} rect {r:?} to ({dx},{dy}) rop {code} rop3 {rop3:#x} mask {m:#x}: {}",
+            common::pixel_diff(&dg, &mem[doff..], &want[doff..])
+        );
+    }
+    assert!(overlapping > 1000, "{overlapping}");
+}
+
+/// Regions that do not fit their buffer are errors, never out-of-bounds
+/// accesses; a backward blit's last byte names the region that ends there.
+#[test]
+fn regions_outside_the_buffer_are_refused() {
+    use rasterops::blit::{self, Region};
+    use rasterops::{BlitOptions, Error, Format, MonoOptions};
+    let mut mem = vec![0u8; 64];
+    let ok = Region::new(0, 4, 4, 16, Format::Xrgb8888);
+    let o = BlitOptions::new();
+    for bad in [
+        Region::new(1, 4, 4, 16, Format::Xrgb8888),
+        Region::new(64, 1, 1, 1, Format::Index8),
+        Region::new(usize::MAX, 1, 1, 1, Format::Index8),
+        Region::new(0, 4, 5, 16, Format::Xrgb8888),
+        Region::new(0, 5, 1, 16, Format::Xrgb8888),
+        Region::new(0, 0, 1, 16, Format::Xrgb8888),
+        Region::new(0, 8, 1, 1, Format::Index1Msb).at_bit(3),
+    ] {
+        assert!(
+            blit::copy_in(&mut mem, &ok, ok.bounds(), &bad, 0, 0, &o).is_err(),
+            "{bad:?}"
+        );
+        assert!(
+            blit::copy_in(&mut mem, &bad, bad.bounds(), &ok, 0, 0, &o).is_err(),
+            "{bad:?}"
+        );
+        let mono = MonoOptions::opaque(1, 0);
+        assert!(blit::expand_mono_in(&mut mem, &bad, bad.bounds(), &ok, 0, 0, &mono).is_err());
+        assert!(bad.surface(&mut mem).is_err(), "{bad:?}");
+    }
+    assert!(mem.iter().all(|&b| b == 0));
+    // The last byte of 3x2 pixels of 3 bytes, pitch 10, from offset 5:
+    // rows 5..14 and 15..24.
+    assert_eq!(Region::ending_at(23, 3, 2, 10, Format::Rgb888).unwrap().offset, 5);
+    assert_eq!(Region::ending_at(23, 3, 2, 10, Format::Rgb888).unwrap().width, 3);
+    assert!(matches!(
+        Region::ending_at(17, 3, 2, 10, Format::Rgb888),
+        Err(Error::BufferTooShort { .. })
+    ));
+    assert_eq!(Region::ending_at(18, 3, 2, 10, Format::Rgb888).unwrap().offset, 0);
+    assert_eq!(Region::ending_at(5, 0, 2, 10, Format::Rgb888), Err(Error::ZeroSize));
+    assert_eq!(
+        Region::ending_at(50, 3, 2, 10, Format::Index1Msb),
+        Err(Error::FormatMismatch)
+    );
+    assert_eq!(
+        Region::ending_at(usize::MAX, 1, u32::MAX, usize::MAX, Format::Index8),
+        Err(Error::Overflow)
+    );
+}

@@ -4,7 +4,8 @@
 
 use crate::common;
 use common::{ref_copy, rop3_of_sd, Geo, RefKey, Rng};
-use rasterops::{blit, BlitOptions, Format, RawBytes, Rect, Rop, Surface};
+use rasterops::blit::Region;
+use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
 
 const DIRS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1), (1, -1), (-1, 1)];
 
@@ -128,18 +129,9 @@ fn aliasing(format: Format, shift: isize, dst_stride_extra: usize, bit: u8) {
         &[],
         None,
     );
-    let p = mem.as_mut_ptr();
-    // SAFETY: both views lie inside `mem`, which outlives them; `mem` is not
-    // touched through a reference while they are in use.
-    let (a, b) = unsafe {
-        (
-            RawBytes::new(p.add(base), sg.len()),
-            RawBytes::new(p.add(doff), dg.len()),
-        )
-    };
-    let src = Surface::from_bytes_at_bit(a, w, h, sg.stride, format, bit).unwrap();
-    let mut dst = Surface::from_bytes_at_bit(b, w, h, dg.stride, format, bit).unwrap();
-    blit::copy(&src, src.bounds(), &mut dst, 0, 0, &BlitOptions::new()).unwrap();
+    let src = Region::new(base, w, h, sg.stride, format).at_bit(bit);
+    let dst = Region::new(doff, w, h, dg.stride, format).at_bit(bit);
+    blit::copy_in(&mut mem, &src, src.bounds(), &dst, 0, 0, &BlitOptions::new()).unwrap();
     assert_eq!(
         mem, want,
         "{format:?} shift {shift} stride+{dst_stride_extra} bit {bit}"
@@ -289,20 +281,19 @@ fn walked_copies_are_the_chip_s_byte_order() {
             want[da] = (rop.apply(s, d) as u8 & m) | (want[da] & !m);
         }
         let o = BlitOptions::new().rop(rop).plane_mask(mask).walk(walk);
-        let base = mem.as_mut_ptr();
-        // SAFETY: both views lie inside `mem`, which outlives them; `mem`
-        // is not used while they are.
-        let (a, b) = unsafe {
+        // Two regions of one buffer, as a chip's registers name them; a
+        // backward walk by its last bytes half the time, as the chip does.
+        let (src, dst) = if walk == Walk::Backward && rng.next() % 2 == 0 {
+            let last = |o: usize, s: usize| o + (h as usize - 1) * s + row - 1;
             (
-                rasterops::RawBytes::new(base.add(so), mem_len - so),
-                rasterops::RawBytes::new(base.add(doff), mem_len - doff),
+                Region::ending_at(last(so, ss), w, h, ss, f).unwrap(),
+                Region::ending_at(last(doff, ds), w, h, ds, f).unwrap(),
             )
+        } else {
+            (Region::new(so, w, h, ss, f), Region::new(doff, w, h, ds, f))
         };
-        {
-            let src = Surface::from_bytes(a, w, h, ss, f).unwrap();
-            let mut dst = Surface::from_bytes(b, w, h, ds, f).unwrap();
-            blit::copy(&src, Rect::new(0, 0, w, h), &mut dst, 0, 0, &o).unwrap();
-        }
+        assert_eq!((src.offset, dst.offset), (so, doff));
+        blit::copy_in(&mut mem, &src, src.bounds(), &dst, 0, 0, &o).unwrap();
         let shares = so < doff + (h as usize - 1) * ds + row && doff < so + (h as usize - 1) * ss + row;
         overlapping += usize::from(shares);
         if !shares {
