@@ -51,6 +51,27 @@ const GLYPHS: [[u8; 5]; 41] = [
 
 /// A strip of all glyphs, 1 bpp MSB-first, each cell `4*scale` wide and
 /// `6*scale` high: the shape of a console font in video memory.
+/// A 256-glyph 8x16 font strip (`8·256 × 16`, 1 bpp) from the 3x5 glyphs,
+/// each scaled 2x3 into its cell; ASCII codes that have no glyph are blank.
+pub fn font_8x16() -> Surface<Vec<u8>> {
+    let mut strip = Surface::new(8 * 256, 16, Format::Index1Msb).unwrap();
+    for code in 0..=255u8 {
+        let c = (code as char).to_ascii_uppercase();
+        let Some(g) = CHARS.find(c).filter(|_| code.is_ascii_graphic()) else {
+            continue;
+        };
+        for (r, bits) in GLYPHS[g].iter().enumerate() {
+            for k in 0..3 {
+                if bits >> (2 - k) & 1 == 1 {
+                    let (x, y) = (code as i32 * 8 + 1 + 2 * k, 1 + 3 * r as i32);
+                    strip.fill(Rect::new(x, y, 2, 3), 1);
+                }
+            }
+        }
+    }
+    strip
+}
+
 pub struct Font {
     pub strip: Surface<Vec<u8>>,
     pub scale: u32,

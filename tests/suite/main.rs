@@ -12,6 +12,9 @@ mod common;
 /// where a window ray meets each.
 #[path = "../../examples/common/scenes.rs"]
 mod scenes;
+/// The terminal of examples/terminal.rs.
+#[path = "../../examples/common/terminal.rs"]
+mod terminal_model;
 
 /// What the property tests generate: a case's choices and a seed (see
 /// `Rng::from_fields`); proptest shrinks both.
@@ -42,4 +45,5 @@ mod raster;
 mod rop_tables;
 mod shading;
 mod span;
+mod terminal;
 mod texture;
