@@ -120,7 +120,7 @@ fn raw_surfaces_move_to_other_threads() {
 #[test]
 fn regions_of_one_buffer_match_the_references() {
     use common::cases::{geo, pick, range, rect};
-    use common::{all_bits, ref_copy, ref_get, ref_pixel, ref_set, rop3_of_sd, RefKey};
+    use common::{all_bits, ref_copy, rop3_of_sd, RefKey};
     use rasterops::blit::{self, Region};
     use rasterops::{BlitOptions, Brush, Format, MonoOptions, Rect, Rop, Rop3};
     let formats = [
@@ -197,23 +197,18 @@ fn regions_of_one_buffer_match_the_references() {
             }
             _ => {
                 let (fg, bg) = (rng.next() as u32, (rng.next() % 2 == 0).then(|| rng.next() as u32));
-                for j in 0..r.3 as i64 {
-                    for i in 0..r.2 as i64 {
-                        let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
-                        let inside = |x: i64, y: i64, w: u32, h: u32| x >= 0 && y >= 0 && x < w as i64 && y < h as i64;
-                        if !inside(sx, sy, sg.w, sg.h) || !inside(tx, ty, dg.w, dg.h) {
-                            continue;
-                        }
-                        let s = match (ref_get(&sg, &snapshot[so..], sx as u32, sy as u32), bg) {
-                            (1, _) => fg,
-                            (_, Some(b)) => b,
-                            _ => continue,
-                        };
-                        let d = ref_get(&dg, &want[doff..], tx as u32, ty as u32);
-                        let v = ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m);
-                        ref_set(&dg, &mut want[doff..], tx as u32, ty as u32, v);
-                    }
-                }
+                common::ref_mono(
+                    &sg,
+                    &snapshot[so..],
+                    r,
+                    &dg,
+                    &mut want[doff..],
+                    (dx, dy),
+                    (fg, bg),
+                    code,
+                    m,
+                    false,
+                );
                 let o = MonoOptions {
                     fg,
                     bg,

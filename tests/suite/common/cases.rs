@@ -382,31 +382,7 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
     // Drawn last, so that the fuzz corpus's earlier choices keep their
     // meaning: Cirrus' inversion complements each source bit.
     let invert = rng.next() % 4 == 0;
-    for j in 0..r.3 as i64 {
-        for i in 0..r.2 as i64 {
-            let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
-            if sx < 0 || sy < 0 || sx >= sg.w as i64 || sy >= sg.h as i64 {
-                continue;
-            }
-            if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 {
-                continue;
-            }
-            let bit = ref_get(&sg, &smem, sx as u32, sy as u32) ^ u32::from(invert);
-            let s = match (bit, bg) {
-                (1, _) => fg,
-                (_, Some(b)) => b,
-                _ => continue,
-            };
-            let d = ref_get(&dg, &want, tx as u32, ty as u32);
-            ref_set(
-                &dg,
-                &mut want,
-                tx as u32,
-                ty as u32,
-                ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m),
-            );
-        }
-    }
+    ref_mono(&sg, &smem, r, &dg, &mut want, (dx, dy), (fg, bg), code, m, invert);
     let src = Surface::from_bytes_at_bit(sg.inner(&smem), sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
     let o = MonoOptions {

@@ -476,3 +476,48 @@ pub fn diff(got: &[u8], want: &[u8]) -> String {
         None => "equal".into(),
     }
 }
+
+/// Mono colour expansion of `rect` of the 1 bpp `sg` to `(dx, dy)` of `dg`,
+/// pixel by pixel: `fg` where the source bit (complemented if `invert`) is
+/// 1, `bg` where it is 0 (nothing if `None`), through two-operand mode
+/// `code` and plane mask `m`.
+#[allow(clippy::too_many_arguments)]
+pub fn ref_mono(
+    sg: &Geo,
+    smem: &[u8],
+    r: (i32, i32, u32, u32),
+    dg: &Geo,
+    want: &mut [u8],
+    (dx, dy): (i32, i32),
+    (fg, bg): (u32, Option<u32>),
+    code: u8,
+    m: u32,
+    invert: bool,
+) {
+    let df = dg.format;
+    for j in 0..r.3 as i64 {
+        for i in 0..r.2 as i64 {
+            let (sx, sy, tx, ty) = (r.0 as i64 + i, r.1 as i64 + j, dx as i64 + i, dy as i64 + j);
+            if sx < 0 || sy < 0 || sx >= sg.w as i64 || sy >= sg.h as i64 {
+                continue;
+            }
+            if tx < 0 || ty < 0 || tx >= dg.w as i64 || ty >= dg.h as i64 {
+                continue;
+            }
+            let bit = ref_get(sg, smem, sx as u32, sy as u32) ^ u32::from(invert);
+            let s = match (bit, bg) {
+                (1, _) => fg,
+                (_, Some(b)) => b,
+                _ => continue,
+            };
+            let d = ref_get(dg, want, tx as u32, ty as u32);
+            ref_set(
+                dg,
+                want,
+                tx as u32,
+                ty as u32,
+                ref_pixel(df, rop3_of_sd(code), 0, s & all_bits(df), d, m),
+            );
+        }
+    }
+}
