@@ -47,7 +47,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         blit::copy(&d, d.bounds(), &mut grid, gx, gy, &BlitOptions::new())?;
         let rop = Rop::from_code(code).unwrap();
         blit::copy(&s, s.bounds(), &mut grid, gx, gy, &BlitOptions::new().rop(rop))?;
-        let name = format!("{code} GX{:X}", rop.to_x11());
+        // X11's names, in the 3x5 font's capitals.
+        const NAMES: [&str; 16] = [
+            "clear",
+            "and",
+            "andReverse",
+            "copy",
+            "andInverted",
+            "noop",
+            "xor",
+            "or",
+            "nor",
+            "equiv",
+            "invert",
+            "orReverse",
+            "copyInverted",
+            "orInverted",
+            "nand",
+            "set",
+        ];
+        let name = format!("GX{}", NAMES[rop.to_x11() as usize]);
         font.draw(&mut grid, gx, gy - 14, &name, &label);
     }
     grid.save_png("out/rop_modes.png", None)?;
@@ -140,6 +159,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     big.draw(&mut gl, 8, 98, "RED PLANE ONLY", &masked);
     gl.save_png("out/glyphs.png", None)?;
 
-    println!("wrote out/rop_modes.png out/rop3_patterns.png out/scroll.png out/glyphs.png");
+    for f in [
+        "rop_modes.png (the 16 write modes)",
+        "rop_source.png and out/rop_destination.png (the grid's two inputs)",
+        "rop3_patterns.png (ternary modes with a pattern)",
+        "scroll.png (overlapping copies)",
+        "glyphs.png (colour expansion)",
+    ] {
+        println!("wrote out/{f}");
+    }
     Ok(())
 }
