@@ -594,14 +594,7 @@ fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
                 ..BlitOptions::default()
             };
             copy(tile, tile.bounds(), &mut t, 0, 0, &opts)?;
-            Pattern::Tile {
-                w: tile.width(),
-                h: tile.height(),
-                stride: t.stride(),
-                data: t.into_bytes(),
-                ox: origin.0,
-                oy: origin.1,
-            }
+            tile_pattern(t, *origin)
         }
         Brush::Stipple { bits, fg, bg, origin } => {
             let Some(bg) = bg else {
@@ -610,16 +603,21 @@ fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
             // An opaque stipple is a tile of its two colours.
             let mut t = Surface::new(bits.width(), bits.height(), fmt)?;
             expand_mono(bits, bits.bounds(), &mut t, 0, 0, &MonoOptions::opaque(*fg, *bg))?;
-            Pattern::Tile {
-                w: bits.width(),
-                h: bits.height(),
-                stride: t.stride(),
-                data: t.into_bytes(),
-                ox: origin.0,
-                oy: origin.1,
-            }
+            tile_pattern(t, *origin)
         }
     })
+}
+
+/// A tile already in the destination format, tiled from `origin`.
+fn tile_pattern(t: Surface<Vec<u8>>, origin: (i32, i32)) -> Pattern {
+    Pattern::Tile {
+        w: t.width(),
+        h: t.height(),
+        stride: t.stride(),
+        data: t.into_bytes(),
+        ox: origin.0,
+        oy: origin.1,
+    }
 }
 
 /// A transparent stipple over `r` (inside `dst`): its set bits expanded

@@ -68,10 +68,10 @@ pub(super) struct Plan<'a> {
     pub bottom_up: bool,
     /// Decoder and encoder of a converting source.
     pub encode: Option<(Decode, Encode)>,
-    /// The caller's walk order, and whether it applies (shared bytes of
-    /// one whole-byte format, two operands, no key).
+    /// The walk order that applies: the caller's where source and
+    /// destination share bytes of one whole-byte format under a
+    /// two-operand mode without a key, else `Memmove`.
     walk: super::Walk,
-    walked: bool,
     /// The source rectangle, copied out when no row order is safe; the
     /// source plane then points into it.
     _snapshot: Vec<u8>,
@@ -118,7 +118,6 @@ impl<'a> Plan<'a> {
             bottom_up: false,
             encode: None,
             walk: job.walk,
-            walked: false,
             _snapshot: Vec::new(),
         }
     }
@@ -136,6 +135,8 @@ impl<'a> Plan<'a> {
     /// is always copied out: it is small, and the direct mono loop then
     /// never reads what it has written.
     fn decide_overlap(&mut self) {
+        // Kept below only where it applies.
+        let walk = core::mem::take(&mut self.walk);
         let (w, h) = (self.rect.w, self.rect.h);
         let (dlo, dhi) = self.dst.addresses(self.rect.x as u32, self.rect.y as u32, w, h);
         let mono = matches!(self.src, Source::Mono { .. });
@@ -149,10 +150,10 @@ impl<'a> Plan<'a> {
             return;
         }
         let whole_bytes = plane.format == self.dst.format && plane.format.bytes_per_pixel().is_some();
-        if self.walk != super::Walk::Memmove && whole_bytes && !mono && self.key.is_none() {
+        if walk != super::Walk::Memmove && whole_bytes && !mono && self.key.is_none() {
             if let Class::Sd(_) = self.class {
                 // Read in address order, what was written included.
-                self.walked = true;
+                self.walk = walk;
                 return;
             }
         }
@@ -200,7 +201,7 @@ impl<'a> Plan<'a> {
     /// The strategy, from one table: the first fast path whose conditions
     /// hold, else the general loop (always, with fast paths switched off).
     pub fn strategy(&self) -> Strategy {
-        if let (true, Class::Sd(r)) = (self.walked, self.class) {
+        if let (super::Walk::Forward | super::Walk::Backward, Class::Sd(r)) = (self.walk, self.class) {
             return Strategy::Walked(r, self.walk == super::Walk::Forward);
         }
         if !super::fast_paths_enabled() {
