@@ -129,20 +129,13 @@ impl CubeMap {
         if !s.seamless_cube {
             return face.sample_lod(u, v, lambda, &clamp);
         }
-        let one = |l: usize, linear: bool| {
+        face.mip_filtered(lambda, s, |l, linear| {
             if linear {
                 self.seamless_bilinear(f, l, u, v)
             } else {
                 face.nearest(l, u, v, &clamp)
             }
-        };
-        match face.plan(lambda, s) {
-            super::Plan::One(l, linear) => one(l, linear),
-            super::Plan::Two(l, linear, w) => {
-                let (a, b) = (one(l, linear), one(l + 1, linear));
-                core::array::from_fn(|k| a[k] * (1.0 - w) + b[k] * w)
-            }
-        }
+        })
     }
 
     /// Bilinear at `(u, v)` on level `l` of face `f`, the footprint's
@@ -171,9 +164,11 @@ impl CubeMap {
                 _ => self.across(f, l, i, j, w, h),
             }
         };
-        let t = [texel(i, j), texel(i + 1, j), texel(i, j + 1), texel(i + 1, j + 1)];
-        let (wa, wb, wc, wd) = ((1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b);
-        core::array::from_fn(|k| wa * t[0][k] + wb * t[1][k] + wc * t[2][k] + wd * t[3][k])
+        super::bilerp(
+            [texel(i, j), texel(i + 1, j), texel(i, j + 1), texel(i + 1, j + 1)],
+            a,
+            b,
+        )
     }
 
     /// The texel of level `l` that continues face `f`'s `w × h` grid at

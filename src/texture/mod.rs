@@ -259,6 +259,13 @@ enum Plan {
     Two(usize, bool, f32),
 }
 
+/// The bilinear blend of four texels `[top left, top right, bottom left,
+/// bottom right]` at fractions `a` across and `b` down.
+fn bilerp(t: [[f32; 4]; 4], a: f32, b: f32) -> [f32; 4] {
+    let (wa, wb, wc, wd) = ((1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b);
+    core::array::from_fn(|k| wa * t[0][k] + wb * t[1][k] + wc * t[2][k] + wd * t[3][k])
+}
+
 /// A wrap mode (`GL_TEXTURE_WRAP_S/T`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Wrap {
@@ -519,9 +526,7 @@ impl Texture {
             (Some(x), Some(y)) => texel_f32(l.at(x, y)),
             _ => s.border,
         };
-        let t = [get(c0, r0), get(c1, r0), get(c0, r1), get(c1, r1)];
-        let (wa, wb, wc, wd) = ((1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b);
-        core::array::from_fn(|k| wa * t[0][k] + wb * t[1][k] + wc * t[2][k] + wd * t[3][k])
+        bilerp([get(c0, r0), get(c1, r0), get(c0, r1), get(c1, r1)], a, b)
     }
 
     /// The scale factor ρ and the LOD λ (before the mag/min decision) for
@@ -561,13 +566,18 @@ impl Texture {
 
     /// Samples with an explicit λ (`textureLod`).
     pub fn sample_lod(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [f32; 4] {
-        let one = |lvl: usize, linear: bool| {
+        self.mip_filtered(lambda, s, |lvl, linear| {
             if linear {
                 self.bilinear(lvl, u, v, s)
             } else {
                 self.nearest(lvl, u, v, s)
             }
-        };
+        })
+    }
+
+    /// The level(s) λ reads ([`Texture::plan`]), each sampled by `one(level,
+    /// bilinear)`, two of them blended by the second's weight.
+    fn mip_filtered(&self, lambda: f32, s: &Sampler, one: impl Fn(usize, bool) -> [f32; 4]) -> [f32; 4] {
         match self.plan(lambda, s) {
             Plan::One(l, linear) => one(l, linear),
             Plan::Two(l, linear, f) => {
