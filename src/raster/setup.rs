@@ -192,14 +192,17 @@ impl<const N: usize> Setup<N> {
         let (factor, units) = rs.polygon_offset;
         let depth_offset = factor as f64 * dzdx.abs().max(dzdy.abs()) + units as f64 * depth_res;
         // λ_i = A_i·px + B_i·py + C_i at pixel centres.
-        let lam: [[f64; 3]; 3] = core::array::from_fn(|i| {
-            let ar = area2 as f64;
+        // The barycentric plane of the edge function a·X + b·Y + c over the
+        // doubled area, in pixel indices: X = unit·px + unit/2 (the centre).
+        let bary = |(a, b, c): (f64, f64, f64), area: f64, unit: f64| {
             [
-                a[i] as f64 * unit as f64 / ar,
-                b[i] as f64 * unit as f64 / ar,
-                (a[i] as f64 * (unit / 2) as f64 + b[i] as f64 * (unit / 2) as f64 + c[i] as f64) / ar,
+                a * unit / area,
+                b * unit / area,
+                (a * (unit / 2.0) + b * (unit / 2.0) + c) / area,
             ]
-        });
+        };
+        let lam: [[f64; 3]; 3] =
+            core::array::from_fn(|i| bary((a[i] as f64, b[i] as f64, c[i] as f64), area2 as f64, unit as f64));
         let plane = |lam: &[[f64; 3]; 3], q: [f64; 3]| -> [f64; 3] {
             core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum())
         };
@@ -217,9 +220,7 @@ impl<const N: usize> Setup<N> {
             core::array::from_fn(|i| {
                 let (j, k) = ((i + 1) % 3, (i + 2) % 3);
                 let (dx, dy) = (fx[k] - fx[j], fy[k] - fy[j]);
-                let (a, b, c) = (-dy, dx, dy * fx[j] - dx * fy[j]);
-                // At pixel index (px, py), the centre (px + ½, py + ½).
-                [a / exact_area, b / exact_area, (a * 0.5 + b * 0.5 + c) / exact_area]
+                bary((-dy, dx, dy * fx[j] - dx * fy[j]), exact_area, 1.0)
             })
         });
         let vary = exact_lam.as_ref().unwrap_or(&lam);
