@@ -98,9 +98,12 @@ pub struct BlitOptions<'a> {
 /// ```
 ///
 /// Walks apply to copies and two-operand modes between surfaces of one
-/// format with whole-byte pixels, under any plane mask and without a
-/// colour key; other operations, and walks over bytes that do not
-/// overlap, give the `Memmove` result (which is then the same).
+/// format with whole-byte pixels, under any plane mask; other operations,
+/// and walks over bytes that do not overlap, give the `Memmove` result
+/// (which is then the same). Without a colour key the walk goes a byte at
+/// a time; with one, a pixel at a time (a chip must have a pixel's whole
+/// result to compare it): each pixel's source and destination bytes are
+/// read, the result compared, and the pixel written unless transparent.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Walk {
     /// As if the whole source were read first.
@@ -388,7 +391,7 @@ fn run(job: Job<'_>) -> Result<(), Error> {
             rows::permuted_rows(dst, rect, plane, *x, *y, t)
         }
         (plan::Strategy::Walked(r, forward), Source::Surface { plane, x, y, .. }) => {
-            rows::walked_rows(dst, rect, plane, *x, *y, r, plan.plane_mask, forward)
+            rows::walked_rows(dst, rect, plane, *x, *y, r, plan.plane_mask, plan.key, forward)
         }
         _ => general::run(&plan),
     }

@@ -70,7 +70,7 @@ pub(super) struct Plan<'a> {
     pub encode: Option<(Decode, Encode)>,
     /// The walk order that applies: the caller's where source and
     /// destination share bytes of one whole-byte format under a
-    /// two-operand mode without a key, else `Memmove`.
+    /// two-operand mode, else `Memmove`.
     walk: super::Walk,
     /// The source rectangle, copied out when no row order is safe; the
     /// source plane then points into it.
@@ -150,7 +150,7 @@ impl<'a> Plan<'a> {
             return;
         }
         let whole_bytes = plane.format == self.dst.format && plane.format.bytes_per_pixel().is_some();
-        if walk != super::Walk::Memmove && whole_bytes && !mono && self.key.is_none() {
+        if walk != super::Walk::Memmove && whole_bytes && !mono {
             if let Class::Sd(_) = self.class {
                 // Read in address order, what was written included.
                 self.walk = walk;

@@ -281,9 +281,11 @@ fn shift_pair_words(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
 }
 
 /// A two-operand blit over bytes that source and destination share,
-/// walked in address order one byte at a time (forward: rows top to bottom,
-/// bytes left to right; else the reverse), each byte read from memory as
-/// the walk has left it: blitter hardware's order (`Walk`).
+/// walked in address order (forward: rows top to bottom, left to right;
+/// else the reverse), everything read from memory as the walk has left
+/// it: blitter hardware's order (`Walk`). A byte at a time, or with a
+/// colour key a pixel at a time (its result compared before it is
+/// written).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn walked_rows(
     dst: &PlaneMut,
@@ -293,28 +295,49 @@ pub(super) fn walked_rows(
     sy: u32,
     rop: Rop,
     mask: u32,
+    key: Option<super::ColorKey>,
     forward: bool,
 ) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
-    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
+    let fmt = dst.format;
+    let bpp = fmt.bytes_per_pixel().unwrap_or(1);
     // The plane mask's bytes in the format's byte order.
     let mut m = [0u8; 4];
-    dst.format.store_exact(mask & dst.format.value_mask(), &mut m);
-    let (h, n) = (rect.h as usize, nb);
+    fmt.store_exact(mask & fmt.value_mask(), &mut m);
+    // A step is a byte, or with a key a pixel.
+    let step = if key.is_some() { bpp } else { 1 };
+    let (h, n) = (rect.h as usize, nb / step);
     for i in 0..h * n {
         let k = if forward { i } else { h * n - 1 - i };
-        let (r, b) = (k / n, k % n);
-        // SAFETY: byte b of row r lies inside both planes (`rows` checked
-        // their first and last rows; b < nb). The bytes may alias, so they
-        // are read and written through raw pointers, one at a time, and no
-        // reference to them is made.
+        let (r, b) = (k / n, (k % n) * step);
+        // SAFETY: bytes b..b + step of row r lie inside both planes (`rows`
+        // checked their first and last rows; b + step <= nb). The bytes may
+        // alias, so they are read and written through raw pointers, and
+        // no reference to them is made.
         unsafe {
             let sp = src.ptr.add(s0 + r * src.stride + b);
             let dp = dst.ptr.add(d0 + r * dst.stride + b);
-            let (s, d) = (sp.read(), dp.read());
-            let mb = m[b % bpp];
-            dp.write((rop.apply(s as u32, d as u32) as u8 & mb) | (d & !mb));
+            let (mut sv, mut out) = ([0u8; 4], [0u8; 4]);
+            for j in 0..step {
+                let (s, d) = (sp.add(j).read(), dp.add(j).read());
+                (sv[j], out[j]) = (s, rop.apply(s as u32, d as u32) as u8);
+            }
+            if let Some(k) = key {
+                let cm = fmt.color_mask() & k.mask;
+                let tested = match k.rule {
+                    super::KeyRule::Source => &sv,
+                    super::KeyRule::Result => &out,
+                };
+                if crate::packed::get(fmt, &tested[..step], 0, 0) & cm == k.value & cm {
+                    continue;
+                }
+            }
+            for (j, &o) in out[..step].iter().enumerate() {
+                let mb = m[(b + j) % bpp];
+                let d = dp.add(j).read();
+                dp.add(j).write((o & mb) | (d & !mb));
+            }
         }
     }
 }

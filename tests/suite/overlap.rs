@@ -5,7 +5,7 @@
 use crate::common;
 use common::{ref_copy, rop3_of_sd, Geo, RefKey, Rng};
 use rasterops::blit::Region;
-use rasterops::{blit, BlitOptions, Format, Rect, Rop, Surface};
+use rasterops::{blit, BlitOptions, Format, KeyRule, Rect, Rop, Surface};
 
 const DIRS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1), (1, -1), (-1, 1)];
 
@@ -232,9 +232,10 @@ fn exposed_rectangles_are_the_pixels_without_source() {
 
 /// `Walk::Forward` / `Backward` against a literal walk of the bytes in
 /// address order, each read as the walk left it (what a blitter chip
-/// does): one surface and two aliasing raw views of one buffer, whole-byte
-/// formats, every two-operand mode, random plane masks; bytes outside the
-/// rectangle untouched. Without overlap a walk changes nothing.
+/// does): one surface and two aliasing regions of one buffer, whole-byte
+/// formats, every two-operand mode, random plane masks, colour keys on the
+/// source or the result (a pixel at a time); bytes outside the rectangle
+/// untouched. Without overlap a walk changes nothing.
 #[test]
 fn walked_copies_are_the_chip_s_byte_order() {
     use rasterops::blit::Walk;
@@ -267,20 +268,51 @@ fn walked_copies_are_the_chip_s_byte_order() {
             Walk::Backward
         };
         let mut mem: Vec<u8> = (0..mem_len).map(|_| rng.next() as u8).collect();
-        // The literal walk.
+        // A third of the cases with a colour key (a chip's transparent
+        // blit), on the source or on the result, under a compare mask.
+        let key = match rng.next() % 6 {
+            0 => Some((rng.next() as u32, KeyRule::Source)),
+            1 => Some((rng.next() as u32, KeyRule::Result)),
+            _ => None,
+        };
+        let key_mask = if rng.next() % 2 == 0 {
+            u32::MAX
+        } else {
+            rng.next() as u32 | 0xf0
+        };
+        // The literal walk: a byte at a time, or with a key a pixel at a
+        // time, its whole result compared before any byte is written.
         let mut want = mem.clone();
         let mut mb = [0u8; 4];
         f.store(mask & f.value_mask(), &mut mb).unwrap();
-        let n = h as usize * row;
+        let step = if key.is_some() { bpp } else { 1 };
+        let n = h as usize * row / step;
+        let raw = |b: &[u8]| b.iter().rev().fold(0u32, |v, &x| v << 8 | x as u32);
         for i in 0..n {
             let k = if walk == Walk::Forward { i } else { n - 1 - i };
-            let (y, b) = (k / row, k % row);
+            let (y, b) = (k / (row / step), k % (row / step) * step);
             let (sa, da) = (so + y * ss + b, doff + y * ds + b);
-            let (s, d) = (want[sa] as u32, want[da] as u32);
-            let m = mb[b % bpp];
-            want[da] = (rop.apply(s, d) as u8 & m) | (want[da] & !m);
+            let sv: Vec<u8> = want[sa..sa + step].to_vec();
+            let out: Vec<u8> = (0..step)
+                .map(|j| rop.apply(sv[j] as u32, want[da + j] as u32) as u8)
+                .collect();
+            if let Some((value, rule)) = key {
+                // Little-endian raw values, the colour bits compared.
+                let cm = f.color_mask() & key_mask;
+                let tested = if rule == KeyRule::Source { &sv } else { &out };
+                if raw(tested) & cm == value & cm {
+                    continue;
+                }
+            }
+            for j in 0..step {
+                let m = mb[(b + j) % bpp];
+                want[da + j] = (out[j] & m) | (want[da + j] & !m);
+            }
         }
-        let o = BlitOptions::new().rop(rop).plane_mask(mask).walk(walk);
+        let mut o = BlitOptions::new().rop(rop).plane_mask(mask).walk(walk);
+        if let Some((value, rule)) = key {
+            o = o.color_key_masked(value, key_mask, rule);
+        }
         // Two regions of one buffer, as a chip's registers name them; a
         // backward walk by its last bytes half the time, as the chip does.
         let (src, dst) = if walk == Walk::Backward && rng.next() % 2 == 0 {
@@ -303,7 +335,7 @@ fn walked_copies_are_the_chip_s_byte_order() {
         }
         assert_eq!(
             mem, want,
-            "case {case}: {f:?} {w}x{h} src @{so}/{ss} dst @{doff}/{ds} {rop:?} mask {mask:#x} {walk:?}"
+            "case {case}: {f:?} {w}x{h} src @{so}/{ss} dst @{doff}/{ds} {rop:?} mask {mask:#x} {walk:?} key {key:?}/{key_mask:#x}"
         );
     }
     assert!(overlapping > 300, "{overlapping}");
