@@ -7,6 +7,9 @@
 // `x % 2 == 0` reads as the coin flip it is in the random cases.
 #![allow(clippy::manual_is_multiple_of)]
 
+/// The BitBLT engine of examples/cirrus.rs.
+#[path = "../../examples/common/cirrus.rs"]
+mod cirrus_model;
 mod common;
 /// The chart's scene suite: meshes and the analytic texture coordinate
 /// where a window ray meets each.
@@ -27,6 +30,7 @@ mod aliasing;
 mod auto;
 mod blit_reference;
 mod bounds;
+mod cirrus;
 mod conventions;
 mod embedded_graphics;
 mod failure_regimes;
