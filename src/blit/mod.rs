@@ -202,6 +202,35 @@ pub enum Brush<'a> {
         /// Palette for an indexed tile drawn on direct colour.
         palette: Option<&'a [u32]>,
     },
+    /// A tile in raw memory, which may share bytes with the destination (a
+    /// chip's pattern in video memory): as `Tile`, read into the
+    /// destination's format once, before anything is written. A tile in
+    /// any other storage is a `Tile` of its [`Surface::view`].
+    ///
+    /// ```
+    /// use rasterops::{Brush, Format, RawBytes, Rect, Rop3, Surface};
+    /// let mut vram = vec![0u8; 64];
+    /// vram[..4].copy_from_slice(&[1, 2, 3, 4]); // a 2x2 pattern at 0
+    /// // SAFETY: `vram` outlives both views and is not otherwise used
+    /// // while they are.
+    /// let raw = unsafe { RawBytes::new(vram.as_mut_ptr(), vram.len()) };
+    /// let tile = Surface::from_bytes(raw, 2, 2, 2, Format::Index8)?;
+    /// let mut screen = Surface::from_bytes(raw, 8, 8, 8, Format::Index8)?;
+    /// let brush = Brush::RawTile { tile, origin: (0, 0), palette: None };
+    /// // The fill overwrites the pattern itself: it was read first.
+    /// screen.fill_pattern(Rect::new(0, 0, 4, 2), &brush, Rop3::PATCOPY, !0)?;
+    /// assert_eq!(&vram[..4], &[1, 2, 1, 2]);
+    /// assert_eq!(&vram[8..12], &[3, 4, 3, 4]);
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    RawTile {
+        /// The tile.
+        tile: Surface<crate::RawBytes<'a>>,
+        /// Destination point where tile pixel (0, 0) lies.
+        origin: (i32, i32),
+        /// Palette for an indexed tile drawn on direct colour.
+        palette: Option<&'a [u32]>,
+    },
     /// A 1 bpp stipple tiled from `origin` like a tile: `fg` where its bit
     /// is 1, and `bg` where it is 0, or, with `bg` `None`, nothing there
     /// (X11's FillOpaqueStippled and FillStippled, a chip's 8×8 mono
@@ -588,17 +617,8 @@ pub fn copy_rop3<S: Storage, D: StorageMut>(
 fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
     Ok(match brush {
         Brush::Solid(v) => Pattern::Solid(*v),
-        Brush::Tile { tile, origin, palette } => {
-            let palette = *palette;
-            // Convert the tile to the destination format once.
-            let mut t = Surface::new(tile.width(), tile.height(), fmt)?;
-            let opts = BlitOptions {
-                palette,
-                ..BlitOptions::default()
-            };
-            copy(tile, tile.bounds(), &mut t, 0, 0, &opts)?;
-            tile_pattern(t, *origin)
-        }
+        Brush::Tile { tile, origin, palette } => tile_pattern(tile, *origin, *palette, fmt)?,
+        Brush::RawTile { tile, origin, palette } => tile_pattern(tile, *origin, *palette, fmt)?,
         Brush::Stipple { bits, fg, bg, origin } => {
             let Some(bg) = bg else {
                 return Err(Error::TransparentStipple);
@@ -606,13 +626,30 @@ fn pattern_for(brush: &Brush<'_>, fmt: Format) -> Result<Pattern, Error> {
             // An opaque stipple is a tile of its two colours.
             let mut t = Surface::new(bits.width(), bits.height(), fmt)?;
             expand_mono(bits, bits.bounds(), &mut t, 0, 0, &MonoOptions::opaque(*fg, *bg))?;
-            tile_pattern(t, *origin)
+            tiled(t, *origin)
         }
     })
 }
 
+/// A tile converted to the destination format once (read before the
+/// blit writes anything), tiled from `origin`.
+fn tile_pattern<S: Storage>(
+    tile: &Surface<S>,
+    origin: (i32, i32),
+    palette: Option<&[u32]>,
+    fmt: Format,
+) -> Result<Pattern, Error> {
+    let mut t = Surface::new(tile.width(), tile.height(), fmt)?;
+    let opts = BlitOptions {
+        palette,
+        ..BlitOptions::default()
+    };
+    copy(tile, tile.bounds(), &mut t, 0, 0, &opts)?;
+    Ok(tiled(t, origin))
+}
+
 /// A tile already in the destination format, tiled from `origin`.
-fn tile_pattern(t: Surface<Vec<u8>>, origin: (i32, i32)) -> Pattern {
+fn tiled(t: Surface<Vec<u8>>, origin: (i32, i32)) -> Pattern {
     Pattern::Tile {
         w: t.width(),
         h: t.height(),

@@ -279,3 +279,87 @@ fn regions_outside_the_buffer_are_refused() {
         Err(Error::Overflow)
     );
 }
+
+/// `Brush::RawTile`: a pattern in the same raw memory as the destination,
+/// overlapping what the fill writes, is read before anything is written:
+/// each pixel is the per-pixel reference with the tile as it was.
+#[test]
+fn raw_tiles_are_read_before_the_fill_writes() {
+    use common::cases::{pick, range};
+    use common::{ref_get, ref_pixel, ref_set, Geo};
+    use rasterops::{Brush, Format, RawBytes, Rect, Rop3, Surface};
+    let mut rng = Rng::new(0x7a11);
+    let mut overlapping = 0;
+    for case in 0..1000 {
+        let f = pick(
+            &mut rng,
+            &[Format::Index8, Format::Rgb565Le, Format::Rgb888, Format::Xrgb8888],
+        );
+        let b = f.bytes_per_pixel().unwrap();
+        let (w, h) = (range(&mut rng, 1, 24) as u32, range(&mut rng, 1, 8) as u32);
+        let dg = Geo {
+            format: f,
+            w,
+            h,
+            stride: w as usize * b + range(&mut rng, 0, 4) as usize,
+            bit_offset: 0,
+            guard: 0,
+        };
+        let (tw, th) = (range(&mut rng, 1, 5) as u32, range(&mut rng, 1, 5) as u32);
+        let tg = Geo {
+            format: f,
+            w: tw,
+            h: th,
+            stride: tw as usize * b + range(&mut rng, 0, 3) as usize,
+            bit_offset: 0,
+            guard: 0,
+        };
+        let len = dg.span().max(tg.span()) + 16;
+        // Mostly inside the destination's bytes.
+        let toff = range(&mut rng, 0, (len - tg.span()).min(dg.span()) as i64) as usize;
+        let mut mem = rng.bytes(len);
+        let before = mem.clone();
+        let r = Rect::new(
+            range(&mut rng, -2, w as i64) as i32,
+            range(&mut rng, -2, h as i64) as i32,
+            range(&mut rng, 0, 26) as u32,
+            range(&mut rng, 0, 9) as u32,
+        );
+        let origin = (range(&mut rng, -5, 5) as i32, range(&mut rng, -5, 5) as i32);
+        // Modes of the pattern and the destination (there is no source).
+        let code = rasterops::Rop::from_code((rng.next() % 16) as u8)
+            .unwrap()
+            .to_rop3_pattern()
+            .0;
+        let mask = common::cases::mask(&mut rng);
+        let mut want = mem.clone();
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                if !(x >= r.x as i64 && y >= r.y as i64 && x < r.right() && y < r.bottom()) {
+                    continue;
+                }
+                let (tx, ty) = (
+                    (x - origin.0 as i64).rem_euclid(tw as i64),
+                    (y - origin.1 as i64).rem_euclid(th as i64),
+                );
+                let p = ref_get(&tg, &before[toff..], tx as u32, ty as u32);
+                let d = ref_get(&dg, &want, x as u32, y as u32);
+                ref_set(&dg, &mut want, x as u32, y as u32, ref_pixel(f, code, p, 0, d, mask));
+            }
+        }
+        // SAFETY: both views lie inside `mem`, which outlives them and is
+        // not otherwise used while they are.
+        let raw = unsafe { RawBytes::new(mem.as_mut_ptr(), len) };
+        let tile = Surface::from_bytes(raw.sub(toff, tg.span()).unwrap(), tw, th, tg.stride, f).unwrap();
+        let mut dst = Surface::from_bytes(raw, w, h, dg.stride, f).unwrap();
+        let brush = Brush::RawTile {
+            tile,
+            origin,
+            palette: None,
+        };
+        dst.fill_pattern(r, &brush, Rop3(code), mask).unwrap();
+        overlapping += usize::from(toff < dg.span());
+        assert!(mem == want, "case {case}: {f:?} {w}x{h} tile {tw}x{th}@{toff} rect {r:?} origin {origin:?} rop3 {code:#x} mask {mask:#x}");
+    }
+    assert!(overlapping > 150, "{overlapping}");
+}
