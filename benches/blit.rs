@@ -1,5 +1,5 @@
 //! Finer cases beside `examples/perf.rs`: criterion timings of the blit
-//! core at a few sizes. `cargo bench`.
+//! core at a few sizes. `cargo bench --features bench`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rasterops::{blit, BlitOptions, Format, MonoOptions, Rect, Rop, Surface};
