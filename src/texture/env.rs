@@ -138,6 +138,25 @@ impl CubeMap {
         })
     }
 
+    /// [`CubeMap::sample`] in RGBA8: the selected face through the
+    /// fixed-point span sampler (clamped at its edges), or, seamless, the
+    /// float sample rounded. A zero or non-finite direction reads the
+    /// border colour.
+    pub fn sample_rgba8(&self, d: [f32; 3], lambda: f32, s: &Sampler) -> [u8; 4] {
+        let Some((f, u, v)) = cube_face(d) else {
+            return super::to_rgba8(s.border);
+        };
+        if s.seamless_cube {
+            return super::to_rgba8(self.sample(d, lambda, s));
+        }
+        let clamp = Sampler {
+            wrap_s: super::Wrap::ClampToEdge,
+            wrap_t: super::Wrap::ClampToEdge,
+            ..*s
+        };
+        self.faces[f as usize].sample_lod_rgba8(u, v, lambda, &clamp)
+    }
+
     /// Bilinear at `(u, v)` on level `l` of face `f`, the footprint's
     /// texels outside the face read across its edges.
     fn seamless_bilinear(&self, f: CubeFace, l: usize, u: f32, v: f32) -> [f32; 4] {
@@ -222,6 +241,25 @@ impl CubeMap {
 pub fn reflect(i: [f32; 3], n: [f32; 3]) -> [f32; 3] {
     let d = 2.0 * (n[0] * i[0] + n[1] * i[1] + n[2] * i[2]);
     [i[0] - d * n[0], i[1] - d * n[1], i[2] - d * n[2]]
+}
+
+/// GL's `REFLECTION_MAP` texgen, the cube-map direction of a vertex: `u`
+/// the vector from the eye to the point in eye space (normalized here),
+/// `n` the unit eye-space normal: `r = u − 2n(n·u)`. A point at the eye
+/// gives `[0, 0, 0]`, which a cube map reads as its border.
+///
+/// ```
+/// use rasterops::texture::reflection_map;
+/// // Looking down −z at a mirror facing the viewer: straight back.
+/// assert_eq!(reflection_map([0.0, 0.0, -5.0], [0.0, 0.0, 1.0]), [0.0, 0.0, 1.0]);
+/// ```
+pub fn reflection_map(u: [f32; 3], n: [f32; 3]) -> [f32; 3] {
+    let len = crate::float::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    // Zero, or NaN from a non-finite input.
+    if len.is_nan() || len == 0.0 {
+        return [0.0; 3];
+    }
+    reflect(u.map(|c| c / len), n)
 }
 
 /// GL's sphere-map texgen: `u` the unit vector from the eye to the point,

@@ -20,7 +20,7 @@ mod two_part;
 
 pub(crate) use span::SpanScratch;
 
-pub use env::{cube_face, reflect, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
+pub use env::{cube_face, reflect, reflection_map, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
 pub use two_part::{box_map, cylinder_map, sphere_map_uv};
 
 use alloc::vec::Vec;

@@ -1490,3 +1490,88 @@ fn seamless_cube_sampling_is_continuous_across_edges() {
         }
     }
 }
+
+/// GL's REFLECTION_MAP direction is a mirror reflection: unit length, the
+/// normal component reversed, the tangential one kept, whatever the length
+/// of the eye vector.
+#[test]
+fn reflection_map_mirrors_the_eye_vector_in_the_normal() {
+    let mut rng = Rng::new(0x4ef1);
+    let f = |rng: &mut Rng| (rng.next() % 20_001) as f64 / 10_000.0 - 1.0;
+    for _ in 0..2000 {
+        let u = [f(&mut rng) * 9.0, f(&mut rng) * 9.0, f(&mut rng) * 9.0];
+        let n = [f(&mut rng), f(&mut rng), f(&mut rng)];
+        let (lu, ln) = (
+            (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt(),
+            (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt(),
+        );
+        if lu < 1e-3 || ln < 1e-3 {
+            continue;
+        }
+        let (uh, nh) = (u.map(|c| c / lu), n.map(|c| c / ln));
+        let r = reflection_map(u.map(|c| c as f32), nh.map(|c| c as f32)).map(|c| c as f64);
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        assert!((dot(r, r) - 1.0).abs() < 1e-5, "{r:?} is not unit");
+        assert!((dot(r, nh) + dot(uh, nh)).abs() < 1e-5, "normal part not reversed");
+        for k in 0..3 {
+            let (tr, tu) = (r[k] - dot(r, nh) * nh[k], uh[k] - dot(uh, nh) * nh[k]);
+            assert!((tr - tu).abs() < 1e-5, "tangential part changed: {r:?} {uh:?} {nh:?}");
+        }
+    }
+    assert_eq!(reflection_map([0.0; 3], [0.0, 0.0, 1.0]), [0.0; 3]);
+}
+
+/// The cube map's fixed-point sampler agrees with the float one within the
+/// fixed-point filters' own error (1/256 weights, rounding to 8 bits):
+/// two 8-bit steps, over random directions, levels and filters.
+#[test]
+fn cube_map_rgba8_sampling_is_the_float_sample_within_two_steps() {
+    let mut rng = Rng::new(0xc0be);
+    let faces = core::array::from_fn(|_| {
+        let t = (0..16 * 16)
+            .map(|_| [rng.next() as u8, rng.next() as u8, rng.next() as u8, 255])
+            .collect();
+        let mut t = Texture::from_texels(16, 16, t).unwrap();
+        t.generate_mipmaps(false);
+        t
+    });
+    let cube = CubeMap { faces };
+    let f = |rng: &mut Rng| (rng.next() % 20_001) as f32 / 10_000.0 - 1.0;
+    let mut worst = 0i32;
+    for i in 0..4000 {
+        let d = [f(&mut rng), f(&mut rng), f(&mut rng)];
+        let lambda = f(&mut rng) * 3.0 + 1.5;
+        let filters = [
+            Filter::Nearest,
+            Filter::Linear,
+            Filter::LinearMipmapNearest,
+            Filter::LinearMipmapLinear,
+        ];
+        let s = Sampler::with_filter(filters[i % 4]);
+        let (got, want) = (cube.sample_rgba8(d, lambda, &s), cube.sample(d, lambda, &s));
+        for c in 0..4 {
+            let e = (got[c] as i32 - (want[c] * 255.0).round() as i32).abs();
+            worst = worst.max(e);
+            assert!(
+                e <= 2,
+                "{d:?} λ {lambda} {:?}: {got:?} against {want:?}",
+                filters[i % 4]
+            );
+        }
+    }
+    assert!(
+        worst >= 1,
+        "the two samplers never differed: is the fixed-point one used?"
+    );
+    assert_eq!(
+        cube.sample_rgba8(
+            [0.0; 3],
+            0.0,
+            &Sampler {
+                border: [1.0, 0.0, 0.0, 1.0],
+                ..Sampler::default()
+            }
+        ),
+        [255, 0, 0, 255]
+    );
+}
