@@ -68,6 +68,14 @@ pub enum Error {
         /// The number that was given.
         code: u32,
     },
+    /// A mip level that is not the size the chain asks for there (half
+    /// the one before, rounding down, at least 1), or one past 1×1.
+    MipLevelSize {
+        /// Its place in the chain (0 is the base level).
+        level: usize,
+        /// The size it should have: `(0, 0)` past the 1×1 level.
+        expected: (u32, u32),
+    },
 }
 
 impl fmt::Display for Error {
@@ -108,6 +116,16 @@ impl fmt::Display for Error {
                 )
             }
             Error::UnknownRop { code } => write!(f, "{code} is not a write mode (0 to 15)"),
+            Error::MipLevelSize {
+                level,
+                expected: (0, 0),
+            } => {
+                write!(f, "mip level {level} follows the 1x1 level")
+            }
+            Error::MipLevelSize {
+                level,
+                expected: (w, h),
+            } => write!(f, "mip level {level} should be {w}x{h}"),
         }
     }
 }

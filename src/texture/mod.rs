@@ -157,23 +157,32 @@ impl Texture {
 
     /// A texture from a whole chain of levels (level 0 first, each half the
     /// previous, rounding down, at least 1, ending at or before 1×1).
-    /// Errors as [`Texture::from_texels`] for each level, and
-    /// [`Error::FormatMismatch`] for a level of the wrong size or one past
-    /// 1×1.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`] for no levels; as [`Texture::from_texels`] for
+    /// each level; [`Error::MipLevelSize`] for a level of the wrong size or
+    /// one past 1×1.
     pub fn from_levels(levels: Vec<Level>) -> Result<Self, Error> {
         let first = levels.first().ok_or(Error::ZeroSize)?;
         let (mut w, mut h) = (first.width, first.height);
         for (k, l) in levels.iter().enumerate() {
             if k > 0 {
                 if w == 1 && h == 1 {
-                    return Err(Error::FormatMismatch);
+                    return Err(Error::MipLevelSize {
+                        level: k,
+                        expected: (0, 0),
+                    });
                 }
                 w = (w / 2).max(1);
                 h = (h / 2).max(1);
             }
             check_level(l.width, l.height, l.texels.len())?;
             if l.width != w || l.height != h {
-                return Err(Error::FormatMismatch);
+                return Err(Error::MipLevelSize {
+                    level: k,
+                    expected: (w, h),
+                });
             }
         }
         Ok(Texture {

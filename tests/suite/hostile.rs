@@ -732,7 +732,10 @@ fn textures_past_the_size_limit_are_refused() {
     // A chain that goes on past 1×1.
     assert!(matches!(
         Texture::from_levels(vec![l(2, 1, 2), l(1, 1, 1), l(1, 1, 1)]),
-        Err(Error::FormatMismatch)
+        Err(Error::MipLevelSize {
+            level: 2,
+            expected: (0, 0)
+        })
     ));
 }
 

@@ -774,7 +774,17 @@ fn mip_levels_of_the_wrong_shape_are_refused() {
     assert!(Texture::from_levels(vec![level(4, 4), level(2, 2), level(1, 1)]).is_ok());
     for bad in [level(2, 1), level(1, 2), level(2, 4), level(4, 2)] {
         let r = Texture::from_levels(vec![level(4, 4), bad.clone()]);
-        assert!(r.is_err(), "{}x{} accepted after 4x4", bad.width, bad.height);
+        // The error names the level and the size it should have.
+        assert_eq!(
+            r.err(),
+            Some(rasterops::Error::MipLevelSize {
+                level: 1,
+                expected: (2, 2)
+            }),
+            "{}x{} after 4x4",
+            bad.width,
+            bad.height
+        );
     }
     // Non-square chains halve each side to 1 on its own; nothing follows 1×1.
     for (w, h) in [(1, 4), (4, 1), (8, 2), (2, 8)] {
