@@ -147,6 +147,7 @@ impl<C: crate::Storage> Surface<C> {
 /// An error of PNG loading or saving.
 #[cfg(feature = "png")]
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum ImageError {
     /// From the `image` crate (I/O, codec).
     Image(image::ImageError),

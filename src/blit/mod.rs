@@ -29,6 +29,7 @@ pub use shared::{copy_in, copy_rop3_in, expand_mono_in, Region};
 
 /// Which colour a colour key is compared with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum KeyRule {
     /// Skip destination pixels whose *source* pixel equals the key, the key
     /// being a raw value of the source format (SDL's `SDL_SetColorKey`).
@@ -189,6 +190,7 @@ impl<'a> BlitOptions<'a> {
 /// A pattern for [`Surface::fill_pattern`] and [`copy_rop3`]: a solid
 /// colour, or a surface of any size and format tiled from an origin.
 #[derive(Clone, Debug)]
+#[non_exhaustive]
 pub enum Brush<'a> {
     /// A raw value of the destination format.
     Solid(u32),

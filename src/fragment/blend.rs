@@ -48,6 +48,7 @@ impl BlendEquation {
 /// A blend factor (GL's, without the dual-source ones).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[allow(missing_docs)]
+#[non_exhaustive]
 pub enum BlendFactor {
     Zero,
     One,

@@ -69,6 +69,7 @@ pub type DepthFunc = CompareFunc;
 
 /// Storage format of a depth (and stencil) plane.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum DepthFormat {
     /// 16-bit unsigned normalised depth.
     D16,

@@ -27,6 +27,7 @@ pub(crate) use program::SpanProgram;
 
 /// What the colour stage does with a fragment that passed the tests.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum ColorOp {
     /// Write the fragment's colour.
     Replace,

@@ -124,6 +124,7 @@ pub enum Cull {
 
 /// How varyings are interpolated.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Interpolation {
     /// `a/w` and `1/w` interpolated in screen space, divided per pixel.
     Perspective,

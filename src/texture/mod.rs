@@ -277,6 +277,7 @@ fn bilerp(t: [[f32; 4]; 4], a: f32, b: f32) -> [f32; 4] {
 
 /// A wrap mode (`GL_TEXTURE_WRAP_S/T`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Wrap {
     /// `i mod size`.
     Repeat,
@@ -329,6 +330,7 @@ impl Filter {
 
 /// How the LOD is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum LodMode {
     /// GL's ρ = max(|∂(u,v)/∂x|, |∂(u,v)/∂y|) with Euclidean lengths.
     Exact,

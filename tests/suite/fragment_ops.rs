@@ -236,6 +236,7 @@ fn depth_functions_at_format_boundaries() {
             DepthFormat::D16 => 65535.0f64,
             DepthFormat::D24S8 => 16_777_215.0,
             DepthFormat::D32F | DepthFormat::S8 => 0.0,
+            other => unimplemented!("no grid for {other:?}"),
         };
         let grid: Vec<(f32, [f32; 3])> = if max > 0.0 {
             [0.0, 1.0, (max / 2.0).floor(), max - 1.0, max]

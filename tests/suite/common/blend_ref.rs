@@ -29,6 +29,8 @@ pub fn factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -
                 s[3].min(1.0 - d[3])
             }
         }
+        // A factor added to the library after this reference: write it here.
+        _ => unimplemented!("the reference has no formula for {f:?}"),
     }
 }
 
