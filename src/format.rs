@@ -206,6 +206,11 @@ impl Format {
     /// Writes the raw value of a whole-byte pixel into the first
     /// [`Format::stored_bytes`] bytes of `b`; a shorter `b` is left as it
     /// is and gives [`Error::BufferTooShort`](crate::Error::BufferTooShort).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::BufferTooShort`](crate::Error::BufferTooShort) when `b` is
+    /// shorter than one pixel.
     #[inline]
     pub fn store(self, raw: u32, b: &mut [u8]) -> Result<(), crate::Error> {
         let (len, needed) = (b.len(), self.stored_bytes());

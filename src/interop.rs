@@ -14,6 +14,10 @@ impl Surface<&[u8]> {
     /// A zero-copy view of a tiny-skia pixmap. tiny-skia allows widths up
     /// to about 2^29; a side past [`crate::MAX_DIMENSION`] is
     /// [`Error::TooLarge`].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooLarge`] for a side past [`crate::MAX_DIMENSION`].
     pub fn from_pixmap(p: &tiny_skia::Pixmap) -> Result<SurfaceRef<'_>, Error> {
         // A pixmap is at least 1x1 and its data is exactly w*h*4 bytes.
         Surface::from_bytes(
@@ -30,6 +34,10 @@ impl Surface<&[u8]> {
 impl<'a> Surface<&'a mut [u8]> {
     /// A zero-copy mutable view of a tiny-skia pixmap (errors as
     /// [`Surface::from_pixmap`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::from_pixmap`].
     pub fn from_pixmap_mut(p: &'a mut tiny_skia::Pixmap) -> Result<SurfaceMut<'a>, Error> {
         let (w, h) = (p.width(), p.height());
         Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
@@ -37,6 +45,10 @@ impl<'a> Surface<&'a mut [u8]> {
 
     /// A zero-copy mutable view of a tiny-skia `PixmapMut` (errors as
     /// [`Surface::from_pixmap`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::from_pixmap`].
     pub fn from_pixmap_view(p: &'a mut tiny_skia::PixmapMut<'_>) -> Result<SurfaceMut<'a>, Error> {
         let (w, h) = (p.width(), p.height());
         Surface::from_bytes(p.data_mut(), w, h, w as usize * 4, Format::Rgba8888Premul)
@@ -47,6 +59,11 @@ impl<'a> Surface<&'a mut [u8]> {
 impl<C: crate::Storage> Surface<C> {
     /// A new tiny-skia pixmap holding this surface converted to
     /// premultiplied RGBA8 (the converting path, for any other layout).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooLarge`] for a surface tiny-skia cannot hold;
+    /// [`Error::MissingPalette`] for an indexed surface without `palette`.
     pub fn to_pixmap(&self, palette: Option<&[u32]>) -> Result<tiny_skia::Pixmap, Error> {
         let mut p = tiny_skia::Pixmap::new(self.width(), self.height()).ok_or(Error::TooLarge {
             width: self.width(),
@@ -77,6 +94,11 @@ impl<C: crate::Storage> Surface<C> {
     /// assert_eq!(&pm.data()[..4], &[0x12, 0x34, 0x56, 0xff]);
     /// # Ok::<(), rasterops::Error>(())
     /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::to_pixmap`]; a pixmap of another size is not an error (the
+    /// copy clips).
     pub fn copy_into_pixmap(&self, pixmap: &mut tiny_skia::Pixmap, palette: Option<&[u32]>) -> Result<(), Error> {
         let mut view = Surface::from_pixmap_mut(pixmap)?;
         let mut o = crate::BlitOptions::new();
@@ -102,6 +124,10 @@ pub fn premultiplied(r: u8, g: u8, b: u8, a: u8) -> u32 {
 #[cfg(feature = "png")]
 impl Surface<&[u8]> {
     /// A zero-copy view of an `image::RgbaImage` (straight alpha).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooLarge`] for a side past [`crate::MAX_DIMENSION`].
     pub fn from_rgba_image(img: &image::RgbaImage) -> Result<SurfaceRef<'_>, Error> {
         let (w, h) = img.dimensions();
         Surface::from_bytes(img.as_raw().as_slice(), w, h, w as usize * 4, Format::Rgba8888)
@@ -112,12 +138,21 @@ impl Surface<&[u8]> {
 impl Surface<Vec<u8>> {
     /// An owned `Rgba8888` surface from an `image::RgbaImage` (moves the
     /// bytes, no copy).
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::from_rgba_image`].
     pub fn from_rgba_image_owned(img: image::RgbaImage) -> Result<Self, Error> {
         let (w, h) = img.dimensions();
         Surface::from_bytes(img.into_raw(), w, h, w as usize * 4, Format::Rgba8888)
     }
 
     /// Loads a PNG (or any format the `image` build decodes) as `Rgba8888`.
+    ///
+    /// # Errors
+    ///
+    /// [`ImageError::Image`] when the file cannot be read or decoded,
+    /// [`ImageError::Surface`] for an image past [`crate::MAX_DIMENSION`].
     pub fn load_png(path: impl AsRef<std::path::Path>) -> Result<Self, ImageError> {
         let img = image::open(path).map_err(ImageError::Image)?.to_rgba8();
         Self::from_rgba_image_owned(img).map_err(ImageError::Surface)
@@ -127,6 +162,11 @@ impl Surface<Vec<u8>> {
 #[cfg(feature = "png")]
 impl<C: crate::Storage> Surface<C> {
     /// The surface as straight-alpha `image::RgbaImage`, converted.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::MissingPalette`] for an indexed surface without `palette`; as
+    /// [`Surface::new`] for the image's memory.
     pub fn to_rgba_image(&self, palette: Option<&[u32]>) -> Result<image::RgbaImage, Error> {
         let mut out = Surface::new(self.width(), self.height(), Format::Rgba8888)?;
         let mut o = crate::BlitOptions::new();
@@ -136,6 +176,11 @@ impl<C: crate::Storage> Surface<C> {
     }
 
     /// Saves the surface as PNG (converted to straight RGBA8).
+    ///
+    /// # Errors
+    ///
+    /// [`ImageError::Surface`] as [`Surface::to_rgba_image`],
+    /// [`ImageError::Image`] when the file cannot be encoded or written.
     pub fn save_png(&self, path: impl AsRef<std::path::Path>, palette: Option<&[u32]>) -> Result<(), ImageError> {
         self.to_rgba_image(palette)
             .map_err(ImageError::Surface)?

@@ -301,6 +301,12 @@ pub(crate) fn layout(
 impl Surface<Vec<u8>> {
     /// A zeroed owned surface with the tightest stride (rows of whole
     /// bytes).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`] for a zero side, [`Error::TooLarge`] past
+    /// [`MAX_DIMENSION`], [`Error::Overflow`] when the byte count does not fit
+    /// in `isize`, [`Error::OutOfMemory`] when the allocator refuses.
     pub fn new(width: u32, height: u32, format: Format) -> Result<Self, Error> {
         if width == 0 || height == 0 {
             return Err(Error::ZeroSize);
@@ -325,6 +331,10 @@ impl Surface<Vec<u8>> {
     }
 
     /// An owned surface of the static format `F`.
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::new`].
     pub fn new_typed<F: crate::PixelFormat>(width: u32, height: u32) -> Result<Self, Error> {
         Self::new(width, height, F::FORMAT)
     }
@@ -341,6 +351,13 @@ impl<C: Storage> Surface<C> {
     /// Fails with a clear [`Error`] for a zero or oversized dimension, a
     /// stride shorter than one row, or a buffer shorter than
     /// `(height - 1) * stride + row_bytes`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`], [`Error::TooLarge`] past [`MAX_DIMENSION`],
+    /// [`Error::StrideTooSmall`] for a stride under one row,
+    /// [`Error::BufferTooShort`] for fewer bytes than `(height - 1) * stride +
+    /// row_bytes`, [`Error::Overflow`] when that count does not fit in `isize`.
     pub fn from_bytes(data: C, width: u32, height: u32, stride: usize, format: Format) -> Result<Self, Error> {
         Self::from_bytes_at_bit(data, width, height, stride, format, 0)
     }
@@ -348,6 +365,11 @@ impl<C: Storage> Surface<C> {
     /// Like [`Surface::from_bytes`], with the first pixel `bit_offset` bits
     /// into the first byte. For packed formats it is a multiple of the bits
     /// per pixel below 8 (a pixel boundary); for the others it must be 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::BadBitOffset`] for an offset that is not a pixel boundary below
+    /// 8 (or not 0 for whole-byte formats); then as [`Surface::from_bytes`].
     pub fn from_bytes_at_bit(
         data: C,
         width: u32,
@@ -425,6 +447,11 @@ impl<C: Storage> Surface<C> {
     }
 
     /// Row `y` as typed pixels, when the surface is in `P`'s format.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::FormatMismatch`] when the surface is not in `P`'s format,
+    /// [`Error::EmptyRect`] for a row past the last.
     pub fn row_typed<P: Pixel>(&self, y: u32) -> Result<&[P], Error> {
         if self.format != P::FORMAT {
             return Err(Error::FormatMismatch);
@@ -455,6 +482,10 @@ impl<C: Storage> Surface<C> {
     }
 
     /// A read-only view of `rect` (clipped), sharing the bytes.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyRect`] when `rect` does not meet the surface.
     pub fn view(&self, rect: Rect) -> Result<SurfaceRef<'_>, Error> {
         let (start, bit, r) = self.sub(rect)?;
         let bytes = &self.bytes()[start..];
@@ -470,6 +501,10 @@ impl<C: Storage> Surface<C> {
 
     /// Reinterprets the same bytes as another format of the same bits per
     /// pixel (an emulator's mode switch, say).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::FormatMismatch`] when the two formats differ in bits per pixel.
     pub fn with_format(self, format: Format) -> Result<Self, Error> {
         if format.bits_per_pixel() != self.format.bits_per_pixel() {
             return Err(Error::FormatMismatch);
@@ -515,6 +550,10 @@ impl<'a> Surface<RawBytes<'a>> {
     /// assert_eq!(screen.pixel(1, 1), Some(7));
     /// # Ok::<(), rasterops::Error>(())
     /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyRect`] when `rect` does not meet the surface.
     pub fn raw_view(&self, rect: Rect) -> Result<Surface<RawBytes<'a>>, Error> {
         let (start, bit, r) = self.sub(rect)?;
         let bytes = self.data.sub(start, self.data.len() - start).ok_or(Error::EmptyRect)?;
@@ -542,6 +581,10 @@ impl<C: StorageMut> Surface<C> {
     }
 
     /// Row `y` as typed pixels, writable.
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::row_typed`].
     pub fn row_typed_mut<P: Pixel>(&mut self, y: u32) -> Result<&mut [P], Error> {
         if self.format != P::FORMAT {
             return Err(Error::FormatMismatch);
@@ -563,6 +606,10 @@ impl<C: StorageMut> Surface<C> {
     }
 
     /// A mutable view of `rect` (clipped), sharing the bytes.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyRect`] when `rect` does not meet the surface.
     pub fn view_mut(&mut self, rect: Rect) -> Result<SurfaceMut<'_>, Error> {
         let (start, bit, r) = self.sub(rect)?;
         let (stride, format) = (self.stride, self.format);

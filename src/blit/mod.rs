@@ -502,6 +502,13 @@ fn src_source<S: Storage>(src: &Surface<S>, r: Rect) -> (Plane, u32, u32) {
 /// assert_eq!(b.pixel(0, 0), Some(0x00ffff00));
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::UnsupportedConversion`] for a pair of formats no blit converts
+/// between (direct colour to indexed, for example), [`Error::MissingPalette`]
+/// for an indexed source drawn on direct colour without a palette; reported
+/// even when clipping leaves nothing to copy.
 pub fn copy<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     src_rect: Rect,
@@ -539,6 +546,10 @@ pub fn copy<S: Storage, D: StorageMut>(
 /// assert_eq!(&e[..], &[Rect::new(0, 4, 8, 2)]);
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// As [`copy`].
 pub fn copy_exposing<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     src_rect: Rect,
@@ -601,6 +612,10 @@ fn check_conversion(sf: Format, df: Format, has_palette: bool) -> Result<(), Err
 
 /// A ternary blit: `dst = rop3(pattern, src, dst)` over the clipped
 /// rectangle, the pattern tiled in destination coordinates.
+///
+/// # Errors
+///
+/// As [`copy`]; for the brush, as [`Surface::fill_pattern`].
 #[allow(clippy::too_many_arguments)]
 pub fn copy_rop3<S: Storage, D: StorageMut>(
     src: &Surface<S>,
@@ -719,6 +734,11 @@ fn fill_transparent_stipple<D: StorageMut>(
 /// assert_eq!((dst.pixel(0, 0), dst.pixel(1, 0), dst.pixel(7, 0)), (Some(0xffffff), Some(0), Some(0xffffff)));
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::NotMono`] for a source that is not 1 bpp; [`Error::OutOfMemory`] if
+/// an inverted transparent expansion cannot allocate its copy of the source.
 pub fn expand_mono<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     src_rect: Rect,
@@ -831,6 +851,10 @@ impl MonoEntry {
 /// assert_eq!((screen.pixel(1, 1), screen.pixel(9, 1)), (Some(0), Some(0xffffff)));
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// As [`expand_mono`].
 pub fn expand_mono_many<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     glyphs: &[(Rect, i32, i32)],
@@ -995,6 +1019,13 @@ impl<C: StorageMut> Surface<C> {
     /// assert_eq!(s.row(0).unwrap(), &[0x55, 0xaa, 0x55, 0xaa, 0x55]);
     /// # Ok::<(), rasterops::Error>(())
     /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TransparentStipple`] for a transparent stipple under a mode
+    /// that reads the source, [`Error::NotMono`] for stipple bits that are not
+    /// 1 bpp, and for a tile as [`copy`] from the tile's format to the
+    /// surface's.
     pub fn fill_pattern(&mut self, rect: Rect, brush: &Brush<'_>, rop: Rop3, plane_mask: u32) -> Result<(), Error> {
         if let Brush::Stipple {
             bits,
@@ -1029,6 +1060,10 @@ impl<C: StorageMut> Surface<C> {
 
     /// [`Surface::copy_within`], also returning the destination rectangles
     /// whose source lay outside the surface ([`copy_exposing`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`Surface::copy_within`].
     pub fn copy_within_exposing(
         &mut self,
         src_rect: Rect,
@@ -1052,6 +1087,11 @@ impl<C: StorageMut> Surface<C> {
     /// assert_eq!(s.row(0).unwrap(), &[1, 1, 2, 3]);
     /// # Ok::<(), rasterops::Error>(())
     /// ```
+    ///
+    /// # Errors
+    ///
+    /// None: a surface's own format always converts to itself. The
+    /// `Result` is [`copy`]'s.
     pub fn copy_within(&mut self, src_rect: Rect, dst_x: i32, dst_y: i32, opts: &BlitOptions<'_>) -> Result<(), Error> {
         let size = (self.width(), self.height());
         let Some((s, dx, dy)) = clip_blit(src_rect, size, dst_x, dst_y, size) else {

@@ -33,6 +33,11 @@ pub struct AccumBuffer {
 
 impl AccumBuffer {
     /// A cleared buffer.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`], [`Error::TooLarge`] past [`crate::MAX_DIMENSION`],
+    /// [`Error::Overflow`], [`Error::OutOfMemory`].
     pub fn new(width: u32, height: u32) -> Result<Self, Error> {
         if width == 0 || height == 0 {
             return Err(Error::ZeroSize);

@@ -164,6 +164,11 @@ struct PendingClear {
 impl DepthStencil {
     /// A plane cleared to depth 1.0 and stencil 0. `with_stencil` adds an
     /// 8-bit stencil to D16 and D32F (D24S8 and S8 always have one).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`], [`Error::TooLarge`] past [`crate::MAX_DIMENSION`],
+    /// [`Error::Overflow`], [`Error::OutOfMemory`].
     pub fn new(width: u32, height: u32, format: DepthFormat, with_stencil: bool) -> Result<Self, Error> {
         Self::multisampled(width, height, 1, format, with_stencil)
     }
@@ -172,6 +177,11 @@ impl DepthStencil {
     /// 8 or 16, else [`Error::UnsupportedSampleCount`]). The samples of a
     /// row are stored as one row `width · samples` long, so `width ·
     /// samples` may not pass [`crate::MAX_DIMENSION`] ([`Error::TooLarge`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`DepthStencil::new`], and [`Error::UnsupportedSampleCount`] for a
+    /// count other than 1, 2, 4, 8 or 16.
     pub fn multisampled(
         width: u32,
         height: u32,

@@ -185,6 +185,13 @@ fn pack(format: Format, c: [u8; 4], dither: bool, x: u32, y: u32) -> u32 {
 /// assert_eq!(fb.pixel(0, 0), Some(0xff00_807f)); // R 127, G 128, A 255
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::UnsupportedConversion`] for a blend (or any mode but logic ops and
+/// replace) into an indexed format, [`Error::BufferTooShort`] for a
+/// depth/stencil plane smaller than the colour target; both checked before
+/// anything is drawn.
 pub fn draw_span<C: StorageMut>(
     color: &mut Surface<C>,
     depth_stencil: Option<&mut DepthStencil>,
@@ -196,6 +203,10 @@ pub fn draw_span<C: StorageMut>(
 
 /// [`draw_span`] through the per-fragment reference path only, one
 /// fragment at a time: what the compiled span program is tested against.
+///
+/// # Errors
+///
+/// As [`draw_span`].
 #[doc(hidden)]
 pub fn draw_span_reference<C: StorageMut>(
     color: &mut Surface<C>,
@@ -352,6 +363,10 @@ pub fn clear_color<C: StorageMut>(color: &mut Surface<C>, scissor: Option<Rect>,
 /// assert_eq!(dst.pixel(1, 0), Some(0x8000_0080));
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// As [`draw_span`] for the destination.
 pub fn composite<S: crate::Storage, D: StorageMut>(
     src: &Surface<S>,
     src_rect: Rect,
@@ -390,6 +405,10 @@ pub fn composite<S: crate::Storage, D: StorageMut>(
 
 /// Fills `rect` (clipped) with one colour through the per-fragment
 /// operations (a translucent fill is a blend state and a colour).
+///
+/// # Errors
+///
+/// As [`draw_span`] for the destination.
 pub fn fill_rect<D: StorageMut>(
     dst: &mut Surface<D>,
     rect: Rect,

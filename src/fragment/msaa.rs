@@ -70,6 +70,12 @@ impl Multisample {
     /// counts are [`Error::UnsupportedSampleCount`]; indexed formats
     /// [`Error::UnsupportedConversion`] (samples are resolved by
     /// averaging colours).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnsupportedSampleCount`] for a count other than 1, 2, 4, 8 or
+    /// 16, [`Error::UnsupportedConversion`] for an indexed format; as
+    /// [`Surface::new`] for the samples' memory (`width * samples` wide).
     pub fn new(width: u32, height: u32, samples: u32, format: Format) -> Result<Self, Error> {
         check_samples(samples)?;
         if format.is_indexed() {
@@ -115,6 +121,11 @@ impl Multisample {
     /// times the sample's offset from the pixel centre. With
     /// `state.alpha_to_coverage`, the coverage is also masked by the
     /// fragment's alpha (see [`alpha_to_coverage`]).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::FormatMismatch`] for a depth/stencil plane of another sample
+    /// count or smaller than the buffer.
     pub fn draw_span(
         &mut self,
         depth_stencil: Option<&mut super::DepthStencil>,
@@ -126,6 +137,10 @@ impl Multisample {
 
     /// [`Multisample::draw_span`] through the per-sample reference path
     /// only: what the compiled span program is tested against.
+    ///
+    /// # Errors
+    ///
+    /// As [`Multisample::draw_span`].
     #[doc(hidden)]
     pub fn draw_span_reference(
         &mut self,
@@ -184,12 +199,21 @@ impl Multisample {
     /// stored channels, rounded to nearest). The average is taken in the
     /// values as stored: for sRGB-encoded content that is not linear light
     /// (use [`Multisample::resolve_srgb`] for that).
+    ///
+    /// # Errors
+    ///
+    /// None in practice (the rows read are inside both surfaces); the `Result`
+    /// is kept for the converting path.
     pub fn resolve<D: StorageMut>(&self, dst: &mut Surface<D>) -> Result<(), Error> {
         self.resolve_with(dst, false)
     }
 
     /// As [`Multisample::resolve`], decoding R, G, B from sRGB to linear
     /// light before averaging and encoding after.
+    ///
+    /// # Errors
+    ///
+    /// As [`Multisample::resolve`].
     pub fn resolve_srgb<D: StorageMut>(&self, dst: &mut Surface<D>) -> Result<(), Error> {
         self.resolve_with(dst, true)
     }
@@ -270,6 +294,11 @@ fn resolve_row_rgba8(out: &mut [u8], src: &[u8], n: usize) {
 /// assert_eq!(alpha_to_coverage(0, 4, 0, 0), Ok(0));
 /// assert!(alpha_to_coverage(255, 3, 0, 0).is_err());
 /// ```
+///
+/// # Errors
+///
+/// [`Error::UnsupportedSampleCount`] for a count [`sample_positions`] does not
+/// know.
 pub fn alpha_to_coverage(alpha: u8, samples: u32, x: u32, y: u32) -> Result<u16, Error> {
     check_samples(samples)?;
     Ok(coverage_of_alpha(alpha, samples, x, y))
@@ -304,6 +333,10 @@ pub(super) fn coverage_of_alpha(alpha: u8, samples: u32, x: u32, y: u32) -> u16 
 /// one pixel of `dst` (a box filter on stored channels, rounded to
 /// nearest). Render `fx`, `fy` times larger, then call this: the reference
 /// that multisampling is compared with.
+///
+/// # Errors
+///
+/// [`Error::ZeroSize`] for a zero factor.
 pub fn downsample<S: crate::Storage, D: StorageMut>(
     src: &Surface<S>,
     dst: &mut Surface<D>,

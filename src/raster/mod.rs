@@ -423,6 +423,12 @@ fn setups<const N: usize>(
 /// assert_eq!(stats.fragments, 28); // the 8x8 square's lower-left half, diagonal by the top-left rule
 /// # Ok::<(), rasterops::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::TooLarge`] for a target past [`MAX_VIEWPORT`]; the fragment stage's
+/// errors ([`draw_span`](crate::fragment::draw_span)); all checked before
+/// anything is drawn.
 pub fn draw_triangles<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
     depth_stencil: Option<&mut DepthStencil>,
@@ -436,6 +442,10 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
 
 /// [`draw_triangles`] with a shader that shades a span at a time (for
 /// example [`shaders::Textured`]); the same pipeline, pixels and stats.
+///
+/// # Errors
+///
+/// As [`draw_triangles`].
 pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
     mut depth_stencil: Option<&mut DepthStencil>,
@@ -477,6 +487,12 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
 /// shader runs once per pixel with any covered sample (at the pixel
 /// centre), and depth and stencil are tested per sample through
 /// [`Multisample::draw_span`](crate::fragment::Multisample::draw_span).
+///
+/// # Errors
+///
+/// [`Error::TooLarge`] for a buffer past [`MAX_VIEWPORT`]; as
+/// [`Multisample::draw_span`](crate::fragment::Multisample::draw_span) for the
+/// depth/stencil plane.
 pub fn draw_triangles_ms<const N: usize>(
     ms: &mut crate::fragment::Multisample,
     depth_stencil: Option<&mut DepthStencil>,
@@ -489,6 +505,10 @@ pub fn draw_triangles_ms<const N: usize>(
 }
 
 /// [`draw_triangles_ms`] with a span-at-a-time shader.
+///
+/// # Errors
+///
+/// As [`draw_triangles_ms`].
 pub fn draw_triangles_ms_with<const N: usize>(
     ms: &mut crate::fragment::Multisample,
     mut depth_stencil: Option<&mut DepthStencil>,
@@ -528,6 +548,11 @@ pub fn draw_triangles_ms_with<const N: usize>(
 /// Draws indexed triangles: `indices` in threes; a triangle with an index
 /// past the end of `vertices` is discarded (counted in the stats), never a
 /// panic.
+///
+/// # Errors
+///
+/// As [`draw_triangles`]; an index past the end is not an error (its triangle
+/// is discarded).
 pub fn draw_indexed<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
     mut depth_stencil: Option<&mut DepthStencil>,

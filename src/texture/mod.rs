@@ -97,6 +97,11 @@ impl Texture {
     /// stored channels become the texels). Indexed formats are
     /// [`Error::UnsupportedConversion`]; sides past [`MAX_TEXTURE_SIZE`]
     /// are [`Error::TooLarge`].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnsupportedConversion`] for an indexed surface,
+    /// [`Error::TooLarge`] past [`MAX_TEXTURE_SIZE`], [`Error::OutOfMemory`].
     pub fn from_surface<C: Storage>(s: &Surface<C>) -> Result<Self, Error> {
         if s.format().is_indexed() {
             return Err(Error::UnsupportedConversion);
@@ -126,6 +131,11 @@ impl Texture {
     /// A texture from texels (`width · height` of them, row-major).
     /// Errors: [`Error::ZeroSize`], [`Error::TooLarge`] past
     /// [`MAX_TEXTURE_SIZE`], [`Error::BufferTooShort`] for too few texels.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroSize`], [`Error::TooLarge`] past [`MAX_TEXTURE_SIZE`],
+    /// [`Error::BufferTooShort`] for fewer than `width * height` texels.
     pub fn from_texels(width: u32, height: u32, texels: Vec<[u8; 4]>) -> Result<Self, Error> {
         check_level(width, height, texels.len())?;
         let levels = alloc::vec![Level { width, height, texels }];
