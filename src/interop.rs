@@ -3,6 +3,20 @@
 //! tiny-skia's `Pixmap` is premultiplied RGBA8 with a tight stride: its
 //! bytes are viewed as a [`Format::Rgba8888Premul`] surface without a copy.
 //! `image::RgbaImage` is straight RGBA8: viewed as [`Format::Rgba8888`].
+//!
+//! ```
+//! use rasterops::{Format, Rect, Surface};
+//! // Draw into a tiny-skia pixmap through a zero-copy view, then let
+//! // tiny-skia read it back.
+//! let mut pm = tiny_skia::Pixmap::new(4, 4).unwrap();
+//! let mut view = Surface::from_pixmap_mut(&mut pm)?;
+//! view.fill(Rect::new(0, 0, 2, 2), rasterops::interop::premultiplied(255, 0, 0, 255));
+//! assert_eq!(pm.pixel(1, 1).unwrap().red(), 255);
+//! // And the other way, into an image crate buffer (straight alpha).
+//! let img = Surface::from_pixmap(&pm)?.to_rgba_image(None)?;
+//! assert_eq!(img.get_pixel(0, 0).0, [255, 0, 0, 255]);
+//! # Ok::<(), rasterops::Error>(())
+//! ```
 
 #[cfg(feature = "png")]
 use alloc::vec::Vec;

@@ -135,6 +135,22 @@ pub struct RawBytes<'a> {
 impl<'a> RawBytes<'a> {
     /// Wraps `len` bytes at `ptr`.
     ///
+    /// ```
+    /// use rasterops::{blit, BlitOptions, Format, RawBytes, Rect, Surface};
+    /// // Guest video memory, and two views of it that overlap.
+    /// let mut vram: Vec<u8> = (0..16).collect();
+    /// // SAFETY: `vram` outlives the views and is not used while they are.
+    /// let raw = unsafe { RawBytes::new(vram.as_mut_ptr(), vram.len()) };
+    /// let src = Surface::from_bytes(raw, 8, 1, 8, Format::Index8)?;
+    /// let mut dst = Surface::from_bytes(raw.sub(2, 14).unwrap(), 8, 1, 8, Format::Index8)?;
+    /// blit::copy(&src, src.bounds(), &mut dst, 0, 0, &BlitOptions::new())?;
+    /// assert_eq!(&vram[..10], &[0, 1, 0, 1, 2, 3, 4, 5, 6, 7]); // as memmove
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    ///
+    /// Without `unsafe`, [`crate::blit::Region`] and the `blit::*_in` calls
+    /// do the same for rectangles of one `&mut [u8]`.
+    ///
     /// # Safety
     ///
     /// For `'a`, the bytes must be valid for reads and writes, and no Rust

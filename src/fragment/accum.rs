@@ -24,6 +24,21 @@ pub enum AccumOp {
 
 /// An RGBA f32 accumulation buffer. Values never wrap: they stay in float
 /// and are clamped only when returned to a colour surface.
+///
+/// ```
+/// use rasterops::fragment::{AccumBuffer, AccumOp};
+/// use rasterops::{Format, Surface};
+/// // The average of two frames, as glAccum(GL_ACCUM, 0.5) twice and GL_RETURN.
+/// let mut acc = AccumBuffer::new(1, 1)?;
+/// let mut frame = Surface::new(1, 1, Format::Rgba8888)?;
+/// frame.bytes_mut().copy_from_slice(&[255, 0, 0, 255]);
+/// acc.apply(AccumOp::Accum(0.5), &frame, &[]);
+/// frame.bytes_mut().copy_from_slice(&[0, 0, 255, 255]);
+/// acc.apply(AccumOp::Accum(0.5), &frame, &[]);
+/// acc.return_to(1.0, &mut frame);
+/// assert_eq!(frame.bytes(), &[128, 0, 128, 255]);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct AccumBuffer {
     width: u32,

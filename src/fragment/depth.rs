@@ -617,6 +617,20 @@ impl StencilState {
 }
 
 /// The depth state.
+///
+/// ```
+/// use rasterops::fragment::{draw_span, DepthFormat, DepthState, DepthStencil, FragmentState, Span};
+/// use rasterops::{Format, Surface};
+/// let mut fb = Surface::new(2, 1, Format::Rgba8888)?;
+/// let mut ds = DepthStencil::new(2, 1, DepthFormat::D32F, false)?;
+/// ds.clear_depth(1.0);
+/// let state = FragmentState { depth: Some(DepthState::default()), ..Default::default() };
+/// // Red at depth 0.5, then green behind it at 0.75: green fails `Less`.
+/// draw_span(&mut fb, Some(&mut ds), &Span::new(0, 0, &[[255, 0, 0, 255]; 2]).with_depth(&[0.5; 2]), &state)?;
+/// draw_span(&mut fb, Some(&mut ds), &Span::new(0, 0, &[[0, 255, 0, 255]; 2]).with_depth(&[0.75; 2]), &state)?;
+/// assert_eq!(fb.bytes()[..4], [255, 0, 0, 255]);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct DepthState {
     /// The compare function (`Less` by default, `Greater` for reversed-Z).

@@ -23,6 +23,14 @@ pub enum FogMode {
 }
 
 /// Fog state: a mode and a colour (straight RGBA8; alpha is not fogged).
+///
+/// ```
+/// use rasterops::fragment::{Fog, FogMode};
+/// let fog = Fog { mode: FogMode::Linear { start: 0.0, end: 10.0 }, color: [200, 200, 200, 255] };
+/// // A quarter of the way into the fog: 3/4 of the colour, 1/4 of the fog's.
+/// assert_eq!(fog.factor(2.5), 0.75);
+/// assert_eq!(fog.apply([0, 100, 200, 77], 2.5), [50, 125, 200, 77]);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fog {
     /// The fall-off.

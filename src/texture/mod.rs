@@ -12,6 +12,22 @@
 //! - the fixed-point sampler (`span.rs`: [`Texture::sample_rgba8`] and the
 //!   `*_span_rgba8` calls): 1/256-texel weights, RGBA8 out, many points a
 //!   call (a single point is a span of one).
+//!
+//! ```
+//! use rasterops::texture::{Filter, Sampler, Texture};
+//! // A 2x2 texture: black, white / white, black.
+//! let (k, w) = ([0, 0, 0, 255], [255, 255, 255, 255]);
+//! let mut t = Texture::from_texels(2, 2, vec![k, w, w, k])?;
+//! t.generate_mipmaps(false);
+//! assert_eq!(t.levels()[1].texels[0], [128, 128, 128, 255]); // the 2x2 average, rounded half up
+//! // Bilinear at the centre, magnified (derivatives of a quarter texel).
+//! let s = Sampler::with_filter(Filter::LinearMipmapLinear);
+//! let d = [0.125, 0.0, 0.0, 0.125];
+//! assert_eq!(t.sample(0.5, 0.5, d, &s), [0.5, 0.5, 0.5, 1.0]);
+//! // Nearest, texel (1, 0), from the fixed-point sampler.
+//! assert_eq!(t.sample_rgba8(0.75, 0.25, d, &Sampler::with_filter(Filter::Nearest)), w);
+//! # Ok::<(), rasterops::Error>(())
+//! ```
 
 mod env;
 mod levels;
