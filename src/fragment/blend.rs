@@ -151,7 +151,7 @@ impl BlendFactor {
 
 /// Blend state: separate equations and factors for colour and alpha, a
 /// constant colour, and the sRGB option.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BlendState {
     /// Equation for R, G, B.
     pub color_eq: BlendEquation,
@@ -167,6 +167,24 @@ pub struct BlendState {
     pub dst_alpha: BlendFactor,
     /// `glBlendColor`, as RGBA8.
     pub constant: [u8; 4],
+    /// `glBlendColor` as floats (clamped to [0, 1]), for constants that no
+    /// 8-bit value holds (0.5 among them). When set it replaces
+    /// `constant`, and the blend is computed in f32 and rounded to nearest
+    /// once, as GL describes blending ("as if in floating point"); `None`
+    /// (the default) keeps the exact 8-bit arithmetic.
+    ///
+    /// ```
+    /// use rasterops::fragment::{BlendEquation, BlendFactor, BlendState};
+    /// // An even mix of two colours: 0.5 has no 8-bit value (128 would give
+    /// // 151 here, 127 gives 149).
+    /// let mut b = BlendState::new(BlendEquation::Add, BlendFactor::ConstantColor, BlendFactor::ConstantColor);
+    /// b.constant_f32 = Some([0.5; 4]);
+    /// assert_eq!(b.apply([200; 4], [100; 4]), [150; 4]);
+    /// b.constant_f32 = None;
+    /// b.constant = [128; 4];
+    /// assert_eq!(b.apply([200; 4], [100; 4]), [151; 4]);
+    /// ```
+    pub constant_f32: Option<[f32; 4]>,
     /// Decode source and destination R, G, B from sRGB to linear light
     /// before blending and encode after (alpha stays linear), as
     /// `GL_FRAMEBUFFER_SRGB` does. Computed in f32; the encoded result is
@@ -199,6 +217,7 @@ impl BlendState {
             src_alpha: src,
             dst_alpha: dst,
             constant: [0; 4],
+            constant_f32: None,
             srgb: false,
         }
     }
@@ -206,8 +225,8 @@ impl BlendState {
     /// Blends source `s` over destination `d` (RGBA8 as stored).
     #[inline]
     pub fn apply(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
-        if self.srgb {
-            return self.apply_srgb(s, d);
+        if self.srgb || self.constant_f32.is_some() {
+            return self.apply_float(s, d);
         }
         let k = self.constant;
         let mut out = [0u8; 4];
@@ -237,17 +256,24 @@ impl BlendState {
         out
     }
 
-    fn apply_srgb(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
-        let lin = |v: [u8; 4]| {
-            [
-                srgb_to_linear(v[0]),
-                srgb_to_linear(v[1]),
-                srgb_to_linear(v[2]),
-                v[3] as f32 / 255.0,
-            ]
+    /// The blend in f32, rounded once: R, G, B in linear light with
+    /// `srgb`, and the float constant when there is one.
+    fn apply_float(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+        let lin = |v: [u8; 4]| -> [f32; 4] {
+            core::array::from_fn(|c| {
+                if self.srgb && c < 3 {
+                    srgb_to_linear(v[c])
+                } else {
+                    v[c] as f32 / 255.0
+                }
+            })
         };
         let (sl, dl) = (lin(s), lin(d));
-        let k = self.constant.map(|v| v as f32 / 255.0);
+        #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
+        let k = match self.constant_f32 {
+            Some(k) => k.map(|v| v.max(0.0).min(1.0)),
+            None => self.constant.map(|v| v as f32 / 255.0),
+        };
         let mut out = [0u8; 4];
         for c in 0..4 {
             let (eq, fs, fd) = if c == 3 {
@@ -264,7 +290,7 @@ impl BlendState {
                 BlendEquation::Max => sl[c].max(dl[c]),
             }
             .clamp(0.0, 1.0);
-            out[c] = if c == 3 {
+            out[c] = if c == 3 || !self.srgb {
                 (v * 255.0 + 0.5) as u8
             } else {
                 linear_to_srgb(v)

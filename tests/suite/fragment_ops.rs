@@ -43,6 +43,64 @@ fn every_equation_and_factor_pair_is_correctly_rounded() {
     assert_eq!(checked, 5 * 15 * 15 * 200);
 }
 
+/// A float blend constant (`glBlendColor(0.5, ...)`, which no 8-bit value
+/// holds) blends in f32 and rounds once: the exact blend of the f64
+/// reference, rounded, for every equation and factor pair, except where
+/// the exact value sits within 1e-4 of a rounding tie (there f32 may land
+/// on either side).
+#[test]
+fn float_blend_constants_round_the_exact_blend() {
+    let mut rng = Rng::new(78);
+    let (mut checked, mut ties) = (0u64, 0u64);
+    let constants = |rng: &mut Rng| -> [f32; 4] {
+        match rng.next() % 3 {
+            0 => [0.5; 4],
+            1 => core::array::from_fn(|_| (rng.next() % 1001) as f32 / 1000.0),
+            _ => core::array::from_fn(|_| (rng.next() % 1400) as f32 / 1000.0 - 0.2),
+        }
+    };
+    for eq in BlendEquation::ALL {
+        for fs in BlendFactor::ALL {
+            for fd in BlendFactor::ALL {
+                let mut b = BlendState::new(eq, fs, fd);
+                for _ in 0..60 {
+                    b.constant_f32 = Some(constants(&mut rng));
+                    b.constant = rand4(&mut rng); // ignored while the float one is set
+                    let (s, d) = (rand4(&mut rng), rand4(&mut rng));
+                    let n = |v: [u8; 4]| v.map(|c| c as f64 / 255.0);
+                    let exact = common::blend_ref::blend(&b, n(s), n(d)).map(|v| v * 255.0);
+                    let got = b.apply(s, d);
+                    for c in 0..4 {
+                        let near_tie = (exact[c] - exact[c].floor() - 0.5).abs() < 1e-4;
+                        let want = exact[c].round() as i32;
+                        if near_tie {
+                            ties += 1;
+                            assert!((got[c] as i32 - want).abs() <= 1, "{b:?} s {s:?} d {d:?}");
+                        } else {
+                            assert_eq!(
+                                got[c] as i32, want,
+                                "{b:?} s {s:?} d {d:?} channel {c}: exact {}",
+                                exact[c]
+                            );
+                        }
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 5 * 15 * 15 * 60);
+    assert!(ties > 0, "no case near a tie");
+    // The 8-bit constant nearest 0.5 is not 0.5: an even mix differs.
+    let mut b = BlendState::new(
+        BlendEquation::Add,
+        BlendFactor::ConstantColor,
+        BlendFactor::ConstantColor,
+    );
+    b.constant_f32 = Some([0.5; 4]);
+    assert_eq!(b.apply([200; 4], [100; 4]), [150; 4]);
+}
+
 #[test]
 fn source_over_exhaustively_on_one_channel() {
     // Every (source, alpha, destination) of premultiplied source-over.

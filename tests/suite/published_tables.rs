@@ -65,6 +65,7 @@ fn srgb_blending_matches_gl_in_every_setting() {
             src_alpha: BlendFactor::ALL[pick(&mut rng, 15)],
             dst_alpha: BlendFactor::ALL[pick(&mut rng, 15)],
             constant: (rng.next() as u32).to_le_bytes(),
+            constant_f32: None,
             srgb: true,
         };
         let (s, d) = ((rng.next() as u32).to_le_bytes(), (rng.next() as u32).to_le_bytes());

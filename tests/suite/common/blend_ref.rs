@@ -38,7 +38,10 @@ pub fn factor(f: BlendFactor, c: usize, s: [f64; 4], d: [f64; 4], k: [f64; 4]) -
 /// 0..1, in whatever space the caller decoded them to), each with the
 /// colour or the alpha settings, clamped to [0, 1], before rounding.
 pub fn blend(b: &BlendState, s: [f64; 4], d: [f64; 4]) -> [f64; 4] {
-    let k = b.constant.map(|v| v as f64 / 255.0);
+    let k = match b.constant_f32 {
+        Some(k) => k.map(|v| (v as f64).clamp(0.0, 1.0)),
+        None => b.constant.map(|v| v as f64 / 255.0),
+    };
     core::array::from_fn(|c| {
         let (eq, fs, fd) = if c == 3 {
             (b.alpha_eq, b.src_alpha, b.dst_alpha)

@@ -77,6 +77,7 @@ pub fn blend(rng: &mut Rng) -> BlendState {
         src_alpha: f(rng),
         dst_alpha: f(rng),
         constant: (rng.next() as u32).to_le_bytes(),
+        constant_f32: None,
         srgb: rng.next() % 3 == 0,
     }
 }
