@@ -689,6 +689,7 @@ fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops
     let fog = Some(Fog {
         mode: FogMode::Linear { start: 0.9, end: 1.0 },
         color: [128, 128, 140, 255],
+        color_f32: None,
     });
     let plain = FragmentState::default();
     let cases: Vec<(&str, Format, Option<DepthFormat>, FragmentState)> = vec![

@@ -465,6 +465,7 @@ fn fog_points() -> Vec<Point> {
     let fog = Fog {
         mode: FogMode::Exp2 { density: 0.06 },
         color: [200, 210, 230, 255],
+        color_f32: None,
     };
     let base = [40u8, 120, 60, 255];
     let p = proj();

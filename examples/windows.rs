@@ -47,6 +47,7 @@ fn scene(order: &[usize], depth_write_translucent: bool, fog: bool) -> Surface<V
     let fog_state = fog.then_some(Fog {
         mode: FogMode::Exp2 { density: 0.09 },
         color: [170, 200, 230, 255],
+        color_f32: None,
     });
     let opaque = FragmentState {
         depth: Some(DepthState::default()),

@@ -26,7 +26,7 @@ pub enum FogMode {
 ///
 /// ```
 /// use rasterops::fragment::{Fog, FogMode};
-/// let fog = Fog { mode: FogMode::Linear { start: 0.0, end: 10.0 }, color: [200, 200, 200, 255] };
+/// let fog = Fog { mode: FogMode::Linear { start: 0.0, end: 10.0 }, color: [200, 200, 200, 255], color_f32: None };
 /// // A quarter of the way into the fog: 3/4 of the colour, 1/4 of the fog's.
 /// assert_eq!(fog.factor(2.5), 0.75);
 /// assert_eq!(fog.apply([0, 100, 200, 77], 2.5), [50, 125, 200, 77]);
@@ -37,6 +37,10 @@ pub struct Fog {
     pub mode: FogMode,
     /// The fog colour.
     pub color: [u8; 4],
+    /// The fog colour as `glFog(GL_FOG_COLOR, ..)` takes it, floats
+    /// (clamped to [0, 1]): when set it replaces `color`, so that a colour
+    /// between two 8-bit values (0.5 grey) fogs towards exactly that.
+    pub color_f32: Option<[f32; 4]>,
 }
 
 impl Fog {
@@ -84,6 +88,7 @@ impl Fog {
             return;
         };
         // Factors first, then the mix: two loops without branches.
+        let fc = self.fog_color();
         let mut f = [0f32; 64];
         for (k0, (out, colors)) in out.chunks_mut(64).zip(colors.chunks(64)).enumerate() {
             let f = &mut f[..out.len().min(colors.len())];
@@ -100,7 +105,7 @@ impl Fog {
                 }
             }
             for ((o, &c), &f) in out.iter_mut().zip(colors).zip(f.iter()) {
-                *o = self.mix(c, f);
+                *o = mix(c, f, fc);
             }
         }
     }
@@ -108,29 +113,39 @@ impl Fog {
     /// Fogs one colour at distance `z`: R, G, B blend towards the fog
     /// colour, rounded to nearest; alpha is kept.
     pub fn apply(&self, c: [u8; 4], z: f32) -> [u8; 4] {
-        self.mix(c, self.factor(z))
+        mix(c, self.factor(z), self.fog_color())
     }
 
-    /// `f·c + (1 − f)·fog colour` for R, G, B, rounded; alpha kept.
+    /// The fog colour in 8-bit units (fractions where it is a float one).
     #[inline(always)]
-    fn mix(&self, c: [u8; 4], f: f32) -> [u8; 4] {
-        // All four lanes alike (alpha's is dropped), so that the compiler
-        // makes one vector of them. max/min differ from `clamp` only on
-        // NaN, which they turn into 0 as the saturating `as u8` of the
-        // clamped NaN does.
-        let g = 1.0 - f;
+    fn fog_color(&self) -> [f32; 4] {
         #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
-        let v: [f32; 4] =
-            core::array::from_fn(|i| (f * c[i] as f32 + g * self.color[i] as f32 + 0.5).max(0.0).min(255.0));
-        // SAFETY: each lane is finite and in [0, 255] (max/min above), so
-        // it truncates to an i32 without overflow; this is the conversion
-        // `as` makes, minus the range checks that keep it from
-        // vectorising (the fog benchmark, tri_floor_state_fog_linear_*).
-        // tests/suite/fragment_program.rs drives it with NaN, infinite and huge
-        // fog distances and parameters.
-        let t = |x: f32| unsafe { x.to_int_unchecked::<i32>() } as u8;
-        [t(v[0]), t(v[1]), t(v[2]), c[3]]
+        match self.color_f32 {
+            Some(c) => c.map(|v| v.max(0.0).min(1.0) * 255.0),
+            None => self.color.map(|v| v as f32),
+        }
     }
+}
+
+/// `f·c + (1 − f)·fog` for R, G, B, rounded; alpha kept (`fog` in 8-bit
+/// units, in [0, 255]).
+#[inline(always)]
+fn mix(c: [u8; 4], f: f32, fog: [f32; 4]) -> [u8; 4] {
+    // All four lanes alike (alpha's is dropped), so that the compiler
+    // makes one vector of them. max/min differ from `clamp` only on
+    // NaN, which they turn into 0 as the saturating `as u8` of the
+    // clamped NaN does.
+    let g = 1.0 - f;
+    #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
+    let v: [f32; 4] = core::array::from_fn(|i| (f * c[i] as f32 + g * fog[i] + 0.5).max(0.0).min(255.0));
+    // SAFETY: each lane is finite and in [0, 255] (max/min above), so
+    // it truncates to an i32 without overflow; this is the conversion
+    // `as` makes, minus the range checks that keep it from
+    // vectorising (the fog benchmark, tri_floor_state_fog_linear_*).
+    // tests/suite/fragment_program.rs drives it with NaN, infinite and huge
+    // fog distances and parameters.
+    let t = |x: f32| unsafe { x.to_int_unchecked::<i32>() } as u8;
+    [t(v[0]), t(v[1]), t(v[2]), c[3]]
 }
 
 /// e^x without std, by range reduction, for the fog factor: above zero

@@ -59,6 +59,7 @@ fn rand_state(rng: &mut Rng, full: bool) -> FragmentState {
         fog: (full && rng.next() % 4 == 0).then_some(Fog {
             mode: FogMode::Exp { density: 0.5 },
             color: [9, 8, 7, 6],
+            color_f32: None,
         }),
         dither: full && rng.next() % 2 == 0,
         alpha_to_coverage: full && rng.next() % 2 == 0,

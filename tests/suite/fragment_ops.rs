@@ -628,7 +628,11 @@ fn fog_factors_match_their_formulas() {
             (FogMode::Exp2 { density: 0.3 }, (-(0.3 * z as f64).powi(2)).exp()),
         ];
         for (mode, f) in cases {
-            let fog = Fog { mode, color: fogc };
+            let fog = Fog {
+                mode,
+                color: fogc,
+                color_f32: None,
+            };
             assert!((fog.factor(z) as f64 - f).abs() < 1e-5, "{mode:?} z {z}");
             let out = fog.apply(c, z);
             for i in 0..3 {
@@ -638,6 +642,57 @@ fn fog_factors_match_their_formulas() {
             assert_eq!(out[3], 77, "alpha is not fogged");
         }
     }
+}
+
+/// A float fog colour (`glFog(GL_FOG_COLOR, ..)`): each fogged channel is
+/// `f·c + (1 − f)·255·fog`, rounded to nearest, with the colour clamped to
+/// [0, 1] (NaN reads 0); values between two 8-bit steps are kept until the
+/// rounding, and the 8-bit colour is ignored while the float one is set.
+#[test]
+fn float_fog_colours_fog_towards_exactly_that_colour() {
+    let mut rng = Rng::new(0xf09);
+    let mut near_ties = 0;
+    for _ in 0..20_000 {
+        let fc: [f32; 4] = match rng.next() % 4 {
+            0 => [0.5; 4],
+            1 => [f32::NAN, -0.5, 1.5, 0.25],
+            _ => core::array::from_fn(|_| (rng.next() % 10_001) as f32 / 10_000.0),
+        };
+        let c = rand4(&mut rng);
+        let z = (rng.next() % 1200) as f32 / 100.0;
+        let fog = Fog {
+            mode: FogMode::Linear { start: 1.0, end: 11.0 },
+            color: rand4(&mut rng),
+            color_f32: Some(fc),
+        };
+        let f = ((11.0 - z as f64) / 10.0).clamp(0.0, 1.0);
+        let out = fog.apply(c, z);
+        for i in 0..3 {
+            let g = if fc[i].is_nan() {
+                0.0
+            } else {
+                (fc[i] as f64).clamp(0.0, 1.0)
+            };
+            let want = f * c[i] as f64 + (1.0 - f) * 255.0 * g;
+            if (want - want.floor() - 0.5).abs() < 1e-3 {
+                near_ties += 1;
+                assert!((out[i] as f64 - want.round()).abs() <= 1.0, "{fc:?} c {c:?} z {z}");
+            } else {
+                assert_eq!(out[i] as f64, want.round(), "{fc:?} c {c:?} z {z} channel {i}");
+            }
+        }
+        assert_eq!(out[3], c[3], "alpha is not fogged");
+    }
+    assert!(near_ties > 0);
+    // Full fog of 0.5 grey: 127.5, which no 8-bit fog colour gives, rounds
+    // half up to 128; half fog of black into it is 63.75, so 64.
+    let grey = Fog {
+        mode: FogMode::Linear { start: 0.0, end: 1.0 },
+        color: [0; 4],
+        color_f32: Some([0.5; 4]),
+    };
+    assert_eq!(grey.apply([0, 0, 0, 9], 1.0), [128, 128, 128, 9]);
+    assert_eq!(grey.apply([0, 0, 0, 9], 0.5), [64, 64, 64, 9]);
 }
 
 #[test]

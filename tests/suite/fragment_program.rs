@@ -328,6 +328,7 @@ fn solid_fill_over_matches_the_reference() {
             st.fog = Some(Fog {
                 mode: FogMode::Linear { start: 0.0, end: 1.0 },
                 color: [9, 8, 7, 255],
+                color_f32: None,
             });
         }
         let rect = Rect::new((rng.next() % 3) as i32 - 1, -1, w + 1, 6);

@@ -589,6 +589,7 @@ fn fragment() {
         let fog = states::fog(rng).unwrap_or(Fog {
             mode: FogMode::Exp { density: float(rng) },
             color: [0; 4],
+            color_f32: None,
         });
         let z = float(rng);
         let k = fog.factor(z);
@@ -662,6 +663,7 @@ fn exponential_fog_of_a_negative_distance_is_no_fog() {
         let f = Fog {
             mode,
             color: [9, 9, 9, 9],
+            color_f32: None,
         };
         for z in [-1e38f32, -1e30, -100.0, f32::MIN] {
             let k = f.factor(z);
@@ -683,6 +685,7 @@ fn fog_through_a_draw_with_a_huge_negative_distance() {
         fog: Some(Fog {
             mode: FogMode::Exp { density: 1.0 },
             color: [0, 0, 255, 255],
+            color_f32: None,
         }),
         ..Default::default()
     };

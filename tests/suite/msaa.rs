@@ -266,6 +266,7 @@ fn plain_writes_skip_the_per_sample_stage_and_match_it() {
         let linear = Fog {
             mode: FogMode::Linear { start: 0.0, end: 1.0 },
             color: [200, 10, 10, 255],
+            color_f32: None,
         };
         for fog in [None, Some(linear)] {
             let (w, h) = (23u32, 5u32);

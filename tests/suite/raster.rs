@@ -727,6 +727,7 @@ fn fog_reaches_the_write_model_from_a_varying_or_the_depth() {
     let fog = Fog {
         mode: FogMode::Linear { start: 0.0, end: 10.0 },
         color: [0, 0, 255, 255],
+        color_f32: None,
     };
     let state = FragmentState {
         fog: Some(fog),

@@ -63,6 +63,7 @@ pub fn fog(rng: &mut Rng) -> Option<Fog> {
     Some(Fog {
         mode,
         color: (rng.next() as u32).to_le_bytes(),
+        color_f32: None,
     })
 }
 
