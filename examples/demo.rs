@@ -147,15 +147,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "TRANSPARENT TEXT",
         &MonoOptions::transparent(f565(0xffffff00)),
     );
-    let xor = MonoOptions {
-        rop: Rop::XOR,
-        ..MonoOptions::opaque(0xffff, 0)
-    };
+    let xor = MonoOptions::opaque(0xffff, 0).rop(Rop::XOR);
     big.draw(&mut gl, 8, 68, "XOR ACROSS THE EDGE", &xor);
-    let masked = MonoOptions {
-        plane_mask: f565(0xffff0000),
-        ..MonoOptions::transparent(0xffff)
-    };
+    let masked = MonoOptions::transparent(0xffff).plane_mask(f565(0xffff0000));
     big.draw(&mut gl, 8, 98, "RED PLANE ONLY", &masked);
     gl.save_png("out/glyphs.png", None)?;
 

@@ -69,10 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // restores the screen exactly (indices XOR, so any palette works).
     let arrow: [u8; 10] = [0x80, 0xc0, 0xe0, 0xf0, 0xf8, 0xfc, 0xf0, 0xd8, 0x8c, 0x06];
     let cursor = Surface::from_bytes(&arrow[..], 8, 10, 1, Format::Index1Msb)?;
-    let xor = MonoOptions {
-        rop: Rop::XOR,
-        ..MonoOptions::transparent(0x0f)
-    };
+    let xor = MonoOptions::transparent(0x0f).rop(Rop::XOR);
     let before = vram.clone();
     {
         let mut screen = Surface::from_bytes(&mut vram[..], 320, 200, 320, Format::Index8)?;

@@ -162,13 +162,9 @@ impl Gd5446 {
         }
         if r.mode & EXPAND != 0 {
             let invert = r.mode_ext & INVERT != 0;
-            let opts = MonoOptions {
-                fg,
-                bg: (!transparent).then_some(bg),
-                rop,
-                plane_mask: !0,
-                invert_source: invert,
-            };
+            let opts = MonoOptions::new(fg, (!transparent).then_some(bg))
+                .rop(rop)
+                .invert_source(invert);
             if r.mode & PATTERN != 0 {
                 // An 8x8 mono pattern: eight bytes, one a row, latched.
                 let mut bits = self.latch(saddr, 8)?;

@@ -62,6 +62,7 @@ pub struct ColorKey {
 /// assert_eq!(o.rop, Rop::XOR);
 /// ```
 #[derive(Clone, Copy, Debug)]
+#[non_exhaustive]
 pub struct BlitOptions<'a> {
     /// The write mode (default [`Rop::COPY`]).
     pub rop: Rop,
@@ -271,6 +272,7 @@ pub enum Brush<'a> {
 /// assert_eq!((o.fg, o.bg, o.rop, o.plane_mask, o.invert_source), (0xffffff, Some(0), Rop::XOR, 0xff00ff, true));
 /// ```
 #[derive(Clone, Copy, Debug)]
+#[non_exhaustive]
 pub struct MonoOptions {
     /// Raw value (destination format) drawn where the source bit is 1.
     pub fg: u32,
@@ -295,6 +297,18 @@ impl MonoOptions {
         MonoOptions {
             fg,
             bg: None,
+            rop: Rop::COPY,
+            plane_mask: u32::MAX,
+            invert_source: false,
+        }
+    }
+    /// `fg` where a bit is 1 and `bg` where it is 0 (`None`: left as it
+    /// is), copy mode: [`MonoOptions::opaque`] or
+    /// [`MonoOptions::transparent`] from a value.
+    pub const fn new(fg: u32, bg: Option<u32>) -> Self {
+        MonoOptions {
+            fg,
+            bg,
             rop: Rop::COPY,
             plane_mask: u32::MAX,
             invert_source: false,

@@ -209,13 +209,9 @@ fn regions_of_one_buffer_match_the_references() {
                     m,
                     false,
                 );
-                let o = MonoOptions {
-                    fg,
-                    bg,
-                    rop: Rop::from_code(code).unwrap(),
-                    plane_mask: m,
-                    invert_source: false,
-                };
+                let o = MonoOptions::new(fg, bg)
+                    .rop(Rop::from_code(code).unwrap())
+                    .plane_mask(m);
                 blit::expand_mono_in(&mut mem, &src, rr, &dst, dx, dy, &o).unwrap();
             }
         }

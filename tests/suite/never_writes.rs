@@ -61,10 +61,7 @@ fn noop_zero_mask_and_clipped_blits_do_not_store() {
         dst.fill(Rect::new(100, 100, 5, 5), 0);
         dst.copy_within(dst.bounds(), 1, 1, &BlitOptions::new().rop(Rop::NOOP))
             .unwrap();
-        let mo = MonoOptions {
-            rop: Rop::NOOP,
-            ..MonoOptions::opaque(1, 2)
-        };
+        let mo = MonoOptions::opaque(1, 2).rop(Rop::NOOP);
         blit::expand_mono(&glyph, glyph.bounds(), &mut dst, 0, 0, &mo).unwrap();
         dst.fill_pattern(dst.bounds(), &rasterops::Brush::Solid(7), Rop3::NOP, !0)
             .unwrap();

@@ -80,11 +80,7 @@ pub fn run_op(op: usize, rng: &mut Rng) -> Result<(), String> {
     } else {
         MonoOptions::transparent(rng.next() as u32)
     };
-    let mono = MonoOptions {
-        rop,
-        plane_mask: pm,
-        ..mono
-    };
+    let mono = mono.rop(rop).plane_mask(pm);
 
     // The call, given a source surface and a destination surface.
     let call = |src: &Surface<RawBytes<'_>>, dst: &mut Surface<RawBytes<'_>>| -> Result<(), rasterops::Error> {

@@ -385,13 +385,10 @@ pub fn mono_expansion(rng: &mut Rng) -> Result<(), String> {
     ref_mono(&sg, &smem, r, &dg, &mut want, (dx, dy), (fg, bg), code, m, invert);
     let src = Surface::from_bytes_at_bit(sg.inner(&smem), sg.w, sg.h, sg.stride, sf, sg.bit_offset as u8).unwrap();
     let mut dst = surface(&dg, &mut dmem);
-    let o = MonoOptions {
-        fg,
-        bg,
-        rop: Rop::from_code(code).unwrap(),
-        plane_mask: m,
-        invert_source: invert,
-    };
+    let o = MonoOptions::new(fg, bg)
+        .rop(Rop::from_code(code).unwrap())
+        .plane_mask(m)
+        .invert_source(invert);
     blit::expand_mono(&src, Rect::new(r.0, r.1, r.2, r.3), &mut dst, dx, dy, &o).unwrap();
     guards_intact(&dg, &dmem, &want)?;
     check(
