@@ -119,6 +119,8 @@ macro_rules! peer_rop {
 
 #[path = "common/mod.rs"]
 mod common;
+#[path = "common/scenes.rs"]
+mod scenes;
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
@@ -510,6 +512,47 @@ fn fragment_cases(t: &Timer) {
 }
 
 /// The 3D layer's cases (issue 4), 1024x1024, the floor scene.
+/// The chart's tunnel (a mesh of small triangles, strong minification):
+/// exact trilinear, and the automatic mode at two budgets against it.
+fn tunnel_lines(t: &Timer) {
+    use rasterops::fragment::FragmentState;
+    use rasterops::raster::shaders::Textured;
+    use rasterops::raster::{draw_triangles_with, RasterState};
+    use rasterops::texture::Sampler;
+    let scene = scenes::scenes(0.0).into_iter().find(|s| s.name == "tunnel").unwrap();
+    let (w, h) = (scenes::W, scenes::H);
+    let tex = common::checker(256, 8);
+    let (s, rs, fs) = (Sampler::default(), RasterState::new(w, h), FragmentState::default());
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let exact = |fb: &mut Surface<Vec<u8>>| {
+        draw_triangles_with(fb, None, black_box(&scene.mesh), &rs, &fs, Textured::new(&tex, &s))
+            .unwrap()
+            .fragments
+    };
+    let px = exact(&mut fb) as f64;
+    let mut fb_b = Surface::new(w, h, Format::Rgba8888).unwrap();
+    for budget in [8u32, 32] {
+        let (auto, exact_t) = t.pair(
+            || {
+                let sh = Textured::auto(&tex, &s, budget as f32);
+                draw_triangles_with(&mut fb_b, None, black_box(&scene.mesh), &rs, &fs, sh).unwrap();
+            },
+            || {
+                exact(&mut fb);
+            },
+        );
+        line(
+            &format!("tri_tunnel_trilinear_auto{budget}"),
+            w,
+            h,
+            auto,
+            "self:tri_tunnel_trilinear",
+            exact_t,
+            px,
+        );
+    }
+}
+
 fn raster_cases(t: &Timer) {
     use rasterops::fragment::FragmentState;
     use rasterops::raster::{draw_triangles, draw_triangles_with, Interpolation, RasterState, Vertex};
@@ -611,22 +654,25 @@ fn raster_cases(t: &Timer) {
     // every pixel, against exact trilinear in the same run.
     let mut fb_c = Surface::new(w, h, Format::Rgba8888).unwrap();
     let rs = RasterState::new(w, h);
-    let (auto, exact) = t.pair(
-        || {
-            let sh = rasterops::raster::shaders::Textured::auto(&tex, &tri, 32.0);
-            draw_triangles_with(&mut fb_c, None, black_box(&verts), &rs, &fs, sh).unwrap();
-        },
-        || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
-    );
-    line(
-        "tri_floor_trilinear_auto32",
-        w,
-        h,
-        auto * (w * h) as f64 / px,
-        "self:tri_floor_trilinear",
-        exact * (w * h) as f64 / px,
-        (w * h) as f64,
-    );
+    for budget in [8u32, 32] {
+        let (auto, exact) = t.pair(
+            || {
+                let sh = rasterops::raster::shaders::Textured::auto(&tex, &tri, budget as f32);
+                draw_triangles_with(&mut fb_c, None, black_box(&verts), &rs, &fs, sh).unwrap();
+            },
+            || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
+        );
+        line(
+            &format!("tri_floor_trilinear_auto{budget}"),
+            w,
+            h,
+            auto * (w * h) as f64 / px,
+            "self:tri_floor_trilinear",
+            exact * (w * h) as f64 / px,
+            (w * h) as f64,
+        );
+    }
+    tunnel_lines(t);
 
     floor_states(t, &tex, &verts);
 
