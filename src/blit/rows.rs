@@ -405,6 +405,25 @@ pub(super) fn solid_rows(dst: &PlaneMut, rect: Rect, rop: Rop, row: &[u8]) {
     }
 }
 
+/// A copy-mode fill of whole-byte pixels: each row written from `block`,
+/// `L` bytes of whole pixels, as fixed-size copies the compiler turns into
+/// vector stores (no row buffer to build, no copy call per row).
+pub(super) fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    for r in 0..rect.h as usize {
+        // SAFETY: as in `same_format_rows`: rows 0 and h-1 were
+        // bounds-checked by `rows`, and the rows between lie between them.
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
+        let mut chunks = d.chunks_exact_mut(L);
+        for c in &mut chunks {
+            c.copy_from_slice(block);
+        }
+        let tail = chunks.into_remainder();
+        let n = tail.len();
+        tail.copy_from_slice(&block[..n]);
+    }
+}
+
 /// Mono expansion in copy mode, full plane mask, whole-byte destination.
 pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
     let fmt = dst.format;
