@@ -446,10 +446,27 @@ pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         fg: fgb,
         bg: bgb,
     };
-    // Dispatch once per call; each loop is specialised for its case.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has just been found to have AVX2.
+        return unsafe { mono_rows_avx2(&rows, fmt, bg.is_some(), src.format.msb_first()) };
+    }
+    mono_rows_any(&rows, fmt, bg.is_some(), src.format.msb_first())
+}
+
+/// [`mono_rows_any`] compiled for AVX2: eight 32-bit pixels a vector.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+fn mono_rows_avx2(rows: &MonoRows, fmt: crate::Format, opaque: bool, msb: bool) {
+    mono_rows_any(rows, fmt, opaque, msb)
+}
+
+/// Dispatches once per call; each loop is specialised for its case.
+#[inline(always)]
+fn mono_rows_any(rows: &MonoRows, fmt: crate::Format, opaque: bool, msb: bool) {
     macro_rules! go {
         ($n:literal) => {
-            match (bg.is_some(), src.format.msb_first()) {
+            match (opaque, msb) {
                 (true, true) => rows.run::<$n, true, true>(),
                 (true, false) => rows.run::<$n, true, false>(),
                 (false, true) => rows.run::<$n, false, true>(),
@@ -690,18 +707,7 @@ impl GlyphRows<'_> {
                     let out = d.add(r * self.dst_stride) as *mut [u32; 8];
                     let px = match self.table {
                         Some(t) if OPAQUE => t[b],
-                        _ => {
-                            // old ^ ((fg ^ old) & m): fg where m is set,
-                            // old elsewhere, in two operations a lane.
-                            let m = &BYTE_MASKS[b];
-                            if OPAQUE {
-                                let x = fg32 ^ bg32;
-                                core::array::from_fn(|k| bg32 ^ (x & m[k]))
-                            } else {
-                                let old = out.read_unaligned();
-                                core::array::from_fn(|k| old[k] ^ ((fg32 ^ old[k]) & m[k]))
-                            }
-                        }
+                        _ => select8::<OPAQUE>(&BYTE_MASKS[b], fg32, bg32, || out.read_unaligned()),
                     };
                     out.write_unaligned(px);
                 }
@@ -724,6 +730,21 @@ struct MonoRows {
     bg: [u8; 4],
 }
 
+/// Eight 32-bit pixels: `fg` where the lane mask `m` is set, else `bg`
+/// (opaque) or the pixel there now (`old`, transparent). Written as
+/// `old ^ ((fg ^ old) & m)`, two operations a lane, which LLVM keeps as
+/// vector operations (the and/or form it spreads over shuffles).
+#[inline(always)]
+fn select8<const OPAQUE: bool>(m: &[u32; 8], fg32: u32, bg32: u32, old: impl FnOnce() -> [u32; 8]) -> [u32; 8] {
+    if OPAQUE {
+        let x = fg32 ^ bg32;
+        core::array::from_fn(|k| bg32 ^ (x & m[k]))
+    } else {
+        let old = old();
+        core::array::from_fn(|k| old[k] ^ ((fg32 ^ old[k]) & m[k]))
+    }
+}
+
 /// For each source byte, which of its eight pixels are set: lane `j` is
 /// all ones when bit `7 - j` is (the order `bits8` delivers).
 static BYTE_MASKS: [[u32; 8]; 256] = {
@@ -743,6 +764,7 @@ static BYTE_MASKS: [[u32; 8]; 256] = {
 };
 
 impl MonoRows {
+    #[inline(always)]
     fn run<const N: usize, const OPAQUE: bool, const MSB: bool>(&self) {
         let fg32 = u32::from_ne_bytes(self.fg);
         let bg32 = u32::from_ne_bytes(self.bg);
@@ -786,12 +808,7 @@ impl MonoRows {
                 // Byte-aligned, small or transparent: a lane mask per byte.
                 for (out, &b) in head.chunks_exact_mut(32).zip(s) {
                     let m = &BYTE_MASKS[if MSB { b } else { b.reverse_bits() } as usize];
-                    let old: [u32; 8] = if OPAQUE {
-                        [bg32; 8]
-                    } else {
-                        bytemuck::pod_read_unaligned(out)
-                    };
-                    let px: [u32; 8] = core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]));
+                    let px = select8::<OPAQUE>(m, fg32, bg32, || bytemuck::pod_read_unaligned(out));
                     out.copy_from_slice(bytemuck::bytes_of(&px));
                 }
             } else {
@@ -817,8 +834,7 @@ impl MonoRows {
                 let b = *self.src.add(r * self.src_stride);
                 let m = &BYTE_MASKS[if MSB { b } else { b.reverse_bits() } as usize];
                 let out = self.dst.add(r * self.dst_stride) as *mut [u32; 8];
-                let old: [u32; 8] = if OPAQUE { [bg32; 8] } else { out.read_unaligned() };
-                let px: [u32; 8] = core::array::from_fn(|k| (fg32 & m[k]) | (old[k] & !m[k]));
+                let px = select8::<OPAQUE>(m, fg32, bg32, || out.read_unaligned());
                 out.write_unaligned(px);
             }
         }
