@@ -878,3 +878,162 @@ fn raw_views_of_one_buffer() {
     assert_eq!(mem, want);
     assert!(raw.sub(0, 257).is_none() && raw.sub(usize::MAX, 2).is_none());
 }
+
+/// Regions of one buffer (`blit::copy_in` and its kin) with hostile
+/// offsets, sizes, strides, bit offsets and rectangles, over guarded
+/// memory: an error or a write inside the destination region, never a
+/// panic or a byte outside it.
+#[test]
+fn regions_of_one_buffer() {
+    use rasterops::blit::{self, Region};
+    use rasterops::{BlitOptions, Brush, MonoOptions, Rect, Rop, Rop3};
+    let formats = [
+        Format::Index8,
+        Format::Rgb565Le,
+        Format::Rgb888,
+        Format::Argb8888,
+        Format::Index1Msb,
+        Format::Index4Lsb,
+    ];
+    class("regions", scale() * 20, |rng| {
+        let len = (rng.next() % 600) as usize;
+        let mut mem = rng.bytes(len);
+        let before = mem.clone();
+        let off = |rng: &mut Rng| match rng.next() % 5 {
+            0 => pick(rng, &[0, len, len.saturating_sub(1), usize::MAX, usize::MAX / 2]),
+            _ => (rng.next() % (len as u64 + 8)) as usize,
+        };
+        let region = |rng: &mut Rng, f: Format| {
+            if rng.next() % 2 == 0 {
+                return Region::new(off(rng), dim(rng), dim(rng), stride(rng), f).at_bit((rng.next() % 9) as u8);
+            }
+            // One that fits, half the time: the calls must then work.
+            let bpp = f.bits_per_pixel() as usize;
+            let bit = if bpp < 8 {
+                (rng.next() % (8 / bpp as u64)) as usize * bpp
+            } else {
+                0
+            };
+            let (w, h) = (1 + (rng.next() % 20) as u32, 1 + (rng.next() % 6) as u32);
+            let row = (bit + w as usize * bpp).div_ceil(8);
+            let st = row + (rng.next() % 8) as usize;
+            let span = (h as usize - 1) * st + row;
+            let o = (rng.next() % (len.saturating_sub(span) as u64 + 1)) as usize;
+            Region::new(o, w, h, st, f).at_bit(bit as u8)
+        };
+        let (sf, df) = (pick(rng, &formats), pick(rng, &formats));
+        let (src, dst) = (region(rng, sf), region(rng, df));
+        let r = Rect::new(
+            rng.next() as i32 >> (rng.next() % 32),
+            rng.next() as i32 >> (rng.next() % 32),
+            dim(rng),
+            dim(rng),
+        );
+        let (x, y) = (
+            rng.next() as i32 >> (rng.next() % 32),
+            rng.next() as i32 >> (rng.next() % 32),
+        );
+        let opts = BlitOptions::new()
+            .rop(Rop::from_code((rng.next() % 16) as u8).unwrap())
+            .walk(pick(
+                rng,
+                &[blit::Walk::Memmove, blit::Walk::Forward, blit::Walk::Backward],
+            ));
+        let result = match rng.next() % 3 {
+            0 => blit::copy_in(&mut mem, &src, r, &dst, x, y, &opts),
+            1 => blit::copy_rop3_in(
+                &mut mem,
+                &src,
+                r,
+                &dst,
+                x,
+                y,
+                &Brush::Solid(rng.next() as u32),
+                Rop3((rng.next() % 256) as u8),
+                &opts,
+            ),
+            _ => blit::expand_mono_in(
+                &mut mem,
+                &src,
+                r,
+                &dst,
+                x,
+                y,
+                &MonoOptions::new(rng.next() as u32, None),
+            ),
+        };
+        match result {
+            // Only the destination region's bytes may change.
+            Ok(()) => {
+                let row = (dst.bit_offset as usize + dst.width as usize * df.bits_per_pixel() as usize).div_ceil(8);
+                let end = dst.offset + (dst.height as usize - 1) * dst.stride + row;
+                if mem[..dst.offset] != before[..dst.offset] || mem[end..] != before[end..] {
+                    return Err(format!("out of bounds: a byte outside {dst:?} changed"));
+                }
+                Ok(Outcome::Correct)
+            }
+            Err(_) => {
+                if mem != before {
+                    return Err("out of bounds: a refused call wrote".into());
+                }
+                Ok(Outcome::Error)
+            }
+        }
+    });
+}
+
+/// Cube maps with hostile directions, λ, filters and mismatched faces: a
+/// colour in [0, 1] (or the border), never a panic, seamless or not.
+#[test]
+fn cube_maps() {
+    use rasterops::texture::{CubeMap, Filter, Sampler, Texture};
+    let f = |rng: &mut Rng| match rng.next() % 6 {
+        0 => pick(
+            rng,
+            &[
+                0.0,
+                -0.0,
+                f32::NAN,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::MAX,
+                f32::MIN_POSITIVE,
+                1e-40,
+            ],
+        ),
+        _ => (rng.next() % 20_001) as f32 / 10_000.0 - 1.0,
+    };
+    class("cube maps", scale() * 8, |rng| {
+        // Faces of different sizes and chains, as a careless caller makes.
+        let faces = core::array::from_fn(|_| {
+            let (w, h) = (1 + (rng.next() % 9) as u32, 1 + (rng.next() % 9) as u32);
+            let mut t =
+                Texture::from_texels(w, h, (0..w * h).map(|_| (rng.next() as u32).to_le_bytes()).collect()).unwrap();
+            if rng.next() % 2 == 0 {
+                t.generate_mipmaps(false);
+            }
+            t
+        });
+        let cube = CubeMap { faces };
+        let filters = [
+            Filter::Nearest,
+            Filter::Linear,
+            Filter::NearestMipmapLinear,
+            Filter::LinearMipmapLinear,
+        ];
+        let s = Sampler {
+            seamless_cube: rng.next() % 2 == 0,
+            ..Sampler::with_filter(pick(rng, &filters))
+        };
+        let d = [f(rng), f(rng), f(rng)];
+        let lambda = f(rng) * 20.0;
+        let c = cube.sample(d, lambda, &s);
+        let _ = cube.sample_rgba8(d, lambda, &s);
+        let _ = cube.sample_grad(d, [f(rng), f(rng), f(rng)], [f(rng), f(rng), f(rng)], &s);
+        if c.iter().all(|v| (0.0..=1.0).contains(v)) {
+            Ok(Outcome::Correct)
+        } else {
+            Err(format!("colour {c:?} outside [0, 1] for {d:?} λ {lambda}"))
+        }
+    });
+}
