@@ -43,7 +43,13 @@ impl Layout {
     /// row between is inside.
     pub fn rows(&self, x: u32, y: u32, w: u32, h: u32) -> (usize, usize) {
         let (first, _, nb) = self.span(x, y, w);
-        let _ = self.span(x, y + h - 1, w);
+        // The last row's span: the first's, rows later (one check, not a
+        // second `span`: this runs once per blit, glyphs included).
+        let rows = (h as usize).max(1);
+        let end = (rows - 1)
+            .checked_mul(self.stride)
+            .and_then(|d| d.checked_add(first + nb));
+        assert!(y as usize + rows <= self.height as usize && end.is_some_and(|e| e <= self.len));
         (first, nb)
     }
 }

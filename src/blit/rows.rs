@@ -33,6 +33,13 @@ pub(super) fn same_format_rows(
     } else {
         (nb, rect.h as usize)
     };
+    // Overlapping rows of one stride with a short gap between them (a
+    // scroll by a few pixels): one memmove per group of rows, the gaps
+    // saved and put back, instead of a call per row.
+    let gap = src.stride.wrapping_sub(nb);
+    if rop == Rop::COPY && overlap && src.stride == dst.stride && h > 1 && gap <= MAX_GAP && gap * 4 <= nb {
+        return gapped_moves(dst.ptr, d0, src.ptr, s0, dst.stride, nb, h, bottom_up);
+    }
     let mut tmp = if overlap && rop != Rop::COPY {
         vec![0u8; nb]
     } else {
@@ -64,6 +71,118 @@ pub(super) fn same_format_rows(
                     core::slice::from_raw_parts(sp, nb),
                 );
             }
+        }
+    }
+}
+
+/// The longest gap between rows [`gapped_moves`] moves over.
+const MAX_GAP: usize = 64;
+
+/// Bytes of gaps one group of [`gapped_moves`] saves.
+const GAP_BUFFER: usize = 4096;
+
+/// Rows `0..h` of `nb` bytes, `stride` apart, moved from `s0` to `d0` in
+/// one buffer (they overlap): per group of rows, one memmove covers the
+/// group's rows and the gaps between them (the destination bytes from one
+/// row's end to the next row's start, not part of the rectangle), and the
+/// gaps then get their own bytes back. Groups run in the order that keeps
+/// each group's source intact (`bottom_up` when the destination lies after
+/// the source), and a group's gaps hold their bytes again before the next
+/// group reads, so the result is the row-by-row walk's.
+///
+/// Where the rows move by δ bytes with gap ≤ |δ| ≤ nb (a scroll by a few
+/// pixels along the row) the memmove itself carries each gap's bytes to
+/// δ before it, inside a row, and they are copied back from there; other
+/// moves save the gaps first.
+#[allow(clippy::too_many_arguments)]
+fn gapped_moves(
+    dst: *mut u8,
+    d0: usize,
+    src: *const u8,
+    s0: usize,
+    stride: usize,
+    nb: usize,
+    h: usize,
+    bottom_up: bool,
+) {
+    let gap = stride - nb;
+    let delta = (src as usize + s0).wrapping_sub(dst as usize + d0) as isize;
+    let carried = (gap..=nb).contains(&delta.unsigned_abs());
+    // Written before it is read, so left uninitialised: zeroing it cost as
+    // much as the moves of a small scroll.
+    let mut saved = [core::mem::MaybeUninit::<u8>::uninit(); GAP_BUFFER];
+    // Rows per group: its inner gaps fit the buffer (carried gaps need none).
+    let per = if gap == 0 || carried {
+        h
+    } else {
+        (GAP_BUFFER / gap + 1).min(h)
+    };
+    let groups = h.div_ceil(per);
+    for k in 0..groups {
+        let g = if bottom_up { groups - 1 - k } else { k };
+        let (first, rows) = (g * per, per.min(h - g * per));
+        let len = (rows - 1) * stride + nb;
+        // SAFETY: every row 0..h of both planes lies inside their common
+        // buffer (`rows` checked rows 0 and h − 1 of each); a group spans
+        // its first row's start to its last row's end, so the memmove and
+        // the gaps (which lie between its rows) stay inside. `saved` holds
+        // (rows − 1)·gap ≤ GAP_BUFFER bytes. A carried gap's bytes lie
+        // |δ| ≥ gap away (no overlap), inside the group's rows (|δ| ≤ nb).
+        unsafe {
+            let dp = dst.add(d0 + first * stride);
+            let sp = src.add(s0 + first * stride);
+            if !carried {
+                copy_gaps(dp.add(nb), stride, saved.as_mut_ptr().cast(), gap, gap, rows - 1);
+            }
+            core::ptr::copy(sp, dp, len);
+            let at = dp.add(nb);
+            if carried {
+                copy_gaps(at.offset(-delta), stride, at, stride, gap, rows - 1);
+            } else {
+                copy_gaps(saved.as_ptr().cast(), gap, at, stride, gap, rows - 1);
+            }
+        }
+    }
+}
+
+/// `count` runs of `n` bytes, from `s` (runs `s_step` apart) to `d`
+/// (`d_step` apart), none overlapping: one or two 32-bit pixels a run
+/// without a memcpy call.
+///
+/// # Safety
+///
+/// Every run is readable at `s` and writable at `d`, and no two overlap.
+#[inline(always)]
+unsafe fn copy_gaps(s: *const u8, s_step: usize, d: *mut u8, d_step: usize, n: usize, count: usize) {
+    #[inline(always)]
+    unsafe fn each(
+        s: *const u8,
+        s_step: usize,
+        d: *mut u8,
+        d_step: usize,
+        count: usize,
+        one: impl Fn(*const u8, *mut u8),
+    ) {
+        let (mut s, mut d) = (s, d);
+        for _ in 0..count {
+            one(s, d);
+            // The last step may point past the end, and is not used.
+            s = s.wrapping_add(s_step);
+            d = d.wrapping_add(d_step);
+        }
+    }
+    // SAFETY: the caller's.
+    unsafe {
+        match n {
+            4 => each(s, s_step, d, d_step, count, |s, d| {
+                d.cast::<u32>().write_unaligned(s.cast::<u32>().read_unaligned())
+            }),
+            8 => each(s, s_step, d, d_step, count, |s, d| {
+                d.cast::<u64>().write_unaligned(s.cast::<u64>().read_unaligned())
+            }),
+            _ => each(s, s_step, d, d_step, count, |s, d| {
+                core::ptr::copy_nonoverlapping(s, d, n)
+            }),
         }
     }
 }

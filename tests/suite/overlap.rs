@@ -352,3 +352,83 @@ fn walked_copies_are_the_chip_s_byte_order() {
         .unwrap();
     assert_eq!(s.bytes(), &[9, 9, 9, 9, 9]);
 }
+
+/// Scrolls by a few pixels of rectangles nearly as wide as their surface,
+/// whose rows leave short gaps (the bytes of the pixels outside the
+/// rectangle, and the stride's padding): the engine moves such rows and
+/// their gaps in one memmove and puts the gaps back. Tall cases need more
+/// than one group of rows; shifts along the row carry the gaps' bytes,
+/// vertical ones save them. Against the reference through a temporary.
+#[test]
+fn scrolls_with_short_gaps_between_rows_match_the_reference() {
+    let mut rng = Rng::new(0x5c20_11ed);
+    let formats = [Format::Index8, Format::Rgb565Le, Format::Rgb888, Format::Xrgb8888];
+    let (mut carried, mut saved, mut grouped) = (0, 0, 0);
+    for case in 0..400 {
+        let format = formats[rng.next() as usize % formats.len()];
+        let bpp = format.bits_per_pixel() as usize / 8;
+        let w = 8 + (rng.next() % 72) as u32;
+        let h = if case % 8 == 0 {
+            1000 + (rng.next() % 1200) as u32
+        } else {
+            2 + (rng.next() % 40) as u32
+        };
+        // Tight rows in half the cases (the usual surface).
+        let stride = w as usize * bpp + if case % 4 < 2 { 0 } else { (rng.next() % 9) as usize };
+        let g = Geo {
+            format,
+            w,
+            h,
+            stride,
+            bit_offset: 0,
+            guard: 0,
+        };
+        // Half the cases scroll along the row alone, by up to 3 pixels.
+        let ddx = (rng.next() % 7) as i32 - 3;
+        let ddy = if case % 2 == 1 { 0 } else { (rng.next() % 5) as i32 - 2 };
+        // The rectangle leaves 0..=2 pixels of the row out beyond the shift.
+        let cut = if case % 3 == 0 { (rng.next() % 3) as u32 } else { 0 };
+        let rw = w - ddx.unsigned_abs() - cut;
+        let rh = h - ddy.unsigned_abs();
+        let (sx, sy) = ((-ddx).max(0), (-ddy).max(0));
+        let (dx, dy) = (sx + ddx, sy + ddy);
+        let mut mem = rng.bytes(g.len());
+        let before = mem.clone();
+        let mut want = mem.clone();
+        let r = (sx, sy, rw, rh);
+        ref_copy(
+            &g,
+            &before,
+            r,
+            &g,
+            &mut want,
+            dx,
+            dy,
+            0xCC,
+            u32::MAX,
+            RefKey::None,
+            &[],
+            None,
+        );
+        let mut s = Surface::from_bytes(&mut mem[..], w, h, stride, format).unwrap();
+        s.copy_within(Rect::new(sx, sy, rw, rh), dx, dy, &BlitOptions::new())
+            .unwrap();
+        assert!(
+            mem == want,
+            "{format:?} {w}x{h} stride {stride}, ({sx},{sy}) {rw}x{rh} to ({dx},{dy}): {}",
+            common::pixel_diff(&g, &mem, &want)
+        );
+        // Which of the engine's cases this was (its conditions, restated).
+        let (nb, gap) = (rw as usize * bpp, stride - rw as usize * bpp);
+        let delta = ((sy - dy) as isize * stride as isize + (sx - dx) as isize * bpp as isize).unsigned_abs();
+        if gap * 4 <= nb && gap <= 64 && rh > 1 && gap > 0 {
+            if (gap..=nb).contains(&delta) {
+                carried += 1;
+            } else {
+                saved += 1;
+                grouped += usize::from(gap * (rh as usize - 1) > 4096);
+            }
+        }
+    }
+    assert!(carried > 50 && saved > 50 && grouped > 5, "{carried} {saved} {grouped}");
+}
