@@ -48,6 +48,45 @@ const BOUNDED_PIECE: usize = 16;
 /// range bounds and the f32 ones a pixel's LOD is computed from.
 const MAGNIFIED_BELOW: f32 = -1.0 / 64.0;
 
+/// How far a blend of two levels can move per unit of λ for λ in
+/// `[l0, l1]`: the largest [`Texture::level_differences`] of the level
+/// pairs that range blends, under `REPEAT`; else the channel range.
+fn level_step(tex: &Texture, s: &Sampler, l0: f32, l1: f32) -> f32 {
+    use crate::texture::Wrap;
+    let repeat = s.wrap_s == Wrap::Repeat && s.wrap_t == Wrap::Repeat;
+    match tex.level_differences().filter(|_| repeat) {
+        Some(d) if !d.is_empty() => {
+            let pair = |l: f32| (l.max(0.0) as usize).min(d.len() - 1);
+            d[pair(l0)..=pair(l1)].iter().copied().max().unwrap_or(255) as f32
+        }
+        Some(_) => 0.0,
+        None => tex.channel_range() as f32,
+    }
+}
+
+/// A piece's shared λ, moved to the level below or above where reading
+/// that level alone stays within `spare` of the blend: the blend of levels
+/// d and d + 1 at weight f lies within D·f (D·(1 − f)) of level d (d + 1),
+/// D the pair's [`level_step`], plus ½ for the blend's rounding.
+fn one_level(tex: &Texture, s: &Sampler, lambda: f32, spare: f32) -> f32 {
+    let top = (tex.levels().len() - 1) as f32;
+    let l = lambda.max(0.0).min(top);
+    let d = crate::float::floorf(l);
+    if d >= top {
+        return lambda;
+    }
+    let (f, step) = (l - d, level_step(tex, s, d, d));
+    // The weight the sampler would use, rounded up by one step of 1/256.
+    let err = |w: f32| step * (w + 1.0 / 256.0) + 0.5;
+    if err(f) <= spare {
+        d
+    } else if err(1.0 - f) <= spare {
+        d + 1.0
+    } else {
+        lambda
+    }
+}
+
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
 /// only for samplers that need a LOD (mipmapped or anisotropic ones).
 /// This per-fragment form is the reference for [`Textured`], which gives
@@ -105,6 +144,9 @@ pub struct Textured<'t> {
     sampler: Sampler,
     needs_lod: bool,
     cache: (u32, bool),
+    /// The automatic mode's shared LOD: the sampler with the exact LOD and
+    /// the error allowed (see [`Textured::auto`]).
+    shared_lod: Option<(Sampler, f32)>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
@@ -135,6 +177,7 @@ impl<'t> Textured<'t> {
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
             cache: (u32::MAX, false),
+            shared_lod: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
                 u: [0.0; CHUNK],
                 v: [0.0; CHUNK],
@@ -145,22 +188,42 @@ impl<'t> Textured<'t> {
     }
 
     /// No more model than the scene needs: the pixels of [`Textured::new`]
-    /// to within `max_error` 8-bit steps in every channel, cheaper. With R
-    /// the texture's [`channel_range`](Texture::channel_range) (no two
-    /// filtered samples differ by more) and 5 steps kept for roundings,
-    /// the budget buys **one mip level instead of two** near each level:
-    /// [`LodMode::Brilinear`](crate::texture::LodMode) with the band
-    /// b = (max_error − 5)/R, which moves the blend weight by at most b and
-    /// so the result by at most R·b. Where the band holds, a whole
-    /// bilinear sample is saved; the shortcuts that change no pixel
-    /// (magnified triangles and pieces) are the exact path's own.
+    /// to within `max_error` 8-bit steps in every channel, cheaper. The
+    /// budget buys, where it allows:
     ///
-    /// Applies to the `*_MIPMAP_LINEAR` filters with the exact LOD,
-    /// without anisotropy or border texels; other samplers, and budgets of
-    /// 5 or less, draw as [`Textured::new`]. Tested on the chart's scene
-    /// suite (tests/suite/auto.rs). Sharing one λ over pixels whose footprint
-    /// provably varies little, and interpolating pieces linearly, were
-    /// tried and measured: they cost more in bounds than they saved.
+    /// - **One λ for a whole piece of a row.** The piece's exact footprint
+    ///   bounds (the ones that already prove magnification) bound its λ to
+    ///   an interval of width Δλ. A blend of levels d and d + 1 moves by at
+    ///   most D_d per unit of λ, D_d the largest difference between the two
+    ///   levels' bilinear samples at one point (it is continuous across
+    ///   levels): computed exactly, once per texture, for power-of-two
+    ///   chains under `REPEAT`, else the texture's
+    ///   [`channel_range`](Texture::channel_range). Where the error
+    ///   D·(Δλ/2 + 2/256) + 2 fits `max_error` (0.01 added to Δλ for the
+    ///   f32 LODs the pixels would compute, 2/256 and 2 for weights and
+    ///   blends rounded) the
+    ///   piece samples at the interval's middle: no per-pixel derivatives or
+    ///   LOD. The rows of a floor have nearly constant depth, so nearly one
+    ///   λ. `LINEAR_MIPMAP_LINEAR` with a `LINEAR` magnification filter
+    ///   only (the others jump at a level or at magnification).
+    /// - **One level for such a piece**, the lower (upper) one where
+    ///   D_d·f + ½ (D_d·(1 − f) + ½), f the blend weight, fits the budget
+    ///   left: coarse levels of a texture with little detail at that scale
+    ///   (D_d small) are read once, not twice.
+    /// - **One level instead of two near each level** elsewhere:
+    ///   [`LodMode::Brilinear`](crate::texture::LodMode) with the band
+    ///   b = (max_error − 5)/R, R the channel range, which moves the blend
+    ///   weight by at most b and so the result by at most R·b.
+    ///
+    /// Applies to the `*_MIPMAP_LINEAR` filters with the exact LOD (the
+    /// shared λ also to `MaxAbs`), without anisotropy or border texels;
+    /// other samplers, and budgets of 5 or less, draw as
+    /// [`Textured::new`]; the shortcuts that change no pixel (magnified
+    /// triangles and pieces) are the exact path's own. Tested on the
+    /// chart's scene suite and on random textures (tests/suite/auto.rs).
+    /// Per-pixel bounds (per tile of 2 × 2 texels) of the difference
+    /// between levels were tried and measured: the lookups cost as much as
+    /// the second level they saved.
     pub fn auto(tex: &'t Texture, sampler: &'t Sampler, max_error: f32) -> Self {
         use crate::texture::LodMode;
         let blends = matches!(
@@ -170,21 +233,28 @@ impl<'t> Textured<'t> {
         let border = sampler.wrap_s == crate::texture::Wrap::ClampToBorder
             || sampler.wrap_t == crate::texture::Wrap::ClampToBorder;
         let spare = max_error - 5.0;
-        if !blends
-            || border
-            || sampler.max_anisotropy > 1.0
-            || sampler.lod_mode != LodMode::Exact
-            || spare.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater)
-        {
+        let plain = blends && !border && sampler.max_anisotropy <= 1.0;
+        if !plain || spare.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return Textured::new(tex, sampler);
         }
-        let s = Sampler {
-            lod_mode: LodMode::Brilinear,
-            brilinear_band: (spare / tex.channel_range().max(1) as f32).min(0.5),
-            ..*sampler
+        let shared_lod = (sampler.min_filter == Filter::LinearMipmapLinear
+            && matches!(sampler.lod_mode, LodMode::Exact | LodMode::MaxAbs))
+        .then_some((*sampler, max_error));
+        let s = if sampler.lod_mode == LodMode::Exact {
+            Sampler {
+                lod_mode: LodMode::Brilinear,
+                brilinear_band: (spare / tex.channel_range().max(1) as f32).min(0.5),
+                ..*sampler
+            }
+        } else {
+            *sampler
         };
+        if shared_lod.is_none() && s.lod_mode != LodMode::Brilinear {
+            return Textured::new(tex, sampler);
+        }
         Textured {
             sampler: s,
+            shared_lod,
             ..Textured::new(tex, sampler)
         }
     }
@@ -224,17 +294,36 @@ impl Textured<'_> {
         // derivatives or LODs. Only for pieces long enough to repay the
         // bounds.
         let lod_free = !self.needs_lod || self.cache.1;
-        let magnified_piece = !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE && {
+        let range = if !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             span.footprint_range([0, 1], [tw, th], max_abs)
-                .is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW)
+        } else {
+            None
+        };
+        let magnified_piece = range.is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW);
+        // The automatic mode's one λ for the piece, where its interval
+        // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
+        // enough for the budget.
+        let shared = match (self.shared_lod.as_ref(), range) {
+            (Some((exact, budget)), Some([lo, hi])) if !magnified_piece => {
+                let (l0, l1) = (tex.lod_for_rho2(lo, exact), tex.lod_for_rho2(hi, exact));
+                let r = level_step(tex, exact, l0, l1);
+                let err = r * ((l1 - l0 + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
+                (err <= *budget).then(|| (exact, one_level(tex, exact, 0.5 * (l0 + l1), *budget - err)))
+            }
+            _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {
             span.varying(0, u);
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
+        }
+        if let Some((exact, lambda)) = shared {
+            span.varying(0, u);
+            span.varying(1, v);
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, exact, out.colors(), sampler);
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

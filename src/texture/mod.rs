@@ -30,6 +30,8 @@
 //! ```
 
 mod env;
+#[cfg(feature = "std")]
+mod level_diff;
 mod levels;
 mod span;
 mod two_part;
@@ -92,6 +94,9 @@ pub struct Texture {
     /// over every level (mip levels are averages, so level 0 decides
     /// unless the levels were given).
     channel_range: u8,
+    /// [`Texture::level_differences`], computed on first use.
+    #[cfg(feature = "std")]
+    level_diffs: std::sync::OnceLock<Option<Vec<u8>>>,
 }
 
 /// See [`Texture::channel_range`].
@@ -141,6 +146,8 @@ impl Texture {
         Ok(Texture {
             channel_range: channel_range(&levels),
             levels,
+            #[cfg(feature = "std")]
+            level_diffs: Default::default(),
         })
     }
 
@@ -158,6 +165,8 @@ impl Texture {
         Ok(Texture {
             channel_range: channel_range(&levels),
             levels,
+            #[cfg(feature = "std")]
+            level_diffs: Default::default(),
         })
     }
 
@@ -169,6 +178,10 @@ impl Texture {
     /// averaged in linear light (sRGB-decoded) and re-encoded. Storage adds
     /// about 1/3 to level 0.
     pub fn generate_mipmaps(&mut self, gamma_correct: bool) {
+        #[cfg(feature = "std")]
+        {
+            self.level_diffs = Default::default();
+        }
         self.levels.truncate(1);
         loop {
             let prev = self.levels.last().unwrap_or(&self.levels[0]);
@@ -214,7 +227,24 @@ impl Texture {
         Ok(Texture {
             channel_range: channel_range(&levels),
             levels,
+            #[cfg(feature = "std")]
+            level_diffs: Default::default(),
         })
+    }
+
+    /// For each level but the top one, a bound in 8-bit steps on how far
+    /// its bilinear samples lie from the next level's at the same point,
+    /// under `REPEAT` (see `level_diff.rs`), for chains of power-of-two
+    /// levels. Computed once, on first use (about 100 instructions per
+    /// texel), and kept; without `std` there is no cache and no bound.
+    pub(crate) fn level_differences(&self) -> Option<&[u8]> {
+        #[cfg(feature = "std")]
+        return self
+            .level_diffs
+            .get_or_init(|| level_diff::level_differences(&self.levels))
+            .as_deref();
+        #[cfg(not(feature = "std"))]
+        None
     }
 
     /// The levels.

@@ -129,3 +129,134 @@ fn interpolation_auto_per_piece_stays_within_its_budget() {
         assert!(worst as f32 <= bound, "{}: {worst} > {bound}", scene.name);
     }
 }
+
+/// A texture of random content: noise, a smooth gradient, flat blocks, or
+/// a chain whose levels are unrelated images (the worst case for the
+/// bound between levels), at a random power-of-two size.
+fn random_texture(rng: &mut crate::common::Rng, kind: u64) -> Texture {
+    let size = 8u32 << (rng.next() % 4);
+    let img = |rng: &mut crate::common::Rng, w: u32, h: u32| -> Vec<[u8; 4]> {
+        let noise = rng.words((w * h) as usize);
+        (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let n = noise[i as usize];
+                match kind % 3 {
+                    0 => [n as u8, (n >> 8) as u8, (n >> 16) as u8, 255],
+                    1 => [
+                        (x * 255 / w) as u8,
+                        (y * 255 / h) as u8,
+                        ((x + y) * 127 / w) as u8 | (n as u8 & 7),
+                        255,
+                    ],
+                    _ => {
+                        let v = if (x / 4 + y / 4) % 2 == 0 { 30 } else { 200 };
+                        [v, v, (n as u8) >> 6, 255]
+                    }
+                }
+            })
+            .collect()
+    };
+    if kind % 2 == 1 {
+        let mut tex = Texture::from_texels(size, size, img(rng, size, size)).unwrap();
+        tex.generate_mipmaps(false);
+        return tex;
+    }
+    let mut levels = Vec::new();
+    let mut s = size;
+    loop {
+        levels.push(rasterops::texture::Level {
+            width: s,
+            height: s,
+            texels: img(rng, s, s),
+        });
+        if s == 1 {
+            break;
+        }
+        s /= 2;
+    }
+    Texture::from_levels(levels).unwrap()
+}
+
+#[test]
+fn auto_stays_within_its_budget_on_random_textures() {
+    use rasterops::texture::Wrap;
+    let mut rng = crate::common::Rng::new(0xa070);
+    let scenes = scenes(0.0);
+    let mut changed = 0usize;
+    for case in 0..12u64 {
+        let tex = random_texture(&mut rng, case);
+        let wrap = [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge][case as usize % 3];
+        let s = Sampler {
+            wrap_s: wrap,
+            wrap_t: if case % 4 == 0 { Wrap::ClampToEdge } else { wrap },
+            ..Sampler::default()
+        };
+        // The floor and the grazing quad: long rows, so pieces share a λ.
+        for scene in &scenes[..2] {
+            let exact = draw(&scene.mesh, Textured::new(&tex, &s));
+            for budget in [6.0f32, 8.0, 16.0, 32.0, 96.0] {
+                let auto = draw(&scene.mesh, Textured::auto(&tex, &s, budget));
+                let (worst, n) = compare(&auto, &exact);
+                assert!(
+                    worst as f32 <= budget,
+                    "case {case} {wrap:?} {}: off by {worst} at budget {budget}",
+                    scene.name
+                );
+                changed += n;
+            }
+        }
+    }
+    // The shortcuts were taken.
+    assert!(changed > 10_000, "{changed}");
+}
+
+/// The bound of one level for a piece, just inside and just outside: two
+/// flat levels 40 apart (so the bound between them is exactly 40) under a
+/// quad at λ = 0.25, whose pixels blend them at weight 64/256: exactly
+/// 110. Reading level 0 alone (100) is off by 10, which the budget covers
+/// once it holds the proven error: 40·(0.25 + 1/256) + ½ for the level,
+/// plus 40·(0.01/2 + 2/256) + 2 for the shared λ, about 13.2.
+#[test]
+fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
+    let levels = vec![
+        rasterops::texture::Level {
+            width: 2,
+            height: 2,
+            texels: vec![[100, 100, 100, 255]; 4],
+        },
+        rasterops::texture::Level {
+            width: 1,
+            height: 1,
+            texels: vec![[140, 140, 140, 255]],
+        },
+    ];
+    let tex = Texture::from_levels(levels).unwrap();
+    let s = Sampler {
+        lod_mode: LodMode::MaxAbs,
+        ..Sampler::default()
+    };
+    // A screen-filling quad (w = 1) whose u, v advance 2^0.25 texels of
+    // level 0 per pixel: λ = 0.25 everywhere.
+    let k = 2f32.powf(0.25) / 2.0;
+    let (w, h) = (W as f32, H as f32);
+    let v = |x: f32, y: f32| {
+        rasterops::raster::Vertex::new([x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, 0.0, 1.0], [x * k, y * k])
+    };
+    let quad = [v(0.0, 0.0), v(w, 0.0), v(w, h), v(0.0, 0.0), v(w, h), v(0.0, h)];
+    let exact = draw(&quad, Textured::new(&tex, &s));
+    assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
+    // Pieces of 16 pixels or more share a λ (the short ones by the
+    // diagonal keep their exact LOD: with MaxAbs no brilinear band).
+    let inside = draw(&quad, Textured::auto(&tex, &s, 13.4));
+    let px: Vec<u8> = inside.bytes().chunks(4).map(|p| p[0]).collect();
+    let one = px.iter().filter(|&&p| p == 100).count();
+    assert!(px.iter().all(|&p| p == 100 || p == 110), "one level or the exact blend");
+    assert!(
+        one * 10 > px.len() * 9,
+        "one level inside the bound: {one} of {}",
+        px.len()
+    );
+    let outside = draw(&quad, Textured::auto(&tex, &s, 13.0));
+    assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
+}
