@@ -827,10 +827,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     doc += "\n## The automatic mode\n\n`Textured::auto(texture, sampler, budget)` draws trilinear to within `budget` 8-bit steps of \
             exact trilinear at every pixel and channel (the bound is in its documentation and tested on every scene in \
-            tests/suite/auto.rs) by spending the budget on a brilinear band: one mip level instead of two wherever λ is within the \
-            band of a level. Exact trilinear already skips, without changing a pixel, what is provably unneeded (the LOD and the \
-            second level of magnified triangles and pieces), so the automatic mode gains only what the budget buys. Times are \
-            as noisy as the rest of this page; callgrind instruction counts, which repeat, are in the closing note of issue 5.\n\n\
+            tests/suite/auto.rs). It spends the budget on one λ for a whole piece of a row where the piece's exact footprint \
+            bounds put its λ in a narrow enough interval (no per-pixel derivatives or LOD), on one mip level for such a piece \
+            where the largest difference between the two levels' samples, computed exactly once per texture, allows it, and \
+            elsewhere on a brilinear band. Exact trilinear already skips, without changing a pixel, what is provably unneeded \
+            (the LOD and the second level of magnified triangles and pieces), so the automatic mode gains only what the budget \
+            buys: on the floor and the grazing quad, whose rows are long, most pieces share a λ; the tunnel and the sphere are \
+            meshes of small triangles, whose spans (about six pixels) are too short to repay a bound. Times are as noisy as the \
+            rest of this page; `cargo run --release --example perf` pairs the same comparison on the perf floor and the \
+            tunnel.\n\n\
             | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment (same run, interleaved) | speed-up |\n|---|---|---|---|---|---|\n";
     for &(scene, e, worst, ta, te) in &auto_rows {
         doc += &format!(
