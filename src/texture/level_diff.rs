@@ -30,16 +30,34 @@ fn taps(g: i64, r: i64, size: u32) -> (usize, usize, u32) {
     (wrap(i0), wrap(i0 + 1), w1)
 }
 
-/// Texel row `y` of `l` filtered along x at every grid column (its taps
-/// `xs`), ×4, channels interleaved: one pass that vectorises.
-#[inline(always)]
-fn row_pass(l: &Level, y: usize, xs: &[(usize, usize, u32)], out: &mut [i32]) {
-    let w = l.width as usize;
-    let texels = &l.texels[y * w..(y + 1) * w];
-    for (o, &(c0, c1, w1)) in out.chunks_exact_mut(4).zip(xs) {
-        let (p, q) = (texels[c0], texels[c1]);
+/// A texel row filtered along x at every grid column of a level `r` (1 or
+/// 2) times finer, ×4, channels interleaved: the taps of [`taps`] written
+/// out (column 2i of a level read at its own size blends texels i − 1 and
+/// i evenly, column 2i + 1 is texel i; a level half the size has four
+/// columns per texel, at quarter weights), without a table per column.
+fn row_pass(texels: &[[u8; 4]], r: usize, out: &mut [i16]) {
+    let w = texels.len();
+    // At most 4·255: the sums below fit an i16, whose vectors hold twice
+    // the lanes.
+    let mut put = |gx: usize, p: [u8; 4], q: [u8; 4], w1: i16| {
+        let o = &mut out[4 * gx..4 * gx + 4];
         for k in 0..4 {
-            o[k] = (4 - w1 as i32) * p[k] as i32 + w1 as i32 * q[k] as i32;
+            o[k] = (4 - w1) * p[k] as i16 + w1 * q[k] as i16;
+        }
+    };
+    if r == 1 {
+        for i in 0..w {
+            let (p, q) = (texels[(i + w - 1) % w], texels[i]);
+            put(2 * i, p, q, 2);
+            put(2 * i + 1, q, q, 0);
+        }
+    } else {
+        let n = 4 * w;
+        for j in 0..w {
+            let (p, q) = (texels[j], texels[(j + 1) % w]);
+            for f in 0..4 {
+                put((4 * j + 2 + f) % n, p, q, f as i16);
+            }
         }
     }
 }
@@ -70,7 +88,7 @@ pub(crate) fn level_differences(levels: &[Level]) -> Option<Vec<u8>> {
     level_differences_any(levels)
 }
 
-/// [`level_differences`] compiled for AVX2 (eight lanes of the i32 loops).
+/// [`level_differences`] compiled for AVX2 (sixteen lanes of the i16 loops).
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[target_feature(enable = "avx2")]
 fn level_differences_avx2(levels: &[Level]) -> Option<Vec<u8>> {
@@ -88,15 +106,13 @@ fn level_differences_any(levels: &[Level]) -> Option<Vec<u8>> {
     let bound = |a: &Level, b: &Level| {
         let (rx, ry) = ((a.width / b.width) as i64, (a.height / b.height) as i64);
         let (gw, gh) = (2 * a.width as i64, 2 * a.height as i64);
-        let xa: Vec<_> = (0..gw).map(|g| taps(g, 1, a.width)).collect();
-        let xb: Vec<_> = (0..gw).map(|g| taps(g, rx, b.width)).collect();
         // Per grid row: the two texel rows of each level filtered along x
         // (each texel row once: consecutive grid rows share them, kept in
         // slots by row number), then along y and compared, ×16.
         let n = 4 * gw as usize;
-        let mut slots = alloc::vec![0i32; 8 * n];
+        let mut slots = alloc::vec![0i16; 8 * n];
         let mut held = [usize::MAX; 8];
-        let mut d16 = 0i32;
+        let mut d16 = 0i16;
         for gy in 0..gh {
             let (ya, yb) = (taps(gy, 1, a.height), taps(gy, ry, b.height));
             // Slot of each wanted row: A's rows in 0..4, B's in 4..8.
@@ -105,15 +121,18 @@ fn level_differences_any(levels: &[Level]) -> Option<Vec<u8>> {
             for (k, &(r, base)) in want.iter().enumerate() {
                 let at = base + r % 4;
                 if held[at] != r {
-                    let (l, xs) = if base == 0 { (a, &xa) } else { (b, &xb) };
-                    row_pass(l, r, xs, &mut slots[at * n..(at + 1) * n]);
+                    let (l, f) = if base == 0 { (a, 1) } else { (b, rx as usize) };
+                    let w = l.width as usize;
+                    row_pass(&l.texels[r * w..(r + 1) * w], f, &mut slots[at * n..(at + 1) * n]);
                     held[at] = r;
                 }
                 slot[k] = at;
             }
             let row = |k: usize| &slots[slot[k] * n..(slot[k] + 1) * n];
             let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
-            let (wa, wb) = ((4 - ya.2 as i32, ya.2 as i32), (4 - yb.2 as i32, yb.2 as i32));
+            // Each sum at most 4·4·255 = 4080, a difference of two within
+            // ±4080: i16 throughout.
+            let (wa, wb) = ((4 - ya.2 as i16, ya.2 as i16), (4 - yb.2 as i16, yb.2 as i16));
             d16 = r0
                 .iter()
                 .zip(r1)
@@ -131,4 +150,32 @@ fn level_differences_any(levels: &[Level]) -> Option<Vec<u8>> {
         ((d16 as u32).div_ceil(16) + margin).min(255) as u8
     };
     Some(levels.windows(2).map(|p| bound(&p[0], &p[1])).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out row pass against the taps it stands for, at every
+    /// grid column of both ratios, wrapping included.
+    #[test]
+    fn row_pass_is_the_taps_written_out() {
+        for w in [1usize, 2, 4, 8, 16] {
+            for r in [1usize, 2] {
+                let texels: Vec<[u8; 4]> = (0..w)
+                    .map(|i| [(i * 37 + 5) as u8, (i * 91) as u8, (255 - i * 13) as u8, (i * 7) as u8])
+                    .collect();
+                let columns = 2 * w * r;
+                let mut out = alloc::vec![0i16; 4 * columns];
+                row_pass(&texels, r, &mut out);
+                for g in 0..columns {
+                    let (c0, c1, w1) = taps(g as i64, r as i64, w as u32);
+                    for k in 0..4 {
+                        let want = (4 - w1) * texels[c0][k] as u32 + w1 * texels[c1][k] as u32;
+                        assert_eq!(out[4 * g + k] as u32, want, "w {w} r {r} column {g} channel {k}");
+                    }
+                }
+            }
+        }
+    }
 }

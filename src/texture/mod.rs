@@ -235,8 +235,9 @@ impl Texture {
     /// For each level but the top one, a bound in 8-bit steps on how far
     /// its bilinear samples lie from the next level's at the same point,
     /// under `REPEAT` (see `level_diff.rs`), for chains of power-of-two
-    /// levels. Computed once, on first use (about 100 instructions per
-    /// texel), and kept; without `std` there is no cache and no bound.
+    /// levels. Computed once, on first use (about 200 instructions per
+    /// texel of level 0: 50 M for a 512 × 512 chain), and kept; without
+    /// `std` there is no cache and no bound.
     pub(crate) fn level_differences(&self) -> Option<&[u8]> {
         #[cfg(feature = "std")]
         return self
