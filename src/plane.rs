@@ -66,6 +66,9 @@ pub(crate) struct Plane {
 pub(crate) struct PlaneMut {
     pub ptr: *mut u8,
     pub layout: Layout,
+    /// No one else uses any of the buffer's bytes during the call
+    /// ([`crate::StorageMut::EXCLUSIVE`]).
+    pub exclusive: bool,
 }
 
 impl Deref for Plane {

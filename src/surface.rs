@@ -38,6 +38,14 @@ pub unsafe trait Storage {
 ///
 /// As [`Storage`], and the bytes must be writable through `bytes_mut_ptr`.
 pub unsafe trait StorageMut: Storage {
+    /// Whether a `&mut` of the storage keeps every other access away from
+    /// all of its bytes for as long as it lasts (a `Vec`, a `Box`, an
+    /// array, a `&mut [u8]`). Only then may a blit move bytes outside the
+    /// rectangle it writes and put them back (a scroll moves its rows and
+    /// the gaps between them in one memmove). `false`, the default, for
+    /// storages whose other bytes someone else may use meanwhile, such as
+    /// [`RawBytes`] views given to other threads.
+    const EXCLUSIVE: bool = false;
     /// Start of the bytes, for writing.
     fn bytes_mut_ptr(&mut self) -> *mut u8;
 }
@@ -53,6 +61,7 @@ unsafe impl Storage for Vec<u8> {
 }
 // SAFETY: as above, and a Vec is writable through &mut.
 unsafe impl StorageMut for Vec<u8> {
+    const EXCLUSIVE: bool = true;
     fn bytes_mut_ptr(&mut self) -> *mut u8 {
         self.as_mut_ptr()
     }
@@ -69,6 +78,7 @@ unsafe impl Storage for alloc::boxed::Box<[u8]> {
 }
 // SAFETY: as above, and a box is writable through &mut.
 unsafe impl StorageMut for alloc::boxed::Box<[u8]> {
+    const EXCLUSIVE: bool = true;
     fn bytes_mut_ptr(&mut self) -> *mut u8 {
         self.as_mut_ptr()
     }
@@ -85,6 +95,7 @@ unsafe impl<const N: usize> Storage for [u8; N] {
 }
 // SAFETY: as above, and an array is writable through &mut.
 unsafe impl<const N: usize> StorageMut for [u8; N] {
+    const EXCLUSIVE: bool = true;
     fn bytes_mut_ptr(&mut self) -> *mut u8 {
         self.as_mut_ptr()
     }
@@ -109,6 +120,7 @@ unsafe impl Storage for &mut [u8] {
 }
 // SAFETY: a mutable slice is writable.
 unsafe impl StorageMut for &mut [u8] {
+    const EXCLUSIVE: bool = true;
     fn bytes_mut_ptr(&mut self) -> *mut u8 {
         self.as_mut_ptr()
     }
@@ -579,7 +591,9 @@ impl<'a> Surface<RawBytes<'a>> {
 
 impl<C: StorageMut> Surface<C> {
     /// All bytes the surface spans, writable (stride padding included: the
-    /// library itself never writes padding).
+    /// library itself never changes padding; within one call on an
+    /// [`EXCLUSIVE`](StorageMut::EXCLUSIVE) storage it may move padding and
+    /// put it back, which nothing else can see).
     pub fn bytes_mut(&mut self) -> &mut [u8] {
         let len = self.span();
         // SAFETY: as `bytes`, and the storage is writable through &mut.
@@ -638,6 +652,7 @@ impl<C: StorageMut> Surface<C> {
         crate::plane::PlaneMut {
             ptr: self.data.bytes_mut_ptr(),
             layout: self.layout(),
+            exclusive: C::EXCLUSIVE,
         }
     }
 }

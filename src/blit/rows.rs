@@ -37,7 +37,16 @@ pub(super) fn same_format_rows(
     // scroll by a few pixels): one memmove per group of rows, the gaps
     // saved and put back, instead of a call per row.
     let gap = src.stride.wrapping_sub(nb);
-    if rop == Rop::COPY && overlap && src.stride == dst.stride && h > 1 && gap <= MAX_GAP && gap * 4 <= nb {
+    // The gaps are bytes outside the rectangle: only where no one else
+    // may be using them meanwhile.
+    if rop == Rop::COPY
+        && overlap
+        && dst.exclusive
+        && src.stride == dst.stride
+        && h > 1
+        && gap <= MAX_GAP
+        && gap * 4 <= nb
+    {
         return gapped_moves(dst.ptr, d0, src.ptr, s0, dst.stride, nb, h, bottom_up);
     }
     let mut tmp = if overlap && rop != Rop::COPY {
