@@ -260,3 +260,50 @@ fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
     let outside = draw(&quad, Textured::auto(&tex, &s, 13.0));
     assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
 }
+
+/// The shared λ near its bound: levels that are each one colour, 40 apart
+/// (so the bound between them is exactly 40 and a blend moves by exactly
+/// 40 per unit of λ), on every scene, whose pieces' λ varies along them.
+/// The budget sweeps in steps of 1/20 over the range where pieces start to
+/// share a λ: every pixel stays within it, and more pixels change as it
+/// grows. It fails with the Δλ term of the bound a fifth of its size.
+#[test]
+fn shared_lambda_stays_within_a_budget_swept_through_its_bound() {
+    let mut levels = Vec::new();
+    let mut s = 256u32;
+    let mut v = 60u32;
+    loop {
+        levels.push(rasterops::texture::Level {
+            width: s,
+            height: s,
+            texels: vec![[v.min(255) as u8, 0, 0, 255]; (s * s) as usize],
+        });
+        if s == 1 {
+            break;
+        }
+        (s, v) = (s / 2, v + 40);
+    }
+    let tex = Texture::from_levels(levels).unwrap();
+    let s = Sampler {
+        lod_mode: LodMode::MaxAbs,
+        ..Sampler::default()
+    };
+    for scene in scenes(0.0) {
+        let exact = draw(&scene.mesh, Textured::new(&tex, &s));
+        let mut changed = Vec::new();
+        for k in 0..80 {
+            let budget = 5.05 + k as f32 / 20.0;
+            let auto = draw(&scene.mesh, Textured::auto(&tex, &s, budget));
+            let (worst, n) = compare(&auto, &exact);
+            assert!(
+                worst as f32 <= budget,
+                "{}: off by {worst} at budget {budget}",
+                scene.name
+            );
+            changed.push(n);
+        }
+        if scene.name != "sphere" {
+            assert!(changed[79] > changed[0], "{}: {changed:?}", scene.name);
+        }
+    }
+}
