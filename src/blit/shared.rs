@@ -118,7 +118,7 @@ impl Region {
 
     /// The region as a surface over raw bytes of `buf` (which other raw
     /// views may alias).
-    fn raw<'b>(&self, buf: RawBytes<'b>) -> Result<Surface<RawBytes<'b>>, Error> {
+    fn raw<'b>(&self, buf: RawBytes<'b>) -> Result<Surface<Held<'b>>, Error> {
         let rest = buf
             .len()
             .checked_sub(self.offset)
@@ -127,7 +127,41 @@ impl Region {
                 len: buf.len(),
                 needed: self.offset,
             })?;
-        Surface::from_bytes_at_bit(rest, self.width, self.height, self.stride, self.format, self.bit_offset)
+        Surface::from_bytes_at_bit(
+            Held(rest),
+            self.width,
+            self.height,
+            self.stride,
+            self.format,
+            self.bit_offset,
+        )
+    }
+}
+
+/// A raw view into a buffer that the call borrows mutably as a whole: no
+/// one else can use any of its bytes meanwhile, so the engine may move
+/// bytes outside a written rectangle and put them back
+/// ([`crate::StorageMut::EXCLUSIVE`]); the views may alias each other.
+#[derive(Clone, Copy, Debug)]
+struct Held<'b>(RawBytes<'b>);
+
+// SAFETY: the raw view's bytes, as `RawBytes` describes them.
+unsafe impl crate::Storage for Held<'_> {
+    fn bytes_ptr(&self) -> *const u8 {
+        self.0.bytes_ptr()
+    }
+    fn bytes_len(&self) -> usize {
+        self.0.bytes_len()
+    }
+}
+
+// SAFETY: writable as `RawBytes`; exclusive because every `Held` is made by
+// `with_views` from a `&mut [u8]` borrowed for the whole call, and lives
+// only during it.
+unsafe impl crate::StorageMut for Held<'_> {
+    const EXCLUSIVE: bool = true;
+    fn bytes_mut_ptr(&mut self) -> *mut u8 {
+        self.0.bytes_mut_ptr()
     }
 }
 
@@ -137,7 +171,7 @@ fn with_views<R>(
     buf: &mut [u8],
     src: &Region,
     dst: &Region,
-    f: impl FnOnce(&Surface<RawBytes<'_>>, &mut Surface<RawBytes<'_>>) -> Result<R, Error>,
+    f: impl FnOnce(&Surface<Held<'_>>, &mut Surface<Held<'_>>) -> Result<R, Error>,
 ) -> Result<R, Error> {
     // SAFETY: `buf` is borrowed mutably for this call, so no other
     // reference to its bytes is in use while the views are; the views do

@@ -353,7 +353,8 @@ fn walked_copies_are_the_chip_s_byte_order() {
     assert_eq!(s.bytes(), &[9, 9, 9, 9, 9]);
 }
 
-/// Scrolls by a few pixels of rectangles nearly as wide as their surface,
+/// Scrolls by a few pixels of rectangles nearly as wide as their surface
+/// (through `copy_within` and through `copy_in` on a region),
 /// whose rows leave short gaps (the bytes of the pixels outside the
 /// rectangle, and the stride's padding): the engine moves such rows and
 /// their gaps in one memmove and puts the gaps back. Tall cases need more
@@ -410,14 +411,22 @@ fn scrolls_with_short_gaps_between_rows_match_the_reference() {
             &[],
             None,
         );
+        // The same scroll through a surface and through a region of the
+        // buffer (`copy_in`, an emulator's address-based call).
+        let mut by_region = mem.clone();
         let mut s = Surface::from_bytes(&mut mem[..], w, h, stride, format).unwrap();
         s.copy_within(Rect::new(sx, sy, rw, rh), dx, dy, &BlitOptions::new())
             .unwrap();
-        assert!(
-            mem == want,
-            "{format:?} {w}x{h} stride {stride}, ({sx},{sy}) {rw}x{rh} to ({dx},{dy}): {}",
-            common::pixel_diff(&g, &mem, &want)
-        );
+        let screen = Region::new(0, w, h, stride, format);
+        let r = Rect::new(sx, sy, rw, rh);
+        blit::copy_in(&mut by_region, &screen, r, &screen, dx, dy, &BlitOptions::new()).unwrap();
+        for (got, how) in [(&mem, "copy_within"), (&by_region, "copy_in")] {
+            assert!(
+                *got == want,
+                "{how} {format:?} {w}x{h} stride {stride}, ({sx},{sy}) {rw}x{rh} to ({dx},{dy}): {}",
+                common::pixel_diff(&g, got, &want)
+            );
+        }
         // Which of the engine's cases this was (its conditions, restated).
         let (nb, gap) = (rw as usize * bpp, stride - rw as usize * bpp);
         let delta = ((sy - dy) as isize * stride as isize + (sx - dx) as isize * bpp as isize).unsigned_abs();
