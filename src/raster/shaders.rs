@@ -201,11 +201,11 @@ impl<'t> Textured<'t> {
     ///   [`channel_range`](Texture::channel_range). Where the error
     ///   D·(Δλ/2 + 2/256) + 2 fits `max_error` (0.01 added to Δλ for the
     ///   f32 LODs the pixels would compute, 2/256 and 2 for weights and
-    ///   blends rounded) the
-    ///   piece samples at the interval's middle: no per-pixel derivatives or
-    ///   LOD. The rows of a floor have nearly constant depth, so nearly one
-    ///   λ. `LINEAR_MIPMAP_LINEAR` with a `LINEAR` magnification filter
-    ///   only (the others jump at a level or at magnification).
+    ///   blends rounded) the piece samples at the interval's middle: no
+    ///   per-pixel derivatives or LOD. The rows of a floor have nearly
+    ///   constant depth, so nearly one λ. `LINEAR_MIPMAP_LINEAR` with a
+    ///   `LINEAR` magnification filter only (the others jump at a level or
+    ///   at magnification).
     /// - **One level for such a piece**, the lower (upper) one where
     ///   D_d·f + ½ (D_d·(1 − f) + ½), f the blend weight, fits the budget
     ///   left: coarse levels of a texture with little detail at that scale
