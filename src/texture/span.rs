@@ -485,9 +485,14 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
             *k = u32::from_le_bytes(unsafe { *t.get_unchecked(*k as usize) });
         }
     }
-    lerp_words(out, &right[..n], &fx[..n]);
-    lerp_words(&mut bottom[..n], &corner[..n], &fx[..n]);
-    lerp_words(out, &bottom[..n], &fy[..n]);
+    // The three blends in one loop (top row, bottom row, then between
+    // them): one pass over the arrays, and on short spans one scalar tail
+    // instead of three.
+    let (bottom, fx, fy) = (&bottom[..n], &fx[..n], &fy[..n]);
+    for i in 0..n {
+        let top = lerp8(out[i], right[i], fx[i]);
+        out[i] = lerp8(top, lerp8(bottom[i], corner[i], fx[i]), fy[i]);
+    }
 }
 
 /// Nearest texels of any level under any wrap but the border's (the
