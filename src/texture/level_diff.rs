@@ -62,18 +62,6 @@ fn row_pass(texels: &[[u8; 4]], r: usize, out: &mut [i16]) {
     }
 }
 
-/// The largest channel difference of any value of one level.
-fn range(l: &Level) -> u32 {
-    let (mut lo, mut hi) = ([255u8; 4], [0u8; 4]);
-    for t in &l.texels[..l.width as usize * l.height as usize] {
-        for c in 0..4 {
-            lo[c] = lo[c].min(t[c]);
-            hi[c] = hi[c].max(t[c]);
-        }
-    }
-    (0..4).map(|c| hi[c].saturating_sub(lo[c]) as u32).max().unwrap_or(0)
-}
-
 /// For each level but the top one, a bound on |A − B| (in 8-bit steps,
 /// the largest channel) between the fixed-point sampler's bilinear samples
 /// A of the level and B of the next at any point, under `REPEAT`; `None`
@@ -145,6 +133,7 @@ fn level_differences_any(levels: &[Level]) -> Option<Vec<u8>> {
         // of its own (rounded lerps; exact where all its texels are equal),
         // and level l + 1 read up to 3/256 of a level-l texel away on each
         // axis, where it changes by at most its range per texel of its own.
+        let range = |l: &Level| u32::from(super::channel_range(core::slice::from_ref(l)));
         let rb = range(b);
         let margin = u32::from(range(a) > 0) + u32::from(rb > 0) + (4 * rb).div_ceil(256);
         ((d16 as u32).div_ceil(16) + margin).min(255) as u8
