@@ -45,6 +45,27 @@ fn compare(a: &Surface<Vec<u8>>, b: &Surface<Vec<u8>>) -> (u8, usize) {
     (worst, n)
 }
 
+/// Draws `mesh` with exact trilinear and with the automatic mode at each
+/// budget, asserts that every pixel stays within its budget, and returns
+/// how many pixels each budget changed. `what` names the case.
+fn within_budgets(
+    mesh: &[rasterops::raster::Vertex<2>],
+    tex: &Texture,
+    s: &Sampler,
+    budgets: impl IntoIterator<Item = f32>,
+    what: &str,
+) -> Vec<usize> {
+    let exact = draw(mesh, Textured::new(tex, s));
+    budgets
+        .into_iter()
+        .map(|budget| {
+            let (worst, n) = compare(&draw(mesh, Textured::auto(tex, s, budget)), &exact);
+            assert!(worst as f32 <= budget, "{what}: off by {worst} at budget {budget}");
+            n
+        })
+        .collect()
+}
+
 #[test]
 fn auto_stays_within_its_budget_of_exact_trilinear_on_every_scene() {
     let tex = checker();
@@ -56,18 +77,9 @@ fn auto_stays_within_its_budget_of_exact_trilinear_on_every_scene() {
                     lod_mode,
                     ..Sampler::default()
                 };
-                let exact = draw(&scene.mesh, Textured::new(&tex, &s));
-                let mut changed = Vec::new();
-                for budget in [6.0f32, 8.0, 16.0, 32.0, 96.0, 255.0] {
-                    let auto = draw(&scene.mesh, Textured::auto(&tex, &s, budget));
-                    let (worst, n) = compare(&auto, &exact);
-                    assert!(
-                        worst as f32 <= budget,
-                        "{} {lod_mode:?}: off by {worst} at budget {budget}",
-                        scene.name
-                    );
-                    changed.push(n);
-                }
+                let budgets = [6.0f32, 8.0, 16.0, 32.0, 96.0, 255.0];
+                let what = format!("{} {lod_mode:?}", scene.name);
+                let changed = within_budgets(&scene.mesh, &tex, &s, budgets, &what);
                 // The budget is spent: with the exact LOD, large budgets
                 // change more pixels than small ones (MaxAbs spends it on
                 // shared λs alone, which move few weights).
@@ -194,17 +206,11 @@ fn auto_stays_within_its_budget_on_random_textures() {
         };
         // The floor and the grazing quad: long rows, so pieces share a λ.
         for scene in &scenes[..2] {
-            let exact = draw(&scene.mesh, Textured::new(&tex, &s));
-            for budget in [6.0f32, 8.0, 16.0, 32.0, 96.0] {
-                let auto = draw(&scene.mesh, Textured::auto(&tex, &s, budget));
-                let (worst, n) = compare(&auto, &exact);
-                assert!(
-                    worst as f32 <= budget,
-                    "case {case} {wrap:?} {}: off by {worst} at budget {budget}",
-                    scene.name
-                );
-                changed += n;
-            }
+            let what = format!("case {case} {wrap:?} {}", scene.name);
+            let budgets = [6.0f32, 8.0, 16.0, 32.0, 96.0];
+            changed += within_budgets(&scene.mesh, &tex, &s, budgets, &what)
+                .iter()
+                .sum::<usize>();
         }
     }
     // The shortcuts were taken.
@@ -289,19 +295,8 @@ fn shared_lambda_stays_within_a_budget_swept_through_its_bound() {
         ..Sampler::default()
     };
     for scene in scenes(0.0) {
-        let exact = draw(&scene.mesh, Textured::new(&tex, &s));
-        let mut changed = Vec::new();
-        for k in 0..80 {
-            let budget = 5.05 + k as f32 / 20.0;
-            let auto = draw(&scene.mesh, Textured::auto(&tex, &s, budget));
-            let (worst, n) = compare(&auto, &exact);
-            assert!(
-                worst as f32 <= budget,
-                "{}: off by {worst} at budget {budget}",
-                scene.name
-            );
-            changed.push(n);
-        }
+        let budgets = (0..80).map(|k| 5.05 + k as f32 / 20.0);
+        let changed = within_budgets(&scene.mesh, &tex, &s, budgets, scene.name);
         if scene.name != "sphere" {
             assert!(changed[79] > changed[0], "{}: {changed:?}", scene.name);
         }
