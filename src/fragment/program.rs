@@ -203,6 +203,9 @@ pub(crate) struct SpanProgram {
     needs_depth: bool,
     /// Per-fragment reference path instead (indexed targets, or forced).
     reference: bool,
+    /// Neither tests nor fog, and a colour stage: a span whose fragments
+    /// all live is one call of the colour loop.
+    colour_only: bool,
     /// The stages' working arrays, allocated once per program rather than
     /// initialised on the stack for every span.
     scratch: core::cell::RefCell<Box<Scratch>>,
@@ -274,6 +277,7 @@ impl SpanProgram {
                 raw_mask: super::color_mask_bits(format, state.color_mask),
             },
             needs_depth: tests.is_some() && depth.is_some() || state.fog.is_some(),
+            colour_only: tests.is_none() && state.fog.is_none() && color.is_some() && !reference,
             reference,
             scratch: core::cell::RefCell::new(Box::new(Scratch {
                 live: [LIVE; CHUNK],
@@ -301,6 +305,9 @@ impl SpanProgram {
         let y = row.y as u32;
         if self.reference {
             return self.run_reference(color, ds, span, row);
+        }
+        if self.colour_only && span.coverage.is_none() && row.w as usize <= CHUNK {
+            return self.run_colour_only(color, span, row);
         }
         let face = self.face(span.front_facing);
         let mut scratch = self.scratch.borrow_mut();
@@ -350,6 +357,29 @@ impl SpanProgram {
                 face,
             );
             x += n as u32;
+        }
+    }
+
+    /// [`SpanProgram::run`] of a short span that every fragment of which
+    /// lives, for a program with no tests and no fog: the colour stage
+    /// alone, straight from the span's colours (a small triangle's spans
+    /// are a few pixels, where the chunk loop's setup would cost more
+    /// than the pixels).
+    fn run_colour_only<C: StorageMut>(&self, color: &mut Surface<C>, span: &Span<'_>, row: Rect) {
+        let (Some(write), Some(bpp)) = (self.color, self.format.bytes_per_pixel()) else {
+            return;
+        };
+        let (x, n) = (row.x as usize, row.w as usize);
+        let i0 = (row.x as i64 - span.x as i64) as usize;
+        let Some(src) = span.color.get(i0..i0 + n) else {
+            return;
+        };
+        if let Some(dst) = color
+            .row_mut(row.y as u32)
+            .and_then(|line| line.get_mut(x * bpp..(x + n) * bpp))
+        {
+            // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
+            unsafe { write(dst, src, None, x as u32, row.y as u32, &self.ctx) };
         }
     }
 

@@ -231,6 +231,17 @@ struct SpanBuffers {
     /// by window depth. Without, they are not computed.
     need_depth: bool,
     w: span::WCache,
+    /// The length of the last shaded span.
+    n: usize,
+    /// Whether every entry of `cover` is 1.
+    cover_ones: bool,
+}
+
+/// Makes `v` at least `n` long (new entries zero).
+fn grow<T: Copy + Default>(v: &mut alloc::vec::Vec<T>, n: usize) {
+    if v.len() < n {
+        v.resize(n, T::default());
+    }
 }
 
 impl SpanBuffers {
@@ -244,11 +255,14 @@ impl SpanBuffers {
             cover: alloc::vec::Vec::new(),
             fogs: alloc::vec::Vec::new(),
             fog_k,
+            n: 0,
+            cover_ones: true,
         }
     }
 
     /// Shades pixels `x0..x1` of row `y` in pieces of [`CHUNK`]; pixel
-    /// `x0 + i` keeps coverage `mask(i)` unless the shader discards it.
+    /// `x0 + i` keeps coverage `mask[i]` (`None`: 1) unless the shader
+    /// discards it.
     /// True if any was discarded.
     fn shade<const N: usize>(
         &mut self,
@@ -257,20 +271,35 @@ impl SpanBuffers {
         x0: u32,
         x1: u32,
         shader: &mut impl SpanShader<N>,
-        mask: impl Fn(usize) -> u16,
+        mask: Option<&[u16]>,
     ) -> bool {
         let n = (x1 - x0) as usize;
-        self.colors.clear();
-        self.colors.resize(n, [0; 4]);
-        self.depths.clear();
-        if self.need_depth {
-            self.depths.resize(n, 0.0);
+        self.n = n;
+        // The buffers only grow: a span rewrites its first `n` entries.
+        grow(&mut self.colors, n);
+        self.colors[..n].fill([0; 4]);
+        match mask {
+            Some(m) => {
+                grow(&mut self.cover, n);
+                self.cover[..n].copy_from_slice(&m[..n]);
+                self.cover_ones = false;
+            }
+            None => {
+                // All ones stay all ones until a shader discards.
+                if self.cover.len() < n {
+                    self.cover.resize(n, 1);
+                }
+                if !self.cover_ones {
+                    self.cover.fill(1);
+                    self.cover_ones = true;
+                }
+            }
         }
-        self.cover.clear();
-        self.cover.extend((0..n).map(mask));
-        self.fogs.clear();
+        if self.need_depth {
+            grow(&mut self.depths, n);
+        }
         if self.fog_k.is_some() {
-            self.fogs.resize(n, 0.0);
+            grow(&mut self.fogs, n);
         }
         let mut any_discard = false;
         // A plain loop: `step_by` divides to size itself, which costs more
@@ -294,22 +323,24 @@ impl SpanBuffers {
             any_discard |= out.any_discard;
             start = end;
         }
+        self.cover_ones &= !any_discard;
         any_discard
     }
 
     /// The span of the last `shade`, with its coverage if asked.
     fn span<const N: usize>(&self, setup: &setup::Setup<N>, x0: u32, y: u32, coverage: bool) -> Span<'_> {
-        let mut span = Span::new(x0 as i32, y as i32, &self.colors);
+        let n = self.n;
+        let mut span = Span::new(x0 as i32, y as i32, &self.colors[..n]);
         if self.need_depth {
-            span = span.with_depth(&self.depths);
+            span = span.with_depth(&self.depths[..n]);
         }
         span.front_facing = setup.front_facing;
         span.depth_slope = setup.depth_slope;
         if coverage {
-            span.coverage = Some(&self.cover);
+            span.coverage = Some(&self.cover[..n]);
         }
         if self.fog_k.is_some() {
-            span.fog_coord = Some(&self.fogs);
+            span.fog_coord = Some(&self.fogs[..n]);
         }
         span
     }
@@ -469,7 +500,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
         &mut stats,
         |setup, bounds, stats| {
             setup.for_each_span(bounds, |y, x0, x1| {
-                let any_discard = buf.shade(setup, y, x0, x1, &mut shader, |_| 1);
+                let any_discard = buf.shade(setup, y, x0, x1, &mut shader, None);
                 stats.fragments += (x1 - x0) as u64;
                 // Coverage only when something was discarded, so that full
                 // spans keep the fragment layer's fast paths.
@@ -534,7 +565,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
         |setup, bounds, stats| {
             let offsets = setup.sample_offsets(pos);
             setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
-                buf.shade(setup, y, x0, x1, &mut shader, |i| m[i]);
+                buf.shade(setup, y, x0, x1, &mut shader, Some(m));
                 stats.fragments += (x1 - x0) as u64;
                 let span = buf.span(setup, x0, y, true);
                 ms.run(&program, depth_stencil.as_deref_mut(), &span);

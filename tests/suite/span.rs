@@ -244,6 +244,42 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
     }
 }
 
+/// Each discard holds for its own pixel only: spans after one with
+/// discards (and long ones, past a chunk) write every pixel they keep.
+#[test]
+fn discards_hold_for_their_own_pixels_only() {
+    let (w, h) = (300u32, 40u32);
+    let quad = [
+        [-1.0, -1.0],
+        [1.0, -1.0],
+        [1.0, 1.0],
+        [-1.0, -1.0],
+        [1.0, 1.0],
+        [-1.0, 1.0],
+    ];
+    let verts: Vec<Vertex<0>> = quad.iter().map(|&[x, y]| Vertex::new([x, y, 0.0, 1.0], [])).collect();
+    // Rows 3k discard a scattered set of pixels, the rows between none.
+    let dropped = |x: u32, y: u32| y % 3 == 0 && (x * 7 + y * 3) % 5 == 0;
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let st = draw_triangles(
+        &mut fb,
+        None,
+        &verts,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| (!dropped(f.x, f.y)).then_some([1, 2, 3, 4]),
+    )
+    .unwrap();
+    assert_eq!(st.fragments, (w * h) as u64);
+    for y in 0..h {
+        let row = fb.row(y).unwrap();
+        for x in 0..w {
+            let want = if dropped(x, y) { [0; 4] } else { [1, 2, 3, 4] };
+            assert_eq!(row[x as usize * 4..][..4], want, "pixel ({x}, {y})");
+        }
+    }
+}
+
 /// Per-pixel sampling with the fragment's derivatives, no shortcut.
 fn raw<'t>(tex: &'t Texture, s: &'t Sampler) -> impl FnMut(&FragmentIn<'_, 2>) -> Option<[u8; 4]> + 't {
     move |f| {
