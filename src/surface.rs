@@ -601,6 +601,7 @@ impl<C: StorageMut> Surface<C> {
     }
 
     /// Row `y`, writable.
+    #[inline]
     pub fn row_mut(&mut self, y: u32) -> Option<&mut [u8]> {
         if y >= self.height {
             return None;

@@ -291,24 +291,31 @@ impl SpanProgram {
     /// Runs the fragments of `span` that lie inside the scissor and the
     /// surface into `color` and `ds`, which must be in the format and
     /// plane the program was built for.
-    pub(crate) fn run<C: StorageMut>(
-        &self,
-        color: &mut Surface<C>,
-        mut ds: Option<&mut DepthStencil>,
-        span: &Span<'_>,
-    ) {
+    #[inline(always)]
+    pub(crate) fn run<C: StorageMut>(&self, color: &mut Surface<C>, ds: Option<&mut DepthStencil>, span: &Span<'_>) {
         debug_assert_eq!(color.format(), self.format);
         debug_assert_eq!(ds.as_deref().map(|d| (d.format(), d.has_stencil())), self.plane);
         let Some(row) = super::span_row(span, &self.state, color.bounds()) else {
             return;
         };
-        let y = row.y as u32;
-        if self.reference {
-            return self.run_reference(color, ds, span, row);
-        }
         if self.colour_only && span.coverage.is_none() && row.w as usize <= CHUNK {
-            return self.run_colour_only(color, span, row);
+            self.run_colour_only(color, span, row)
+        } else if self.reference {
+            self.run_reference(color, ds, span, row)
+        } else {
+            self.run_stages(color, ds, span, row)
         }
+    }
+
+    /// [`SpanProgram::run`] through the stages, a chunk at a time.
+    fn run_stages<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        mut ds: Option<&mut DepthStencil>,
+        span: &Span<'_>,
+        row: Rect,
+    ) {
+        let y = row.y as u32;
         let face = self.face(span.front_facing);
         let mut scratch = self.scratch.borrow_mut();
         let Scratch { live, z, fogged, .. } = &mut **scratch;
@@ -365,6 +372,7 @@ impl SpanProgram {
     /// alone, straight from the span's colours (a small triangle's spans
     /// are a few pixels, where the chunk loop's setup would cost more
     /// than the pixels).
+    #[inline(always)]
     fn run_colour_only<C: StorageMut>(&self, color: &mut Surface<C>, span: &Span<'_>, row: Rect) {
         let (Some(write), Some(bpp)) = (self.color, self.format.bytes_per_pixel()) else {
             return;

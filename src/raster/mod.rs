@@ -264,6 +264,7 @@ impl SpanBuffers {
     /// `x0 + i` keeps coverage `mask[i]` (`None`: 1) unless the shader
     /// discards it.
     /// True if any was discarded.
+    #[inline(always)]
     fn shade<const N: usize>(
         &mut self,
         setup: &setup::Setup<N>,
@@ -328,6 +329,7 @@ impl SpanBuffers {
     }
 
     /// The span of the last `shade`, with its coverage if asked.
+    #[inline(always)]
     fn span<const N: usize>(&self, setup: &setup::Setup<N>, x0: u32, y: u32, coverage: bool) -> Span<'_> {
         let n = self.n;
         let mut span = Span::new(x0 as i32, y as i32, &self.colors[..n]);
@@ -361,6 +363,7 @@ fn for_each_setup<const N: usize>(
         ..*raster
     };
     let g = clip::guard_band(&raster.viewport);
+    let mut ids = setup::TriangleIds::new();
     // Cull, count and draw one set-up piece.
     let mut piece = |setup: &setup::Setup<N>, bounds: Rect, stats: &mut DrawStats| -> Result<(), Error> {
         let culled = match raster.cull {
@@ -386,8 +389,9 @@ fn for_each_setup<const N: usize>(
         let tri = [tri[0], tri[1], tri[2]];
         if clip::trivially_inside(&tri, g) {
             // Unclipped: one piece, set up in place.
-            match setup::Setup::new(&tri, raster, depth_res) {
-                Some(s) => piece(&s, bounds, stats)?,
+            // By reference: moving the set-up out would copy it.
+            match &setup::Setup::new(&tri, raster, depth_res, &mut ids) {
+                Some(s) => piece(s, bounds, stats)?,
                 None => stats.discarded += 1,
             }
             continue;
@@ -396,7 +400,7 @@ fn for_each_setup<const N: usize>(
         if polys.is_empty() {
             stats.discarded += 1;
         }
-        let pieces = setups(&polys, raster, depth_res);
+        let pieces = setups(&polys, raster, depth_res, &mut ids);
         if pieces.is_empty() && !polys.is_empty() {
             stats.discarded += 1;
         }
@@ -415,10 +419,11 @@ fn setups<const N: usize>(
     polys: &[[Vertex<N>; 3]],
     raster: &RasterState,
     depth_res: f64,
+    ids: &mut setup::TriangleIds,
 ) -> alloc::vec::Vec<setup::Setup<N>> {
     let mut v: alloc::vec::Vec<setup::Setup<N>> = polys
         .iter()
-        .filter_map(|t| setup::Setup::new(t, raster, depth_res))
+        .filter_map(|t| setup::Setup::new(t, raster, depth_res, ids))
         .collect();
     if v.len() > 1 {
         let total: i128 = v.iter().map(|s| s.signed_area2 as i128).sum();

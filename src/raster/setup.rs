@@ -12,8 +12,34 @@
 use super::{Interpolation, RasterState, Vertex};
 use crate::Rect;
 
-/// Triangle ids for [`FragmentIn::triangle_id`].
+/// Triangle ids for [`FragmentIn::triangle_id`], handed out in blocks.
 static NEXT_ID: core::sync::atomic::AtomicU32 = core::sync::atomic::AtomicU32::new(0);
+
+/// A draw's source of triangle ids: blocks of the global counter, so that
+/// ids differ between triangles and between draws (on any thread) while
+/// a triangle pays no atomic operation (a locked add is a full fence).
+pub(crate) struct TriangleIds {
+    next: u32,
+    end: u32,
+}
+
+impl TriangleIds {
+    const BLOCK: u32 = 1024;
+
+    pub(crate) fn new() -> Self {
+        TriangleIds { next: 0, end: 0 }
+    }
+
+    fn take(&mut self) -> u32 {
+        if self.next == self.end {
+            self.next = NEXT_ID.fetch_add(Self::BLOCK, core::sync::atomic::Ordering::Relaxed);
+            self.end = self.next.wrapping_add(Self::BLOCK);
+        }
+        let id = self.next;
+        self.next = id.wrapping_add(1);
+        id
+    }
+}
 
 /// A fragment handed to the shader.
 #[derive(Clone, Copy, Debug)]
@@ -123,7 +149,7 @@ pub(crate) struct Setup<const N: usize> {
 impl<const N: usize> Setup<N> {
     /// Sets up a clipped triangle; `None` for a degenerate one (zero area
     /// after snapping).
-    pub(crate) fn new(t: &[Vertex<N>; 3], rs: &RasterState, depth_res: f64) -> Option<Self> {
+    pub(crate) fn new(t: &[Vertex<N>; 3], rs: &RasterState, depth_res: f64, ids: &mut TriangleIds) -> Option<Self> {
         let vp = &rs.viewport;
         let s = rs.subpixel_bits.min(8);
         let unit = 1i64 << (s + 1);
@@ -182,8 +208,9 @@ impl<const N: usize> Setup<N> {
             bias[i] = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
         }
         let half = unit / 2;
-        let to_px_lo = |v: i64| (v - half).div_euclid(unit) + i64::from((v - half).rem_euclid(unit) != 0);
-        let to_px_hi = |v: i64| (v - half).div_euclid(unit);
+        // `unit` is 2^(s+1): an arithmetic shift is the floored division.
+        let to_px_hi = |v: i64| (v - half) >> (s + 1);
+        let to_px_lo = |v: i64| -((half - v) >> (s + 1));
         let (xmin, xmax) = (*x.iter().min()?, *x.iter().max()?);
         let (ymin, ymax) = (*y.iter().min()?, *y.iter().max()?);
         let inv = unit as f64 / area2 as f64;
@@ -231,7 +258,7 @@ impl<const N: usize> Setup<N> {
         let vertex_px: [(f64, f64); 3] =
             core::array::from_fn(|i| (x[i] as f64 / unit as f64 - 0.5, y[i] as f64 / unit as f64 - 0.5));
         Some(Setup {
-            id: NEXT_ID.fetch_add(1, core::sync::atomic::Ordering::Relaxed),
+            id: ids.take(),
             vertex_px,
             bounds: core::cell::OnceCell::new(),
             signed_area2,

@@ -1180,3 +1180,45 @@ fn floor_pixels_sample_the_texel_their_ray_hits() {
         &wrong[..wrong.len().min(4)]
     );
 }
+
+/// `FragmentIn::triangle_id`: one id for all the fragments of a
+/// triangle, and a different one for every other triangle of the draw and
+/// of later draws (past a block of 1024 ids too).
+#[test]
+fn triangle_ids_differ_between_triangles_and_draws() {
+    let (w, h) = (80u32, 80u32);
+    let mut verts: Vec<Vertex<0>> = Vec::new();
+    // 1600 triangles, one per 2x2 cell, each covering its cell's top-left
+    // pixel centre.
+    for cy in 0..40 {
+        for cx in 0..40 {
+            let (x, y) = (cx as f64 * 2.0, cy as f64 * 2.0);
+            for (px, py) in [(x, y), (x + 1.8, y), (x, y + 1.8)] {
+                verts.push(Vertex::new(clip(w, h, px, py), []));
+            }
+        }
+    }
+    let mut seen = std::collections::HashMap::new();
+    for draw in 0..2 {
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut ids = std::collections::HashMap::new();
+        draw_triangles(
+            &mut fb,
+            None,
+            &verts,
+            &RasterState::new(w, h),
+            &FragmentState::default(),
+            |f| {
+                let tri = (f.y / 2 * 40 + f.x / 2) as usize;
+                let id = *ids.entry(tri).or_insert(f.triangle_id());
+                assert_eq!(id, f.triangle_id(), "triangle {tri} changed id at ({}, {})", f.x, f.y);
+                Some([255; 4])
+            },
+        )
+        .unwrap();
+        assert_eq!(ids.len(), 1600);
+        for (tri, id) in ids {
+            assert_eq!(seen.insert(id, (draw, tri)), None, "id {id} given twice");
+        }
+    }
+}
