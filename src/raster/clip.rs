@@ -62,13 +62,19 @@ fn finite<const N: usize>(t: &[Vertex<N>; 3]) -> bool {
 /// True when clipping would return `t` itself: finite, and every vertex
 /// inside every plane (the common case, decided without allocating).
 pub(crate) fn trivially_inside<const N: usize>(t: &[Vertex<N>; 3], g: f32) -> bool {
-    let planes = planes(g);
+    // `dist` to each of `planes(g)`, written out: with coefficients ±1 and
+    // 0 the dot products are these sums, bit for bit (finite inputs).
     finite(t)
         && t.iter().all(|v| {
-            planes
-                .iter()
-                .enumerate()
-                .all(|(i, p)| dist(p, v) >= if i == 2 { W_EPS } else { 0.0 })
+            let [x, y, z, w] = v.position;
+            let gw = g * w;
+            (z + w >= 0.0)
+                & (w - z >= 0.0)
+                & (w >= W_EPS)
+                & (x + gw >= 0.0)
+                & (gw - x >= 0.0)
+                & (y + gw >= 0.0)
+                & (gw - y >= 0.0)
         })
 }
 
@@ -106,4 +112,60 @@ pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[V
         }
     }
     (1..poly.len() - 1).map(|k| [poly[0], poly[k], poly[k + 1]]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The written-out test against every plane's `dist`, on vertices at,
+    /// just inside and just outside each plane (and at signed zeros).
+    #[test]
+    fn trivially_inside_is_every_plane_dist() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let g = 3.0f32;
+        let near = |v: f32, k: u64| match k % 4 {
+            0 => v,
+            1 => f32::from_bits(v.to_bits().wrapping_add(1)),
+            2 => f32::from_bits(v.to_bits().wrapping_sub(1)),
+            _ => -v,
+        };
+        let (mut inside, mut outside) = (0, 0);
+        for _ in 0..200_000 {
+            let w = [1.0, 0.5, W_EPS, 0.0, -0.0, -1.0, 1e-7][(next() % 7) as usize];
+            let w = near(w, next());
+            let edge = |k: u64| match k % 5 {
+                0 => g * w,
+                1 => -g * w,
+                2 => w,
+                3 => -w,
+                _ => 0.0,
+            };
+            let p = [
+                near(edge(next()), next()),
+                near(edge(next()), next()),
+                near(edge(next()), next()),
+                w,
+            ];
+            let v = Vertex::<0>::new(p, []);
+            let by_planes = planes(g)
+                .iter()
+                .enumerate()
+                .all(|(i, pl)| dist(pl, &v) >= if i == 2 { W_EPS } else { 0.0 });
+            let got = trivially_inside(&[v, v, v], g);
+            assert_eq!(got, by_planes, "{p:?}");
+            if got {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+        assert!(inside > 1000 && outside > 1000, "{inside} {outside}");
+    }
 }

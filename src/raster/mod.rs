@@ -276,9 +276,9 @@ impl SpanBuffers {
     ) -> bool {
         let n = (x1 - x0) as usize;
         self.n = n;
-        // The buffers only grow: a span rewrites its first `n` entries.
+        // The buffers only grow: a span rewrites its first `n` entries
+        // (the shader every colour, see `SpanShader::shade`).
         grow(&mut self.colors, n);
-        self.colors[..n].fill([0; 4]);
         match mask {
             Some(m) => {
                 grow(&mut self.cover, n);

@@ -311,7 +311,9 @@ impl SpanOut<'_> {
 /// ```
 pub trait SpanShader<const N: usize> {
     /// Writes the colour of every pixel of `span` into `out.colors()`
-    /// (or discards it).
+    /// (or discards it). A pixel neither written nor discarded gets an
+    /// unspecified colour, as an unwritten output does in GL: the buffer
+    /// is not cleared between spans.
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>);
 }
 
