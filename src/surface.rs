@@ -263,6 +263,10 @@ pub struct Surface<C> {
     height: u32,
     stride: usize,
     bit_offset: u8,
+    /// Bytes a row touches and bytes the pixels span, from the validated
+    /// layout (read on every row access, so computed once).
+    row_len: usize,
+    span_len: usize,
 }
 
 /// A summary, not the pixels: size, format, stride, bit offset and the
@@ -348,14 +352,7 @@ impl Surface<Vec<u8>> {
         let mut data = Vec::new();
         data.try_reserve_exact(len).map_err(|_| Error::OutOfMemory)?;
         data.resize(len, 0);
-        Ok(Surface {
-            data,
-            format,
-            width,
-            height,
-            stride,
-            bit_offset: 0,
-        })
+        Ok(Surface::assemble(data, format, width, height, stride, 0))
     }
 
     /// An owned surface of the static format `F`.
@@ -411,14 +408,7 @@ impl<C: Storage> Surface<C> {
             return Err(Error::BadBitOffset { bit_offset });
         }
         layout(format, width, height, stride, bit_offset, data.bytes_len())?;
-        Ok(Surface {
-            data,
-            format,
-            width,
-            height,
-            stride,
-            bit_offset,
-        })
+        Ok(Surface::assemble(data, format, width, height, stride, bit_offset))
     }
 
     /// Width in pixels.
@@ -447,8 +437,7 @@ impl<C: Storage> Surface<C> {
     }
     /// Bytes one row spans.
     pub fn row_bytes(&self) -> usize {
-        // Validated at construction.
-        row_bytes(self.format, self.width, self.bit_offset).unwrap_or(0)
+        self.row_len
     }
     /// The underlying storage.
     pub fn storage(&self) -> &C {
@@ -488,8 +477,23 @@ impl<C: Storage> Surface<C> {
         bytemuck::try_cast_slice(row).map_err(|_| Error::FormatMismatch)
     }
 
+    /// A surface of a layout already validated (`layout`).
+    fn assemble(data: C, format: Format, width: u32, height: u32, stride: usize, bit_offset: u8) -> Self {
+        let row_len = row_bytes(format, width, bit_offset).unwrap_or(0);
+        Surface {
+            data,
+            format,
+            width,
+            height,
+            stride,
+            bit_offset,
+            row_len,
+            span_len: (height as usize - 1) * stride + row_len,
+        }
+    }
+
     pub(crate) fn span(&self) -> usize {
-        (self.height as usize - 1) * self.stride + self.row_bytes()
+        self.span_len
     }
 
     /// The raw value of pixel `(x, y)` (see [`crate::format`]), or `None`
