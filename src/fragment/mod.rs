@@ -253,6 +253,7 @@ pub(crate) fn check_target<C: crate::Storage>(
 }
 
 /// The span's row cut to the scissor and to `bounds` (`None`: empty).
+#[inline(always)]
 fn span_row(span: &Span<'_>, state: &FragmentState, bounds: Rect) -> Option<Rect> {
     let n = span.color.len();
     let mut row = Rect::new(span.x, span.y, n.min(u32::MAX as usize) as u32, 1);

@@ -295,9 +295,23 @@ impl SpanProgram {
     pub(crate) fn run<C: StorageMut>(&self, color: &mut Surface<C>, ds: Option<&mut DepthStencil>, span: &Span<'_>) {
         debug_assert_eq!(color.format(), self.format);
         debug_assert_eq!(ds.as_deref().map(|d| (d.format(), d.has_stencil())), self.plane);
-        let Some(row) = super::span_row(span, &self.state, color.bounds()) else {
-            return;
-        };
+        if let Some(row) = super::span_row(span, &self.state, color.bounds()) {
+            self.run_row(color, ds, span, row);
+        }
+    }
+
+    /// [`SpanProgram::run`] of a span its caller has cut to the scissor
+    /// and the target already (the rasterizer's are): `row` is its
+    /// pixels, as `span_row` would give them.
+    #[inline(always)]
+    pub(crate) fn run_row<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        ds: Option<&mut DepthStencil>,
+        span: &Span<'_>,
+        row: Rect,
+    ) {
+        debug_assert_eq!(Some(row), super::span_row(span, &self.state, color.bounds()));
         if self.colour_only && span.coverage.is_none() && row.w as usize <= CHUNK {
             self.run_colour_only(color, span, row)
         } else if self.reference {

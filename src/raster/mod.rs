@@ -510,7 +510,9 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
                 // Coverage only when something was discarded, so that full
                 // spans keep the fragment layer's fast paths.
                 let span = buf.span(setup, x0, y, any_discard);
-                program.run(color, depth_stencil.as_deref_mut(), &span);
+                // Spans lie inside `bounds`: the scissor and the target.
+                let row = Rect::new(x0 as i32, y as i32, x1 - x0, 1);
+                program.run_row(color, depth_stencil.as_deref_mut(), &span, row);
                 Ok(())
             })
         },
