@@ -21,6 +21,7 @@ use crate::surface::{Storage, StorageMut};
 use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
 
 mod general;
+mod narrow;
 mod plan;
 mod rows;
 mod shared;

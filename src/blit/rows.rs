@@ -202,6 +202,11 @@ unsafe fn copy_gaps(s: *const u8, s_step: usize, d: *mut u8, d_step: usize, n: u
 /// a time through a stack buffer, and combined by the mode's kernel; the
 /// partial first and last bytes are merged under their edge masks.
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    let (_, _, nb) = dst.span(rect.x as u32, rect.y as u32, rect.w);
+    let (_, _, snb) = src.span(sx, sy, rect.w);
+    if nb.max(snb) <= super::narrow::MAX_BYTES {
+        return super::narrow::packed_rows(dst, rect, src, sx, sy, rop);
+    }
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has just been found to have AVX2.
