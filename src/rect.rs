@@ -93,6 +93,7 @@ impl Rect {
 /// let (s, dx, dy) = clip_blit(Rect::new(0, 0, 10, 10), (16, 16), -4, 0, (16, 16)).unwrap();
 /// assert_eq!((s, dx, dy), (Rect::new(4, 0, 6, 10), 0, 0));
 /// ```
+#[inline]
 pub fn clip_blit(
     src_rect: Rect,
     src_size: (u32, u32),

@@ -827,6 +827,7 @@ struct MonoEntry {
 }
 
 impl MonoEntry {
+    #[inline(always)]
     fn new(sp: &Plane, dp: &PlaneMut, opts: &MonoOptions) -> Self {
         let fmt = dp.format;
         let direct = fast_paths_enabled()
@@ -854,6 +855,7 @@ impl MonoEntry {
     /// pixel if it goes by lines: 8 pixels wide, byte-aligned, both end
     /// rows checked inside their planes (a glyph is too small to pay for
     /// the general span checks).
+    #[inline(always)]
     fn line_glyph(&self, sp: &Plane, dp: &PlaneMut, s: Rect, dx: i32, dy: i32) -> Option<(usize, usize)> {
         let sbit = sp.bit_offset as usize + s.x as usize;
         let (s0, d0, last) = (

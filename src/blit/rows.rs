@@ -827,9 +827,40 @@ impl GlyphRows<'_> {
         // its rows bottom up: the lines the glyph before it (the first
         // half) wrote last are then still in L1 when their turn comes,
         // even where all the rows share one L1 set (a 4 KiB stride).
-        let rev = glyphs.len() == 1 && (glyphs[0].0 as usize) & 32 != 0;
-        for r0 in 0..self.h {
-            let r = if rev { self.h - 1 - r0 } else { r0 };
+        if let [(d, s)] = *glyphs {
+            let rev = (d as usize) & 32 != 0;
+            // Walked by pointer, one way or the other: no per-row index
+            // arithmetic for a glyph's 16 rows.
+            let last = self.h.saturating_sub(1);
+            let (mut d, mut s, ds, ss) = if rev {
+                (
+                    d.wrapping_add(last * self.dst_stride),
+                    s.wrapping_add(last * self.src_stride),
+                    -(self.dst_stride as isize),
+                    -(self.src_stride as isize),
+                )
+            } else {
+                (d, s, self.dst_stride as isize, self.src_stride as isize)
+            };
+            for _ in 0..self.h {
+                // SAFETY: as below: every row visited lies between the
+                // glyph's checked first and last rows (the pointers step
+                // past them only after the last row, without a read).
+                unsafe {
+                    let b = if MSB { *s } else { (*s).reverse_bits() } as usize;
+                    let out = d as *mut [u32; 8];
+                    let px = match self.table {
+                        Some(t) if OPAQUE => t[b],
+                        _ => select8::<OPAQUE>(&BYTE_MASKS[b], fg32, bg32, || out.read_unaligned()),
+                    };
+                    out.write_unaligned(px);
+                }
+                d = d.wrapping_offset(ds);
+                s = s.wrapping_offset(ss);
+            }
+            return;
+        }
+        for r in 0..self.h {
             for &(d, s) in glyphs {
                 // SAFETY: row r of 8 pixels of 4 bytes from `d`, and one
                 // source byte at `s`, lie between the glyph's checked
