@@ -41,6 +41,7 @@ impl Layout {
     /// Offsets of the first row of `w × h` pixels from `(x, y)` and its
     /// byte count; the spans of both end rows are bounds-checked, so every
     /// row between is inside.
+    #[inline]
     pub fn rows(&self, x: u32, y: u32, w: u32, h: u32) -> (usize, usize) {
         let (first, _, nb) = self.span(x, y, w);
         // The last row's span: the first's, rows later (one check, not a

@@ -56,6 +56,7 @@ impl Rect {
     }
 
     /// The common part of two rectangles, or `None` when they do not meet.
+    #[inline]
     pub fn intersect(&self, other: Rect) -> Option<Rect> {
         let x0 = (self.x as i64).max(other.x as i64);
         let y0 = (self.y as i64).max(other.y as i64);

@@ -8,6 +8,10 @@
 //! the general loop fetches source and pattern rows in the destination's
 //! format and alignment and a writer hands each row to the byte kernels of
 //! `src/kernel.rs`. That is where every pixel of a blit is written.
+//! A plain copy (copy mode, every plane, no key, one whole-byte format)
+//! takes the plan's lean entry, `plan::plain_copy`: the same rows and the
+//! same overlap rule, without building a plan. Packed rows of at most 16
+//! bytes are one 128-bit number each (`narrow.rs`).
 //!
 //! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
 //! the plane mask (a raw value of the destination format) and `f` the Rop.
@@ -614,6 +618,10 @@ fn surface_job<S: Storage, D: StorageMut>(
         return check_conversion(src.format(), dst.format(), opts.palette.is_some());
     };
     let (plane, x, y) = src_source(src, s);
+    let rect = Rect::new(dx, dy, s.w, s.h);
+    if matches!(pat, Pattern::None) && plan::plain_copy(&dst.plane_mut(), rect, &plane, x, y, opts) {
+        return Ok(());
+    }
     run(Job {
         dst: dst.plane_mut(),
         rect: Rect::new(dx, dy, s.w, s.h),
@@ -1141,6 +1149,10 @@ impl<C: StorageMut> Surface<C> {
             ptr: dst.ptr,
             layout: dst.layout,
         };
+        let rect = Rect::new(dx, dy, s.w, s.h);
+        if plan::plain_copy(&dst, rect, &plane, s.x as u32, s.y as u32, opts) {
+            return Ok(());
+        }
         run(Job {
             dst,
             rect: Rect::new(dx, dy, s.w, s.h),

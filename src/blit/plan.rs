@@ -229,3 +229,48 @@ impl<'a> Plan<'a> {
         }
     }
 }
+
+/// The plan's lean entry, for the commonest small job: a copy in copy
+/// mode, every plane, no key, memmove order, between planes of one
+/// whole-byte format (a sprite, a dirty rectangle, a scroll). It decides
+/// what [`Plan::new`] would (the same-format rows, and the overlap and
+/// row order by the same address rule as `decide_overlap`) without
+/// building a plan, and returns false, having done nothing, for anything
+/// else (overlapping planes of different strides among it: they take the
+/// snapshot).
+pub(super) fn plain_copy(
+    dst: &PlaneMut,
+    rect: Rect,
+    src: &Plane,
+    sx: u32,
+    sy: u32,
+    opts: &super::BlitOptions<'_>,
+) -> bool {
+    let fmt = dst.format;
+    let plain = super::fast_paths_enabled()
+        && opts.rop == Rop::COPY
+        && opts.color_key.is_none()
+        && opts.palette.is_none()
+        && opts.walk == super::Walk::Memmove
+        && opts.plane_mask & fmt.value_mask() == fmt.value_mask()
+        && src.format == fmt
+        && fmt.bytes_per_pixel().is_some();
+    if !plain || rect.is_empty() {
+        return false;
+    }
+    let (w, h) = (rect.w, rect.h);
+    // Both planes' rows, bounds-checked once; their byte ranges are the
+    // addresses `decide_overlap` compares.
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, w, h);
+    let (s0, _) = src.rows(sx, sy, w, h);
+    let last = (h as usize - 1) * dst.stride;
+    let (dlo, slo) = (dst.ptr as usize + d0, src.ptr as usize + s0);
+    let (dhi, shi) = (dlo + last + nb, slo + (h as usize - 1) * src.stride + nb);
+    let overlap = slo < dhi && dlo < shi;
+    if overlap && src.stride != dst.stride {
+        return false;
+    }
+    let rows = (nb, h as usize);
+    super::rows::same_format_rows_at(dst, d0, src, s0, rows, Rop::COPY, overlap, dlo > slo);
+    true
+}

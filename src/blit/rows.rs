@@ -25,13 +25,30 @@ pub(super) fn same_format_rows(
 ) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    same_format_rows_at(dst, d0, src, s0, (nb, rect.h as usize), rop, overlap, bottom_up)
+}
+
+/// [`same_format_rows`] from its rows' first offsets `d0` and `s0`, which
+/// the caller took from [`crate::plane::Layout::rows`] for `h` rows of
+/// `nb` bytes (so every row is inside both planes).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn same_format_rows_at(
+    dst: &PlaneMut,
+    d0: usize,
+    src: &Plane,
+    s0: usize,
+    (nb, h): (usize, usize),
+    rop: Rop,
+    overlap: bool,
+    bottom_up: bool,
+) {
     let kern = rop_kernel(rop);
     // Rows that follow each other without a gap (full-width rectangles of
     // tight surfaces) are one long row: one memcpy or memmove, not h.
     let (nb, h) = if src.stride == nb && dst.stride == nb && (rop == Rop::COPY || !overlap) {
-        (nb * rect.h as usize, 1)
+        (nb * h, 1)
     } else {
-        (nb, rect.h as usize)
+        (nb, h)
     };
     // Overlapping rows of one stride with a short gap between them (a
     // scroll by a few pixels): one memmove per group of rows, the gaps
