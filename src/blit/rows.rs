@@ -574,8 +574,42 @@ pub(super) fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8;
     }
 }
 
+/// The widest vector instructions a loop may use: what the CPU has, or
+/// less where a test asks for it (so that every twin is tested on a CPU
+/// that would pick the widest).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+pub(super) enum Isa {
+    Baseline,
+    Avx2,
+    Avx512,
+}
+
+impl Isa {
+    /// What this CPU has (AVX-512 meaning F and VL).
+    pub(super) fn detected() -> Isa {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl") {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+}
+
 /// Mono expansion in copy mode, full plane mask, whole-byte destination.
 pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
+    mono_direct_on(Isa::detected(), dst, rect, src, sx, sy, (fg, bg))
+}
+
+/// [`mono_direct`] with vector instructions up to `isa` (and up to what
+/// the CPU has, whatever `isa` asks).
+fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, (fg, bg): (u32, Option<u32>)) {
+    let isa = isa.min(Isa::detected());
     let fmt = dst.format;
     let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
     fmt.store_exact(fg, &mut fgb);
@@ -596,12 +630,91 @@ pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         fg: fgb,
         bg: bgb,
     };
+    let (opaque, msb) = (bg.is_some(), src.format.msb_first());
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has just been found to have AVX2.
-        return unsafe { mono_rows_avx2(&rows, fmt, bg.is_some(), src.format.msb_first()) };
+    if isa == Isa::Avx512 && fmt.bytes_per_pixel() == Some(4) && phase == 0 {
+        // SAFETY: `isa` is at most what the CPU has: AVX-512 F and VL.
+        return unsafe {
+            match (opaque, msb) {
+                (true, true) => rows.run_avx512::<true, true>(),
+                (true, false) => rows.run_avx512::<true, false>(),
+                (false, true) => rows.run_avx512::<false, true>(),
+                (false, false) => rows.run_avx512::<false, false>(),
+            }
+        };
     }
-    mono_rows_any(&rows, fmt, bg.is_some(), src.format.msb_first())
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if isa >= Isa::Avx2 {
+        // SAFETY: `isa` is at most what the CPU has: AVX2 at least.
+        return unsafe { mono_rows_avx2(&rows, fmt, opaque, msb) };
+    }
+    let _ = isa; // Without the vector twins, only the baseline is left.
+    mono_rows_any(&rows, fmt, opaque, msb)
+}
+
+/// Each byte with its bits in the other order: an MSB-first source byte as
+/// the lane mask of its eight pixels.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+static REVERSED: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut n = 0;
+    while n < 256 {
+        t[n] = (n as u8).reverse_bits();
+        n += 1;
+    }
+    t
+};
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+impl MonoRows {
+    /// Byte-aligned 32 bpp expansion with AVX-512 (VL, on 256-bit
+    /// vectors: the 512-bit twin measured 1.6x slower): each source byte
+    /// is the lane mask of its eight pixels, one blend (opaque) or none
+    /// (transparent: the store itself is masked) and one 32-byte store,
+    /// the row's last pixels under a lane limit. No table, no read of the
+    /// destination.
+    ///
+    /// # Safety
+    /// The CPU must have AVX-512 F and VL; the rows as [`mono_direct`]
+    /// checked them (4 bytes a pixel, phase 0).
+    #[target_feature(enable = "avx512f,avx512vl")]
+    unsafe fn run_avx512<const OPAQUE: bool, const MSB: bool>(&self) {
+        use core::arch::x86_64::*;
+        let fg = _mm256_set1_epi32(u32::from_ne_bytes(self.fg) as i32);
+        let bg = _mm256_set1_epi32(u32::from_ne_bytes(self.bg) as i32);
+        let byte = |b: u8| if MSB { REVERSED[b as usize] } else { b };
+        let (full, rest) = (self.w / 8, self.w % 8);
+        let last = if rest == 0 { 0 } else { (1u8 << rest) - 1 };
+        for r in 0..self.h {
+            // SAFETY: rows 0 and h − 1 of both planes were bounds-checked
+            // (`rows`), rows between lie between them: a destination row
+            // holds `w` pixels of 4 bytes, a source row `src_bytes` =
+            // ⌈w/8⌉ bytes. Each step reads the source byte of its at most
+            // 8 pixels and stores only those pixels' lanes.
+            unsafe {
+                let s = self.src.add(r * self.src_stride);
+                let d = self.dst.add(r * self.dst_stride).cast::<__m256i>();
+                for g in 0..full {
+                    let set = byte(*s.add(g));
+                    if OPAQUE {
+                        _mm256_storeu_si256(d.add(g), _mm256_mask_blend_epi32(set, bg, fg));
+                    } else {
+                        _mm256_mask_storeu_epi32(d.add(g).cast(), set, fg);
+                    }
+                }
+                if rest != 0 {
+                    let set = byte(*s.add(full));
+                    let v = if OPAQUE {
+                        _mm256_mask_blend_epi32(set, bg, fg)
+                    } else {
+                        fg
+                    };
+                    let lanes = if OPAQUE { last } else { set & last };
+                    _mm256_mask_storeu_epi32(d.add(full).cast(), lanes, v);
+                }
+            }
+        }
+    }
 }
 
 /// [`mono_rows_any`] compiled for AVX2: eight 32-bit pixels a vector.
@@ -1100,5 +1213,74 @@ fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
         (((a as u16) << 8 | b as u16) << sh >> 8) as u8
     } else {
         ((((b as u16) << 8 | a as u16) >> sh) as u8).reverse_bits()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Format, Surface};
+
+    /// Every twin of the direct mono expansion (baseline, AVX2, AVX-512,
+    /// as far as the CPU has them) against the per-pixel rule: a set
+    /// source bit writes the foreground, a clear one the background
+    /// (opaque) or nothing (transparent), at any phase, width and
+    /// whole-byte format.
+    #[test]
+    fn mono_expansion_twins_are_the_per_pixel_rule() {
+        let mut seed = 0x853c_49e6_748f_ea9bu64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let formats = [
+            Format::Xrgb8888,
+            Format::Rgba8888,
+            Format::Rgb888,
+            Format::Rgb565Be,
+            Format::Index8,
+        ];
+        let mut checked = [0usize; 3];
+        for _ in 0..3000 {
+            let fmt = formats[(next() % 5) as usize];
+            let sfmt = if next() % 2 == 0 {
+                Format::Index1Msb
+            } else {
+                Format::Index1Lsb
+            };
+            let (w, h) = (1 + (next() % 70) as u32, 1 + (next() % 4) as u32);
+            let (sx, dx) = ((next() % 8) as u32, (next() % 3) as u32);
+            let mut src = Surface::new(sx + w + (next() % 9) as u32, h, sfmt).unwrap();
+            src.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+            let mut start = Surface::new(dx + w + 1, h, fmt).unwrap();
+            start.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+            let fg = next() as u32 & fmt.value_mask();
+            let bg = (next() % 2 == 0).then(|| next() as u32 & fmt.value_mask());
+            let mut want = start.clone();
+            for y in 0..h {
+                for x in 0..w {
+                    let v = if src.pixel(sx + x, y) == Some(1) { Some(fg) } else { bg };
+                    if let Some(v) = v {
+                        crate::packed::set(fmt, want.row_mut(y).unwrap(), 0, (dx + x) as usize, v);
+                    }
+                }
+            }
+            let rect = Rect::new(dx as i32, 0, w, h);
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                if isa > Isa::detected() {
+                    continue;
+                }
+                let mut got = start.clone();
+                mono_direct_on(isa, &got.plane_mut(), rect, &src.plane(), sx, 0, (fg, bg));
+                assert!(
+                    got.bytes() == want.bytes(),
+                    "{isa:?} {fmt:?} {sfmt:?} w {w} sx {sx} bg {bg:?}"
+                );
+                checked[isa as usize] += 1;
+            }
+        }
+        assert!(checked[0] == 3000, "{checked:?}");
     }
 }
