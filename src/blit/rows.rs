@@ -773,6 +773,8 @@ pub(super) struct GlyphLine {
     /// built once per call (8 KiB), so that a row is one load and one
     /// store.
     table: Option<Box<[[u32; 8]; 256]>>,
+    /// The widest vector instructions its writes use.
+    isa: Isa,
 }
 
 impl GlyphLine {
@@ -786,8 +788,24 @@ impl GlyphLine {
         msb: bool,
         count: usize,
     ) -> Self {
+        Self::new_on(Isa::detected(), dst_stride, src_stride, (fg, bg), msb, count)
+    }
+
+    /// [`GlyphLine::new`] for writes with vector instructions up to `isa`
+    /// (and up to what the CPU has).
+    fn new_on(
+        isa: Isa,
+        dst_stride: usize,
+        src_stride: usize,
+        (fg, bg): ([u8; 4], Option<[u8; 4]>),
+        msb: bool,
+        count: usize,
+    ) -> Self {
         let (fg32, bg32) = (u32::from_ne_bytes(fg), bg.map(u32::from_ne_bytes));
-        let table = bg32.filter(|_| count >= 64).map(|b| {
+        // With AVX-512 the byte is the lane mask itself: no table.
+        let isa = isa.min(Isa::detected());
+        let wide = isa == Isa::Avx512;
+        let table = bg32.filter(|_| count >= 64 && !wide).map(|b| {
             let mut t = Box::new([[0u32; 8]; 256]);
             for (row, m) in t.iter_mut().zip(BYTE_MASKS.iter()) {
                 *row = core::array::from_fn(|k| (fg32 & m[k]) | (b & !m[k]));
@@ -805,6 +823,7 @@ impl GlyphLine {
             bg32,
             msb,
             table,
+            isa,
         }
     }
 
@@ -829,25 +848,38 @@ impl GlyphLine {
         if self.n == 0 {
             return;
         }
+        let isa = self.isa;
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has just been found to have AVX2.
-            unsafe { self.write_avx2() };
-            self.n = 0;
-            return;
+        match isa {
+            // SAFETY: the CPU has AVX-512 F and VL.
+            Isa::Avx512 => unsafe { self.write_avx512() },
+            // SAFETY: the CPU has AVX2.
+            Isa::Avx2 => unsafe { self.write_avx2() },
+            Isa::Baseline => self.write::<false>(),
         }
-        self.write();
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        {
+            let _ = isa;
+            self.write::<false>();
+        }
         self.n = 0;
     }
 
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[target_feature(enable = "avx2")]
     fn write_avx2(&self) {
-        self.write()
+        self.write::<false>()
     }
 
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx512f,avx512vl")]
+    fn write_avx512(&self) {
+        self.write::<true>()
+    }
+
+    /// `WIDE`: AVX-512 lane masks, only from [`GlyphLine::write_avx512`].
     #[inline(always)]
-    fn write(&self) {
+    fn write<const WIDE: bool>(&self) {
         let g = GlyphRows {
             h: self.h,
             dst_stride: self.dst_stride,
@@ -861,8 +893,8 @@ impl GlyphLine {
         // A line of one glyph gets a loop without the inner loop.
         unsafe {
             match self.n {
-                1 => g.dispatch(&self.glyphs[..1], opaque, msb),
-                n => g.dispatch(&self.glyphs[..n], opaque, msb),
+                1 => g.dispatch::<WIDE>(&self.glyphs[..1], opaque, msb),
+                n => g.dispatch::<WIDE>(&self.glyphs[..n], opaque, msb),
             }
         }
     }
@@ -881,6 +913,24 @@ pub(super) unsafe fn glyph8(
     bg32: Option<u32>,
     msb: bool,
 ) {
+    // SAFETY: the caller's contract, passed on.
+    unsafe { glyph8_on(Isa::detected(), dst, src, h, (fg32, bg32), msb) }
+}
+
+/// [`glyph8`] with vector instructions up to `isa` (and up to what the CPU
+/// has).
+///
+/// # Safety
+/// As for [`glyph8`].
+unsafe fn glyph8_on(
+    isa: Isa,
+    dst: (*mut u8, usize),
+    src: (*const u8, usize),
+    h: usize,
+    (fg32, bg32): (u32, Option<u32>),
+    msb: bool,
+) {
+    let isa = isa.min(Isa::detected());
     let g = GlyphRows {
         h,
         dst_stride: dst.1,
@@ -905,19 +955,33 @@ pub(super) unsafe fn glyph8(
         unsafe { core::arch::x86_64::_mm_prefetch(ahead, core::arch::x86_64::_MM_HINT_T0) };
     }
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    if isa == Isa::Avx512 {
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn avx512(g: &GlyphRows, one: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
+            // SAFETY: the caller's contract, passed on; AVX-512 F and VL
+            // are enabled here.
+            unsafe { g.dispatch::<true>(one, opaque, msb) }
+        }
+        // SAFETY: the CPU has AVX-512 F and VL; the glyph is as the
+        // caller promised.
+        unsafe { avx512(&g, &one, bg32.is_some(), msb) };
+        return;
+    }
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if isa >= Isa::Avx2 {
         #[target_feature(enable = "avx2")]
         unsafe fn avx2(g: &GlyphRows, one: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
             // SAFETY: the caller's contract, passed on.
-            unsafe { g.dispatch(one, opaque, msb) }
+            unsafe { g.dispatch::<false>(one, opaque, msb) }
         }
-        // SAFETY: the CPU has just been found to have AVX2; the glyph is
+        // SAFETY: `isa` is at most what the CPU has: AVX2 at least; the glyph is
         // as the caller promised.
         unsafe { avx2(&g, &one, bg32.is_some(), msb) };
         return;
     }
-    // SAFETY: the caller's contract, passed on.
-    unsafe { g.dispatch(&one, bg32.is_some(), msb) }
+    let _ = isa; // Without the vector twins, only the baseline is left.
+                 // SAFETY: the caller's contract, passed on.
+    unsafe { g.dispatch::<false>(&one, bg32.is_some(), msb) }
 }
 
 /// The row loop of 8-pixel glyphs onto 32 bpp, shared by a line of a batch
@@ -936,23 +1000,57 @@ impl GlyphRows<'_> {
     /// # Safety
     /// Each glyph as [`GlyphLine::push`] requires, for `self.h` rows.
     #[inline(always)]
-    unsafe fn dispatch(&self, glyphs: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
+    unsafe fn dispatch<const WIDE: bool>(&self, glyphs: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
         // SAFETY: the caller's contract, passed on.
         unsafe {
             match (opaque, msb) {
-                (true, true) => self.write::<true, true>(glyphs),
-                (true, false) => self.write::<true, false>(glyphs),
-                (false, true) => self.write::<false, true>(glyphs),
-                (false, false) => self.write::<false, false>(glyphs),
+                (true, true) => self.write::<true, true, WIDE>(glyphs),
+                (true, false) => self.write::<true, false, WIDE>(glyphs),
+                (false, true) => self.write::<false, true, WIDE>(glyphs),
+                (false, false) => self.write::<false, false, WIDE>(glyphs),
             }
+        }
+    }
+
+    /// One row of eight pixels at `out` from source byte `b`. `WIDE`: with
+    /// AVX-512 lane masks (the byte is the blend's or the store's mask),
+    /// only inside a function compiled for AVX-512 F and VL.
+    ///
+    /// # Safety
+    /// `out` holds eight pixels; `WIDE` only where the CPU has AVX-512.
+    #[inline(always)]
+    unsafe fn put<const OPAQUE: bool, const MSB: bool, const WIDE: bool>(&self, out: *mut [u32; 8], b: u8) {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if WIDE {
+            use core::arch::x86_64::*;
+            let k = if MSB { REVERSED[b as usize] } else { b };
+            let fg = _mm256_set1_epi32(self.fg32 as i32);
+            // SAFETY: the caller's contract.
+            unsafe {
+                if OPAQUE {
+                    let bg = _mm256_set1_epi32(self.bg32 as i32);
+                    _mm256_storeu_si256(out.cast(), _mm256_mask_blend_epi32(k, bg, fg));
+                } else {
+                    _mm256_mask_storeu_epi32(out.cast(), k, fg);
+                }
+            }
+            return;
+        }
+        let b = if MSB { b } else { b.reverse_bits() } as usize;
+        // SAFETY: the caller's contract.
+        unsafe {
+            let px = match self.table {
+                Some(t) if OPAQUE => t[b],
+                _ => select8::<OPAQUE>(&BYTE_MASKS[b], self.fg32, self.bg32, || out.read_unaligned()),
+            };
+            out.write_unaligned(px);
         }
     }
 
     /// # Safety
     /// Each glyph as [`GlyphLine::push`] requires, for `self.h` rows.
     #[inline(always)]
-    unsafe fn write<const OPAQUE: bool, const MSB: bool>(&self, glyphs: &[(*mut u8, *const u8)]) {
-        let (fg32, bg32) = (self.fg32, self.bg32);
+    unsafe fn write<const OPAQUE: bool, const MSB: bool, const WIDE: bool>(&self, glyphs: &[(*mut u8, *const u8)]) {
         // A single glyph in the second half of its 64-byte lines writes
         // its rows bottom up: the lines the glyph before it (the first
         // half) wrote last are then still in L1 when their turn comes,
@@ -976,15 +1074,7 @@ impl GlyphRows<'_> {
                 // SAFETY: as below: every row visited lies between the
                 // glyph's checked first and last rows (the pointers step
                 // past them only after the last row, without a read).
-                unsafe {
-                    let b = if MSB { *s } else { (*s).reverse_bits() } as usize;
-                    let out = d as *mut [u32; 8];
-                    let px = match self.table {
-                        Some(t) if OPAQUE => t[b],
-                        _ => select8::<OPAQUE>(&BYTE_MASKS[b], fg32, bg32, || out.read_unaligned()),
-                    };
-                    out.write_unaligned(px);
-                }
+                unsafe { self.put::<OPAQUE, MSB, WIDE>(d.cast(), *s) };
                 d = d.wrapping_offset(ds);
                 s = s.wrapping_offset(ss);
             }
@@ -996,15 +1086,8 @@ impl GlyphRows<'_> {
                 // source byte at `s`, lie between the glyph's checked
                 // first and last rows.
                 unsafe {
-                    let b = *s.add(r * self.src_stride);
-                    let b = if MSB { b } else { b.reverse_bits() } as usize;
-                    let out = d.add(r * self.dst_stride) as *mut [u32; 8];
-                    let px = match self.table {
-                        Some(t) if OPAQUE => t[b],
-                        _ => select8::<OPAQUE>(&BYTE_MASKS[b], fg32, bg32, || out.read_unaligned()),
-                    };
-                    out.write_unaligned(px);
-                }
+                    self.put::<OPAQUE, MSB, WIDE>(d.add(r * self.dst_stride).cast(), *s.add(r * self.src_stride))
+                };
             }
         }
     }
@@ -1220,6 +1303,7 @@ fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
 mod tests {
     use super::*;
     use crate::{Format, Surface};
+    use alloc::vec::Vec;
 
     /// Every twin of the direct mono expansion (baseline, AVX2, AVX-512,
     /// as far as the CPU has them) against the per-pixel rule: a set
@@ -1282,5 +1366,113 @@ mod tests {
             }
         }
         assert!(checked[0] == 3000, "{checked:?}");
+    }
+
+    /// The glyph writers (one glyph, and a line of a batch, with and
+    /// without the opaque table) at every vector width the CPU has,
+    /// against the per-pixel rule.
+    #[test]
+    fn glyph_twins_are_the_per_pixel_rule() {
+        let mut seed = 0x1405_7b7e_f767_814fu64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut checked = 0;
+        for case in 0..400 {
+            let sfmt = if next() % 2 == 0 {
+                Format::Index1Msb
+            } else {
+                Format::Index1Lsb
+            };
+            let mut font = Surface::new(8 * 32, 16, sfmt).unwrap();
+            font.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+            let mut start = Surface::new(8 * 24 + 5, 20, Format::Xrgb8888).unwrap();
+            start.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+            let (fg, bg) = (next() as u32, (next() % 2 == 0).then(|| next() as u32));
+            let (h, y) = (1 + (next() % 16) as usize, (next() % 4) as usize);
+            // Glyph k in column slot k (no two overlap), character c_k.
+            let n = 1 + (next() % 24) as usize;
+            let glyphs: Vec<(u32, u32)> = (0..n)
+                .map(|k| (k as u32 * 8 + (next() % 6) as u32, (next() % 32) as u32))
+                .collect();
+            let glyphs: Vec<(u32, u32)> = glyphs
+                .iter()
+                .enumerate()
+                .filter(|(k, g)| *k + 1 == n || g.0 + 8 <= glyphs[k + 1].0)
+                .map(|(_, g)| *g)
+                .collect();
+            let mut want = start.clone();
+            for &(x, c) in &glyphs {
+                for r in 0..h as u32 {
+                    for i in 0..8 {
+                        let v = if font.pixel(c * 8 + i, r) == Some(1) {
+                            Some(fg)
+                        } else {
+                            bg
+                        };
+                        if let Some(v) = v {
+                            crate::packed::set(
+                                Format::Xrgb8888,
+                                want.row_mut(y as u32 + r).unwrap(),
+                                0,
+                                (x + i) as usize,
+                                v,
+                            );
+                        }
+                    }
+                }
+            }
+            let (ds, ss) = (start.stride(), font.stride());
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                if isa > Isa::detected() {
+                    continue;
+                }
+                let at =
+                    |s: &mut Surface<Vec<u8>>, x: u32| s.bytes_mut().as_mut_ptr().wrapping_add(y * ds + x as usize * 4);
+                let glyph_src = |c: u32| font.bytes().as_ptr().wrapping_add(c as usize);
+                let mut single = start.clone();
+                for &(x, c) in &glyphs {
+                    // SAFETY: each glyph's rows lie inside both surfaces.
+                    unsafe {
+                        glyph8_on(
+                            isa,
+                            (at(&mut single, x), ds),
+                            (glyph_src(c), ss),
+                            h,
+                            (fg, bg),
+                            sfmt.msb_first(),
+                        )
+                    };
+                }
+                assert!(
+                    single.bytes() == want.bytes(),
+                    "case {case}: glyph8 {isa:?} {sfmt:?} h {h} bg {bg:?}"
+                );
+                let mut lined = start.clone();
+                let count = if case % 2 == 0 { 64 } else { 1 };
+                let mut line = GlyphLine::new_on(
+                    isa,
+                    ds,
+                    ss,
+                    (fg.to_ne_bytes(), bg.map(u32::to_ne_bytes)),
+                    sfmt.msb_first(),
+                    count,
+                );
+                for &(x, c) in &glyphs {
+                    // SAFETY: as above; the two surfaces share no memory.
+                    unsafe { line.push(at(&mut lined, x), glyph_src(c), h, y as i32) };
+                }
+                line.flush();
+                assert!(
+                    lined.bytes() == want.bytes(),
+                    "case {case}: line {isa:?} {sfmt:?} h {h} bg {bg:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 400, "{checked}");
     }
 }
