@@ -225,22 +225,42 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         return super::narrow::packed_rows(dst, rect, src, sx, sy, rop);
     }
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx512bw") {
+        // SAFETY: the CPU has just been found to have AVX-512 BW (and so
+        // AVX2).
+        return unsafe { packed_rows_avx512(dst, rect, src, sx, sy, rop) };
+    }
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has just been found to have AVX2.
         return unsafe { packed_rows_avx2(dst, rect, src, sx, sy, rop) };
     }
-    packed_rows_body::<false>(dst, rect, src, sx, sy, rop)
+    packed_rows_body::<false, false>(dst, rect, src, sx, sy, rop)
 }
 
 /// [`packed_rows`] compiled for AVX2, with the AVX2 shifter inlined.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[target_feature(enable = "avx2")]
 fn packed_rows_avx2(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
-    packed_rows_body::<true>(dst, rect, src, sx, sy, rop)
+    packed_rows_body::<true, false>(dst, rect, src, sx, sy, rop)
+}
+
+/// [`packed_rows`] with the 64-byte AVX-512 shifter.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2,avx512f,avx512bw")]
+fn packed_rows_avx512(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+    packed_rows_body::<true, true>(dst, rect, src, sx, sy, rop)
 }
 
 #[inline(always)]
-fn packed_rows_body<const AVX2: bool>(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
+fn packed_rows_body<const AVX2: bool, const WIDE: bool>(
+    dst: &PlaneMut,
+    rect: Rect,
+    src: &Plane,
+    sx: u32,
+    sy: u32,
+    rop: Rop,
+) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, snb) = src.rows(sx, sy, rect.w, rect.h);
     let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
@@ -297,11 +317,11 @@ fn packed_rows_body<const AVX2: bool>(dst: &PlaneMut, rect: Rect, src: &Plane, s
             continue;
         }
         if rop == Rop::COPY {
-            shift_pair::<AVX2>(mid, s, at, sh, msb);
+            shift_pair::<AVX2, WIDE>(mid, s, at, sh, msb);
         } else {
             for (c, m) in mid.chunks_mut(64).enumerate() {
                 let t = &mut buf[..m.len()];
-                shift_pair::<AVX2>(t, s, at + 64 * c, sh, msb);
+                shift_pair::<AVX2, WIDE>(t, s, at + 64 * c, sh, msb);
                 kern(m, t);
             }
         }
@@ -333,8 +353,14 @@ fn shifted_byte(s: &[u8], k: isize, sh: u32, msb: bool) -> u8 {
 /// (1..=7) bits, for the `j` whose bytes `s` holds (`s` needs `at +
 /// o.len() + 1` bytes for all of them).
 #[inline(always)]
-fn shift_pair<const AVX2: bool>(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
+fn shift_pair<const AVX2: bool, const WIDE: bool>(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
     let n = o.len().min(s.len().saturating_sub(at + 1));
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if WIDE && n >= 64 {
+        // SAFETY: WIDE is true only inside `packed_rows_avx512`, which runs
+        // only on a CPU with AVX-512 BW.
+        return unsafe { shift_pair_avx512(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb) };
+    }
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if AVX2 && n >= 32 {
         // SAFETY: AVX2 is true only inside `packed_rows_avx2`, which runs
@@ -342,6 +368,45 @@ fn shift_pair<const AVX2: bool>(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb:
         return unsafe { shift_pair_avx2(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb) };
     }
     shift_pair_words(&mut o[..n], s, at, sh, msb)
+}
+
+/// [`shift_pair`] with AVX-512 BW, for 64 bytes or more, 64 per step:
+/// [`shift_pair_avx2`]'s 16-bit-lane shifts on twice the width, the two
+/// halves masked and joined in one ternary-logic instruction.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx512f,avx512bw")]
+#[inline]
+fn shift_pair_avx512(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
+    use core::arch::x86_64::*;
+    let n = o.len().min(x.len()).min(y.len());
+    if n < 64 {
+        return;
+    }
+    let (up, down) = if msb { (sh, 8 - sh) } else { (8 - sh, sh) };
+    let (a, b) = if msb { (x, y) } else { (y, x) };
+    let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
+    // Bits of each byte that come from its own (shifted-up) byte.
+    let mu = _mm512_set1_epi8((0xffu8 << up) as i8);
+    let mut step = |j: usize| {
+        // SAFETY: every j passed is at most n − 64, and n is at most the
+        // length of o, a and b (as in `shift_pair_avx2`).
+        unsafe {
+            let va = _mm512_loadu_si512(a.as_ptr().add(j).cast());
+            let vb = _mm512_loadu_si512(b.as_ptr().add(j).cast());
+            let (hi, lo) = (_mm512_sll_epi16(va, cu), _mm512_srl_epi16(vb, cd));
+            // mu ? hi : lo, bit by bit.
+            let v = _mm512_ternarylogic_epi32::<0xCA>(mu, hi, lo);
+            _mm512_storeu_si512(o.as_mut_ptr().add(j).cast(), v);
+        }
+    };
+    let mut j = 0;
+    while j + 64 <= n {
+        step(j);
+        j += 64;
+    }
+    if j < n {
+        step(n - 64);
+    }
 }
 
 /// [`shift_pair`] with AVX2, for 32 bytes or more, 32 per step. x86 has no
@@ -1303,6 +1368,7 @@ fn bits8(s: &[u8], k: usize, msb: bool) -> u8 {
 mod tests {
     use super::*;
     use crate::{Format, Surface};
+    use alloc::vec;
     use alloc::vec::Vec;
 
     /// Every twin of the direct mono expansion (baseline, AVX2, AVX-512,
@@ -1366,6 +1432,54 @@ mod tests {
             }
         }
         assert!(checked[0] == 3000, "{checked:?}");
+    }
+
+    /// The byte-stream shifters of packed rows (words, AVX2, AVX-512 as
+    /// far as the CPU has them) against the byte-by-byte definition.
+    #[test]
+    fn shifters_are_the_byte_by_byte_shift() {
+        let mut seed = 0x6a09_e667_f3bc_c909u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for _ in 0..2000 {
+            let n = 8 + (next() % 300) as usize;
+            let at = (next() % 3) as usize;
+            let s: Vec<u8> = (0..n + at + 1).map(|_| next() as u8).collect();
+            let (sh, msb) = (1 + (next() % 7) as u32, next() % 2 == 0);
+            let want: Vec<u8> = (0..n)
+                .map(|j| {
+                    let (x, y) = (s[at + j], s[at + j + 1]);
+                    if msb {
+                        (x << sh) | (y >> (8 - sh))
+                    } else {
+                        (x >> sh) | (y << (8 - sh))
+                    }
+                })
+                .collect();
+            let mut words = vec![0u8; n];
+            shift_pair_words(&mut words, &s, at, sh, msb);
+            assert_eq!(words, want, "words n {n} sh {sh} msb {msb}");
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            {
+                let (x, y) = (&s[at..at + n], &s[at + 1..at + 1 + n]);
+                if n >= 32 && std::is_x86_feature_detected!("avx2") {
+                    let mut o = vec![0u8; n];
+                    // SAFETY: AVX2 was just detected.
+                    unsafe { shift_pair_avx2(&mut o, x, y, sh, msb) };
+                    assert_eq!(o, want, "avx2 n {n} sh {sh} msb {msb}");
+                }
+                if n >= 64 && std::is_x86_feature_detected!("avx512bw") {
+                    let mut o = vec![0u8; n];
+                    // SAFETY: AVX-512 BW was just detected.
+                    unsafe { shift_pair_avx512(&mut o, x, y, sh, msb) };
+                    assert_eq!(o, want, "avx512 n {n} sh {sh} msb {msb}");
+                }
+            }
+        }
     }
 
     /// The glyph writers (one glyph, and a line of a batch, with and
