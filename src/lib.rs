@@ -63,6 +63,8 @@ pub mod raster;
 mod rect;
 mod rop;
 mod surface;
+#[cfg(test)]
+mod test_rng;
 pub mod texture;
 
 #[cfg(any(feature = "tiny-skia", feature = "png"))]

@@ -365,13 +365,7 @@ mod tests {
     /// one byte apart (a stride of the row's own length).
     #[test]
     fn narrow_rows_are_the_pixel_by_pixel_copy() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::test_rng::xorshift(0x2545_f491_4f6c_dd1du64);
         let mut checked = 0;
         for format in [
             Format::Index1Msb,

@@ -387,7 +387,7 @@ fn shift_pair_avx512(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
     let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
     // Bits of each byte that come from its own (shifted-up) byte.
     let mu = _mm512_set1_epi8((0xffu8 << up) as i8);
-    let mut step = |j: usize| {
+    let step = |j: usize| {
         // SAFETY: every j passed is at most n − 64, and n is at most the
         // length of o, a and b (as in `shift_pair_avx2`).
         unsafe {
@@ -399,14 +399,7 @@ fn shift_pair_avx512(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
             _mm512_storeu_si512(o.as_mut_ptr().add(j).cast(), v);
         }
     };
-    let mut j = 0;
-    while j + 64 <= n {
-        step(j);
-        j += 64;
-    }
-    if j < n {
-        step(n - 64);
-    }
+    overlapping_steps(n, 64, step);
 }
 
 /// [`shift_pair`] with AVX2, for 32 bytes or more, 32 per step. x86 has no
@@ -429,7 +422,7 @@ fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
     let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
     let mu = _mm256_set1_epi8((0xffu8 << up) as i8);
     let md = _mm256_set1_epi8((0xffu8 >> down) as i8);
-    let mut step = |j: usize| {
+    let step = |j: usize| {
         // SAFETY: every j passed is at most n − 32, and n is at most the
         // length of o, a and b; o is the destination row, which the
         // packed strategy only runs on when it does not overlap the source.
@@ -441,13 +434,21 @@ fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
             _mm256_storeu_si256(o.as_mut_ptr().add(j) as *mut __m256i, _mm256_or_si256(hi, lo));
         }
     };
+    overlapping_steps(n, 32, step);
+}
+
+/// `step(j)` over `0..n` (at least `width`) in steps of `width`, the last
+/// ending at `n` and overlapping the one before (writing the same values).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[inline(always)]
+fn overlapping_steps(n: usize, width: usize, mut step: impl FnMut(usize)) {
     let mut j = 0;
-    while j + 32 <= n {
+    while j + width <= n {
         step(j);
-        j += 32;
+        j += width;
     }
     if j < n {
-        step(n - 32);
+        step(n - width);
     }
 }
 
@@ -1378,13 +1379,7 @@ mod tests {
     /// whole-byte format.
     #[test]
     fn mono_expansion_twins_are_the_per_pixel_rule() {
-        let mut seed = 0x853c_49e6_748f_ea9bu64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::test_rng::xorshift(0x853c_49e6_748f_ea9bu64);
         let formats = [
             Format::Xrgb8888,
             Format::Rgba8888,
@@ -1395,7 +1390,7 @@ mod tests {
         let mut checked = [0usize; 3];
         for _ in 0..3000 {
             let fmt = formats[(next() % 5) as usize];
-            let sfmt = if next() % 2 == 0 {
+            let sfmt = if next().is_multiple_of(2) {
                 Format::Index1Msb
             } else {
                 Format::Index1Lsb
@@ -1407,7 +1402,7 @@ mod tests {
             let mut start = Surface::new(dx + w + 1, h, fmt).unwrap();
             start.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
             let fg = next() as u32 & fmt.value_mask();
-            let bg = (next() % 2 == 0).then(|| next() as u32 & fmt.value_mask());
+            let bg = (next().is_multiple_of(2)).then(|| next() as u32 & fmt.value_mask());
             let mut want = start.clone();
             for y in 0..h {
                 for x in 0..w {
@@ -1438,18 +1433,12 @@ mod tests {
     /// far as the CPU has them) against the byte-by-byte definition.
     #[test]
     fn shifters_are_the_byte_by_byte_shift() {
-        let mut seed = 0x6a09_e667_f3bc_c909u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::test_rng::xorshift(0x6a09_e667_f3bc_c909u64);
         for _ in 0..2000 {
             let n = 8 + (next() % 300) as usize;
             let at = (next() % 3) as usize;
             let s: Vec<u8> = (0..n + at + 1).map(|_| next() as u8).collect();
-            let (sh, msb) = (1 + (next() % 7) as u32, next() % 2 == 0);
+            let (sh, msb) = (1 + (next() % 7) as u32, next().is_multiple_of(2));
             let want: Vec<u8> = (0..n)
                 .map(|j| {
                     let (x, y) = (s[at + j], s[at + j + 1]);
@@ -1487,16 +1476,10 @@ mod tests {
     /// against the per-pixel rule.
     #[test]
     fn glyph_twins_are_the_per_pixel_rule() {
-        let mut seed = 0x1405_7b7e_f767_814fu64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::test_rng::xorshift(0x1405_7b7e_f767_814fu64);
         let mut checked = 0;
         for case in 0..400 {
-            let sfmt = if next() % 2 == 0 {
+            let sfmt = if next().is_multiple_of(2) {
                 Format::Index1Msb
             } else {
                 Format::Index1Lsb
@@ -1505,7 +1488,7 @@ mod tests {
             font.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
             let mut start = Surface::new(8 * 24 + 5, 20, Format::Xrgb8888).unwrap();
             start.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
-            let (fg, bg) = (next() as u32, (next() % 2 == 0).then(|| next() as u32));
+            let (fg, bg) = (next() as u32, (next().is_multiple_of(2)).then(|| next() as u32));
             let (h, y) = (1 + (next() % 16) as usize, (next() % 4) as usize);
             // Glyph k in column slot k (no two overlap), character c_k.
             let n = 1 + (next() % 24) as usize;

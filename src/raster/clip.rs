@@ -122,13 +122,7 @@ mod tests {
     /// just inside and just outside each plane (and at signed zeros).
     #[test]
     fn trivially_inside_is_every_plane_dist() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::test_rng::xorshift(0x9e37_79b9_7f4a_7c15u64);
         let g = 3.0f32;
         let near = |v: f32, k: u64| match k % 4 {
             0 => v,
