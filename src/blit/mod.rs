@@ -431,24 +431,7 @@ fn run(job: Job<'_>) -> Result<(), Error> {
             rows::same_format_rows(dst, rect, plane, *x, *y, r, plan.overlap, plan.bottom_up)
         }
         (plan::Strategy::Solid(Rop::COPY), Source::Solid(v)) if dst.format.bytes_per_pixel().is_some() => {
-            // A fill: rows written from a block of whole pixels.
-            let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
-            let mut px = [0u8; 4];
-            dst.format.store_exact(*v, &mut px);
-            // 64 bytes of whole pixels (48 of them for 3-byte pixels), built
-            // by copies: a `%` per byte would cost a division each.
-            let mut block = [0u8; 64];
-            for c in block.chunks_exact_mut(bpp) {
-                c.copy_from_slice(&px[..bpp]);
-            }
-            match bpp {
-                3 => {
-                    let mut b48 = [0u8; 48];
-                    b48.copy_from_slice(&block[..48]);
-                    rows::fill_rows::<48>(dst, rect, &b48)
-                }
-                _ => rows::fill_rows::<64>(dst, rect, &block),
-            }
+            rows::fill(dst, rect, *v)
         }
         (plan::Strategy::Solid(r), Source::Solid(v)) => {
             let row = repeated_row(dst.format, *v, dst.span(rect.x as u32, rect.y as u32, rect.w).2);
@@ -1038,9 +1021,13 @@ impl<C: StorageMut> Surface<C> {
         let Some(r) = rect.intersect(self.bounds()) else {
             return;
         };
+        let dst = self.plane_mut();
+        if plan::plain_fill(&dst, r, raw, rop, plane_mask) {
+            return;
+        }
         // A solid source cannot fail: no conversion, no palette.
         let _ = run(Job {
-            dst: self.plane_mut(),
+            dst,
             rect: r,
             src: Source::Solid(raw),
             pat: Pattern::None,

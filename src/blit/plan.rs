@@ -274,3 +274,20 @@ pub(super) fn plain_copy(
     super::rows::same_format_rows_at(dst, d0, src, s0, rows, Rop::COPY, overlap, dlo > slo);
     true
 }
+
+/// The lean entry of a fill (`Surface::fill`): copy mode, every plane, a
+/// whole-byte format. A solid source shares no bytes with anything, so
+/// there is no overlap to decide; anything else returns false, having done
+/// nothing.
+pub(super) fn plain_fill(dst: &PlaneMut, rect: Rect, raw: u32, rop: Rop, plane_mask: u32) -> bool {
+    let fmt = dst.format;
+    let plain = super::fast_paths_enabled()
+        && rop == Rop::COPY
+        && plane_mask & fmt.value_mask() == fmt.value_mask()
+        && fmt.bytes_per_pixel().is_some();
+    if !plain || rect.is_empty() {
+        return false;
+    }
+    super::rows::fill(dst, rect, raw);
+    true
+}

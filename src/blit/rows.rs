@@ -624,7 +624,29 @@ pub(super) fn solid_rows(dst: &PlaneMut, rect: Rect, rop: Rop, row: &[u8]) {
 /// A copy-mode fill of whole-byte pixels: each row written from `block`,
 /// `L` bytes of whole pixels, as fixed-size copies the compiler turns into
 /// vector stores (no row buffer to build, no copy call per row).
-pub(super) fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
+/// A fill in copy mode of whole-byte pixels: rows written from a block of
+/// whole pixels.
+pub(super) fn fill(dst: &PlaneMut, rect: Rect, raw: u32) {
+    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
+    let mut px = [0u8; 4];
+    dst.format.store_exact(raw, &mut px);
+    // 64 bytes of whole pixels (48 of them for 3-byte pixels), built by
+    // copies: a `%` per byte would cost a division each.
+    let mut block = [0u8; 64];
+    for c in block.chunks_exact_mut(bpp) {
+        c.copy_from_slice(&px[..bpp]);
+    }
+    match bpp {
+        3 => {
+            let mut b48 = [0u8; 48];
+            b48.copy_from_slice(&block[..48]);
+            fill_rows::<48>(dst, rect, &b48)
+        }
+        _ => fill_rows::<64>(dst, rect, &block),
+    }
+}
+
+fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     for r in 0..rect.h as usize {
         // SAFETY: as in `same_format_rows`: rows 0 and h-1 were
@@ -636,7 +658,10 @@ pub(super) fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8;
         }
         let tail = chunks.into_remainder();
         let n = tail.len();
-        tail.copy_from_slice(&block[..n]);
+        // Rows of whole blocks (a 64-pixel row of 32 bpp) call no memcpy.
+        if n > 0 {
+            tail.copy_from_slice(&block[..n]);
+        }
     }
 }
 
