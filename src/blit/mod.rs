@@ -773,16 +773,14 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &MonoOptions,
 ) -> Result<(), Error> {
-    // A single 8-pixel glyph, the commonest call, skips the batch's line.
+    // One glyph or bitmap, the commonest call: the batch's routes without
+    // its line.
     if src.format().bits_per_pixel() == 1 && !opts.invert_source {
         let (sp, dp) = (src.plane(), dst.plane_mut());
         let entry = MonoEntry::new(&sp, &dp, opts);
-        if entry.lines {
-            let ssize = (src.width(), src.height());
-            let Some((s, dx, dy)) = clip_blit(src_rect, ssize, dst_x, dst_y, (dp.width, dp.height)) else {
-                return Ok(());
-            };
-            if let Some((s0, d0)) = entry.line_glyph(&sp, &dp, s, dx, dy) {
+        match entry.route(&sp, &dp, (src_rect, dst_x, dst_y)) {
+            Route::Clipped => return Ok(()),
+            Route::Line { s0, d0, h, .. } => {
                 let (fg, bg) = (u32::from_ne_bytes(entry.fg), entry.bg.map(u32::from_ne_bytes));
                 // SAFETY: `line_glyph` checked both end rows inside their
                 // planes, and `lines` that the planes share no memory.
@@ -790,7 +788,7 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
                     rows::glyph8(
                         (dp.ptr.add(d0), dp.stride),
                         (sp.ptr.add(s0), sp.stride),
-                        s.h as usize,
+                        h,
                         fg,
                         bg,
                         entry.msb,
@@ -798,9 +796,27 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
                 };
                 return Ok(());
             }
+            Route::Direct { rect, sx, sy } => {
+                rows::mono_direct(&dp, rect, &sp, sx, sy, opts.fg, opts.bg);
+                return Ok(());
+            }
+            Route::Plan { .. } => {}
         }
     }
     expand_mono_many(src, &[(src_rect, dst_x, dst_y)], dst, opts)
+}
+
+/// Where one glyph of a batch goes ([`MonoEntry::route`]).
+enum Route {
+    /// Nothing of it is visible.
+    Clipped,
+    /// Into the batch's line (or [`rows::glyph8`]): first bytes, rows and
+    /// the destination's top row.
+    Line { s0: usize, d0: usize, h: usize, y: i32 },
+    /// [`rows::mono_direct`], the clipped destination and source corner.
+    Direct { rect: Rect, sx: u32, sy: u32 },
+    /// Through the plan.
+    Plan { rect: Rect, sx: u32, sy: u32 },
 }
 
 /// What a batch of glyphs decides once, before its first glyph.
@@ -846,6 +862,33 @@ impl MonoEntry {
     /// pixel if it goes by lines: 8 pixels wide, byte-aligned, both end
     /// rows checked inside their planes (a glyph is too small to pay for
     /// the general span checks).
+    /// Which way glyph `(source rectangle, x, y)` goes, decided by the
+    /// batch's rules (clipping, then the line, then the direct loop where
+    /// the planes do not overlap, else the plan).
+    #[inline(always)]
+    fn route(&self, sp: &Plane, dp: &PlaneMut, (r, x, y): (Rect, i32, i32)) -> Route {
+        let Some((s, dx, dy)) = clip_blit(r, (sp.width, sp.height), x, y, (dp.width, dp.height)) else {
+            return Route::Clipped;
+        };
+        if let Some((s0, d0)) = self.line_glyph(sp, dp, s, dx, dy) {
+            return Route::Line {
+                s0,
+                d0,
+                h: s.h as usize,
+                y: dy,
+            };
+        }
+        let (rect, sx, sy) = (Rect::new(dx, dy, s.w, s.h), s.x as u32, s.y as u32);
+        if self.direct {
+            let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
+            let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
+            if shi <= dlo || dhi <= slo {
+                return Route::Direct { rect, sx, sy };
+            }
+        }
+        Route::Plan { rect, sx, sy }
+    }
+
     #[inline(always)]
     fn line_glyph(&self, sp: &Plane, dp: &PlaneMut, s: Rect, dx: i32, dy: i32) -> Option<(usize, usize)> {
         let sbit = sp.bit_offset as usize + s.x as usize;
@@ -896,35 +939,30 @@ pub fn expand_mono_many<S: Storage, D: StorageMut>(
         return expand_inverted(src, glyphs, dst, opts);
     }
     let (sp, dp) = (src.plane(), dst.plane_mut());
-    let (ssize, dsize) = ((src.width(), src.height()), (dst.width(), dst.height()));
     let entry = MonoEntry::new(&sp, &dp, opts);
     let mut line = rows::GlyphLine::new(dp.stride, sp.stride, entry.fg, entry.bg, entry.msb, glyphs.len());
     // A line is a run of glyphs with one top row and one height: drawn a
     // screen row at a time, glyphs in their order along each row, it
     // leaves every pixel as drawing them one after another would (two
     // glyphs of the line that overlap do so in the same glyph rows).
-    for &(r, x, y) in glyphs {
-        let Some((s, dx, dy)) = clip_blit(r, ssize, x, y, dsize) else {
-            continue;
-        };
-        let rect = Rect::new(dx, dy, s.w, s.h);
-        let (sx, sy) = (s.x as u32, s.y as u32);
-        if let Some((s0, d0)) = entry.line_glyph(&sp, &dp, s, dx, dy) {
-            // SAFETY: `line_glyph` checked both end rows inside their
-            // planes (so every row between), and `lines` that the planes
-            // do not share memory.
-            unsafe { line.push(dp.ptr.add(d0), sp.ptr.add(s0), s.h as usize, dy) };
-            continue;
-        }
-        line.flush();
-        if entry.direct {
-            let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
-            let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
-            if shi <= dlo || dhi <= slo {
+    for &glyph in glyphs {
+        let (rect, sx, sy) = match entry.route(&sp, &dp, glyph) {
+            Route::Clipped => continue,
+            Route::Line { s0, d0, h, y } => {
+                // SAFETY: `line_glyph` checked both end rows inside their
+                // planes (so every row between), and `lines` that the
+                // planes do not share memory.
+                unsafe { line.push(dp.ptr.add(d0), sp.ptr.add(s0), h, y) };
+                continue;
+            }
+            Route::Direct { rect, sx, sy } => {
+                line.flush();
                 rows::mono_direct(&dp, rect, &sp, sx, sy, opts.fg, opts.bg);
                 continue;
             }
-        }
+            Route::Plan { rect, sx, sy } => (rect, sx, sy),
+        };
+        line.flush();
         let src = Source::Mono {
             plane: sp,
             x: sx,
