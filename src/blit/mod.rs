@@ -10,7 +10,8 @@
 //! `src/kernel.rs`. That is where every pixel of a blit is written.
 //! A plain copy (copy mode, every plane, no key, one whole-byte format)
 //! takes the plan's lean entry, `plan::plain_copy`: the same rows and the
-//! same overlap rule, without building a plan. Packed rows of at most 16
+//! same overlap rule, without building a plan (a plain fill likewise,
+//! `plan::plain_fill`). Packed rows of at most 16
 //! bytes are one 128-bit number each (`narrow.rs`).
 //!
 //! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
