@@ -360,6 +360,41 @@ fn main() {
         || fill_screen.fill(black_box(Rect::new(0, 0, 1024, 1024)), 0x10),
     );
     glyph_line("glyphs_8x16_batched", ours, fill);
+
+    // 4096 8x8 tiles of 32 bpp from a tile sheet onto a screen (a tile
+    // map redraw), one copy call a tile, against copy_from_slice per row.
+    let sheet = filled(256, 256, Format::Xrgb8888, 12);
+    let mut tiled = filled(512, 512, Format::Xrgb8888, 13);
+    let mut tiled_b = tiled.bytes().to_vec();
+    let (sheet_b, ss, ts) = (sheet.bytes().to_vec(), sheet.stride(), tiled.stride());
+    let tiles: Vec<(Rect, i32, i32)> = (0..4096u32)
+        .map(|i| {
+            let t = (i * 97) % 1024;
+            (
+                Rect::new((t % 32 * 8) as i32, (t / 32 * 8) as i32, 8, 8),
+                (i % 64 * 8) as i32,
+                (i / 64 * 8) as i32,
+            )
+        })
+        .collect();
+    let o = BlitOptions::new();
+    let (ours, peer) = t.pair(
+        || {
+            for &(r, x, y) in black_box(&tiles) {
+                blit::copy(&sheet, r, &mut tiled, x, y, &o).unwrap();
+            }
+        },
+        || {
+            for &(r, x, y) in black_box(&tiles) {
+                for k in 0..8 {
+                    let s0 = (r.y as usize + k) * ss + r.x as usize * 4;
+                    let d0 = (y as usize + k) * ts + x as usize * 4;
+                    tiled_b[d0..d0 + 32].copy_from_slice(&sheet_b[s0..s0 + 32]);
+                }
+            }
+        },
+    );
+    line("blit_copy_xrgb8888_tiles8", 8, 8, ours, "memcpy", peer, 4096.0 * 64.0);
 }
 
 /// The write-model cases (issue 3), 1024x1024.
