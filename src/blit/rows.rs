@@ -81,7 +81,10 @@ pub(super) fn same_format_rows_at(
         unsafe {
             let sp = src.ptr.add(s0 + r * src.stride);
             let dp = dst.ptr.add(d0 + r * dst.stride);
-            if rop == Rop::COPY {
+            if rop == Rop::COPY && nb <= SHORT_ROW {
+                // A tile's or a sprite's row: no call.
+                copy_short(sp, dp, nb);
+            } else if rop == Rop::COPY {
                 // memcpy / memmove straight, the bandwidth limit.
                 if overlap {
                     core::ptr::copy(sp, dp, nb);
@@ -96,6 +99,53 @@ pub(super) fn same_format_rows_at(
                     core::slice::from_raw_parts_mut(dp, nb),
                     core::slice::from_raw_parts(sp, nb),
                 );
+            }
+        }
+    }
+}
+
+/// The longest row [`copy_short`] copies.
+const SHORT_ROW: usize = 64;
+
+/// `n` bytes (at most [`SHORT_ROW`]) from `s` to `d` as two overlapping
+/// words, both read before either is written: memmove's result without
+/// its call, for the short rows of tiles and sprites.
+///
+/// # Safety
+/// `s[0..n]` readable and `d[0..n]` writable (they may overlap).
+#[inline(always)]
+unsafe fn copy_short(s: *const u8, d: *mut u8, n: usize) {
+    #[inline(always)]
+    unsafe fn pair<const W: usize>(s: *const u8, d: *mut u8, n: usize) {
+        // SAFETY: W ≤ n, so both words lie in the n bytes.
+        unsafe {
+            if n == W {
+                // One word: a tile row of 8 pixels of 4 bytes, say.
+                d.cast::<[u8; W]>()
+                    .write_unaligned(s.cast::<[u8; W]>().read_unaligned());
+                return;
+            }
+            let (a, b) = (
+                s.cast::<[u8; W]>().read_unaligned(),
+                s.add(n - W).cast::<[u8; W]>().read_unaligned(),
+            );
+            d.cast::<[u8; W]>().write_unaligned(a);
+            d.add(n - W).cast::<[u8; W]>().write_unaligned(b);
+        }
+    }
+    debug_assert!(n <= SHORT_ROW);
+    // SAFETY: the caller's contract; each branch's word fits in n.
+    unsafe {
+        match n {
+            32.. => pair::<32>(s, d, n),
+            16.. => pair::<16>(s, d, n),
+            8.. => pair::<8>(s, d, n),
+            4.. => pair::<4>(s, d, n),
+            _ => {
+                let v: [u8; 3] = core::array::from_fn(|i| if i < n { *s.add(i) } else { 0 });
+                for (i, &b) in v.iter().enumerate().take(n) {
+                    *d.add(i) = b;
+                }
             }
         }
     }
@@ -1492,6 +1542,26 @@ mod tests {
                     unsafe { shift_pair_avx512(&mut o, x, y, sh, msb) };
                     assert_eq!(o, want, "avx512 n {n} sh {sh} msb {msb}");
                 }
+            }
+        }
+    }
+
+    /// The short-row copy is memmove: every length it takes, every
+    /// overlap in both directions, against `copy_within`.
+    #[test]
+    fn short_rows_copy_as_memmove_does() {
+        let mut next = crate::test_rng::xorshift(0x3c6e_f372_fe94_f82bu64);
+        for n in 0..=SHORT_ROW {
+            for shift in -70i32..=70 {
+                let base: Vec<u8> = (0..220).map(|_| next() as u8).collect();
+                let (s0, d0) = (70usize, (70 + shift) as usize);
+                let mut want = base.clone();
+                want.copy_within(s0..s0 + n, d0);
+                let mut got = base.clone();
+                let p = got.as_mut_ptr();
+                // SAFETY: both ranges lie inside the 220 bytes.
+                unsafe { copy_short(p.add(s0), p.add(d0), n) };
+                assert_eq!(got, want, "n {n} shift {shift}");
             }
         }
     }
