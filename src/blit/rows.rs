@@ -66,6 +66,9 @@ pub(super) fn same_format_rows_at(
     {
         return gapped_moves(dst.ptr, d0, src.ptr, s0, dst.stride, nb, h, bottom_up);
     }
+    if rop == Rop::COPY && nb <= SHORT_ROW {
+        return short_rows(dst, d0, src, s0, (nb, h), bottom_up);
+    }
     let mut tmp = if overlap && rop != Rop::COPY {
         vec![0u8; nb]
     } else {
@@ -81,10 +84,7 @@ pub(super) fn same_format_rows_at(
         unsafe {
             let sp = src.ptr.add(s0 + r * src.stride);
             let dp = dst.ptr.add(d0 + r * dst.stride);
-            if rop == Rop::COPY && nb <= SHORT_ROW {
-                // A tile's or a sprite's row: no call.
-                copy_short(sp, dp, nb);
-            } else if rop == Rop::COPY {
+            if rop == Rop::COPY {
                 // memcpy / memmove straight, the bandwidth limit.
                 if overlap {
                     core::ptr::copy(sp, dp, nb);
@@ -101,6 +101,37 @@ pub(super) fn same_format_rows_at(
                 );
             }
         }
+    }
+}
+
+/// Rows of at most [`SHORT_ROW`] bytes in copy mode (tiles, sprites),
+/// walked by pointer in `same_format_rows_at`'s order (bottom up where
+/// the destination lies after the source), each one [`copy_short`].
+fn short_rows(dst: &PlaneMut, d0: usize, src: &Plane, s0: usize, (nb, h): (usize, usize), bottom_up: bool) {
+    let last = h.saturating_sub(1);
+    let (mut sp, mut dp, ss, ds) = if bottom_up {
+        (
+            src.ptr.wrapping_add(s0 + last * src.stride),
+            dst.ptr.wrapping_add(d0 + last * dst.stride),
+            -(src.stride as isize),
+            -(dst.stride as isize),
+        )
+    } else {
+        (
+            src.ptr.wrapping_add(s0),
+            dst.ptr.wrapping_add(d0),
+            src.stride as isize,
+            dst.stride as isize,
+        )
+    };
+    for _ in 0..h {
+        // SAFETY: rows 0 and h − 1 of both planes were bounds-checked by
+        // `rows` (the caller's contract), every row visited lies between
+        // them; the pointers step past them only after the last row,
+        // without an access.
+        unsafe { copy_short(sp, dp, nb) };
+        sp = sp.wrapping_offset(ss);
+        dp = dp.wrapping_offset(ds);
     }
 }
 
