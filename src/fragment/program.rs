@@ -388,21 +388,27 @@ impl SpanProgram {
     /// than the pixels).
     #[inline(always)]
     fn run_colour_only<C: StorageMut>(&self, color: &mut Surface<C>, span: &Span<'_>, row: Rect) {
-        let (Some(write), Some(bpp)) = (self.color, self.format.bytes_per_pixel()) else {
+        let Some(write) = self.color else {
             return;
         };
-        let (x, n) = (row.x as usize, row.w as usize);
+        let (x, y, n) = (row.x as u32, row.y as u32, row.w as usize);
         let i0 = (row.x as i64 - span.x as i64) as usize;
         let Some(src) = span.color.get(i0..i0 + n) else {
             return;
         };
-        if let Some(dst) = color
-            .row_mut(row.y as u32)
-            .and_then(|line| line.get_mut(x * bpp..(x + n) * bpp))
-        {
+        if let Some(dst) = self.pixels(color, x, y, n) {
             // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
-            unsafe { write(dst, src, None, x as u32, row.y as u32, &self.ctx) };
+            unsafe { write(dst, src, None, x, y, &self.ctx) };
         }
+    }
+
+    /// The bytes of pixels `x..x + n` of row `y` of `color` (`None`
+    /// outside it), for the colour stage.
+    #[inline(always)]
+    fn pixels<'c, C: StorageMut>(&self, color: &'c mut Surface<C>, x: u32, y: u32, n: usize) -> Option<&'c mut [u8]> {
+        let bpp = self.format.bytes_per_pixel().unwrap_or(4);
+        let x = x as usize;
+        color.row_mut(y).and_then(|line| line.get_mut(x * bpp..(x + n) * bpp))
     }
 
     /// Runs `span` (cut to the scissor and the target) into a multisampled
@@ -587,11 +593,7 @@ impl SpanProgram {
             }
             None => colors,
         };
-        let bpp = self.format.bytes_per_pixel().unwrap_or(4);
-        if let Some(dst) = color
-            .row_mut(y)
-            .and_then(|line| line.get_mut(x as usize * bpp..(x as usize + n) * bpp))
-        {
+        if let Some(dst) = self.pixels(color, x, y, n) {
             // SAFETY: as for `test`.
             unsafe { write(dst, src, (!all_live).then_some(live), x, y, &self.ctx) };
         }
