@@ -362,39 +362,45 @@ fn main() {
     glyph_line("glyphs_8x16_batched", ours, fill);
 
     // 4096 8x8 tiles of 32 bpp from a tile sheet onto a screen (a tile
-    // map redraw), one copy call a tile, against copy_from_slice per row.
+    // map redraw), then 1024 32x32 sprites (rows of 128 bytes), one copy
+    // call a tile, against copy_from_slice per row.
     let sheet = filled(256, 256, Format::Xrgb8888, 12);
     let mut tiled = filled(512, 512, Format::Xrgb8888, 13);
     let mut tiled_b = tiled.bytes().to_vec();
     let (sheet_b, ss, ts) = (sheet.bytes().to_vec(), sheet.stride(), tiled.stride());
-    let tiles: Vec<(Rect, i32, i32)> = (0..4096u32)
-        .map(|i| {
-            let t = (i * 97) % 1024;
-            (
-                Rect::new((t % 32 * 8) as i32, (t / 32 * 8) as i32, 8, 8),
-                (i % 64 * 8) as i32,
-                (i / 64 * 8) as i32,
-            )
-        })
-        .collect();
-    let o = BlitOptions::new();
-    let (ours, peer) = t.pair(
-        || {
-            for &(r, x, y) in black_box(&tiles) {
-                blit::copy(&sheet, r, &mut tiled, x, y, &o).unwrap();
-            }
-        },
-        || {
-            for &(r, x, y) in black_box(&tiles) {
-                for k in 0..8 {
-                    let s0 = (r.y as usize + k) * ss + r.x as usize * 4;
-                    let d0 = (y as usize + k) * ts + x as usize * 4;
-                    tiled_b[d0..d0 + 32].copy_from_slice(&sheet_b[s0..s0 + 32]);
+    for (n, size) in [(4096u32, 8u32), (1024, 32)] {
+        let (per_sheet, per_screen) = (256 / size, 512 / size);
+        let tiles: Vec<(Rect, i32, i32)> = (0..n)
+            .map(|i| {
+                let t = (i * 97) % (per_sheet * per_sheet);
+                (
+                    Rect::new((t % per_sheet * size) as i32, (t / per_sheet * size) as i32, size, size),
+                    (i % per_screen * size) as i32,
+                    (i / per_screen % per_screen * size) as i32,
+                )
+            })
+            .collect();
+        let o = BlitOptions::new();
+        let nb = size as usize * 4;
+        let (ours, peer) = t.pair(
+            || {
+                for &(r, x, y) in black_box(&tiles) {
+                    blit::copy(&sheet, r, &mut tiled, x, y, &o).unwrap();
                 }
-            }
-        },
-    );
-    line("blit_copy_xrgb8888_tiles8", 8, 8, ours, "memcpy", peer, 4096.0 * 64.0);
+            },
+            || {
+                for &(r, x, y) in black_box(&tiles) {
+                    for k in 0..size as usize {
+                        let s0 = (r.y as usize + k) * ss + r.x as usize * 4;
+                        let d0 = (y as usize + k) * ts + x as usize * 4;
+                        tiled_b[d0..d0 + nb].copy_from_slice(&sheet_b[s0..s0 + nb]);
+                    }
+                }
+            },
+        );
+        let name = format!("blit_copy_xrgb8888_tiles{size}");
+        line(&name, size, size, ours, "memcpy", peer, n as f64 * (size * size) as f64);
+    }
 }
 
 /// The write-model cases (issue 3), 1024x1024.

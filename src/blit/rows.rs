@@ -69,6 +69,9 @@ pub(super) fn same_format_rows_at(
     if rop == Rop::COPY && nb <= SHORT_ROW {
         return short_rows(dst, d0, src, s0, (nb, h), bottom_up);
     }
+    if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(Isa::detected(), dst, d0, src, s0, (nb, h), bottom_up) {
+        return;
+    }
     let mut tmp = if overlap && rop != Rop::COPY {
         vec![0u8; nb]
     } else {
@@ -137,6 +140,141 @@ fn short_rows(dst: &PlaneMut, d0: usize, src: &Plane, s0: usize, (nb, h): (usize
 
 /// The longest row [`copy_short`] copies.
 const SHORT_ROW: usize = 64;
+
+/// The longest row [`medium_rows`] holds in registers: eight 32-byte
+/// vectors.
+const MEDIUM_ROW: usize = 256;
+
+/// Rows of more than [`SHORT_ROW`] and at most [`MEDIUM_ROW`] bytes in
+/// copy mode (sprites, 64-pixel tiles, scrolls of small windows), in
+/// `short_rows`' order, each row read whole into vector registers before
+/// any of it is written: memmove's result, without a call and its size
+/// dispatch per row. False (having done nothing) where the CPU lacks AVX2
+/// or `isa` says not to use it.
+fn medium_rows(
+    isa: Isa,
+    dst: &PlaneMut,
+    d0: usize,
+    src: &Plane,
+    s0: usize,
+    (nb, h): (usize, usize),
+    bottom_up: bool,
+) -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if isa.min(Isa::detected()) >= Isa::Avx2 && (SHORT_ROW + 1..=MEDIUM_ROW).contains(&nb) {
+        let last = h.saturating_sub(1);
+        let (sp, dp, ss, ds) = if bottom_up {
+            (
+                src.ptr.wrapping_add(s0 + last * src.stride),
+                dst.ptr.wrapping_add(d0 + last * dst.stride),
+                -(src.stride as isize),
+                -(dst.stride as isize),
+            )
+        } else {
+            (
+                src.ptr.wrapping_add(s0),
+                dst.ptr.wrapping_add(d0),
+                src.stride as isize,
+                dst.stride as isize,
+            )
+        };
+        let walk = MediumWalk { sp, dp, ss, ds, nb, h };
+        // SAFETY: the CPU has AVX2; rows 0 and h − 1 of both planes were
+        // bounds-checked by `rows` (the caller's contract), and every row
+        // the walk visits lies between them.
+        // Rows of 128 bytes or more as 64-byte words (as few stores as
+        // memmove's); shorter ones as 32-byte words, which waste less
+        // on the overlapping last word (96-byte rows: 1.1x faster).
+        if isa.min(Isa::detected()) == Isa::Avx512 && nb >= 128 {
+            // SAFETY: as below, and the CPU has AVX-512 F.
+            unsafe {
+                match nb.div_ceil(64) {
+                    2 => walk.run512::<2>(),
+                    3 => walk.run512::<3>(),
+                    _ => walk.run512::<4>(),
+                }
+            }
+            return true;
+        }
+        unsafe {
+            match nb.div_ceil(32) {
+                3 => walk.run::<3>(),
+                4 => walk.run::<4>(),
+                5 => walk.run::<5>(),
+                6 => walk.run::<6>(),
+                7 => walk.run::<7>(),
+                _ => walk.run::<8>(),
+            }
+        }
+        return true;
+    }
+    let _ = (isa, dst, d0, src, s0, nb, h, bottom_up);
+    false
+}
+
+/// The pointer walk of [`medium_rows`]: the first row visited, the steps
+/// to the next, the row length and the row count.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+struct MediumWalk {
+    sp: *const u8,
+    dp: *mut u8,
+    ss: isize,
+    ds: isize,
+    nb: usize,
+    h: usize,
+}
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+impl MediumWalk {
+    /// Each row as `K` 32-byte words, the last one ending at the row's end
+    /// (overlapping the one before it when the length is not a multiple of
+    /// 32), all loaded before the first is stored.
+    ///
+    /// # Safety
+    /// The CPU has AVX2; `32·(K − 1) < nb ≤ 32·K`; every row visited is
+    /// readable at its source and writable at its destination.
+    #[target_feature(enable = "avx512f")]
+    unsafe fn run512<const K: usize>(&self) {
+        use core::arch::x86_64::*;
+        debug_assert!(64 * (K - 1) < self.nb && self.nb <= 64 * K);
+        let tail = self.nb - 64;
+        let at = |i: usize| if i + 1 == K { tail } else { 64 * i };
+        let (mut sp, mut dp) = (self.sp, self.dp);
+        for _ in 0..self.h {
+            // SAFETY: as in `run`.
+            unsafe {
+                let words: [__m512i; K] = core::array::from_fn(|i| _mm512_loadu_si512(sp.add(at(i)).cast()));
+                for (i, w) in words.iter().enumerate() {
+                    _mm512_storeu_si512(dp.add(at(i)).cast(), *w);
+                }
+            }
+            sp = sp.wrapping_offset(self.ss);
+            dp = dp.wrapping_offset(self.ds);
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    unsafe fn run<const K: usize>(&self) {
+        use core::arch::x86_64::*;
+        debug_assert!(32 * (K - 1) < self.nb && self.nb <= 32 * K);
+        let tail = self.nb - 32;
+        let at = |i: usize| if i + 1 == K { tail } else { 32 * i };
+        let (mut sp, mut dp) = (self.sp, self.dp);
+        for _ in 0..self.h {
+            // SAFETY: every word lies in the row's nb bytes (the caller's
+            // contract); the pointers step past the last row only after it,
+            // without an access.
+            unsafe {
+                let words: [__m256i; K] = core::array::from_fn(|i| _mm256_loadu_si256(sp.add(at(i)).cast()));
+                for (i, w) in words.iter().enumerate() {
+                    _mm256_storeu_si256(dp.add(at(i)).cast(), *w);
+                }
+            }
+            sp = sp.wrapping_offset(self.ss);
+            dp = dp.wrapping_offset(self.ds);
+        }
+    }
+}
 
 /// `n` bytes (at most [`SHORT_ROW`]) from `s` to `d` as two overlapping
 /// words, both read before either is written: memmove's result without
@@ -1595,6 +1733,64 @@ mod tests {
                 assert_eq!(got, want, "n {n} shift {shift}");
             }
         }
+    }
+
+    /// Medium rows (every length from 65 to 256 bytes) at each vector
+    /// width the CPU has: rows moved within one buffer by every kind of
+    /// offset (along the row, across rows, diagonally, both directions),
+    /// in the order the plan gives, against copying from a snapshot.
+    #[test]
+    fn medium_rows_are_the_snapshot_copy() {
+        let mut next = crate::test_rng::xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let (w, h) = (300u32, 12u32);
+        let mut ran = [0usize; 3];
+        for nb in SHORT_ROW + 1..=MEDIUM_ROW {
+            for _ in 0..6 {
+                let rows = 1 + (next() % 5) as u32;
+                let (sx, sy) = (
+                    (next() % (w - nb as u32 + 1) as u64) as u32,
+                    (next() % (h - rows + 1) as u64) as u32,
+                );
+                let (dx, dy) = (
+                    (next() % (w - nb as u32 + 1) as u64) as u32,
+                    (next() % (h - rows + 1) as u64) as u32,
+                );
+                let mut start = Surface::new(w, h, Format::Index8).unwrap();
+                start.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+                let mut want = start.bytes().to_vec();
+                for r in 0..rows as usize {
+                    let (so, dof) = (
+                        (sy as usize + r) * w as usize + sx as usize,
+                        (dy as usize + r) * w as usize + dx as usize,
+                    );
+                    want[dof..dof + nb].copy_from_slice(&start.bytes()[so..so + nb]);
+                }
+                for (k, isa) in [Isa::Baseline, Isa::Avx2, Isa::Avx512].into_iter().enumerate() {
+                    let mut got = start.clone();
+                    let dst = got.plane_mut();
+                    let src = Plane {
+                        ptr: dst.ptr,
+                        layout: dst.layout,
+                    };
+                    let (d0, _) = dst.rows(dx, dy, nb as u32, rows);
+                    let (s0, _) = src.rows(sx, sy, nb as u32, rows);
+                    if medium_rows(isa, &dst, d0, &src, s0, (nb, rows as usize), d0 > s0) {
+                        ran[k] += 1;
+                        assert_eq!(
+                            got.bytes(),
+                            &want[..],
+                            "{isa:?} nb {nb} rows {rows} ({sx},{sy}) -> ({dx},{dy})"
+                        );
+                    }
+                }
+            }
+        }
+        // The twins this CPU has all ran (Baseline never does: it declines).
+        assert_eq!(ran[0], 0);
+        let cases = 6 * (MEDIUM_ROW - SHORT_ROW);
+        let has = Isa::detected();
+        assert_eq!(ran[1], if has >= Isa::Avx2 { cases } else { 0 });
+        assert_eq!(ran[2], if has >= Isa::Avx2 { cases } else { 0 });
     }
 
     /// The glyph writers (one glyph, and a line of a batch, with and
