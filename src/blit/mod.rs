@@ -12,7 +12,8 @@
 //! takes the plan's lean entry, `plan::plain_copy`: the same rows and the
 //! same overlap rule, without building a plan (a plain fill likewise,
 //! `plan::plain_fill`). Packed rows of at most 16
-//! bytes are one 128-bit number each (`narrow.rs`).
+//! bytes are one 128-bit number each (`narrow.rs`); longer ones, with
+//! AVX-512, are 64-byte chunks whose edges are lane masks (`masked.rs`).
 //!
 //! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
 //! the plane mask (a raw value of the destination format) and `f` the Rop.
@@ -26,6 +27,7 @@ use crate::surface::{Storage, StorageMut};
 use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
 
 mod general;
+mod masked;
 mod narrow;
 mod plan;
 mod rows;

@@ -246,29 +246,30 @@ unsafe fn read<const N: usize>(p: *const u8) -> [u8; N] {
     unsafe { p.cast::<[u8; N]>().read_unaligned() }
 }
 
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+/// The ternary-logic immediate of `d' = m ? f(s, d) : d` for mode
+/// `code`, with operands (s, d, m): bit `4s + 2d + m` of the table.
+pub(super) const fn table(code: u8) -> i32 {
+    let rop = match Rop::from_code(code) {
+        Some(r) => r,
+        None => Rop::COPY,
+    };
+    let mut imm = 0;
+    let mut i = 0;
+    while i < 8 {
+        let (s, d, m) = ((i >> 2) & 1, (i >> 1) & 1, i & 1);
+        let v = if m == 1 { rop.apply(s, d) & 1 } else { d };
+        imm |= (v as i32) << i;
+        i += 1;
+    }
+    imm
+}
+
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod avx512 {
-    use super::Rows;
+    use super::{table, Rows};
     use crate::Rop;
     use core::arch::x86_64::*;
-
-    /// The ternary-logic immediate of `d' = m ? f(s, d) : d` for mode
-    /// `code`, with operands (s, d, m): bit `4s + 2d + m` of the table.
-    const fn table(code: u8) -> i32 {
-        let rop = match Rop::from_code(code) {
-            Some(r) => r,
-            None => Rop::COPY,
-        };
-        let mut imm = 0;
-        let mut i = 0;
-        while i < 8 {
-            let (s, d, m) = ((i >> 2) & 1, (i >> 1) & 1, i & 1);
-            let v = if m == 1 { rop.apply(s, d) & 1 } else { d };
-            imm |= (v as i32) << i;
-            i += 1;
-        }
-        imm
-    }
 
     /// # Safety
     /// The CPU must have AVX-512 BW and VL.

@@ -443,6 +443,9 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
     if nb.max(snb) <= super::narrow::MAX_BYTES {
         return super::narrow::packed_rows(dst, rect, src, sx, sy, rop);
     }
+    if super::masked::packed_rows(dst, rect, src, sx, sy, rop) {
+        return;
+    }
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if std::is_x86_feature_detected!("avx512bw") {
         // SAFETY: the CPU has just been found to have AVX-512 BW (and so

@@ -1,0 +1,320 @@
+//! Packed rows of more than 16 bytes (1, 2 and 4 bpp at any bit offset)
+//! with AVX-512 BW lane masks: each row is walked in 64-byte chunks, each
+//! chunk one shift of the source pair, one ternary-logic instruction (the
+//! mode and the edge mask together) and one store. The byte-stream loop
+//! of [`super::rows::packed_rows`] spends a 128-byte row's time on its two
+//! edge bytes and a call per chunk; here the edges are lanes of the first
+//! and last chunk.
+//!
+//! A row's chunks stay inside the row's own bytes (the last one ends at
+//! the row's end, overlapping the one before it), so no load ever
+//! overlaps an earlier store of another row. The last chunk's old bytes
+//! are read before its neighbour is stored, so the lanes they share are
+//! computed from the same old bytes and stored twice with one value. Tested against a pixel-by-pixel reference below, and the whole
+//! path against the general loop (tests/suite/blit_reference.rs).
+
+use crate::plane::{Plane, PlaneMut};
+use crate::{Rect, Rop};
+
+/// [`super::rows::packed_rows`] for rows of more than
+/// [`super::narrow::MAX_BYTES`] bytes on a CPU with AVX-512 BW; false,
+/// having done nothing, elsewhere. Source and destination must not share
+/// bytes (the packed strategy's condition).
+pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx512bw") {
+        let rows = Rows::new(dst, rect, src, sx, sy);
+        // A row of one chunk is stored with a lane mask over 64 bytes; the
+        // next row's load would wait for that store if it reached into
+        // its bytes.
+        if rows.nb <= 64 && dst.stride < 64 {
+            return false;
+        }
+        // SAFETY: the CPU has just been found to have AVX-512 BW.
+        unsafe { avx512::run(&rows, rop) };
+        return true;
+    }
+    let _ = (dst, rect, src, sx, sy, rop);
+    false
+}
+
+/// One call's rows, the mode aside.
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+struct Rows<'a> {
+    dst: &'a PlaneMut,
+    src: &'a Plane,
+    /// First bytes of the first rows, and the bytes a row spans.
+    d0: usize,
+    s0: usize,
+    nb: usize,
+    snb: usize,
+    h: usize,
+    msb: bool,
+    /// Destination byte j takes source bytes k0 + j and k0 + j + 1 (k0 is
+    /// −1 or 0), shifted by `sh` bits.
+    k0: isize,
+    sh: u32,
+    /// The bits of the first and last destination bytes that are written.
+    first_m: u8,
+    last_m: u8,
+}
+
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+impl<'a> Rows<'a> {
+    fn new(dst: &'a PlaneMut, rect: Rect, src: &'a Plane, sx: u32, sy: u32) -> Self {
+        let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+        let (s0, snb) = src.rows(sx, sy, rect.w, rect.h);
+        let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
+        let (_, sphase, _) = src.span(sx, sy, rect.w);
+        let msb = dst.format.msb_first();
+        let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
+        let end = dphase + bits - 8 * (nb - 1);
+        let edge = |from: usize, to: usize| crate::packed::byte_mask(msb, from, to);
+        let (first_m, last_m) = if nb == 1 {
+            (edge(dphase, end), 0xff)
+        } else {
+            (edge(dphase, 8), edge(0, end))
+        };
+        let base = sphase as isize - dphase as isize;
+        Rows {
+            dst,
+            src,
+            d0,
+            s0,
+            nb,
+            snb,
+            h: rect.h as usize,
+            msb,
+            k0: base.div_euclid(8),
+            sh: base.rem_euclid(8) as u32,
+            first_m,
+            last_m,
+        }
+    }
+}
+
+/// The lanes `i` of a 64-byte window starting at byte `start` of a span
+/// of `len` bytes for which `start + i` lies in the span.
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+fn lanes(start: isize, len: usize) -> u64 {
+    let ones = |k: isize| match k {
+        ..=0 => 0,
+        64.. => u64::MAX,
+        k => (1u64 << k) - 1,
+    };
+    ones(len as isize - start) & !ones(-start)
+}
+
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod avx512 {
+    use super::{lanes, Rows};
+    use crate::Rop;
+    use core::arch::x86_64::*;
+
+    /// # Safety
+    /// The CPU must have AVX-512 BW.
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub(super) unsafe fn run(rows: &Rows, rop: Rop) {
+        macro_rules! by_mode {
+            ($($code:literal)*) => {
+                match (rop.code(), rows.msb) {
+                    $(
+                        ($code, true) => rows.avx512::<{ super::super::narrow::table($code) }, true>(),
+                        ($code, false) => rows.avx512::<{ super::super::narrow::table($code) }, false>(),
+                    )*
+                    _ => unreachable!("a mode code is below 16"),
+                }
+            };
+        }
+        by_mode!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+    }
+
+    impl Rows<'_> {
+        #[target_feature(enable = "avx512f,avx512bw")]
+        fn avx512<const TABLE: i32, const MSB: bool>(&self) {
+            let Rows {
+                dst,
+                src,
+                d0,
+                s0,
+                nb,
+                snb,
+                k0,
+                ..
+            } = *self;
+            // Modes that ignore the destination (clear, copy, inverted
+            // copy, set) need no load of it in the middle of a row.
+            let reads_dst = (TABLE >> 1 & 1) != (TABLE >> 3 & 1) || (TABLE >> 5 & 1) != (TABLE >> 7 & 1);
+            let chunks = nb.div_ceil(64);
+            let last = nb.saturating_sub(64);
+            // The shift as in `shift_pair_avx512`: `a` gives each byte the
+            // bits shifted up from itself, `b` those shifted down from its
+            // neighbour; with sh = 0 the select takes `a` whole.
+            let (up, down) = if MSB {
+                (self.sh, 8 - self.sh)
+            } else {
+                (8 - self.sh, self.sh)
+            };
+            let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
+            let mu = _mm512_set1_epi8((0xffu16 << up) as u8 as i8);
+            // Source lane masks of the edge chunks: the pair's bytes that
+            // lie in the source span (the others read as zero).
+            let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
+            let src_lanes = |off: usize| (lanes(k0 + ax + off as isize, snb), lanes(k0 + bx + off as isize, snb));
+            let (first_src, last_src) = (src_lanes(0), src_lanes(last));
+            // The edge masks as vectors: every bit of a chunk but the
+            // partial first and last bytes'.
+            let mut m = [0xffu8; 64];
+            m[0] = self.first_m;
+            if chunks == 1 {
+                m[nb - 1] &= self.last_m;
+            }
+            // SAFETY: 64-byte reads of local arrays.
+            let first_mask = unsafe { _mm512_loadu_si512(m.as_ptr().cast()) };
+            let mut m = [0xffu8; 64];
+            m[nb - 1 - last] = self.last_m;
+            // SAFETY: as above.
+            let last_mask = unsafe { _mm512_loadu_si512(m.as_ptr().cast()) };
+            let ones = _mm512_set1_epi8(-1);
+            // A row of one chunk: its lanes.
+            let row_lanes: __mmask64 = lanes(0, nb);
+            for r in 0..self.h {
+                // Row r's first source and destination bytes (rows 0 and
+                // h − 1 of both planes were bounds-checked; `wrapping_add`
+                // keeps the source pointer's edge lanes, which may lie one
+                // byte outside the span, out of pointer arithmetic rules).
+                let s = src.ptr.wrapping_add(s0 + r * src.stride);
+                let d = dst.ptr.wrapping_add(d0 + r * dst.stride);
+                // The shifted source of the chunk at `off`, its pair's
+                // lanes masked by `(ka, kb)`.
+                let shifted = |off: usize, (ka, kb): (u64, u64)| {
+                    let at = s.wrapping_offset(k0 + off as isize);
+                    // SAFETY: the masked loads read only lanes whose bytes
+                    // lie in the source row's span (masked lanes are
+                    // neither read nor can fault).
+                    unsafe {
+                        let a = _mm512_maskz_loadu_epi8(ka, at.wrapping_add(ax as usize).cast());
+                        let b = _mm512_maskz_loadu_epi8(kb, at.wrapping_add(bx as usize).cast());
+                        _mm512_ternarylogic_epi32::<0xCA>(mu, _mm512_sll_epi16(a, cu), _mm512_srl_epi16(b, cd))
+                    }
+                };
+                // SAFETY: every store and unmasked load below lies in the
+                // destination row's nb bytes: a chunk at `off` < nb − 64
+                // or, for the last, at nb − 64 (rows of more than 64
+                // bytes); a row of one chunk is masked to its nb lanes.
+                // The source is read as `shifted` says; the middle chunks'
+                // pairs lie inside the span (bytes k0 + j and k0 + j + 1
+                // for 1 ≤ j ≤ nb − 2), so all their lanes are on.
+                unsafe {
+                    if chunks == 1 {
+                        let old = _mm512_maskz_loadu_epi8(row_lanes, d.cast());
+                        let new = _mm512_ternarylogic_epi32::<TABLE>(shifted(0, first_src), old, first_mask);
+                        _mm512_mask_storeu_epi8(d.cast(), row_lanes, new);
+                        continue;
+                    }
+                    let old_last = _mm512_loadu_si512(d.add(last).cast());
+                    let old = _mm512_loadu_si512(d.cast());
+                    let new = _mm512_ternarylogic_epi32::<TABLE>(shifted(0, first_src), old, first_mask);
+                    _mm512_storeu_si512(d.cast(), new);
+                    for c in 1..chunks - 1 {
+                        let at = d.add(64 * c);
+                        let old = if reads_dst { _mm512_loadu_si512(at.cast()) } else { ones };
+                        let new = _mm512_ternarylogic_epi32::<TABLE>(shifted(64 * c, (u64::MAX, u64::MAX)), old, ones);
+                        _mm512_storeu_si512(at.cast(), new);
+                    }
+                    // Lanes shared with the chunk before are written again
+                    // with the same values: both come from the old bytes.
+                    let new = _mm512_ternarylogic_epi32::<TABLE>(shifted(last, last_src), old_last, last_mask);
+                    _mm512_storeu_si512(d.add(last).cast(), new);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Format, Surface};
+    use alloc::vec::Vec;
+
+    /// `lanes` against its definition, lane by lane.
+    #[test]
+    fn lanes_are_the_window_bytes_inside_the_span() {
+        for start in -70isize..140 {
+            for len in 0..140usize {
+                let want = (0..64).fold(0u64, |m, i| {
+                    let b = start + i as isize;
+                    if b >= 0 && (b as usize) < len {
+                        m | 1 << i
+                    } else {
+                        m
+                    }
+                });
+                assert_eq!(lanes(start, len), want, "start {start} len {len}");
+            }
+        }
+    }
+
+    /// The chunked rows against a pixel-by-pixel copy through the mode,
+    /// for every phase pair, rows of 17 to 300 bytes (one chunk, two, and
+    /// many, ending anywhere in a chunk), all 16 modes and every packed
+    /// format.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[test]
+    fn chunked_rows_are_the_pixel_by_pixel_copy() {
+        if !std::is_x86_feature_detected!("avx512bw") {
+            return;
+        }
+        let mut next = crate::test_rng::xorshift(0x94d0_49bb_1331_11ebu64);
+        let mut checked = 0;
+        for format in [
+            Format::Index1Msb,
+            Format::Index1Lsb,
+            Format::Index2Msb,
+            Format::Index4Msb,
+            Format::Index4Lsb,
+        ] {
+            let bpp = format.bits_per_pixel();
+            let per_byte = 8 / bpp;
+            for _ in 0..400 {
+                let w = (17 * 8 / bpp) + (next() % (2400 / bpp as u64)) as u32;
+                let (sx, dx) = ((next() % per_byte as u64) as u32, (next() % per_byte as u64) as u32);
+                let h = 1 + (next() % 4) as u32;
+                let rop = Rop::from_code((next() % 16) as u8).unwrap();
+                // Destination rows at least 64 bytes apart, or tight.
+                let sw = sx + w + (next() % 3) as u32;
+                let dw = (dx + w + (next() % 3) as u32).max(if next().is_multiple_of(2) { 512 / bpp } else { 0 });
+                let fill = |s: &mut Surface<Vec<u8>>, next: &mut dyn FnMut() -> u64| {
+                    for b in s.bytes_mut() {
+                        *b = next() as u8;
+                    }
+                };
+                let mut src = Surface::new(sw, h, format).unwrap();
+                fill(&mut src, &mut next);
+                let mut want = Surface::new(dw, h, format).unwrap();
+                fill(&mut want, &mut next);
+                let start = want.clone();
+                for y in 0..h {
+                    for x in 0..w {
+                        let s = src.pixel(sx + x, y).unwrap();
+                        let d = want.pixel(dx + x, y).unwrap();
+                        let v = rop.apply(s, d) & ((1 << bpp) - 1);
+                        crate::packed::set(format, want.row_mut(y).unwrap(), 0, (dx + x) as usize, v);
+                    }
+                }
+                let rect = Rect::new(dx as i32, 0, w, h);
+                let mut got = start.clone();
+                if !packed_rows(&got.plane_mut(), rect, &src.plane(), sx, 0, rop) {
+                    continue;
+                }
+                assert!(
+                    got.bytes() == want.bytes(),
+                    "{format:?} {rop:?} w {w} sx {sx} dx {dx} dw {dw}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
+}
