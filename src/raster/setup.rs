@@ -565,6 +565,85 @@ impl<const N: usize> Setup<N> {
         }
     }
 
+    /// `[min, max]` of ρ² (as [`Setup::row_footprint`]) over the whole
+    /// triangle, so over every pixel centre it covers: ∂a/∂x = L_x(y)/V²
+    /// and ∂a/∂y = L_y(x)/V², the numerators sums of squares of linear
+    /// functions of y (of x) bounded over the triangle's rows (columns),
+    /// V = 1/w linear and so extreme at the vertices. `None` where V is
+    /// not positive at every vertex, or a bound is not finite.
+    pub(super) fn triangle_footprint(&self, [ku, kv]: [usize; 2], scale: [f64; 2], max_abs: bool) -> Option<[f64; 2]> {
+        let sq = |t: f64| t * t;
+        // [min, max] over t in [t0, t1] of the squares of the linear
+        // functions (p·t + q), summed (or, with `max_abs`, the larger).
+        let squares = |f: [(f64, f64); 2], t0: f64, t1: f64| {
+            let at = |(p, q): (f64, f64), t: f64| p * t + q;
+            if max_abs {
+                let one = |g: (f64, f64)| {
+                    let (a, b) = (at(g, t0), at(g, t1));
+                    let lo = if (a < 0.0) != (b < 0.0) { 0.0 } else { sq(a).min(sq(b)) };
+                    [lo, sq(a).max(sq(b))]
+                };
+                let (a, b) = (one(f[0]), one(f[1]));
+                return [a[0].max(b[0]), a[1].max(b[1])];
+            }
+            let s = |t: f64| sq(at(f[0], t)) + sq(at(f[1], t));
+            let (aa, bb) = (sq(f[0].0) + sq(f[1].0), 2.0 * (f[0].0 * f[0].1 + f[1].0 * f[1].1));
+            let mut lo = s(t0).min(s(t1));
+            if aa > 0.0 {
+                let tv = -bb / (2.0 * aa);
+                if tv > t0 && tv < t1 {
+                    lo = lo.min(s(tv)).max(0.0);
+                }
+            }
+            [lo, s(t0).max(s(t1))]
+        };
+        let (nx, ny, vlo, vhi) = if self.interp == Interpolation::Affine {
+            let d = |k: usize, i: usize, m: usize| (0.0, self.a_plane[k][i] * scale[m]);
+            (
+                squares([d(ku, 0, 0), d(kv, 0, 1)], 0.0, 0.0),
+                squares([d(ku, 1, 0), d(kv, 1, 1)], 0.0, 0.0),
+                1.0,
+                1.0,
+            )
+        } else {
+            let v = &self.inv_w_plane;
+            let at = self.vertex_px.map(|(x, y)| Self::eval(v, x, y));
+            let (vlo, vhi) = (at[0].min(at[1]).min(at[2]), at[0].max(at[1]).max(at[2]));
+            if !(vlo > 0.0 && vhi.is_finite()) {
+                return None;
+            }
+            // L_x = (U0·V1 − U1·V0)·y + (U0·V2 − U2·V0); L_y = (U1·V0 −
+            // U0·V1)·x + (U1·V2 − U2·V1).
+            let lx = |k: usize, m: usize| {
+                let u = &self.u_plane[k];
+                (
+                    (u[0] * v[1] - u[1] * v[0]) * scale[m],
+                    (u[0] * v[2] - u[2] * v[0]) * scale[m],
+                )
+            };
+            let ly = |k: usize, m: usize| {
+                let u = &self.u_plane[k];
+                (
+                    (u[1] * v[0] - u[0] * v[1]) * scale[m],
+                    (u[1] * v[2] - u[2] * v[1]) * scale[m],
+                )
+            };
+            let span = |i: usize| {
+                let c = self.vertex_px.map(|p| if i == 0 { p.0 } else { p.1 });
+                (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+            };
+            let ((x0, x1), (y0, y1)) = (span(0), span(1));
+            (
+                squares([lx(ku, 0), lx(kv, 1)], y0, y1),
+                squares([ly(ku, 0), ly(kv, 1)], x0, x1),
+                vlo,
+                vhi,
+            )
+        };
+        let r = [nx[0].max(ny[0]) / sq(sq(vhi)), nx[1].max(ny[1]) / sq(sq(vlo))];
+        (r[0].is_finite() && r[1].is_finite()).then_some(r)
+    }
+
     fn compute_bounds(&self) -> [[f32; 2]; N] {
         let v = &self.inv_w_plane;
         let vmin = self

@@ -64,6 +64,17 @@ fn level_step(tex: &Texture, s: &Sampler, l0: f32, l1: f32) -> f32 {
     }
 }
 
+/// The automatic mode's one λ for pixels whose squared footprints lie in
+/// `[lo, hi]`, where its error D·(Δλ/2 + 2/256) + 2 fits `budget` (0.01
+/// added to Δλ for the f32 LODs the pixels would compute; see
+/// [`Textured::auto`]), moved to one level where that fits too.
+fn shared_lambda(tex: &Texture, exact: &Sampler, [lo, hi]: [f32; 2], budget: f32) -> Option<f32> {
+    let (l0, l1) = (tex.lod_for_rho2(lo, exact), tex.lod_for_rho2(hi, exact));
+    let r = level_step(tex, exact, l0, l1);
+    let err = r * ((l1 - l0 + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
+    (err <= budget).then(|| one_level(tex, exact, 0.5 * (l0 + l1), budget - err))
+}
+
 /// A piece's shared λ, moved to the level below or above where reading
 /// that level alone stays within `spare` of the blend: the blend of levels
 /// d and d + 1 at weight f lies within D·f (D·(1 − f)) of level d (d + 1),
@@ -143,7 +154,9 @@ pub struct Textured<'t> {
     tex: &'t Texture,
     sampler: Sampler,
     needs_lod: bool,
-    cache: (u32, bool),
+    /// The last triangle seen: its id, whether it is magnified throughout,
+    /// and the automatic mode's one λ for all of it, if any.
+    cache: (u32, bool, Option<f32>),
     /// The automatic mode's shared LOD: the sampler with the exact LOD and
     /// the error allowed (see [`Textured::auto`]).
     shared_lod: Option<(Sampler, f32)>,
@@ -176,7 +189,7 @@ impl<'t> Textured<'t> {
             tex,
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
-            cache: (u32::MAX, false),
+            cache: (u32::MAX, false, None),
             shared_lod: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
                 u: [0.0; CHUNK],
@@ -203,7 +216,10 @@ impl<'t> Textured<'t> {
     ///   f32 LODs the pixels would compute, 2/256 and 2 for weights and
     ///   blends rounded) the piece samples at the interval's middle: no
     ///   per-pixel derivatives or LOD. The rows of a floor have nearly
-    ///   constant depth, so nearly one λ. `LINEAR_MIPMAP_LINEAR` with a
+    ///   constant depth, so nearly one λ. Small triangles (a tunnel's or a
+    ///   sphere's, whose spans are too short to repay a piece's bounds)
+    ///   take the same test once, with bounds over the whole triangle,
+    ///   and share one λ across all their spans. `LINEAR_MIPMAP_LINEAR` with a
     ///   `LINEAR` magnification filter only (the others jump at a level or
     ///   at magnification).
     /// - **One level for such a piece**, the lower (upper) one where
@@ -286,7 +302,21 @@ impl Textured<'_> {
         let n = span.len();
         let (tex, s) = (self.tex, &self.sampler);
         if self.needs_lod && self.cache.0 != span.triangle_id() {
-            self.cache = (span.triangle_id(), magnified(span.derivative_bounds(), tex, s));
+            let whole = magnified(span.derivative_bounds(), tex, s);
+            // The automatic mode's one λ for the whole triangle, where the
+            // triangle's footprint range is narrow enough: small triangles
+            // (a tunnel's, a sphere's) get it on spans too short for a
+            // piece's own bounds.
+            let shared = match self.shared_lod.as_ref() {
+                Some((exact, budget)) if !whole => {
+                    let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+                    let max_abs = exact.lod_mode == crate::texture::LodMode::MaxAbs;
+                    span.triangle_footprint_range([0, 1], [tw, th], max_abs)
+                        .and_then(|r| shared_lambda(tex, exact, r, *budget))
+                }
+                _ => None,
+            };
+            self.cache = (span.triangle_id(), whole, shared);
         }
         // A piece provably magnified throughout (λ ≤ 0 at every pixel, from
         // exact bounds of the footprint along the row) samples level 0 with
@@ -294,7 +324,7 @@ impl Textured<'_> {
         // derivatives or LODs. Only for pieces long enough to repay the
         // bounds.
         let lod_free = !self.needs_lod || self.cache.1;
-        let range = if !lod_free && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
+        let range = if !lod_free && self.cache.2.is_none() && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             span.footprint_range([0, 1], [tw, th], max_abs)
@@ -306,12 +336,10 @@ impl Textured<'_> {
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
         let shared = match (self.shared_lod.as_ref(), range) {
-            (Some((exact, budget)), Some([lo, hi])) if !magnified_piece => {
-                let (l0, l1) = (tex.lod_for_rho2(lo, exact), tex.lod_for_rho2(hi, exact));
-                let r = level_step(tex, exact, l0, l1);
-                let err = r * ((l1 - l0 + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
-                (err <= *budget).then(|| (exact, one_level(tex, exact, 0.5 * (l0 + l1), *budget - err)))
+            (Some((exact, budget)), Some(r)) if !magnified_piece => {
+                shared_lambda(tex, exact, r, *budget).map(|l| (exact, l))
             }
+            (Some((exact, _)), _) => self.cache.2.map(|l| (exact, l)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;

@@ -245,6 +245,18 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
     }
 
+    /// [`SpanIn::footprint_range`] over the whole triangle the span
+    /// belongs to (the same for each of its spans): bounds that hold at
+    /// every pixel the triangle covers, looser than a piece's.
+    pub fn triangle_footprint_range(&self, [ku, kv]: [usize; 2], scale: [f32; 2], max_abs: bool) -> Option<[f32; 2]> {
+        if ku >= N || kv >= N {
+            return None;
+        }
+        let sc = [scale[0] as f64, scale[1] as f64];
+        let [lo, hi] = self.setup.triangle_footprint([ku, kv], sc, max_abs)?;
+        Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
+    }
+
     /// Window depth at each pixel.
     pub fn depth(&self, out: &mut [f32]) {
         let n = out.len().min(self.len);

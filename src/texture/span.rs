@@ -259,6 +259,25 @@ impl Texture {
             l1[..n].fill(0);
             wt[..n].fill(0);
             lin[..n].fill(u32::from(s.min_filter == Filter::Linear));
+        } else if let Lod::Fixed(l) = lod {
+            // One λ: one plan for the whole piece (`plan_piece`'s for a
+            // single point), then one run.
+            let rule = LevelRule::new(s, self.levels.len());
+            let (mut a, mut w, mut linear) = ([0u32; 1], [0u32; 1], [0u32; 1]);
+            plan_piece(&[l], &rule, &mut a, &mut w, &mut linear);
+            let (a, w, linear) = (a[0], w[0], linear[0] != 0);
+            let (u, v) = (&u[..n], &v[..n]);
+            self.filter_level(a, linear, u, v, s, &mut first[..n], bil);
+            if w != 0 {
+                self.filter_level((a + 1).min(top), linear, u, v, s, &mut second[..n], bil);
+                for (x, &y) in first[..n].iter_mut().zip(&second[..n]) {
+                    *x = lerp8(*x, y, w);
+                }
+            }
+            for (o, &p) in out.iter_mut().zip(&first[..n]) {
+                *o = p.to_le_bytes();
+            }
+            return;
         } else {
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),

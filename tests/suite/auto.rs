@@ -267,6 +267,54 @@ fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
     assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
 }
 
+/// The same bound for small triangles, whose spans (at most 8 pixels) are
+/// too short for a piece's own bounds: a grid of 8 × 8-pixel cells, two
+/// triangles each, at λ = 0.25 everywhere. Each triangle's footprint range
+/// gives it one λ and one level just inside the bound, and exact
+/// trilinear just outside.
+#[test]
+fn one_level_for_a_small_triangle_is_taken_just_inside_its_bound_and_not_outside() {
+    let levels = vec![
+        rasterops::texture::Level {
+            width: 2,
+            height: 2,
+            texels: vec![[100, 100, 100, 255]; 4],
+        },
+        rasterops::texture::Level {
+            width: 1,
+            height: 1,
+            texels: vec![[140, 140, 140, 255]],
+        },
+    ];
+    let tex = Texture::from_levels(levels).unwrap();
+    let s = Sampler {
+        lod_mode: LodMode::MaxAbs,
+        ..Sampler::default()
+    };
+    let k = 2f32.powf(0.25) / 2.0;
+    let (w, h) = (W as f32, H as f32);
+    let v = |x: f32, y: f32| {
+        rasterops::raster::Vertex::new([x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, 0.0, 1.0], [x * k, y * k])
+    };
+    let mut grid = Vec::new();
+    for cy in 0..H / 8 {
+        for cx in 0..W / 8 {
+            let (x0, y0) = (cx as f32 * 8.0, cy as f32 * 8.0);
+            let (x1, y1) = (x0 + 8.0, y0 + 8.0);
+            grid.extend([v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y0), v(x1, y1), v(x0, y1)]);
+        }
+    }
+    let exact = draw(&grid, Textured::new(&tex, &s));
+    assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
+    let inside = draw(&grid, Textured::auto(&tex, &s, 13.4));
+    assert!(
+        inside.bytes().chunks(4).all(|p| p[0] == 100),
+        "one level for every small triangle inside the bound"
+    );
+    let outside = draw(&grid, Textured::auto(&tex, &s, 13.0));
+    assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
+}
+
 /// The shared λ near its bound: levels that are each one colour, 40 apart
 /// (so the bound between them is exactly 40 and a blend moves by exactly
 /// 40 per unit of λ), on every scene, whose pieces' λ varies along them.

@@ -110,6 +110,10 @@ fn span_sampler_equals_per_point_sampling() {
             _ => (rng.next() % 13) as f32 * 0.5 - 2.0,
         };
         tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
+        // One λ for all has its own plan: the general one's, per point.
+        let mut per_point = vec![[0u8; 4]; n];
+        tex.sample_lambda_span_rgba8(&u, &v, &vec![lambda; n], &s, &mut per_point);
+        assert_eq!(got, per_point, "case {case} lod {lambda}: one λ against a λ per point");
         for i in 0..n {
             assert_eq!(
                 got[i],
@@ -559,6 +563,100 @@ fn footprint_ranges_bound_every_pixel() {
     assert!(checker.pieces > 1000);
 }
 
+/// `triangle_footprint_range` holds every pixel of its triangle, and every
+/// piece's own range: it is the same for each span of a triangle (checked
+/// across its spans), contains each pixel's ρ² from its own derivatives
+/// (with the documented 1e-4 widening, 1e-3 allowed for f32 derivatives),
+/// and contains the piece's `footprint_range`.
+struct TriangleFootprintChecker {
+    scale: [f32; 2],
+    max_abs: bool,
+    /// (triangle id, its range) of the last span.
+    last: Option<(u32, [f32; 2])>,
+    pixels: usize,
+    spans: usize,
+}
+
+impl SpanShader<2> for TriangleFootprintChecker {
+    fn shade(&mut self, span: &SpanIn<'_, 2>, _out: &mut SpanOut<'_>) {
+        let n = span.len();
+        let Some([lo, hi]) = span.triangle_footprint_range([0, 1], self.scale, self.max_abs) else {
+            return;
+        };
+        if let Some((id, r)) = self.last {
+            if id == span.triangle_id() {
+                assert_eq!(r, [lo, hi], "one range for every span of a triangle");
+            }
+        }
+        self.last = Some((span.triangle_id(), [lo, hi]));
+        let (lo, hi) = (lo as f64, hi as f64);
+        if let Some([plo, phi]) = span.footprint_range([0, 1], self.scale, self.max_abs) {
+            assert!(
+                lo <= plo as f64 * (1.0 + 1e-6) && hi >= phi as f64 * (1.0 - 1e-6),
+                "piece [{plo}, {phi}] outside the triangle's [{lo}, {hi}]"
+            );
+        }
+        let mut v = [0f32; CHUNK];
+        let (mut ux, mut uy, mut vx, mut vy) = ([0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK]);
+        span.varying_with_derivatives(0, &mut v, &mut ux, &mut uy);
+        span.varying_with_derivatives(1, &mut v, &mut vx, &mut vy);
+        let (su, sv) = (self.scale[0] as f64, self.scale[1] as f64);
+        for i in 0..n {
+            let (a, b, c, d) = (
+                ux[i] as f64 * su,
+                vx[i] as f64 * sv,
+                uy[i] as f64 * su,
+                vy[i] as f64 * sv,
+            );
+            let rho2 = if self.max_abs {
+                (a * a).max(b * b).max(c * c).max(d * d)
+            } else {
+                (a * a + b * b).max(c * c + d * d)
+            };
+            assert!(
+                rho2 >= lo * (1.0 - 1e-3) && rho2 <= hi * (1.0 + 1e-3),
+                "pixel {i} of {n}: rho² {rho2} outside the triangle's [{lo}, {hi}]"
+            );
+        }
+        self.pixels += n;
+        self.spans += 1;
+    }
+}
+
+#[test]
+fn triangle_footprint_ranges_bound_every_pixel_and_piece() {
+    let mut rng = Rng::new(23);
+    let (w, h) = (48u32, 40u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut checker = TriangleFootprintChecker {
+        scale: [64.0, 32.0],
+        max_abs: false,
+        last: None,
+        pixels: 0,
+        spans: 0,
+    };
+    for case in 0..400 {
+        checker.max_abs = case % 2 == 1;
+        checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
+        let tri3 = triangle(&mut rng);
+        let tri: Vec<Vertex<2>> = tri3
+            .iter()
+            .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
+            .collect();
+        let mut rs = RasterState::new(w, h);
+        if case % 5 == 4 {
+            rs.interpolation = Interpolation::Affine;
+        }
+        draw_triangles_with(&mut fb, None, &tri, &rs, &FragmentState::default(), &mut checker).unwrap();
+    }
+    assert!(
+        checker.spans > 1000 && checker.pixels > 10_000,
+        "{} {}",
+        checker.spans,
+        checker.pixels
+    );
+}
+
 /// A footprint whose ρ² is subnormal, lifted into the mip range by a large
 /// LOD bias: the span sampler's branch-free log2 must renormalise as the
 /// per-point one does.
@@ -618,6 +716,12 @@ fn span_sampling_across_non_power_of_two_and_power_of_two_levels() {
             let lambda = k as f32 * 0.25;
             let mut got = vec![[0u8; 4]; n];
             tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
+            let mut per_point = vec![[0u8; 4]; n];
+            tex.sample_lambda_span_rgba8(&u, &v, &vec![lambda; n], &s, &mut per_point);
+            assert_eq!(
+                got, per_point,
+                "{min_filter:?} at λ {lambda}: one λ against a λ per point"
+            );
             for i in 0..n {
                 assert_eq!(
                     got[i],
