@@ -116,7 +116,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
             let (s, fy) = (self.setup, self.y as f64);
             let mut w = self.w.w.borrow_mut();
             for (i, w) in w[..self.len].iter_mut().enumerate() {
-                *w = s.inv_v((self.x as usize + i) as f64, fy);
+                *w = s.inv_v(px(self.x, i), fy);
             }
             self.w.ready.set(true);
         }
@@ -140,13 +140,13 @@ impl<'a, const N: usize> SpanIn<'a, N> {
                 }
                 let w = self.w();
                 for (i, o) in out.iter_mut().enumerate() {
-                    *o = s.persp_a(k, (x0 + i) as f64, fy, w[i]) as f32;
+                    *o = s.persp_a(k, px(x0 as u32, i), fy, w[i]) as f32;
                 }
             }
             Interpolation::Affine => {
                 let p = &s.a_plane[k];
                 for (i, o) in out.iter_mut().enumerate() {
-                    *o = Setup::<N>::eval(p, (x0 + i) as f64, fy) as f32;
+                    *o = Setup::<N>::eval(p, px(x0 as u32, i), fy) as f32;
                 }
             }
             _ => {
@@ -212,7 +212,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let (fy, x0, w) = (self.y as f64, self.x as usize, self.w());
         let exact = self.perspective();
         for i in 0..n {
-            let a = s.persp_a(k, (x0 + i) as f64, fy, w[i]) as f32;
+            let a = s.persp_a(k, px(x0 as u32, i), fy, w[i]) as f32;
             if exact {
                 out[i] = a;
             }
@@ -262,6 +262,14 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let n = out.len().min(self.len);
         self.setup.depth_row(self.y as f64, self.x, &mut out[..n]);
     }
+}
+
+/// Pixel `x0 + i`'s coordinate as f64, through i32 (the same value:
+/// targets are at most `MAX_VIEWPORT` wide), which converts four at a time
+/// where usize does not.
+#[inline(always)]
+fn px(x0: u32, i: usize) -> f64 {
+    (x0 as i32).wrapping_add(i as i32) as f64
 }
 
 /// What a [`SpanShader`] writes: a colour per pixel, and which pixels it
