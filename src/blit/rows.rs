@@ -870,9 +870,19 @@ pub(super) fn fill(dst: &PlaneMut, rect: Rect, raw: u32) {
 
 fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
     let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
-    for r in 0..rect.h as usize {
+    // Rows that follow each other without a gap (a full-width fill of a
+    // tight surface, a clear) are one long row: the block is whole pixels
+    // repeated, so it reads the same from any pixel boundary.
+    let (nb, h) = if dst.stride == nb {
+        (nb * rect.h as usize, 1)
+    } else {
+        (nb, rect.h as usize)
+    };
+    for r in 0..h {
         // SAFETY: as in `same_format_rows`: rows 0 and h-1 were
-        // bounds-checked by `rows`, and the rows between lie between them.
+        // bounds-checked by `rows`, and the rows between lie between them
+        // (a merged row spans exactly those bytes, each stride being one
+        // row).
         let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
         let mut chunks = d.chunks_exact_mut(L);
         for c in &mut chunks {

@@ -265,3 +265,33 @@ fn copies_between_32_bit_formats_are_the_per_pixel_conversion() {
         }
     }
 }
+
+/// A fill of a whole tight surface is one long row inside the engine (the
+/// rows follow each other without a gap): every pixel of every row gets
+/// the value, for each whole-byte size (3-byte pixels cross the 48-byte
+/// block at every phase), and a fill of part of the width leaves the rest.
+#[test]
+fn fills_of_whole_tight_surfaces_reach_every_pixel() {
+    for format in [Format::Index8, Format::Rgb565Le, Format::Rgb888, Format::Xrgb8888] {
+        let value = 0x00a5_c3e1 & format.value_mask();
+        for w in 1..=40u32 {
+            for h in 1..=5u32 {
+                let mut s = Surface::new(w, h, format).unwrap();
+                assert_eq!(s.stride(), w as usize * format.bytes_per_pixel().unwrap(), "tight");
+                s.fill(s.bounds(), value);
+                for y in 0..h {
+                    for x in 0..w {
+                        assert_eq!(s.pixel(x, y), Some(value), "{format:?} {w}x{h} at ({x}, {y})");
+                    }
+                }
+                s.fill(Rect::new(0, 0, w / 2, h), 0);
+                for y in 0..h {
+                    for x in 0..w {
+                        let want = if x < w / 2 { 0 } else { value };
+                        assert_eq!(s.pixel(x, y), Some(want), "{format:?} {w}x{h} half at ({x}, {y})");
+                    }
+                }
+            }
+        }
+    }
+}
