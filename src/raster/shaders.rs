@@ -222,6 +222,9 @@ impl<'t> Textured<'t> {
     ///   and share one λ across all their spans. `LINEAR_MIPMAP_LINEAR` with a
     ///   `LINEAR` magnification filter only (the others jump at a level or
     ///   at magnification).
+    /// - **One colour for such a piece** where the levels its λ reads are
+    ///   each one colour (a regular pattern's far levels): no coordinates
+    ///   and no texel reads, the sampler's own result.
     /// - **One level for such a piece**, the lower (upper) one where
     ///   D_d·f + ½ (D_d·(1 − f) + ½), f the blend weight, fits the budget
     ///   left: coarse levels of a texture with little detail at that scale
@@ -349,6 +352,11 @@ impl Textured<'_> {
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
         }
         if let Some((exact, lambda)) = shared {
+            // Levels of one colour each (a pattern's far levels): that
+            // colour, without the coordinates.
+            if let Some(c) = tex.constant_at_lod(lambda, exact) {
+                return out.colors().fill(c);
+            }
             span.varying(0, u);
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, exact, out.colors(), sampler);

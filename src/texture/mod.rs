@@ -94,6 +94,8 @@ pub struct Texture {
     /// over every level (mip levels are averages, so level 0 decides
     /// unless the levels were given).
     channel_range: u8,
+    /// Per level, its colour where every texel of it is that one colour.
+    uniform: Vec<Option<[u8; 4]>>,
     /// [`Texture::level_differences`], computed on first use.
     #[cfg(feature = "std")]
     level_diffs: std::sync::OnceLock<Option<Vec<u8>>>,
@@ -111,6 +113,19 @@ fn channel_range(levels: &[Level]) -> u8 {
         }
     }
     (0..4).map(|c| hi[c].saturating_sub(lo[c])).max().unwrap_or(0)
+}
+
+/// See [`Texture::uniform`]: each level's colour where all its texels
+/// share it (a check that stops at the first texel that differs).
+fn uniform_levels(levels: &[Level]) -> Vec<Option<[u8; 4]>> {
+    levels
+        .iter()
+        .map(|l| {
+            let t = &l.texels[..(l.width as usize * l.height as usize).min(l.texels.len())];
+            let first = *t.first()?;
+            t.iter().all(|&x| x == first).then_some(first)
+        })
+        .collect()
 }
 
 impl Texture {
@@ -145,6 +160,7 @@ impl Texture {
         }];
         Ok(Texture {
             channel_range: channel_range(&levels),
+            uniform: uniform_levels(&levels),
             levels,
             #[cfg(feature = "std")]
             level_diffs: Default::default(),
@@ -164,6 +180,7 @@ impl Texture {
         let levels = alloc::vec![Level { width, height, texels }];
         Ok(Texture {
             channel_range: channel_range(&levels),
+            uniform: uniform_levels(&levels),
             levels,
             #[cfg(feature = "std")]
             level_diffs: Default::default(),
@@ -192,6 +209,7 @@ impl Texture {
             let next = box_downsample(prev, w, h, gamma_correct);
             self.levels.push(next);
         }
+        self.uniform = uniform_levels(&self.levels);
     }
 
     /// A texture from a whole chain of levels (level 0 first, each half the
@@ -226,6 +244,7 @@ impl Texture {
         }
         Ok(Texture {
             channel_range: channel_range(&levels),
+            uniform: uniform_levels(&levels),
             levels,
             #[cfg(feature = "std")]
             level_diffs: Default::default(),
@@ -246,6 +265,29 @@ impl Texture {
             .as_deref();
         #[cfg(not(feature = "std"))]
         None
+    }
+
+    /// The sample every point gets at level of detail `lambda` under `s`
+    /// (any finite coordinates; not for `CLAMP_TO_BORDER`, whose border
+    /// colour a point may read) where the level or the two levels that λ
+    /// reads are each one colour: the far levels of a regular pattern.
+    /// The span sampler's own result there, bit for bit (a blend of equal
+    /// texels is that texel); `None` elsewhere.
+    pub(crate) fn constant_at_lod(&self, lambda: f32, s: &Sampler) -> Option<[u8; 4]> {
+        let (a, w, _) = span::fixed_plan(self, lambda, s);
+        self.constant_of_plan(a, w)
+    }
+
+    /// [`Texture::constant_at_lod`] from the plan of its λ: first level
+    /// `a`, weight `w` (in 1/256) of the level above.
+    pub(crate) fn constant_of_plan(&self, a: u32, w: u32) -> Option<[u8; 4]> {
+        let ca = (*self.uniform.get(a as usize)?)?;
+        if w == 0 {
+            return Some(ca);
+        }
+        let b = (a as usize + 1).min(self.levels.len() - 1);
+        let cb = (*self.uniform.get(b)?)?;
+        Some(lerp8(u32::from_le_bytes(ca), u32::from_le_bytes(cb), w).to_le_bytes())
     }
 
     /// The levels.

@@ -260,12 +260,12 @@ impl Texture {
             wt[..n].fill(0);
             lin[..n].fill(u32::from(s.min_filter == Filter::Linear));
         } else if let Lod::Fixed(l) = lod {
-            // One λ: one plan for the whole piece (`plan_piece`'s for a
-            // single point), then one run.
-            let rule = LevelRule::new(s, self.levels.len());
-            let (mut a, mut w, mut linear) = ([0u32; 1], [0u32; 1], [0u32; 1]);
-            plan_piece(&[l], &rule, &mut a, &mut w, &mut linear);
-            let (a, w, linear) = (a[0], w[0], linear[0] != 0);
+            // One λ: one plan for the whole piece, then one run (or one
+            // colour, where the levels it reads are).
+            let (a, w, linear) = fixed_plan(self, l, s);
+            if let Some(c) = self.constant_of_plan(a, w) {
+                return out.fill(c);
+            }
             let (u, v) = (&u[..n], &v[..n]);
             self.filter_level(a, linear, u, v, s, &mut first[..n], bil);
             if w != 0 {
@@ -366,6 +366,16 @@ impl Texture {
             *o = s.clamp_lod(lambda + s.lod_bias);
         }
     }
+}
+
+/// The plan of one λ for a whole piece: `plan_piece`'s first level,
+/// weight of the level above and filter, for a single point.
+#[inline(always)]
+pub(super) fn fixed_plan(tex: &Texture, lambda: f32, s: &Sampler) -> (u32, u32, bool) {
+    let rule = LevelRule::new(s, tex.levels.len());
+    let (mut a, mut w, mut linear) = ([0u32; 1], [0u32; 1], [0u32; 1]);
+    plan_piece(&[lambda], &rule, &mut a, &mut w, &mut linear);
+    (a[0], w[0], linear[0] != 0)
 }
 
 /// [`LevelRule::levels`] of every λ of a piece, in a loop without branches:

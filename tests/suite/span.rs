@@ -732,3 +732,56 @@ fn span_sampling_across_non_power_of_two_and_power_of_two_levels() {
         }
     }
 }
+
+/// A chain whose level 0 varies and whose levels 1 to 3 are each one
+/// colour (a pattern's far levels): at every λ from −1 to 4.5 the span
+/// sampler at one λ, which returns one colour where the levels it reads
+/// are uniform, gives what the general per-point plan gives, for every
+/// mip filter and wrap.
+#[test]
+fn one_colour_levels_sample_as_their_texels_do() {
+    let mut rng = Rng::new(29);
+    let level0: Vec<[u8; 4]> = (0..64).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let flat = |w: u32, c: [u8; 4]| rasterops::texture::Level {
+        width: w,
+        height: w,
+        texels: vec![c; (w * w) as usize],
+    };
+    let levels = vec![
+        rasterops::texture::Level {
+            width: 8,
+            height: 8,
+            texels: level0,
+        },
+        flat(4, [200, 10, 60, 255]),
+        flat(2, [90, 140, 30, 128]),
+        flat(1, [5, 250, 120, 0]),
+    ];
+    let tex = Texture::from_levels(levels).unwrap();
+    let n = 24;
+    let u: Vec<f32> = (0..n).map(|i| -0.7 + 0.11 * i as f32).collect();
+    let v: Vec<f32> = (0..n).map(|i| 1.3 - 0.07 * i as f32).collect();
+    for min_filter in [
+        Filter::NearestMipmapNearest,
+        Filter::LinearMipmapNearest,
+        Filter::NearestMipmapLinear,
+        Filter::LinearMipmapLinear,
+    ] {
+        for wrap in [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat] {
+            let s = Sampler {
+                min_filter,
+                wrap_s: wrap,
+                wrap_t: wrap,
+                ..Sampler::default()
+            };
+            for k in 0..=55 {
+                let lambda = -1.0 + k as f32 * 0.1;
+                let mut got = vec![[0u8; 4]; n];
+                tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut got);
+                let mut want = vec![[0u8; 4]; n];
+                tex.sample_lambda_span_rgba8(&u, &v, &vec![lambda; n], &s, &mut want);
+                assert_eq!(got, want, "{min_filter:?} {wrap:?} at λ {lambda}");
+            }
+        }
+    }
+}
