@@ -64,6 +64,33 @@ fn level_step(tex: &Texture, s: &Sampler, l0: f32, l1: f32) -> f32 {
     }
 }
 
+/// The narrowest brilinear band the automatic mode uses: a band b reads
+/// one level instead of two at a fraction 2b of the pixels, and below
+/// about 0.05 that no longer repays the weight remap every pixel pays
+/// (budget 8 on the chart's checker, b = 0.015: 2 % slower on the tunnel
+/// and the floor with it than without).
+const MIN_BAND: f32 = 0.05;
+
+/// For a sampler that reads no border and no anisotropic footprint: the
+/// λ at and above which every sample of `tex` is one colour, with the
+/// colour. Mipmapped filters read levels at or above ⌊λ⌋ (the nearest
+/// ones at or above ⌈λ + ½⌉ − 1), so λ at or above the flat tail's first
+/// level reads only its colour; 1/64 more covers the f32 LODs the pixels
+/// compute (as [`MAGNIFIED_BELOW`] does). Without mipmaps only a wholly
+/// flat texture qualifies.
+fn flat_lambda(tex: &Texture, s: &Sampler) -> Option<(f32, [u8; 4])> {
+    use crate::texture::Wrap;
+    let (from, c) = tex.flat_tail()?;
+    // The 1×1 top level alone is always one colour: only a longer tail
+    // repays a footprint bound per triangle.
+    if from as usize + 1 >= tex.levels().len() {
+        return None;
+    }
+    let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
+    let mipmapped = !matches!(s.min_filter, Filter::Nearest | Filter::Linear);
+    (s.max_anisotropy <= 1.0 && !border && (mipmapped || from == 0)).then_some((from as f32 + 1.0 / 64.0, c))
+}
+
 /// The automatic mode's one λ for pixels whose squared footprints lie in
 /// `[lo, hi]`, where its error D·(Δλ/2 + 2/256) + 2 fits `budget` (0.01
 /// added to Δλ for the f32 LODs the pixels would compute; see
@@ -157,6 +184,11 @@ pub struct Textured<'t> {
     /// The last triangle seen: its id, whether it is magnified throughout,
     /// and the automatic mode's one λ for all of it, if any.
     cache: (u32, bool, Option<f32>),
+    /// The λ above which the texture is one colour, and the colour
+    /// ([`Texture::flat_tail`]), for samplers that read no border.
+    flat: Option<(f32, [u8; 4])>,
+    /// Whether the last triangle's λ lies above `flat`'s throughout.
+    flat_triangle: bool,
     /// The automatic mode's shared LOD: the sampler with the exact LOD and
     /// the error allowed (see [`Textured::auto`]).
     shared_lod: Option<(Sampler, f32)>,
@@ -190,6 +222,8 @@ impl<'t> Textured<'t> {
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
             cache: (u32::MAX, false, None),
+            flat: flat_lambda(tex, sampler),
+            flat_triangle: false,
             shared_lod: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
                 u: [0.0; CHUNK],
@@ -232,13 +266,16 @@ impl<'t> Textured<'t> {
     /// - **One level instead of two near each level** elsewhere:
     ///   [`LodMode::Brilinear`](crate::texture::LodMode) with the band
     ///   b = (max_error − 5)/R, R the channel range, which moves the blend
-    ///   weight by at most b and so the result by at most R·b.
+    ///   weight by at most b and so the result by at most R·b; not for
+    ///   bands under 0.05, which cost more than they save.
     ///
     /// Applies to the `*_MIPMAP_LINEAR` filters with the exact LOD (the
     /// shared λ also to `MaxAbs`), without anisotropy or border texels;
     /// other samplers, and budgets of 5 or less, draw as
     /// [`Textured::new`]; the shortcuts that change no pixel (magnified
-    /// triangles and pieces) are the exact path's own. Tested on the
+    /// triangles and pieces, and triangles and pieces whose λ lies where
+    /// every level is the texture's one average colour) are the exact
+    /// path's own. Tested on the
     /// chart's scene suite and on random textures (tests/suite/auto.rs).
     /// Per-pixel bounds (per tile of 2 × 2 texels) of the difference
     /// between levels were tried and measured: the lookups cost as much as
@@ -259,10 +296,13 @@ impl<'t> Textured<'t> {
         let shared_lod = (sampler.min_filter == Filter::LinearMipmapLinear
             && matches!(sampler.lod_mode, LodMode::Exact | LodMode::MaxAbs))
         .then_some((*sampler, max_error));
-        let s = if sampler.lod_mode == LodMode::Exact {
+        // A band narrower than MIN_BAND reads one level at too few pixels
+        // to repay the remap of every weight: exact LODs there.
+        let band = (spare / tex.channel_range().max(1) as f32).min(0.5);
+        let s = if sampler.lod_mode == LodMode::Exact && band >= MIN_BAND {
             Sampler {
                 lod_mode: LodMode::Brilinear,
-                brilinear_band: (spare / tex.channel_range().max(1) as f32).min(0.5),
+                brilinear_band: band,
                 ..*sampler
             }
         } else {
@@ -310,16 +350,23 @@ impl Textured<'_> {
             // triangle's footprint range is narrow enough: small triangles
             // (a tunnel's, a sphere's) get it on spans too short for a
             // piece's own bounds.
-            let shared = match self.shared_lod.as_ref() {
-                Some((exact, budget)) if !whole => {
-                    let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
-                    let max_abs = exact.lod_mode == crate::texture::LodMode::MaxAbs;
-                    span.triangle_footprint_range([0, 1], [tw, th], max_abs)
-                        .and_then(|r| shared_lambda(tex, exact, r, *budget))
-                }
+            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+            let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
+            let range = (!whole && (self.shared_lod.is_some() || self.flat.is_some()))
+                .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
+                .flatten();
+            // A triangle whose λ lies above the texture's flat tail is its
+            // colour at every pixel, exactly.
+            self.flat_triangle =
+                matches!((range, self.flat), (Some([lo, _]), Some((above, _))) if tex.lod_for_rho2(lo, s) >= above);
+            let shared = match (self.shared_lod.as_ref(), range) {
+                (Some((exact, budget)), Some(r)) => shared_lambda(tex, exact, r, *budget),
                 _ => None,
             };
             self.cache = (span.triangle_id(), whole, shared);
+        }
+        if let (true, Some((_, c))) = (self.flat_triangle && !self.cache.1, self.flat) {
+            return out.colors().fill(c);
         }
         // A piece provably magnified throughout (λ ≤ 0 at every pixel, from
         // exact bounds of the footprint along the row) samples level 0 with
@@ -335,6 +382,11 @@ impl Textured<'_> {
             None
         };
         let magnified_piece = range.is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW);
+        if let (Some([lo, _]), Some((above, c))) = (range, self.flat) {
+            if tex.lod_for_rho2(lo, s) >= above {
+                return out.colors().fill(c);
+            }
+        }
         // The automatic mode's one λ for the piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.

@@ -290,6 +290,16 @@ impl Texture {
         Some(lerp8(u32::from_le_bytes(ca), u32::from_le_bytes(cb), w).to_le_bytes())
     }
 
+    /// The lowest level from which every level up to the top is one and
+    /// the same colour, and that colour: a pattern's far levels, all its
+    /// average. A sample whose λ lies at or above that level (and reads no
+    /// border) is that colour, whatever the filter.
+    pub(crate) fn flat_tail(&self) -> Option<(u32, [u8; 4])> {
+        let c = (*self.uniform.last()?)?;
+        let from = self.uniform.iter().rposition(|&u| u != Some(c)).map_or(0, |k| k + 1);
+        Some((from as u32, c))
+    }
+
     /// The levels.
     pub fn levels(&self) -> &[Level] {
         &self.levels

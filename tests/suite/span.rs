@@ -785,3 +785,86 @@ fn one_colour_levels_sample_as_their_texels_do() {
         }
     }
 }
+
+/// The flat tail: levels 1 to 3 one colour, level 0 random. A triangle or
+/// a piece whose λ provably lies at or above level 1 (plus 1/64) is that
+/// colour without sampling; just below it blends in level 0. On a
+/// screen-filling quad (long pieces) and on a grid of 8 × 8-pixel cells
+/// (short spans: the triangle's bound), at constant λ just inside and
+/// just outside, the span shader gives the per-fragment closure's pixels.
+#[test]
+fn flat_tail_pixels_match_the_closure_just_inside_and_outside() {
+    let mut rng = Rng::new(31);
+    let level0: Vec<[u8; 4]> = (0..64).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let c = [90, 140, 30, 255];
+    let flat = |w: u32| rasterops::texture::Level {
+        width: w,
+        height: w,
+        texels: vec![c; (w * w) as usize],
+    };
+    let levels = vec![
+        rasterops::texture::Level {
+            width: 8,
+            height: 8,
+            texels: level0,
+        },
+        flat(4),
+        flat(2),
+        flat(1),
+    ];
+    let tex = Texture::from_levels(levels).unwrap();
+    let (w, h) = (64u32, 48u32);
+    let rs = RasterState::new(w, h);
+    let fs = FragmentState::default();
+    for lod_mode in [LodMode::Exact, LodMode::MaxAbs] {
+        let s = Sampler {
+            lod_mode,
+            ..Sampler::default()
+        };
+        for (lambda, inside) in [(1.03f32, true), (0.95, false)] {
+            // u, v advance 2^λ texels of level 0 per pixel: λ everywhere.
+            let k = 2f32.powf(lambda) / 8.0;
+            let at = |x: f32, y: f32| {
+                Vertex::new(
+                    [x / w as f32 * 2.0 - 1.0, 1.0 - y / h as f32 * 2.0, 0.0, 1.0],
+                    [x * k, y * k],
+                )
+            };
+            let (wf, hf) = (w as f32, h as f32);
+            let quad = vec![
+                at(0.0, 0.0),
+                at(wf, 0.0),
+                at(wf, hf),
+                at(0.0, 0.0),
+                at(wf, hf),
+                at(0.0, hf),
+            ];
+            let mut grid = Vec::new();
+            for cy in 0..h / 8 {
+                for cx in 0..w / 8 {
+                    let (x0, y0) = (cx as f32 * 8.0, cy as f32 * 8.0);
+                    let (x1, y1) = (x0 + 8.0, y0 + 8.0);
+                    grid.extend([at(x0, y0), at(x1, y0), at(x1, y1), at(x0, y0), at(x1, y1), at(x0, y1)]);
+                }
+            }
+            for (name, mesh) in [("quad", &quad), ("grid", &grid)] {
+                let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+                let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+                draw_triangles_with(&mut a, None, mesh, &rs, &fs, Textured::new(&tex, &s)).unwrap();
+                draw_triangles(&mut b, None, mesh, &rs, &fs, textured(&tex, &s)).unwrap();
+                let what = format!("{name} {lod_mode:?} at λ {lambda}");
+                assert!(a.bytes() == b.bytes(), "{what}: span shader against the closure");
+                let flat_px = a.bytes().chunks(4).filter(|p| *p == c).count();
+                let all = (w * h) as usize;
+                if inside {
+                    assert_eq!(flat_px, all, "{what}: the flat colour everywhere");
+                } else {
+                    assert!(
+                        flat_px < all / 2,
+                        "{what}: level 0 blended in ({flat_px} of {all} flat)"
+                    );
+                }
+            }
+        }
+    }
+}
