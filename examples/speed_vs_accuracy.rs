@@ -831,11 +831,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             bounds put its λ in a narrow enough interval (no per-pixel derivatives or LOD), on one mip level for such a piece \
             where the largest difference between the two levels' samples, computed exactly once per texture, allows it, and \
             elsewhere on a brilinear band. Exact trilinear already skips, without changing a pixel, what is provably unneeded \
-            (the LOD and the second level of magnified triangles and pieces), so the automatic mode gains only what the budget \
+            (the LOD and the second level of magnified triangles and pieces, and all sampling where a triangle's or a piece's λ \
+            lies in the flat tail of the mip chain, the levels that are all the texture's one average colour), so the automatic \
+            mode gains only what the budget \
             buys: on the floor and the grazing quad, whose rows are long, most pieces share a λ; the tunnel and the sphere are \
             meshes of small triangles, whose spans (about six pixels) are too short to repay a piece's bound, so each triangle \
             takes the same test once, with bounds over the whole triangle, and shares one λ across its spans where they fit. \
-            At 8/255 on the checker (levels up to 99 steps apart) only the far, small triangles fit. Times are as noisy as the \
+            At 8/255 on the checker (levels up to 99 steps apart) only the far triangles fit, and those are in the flat tail, \
+            which exact trilinear draws as one colour too. Times are as noisy as the \
             rest of this page; `cargo run --release --example perf` pairs the same comparison on the perf floor and the \
             tunnel.\n\n\
             | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment (same run, interleaved) | speed-up |\n|---|---|---|---|---|---|\n";
