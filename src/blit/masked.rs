@@ -105,9 +105,71 @@ fn lanes(start: isize, len: usize) -> u64 {
     ones(len as isize - start) & !ones(-start)
 }
 
+/// The per-call constants of the chunk walk, as scalars (the vector loop
+/// loads them).
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+struct Plan {
+    /// Chunks a row, and where the last one starts (nb − 64, or 0).
+    chunks: usize,
+    last: usize,
+    /// The shift as in `shift_pair_avx512`: `a` (at source byte offset
+    /// `ax` from k0 + j) gives each byte the bits shifted up by `up` from
+    /// itself, `b` (at `bx`) those shifted down by `down` from its
+    /// neighbour; with sh = 0 the select takes `a` whole.
+    up: u32,
+    down: u32,
+    ax: isize,
+    bx: isize,
+    /// Source lane masks of the first and last chunk's pair: the bytes
+    /// that lie in the source span (the others read as zero).
+    first_src: (u64, u64),
+    last_src: (u64, u64),
+    /// Edge masks: every bit of a chunk but the partial first and last
+    /// bytes' (both in the first, for a row of one chunk).
+    first_m: [u8; 64],
+    last_m: [u8; 64],
+    /// A row of one chunk: its lanes.
+    row_lanes: u64,
+}
+
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+impl Rows<'_> {
+    fn plan<const MSB: bool>(&self) -> Plan {
+        let (nb, snb, k0) = (self.nb, self.snb, self.k0);
+        let (chunks, last) = (nb.div_ceil(64), nb.saturating_sub(64));
+        let (up, down) = if MSB {
+            (self.sh, 8 - self.sh)
+        } else {
+            (8 - self.sh, self.sh)
+        };
+        let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
+        let src_lanes = |off: usize| (lanes(k0 + ax + off as isize, snb), lanes(k0 + bx + off as isize, snb));
+        let mut first_m = [0xffu8; 64];
+        first_m[0] = self.first_m;
+        if chunks == 1 {
+            first_m[nb - 1] &= self.last_m;
+        }
+        let mut last_m = [0xffu8; 64];
+        last_m[nb - 1 - last] = self.last_m;
+        Plan {
+            chunks,
+            last,
+            up,
+            down,
+            ax,
+            bx,
+            first_src: src_lanes(0),
+            last_src: src_lanes(last),
+            first_m,
+            last_m,
+            row_lanes: lanes(0, nb),
+        }
+    }
+}
+
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod avx512 {
-    use super::{lanes, Rows};
+    use super::{Plan, Rows};
     use crate::Rop;
     use core::arch::x86_64::*;
 
@@ -133,51 +195,34 @@ mod avx512 {
         #[target_feature(enable = "avx512f,avx512bw")]
         fn avx512<const TABLE: i32, const MSB: bool>(&self) {
             let Rows {
-                dst,
-                src,
-                d0,
-                s0,
-                nb,
-                snb,
-                k0,
-                ..
+                dst, src, d0, s0, k0, ..
             } = *self;
             // Modes that ignore the destination (clear, copy, inverted
             // copy, set) need no load of it in the middle of a row.
             let reads_dst = (TABLE >> 1 & 1) != (TABLE >> 3 & 1) || (TABLE >> 5 & 1) != (TABLE >> 7 & 1);
-            let chunks = nb.div_ceil(64);
-            let last = nb.saturating_sub(64);
-            // The shift as in `shift_pair_avx512`: `a` gives each byte the
-            // bits shifted up from itself, `b` those shifted down from its
-            // neighbour; with sh = 0 the select takes `a` whole.
-            let (up, down) = if MSB {
-                (self.sh, 8 - self.sh)
-            } else {
-                (8 - self.sh, self.sh)
-            };
+            let Plan {
+                chunks,
+                last,
+                up,
+                down,
+                ax,
+                bx,
+                first_src,
+                last_src,
+                first_m,
+                last_m,
+                row_lanes,
+            } = self.plan::<MSB>();
             let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
             let mu = _mm512_set1_epi8((0xffu16 << up) as u8 as i8);
-            // Source lane masks of the edge chunks: the pair's bytes that
-            // lie in the source span (the others read as zero).
-            let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
-            let src_lanes = |off: usize| (lanes(k0 + ax + off as isize, snb), lanes(k0 + bx + off as isize, snb));
-            let (first_src, last_src) = (src_lanes(0), src_lanes(last));
-            // The edge masks as vectors: every bit of a chunk but the
-            // partial first and last bytes'.
-            let mut m = [0xffu8; 64];
-            m[0] = self.first_m;
-            if chunks == 1 {
-                m[nb - 1] &= self.last_m;
-            }
             // SAFETY: 64-byte reads of local arrays.
-            let first_mask = unsafe { _mm512_loadu_si512(m.as_ptr().cast()) };
-            let mut m = [0xffu8; 64];
-            m[nb - 1 - last] = self.last_m;
-            // SAFETY: as above.
-            let last_mask = unsafe { _mm512_loadu_si512(m.as_ptr().cast()) };
+            let (first_mask, last_mask) = unsafe {
+                (
+                    _mm512_loadu_si512(first_m.as_ptr().cast()),
+                    _mm512_loadu_si512(last_m.as_ptr().cast()),
+                )
+            };
             let ones = _mm512_set1_epi8(-1);
-            // A row of one chunk: its lanes.
-            let row_lanes: __mmask64 = lanes(0, nb);
             for r in 0..self.h {
                 // Row r's first source and destination bytes (rows 0 and
                 // h − 1 of both planes were bounds-checked; `wrapping_add`
