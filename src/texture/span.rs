@@ -266,13 +266,13 @@ impl Texture {
             if let Some(c) = self.constant_of_plan(a, w) {
                 return out.fill(c);
             }
-            let (u, v) = (&u[..n], &v[..n]);
-            self.filter_level(a, linear, u, v, s, &mut first[..n], bil);
+            let (u, v, m) = (&u[..n], &v[..n], padded(0, n, N));
+            self.filter_level(a, linear, u, v, s, &mut first[..m], bil);
             if w != 0 {
-                self.filter_level((a + 1).min(top), linear, u, v, s, &mut second[..n], bil);
-                for (x, &y) in first[..n].iter_mut().zip(&second[..n]) {
-                    *x = lerp8(*x, y, w);
-                }
+                self.filter_level((a + 1).min(top), linear, u, v, s, &mut second[..m], bil);
+                let wt = &mut wt[..m];
+                wt.fill(w);
+                blend_levels(&mut first[..m], &second[..m], wt);
             }
             for (o, &p) in out.iter_mut().zip(&first[..n]) {
                 *o = p.to_le_bytes();
@@ -304,11 +304,12 @@ impl Texture {
                 end += 1;
             }
             let (u, v, r) = (&u[start..end], &v[start..end], start..end);
+            let lanes = start..start + padded(start, end - start, N);
             let linear = f != 0;
-            self.filter_level(a, linear, u, v, s, &mut first[r.clone()], bil);
+            self.filter_level(a, linear, u, v, s, &mut first[lanes.clone()], bil);
             if wt[r.clone()].iter().any(|&w| w != 0) {
-                self.filter_level(b, linear, u, v, s, &mut second[r.clone()], bil);
-                lerp_words(&mut first[r.clone()], &second[r.clone()], &wt[r.clone()]);
+                self.filter_level(b, linear, u, v, s, &mut second[lanes.clone()], bil);
+                blend_levels(&mut first[lanes.clone()], &second[lanes.clone()], &wt[lanes]);
             }
             for (o, &p) in out[r.clone()].iter_mut().zip(&first[r]) {
                 *o = p.to_le_bytes();
@@ -336,11 +337,14 @@ impl Texture {
             && s.wrap_t == Wrap::Repeat
             && l.width.is_power_of_two()
             && l.height.is_power_of_two();
+        // `out` may run past the points into padded lanes (see `padded`):
+        // only the bilinear blends use them.
+        let n = u.len().min(out.len());
         match (masked, linear) {
             (true, true) => bilinear_piece(l, u, v, out, bil),
-            (true, false) => nearest_piece(l, u, v, out, &mut bil.idx),
-            (false, true) => bilinear_wrapped(l, u, v, s, out),
-            (false, false) => nearest_wrapped(l, u, v, s, out),
+            (true, false) => nearest_piece(l, u, v, &mut out[..n], &mut bil.idx),
+            (false, true) => bilinear_wrapped(l, u, v, s, &mut out[..n]),
+            (false, false) => nearest_wrapped(l, u, v, s, &mut out[..n]),
         }
     }
 }
@@ -472,7 +476,9 @@ fn nearest_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32
 /// by the 1/256 fractions of its position between them.
 #[inline(always)]
 fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut BilinearScratch<N>) {
-    let n = out.len();
+    // The points, and the lanes the blends may run over (`padded`).
+    let lanes = out.len().min(N);
+    let n = u.len().min(v.len()).min(lanes);
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
     let BilinearScratch {
@@ -484,7 +490,6 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
         ..
     } = sc;
     let (u, v) = (&u[..n], &v[..n]);
-    let (right, bottom, corner) = (&mut right[..n], &mut bottom[..n], &mut corner[..n]);
     // Texel indices of the four corners (row · 2^shift | column, each
     // masked to the level), then the texels in their place.
     for i in 0..n {
@@ -515,12 +520,130 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
         }
     }
     // The three blends in one loop (top row, bottom row, then between
-    // them): one pass over the arrays, and on short spans one scalar tail
-    // instead of three.
-    let (bottom, fx, fy) = (&bottom[..n], &fx[..n], &fy[..n]);
+    // them): one pass over the arrays. A short run, padded to whole
+    // vectors, is one or two vector passes; the compiler's loop would run
+    // it a point at a time.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if lanes <= SHORT_LANES && lanes.is_multiple_of(LANES) && std::is_x86_feature_detected!("avx2") {
+        let a = [
+            &right[..lanes],
+            &bottom[..lanes],
+            &corner[..lanes],
+            &fx[..lanes],
+            &fy[..lanes],
+        ];
+        // SAFETY: the CPU has AVX2; every slice holds `lanes` words.
+        return unsafe { short::bilinear(&mut out[..lanes], a) };
+    }
+    let (right, bottom, corner, fx, fy) = (&right[..n], &bottom[..n], &corner[..n], &fx[..n], &fy[..n]);
     for i in 0..n {
         let top = lerp8(out[i], right[i], fx[i]);
         out[i] = lerp8(top, lerp8(bottom[i], corner[i], fx[i]), fy[i]);
+    }
+}
+
+/// 32-bit lanes of an AVX2 vector.
+const LANES: usize = 8;
+
+/// Runs of at most this many lanes take the explicit vector blends.
+const SHORT_LANES: usize = 2 * LANES;
+
+/// The lanes the blends of a run of `len` points from `start` run over:
+/// for a short run, `len` rounded up to whole vectors where the working
+/// arrays (of `cap` words) hold them. The extra lanes blend whatever the
+/// arrays hold there (initialised words, weights of at most 256, from
+/// earlier pieces) and are never read back as samples.
+#[inline(always)]
+fn padded(start: usize, len: usize, cap: usize) -> usize {
+    let lanes = len.next_multiple_of(LANES);
+    if lanes <= SHORT_LANES && start + lanes <= cap {
+        lanes
+    } else {
+        len
+    }
+}
+
+/// `a ← lerp8(a, b, w)` between two levels' samples, through the vector
+/// blends for a padded short run.
+#[inline(always)]
+fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if a.len() <= SHORT_LANES
+        && a.len().is_multiple_of(LANES)
+        && b.len() >= a.len()
+        && w.len() >= a.len()
+        && std::is_x86_feature_detected!("avx2")
+    {
+        // SAFETY: the CPU has AVX2; b and w hold as many words as a.
+        return unsafe { short::levels(a, b, w) };
+    }
+    lerp_words(a, b, w)
+}
+
+/// [`lerp8`] on eight lanes at a time with AVX2, for short runs padded to
+/// whole vectors: the same integer operations on each 16-bit half (no
+/// product or sum carries across a half: 255·256 + 128 < 2^16), so the
+/// same bits.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod short {
+    use core::arch::x86_64::*;
+
+    #[inline(always)]
+    unsafe fn lerp8(a: __m256i, b: __m256i, w: __m256i) -> __m256i {
+        let m = _mm256_set1_epi32(0x00ff_00ff);
+        let round = _mm256_set1_epi32(0x0080_0080);
+        let w16 = _mm256_or_si256(w, _mm256_slli_epi32::<16>(w));
+        let iw16 = _mm256_sub_epi16(_mm256_set1_epi16(256), w16);
+        let mix = |x: __m256i, y: __m256i| {
+            _mm256_add_epi16(
+                _mm256_add_epi16(_mm256_mullo_epi16(x, iw16), _mm256_mullo_epi16(y, w16)),
+                round,
+            )
+        };
+        let even = mix(_mm256_and_si256(a, m), _mm256_and_si256(b, m));
+        let odd = mix(_mm256_srli_epi16::<8>(a), _mm256_srli_epi16::<8>(b));
+        _mm256_or_si256(_mm256_srli_epi16::<8>(even), _mm256_andnot_si256(m, odd))
+    }
+
+    /// Eight words of `s` from word `i` (the caller's slices hold them).
+    #[inline(always)]
+    unsafe fn load(s: &[u32], i: usize) -> __m256i {
+        // SAFETY: the caller's contract: i + 8 ≤ s.len().
+        unsafe { _mm256_loadu_si256(s.as_ptr().add(i).cast()) }
+    }
+
+    /// The bilinear blends of `bilinear_piece` on `out.len()` lanes (a
+    /// multiple of 8), `[right, bottom, corner, fx, fy]` as long.
+    ///
+    /// # Safety
+    /// The CPU has AVX2; every slice of `a` holds `out.len()` words.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn bilinear(out: &mut [u32], a: [&[u32]; 5]) {
+        let [right, bottom, corner, fx, fy] = a;
+        for i in (0..out.len()).step_by(8) {
+            // SAFETY: i + 8 ≤ out.len() ≤ each slice's length.
+            unsafe {
+                let x = load(fx, i);
+                let top = lerp8(load(out, i), load(right, i), x);
+                let bot = lerp8(load(bottom, i), load(corner, i), x);
+                _mm256_storeu_si256(out.as_mut_ptr().add(i).cast(), lerp8(top, bot, load(fy, i)));
+            }
+        }
+    }
+
+    /// `a ← lerp8(a, b, w)` on `a.len()` lanes (a multiple of 8).
+    ///
+    /// # Safety
+    /// The CPU has AVX2; `b` and `w` hold `a.len()` words.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn levels(a: &mut [u32], b: &[u32], w: &[u32]) {
+        for i in (0..a.len()).step_by(8) {
+            // SAFETY: i + 8 ≤ a.len() ≤ b.len(), w.len().
+            unsafe {
+                let v = lerp8(load(a, i), load(b, i), load(w, i));
+                _mm256_storeu_si256(a.as_mut_ptr().add(i).cast(), v);
+            }
+        }
     }
 }
 
@@ -561,5 +684,53 @@ fn bilinear_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32
 fn lerp_words(a: &mut [u32], b: &[u32], w: &[u32]) {
     for ((a, &b), &w) in a.iter_mut().zip(b).zip(w) {
         *a = lerp8(*a, b, w);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec::Vec;
+
+    /// The AVX2 blends against `lerp8` word by word: every weight from 0
+    /// to 256 with random words, and the extremes of every byte.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[test]
+    fn vector_blends_are_lerp8() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut next = crate::test_rng::xorshift(0x6a09_e667_f3bc_c909u64);
+        let edge = [0u32, 0xffff_ffff, 0x00ff_00ff, 0xff00_ff00];
+        for w in 0..=256u32 {
+            for round in 0..4 {
+                let word = |next: &mut dyn FnMut() -> u64, i: usize| {
+                    if round == 0 {
+                        edge[i % 4]
+                    } else {
+                        next() as u32
+                    }
+                };
+                let a: Vec<u32> = (0..16).map(|i| word(&mut next, i)).collect();
+                let b: Vec<u32> = (0..16).map(|i| word(&mut next, i + 1)).collect();
+                let ws: Vec<u32> = (0..16)
+                    .map(|i| if i % 3 == 0 { w } else { (next() % 257) as u32 })
+                    .collect();
+                let mut got = a.clone();
+                // SAFETY: AVX2 was just detected; all slices hold 16 words.
+                unsafe { short::levels(&mut got, &b, &ws) };
+                let want: Vec<u32> = (0..16).map(|i| lerp8(a[i], b[i], ws[i])).collect();
+                assert_eq!(got, want, "levels, w {w}");
+                let (fx, fy) = (&ws, &ws.iter().rev().copied().collect::<Vec<_>>());
+                let (r, c) = (&b, &a.iter().map(|x| x.rotate_left(8)).collect::<Vec<_>>());
+                let mut got = a.clone();
+                // SAFETY: as above.
+                unsafe { short::bilinear(&mut got, [r, &b, c, fx, fy]) };
+                let want: Vec<u32> = (0..16)
+                    .map(|i| lerp8(lerp8(a[i], r[i], fx[i]), lerp8(b[i], c[i], fx[i]), fy[i]))
+                    .collect();
+                assert_eq!(got, want, "bilinear, w {w}");
+            }
+        }
     }
 }
