@@ -507,8 +507,21 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    // One loop for the four corners: four loads and stores per turn.
-    for i in 0..n {
+    // With AVX2, eight texels of each corner per gather; the rest (and
+    // without AVX2, all) one loop for the four corners: four loads and
+    // stores per turn.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") {
+        let idx = [&mut out[..n], &mut right[..n], &mut bottom[..n], &mut corner[..n]];
+        // SAFETY: the CPU has AVX2; every index was built above as
+        // (r << shift) | c within the level, so each is below t.len().
+        unsafe { short::gather(t, idx) }
+    } else {
+        0
+    };
+    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    let done = 0;
+    for i in done..n {
         for k in [&mut out[i], &mut right[i], &mut bottom[i], &mut corner[i]] {
             debug_assert!((*k as usize) < t.len());
             // SAFETY: every k was just built above as (r << shift) | c with
@@ -580,10 +593,10 @@ fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
     lerp_words(a, b, w)
 }
 
-/// [`lerp8`] on eight lanes at a time with AVX2, for short runs padded to
-/// whole vectors: the same integer operations on each 16-bit half (no
-/// product or sum carries across a half: 255·256 + 128 < 2^16), so the
-/// same bits.
+/// AVX2 for the bilinear path: texel gathers, eight a time, and [`lerp8`]
+/// on eight lanes for short runs padded to whole vectors (the same integer
+/// operations on each 16-bit half: no product or sum carries across a
+/// half, 255·256 + 128 < 2^16), so the same bits.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod short {
     use core::arch::x86_64::*;
@@ -629,6 +642,32 @@ mod short {
                 _mm256_storeu_si256(out.as_mut_ptr().add(i).cast(), lerp8(top, bot, load(fy, i)));
             }
         }
+    }
+
+    /// Each word of the four index arrays replaced by the texel it names,
+    /// eight at a time, over the whole vectors of the shortest array;
+    /// returns how many words were done.
+    ///
+    /// # Safety
+    /// The CPU has AVX2; every index in the arrays is below `t.len()`
+    /// (which is below 2^31).
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn gather(t: &[[u8; 4]], idx: [&mut [u32]; 4]) -> usize {
+        let n = idx.iter().map(|a| a.len()).min().unwrap_or(0) / 8 * 8;
+        let base = t.as_ptr().cast::<i32>();
+        for a in idx {
+            for i in (0..n).step_by(8) {
+                // SAFETY: i + 8 ≤ n ≤ a.len(); each lane's index is below
+                // t.len() (the caller's contract), so the gather reads
+                // texels of t.
+                unsafe {
+                    let p = a.as_mut_ptr().add(i).cast::<__m256i>();
+                    let k = _mm256_loadu_si256(p);
+                    _mm256_storeu_si256(p, _mm256_i32gather_epi32::<4>(base, k));
+                }
+            }
+        }
+        n
     }
 
     /// `a ← lerp8(a, b, w)` on `a.len()` lanes (a multiple of 8).
