@@ -466,8 +466,23 @@ fn nearest_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32
         let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
         idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
     }
-    for (o, &k) in out.iter_mut().zip(idx.iter()) {
-        *o = u32::from_le_bytes(l.texels[k as usize]);
+    // Every level holds at least width × height texels (its constructors
+    // check), and every index above is within them.
+    let t = &l.texels[..l.width as usize * l.height as usize];
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2; every index is below t.len() (above).
+        unsafe { short::gather(t, [&mut idx[..n]]) }
+    } else {
+        0
+    };
+    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    let done = 0;
+    for (o, &k) in out[..done].iter_mut().zip(idx.iter()) {
+        *o = k;
+    }
+    for (o, &k) in out[done..].iter_mut().zip(idx[done..].iter()) {
+        *o = u32::from_le_bytes(t[k as usize]);
     }
 }
 
@@ -652,7 +667,7 @@ mod short {
     /// The CPU has AVX2; every index in the arrays is below `t.len()`
     /// (which is below 2^31).
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn gather(t: &[[u8; 4]], idx: [&mut [u32]; 4]) -> usize {
+    pub(super) unsafe fn gather<const K: usize>(t: &[[u8; 4]], idx: [&mut [u32]; K]) -> usize {
         let n = idx.iter().map(|a| a.len()).min().unwrap_or(0) / 8 * 8;
         let base = t.as_ptr().cast::<i32>();
         for a in idx {
