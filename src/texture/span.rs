@@ -551,20 +551,32 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
     // them): one pass over the arrays. A short run, padded to whole
     // vectors, is one or two vector passes; the compiler's loop would run
     // it a point at a time.
+    // With AVX2 every whole vector goes through the 16-bit multiplies of
+    // `short` (the compiler's loop multiplies in 32 bits, two µops each).
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if lanes <= SHORT_LANES && lanes.is_multiple_of(LANES) && std::is_x86_feature_detected!("avx2") {
+    let done = if std::is_x86_feature_detected!("avx2") {
+        let whole = if lanes <= SHORT_LANES && lanes.is_multiple_of(LANES) {
+            lanes
+        } else {
+            n / LANES * LANES
+        };
         let a = [
-            &right[..lanes],
-            &bottom[..lanes],
-            &corner[..lanes],
-            &fx[..lanes],
-            &fy[..lanes],
+            &right[..whole],
+            &bottom[..whole],
+            &corner[..whole],
+            &fx[..whole],
+            &fy[..whole],
         ];
-        // SAFETY: the CPU has AVX2; every slice holds `lanes` words.
-        return unsafe { short::bilinear(&mut out[..lanes], a) };
-    }
+        // SAFETY: the CPU has AVX2; every slice holds `whole` words.
+        unsafe { short::bilinear(&mut out[..whole], a) };
+        whole
+    } else {
+        0
+    };
+    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    let done = 0;
     let (right, bottom, corner, fx, fy) = (&right[..n], &bottom[..n], &corner[..n], &fx[..n], &fy[..n]);
-    for i in 0..n {
+    for i in done..n {
         let top = lerp8(out[i], right[i], fx[i]);
         out[i] = lerp8(top, lerp8(bottom[i], corner[i], fx[i]), fy[i]);
     }
@@ -595,17 +607,15 @@ fn padded(start: usize, len: usize, cap: usize) -> usize {
 /// blends for a padded short run.
 #[inline(always)]
 fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
+    let n = a.len().min(b.len()).min(w.len());
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if a.len() <= SHORT_LANES
-        && a.len().is_multiple_of(LANES)
-        && b.len() >= a.len()
-        && w.len() >= a.len()
-        && std::is_x86_feature_detected!("avx2")
-    {
-        // SAFETY: the CPU has AVX2; b and w hold as many words as a.
-        return unsafe { short::levels(a, b, w) };
+    if std::is_x86_feature_detected!("avx2") {
+        let whole = n / LANES * LANES;
+        // SAFETY: the CPU has AVX2; b and w hold at least `whole` words.
+        unsafe { short::levels(&mut a[..whole], &b[..whole], &w[..whole]) };
+        return lerp_words(&mut a[whole..n], &b[whole..n], &w[whole..n]);
     }
-    lerp_words(a, b, w)
+    lerp_words(&mut a[..n], &b[..n], &w[..n])
 }
 
 /// AVX2 for the bilinear path: texel gathers, eight a time, and [`lerp8`]
