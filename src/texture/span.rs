@@ -337,11 +337,13 @@ impl Texture {
             && s.wrap_t == Wrap::Repeat
             && l.width.is_power_of_two()
             && l.height.is_power_of_two();
+        let clamped = s.wrap_s == Wrap::ClampToEdge && s.wrap_t == Wrap::ClampToEdge;
         // `out` may run past the points into padded lanes (see `padded`):
         // only the bilinear blends use them.
         let n = u.len().min(out.len());
         match (masked, linear) {
-            (true, true) => bilinear_piece(l, u, v, out, bil),
+            (true, true) => bilinear_piece::<N, false>(l, u, v, out, bil),
+            (false, true) if clamped => bilinear_piece::<N, true>(l, u, v, out, bil),
             (true, false) => nearest_piece(l, u, v, &mut out[..n], &mut bil.idx),
             (false, true) => bilinear_wrapped(l, u, v, s, &mut out[..n]),
             (false, false) => nearest_wrapped(l, u, v, s, &mut out[..n]),
@@ -486,11 +488,19 @@ fn nearest_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32
     }
 }
 
-/// Bilinear samples of a power-of-two, repeating level, in 1/256 texel
+/// Bilinear samples of a power-of-two, repeating level (or with `CLAMP`,
+/// of any level clamped to its edges on both axes), in 1/256 texel
 /// weights: texel centres at half texels, the four around a point blended
-/// by the 1/256 fractions of its position between them.
+/// by the 1/256 fractions of its position between them. The same indices
+/// and weights as [`bilinear_wrapped`] for those wraps.
 #[inline(always)]
-fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], sc: &mut BilinearScratch<N>) {
+fn bilinear_piece<const N: usize, const CLAMP: bool>(
+    l: &Level,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [u32],
+    sc: &mut BilinearScratch<N>,
+) {
     // The points, and the lanes the blends may run over (`padded`).
     let lanes = out.len().min(N);
     let n = u.len().min(v.len()).min(lanes);
@@ -506,18 +516,30 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
     } = sc;
     let (u, v) = (&u[..n], &v[..n]);
     // Texel indices of the four corners (row · 2^shift | column, each
-    // masked to the level), then the texels in their place.
+    // masked to the level; or row · width + column, each clamped to it),
+    // then the texels in their place.
+    let (wi, hi) = (l.width as i32 - 1, l.height as i32 - 1);
     for i in 0..n {
         let x = to_i32(u[i] * wf * 256.0 - 128.0);
         let y = to_i32(v[i] * hf * 256.0 - 128.0);
-        let (c0, r0) = ((x >> 8) as u32 & mw, (y >> 8) as u32 & mh);
-        let (c1, r1) = ((c0 + 1) & mw, (r0 + 1) & mh);
         fx[i] = (x & 255) as u32;
         fy[i] = (y & 255) as u32;
-        out[i] = (r0 << shift) | c0;
-        right[i] = (r0 << shift) | c1;
-        bottom[i] = (r1 << shift) | c0;
-        corner[i] = (r1 << shift) | c1;
+        if CLAMP {
+            let (cx, cy) = (x >> 8, y >> 8);
+            let (c0, c1) = (cx.clamp(0, wi) as u32, (cx + 1).clamp(0, wi) as u32);
+            let (r0, r1) = (cy.clamp(0, hi) as u32 * l.width, (cy + 1).clamp(0, hi) as u32 * l.width);
+            out[i] = r0 + c0;
+            right[i] = r0 + c1;
+            bottom[i] = r1 + c0;
+            corner[i] = r1 + c1;
+        } else {
+            let (c0, r0) = ((x >> 8) as u32 & mw, (y >> 8) as u32 & mh);
+            let (c1, r1) = ((c0 + 1) & mw, (r0 + 1) & mh);
+            out[i] = (r0 << shift) | c0;
+            right[i] = (r0 << shift) | c1;
+            bottom[i] = (r1 << shift) | c0;
+            corner[i] = (r1 << shift) | c1;
+        }
     }
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
@@ -528,8 +550,8 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     let done = if n >= LANES && std::is_x86_feature_detected!("avx2") {
         let idx = [&mut out[..n], &mut right[..n], &mut bottom[..n], &mut corner[..n]];
-        // SAFETY: the CPU has AVX2; every index was built above as
-        // (r << shift) | c within the level, so each is below t.len().
+        // SAFETY: the CPU has AVX2; every index was built above within
+        // the level (masked or clamped), so each is below t.len().
         unsafe { short::gather(t, idx) }
     } else {
         0
@@ -541,7 +563,8 @@ fn bilinear_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u3
             debug_assert!((*k as usize) < t.len());
             // SAFETY: every k was just built above as (r << shift) | c with
             // r ≤ height − 1 and c ≤ width − 1 = 2^shift − 1 (the masks),
-            // so k ≤ width · height − 1 < t.len(). The checked index costs
+            // or as r · width + c with r and c clamped to the same, so
+            // k ≤ width · height − 1 < t.len(). The checked index costs
             // a compare and branch per texel, 4 per sample (callgrind:
             // 148.7 M against 136.0 M instructions for the floor frame).
             *k = u32::from_le_bytes(unsafe { *t.get_unchecked(*k as usize) });
@@ -754,7 +777,40 @@ fn lerp_words(a: &mut [u32], b: &[u32], w: &[u32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::vec;
     use alloc::vec::Vec;
+
+    /// The clamped bilinear loops against the general wrapped sampler on
+    /// levels of every small size (powers of two or not), points inside,
+    /// outside and on the edges, runs short (padded) and long.
+    #[test]
+    fn clamped_bilinear_is_the_wrapped_one() {
+        let mut next = crate::test_rng::xorshift(0xbb67_ae85_84ca_a73bu64);
+        let s = Sampler {
+            wrap_s: Wrap::ClampToEdge,
+            wrap_t: Wrap::ClampToEdge,
+            ..Sampler::default()
+        };
+        for (w, h) in [(1, 1), (1, 7), (3, 5), (8, 8), (12, 9), (33, 2)] {
+            let l = Level {
+                width: w,
+                height: h,
+                texels: (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect(),
+            };
+            for n in [1usize, 5, 8, 13, 16, 40, 128] {
+                let coord = |next: &mut dyn FnMut() -> u64| (next() % 5000) as f32 / 1000.0 - 2.0;
+                let u: Vec<f32> = (0..n).map(|_| coord(&mut next)).collect();
+                let v: Vec<f32> = (0..n).map(|_| coord(&mut next)).collect();
+                let mut want = vec![0u32; n];
+                bilinear_wrapped(&l, &u, &v, &s, &mut want);
+                let mut sc = SpanScratch::<PIECE>::new();
+                let m = padded(0, n, PIECE);
+                let mut got = vec![0u32; m];
+                bilinear_piece::<PIECE, true>(&l, &u, &v, &mut got, &mut sc.bil);
+                assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
+            }
+        }
+    }
 
     /// The AVX2 blends against `lerp8` word by word: every weight from 0
     /// to 256 with random words, and the extremes of every byte.
