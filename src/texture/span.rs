@@ -344,7 +344,8 @@ impl Texture {
         match (masked, linear) {
             (true, true) => bilinear_piece::<N, false>(l, u, v, out, bil),
             (false, true) if clamped => bilinear_piece::<N, true>(l, u, v, out, bil),
-            (true, false) => nearest_piece(l, u, v, &mut out[..n], &mut bil.idx),
+            (true, false) => nearest_piece::<N, false>(l, u, v, &mut out[..n], &mut bil.idx),
+            (false, false) if clamped => nearest_piece::<N, true>(l, u, v, &mut out[..n], &mut bil.idx),
             (false, true) => bilinear_wrapped(l, u, v, s, &mut out[..n]),
             (false, false) => nearest_wrapped(l, u, v, s, &mut out[..n]),
         }
@@ -455,18 +456,30 @@ fn log2_branchless(x: f32) -> f32 {
     }
 }
 
-/// Nearest texels of a power-of-two, repeating level.
+/// Nearest texels of a power-of-two, repeating level, or with `CLAMP` of
+/// any level clamped to its edges on both axes (as [`nearest_wrapped`]).
 #[inline(always)]
-fn nearest_piece<const N: usize>(l: &Level, u: &[f32], v: &[f32], out: &mut [u32], idx: &mut [u32; N]) {
+fn nearest_piece<const N: usize, const CLAMP: bool>(
+    l: &Level,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [u32],
+    idx: &mut [u32; N],
+) {
     let (wf, hf) = (l.width as f32, l.height as f32);
     let (mw, mh, shift) = (l.width - 1, l.height - 1, l.width.trailing_zeros());
+    let (wi, hi) = (l.width as i32 - 1, l.height as i32 - 1);
     let n = out.len();
     let (u, v) = (&u[..n], &v[..n]);
     for i in 0..n {
-        // The float sampler's floor, then the repeat mask: only the low
-        // bits of the texel index matter.
+        // The float sampler's floor, then the repeat mask (only the low
+        // bits of the texel index matter), or the clamp to the edges.
         let (x, y) = (floor_i32(u[i] * wf), floor_i32(v[i] * hf));
-        idx[i] = ((y as u32 & mh) << shift) | (x as u32 & mw);
+        idx[i] = if CLAMP {
+            y.clamp(0, hi) as u32 * l.width + x.clamp(0, wi) as u32
+        } else {
+            ((y as u32 & mh) << shift) | (x as u32 & mw)
+        };
     }
     // Every level holds at least width × height texels (its constructors
     // check), and every index above is within them.
@@ -780,11 +793,11 @@ mod tests {
     use alloc::vec;
     use alloc::vec::Vec;
 
-    /// The clamped bilinear loops against the general wrapped sampler on
-    /// levels of every small size (powers of two or not), points inside,
+    /// The clamped bilinear and nearest loops against the general wrapped
+    /// ones on levels of every small size (powers of two or not), points inside,
     /// outside and on the edges, runs short (padded) and long.
     #[test]
-    fn clamped_bilinear_is_the_wrapped_one() {
+    fn clamped_filters_are_the_wrapped_ones() {
         let mut next = crate::test_rng::xorshift(0xbb67_ae85_84ca_a73bu64);
         let s = Sampler {
             wrap_s: Wrap::ClampToEdge,
@@ -808,6 +821,10 @@ mod tests {
                 let mut got = vec![0u32; m];
                 bilinear_piece::<PIECE, true>(&l, &u, &v, &mut got, &mut sc.bil);
                 assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
+                nearest_wrapped(&l, &u, &v, &s, &mut want);
+                let mut got = vec![0u32; n];
+                nearest_piece::<PIECE, true>(&l, &u, &v, &mut got, &mut sc.bil.idx);
+                assert_eq!(got, want, "nearest, {w}x{h}, {n} points");
             }
         }
     }
