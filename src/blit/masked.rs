@@ -68,14 +68,8 @@ impl<'a> Rows<'a> {
         let (_, sphase, _) = src.span(sx, sy, rect.w);
         let msb = dst.format.msb_first();
         let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
-        let end = dphase + bits - 8 * (nb - 1);
-        let edge = |from: usize, to: usize| crate::packed::byte_mask(msb, from, to);
-        let (first_m, last_m) = if nb == 1 {
-            (edge(dphase, end), 0xff)
-        } else {
-            (edge(dphase, 8), edge(0, end))
-        };
-        let base = sphase as isize - dphase as isize;
+        let (first_m, last_m) = super::rows::edge_masks(msb, dphase, bits, nb);
+        let (k0, sh) = super::rows::source_offset(sphase, dphase);
         Rows {
             dst,
             src,
@@ -85,8 +79,8 @@ impl<'a> Rows<'a> {
             snb,
             h: rect.h as usize,
             msb,
-            k0: base.div_euclid(8),
-            sh: base.rem_euclid(8) as u32,
+            k0,
+            sh,
             first_m,
             last_m,
         }

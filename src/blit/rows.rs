@@ -489,17 +489,10 @@ fn packed_rows_body<const AVX2: bool, const WIDE: bool>(
     let (_, sphase, _) = src.span(sx, sy, rect.w);
     let msb = dst.format.msb_first();
     let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
-    let end = dphase + bits - 8 * (nb - 1);
-    let (first_m, last_m) = if nb == 1 {
-        (byte_mask(msb, dphase, end), 0xff)
-    } else {
-        (byte_mask(msb, dphase, 8), byte_mask(msb, 0, end))
-    };
+    let (first_m, last_m) = edge_masks(msb, dphase, bits, nb);
     let kern = rop_kernel(rop);
     let masked = rop_kernel_masked(rop);
-    // Destination byte j holds source stream bits from base + 8j.
-    let base = sphase as isize - dphase as isize;
-    let (k0, sh) = (base.div_euclid(8), base.rem_euclid(8) as u32);
+    let (k0, sh) = source_offset(sphase, dphase);
     let mut buf = [0u8; 64];
     for r in 0..rect.h as usize {
         // SAFETY: rows 0 and h-1 of both planes were bounds-checked, rows
@@ -548,6 +541,26 @@ fn packed_rows_body<const AVX2: bool, const WIDE: bool>(
             }
         }
     }
+}
+
+/// The bits written of a packed row's first and last destination bytes,
+/// for `bits` bits from bit `dphase` of the first over `nb` bytes (a row
+/// of one byte has both edges in the first; the last is then 0xff).
+pub(super) fn edge_masks(msb: bool, dphase: usize, bits: usize, nb: usize) -> (u8, u8) {
+    let end = dphase + bits - 8 * (nb - 1);
+    if nb == 1 {
+        (byte_mask(msb, dphase, end), 0xff)
+    } else {
+        (byte_mask(msb, dphase, 8), byte_mask(msb, 0, end))
+    }
+}
+
+/// Where a packed row's destination byte j finds its source bits: source
+/// stream bytes k0 + j and k0 + j + 1 (k0 is −1 or 0), shifted by `sh`
+/// (0..8) bits.
+pub(super) fn source_offset(sphase: usize, dphase: usize) -> (isize, u32) {
+    let base = sphase as isize - dphase as isize;
+    (base.div_euclid(8), base.rem_euclid(8) as u32)
 }
 
 /// Source stream byte `k` shifted by `sh` bits into the destination's
