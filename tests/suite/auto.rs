@@ -223,33 +223,26 @@ fn auto_stays_within_its_budget_on_random_textures() {
 /// 110. Reading level 0 alone (100) is off by 10, which the budget covers
 /// once it holds the proven error: 40·(0.25 + 1/256) + ½ for the level,
 /// plus 40·(0.01/2 + 2/256) + 2 for the shared λ, about 13.2.
+/// Two levels, each one colour, 40 apart: a blend at weight 0.25 is 110.
+fn two_flat_levels() -> Texture {
+    let flat = |w: u32, c: u8| rasterops::texture::Level {
+        width: w,
+        height: w,
+        texels: vec![[c, c, c, 255]; (w * w) as usize],
+    };
+    Texture::from_levels(vec![flat(2, 100), flat(1, 140)]).unwrap()
+}
+
 #[test]
 fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
-    let levels = vec![
-        rasterops::texture::Level {
-            width: 2,
-            height: 2,
-            texels: vec![[100, 100, 100, 255]; 4],
-        },
-        rasterops::texture::Level {
-            width: 1,
-            height: 1,
-            texels: vec![[140, 140, 140, 255]],
-        },
-    ];
-    let tex = Texture::from_levels(levels).unwrap();
+    let tex = two_flat_levels();
     let s = Sampler {
         lod_mode: LodMode::MaxAbs,
         ..Sampler::default()
     };
     // A screen-filling quad (w = 1) whose u, v advance 2^0.25 texels of
     // level 0 per pixel: λ = 0.25 everywhere.
-    let k = 2f32.powf(0.25) / 2.0;
-    let (w, h) = (W as f32, H as f32);
-    let v = |x: f32, y: f32| {
-        rasterops::raster::Vertex::new([x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, 0.0, 1.0], [x * k, y * k])
-    };
-    let quad = [v(0.0, 0.0), v(w, 0.0), v(w, h), v(0.0, 0.0), v(w, h), v(0.0, h)];
+    let quad = crate::common::screen_mesh(W, H, 2f32.powf(0.25) / 2.0, None);
     let exact = draw(&quad, Textured::new(&tex, &s));
     assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
     // Pieces of 16 pixels or more share a λ (the short ones by the
@@ -274,36 +267,12 @@ fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
 /// trilinear just outside.
 #[test]
 fn one_level_for_a_small_triangle_is_taken_just_inside_its_bound_and_not_outside() {
-    let levels = vec![
-        rasterops::texture::Level {
-            width: 2,
-            height: 2,
-            texels: vec![[100, 100, 100, 255]; 4],
-        },
-        rasterops::texture::Level {
-            width: 1,
-            height: 1,
-            texels: vec![[140, 140, 140, 255]],
-        },
-    ];
-    let tex = Texture::from_levels(levels).unwrap();
+    let tex = two_flat_levels();
     let s = Sampler {
         lod_mode: LodMode::MaxAbs,
         ..Sampler::default()
     };
-    let k = 2f32.powf(0.25) / 2.0;
-    let (w, h) = (W as f32, H as f32);
-    let v = |x: f32, y: f32| {
-        rasterops::raster::Vertex::new([x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, 0.0, 1.0], [x * k, y * k])
-    };
-    let mut grid = Vec::new();
-    for cy in 0..H / 8 {
-        for cx in 0..W / 8 {
-            let (x0, y0) = (cx as f32 * 8.0, cy as f32 * 8.0);
-            let (x1, y1) = (x0 + 8.0, y0 + 8.0);
-            grid.extend([v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y0), v(x1, y1), v(x0, y1)]);
-        }
-    }
+    let grid = crate::common::screen_mesh(W, H, 2f32.powf(0.25) / 2.0, Some(8));
     let exact = draw(&grid, Textured::new(&tex, &s));
     assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
     let inside = draw(&grid, Textured::auto(&tex, &s, 13.4));

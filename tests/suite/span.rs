@@ -426,6 +426,18 @@ fn magnification_shortcut_at_the_boundary() {
     }
 }
 
+/// A pixel's squared footprint along x and along y from its derivatives
+/// `[∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y]` scaled by the texture size: sums of
+/// squares (GL's scale factor), or with `max_abs` the larger square.
+fn footprint_parts([ux, vx, uy, vy]: [f32; 4], [su, sv]: [f64; 2], max_abs: bool) -> (f64, f64) {
+    let (a, b, c, d) = (ux as f64 * su, vx as f64 * sv, uy as f64 * su, vy as f64 * sv);
+    if max_abs {
+        ((a * a).max(b * b), (c * c).max(d * d))
+    } else {
+        (a * a + b * b, c * c + d * d)
+    }
+}
+
 /// A shader that checks `footprint_range` against the footprint each
 /// pixel of the piece computes from its own derivatives. The range must
 /// hold every pixel's ρ² (with the documented 1e-4 widening), and it must
@@ -461,19 +473,8 @@ impl SpanShader<3> for FootprintChecker {
         // Per pixel: V⁴, the x part and the y part of the numerator.
         let (mut v4, mut nx, mut ny) = (Vec::new(), Vec::new(), Vec::new());
         for i in 0..n {
-            let (a, b, c, d) = (
-                ux[i] as f64 * su,
-                vx[i] as f64 * sv,
-                uy[i] as f64 * su,
-                vy[i] as f64 * sv,
-            );
-            let (x2, y2, rho2) = if self.max_abs {
-                let (x2, y2) = ((a * a).max(b * b), (c * c).max(d * d));
-                (x2, y2, x2.max(y2))
-            } else {
-                let (x2, y2) = (a * a + b * b, c * c + d * d);
-                (x2, y2, x2.max(y2))
-            };
+            let (x2, y2) = footprint_parts([ux[i], vx[i], uy[i], vy[i]], [su, sv], self.max_abs);
+            let rho2 = x2.max(y2);
             assert!(
                 rho2 >= lo * (1.0 - 1e-3) && rho2 <= hi * (1.0 + 1e-3),
                 "pixel {i} of {n}: rho² {rho2} outside [{lo}, {hi}]"
@@ -602,17 +603,8 @@ impl SpanShader<2> for TriangleFootprintChecker {
         span.varying_with_derivatives(1, &mut v, &mut vx, &mut vy);
         let (su, sv) = (self.scale[0] as f64, self.scale[1] as f64);
         for i in 0..n {
-            let (a, b, c, d) = (
-                ux[i] as f64 * su,
-                vx[i] as f64 * sv,
-                uy[i] as f64 * su,
-                vy[i] as f64 * sv,
-            );
-            let rho2 = if self.max_abs {
-                (a * a).max(b * b).max(c * c).max(d * d)
-            } else {
-                (a * a + b * b).max(c * c + d * d)
-            };
+            let (x2, y2) = footprint_parts([ux[i], vx[i], uy[i], vy[i]], [su, sv], self.max_abs);
+            let rho2 = x2.max(y2);
             assert!(
                 rho2 >= lo * (1.0 - 1e-3) && rho2 <= hi * (1.0 + 1e-3),
                 "pixel {i} of {n}: rho² {rho2} outside the triangle's [{lo}, {hi}]"
@@ -824,29 +816,10 @@ fn flat_tail_pixels_match_the_closure_just_inside_and_outside() {
         for (lambda, inside) in [(1.03f32, true), (0.95, false)] {
             // u, v advance 2^λ texels of level 0 per pixel: λ everywhere.
             let k = 2f32.powf(lambda) / 8.0;
-            let at = |x: f32, y: f32| {
-                Vertex::new(
-                    [x / w as f32 * 2.0 - 1.0, 1.0 - y / h as f32 * 2.0, 0.0, 1.0],
-                    [x * k, y * k],
-                )
-            };
-            let (wf, hf) = (w as f32, h as f32);
-            let quad = vec![
-                at(0.0, 0.0),
-                at(wf, 0.0),
-                at(wf, hf),
-                at(0.0, 0.0),
-                at(wf, hf),
-                at(0.0, hf),
-            ];
-            let mut grid = Vec::new();
-            for cy in 0..h / 8 {
-                for cx in 0..w / 8 {
-                    let (x0, y0) = (cx as f32 * 8.0, cy as f32 * 8.0);
-                    let (x1, y1) = (x0 + 8.0, y0 + 8.0);
-                    grid.extend([at(x0, y0), at(x1, y0), at(x1, y1), at(x0, y0), at(x1, y1), at(x0, y1)]);
-                }
-            }
+            let (quad, grid) = (
+                common::screen_mesh(w, h, k, None),
+                common::screen_mesh(w, h, k, Some(8)),
+            );
             for (name, mesh) in [("quad", &quad), ("grid", &grid)] {
                 let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
                 let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();

@@ -521,3 +521,24 @@ pub fn ref_mono(
         }
     }
 }
+
+/// A mesh over a `w` × `h`-pixel target at w = 1 whose two varyings are
+/// the pixel position times `k` (so λ = log2(k · texture size) at every
+/// pixel): the whole target as one quad (`cell` = None), or as a grid of
+/// `cell` × `cell`-pixel cells, two triangles each.
+pub fn screen_mesh(w: u32, h: u32, k: f32, cell: Option<u32>) -> Vec<rasterops::raster::Vertex<2>> {
+    let (wf, hf) = (w as f32, h as f32);
+    let at = |x: f32, y: f32| {
+        rasterops::raster::Vertex::new([x / wf * 2.0 - 1.0, 1.0 - y / hf * 2.0, 0.0, 1.0], [x * k, y * k])
+    };
+    let (cw, ch) = cell.map_or((w, h), |c| (c, c));
+    let mut mesh = Vec::new();
+    for cy in 0..h / ch {
+        for cx in 0..w / cw {
+            let (x0, y0) = ((cx * cw) as f32, (cy * ch) as f32);
+            let (x1, y1) = (x0 + cw as f32, y0 + ch as f32);
+            mesh.extend([at(x0, y0), at(x1, y0), at(x1, y1), at(x0, y0), at(x1, y1), at(x0, y1)]);
+        }
+    }
+    mesh
+}
