@@ -274,8 +274,7 @@ mod avx512 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Format, Surface};
-    use alloc::vec::Vec;
+    use crate::Format;
 
     /// `lanes` against its definition, lane by lane.
     #[test]
@@ -324,24 +323,8 @@ mod tests {
                 // Destination rows at least 64 bytes apart, or tight.
                 let sw = sx + w + (next() % 3) as u32;
                 let dw = (dx + w + (next() % 3) as u32).max(if next().is_multiple_of(2) { 512 / bpp } else { 0 });
-                let fill = |s: &mut Surface<Vec<u8>>, next: &mut dyn FnMut() -> u64| {
-                    for b in s.bytes_mut() {
-                        *b = next() as u8;
-                    }
-                };
-                let mut src = Surface::new(sw, h, format).unwrap();
-                fill(&mut src, &mut next);
-                let mut want = Surface::new(dw, h, format).unwrap();
-                fill(&mut want, &mut next);
-                let start = want.clone();
-                for y in 0..h {
-                    for x in 0..w {
-                        let s = src.pixel(sx + x, y).unwrap();
-                        let d = want.pixel(dx + x, y).unwrap();
-                        let v = rop.apply(s, d) & ((1 << bpp) - 1);
-                        crate::packed::set(format, want.row_mut(y).unwrap(), 0, (dx + x) as usize, v);
-                    }
-                }
+                let [src, start, want] =
+                    super::super::narrow::tests::packed_case(&mut next, format, (sw, dw, h), (sx, dx, w), rop);
                 let rect = Rect::new(dx as i32, 0, w, h);
                 let mut got = start.clone();
                 if !packed_rows(&got.plane_mut(), rect, &src.plane(), sx, 0, rop) {

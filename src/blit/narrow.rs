@@ -355,10 +355,42 @@ mod avx512 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::{Format, Surface};
     use alloc::vec::Vec;
+
+    type Owned = Surface<Vec<u8>>;
+
+    /// A case for the packed row loops: random source and destination
+    /// surfaces of `format` (`sw` and `dw` pixels wide, `h` rows), the
+    /// destination as it starts, and as it ends after `w` pixels of every
+    /// row from `sx` to `dx` through `rop`, pixel by pixel.
+    pub(in crate::blit) fn packed_case(
+        next: &mut dyn FnMut() -> u64,
+        format: Format,
+        (sw, dw, h): (u32, u32, u32),
+        (sx, dx, w): (u32, u32, u32),
+        rop: Rop,
+    ) -> [Owned; 3] {
+        let bpp = format.bits_per_pixel();
+        let mut random = |sw: u32| {
+            let mut s = Surface::new(sw, h, format).unwrap();
+            s.bytes_mut().iter_mut().for_each(|b| *b = next() as u8);
+            s
+        };
+        let (src, start) = (random(sw), random(dw));
+        let mut want = start.clone();
+        for y in 0..h {
+            for x in 0..w {
+                let s = src.pixel(sx + x, y).unwrap();
+                let d = want.pixel(dx + x, y).unwrap();
+                let v = rop.apply(s, d) & ((1 << bpp) - 1);
+                crate::packed::set(format, want.row_mut(y).unwrap(), 0, (dx + x) as usize, v);
+            }
+        }
+        [src, start, want]
+    }
 
     /// Both row loops against a pixel-by-pixel copy through the mode, for
     /// every phase pair, widths up to the 16-byte limit, all 16 modes and
@@ -387,24 +419,7 @@ mod tests {
                 let rop = Rop::from_code((next() % 16) as u8).unwrap();
                 let sw = sx + w + (next() % 3) as u32;
                 let dw = dx + w + (next() % 3) as u32;
-                let fill = |s: &mut Surface<Vec<u8>>, next: &mut dyn FnMut() -> u64| {
-                    for b in s.bytes_mut() {
-                        *b = next() as u8;
-                    }
-                };
-                let mut src = Surface::new(sw, h, format).unwrap();
-                fill(&mut src, &mut next);
-                let mut want = Surface::new(dw, h, format).unwrap();
-                fill(&mut want, &mut next);
-                let start = want.clone();
-                for y in 0..h {
-                    for x in 0..w {
-                        let s = src.pixel(sx + x, y).unwrap();
-                        let d = want.pixel(dx + x, y).unwrap();
-                        let v = rop.apply(s, d) & ((1 << bpp) - 1);
-                        crate::packed::set(format, want.row_mut(y).unwrap(), 0, (dx + x) as usize, v);
-                    }
-                }
+                let [src, start, want] = packed_case(&mut next, format, (sw, dw, h), (sx, dx, w), rop);
                 let rect = Rect::new(dx as i32, 0, w, h);
                 let mut words = start.clone();
                 Rows::new(&words.plane_mut(), rect, &src.plane(), sx, 0).run_words(rop);
