@@ -181,19 +181,28 @@ pub struct Textured<'t> {
     tex: &'t Texture,
     sampler: Sampler,
     needs_lod: bool,
-    /// The last triangle seen: its id, whether it is magnified throughout,
-    /// and the automatic mode's one λ for all of it, if any.
-    cache: (u32, bool, Option<f32>),
+    /// What was proven of the last triangle seen.
+    triangle: TriangleFacts,
     /// The λ above which the texture is one colour, and the colour
     /// ([`Texture::flat_tail`]), for samplers that read no border.
     flat: Option<(f32, [u8; 4])>,
-    /// Whether the last triangle's λ lies above `flat`'s throughout.
-    flat_triangle: bool,
     /// The automatic mode's shared LOD: the sampler with the exact LOD and
     /// the error allowed (see [`Textured::auto`]).
     shared_lod: Option<(Sampler, f32)>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
+}
+
+/// What [`Textured`] proved of the last triangle it shaded, from the
+/// triangle's bounds.
+struct TriangleFacts {
+    id: u32,
+    /// λ ≤ 0 at every pixel: level 0 with the mag filter, exactly.
+    magnified: bool,
+    /// The automatic mode's one λ for all of it.
+    shared: Option<f32>,
+    /// λ in the texture's flat tail at every pixel: this colour, exactly.
+    flat: Option<[u8; 4]>,
 }
 
 /// The texture's size and the sampler, not the texels or working arrays.
@@ -221,9 +230,13 @@ impl<'t> Textured<'t> {
             tex,
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
-            cache: (u32::MAX, false, None),
+            triangle: TriangleFacts {
+                id: u32::MAX,
+                magnified: false,
+                shared: None,
+                flat: None,
+            },
             flat: flat_lambda(tex, sampler),
-            flat_triangle: false,
             shared_lod: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
                 u: [0.0; CHUNK],
@@ -340,32 +353,39 @@ impl Textured<'_> {
         self.shade_any(span, out)
     }
 
+    /// The texture's one colour where squared footprints in `[lo, _]` put
+    /// every pixel's λ in its flat tail (see `flat`): exactly the samples.
+    fn flat_colour(&self, [lo, _]: [f32; 2]) -> Option<[u8; 4]> {
+        let (above, c) = self.flat?;
+        (self.tex.lod_for_rho2(lo, &self.sampler) >= above).then_some(c)
+    }
+
     #[inline(always)]
     fn shade_any<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
         let (tex, s) = (self.tex, &self.sampler);
-        if self.needs_lod && self.cache.0 != span.triangle_id() {
+        if self.needs_lod && self.triangle.id != span.triangle_id() {
             let whole = magnified(span.derivative_bounds(), tex, s);
-            // The automatic mode's one λ for the whole triangle, where the
-            // triangle's footprint range is narrow enough: small triangles
-            // (a tunnel's, a sphere's) get it on spans too short for a
-            // piece's own bounds.
+            // The footprint range over the whole triangle, where something
+            // uses it: small triangles (a tunnel's, a sphere's) get from it
+            // what their spans are too short to repay a piece's bounds for.
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             let range = (!whole && (self.shared_lod.is_some() || self.flat.is_some()))
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
-            // A triangle whose λ lies above the texture's flat tail is its
-            // colour at every pixel, exactly.
-            self.flat_triangle =
-                matches!((range, self.flat), (Some([lo, _]), Some((above, _))) if tex.lod_for_rho2(lo, s) >= above);
-            let shared = match (self.shared_lod.as_ref(), range) {
-                (Some((exact, budget)), Some(r)) => shared_lambda(tex, exact, r, *budget),
-                _ => None,
+            self.triangle = TriangleFacts {
+                id: span.triangle_id(),
+                magnified: whole,
+                // The automatic mode's one λ for all of it.
+                shared: match (self.shared_lod.as_ref(), range) {
+                    (Some((exact, budget)), Some(r)) => shared_lambda(tex, exact, r, *budget),
+                    _ => None,
+                },
+                flat: range.and_then(|r| self.flat_colour(r)),
             };
-            self.cache = (span.triangle_id(), whole, shared);
         }
-        if let (true, Some((_, c))) = (self.flat_triangle && !self.cache.1, self.flat) {
+        if let Some(c) = self.triangle.flat {
             return out.colors().fill(c);
         }
         // A piece provably magnified throughout (λ ≤ 0 at every pixel, from
@@ -373,8 +393,8 @@ impl Textured<'_> {
         // the mag filter: the full path's result, without per-pixel
         // derivatives or LODs. Only for pieces long enough to repay the
         // bounds.
-        let lod_free = !self.needs_lod || self.cache.1;
-        let range = if !lod_free && self.cache.2.is_none() && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
+        let lod_free = !self.needs_lod || self.triangle.magnified;
+        let range = if !lod_free && self.triangle.shared.is_none() && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             span.footprint_range([0, 1], [tw, th], max_abs)
@@ -382,10 +402,8 @@ impl Textured<'_> {
             None
         };
         let magnified_piece = range.is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW);
-        if let (Some([lo, _]), Some((above, c))) = (range, self.flat) {
-            if tex.lod_for_rho2(lo, s) >= above {
-                return out.colors().fill(c);
-            }
+        if let Some(c) = range.and_then(|r| self.flat_colour(r)) {
+            return out.colors().fill(c);
         }
         // The automatic mode's one λ for the piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
@@ -394,7 +412,7 @@ impl Textured<'_> {
             (Some((exact, budget)), Some(r)) if !magnified_piece => {
                 shared_lambda(tex, exact, r, *budget).map(|l| (exact, l))
             }
-            (Some((exact, _)), _) => self.cache.2.map(|l| (exact, l)),
+            (Some((exact, _)), _) => self.triangle.shared.map(|l| (exact, l)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
