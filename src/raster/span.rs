@@ -115,8 +115,15 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         if !self.w.ready.get() {
             let (s, fy) = (self.setup, self.y as f64);
             let mut w = self.w.w.borrow_mut();
-            for (i, w) in w[..self.len].iter_mut().enumerate() {
-                *w = s.inv_v(px(self.x, i), fy);
+            if s.inv_w_plane[0] == 0.0 {
+                // A row of constant depth (a floor's, seen without roll):
+                // 0·x adds nothing, so every pixel's w has the same bits,
+                // and one division serves the row.
+                w[..self.len].fill(s.inv_v(px(self.x, 0), fy));
+            } else {
+                for (i, w) in w[..self.len].iter_mut().enumerate() {
+                    *w = s.inv_v(px(self.x, i), fy);
+                }
             }
             self.w.ready.set(true);
         }

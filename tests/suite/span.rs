@@ -248,6 +248,45 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
     }
 }
 
+/// Rows of constant depth (a floor's, two vertices at one depth on one
+/// row) share one `w` per row in the span path; rows whose depth changes
+/// by as little as one part in 10⁶ across the triangle must not. Both
+/// must be the fragments' values bit for bit.
+#[test]
+fn rows_of_constant_and_nearly_constant_depth_are_the_fragments_values() {
+    let mut rng = Rng::new(12);
+    let (w, h) = (150u32, 90u32);
+    for case in 0..120 {
+        let a = |rng: &mut Rng| (rng.next() % 1001) as f32 / 1000.0;
+        let (w0, w2) = (
+            0.5 + (rng.next() % 50) as f32 / 10.0,
+            0.3 + (rng.next() % 90) as f32 / 10.0,
+        );
+        // Case by case: the same depth at both ends of the top edge, or
+        // one that differs in the 6th digit, or in the last bit.
+        let w1 = match case % 3 {
+            0 => w0,
+            1 => w0 * (1.0 + 1e-6),
+            _ => f32::from_bits(w0.to_bits() + 1),
+        };
+        let (y, x0, x1) = (0.9 - 0.3 * a(&mut rng), -1.2 + a(&mut rng), 0.2 + a(&mut rng));
+        let (x2, y2) = (2.0 * a(&mut rng) - 1.0, -1.1 + 0.5 * a(&mut rng));
+        let verts = [(x0, y, w0), (x1, y, w1), (x2, y2, w2)]
+            .map(|(x, y, w)| Vertex::new([x * w, y * w, 0.5 * w, w], [a(&mut rng), a(&mut rng), a(&mut rng)]));
+        let rs = RasterState::new(w, h);
+        let fs = FragmentState::default();
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut checker = Checker {
+            mismatches: 0,
+            pixels: 0,
+            tolerance: 0.0,
+        };
+        draw_triangles_with(&mut fb, None, &verts, &rs, &fs, &mut checker).unwrap();
+        assert!(checker.pixels > 100, "case {case}");
+        assert_eq!(checker.mismatches, 0, "case {case}: w {w0} {w1} {w2}");
+    }
+}
+
 /// Each discard holds for its own pixel only: spans after one with
 /// discards (and long ones, past a chunk) write every pixel they keep.
 #[test]
