@@ -267,6 +267,13 @@ impl Texture {
                 return out.fill(c);
             }
             let (u, v, m) = (&u[..n], &v[..n], padded(0, n, N));
+            if linear {
+                wt[..n].fill(w);
+                let b = (w != 0).then(|| ((a + 1).min(top), &wt[..n]));
+                if self.bilinear_in_registers(a, b, u, v, s, out) {
+                    return;
+                }
+            }
             self.filter_level(a, linear, u, v, s, &mut first[..m], bil);
             if w != 0 {
                 self.filter_level((a + 1).min(top), linear, u, v, s, &mut second[..m], bil);
@@ -306,8 +313,14 @@ impl Texture {
             let (u, v, r) = (&u[start..end], &v[start..end], start..end);
             let lanes = start..start + padded(start, end - start, N);
             let linear = f != 0;
+            let blend = wt[r.clone()].iter().any(|&w| w != 0);
+            if linear && self.bilinear_in_registers(a, blend.then(|| (b, &wt[r.clone()])), u, v, s, &mut out[r.clone()])
+            {
+                start = end;
+                continue;
+            }
             self.filter_level(a, linear, u, v, s, &mut first[lanes.clone()], bil);
-            if wt[r.clone()].iter().any(|&w| w != 0) {
+            if blend {
                 self.filter_level(b, linear, u, v, s, &mut second[lanes.clone()], bil);
                 blend_levels(&mut first[lanes.clone()], &second[lanes.clone()], &wt[lanes]);
             }
@@ -316,6 +329,58 @@ impl Texture {
             }
             start = end;
         }
+    }
+
+    /// Bilinear samples of level `a`, blended with level `b.0` at the
+    /// weights `b.1` where given, straight into `out`, where both levels
+    /// repeat with power-of-two sides and the CPU has AVX2 (the same bits
+    /// as `filter_level` and `blend_levels`); false, writing nothing,
+    /// elsewhere.
+    #[inline(always)]
+    fn bilinear_in_registers(
+        &self,
+        a: u32,
+        b: Option<(u32, &[u32])>,
+        u: &[f32],
+        v: &[f32],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+    ) -> bool {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let repeat = |k: u32| {
+                let l = &self.levels[k as usize];
+                (s.wrap_s == Wrap::Repeat
+                    && s.wrap_t == Wrap::Repeat
+                    && l.width.is_power_of_two()
+                    && l.height.is_power_of_two()
+                    && std::is_x86_feature_detected!("avx2"))
+                .then(|| {
+                    let t = &l.texels[..l.width as usize * l.height as usize];
+                    // SAFETY: AVX2 was just detected, the sides are powers
+                    // of two, t holds width × height texels.
+                    unsafe { short::Repeat::new(t, [l.width, l.height]) }
+                })
+            };
+            let Some(ra) = repeat(a) else { return false };
+            let b = match b {
+                Some((k, w)) => match repeat(k) {
+                    Some(rb) => Some((rb, w)),
+                    None => return false,
+                },
+                None => None,
+            };
+            let n = u.len().min(v.len()).min(out.len());
+            if b.is_some_and(|(_, w)| w.len() < n) {
+                return false;
+            }
+            // SAFETY: the CPU has AVX2 (`repeat`); the weights hold at
+            // least the points' count.
+            unsafe { short::bilinear_repeat(ra, b, &u[..n], &v[..n], &mut out[..n]) };
+            return true;
+        }
+        #[allow(unreachable_code)]
+        false
     }
 
     /// One level's samples of a run: the masked loops for a power-of-two
@@ -731,6 +796,136 @@ mod short {
         n
     }
 
+    /// A level with power-of-two sides under `REPEAT`, ready for
+    /// [`Repeat::sample`]: its texels and its constants in every lane.
+    #[derive(Clone, Copy)]
+    pub(super) struct Repeat {
+        base: *const i32,
+        size: [__m256; 2],
+        mask: [__m256i; 2],
+        shift: __m128i,
+    }
+
+    impl Repeat {
+        /// # Safety
+        /// The CPU has AVX2; both sides are powers of two and `t` holds
+        /// width × height texels (below 2^31).
+        #[target_feature(enable = "avx2")]
+        pub(super) unsafe fn new(t: &[[u8; 4]], [w, h]: [u32; 2]) -> Self {
+            Repeat {
+                base: t.as_ptr().cast(),
+                size: [_mm256_set1_ps(w as f32), _mm256_set1_ps(h as f32)],
+                mask: [_mm256_set1_epi32(w as i32 - 1), _mm256_set1_epi32(h as i32 - 1)],
+                shift: _mm_cvtsi32_si128(w.trailing_zeros() as i32),
+            }
+        }
+
+        /// The bilinear samples at eight points: the coordinates, indices,
+        /// gathers and blends of `bilinear_piece` on eight lanes in
+        /// registers (the same operations in the same order, so the same
+        /// bits).
+        #[inline(always)]
+        unsafe fn sample(&self, u: __m256, v: __m256) -> __m256i {
+            // `to_i32(c · size · 256 − 128)`: max and min take the bound
+            // for NaN, as f32::max and min do.
+            let fixed = |c: __m256, size: __m256| {
+                let x = _mm256_sub_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(c, size), _mm256_set1_ps(256.0)),
+                    _mm256_set1_ps(128.0),
+                );
+                let x = _mm256_max_ps(x, _mm256_set1_ps(-2_147_483_648.0));
+                _mm256_cvttps_epi32(_mm256_min_ps(x, _mm256_set1_ps(2_147_483_520.0)))
+            };
+            let (x, y) = (fixed(u, self.size[0]), fixed(v, self.size[1]));
+            let (one, low8) = (_mm256_set1_epi32(1), _mm256_set1_epi32(255));
+            let (fx, fy) = (_mm256_and_si256(x, low8), _mm256_and_si256(y, low8));
+            let [mw, mh] = self.mask;
+            let c0 = _mm256_and_si256(_mm256_srai_epi32::<8>(x), mw);
+            let r0 = _mm256_and_si256(_mm256_srai_epi32::<8>(y), mh);
+            let c1 = _mm256_and_si256(_mm256_add_epi32(c0, one), mw);
+            let r1 = _mm256_sll_epi32(_mm256_and_si256(_mm256_add_epi32(r0, one), mh), self.shift);
+            let r0 = _mm256_sll_epi32(r0, self.shift);
+            // SAFETY: every index is (r << shift) | c with r < height and
+            // c < width = 2^shift (the masks): below width × height, the
+            // texels `new` was given.
+            let g = |r: __m256i, c: __m256i| unsafe { _mm256_i32gather_epi32::<4>(self.base, _mm256_or_si256(r, c)) };
+            let top = lerp8(g(r0, c0), g(r0, c1), fx);
+            let bot = lerp8(g(r1, c0), g(r1, c1), fx);
+            lerp8(top, bot, fy)
+        }
+    }
+
+    /// Bilinear samples at the points `(u, v)` into `out`: of level `a`
+    /// alone, or with `b = (level, weights)` blended with level b by
+    /// [`lerp8`] at the weights (in 1/256, one per point), as
+    /// `bilinear_piece` and `blend_levels` would give them. A last part
+    /// vector is read and written through lane masks: a short span (a
+    /// tunnel's, of about 6 points) is one vector pass, with no copies
+    /// (padded copies were 6 % slower on the tunnel).
+    ///
+    /// # Safety
+    /// The CPU has AVX2; `weights` holds at least as many words as there
+    /// are points.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn bilinear_repeat(
+        a: Repeat,
+        b: Option<(Repeat, &[u32])>,
+        u: &[f32],
+        v: &[f32],
+        out: &mut [[u8; 4]],
+    ) {
+        // SAFETY: the caller's contract, passed on.
+        unsafe {
+            match b {
+                Some((b, w)) => points::<true>(&a, &b, w, u, v, out),
+                None => points::<false>(&a, &a, &[], u, v, out),
+            }
+        }
+    }
+
+    /// `bilinear_repeat`'s loop, with (`TWO`) or without the second level.
+    ///
+    /// # Safety
+    /// As `bilinear_repeat`'s (`w` is not read without `TWO`).
+    #[inline(always)]
+    unsafe fn points<const TWO: bool>(a: &Repeat, b: &Repeat, w: &[u32], u: &[f32], v: &[f32], out: &mut [[u8; 4]]) {
+        let n = u.len().min(v.len()).min(out.len());
+        let whole = n / 8 * 8;
+        for i in (0..whole).step_by(8) {
+            // SAFETY: i + 8 ≤ n ≤ the length of u, v and out (and of w,
+            // by the caller's contract).
+            unsafe {
+                let (uf, vf) = (_mm256_loadu_ps(u.as_ptr().add(i)), _mm256_loadu_ps(v.as_ptr().add(i)));
+                let mut x = a.sample(uf, vf);
+                if TWO {
+                    x = lerp8(x, b.sample(uf, vf), _mm256_loadu_si256(w.as_ptr().add(i).cast()));
+                }
+                _mm256_storeu_si256(out.as_mut_ptr().add(i).cast(), x);
+            }
+        }
+        if whole < n {
+            let k = n - whole;
+            // Lanes below k: masked loads and stores touch no other byte.
+            let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+            let m = _mm256_cmpgt_epi32(_mm256_set1_epi32(k as i32), lanes);
+            // SAFETY: lanes below k are points whole..n of u, v, out (and
+            // w); the others are neither read nor written.
+            unsafe {
+                let uf = _mm256_maskload_ps(u.as_ptr().add(whole), m);
+                let vf = _mm256_maskload_ps(v.as_ptr().add(whole), m);
+                let mut x = a.sample(uf, vf);
+                if TWO {
+                    x = lerp8(
+                        x,
+                        b.sample(uf, vf),
+                        _mm256_maskload_epi32(w.as_ptr().add(whole).cast(), m),
+                    );
+                }
+                _mm256_maskstore_epi32(out.as_mut_ptr().add(whole).cast(), m, x);
+            }
+        }
+    }
+
     /// `a ← lerp8(a, b, w)` on `a.len()` lanes (a multiple of 8).
     ///
     /// # Safety
@@ -825,6 +1020,75 @@ mod tests {
                 let mut got = vec![0u32; n];
                 nearest_piece::<PIECE, true>(&l, &u, &v, &mut got, &mut sc.bil.idx);
                 assert_eq!(got, want, "nearest, {w}x{h}, {n} points");
+            }
+        }
+    }
+
+    /// The repeating bilinear loop, and with AVX2 the whole sample in
+    /// registers, against the general wrapped one on power-of-two levels:
+    /// points far outside the texture both ways, on texel centres and
+    /// edges, runs of every length class (whole vectors and a part one).
+    #[test]
+    fn repeating_bilinear_is_the_wrapped_one() {
+        let mut next = crate::test_rng::xorshift(0x3c6e_f372_fe94_f82bu64);
+        let s = Sampler::default();
+        for (w, h) in [(1, 1), (1, 8), (2, 4), (8, 8), (16, 2), (64, 32)] {
+            let l = Level {
+                width: w,
+                height: h,
+                texels: (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect(),
+            };
+            for n in [1usize, 5, 8, 13, 16, 40, 64] {
+                let coord = |next: &mut dyn FnMut() -> u64, size: u32| match next() % 3 {
+                    0 => (next() % 100_000) as f32 / 1000.0 - 50.0,
+                    // A texel centre or edge, give or take one ulp.
+                    1 => {
+                        let c = ((next() % 64) as f32 - 16.0 + 0.5 * (next() % 2) as f32) / size as f32;
+                        f32::from_bits((c.to_bits() as i64 + (next() % 3) as i64 - 1) as u32)
+                    }
+                    _ => (next() % 1000) as f32 / 1000.0,
+                };
+                let u: Vec<f32> = (0..n).map(|_| coord(&mut next, w)).collect();
+                let v: Vec<f32> = (0..n).map(|_| coord(&mut next, h)).collect();
+                let mut want = vec![0u32; n];
+                bilinear_wrapped(&l, &u, &v, &s, &mut want);
+                let mut sc = SpanScratch::<PIECE>::new();
+                let mut got = vec![0u32; padded(0, n, PIECE)];
+                bilinear_piece::<PIECE, false>(&l, &u, &v, &mut got, &mut sc.bil);
+                assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
+                #[cfg(all(feature = "std", target_arch = "x86_64"))]
+                if std::is_x86_feature_detected!("avx2") {
+                    // The same samples in registers, alone and blended with
+                    // the next level (here the level turned by 90°, and
+                    // weights from 0 to 256) against `lerp8` of the two.
+                    let mut regs = vec![[0u8; 4]; n + 1];
+                    let t = &l.texels[..];
+                    // SAFETY: AVX2 was just detected; the sides are powers
+                    // of two and t holds w × h texels.
+                    let a = unsafe { short::Repeat::new(t, [w, h]) };
+                    unsafe { short::bilinear_repeat(a, None, &u, &v, &mut regs[..n]) };
+                    assert_eq!(regs[n], [0; 4], "a point past the last written");
+                    let regs: Vec<u32> = regs[..n].iter().map(|p| u32::from_le_bytes(*p)).collect();
+                    assert_eq!(regs, want, "in registers, {w}x{h}, {n} points");
+                    let turned: Vec<[u8; 4]> = (0..w * h).map(|i| l.texels[((i * 7) % (w * h)) as usize]).collect();
+                    let m = Level {
+                        width: w,
+                        height: h,
+                        texels: turned,
+                    };
+                    let mut second = vec![0u32; n];
+                    bilinear_wrapped(&m, &u, &v, &s, &mut second);
+                    let weights: Vec<u32> = (0..n).map(|_| (next() % 257) as u32).collect();
+                    let mut both = vec![[0u8; 4]; n];
+                    // SAFETY: as above, for m; the weights hold n words.
+                    unsafe {
+                        let b = short::Repeat::new(&m.texels, [w, h]);
+                        short::bilinear_repeat(a, Some((b, &weights)), &u, &v, &mut both);
+                    }
+                    let blended: Vec<u32> = (0..n).map(|i| lerp8(want[i], second[i], weights[i])).collect();
+                    let both: Vec<u32> = both.iter().map(|p| u32::from_le_bytes(*p)).collect();
+                    assert_eq!(both, blended, "two levels in registers, {w}x{h}, {n} points");
+                }
             }
         }
     }
