@@ -255,10 +255,17 @@ impl Texture {
         );
         let top = (self.levels.len() - 1) as u32;
         if fixed_filter {
-            // The arrays are kept between calls: clear them.
-            l1[..n].fill(0);
-            wt[..n].fill(0);
-            lin[..n].fill(u32::from(s.min_filter == Filter::Linear));
+            // Level 0 with the one filter: the whole piece is one run.
+            let (u, v, linear) = (&u[..n], &v[..n], s.min_filter == Filter::Linear);
+            if linear && self.bilinear_in_registers(0, None, u, v, s, out) {
+                return;
+            }
+            let m = padded(0, n, N);
+            self.filter_level(0, linear, u, v, s, &mut first[..m], bil);
+            for (o, &p) in out.iter_mut().zip(&first[..n]) {
+                *o = p.to_le_bytes();
+            }
+            return;
         } else if let Lod::Fixed(l) = lod {
             // One λ: one plan for the whole piece, then one run (or one
             // colour, where the levels it reads are).
