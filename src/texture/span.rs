@@ -370,20 +370,44 @@ impl Texture {
                 })
             };
             let Some(ra) = repeat(a) else { return false };
-            let b = match b {
+            let rb = match b {
                 Some((k, w)) => match repeat(k) {
-                    Some(rb) => Some((rb, w)),
+                    Some(rb) => Some((k, rb, w)),
                     None => return false,
                 },
                 None => None,
             };
             let n = u.len().min(v.len()).min(out.len());
-            if b.is_some_and(|(_, w)| w.len() < n) {
+            if rb.is_some_and(|(_, _, w)| w.len() < n) {
                 return false;
             }
-            // SAFETY: the CPU has AVX2 (`repeat`); the weights hold at
-            // least the points' count.
-            unsafe { short::bilinear_repeat(ra, b, &u[..n], &v[..n], &mut out[..n]) };
+            // Long runs on sixteen lanes where the CPU has AVX-512; short
+            // ones stay on eight (zmm for runs of 16 to 63 points made the
+            // tunnel 4 % slower, the floor's pieces of 128 gain 8–11 %).
+            let whole = if n >= WIDE_RUN && std::is_x86_feature_detected!("avx512bw") {
+                n / 16 * 16
+            } else {
+                0
+            };
+            if whole > 0 {
+                let wide = |k: u32| {
+                    let l = &self.levels[k as usize];
+                    let t = &l.texels[..l.width as usize * l.height as usize];
+                    // SAFETY: AVX-512 was just detected, the sides are
+                    // powers of two (`repeat`), t holds width × height texels.
+                    unsafe { wide::Repeat::new(t, [l.width, l.height]) }
+                };
+                let b = rb.map(|(k, _, w)| (wide(k), &w[..whole]));
+                // SAFETY: the CPU has AVX-512; `whole` is a multiple of 16
+                // and at most the points' count, the weights' too.
+                unsafe { wide::bilinear_repeat(wide(a), b, &u[..whole], &v[..whole], &mut out[..whole]) };
+            }
+            if whole < n {
+                let b = rb.map(|(_, rb, w)| (rb, &w[whole..n]));
+                // SAFETY: the CPU has AVX2 (`repeat`); the weights hold at
+                // least the points' count.
+                unsafe { short::bilinear_repeat(ra, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
+            }
             return true;
         }
         #[allow(unreachable_code)]
@@ -696,6 +720,10 @@ const LANES: usize = 8;
 /// Runs of at most this many lanes take the explicit vector blends.
 const SHORT_LANES: usize = 2 * LANES;
 
+/// Runs of at least this many points take the sixteen-lane kernel where
+/// the CPU has AVX-512 (see `bilinear_in_registers`).
+const WIDE_RUN: usize = 64;
+
 /// The lanes the blends of a run of `len` points from `start` run over:
 /// for a short run, `len` rounded up to whole vectors where the working
 /// arrays (of `cap` words) hold them. The extra lanes blend whatever the
@@ -949,6 +977,128 @@ mod short {
     }
 }
 
+/// The bilinear kernel of `short` on sixteen lanes, for long runs where
+/// the CPU has AVX-512: the same steps in the same order on each lane,
+/// so the same bits (tested against the wrapped filter as `short` is).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod wide {
+    use core::arch::x86_64::*;
+
+    /// `short::lerp8` on sixteen lanes.
+    #[inline(always)]
+    unsafe fn lerp16(a: __m512i, b: __m512i, w: __m512i) -> __m512i {
+        let m = _mm512_set1_epi32(0x00ff_00ff);
+        let round = _mm512_set1_epi32(0x0080_0080);
+        let w16 = _mm512_or_si512(w, _mm512_slli_epi32::<16>(w));
+        let iw16 = _mm512_sub_epi16(_mm512_set1_epi16(256), w16);
+        let mix = |x: __m512i, y: __m512i| {
+            _mm512_add_epi16(
+                _mm512_add_epi16(_mm512_mullo_epi16(x, iw16), _mm512_mullo_epi16(y, w16)),
+                round,
+            )
+        };
+        let even = mix(_mm512_and_si512(a, m), _mm512_and_si512(b, m));
+        let odd = mix(_mm512_srli_epi16::<8>(a), _mm512_srli_epi16::<8>(b));
+        _mm512_or_si512(_mm512_srli_epi16::<8>(even), _mm512_andnot_si512(m, odd))
+    }
+
+    /// `short::Repeat` on sixteen lanes.
+    #[derive(Clone, Copy)]
+    pub(super) struct Repeat {
+        base: *const i32,
+        size: [__m512; 2],
+        mask: [__m512i; 2],
+        shift: __m128i,
+    }
+
+    impl Repeat {
+        /// # Safety
+        /// The CPU has AVX-512 F and BW; both sides are powers of two and
+        /// `t` holds width × height texels (below 2^31).
+        #[target_feature(enable = "avx512f,avx512bw")]
+        pub(super) unsafe fn new(t: &[[u8; 4]], [w, h]: [u32; 2]) -> Self {
+            Repeat {
+                base: t.as_ptr().cast(),
+                size: [_mm512_set1_ps(w as f32), _mm512_set1_ps(h as f32)],
+                mask: [_mm512_set1_epi32(w as i32 - 1), _mm512_set1_epi32(h as i32 - 1)],
+                shift: _mm_cvtsi32_si128(w.trailing_zeros() as i32),
+            }
+        }
+
+        /// `short::Repeat::sample` at sixteen points.
+        #[inline(always)]
+        unsafe fn sample(&self, u: __m512, v: __m512) -> __m512i {
+            let fixed = |c: __m512, size: __m512| {
+                let x = _mm512_sub_ps(
+                    _mm512_mul_ps(_mm512_mul_ps(c, size), _mm512_set1_ps(256.0)),
+                    _mm512_set1_ps(128.0),
+                );
+                let x = _mm512_max_ps(x, _mm512_set1_ps(-2_147_483_648.0));
+                _mm512_cvttps_epi32(_mm512_min_ps(x, _mm512_set1_ps(2_147_483_520.0)))
+            };
+            let (x, y) = (fixed(u, self.size[0]), fixed(v, self.size[1]));
+            let (one, low8) = (_mm512_set1_epi32(1), _mm512_set1_epi32(255));
+            let (fx, fy) = (_mm512_and_si512(x, low8), _mm512_and_si512(y, low8));
+            let [mw, mh] = self.mask;
+            let c0 = _mm512_and_si512(_mm512_srai_epi32::<8>(x), mw);
+            let r0 = _mm512_and_si512(_mm512_srai_epi32::<8>(y), mh);
+            let c1 = _mm512_and_si512(_mm512_add_epi32(c0, one), mw);
+            let r1 = _mm512_sll_epi32(_mm512_and_si512(_mm512_add_epi32(r0, one), mh), self.shift);
+            let r0 = _mm512_sll_epi32(r0, self.shift);
+            // SAFETY: every index is (r << shift) | c with r < height and
+            // c < width = 2^shift (the masks): below width × height.
+            let g = |r: __m512i, c: __m512i| unsafe { _mm512_i32gather_epi32::<4>(_mm512_or_si512(r, c), self.base) };
+            let top = lerp16(g(r0, c0), g(r0, c1), fx);
+            let bot = lerp16(g(r1, c0), g(r1, c1), fx);
+            lerp16(top, bot, fy)
+        }
+    }
+
+    /// `short::bilinear_repeat` for a multiple of 16 points (any others
+    /// are left alone).
+    ///
+    /// # Safety
+    /// The CPU has AVX-512 F and BW; the weights hold at least as many
+    /// words as there are points.
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub(super) unsafe fn bilinear_repeat(
+        a: Repeat,
+        b: Option<(Repeat, &[u32])>,
+        u: &[f32],
+        v: &[f32],
+        out: &mut [[u8; 4]],
+    ) {
+        // SAFETY: the caller's contract, passed on.
+        unsafe {
+            match b {
+                Some((b, w)) => points::<true>(&a, &b, w, u, v, out),
+                None => points::<false>(&a, &a, &[], u, v, out),
+            }
+        }
+    }
+
+    /// `bilinear_repeat`'s loop, with (`TWO`) or without the second level.
+    ///
+    /// # Safety
+    /// As `bilinear_repeat`'s (`w` is not read without `TWO`).
+    #[inline(always)]
+    unsafe fn points<const TWO: bool>(a: &Repeat, b: &Repeat, w: &[u32], u: &[f32], v: &[f32], out: &mut [[u8; 4]]) {
+        let n = u.len().min(v.len()).min(out.len()) / 16 * 16;
+        for i in (0..n).step_by(16) {
+            // SAFETY: i + 16 ≤ n ≤ the length of u, v and out (and of w,
+            // by the caller's contract).
+            unsafe {
+                let (uf, vf) = (_mm512_loadu_ps(u.as_ptr().add(i)), _mm512_loadu_ps(v.as_ptr().add(i)));
+                let mut x = a.sample(uf, vf);
+                if TWO {
+                    x = lerp16(x, b.sample(uf, vf), _mm512_loadu_si512(w.as_ptr().add(i).cast()));
+                }
+                _mm512_storeu_si512(out.as_mut_ptr().add(i).cast(), x);
+            }
+        }
+    }
+}
+
 /// Nearest texels of any level under any wrap but the border's (the
 /// float sampler's): the same floor, then `wrap_index` on each axis.
 fn nearest_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32]) {
@@ -1045,7 +1195,7 @@ mod tests {
                 height: h,
                 texels: (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect(),
             };
-            for n in [1usize, 5, 8, 13, 16, 40, 64] {
+            for n in [1usize, 5, 8, 13, 16, 40, 64, 100] {
                 let coord = |next: &mut dyn FnMut() -> u64, size: u32| match next() % 3 {
                     0 => (next() % 100_000) as f32 / 1000.0 - 50.0,
                     // A texel centre or edge, give or take one ulp.
@@ -1095,6 +1245,24 @@ mod tests {
                     let blended: Vec<u32> = (0..n).map(|i| lerp8(want[i], second[i], weights[i])).collect();
                     let both: Vec<u32> = both.iter().map(|p| u32::from_le_bytes(*p)).collect();
                     assert_eq!(both, blended, "two levels in registers, {w}x{h}, {n} points");
+                    if std::is_x86_feature_detected!("avx512bw") {
+                        // Sixteen lanes: the whole sixteens, nothing past them.
+                        let whole = n / 16 * 16;
+                        let (mut one, mut two) = (vec![[7u8; 4]; n], vec![[7u8; 4]; n]);
+                        // SAFETY: AVX-512 was just detected; as above.
+                        unsafe {
+                            let (a, b) = (wide::Repeat::new(t, [w, h]), wide::Repeat::new(&m.texels, [w, h]));
+                            wide::bilinear_repeat(a, None, &u, &v, &mut one);
+                            wide::bilinear_repeat(a, Some((b, &weights)), &u, &v, &mut two);
+                        }
+                        let word = |p: &[u8; 4]| u32::from_le_bytes(*p);
+                        assert_eq!(one[..whole].iter().map(word).collect::<Vec<_>>(), want[..whole]);
+                        assert_eq!(two[..whole].iter().map(word).collect::<Vec<_>>(), blended[..whole]);
+                        assert!(
+                            one[whole..].iter().chain(&two[whole..]).all(|p| *p == [7; 4]),
+                            "{n} points"
+                        );
+                    }
                 }
             }
         }
