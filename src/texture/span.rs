@@ -209,9 +209,13 @@ impl Texture {
         // exact (texel coordinates in 1/256 below 2^31 at level 0, the
         // largest); borders and anisotropy are the float filters' too.
         let l0 = &self.levels[0];
-        let big = |c: &[f32], size: u32| c.iter().fold(0f32, |m, x| m.max(x.abs())) * size as f32 * 256.0 >= 2.0e9;
-        let finite =
-            u.iter().chain(v).fold(true, |ok, x| ok & x.is_finite()) && !big(u, l0.width) && !big(v, l0.height);
+        // One compare a coordinate: false for NaN and the infinities too
+        // (size · 256 is exact, so this is |c| · size · 256 < 2e9).
+        let small = |c: &[f32], size: u32| {
+            let scale = size as f32 * 256.0;
+            c.iter().fold(true, |ok, x| ok & (x.abs() * scale < 2.0e9))
+        };
+        let finite = small(u, l0.width) & small(v, l0.height);
         let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
         let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
         if !finite && n > 1 && !border && !aniso {

@@ -1585,3 +1585,47 @@ fn cube_map_rgba8_sampling_is_the_float_sample_within_two_steps() {
         [255, 0, 0, 255]
     );
 }
+
+/// Where a coordinate's position in 1/256 texels of level 0 reaches 2e9
+/// (past which the fixed-point loops' conversion to i32 would saturate),
+/// a span samples with the float filter, as one point alone does; just
+/// inside, with the loops, which give the per-channel formula. Spans mix
+/// both kinds of point, one kind per piece and both in one piece.
+#[test]
+fn coordinates_past_the_fixed_point_range_take_the_float_filter() {
+    let mut rng = Rng::new(93);
+    let (w, h) = (16u32, 8u32);
+    let t = random_texture(&mut rng, w, h);
+    let s = Sampler::with_filter(Filter::Linear);
+    // |u|·16·256 at 2e9 is |u| = 488_281.25.
+    let edge = 2.0e9 / (w as f32 * 256.0);
+    let frac = |rng: &mut Rng| (rng.next() % 1000) as f32 / 1000.0;
+    for case in 0..40 {
+        let n = 1 + case % 20;
+        let far = |rng: &mut Rng| {
+            let sign = if rng.next() % 2 == 0 { 1.0 } else { -1.0 };
+            sign * edge * (1.05 + 40.0 * frac(rng))
+        };
+        let inside = |rng: &mut Rng| edge * 0.9 * frac(rng) - edge * 0.45;
+        let u: Vec<f32> = (0..n)
+            .map(|i| {
+                if (case / 2 + i) % 3 == 0 {
+                    far(&mut rng)
+                } else {
+                    inside(&mut rng)
+                }
+            })
+            .collect();
+        let v: Vec<f32> = (0..n).map(|_| frac(&mut rng) * 3.0 - 1.0).collect();
+        let mut span = vec![[0u8; 4]; n];
+        t.sample_lod_span_rgba8(&u, &v, 0.0, &s, &mut span);
+        for i in 0..n {
+            let want = if (u[i].abs() * w as f32 * 256.0) < 2.0e9 {
+                fixed_ref::bilinear(&t.levels()[0], u[i], v[i], Wrap::Repeat, Wrap::Repeat).map(|c| c as u8)
+            } else {
+                to_rgba8(t.sample_lod(u[i], v[i], 0.0, &s))
+            };
+            assert_eq!(span[i], want, "case {case}, point {i}: u {} v {}", u[i], v[i]);
+        }
+    }
+}
