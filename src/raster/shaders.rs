@@ -92,37 +92,51 @@ fn flat_lambda(tex: &Texture, s: &Sampler) -> Option<(f32, [u8; 4])> {
 }
 
 /// The automatic mode's one λ for pixels whose squared footprints lie in
-/// `[lo, hi]`, where its error D·(Δλ/2 + 2/256) + 2 fits `budget` (0.01
-/// added to Δλ for the f32 LODs the pixels would compute; see
-/// [`Textured::auto`]), moved to one level where that fits too.
+/// `[lo, hi]`: a level read alone where [`one_level`] allows it, else
+/// the interval's middle where its error D·(Δλ/2 + 2/256) + 2 fits
+/// `budget` (0.01 added to Δλ for the f32 LODs the pixels would compute;
+/// see [`Textured::auto`]).
 fn shared_lambda(tex: &Texture, exact: &Sampler, [lo, hi]: [f32; 2], budget: f32) -> Option<f32> {
     let (l0, l1) = (tex.lod_for_rho2(lo, exact), tex.lod_for_rho2(hi, exact));
+    if let Some(level) = one_level(tex, exact, [l0, l1], budget) {
+        return Some(level);
+    }
     let r = level_step(tex, exact, l0, l1);
     let err = r * ((l1 - l0 + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
-    (err <= budget).then(|| one_level(tex, exact, 0.5 * (l0 + l1), budget - err))
+    (err <= budget).then_some(0.5 * (l0 + l1))
 }
 
-/// A piece's shared λ, moved to the level below or above where reading
-/// that level alone stays within `spare` of the blend: the blend of levels
-/// d and d + 1 at weight f lies within D·f (D·(1 − f)) of level d (d + 1),
-/// D the pair's [`level_step`], plus ½ for the blend's rounding.
-fn one_level(tex: &Texture, s: &Sampler, lambda: f32, spare: f32) -> f32 {
+/// A level that pixels whose λ lie in `[l0, l1]` (widened by 0.005 each
+/// way for the f32 LODs they compute) may read alone within `budget` of
+/// their own blends: level d = ⌊l0⌋ where every pixel blends d and d + 1,
+/// or d + 1 where they blend those or d + 1 and d + 2. A pixel blending
+/// levels k and k + 1 at weight w/256 (w ≤ 256·f + ½ for the fraction f
+/// of its λ) lies within D_k·w/256 + ½ of level k alone (D_k the pair's
+/// [`level_step`], ½ for the blend's rounding) and within
+/// D_k·(1 − w/256) + ½ of level k + 1; magnified pixels read level 0 as
+/// it is, and those past the top level the top one.
+fn one_level(tex: &Texture, s: &Sampler, [l0, l1]: [f32; 2], budget: f32) -> Option<f32> {
     let top = (tex.levels().len() - 1) as f32;
-    let l = lambda.max(0.0).min(top);
-    let d = crate::float::floorf(l);
+    let (a, b) = ((l0 - 0.005).max(0.0), l1 + 0.005);
+    if a.is_nan() || b.is_nan() || a > b {
+        return None;
+    }
+    let d = crate::float::floorf(a);
     if d >= top {
-        return lambda;
+        return Some(top);
     }
-    let (f, step) = (l - d, level_step(tex, s, d, d));
-    // The weight the sampler would use, rounded up by one step of 1/256.
-    let err = |w: f32| step * (w + 1.0 / 256.0) + 0.5;
-    if err(f) <= spare {
-        d
-    } else if err(1.0 - f) <= spare {
-        d + 1.0
+    let err = |k: f32, f: f32| level_step(tex, s, k, k) * (f + 1.0 / 512.0) + 0.5;
+    if b < d + 1.0 && err(d, b - d) <= budget {
+        return Some(d);
+    }
+    let above = if b < d + 1.0 || d + 1.0 >= top {
+        0.0
+    } else if b < d + 2.0 {
+        err(d + 1.0, b - d - 1.0)
     } else {
-        lambda
-    }
+        return None;
+    };
+    (err(d, 1.0 - (a - d)).max(above) <= budget).then_some(d + 1.0)
 }
 
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
@@ -273,9 +287,10 @@ impl<'t> Textured<'t> {
     ///   each one colour (a regular pattern's far levels): no coordinates
     ///   and no texel reads, the sampler's own result.
     /// - **One level for such a piece**, the lower (upper) one where
-    ///   D_d·f + ½ (D_d·(1 − f) + ½), f the blend weight, fits the budget
-    ///   left: coarse levels of a texture with little detail at that scale
-    ///   (D_d small) are read once, not twice.
+    ///   D_d·(f + 1/512) + ½ (D_d·(1 − f + 1/512) + ½) fits the budget at
+    ///   the largest (smallest) blend weight f of its pixels: coarse
+    ///   levels of a texture with little detail at that scale (D_d small),
+    ///   and pieces whose λ lies near a level, are read once, not twice.
     /// - **One level instead of two near each level** elsewhere:
     ///   [`LodMode::Brilinear`](crate::texture::LodMode) with the band
     ///   b = (max_error − 5)/R, R the channel range, which moves the blend

@@ -221,8 +221,8 @@ fn auto_stays_within_its_budget_on_random_textures() {
 /// flat levels 40 apart (so the bound between them is exactly 40) under a
 /// quad at λ = 0.25, whose pixels blend them at weight 64/256: exactly
 /// 110. Reading level 0 alone (100) is off by 10, which the budget covers
-/// once it holds the proven error: 40·(0.25 + 1/256) + ½ for the level,
-/// plus 40·(0.01/2 + 2/256) + 2 for the shared λ, about 13.2.
+/// once it holds the proven error at the largest weight a pixel may use:
+/// 40·(0.25 + 0.005 + 1/512) + ½, about 10.78.
 /// Two levels, each one colour, 40 apart: a blend at weight 0.25 is 110.
 fn two_flat_levels() -> Texture {
     let flat = |w: u32, c: u8| rasterops::texture::Level {
@@ -240,24 +240,31 @@ fn one_level_for_a_piece_is_taken_just_inside_its_bound_and_not_outside() {
         lod_mode: LodMode::MaxAbs,
         ..Sampler::default()
     };
-    // A screen-filling quad (w = 1) whose u, v advance 2^0.25 texels of
-    // level 0 per pixel: λ = 0.25 everywhere.
-    let quad = crate::common::screen_mesh(W, H, 2f32.powf(0.25) / 2.0, None);
-    let exact = draw(&quad, Textured::new(&tex, &s));
-    assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
-    // Pieces of 16 pixels or more share a λ (the short ones by the
-    // diagonal keep their exact LOD: with MaxAbs no brilinear band).
-    let inside = draw(&quad, Textured::auto(&tex, &s, 13.4));
-    let px: Vec<u8> = inside.bytes().chunks(4).map(|p| p[0]).collect();
-    let one = px.iter().filter(|&&p| p == 100).count();
-    assert!(px.iter().all(|&p| p == 100 || p == 110), "one level or the exact blend");
-    assert!(
-        one * 10 > px.len() * 9,
-        "one level inside the bound: {one} of {}",
-        px.len()
-    );
-    let outside = draw(&quad, Textured::auto(&tex, &s, 13.0));
-    assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
+    // At λ = 0.25 level 0 alone (100), at λ = 0.75 level 1 alone (140):
+    // 10 from the blends (110 and 130) either way, the same bound.
+    for (lambda, blend, one_level) in [(0.25f32, 110u8, 100u8), (0.75, 130, 140)] {
+        // A screen-filling quad (w = 1) whose u, v advance 2^λ texels of
+        // level 0 per pixel: λ everywhere.
+        let quad = crate::common::screen_mesh(W, H, 2f32.powf(lambda) / 2.0, None);
+        let exact = draw(&quad, Textured::new(&tex, &s));
+        assert!(exact.bytes().chunks(4).all(|p| p[0] == blend), "the blend");
+        // Pieces of 16 pixels or more share a λ (the short ones by the
+        // diagonal keep their exact LOD: with MaxAbs no brilinear band).
+        let inside = draw(&quad, Textured::auto(&tex, &s, 10.9));
+        let px: Vec<u8> = inside.bytes().chunks(4).map(|p| p[0]).collect();
+        let one = px.iter().filter(|&&p| p == one_level).count();
+        assert!(
+            px.iter().all(|&p| p == one_level || p == blend),
+            "one level or the exact blend"
+        );
+        assert!(
+            one * 10 > px.len() * 9,
+            "λ {lambda}: one level inside the bound: {one} of {}",
+            px.len()
+        );
+        let outside = draw(&quad, Textured::auto(&tex, &s, 10.6));
+        assert_eq!(compare(&outside, &exact), (0, 0), "λ {lambda}: both levels outside it");
+    }
 }
 
 /// The same bound for small triangles, whose spans (at most 8 pixels) are
@@ -275,12 +282,12 @@ fn one_level_for_a_small_triangle_is_taken_just_inside_its_bound_and_not_outside
     let grid = crate::common::screen_mesh(W, H, 2f32.powf(0.25) / 2.0, Some(8));
     let exact = draw(&grid, Textured::new(&tex, &s));
     assert!(exact.bytes().chunks(4).all(|p| p[0] == 110), "the blend");
-    let inside = draw(&grid, Textured::auto(&tex, &s, 13.4));
+    let inside = draw(&grid, Textured::auto(&tex, &s, 10.9));
     assert!(
         inside.bytes().chunks(4).all(|p| p[0] == 100),
         "one level for every small triangle inside the bound"
     );
-    let outside = draw(&grid, Textured::auto(&tex, &s, 13.0));
+    let outside = draw(&grid, Textured::auto(&tex, &s, 10.6));
     assert_eq!(compare(&outside, &exact), (0, 0), "both levels outside it");
 }
 
