@@ -1083,12 +1083,12 @@ fn color_span<P: Pixel, K: ColorKind, const DITHER: bool>(
             }
         }
         Some(live) => {
+            // Every pixel computed, the dead ones' words kept by a select:
+            // a depth test's pass or fail is no pattern a branch predicts.
             for (i, ((p, &s), &l)) in d.iter_mut().zip(src).zip(live).enumerate() {
-                if l != 0 {
-                    let raw = p.raw();
-                    let v = K::raw(s, raw, P::FORMAT, DITHER, x0 + i as u32, y, ctx);
-                    *p = P::from_raw((v & m) | (raw & !m));
-                }
+                let raw = p.raw();
+                let v = K::raw(s, raw, P::FORMAT, DITHER, x0 + i as u32, y, ctx);
+                *p = P::from_raw(if l != 0 { (v & m) | (raw & !m) } else { raw });
             }
         }
     }
@@ -1102,10 +1102,16 @@ fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u
     match live {
         None => dst[..n].copy_from_slice(&src[..n]),
         Some(live) => {
-            for ((d, s), &l) in dst.chunks_exact_mut(4).zip(src.chunks_exact(4)).zip(live) {
-                if l != 0 {
-                    d.copy_from_slice(s);
-                }
+            // A select per word, not a branch: a depth test's pass or fail
+            // follows the scene, which a branch predictor cannot.
+            let Ok(d) = bytemuck::try_cast_slice_mut::<u8, [u8; 4]>(&mut dst[..n / 4 * 4]) else {
+                return;
+            };
+            let s: &[[u8; 4]] = bytemuck::cast_slice(&src[..n / 4 * 4]);
+            for ((d, s), &l) in d.iter_mut().zip(s).zip(live) {
+                let keep = u32::from(l != 0).wrapping_neg();
+                let (old, new) = (u32::from_ne_bytes(*d), u32::from_ne_bytes(*s));
+                *d = (new & keep | old & !keep).to_ne_bytes();
             }
         }
     }
