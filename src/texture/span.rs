@@ -297,6 +297,13 @@ impl Texture {
             }
             return;
         } else {
+            // A short piece (a small triangle's span): LOD, plan and
+            // samples in registers, where its points read one pair of levels.
+            if let Lod::Grad(d) = lod {
+                if n <= LANES && self.trilinear_in_registers(u, v, d, s, out) {
+                    return;
+                }
+            }
             match lod {
                 Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
                 Lod::Fixed(l) => lambda[..n].fill(l),
@@ -413,6 +420,50 @@ impl Texture {
                 unsafe { short::bilinear_repeat(ra, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
             }
             return true;
+        }
+        #[allow(unreachable_code)]
+        false
+    }
+
+    /// Trilinear samples (a linear magnification filter) of at most eight
+    /// points from their derivatives, as `lod_piece`, `plan_piece` and the
+    /// run loop give them, with the LOD and the plan in registers
+    /// (`short::trilinear_plan`); false, writing nothing, where the points'
+    /// levels differ, a footprint is NaN, or `bilinear_in_registers`
+    /// declines the levels.
+    #[inline(always)]
+    fn trilinear_in_registers(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) -> bool {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let n = u.len().min(v.len()).min(out.len()).min(LANES);
+            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
+            if !trilinear || n == 0 || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
+                return false;
+            }
+            let l0 = &self.levels[0];
+            let top = (self.levels.len() - 1) as u32;
+            let k = short::PlanConsts {
+                size: [l0.width as f32, l0.height as f32],
+                max_abs: s.lod_mode == super::LodMode::MaxAbs,
+                bias: s.lod_bias,
+                lod: [s.min_lod, s.max_lod],
+                top: top as f32,
+                band: (s.lod_mode == super::LodMode::Brilinear).then_some(s.brilinear_band),
+            };
+            let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
+            // SAFETY: the CPU has AVX2; every slice of d holds n ≤ 8 points.
+            if !unsafe { short::trilinear_plan(d.map(|d| &d[..n]), &k, &mut level, &mut weight) } {
+                return false;
+            }
+            let a = level[0];
+            if level[..n].iter().any(|&l| l != a) {
+                return false;
+            }
+            let b = weight[..n]
+                .iter()
+                .any(|&w| w != 0)
+                .then(|| ((a + 1).min(top), &weight[..n]));
+            return self.bilinear_in_registers(a, b, &u[..n], &v[..n], s, &mut out[..n]);
         }
         #[allow(unreachable_code)]
         false
@@ -965,6 +1016,142 @@ mod short {
         }
     }
 
+    /// What `trilinear_plan` needs of the texture and the sampler.
+    pub(super) struct PlanConsts {
+        /// Level 0's width and height.
+        pub size: [f32; 2],
+        pub max_abs: bool,
+        pub bias: f32,
+        /// `min_lod`, `max_lod`.
+        pub lod: [f32; 2],
+        /// The top level's index.
+        pub top: f32,
+        /// The brilinear band, for `LodMode::Brilinear`.
+        pub band: Option<f32>,
+    }
+
+    /// `log2_branchless` on eight lanes: the same operations.
+    #[inline(always)]
+    unsafe fn log2(x: __m256) -> __m256 {
+        let sub = _mm256_cmp_ps::<_CMP_LT_OQ>(x, _mm256_set1_ps(f32::MIN_POSITIVE));
+        let y = _mm256_blendv_ps(x, _mm256_mul_ps(x, _mm256_set1_ps((1u64 << 32) as f32)), sub);
+        let bits = _mm256_castps_si256(y);
+        let e = _mm256_sub_epi32(
+            _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff)),
+            _mm256_set1_epi32(127),
+        );
+        let e = _mm256_sub_epi32(e, _mm256_and_si256(_mm256_castps_si256(sub), _mm256_set1_epi32(32)));
+        let m = _mm256_or_si256(
+            _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
+            _mm256_set1_epi32(0x3f80_0000),
+        );
+        let m = _mm256_castsi256_ps(m);
+        let one = _mm256_set1_ps(1.0);
+        let t = _mm256_div_ps(_mm256_sub_ps(m, one), _mm256_add_ps(m, one));
+        let t2 = _mm256_mul_ps(t, t);
+        let c = |k: f32| _mm256_set1_ps(k);
+        let inner = _mm256_add_ps(c(0.577_078), _mm256_mul_ps(t2, c(0.412_198)));
+        let inner = _mm256_add_ps(c(0.961_797), _mm256_mul_ps(t2, inner));
+        let p = _mm256_mul_ps(t, _mm256_add_ps(c(2.885_39), _mm256_mul_ps(t2, inner)));
+        let r = _mm256_add_ps(_mm256_cvtepi32_ps(e), p);
+        let inf = _mm256_set1_ps(f32::INFINITY);
+        let r = _mm256_blendv_ps(r, x, _mm256_cmp_ps::<_CMP_EQ_OQ>(x, inf));
+        let positive = _mm256_cmp_ps::<_CMP_GT_OQ>(x, _mm256_setzero_ps());
+        _mm256_blendv_ps(_mm256_set1_ps(f32::NEG_INFINITY), r, positive)
+    }
+
+    /// The first level and the second's weight in 1/256 of up to eight
+    /// points, from their derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y]`, as
+    /// `lod_piece` then `plan_piece` give them for `LINEAR_MIPMAP_LINEAR`
+    /// with a `LINEAR` magnification filter (the same operations in the
+    /// same order on each lane); lanes past the points read derivatives of
+    /// 0. False where a derivative is NaN (where `f32::max` and `vmaxps`
+    /// part ways).
+    ///
+    /// # Safety
+    /// The CPU has AVX2; the slices of `d` are of one length, at most 8.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn trilinear_plan(
+        d: [&[f32]; 4],
+        k: &PlanConsts,
+        level: &mut [u32; 8],
+        weight: &mut [u32; 8],
+    ) -> bool {
+        let n = d[0].len().min(8);
+        let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let live = _mm256_cmpgt_epi32(_mm256_set1_epi32(n as i32), lanes);
+        // SAFETY: lanes below n are points of each slice; the others are
+        // not read.
+        let load = |s: &[f32]| unsafe { _mm256_maskload_ps(s.as_ptr(), live) };
+        let (d0, d1, d2, d3) = (load(d[0]), load(d[1]), load(d[2]), load(d[3]));
+        let nan = |x: __m256| _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_UNORD_Q>(x, x)) != 0;
+        if nan(d0) || nan(d1) || nan(d2) || nan(d3) {
+            return false;
+        }
+        let (w, h) = (_mm256_set1_ps(k.size[0]), _mm256_set1_ps(k.size[1]));
+        let (ux, vx, uy, vy) = (
+            _mm256_mul_ps(d0, w),
+            _mm256_mul_ps(d1, h),
+            _mm256_mul_ps(d2, w),
+            _mm256_mul_ps(d3, h),
+        );
+        let lambda = if k.max_abs {
+            let abs = |x: __m256| _mm256_andnot_ps(_mm256_set1_ps(-0.0), x);
+            log2(_mm256_max_ps(
+                _mm256_max_ps(_mm256_max_ps(abs(ux), abs(vx)), abs(uy)),
+                abs(vy),
+            ))
+        } else {
+            let sq = |a: __m256, b: __m256| _mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b));
+            _mm256_mul_ps(_mm256_set1_ps(0.5), log2(_mm256_max_ps(sq(ux, vx), sq(uy, vy))))
+        };
+        // `clamp_lod(λ + bias)`: the lower bound, then the upper.
+        let l = _mm256_add_ps(lambda, _mm256_set1_ps(k.bias));
+        let (lo, hi) = (_mm256_set1_ps(k.lod[0]), _mm256_set1_ps(k.lod[1]));
+        let l = _mm256_blendv_ps(l, lo, _mm256_cmp_ps::<_CMP_LT_OQ>(l, lo));
+        let l = _mm256_blendv_ps(l, hi, _mm256_cmp_ps::<_CMP_GT_OQ>(l, hi));
+        // `LevelRule::levels`, linear: NaN reads 0; at or below 0 the
+        // magnification filter on level 0.
+        let lam = _mm256_blendv_ps(l, _mm256_setzero_ps(), _mm256_cmp_ps::<_CMP_UNORD_Q>(l, l));
+        let magnified = _mm256_cmp_ps::<_CMP_LE_OQ>(lam, _mm256_setzero_ps());
+        let top = _mm256_set1_ps(k.top);
+        let ll = _mm256_min_ps(_mm256_max_ps(lam, _mm256_setzero_ps()), top);
+        let di = _mm256_cvttps_epi32(ll);
+        let df = _mm256_cvtepi32_ps(di);
+        let mut f = _mm256_sub_ps(ll, df);
+        if let Some(b) = k.band {
+            #[allow(clippy::manual_clamp)]
+            let b = b.max(0.0).min(0.5);
+            f = if b >= 0.5 {
+                _mm256_and_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(f, _mm256_set1_ps(0.5)), _mm256_set1_ps(1.0))
+            } else {
+                let r = _mm256_mul_ps(
+                    _mm256_sub_ps(f, _mm256_set1_ps(b)),
+                    _mm256_set1_ps(1.0 / (1.0 - 2.0 * b)),
+                );
+                _mm256_min_ps(_mm256_max_ps(r, _mm256_setzero_ps()), _mm256_set1_ps(1.0))
+            };
+        }
+        let f = _mm256_andnot_ps(_mm256_cmp_ps::<_CMP_GE_OQ>(df, top), f);
+        // `plan_piece`: the weight rounded, a full one the next level alone.
+        let x = _mm256_add_ps(_mm256_mul_ps(f, _mm256_set1_ps(256.0)), _mm256_set1_ps(0.5));
+        let x = _mm256_min_ps(
+            _mm256_max_ps(x, _mm256_set1_ps(-2_147_483_648.0)),
+            _mm256_set1_ps(2_147_483_520.0),
+        );
+        let w = _mm256_min_epu32(_mm256_cvttps_epi32(x), _mm256_set1_epi32(256));
+        let full = _mm256_cmpeq_epi32(w, _mm256_set1_epi32(256));
+        let d = _mm256_sub_epi32(di, full);
+        let w = _mm256_andnot_si256(full, w);
+        let m = _mm256_castps_si256(magnified);
+        // SAFETY: both arrays hold eight words.
+        unsafe {
+            _mm256_storeu_si256(level.as_mut_ptr().cast(), _mm256_andnot_si256(m, d));
+            _mm256_storeu_si256(weight.as_mut_ptr().cast(), _mm256_andnot_si256(m, w));
+        }
+        true
+    }
+
     /// `a ← lerp8(a, b, w)` on `a.len()` lanes (a multiple of 8).
     ///
     /// # Safety
@@ -1269,6 +1456,88 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The LOD and plan in registers against `lod_piece` and `plan_piece`
+    /// lane by lane: derivatives of every magnitude (0, subnormal, huge,
+    /// infinite, of both signs), biases, LOD clamps (crossed ones too),
+    /// brilinear bands (NaN and 0.5 among them), both LOD modes, 1 to 8
+    /// points, chains of 1 to 10 levels.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[test]
+    fn trilinear_plan_in_registers_is_lod_piece_then_plan_piece() {
+        use crate::texture::LodMode;
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut next = crate::test_rng::xorshift(0x510e_527f_ade6_82d1u64);
+        let special = [
+            0.0f32,
+            -0.0,
+            1e-40,
+            -3e-39,
+            1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0,
+            0.5,
+        ];
+        for case in 0..4000 {
+            let n = 1 + case % 8;
+            let size = 1u32 << (next() % 10);
+            let tex = Texture::from_texels(size, size, vec![[0; 4]; (size * size) as usize]).unwrap();
+            let mut tex = tex;
+            tex.generate_mipmaps(false);
+            let mut s = Sampler::default();
+            let pick = |next: &mut dyn FnMut() -> u64, a: &[f32]| a[(next() % a.len() as u64) as usize];
+            // Biases near 66 lift the footprints of about 2^−66 texels
+            // (squares below f32's normal range) into the chain.
+            s.lod_bias = pick(&mut next, &[0.0, 0.5, -1.25, 3.0, 100.0, -100.0, 66.0, 70.5]);
+            s.min_lod = pick(&mut next, &[-1000.0, 0.0, 1.5, 4.0]);
+            s.max_lod = pick(&mut next, &[1000.0, 2.0, 0.25, 7.5]);
+            s.lod_mode = [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(next() % 3) as usize];
+            s.brilinear_band = pick(&mut next, &[0.375, 0.0, 0.1, 0.5, 0.7, f32::NAN]);
+            let d: Vec<Vec<f32>> = (0..4)
+                .map(|_| {
+                    (0..n)
+                        .map(|_| match next() % 5 {
+                            0 => pick(&mut next, &special),
+                            1 => (next() % 100_000) as f32 / 1e6 - 0.05,
+                            2 => (next() % 1000) as f32 * 1e-23,
+                            _ => (next() % 1000) as f32 / 1000.0 * 2f32.powi((next() % 20) as i32 - 14),
+                        })
+                        .collect()
+                })
+                .collect();
+            let d = [&d[0][..], &d[1][..], &d[2][..], &d[3][..]];
+            let mut lambda = vec![0f32; n];
+            tex.lod_piece(d, &s, &mut lambda);
+            let rule = LevelRule::new(&s, tex.levels.len());
+            let mut sc = SpanScratch::<PIECE>::new();
+            plan_piece(&lambda, &rule, &mut sc.l1, &mut sc.wt, &mut sc.lin);
+            let l0 = &tex.levels[0];
+            let k = short::PlanConsts {
+                size: [l0.width as f32, l0.height as f32],
+                max_abs: s.lod_mode == LodMode::MaxAbs,
+                bias: s.lod_bias,
+                lod: [s.min_lod, s.max_lod],
+                top: (tex.levels.len() - 1) as f32,
+                band: (s.lod_mode == LodMode::Brilinear).then_some(s.brilinear_band),
+            };
+            let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
+            // SAFETY: AVX2 was just detected; the slices hold n ≤ 8 points.
+            assert!(unsafe { short::trilinear_plan(d, &k, &mut level, &mut weight) });
+            assert_eq!(
+                &level[..n],
+                &sc.l1[..n],
+                "case {case}: levels, λ {lambda:?}, d {d:?}, {s:?}"
+            );
+            assert_eq!(
+                &weight[..n],
+                &sc.wt[..n],
+                "case {case}: weights, λ {lambda:?}, d {d:?}, {s:?}"
+            );
         }
     }
 
