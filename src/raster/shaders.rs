@@ -389,15 +389,17 @@ impl Textured<'_> {
             let range = (!whole && (self.shared_lod.is_some() || self.flat.is_some()))
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
+            let flat = range.and_then(|r| self.flat_colour(r));
             self.triangle = TriangleFacts {
                 id: span.triangle_id(),
                 magnified: whole,
-                // The automatic mode's one λ for all of it.
-                shared: match (self.shared_lod.as_ref(), range) {
-                    (Some((exact, budget)), Some(r)) => shared_lambda(tex, exact, r, *budget),
+                // The automatic mode's one λ for all of it, where the flat
+                // tail (which wins) does not already give its colour.
+                shared: match (self.shared_lod.as_ref(), range, flat) {
+                    (Some((exact, budget)), Some(r), None) => shared_lambda(tex, exact, r, *budget),
                     _ => None,
                 },
-                flat: range.and_then(|r| self.flat_colour(r)),
+                flat,
             };
         }
         if let Some(c) = self.triangle.flat {
