@@ -366,30 +366,25 @@ impl Texture {
     ) -> bool {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
-            let repeat = |k: u32| {
+            use super::repeat;
+            let level = |k: u32| {
                 let l = &self.levels[k as usize];
                 (s.wrap_s == Wrap::Repeat
                     && s.wrap_t == Wrap::Repeat
                     && l.width.is_power_of_two()
-                    && l.height.is_power_of_two()
-                    && std::is_x86_feature_detected!("avx2"))
-                .then(|| {
-                    let t = &l.texels[..l.width as usize * l.height as usize];
-                    // SAFETY: AVX2 was just detected, the sides are powers
-                    // of two, t holds width × height texels.
-                    unsafe { short::Repeat::new(t, [l.width, l.height]) }
-                })
+                    && l.height.is_power_of_two())
+                .then(|| (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height]))
             };
-            let Some(ra) = repeat(a) else { return false };
-            let rb = match b {
-                Some((k, w)) => match repeat(k) {
-                    Some(rb) => Some((k, rb, w)),
+            let Some(la) = level(a) else { return false };
+            let lb = match b {
+                Some((k, w)) => match level(k) {
+                    Some(lb) => Some((lb, w)),
                     None => return false,
                 },
                 None => None,
             };
             let n = u.len().min(v.len()).min(out.len());
-            if rb.is_some_and(|(_, _, w)| w.len() < n) {
+            if lb.is_some_and(|(_, w)| w.len() < n) || !std::is_x86_feature_detected!("avx2") {
                 return false;
             }
             // Long runs on sixteen lanes where the CPU has AVX-512; short
@@ -401,23 +396,16 @@ impl Texture {
                 0
             };
             if whole > 0 {
-                let wide = |k: u32| {
-                    let l = &self.levels[k as usize];
-                    let t = &l.texels[..l.width as usize * l.height as usize];
-                    // SAFETY: AVX-512 was just detected, the sides are
-                    // powers of two (`repeat`), t holds width × height texels.
-                    unsafe { wide::Repeat::new(t, [l.width, l.height]) }
-                };
-                let b = rb.map(|(k, _, w)| (wide(k), &w[..whole]));
-                // SAFETY: the CPU has AVX-512; `whole` is a multiple of 16
-                // and at most the points' count, the weights' too.
-                unsafe { wide::bilinear_repeat(wide(a), b, &u[..whole], &v[..whole], &mut out[..whole]) };
+                let b = lb.map(|(l, w)| (l, &w[..whole]));
+                // SAFETY: the CPU has AVX-512; both levels' sides are powers
+                // of two and their slices hold width × height texels; the
+                // weights hold `whole` words.
+                unsafe { repeat::bilinear16(la, b, &u[..whole], &v[..whole], &mut out[..whole]) };
             }
             if whole < n {
-                let b = rb.map(|(_, rb, w)| (rb, &w[whole..n]));
-                // SAFETY: the CPU has AVX2 (`repeat`); the weights hold at
-                // least the points' count.
-                unsafe { short::bilinear_repeat(ra, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
+                let b = lb.map(|(l, w)| (l, &w[whole..n]));
+                // SAFETY: the CPU has AVX2; as above, for the rest.
+                unsafe { repeat::bilinear8(la, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
             }
             return true;
         }
@@ -817,21 +805,11 @@ fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
 mod short {
     use core::arch::x86_64::*;
 
+    /// `lerp8` on eight lanes.
     #[inline(always)]
     unsafe fn lerp8(a: __m256i, b: __m256i, w: __m256i) -> __m256i {
-        let m = _mm256_set1_epi32(0x00ff_00ff);
-        let round = _mm256_set1_epi32(0x0080_0080);
-        let w16 = _mm256_or_si256(w, _mm256_slli_epi32::<16>(w));
-        let iw16 = _mm256_sub_epi16(_mm256_set1_epi16(256), w16);
-        let mix = |x: __m256i, y: __m256i| {
-            _mm256_add_epi16(
-                _mm256_add_epi16(_mm256_mullo_epi16(x, iw16), _mm256_mullo_epi16(y, w16)),
-                round,
-            )
-        };
-        let even = mix(_mm256_and_si256(a, m), _mm256_and_si256(b, m));
-        let odd = mix(_mm256_srli_epi16::<8>(a), _mm256_srli_epi16::<8>(b));
-        _mm256_or_si256(_mm256_srli_epi16::<8>(even), _mm256_andnot_si256(m, odd))
+        // SAFETY: the callers enable AVX2.
+        unsafe { super::super::repeat::lerp::<super::super::repeat::Avx2>(a, b, w) }
     }
 
     /// Eight words of `s` from word `i` (the caller's slices hold them).
@@ -884,136 +862,6 @@ mod short {
             }
         }
         n
-    }
-
-    /// A level with power-of-two sides under `REPEAT`, ready for
-    /// [`Repeat::sample`]: its texels and its constants in every lane.
-    #[derive(Clone, Copy)]
-    pub(super) struct Repeat {
-        base: *const i32,
-        size: [__m256; 2],
-        mask: [__m256i; 2],
-        shift: __m128i,
-    }
-
-    impl Repeat {
-        /// # Safety
-        /// The CPU has AVX2; both sides are powers of two and `t` holds
-        /// width × height texels (below 2^31).
-        #[target_feature(enable = "avx2")]
-        pub(super) unsafe fn new(t: &[[u8; 4]], [w, h]: [u32; 2]) -> Self {
-            Repeat {
-                base: t.as_ptr().cast(),
-                size: [_mm256_set1_ps(w as f32), _mm256_set1_ps(h as f32)],
-                mask: [_mm256_set1_epi32(w as i32 - 1), _mm256_set1_epi32(h as i32 - 1)],
-                shift: _mm_cvtsi32_si128(w.trailing_zeros() as i32),
-            }
-        }
-
-        /// The bilinear samples at eight points: the coordinates, indices,
-        /// gathers and blends of `bilinear_piece` on eight lanes in
-        /// registers (the same operations in the same order, so the same
-        /// bits).
-        #[inline(always)]
-        unsafe fn sample(&self, u: __m256, v: __m256) -> __m256i {
-            // `to_i32(c · size · 256 − 128)`: max and min take the bound
-            // for NaN, as f32::max and min do.
-            let fixed = |c: __m256, size: __m256| {
-                let x = _mm256_sub_ps(
-                    _mm256_mul_ps(_mm256_mul_ps(c, size), _mm256_set1_ps(256.0)),
-                    _mm256_set1_ps(128.0),
-                );
-                let x = _mm256_max_ps(x, _mm256_set1_ps(-2_147_483_648.0));
-                _mm256_cvttps_epi32(_mm256_min_ps(x, _mm256_set1_ps(2_147_483_520.0)))
-            };
-            let (x, y) = (fixed(u, self.size[0]), fixed(v, self.size[1]));
-            let (one, low8) = (_mm256_set1_epi32(1), _mm256_set1_epi32(255));
-            let (fx, fy) = (_mm256_and_si256(x, low8), _mm256_and_si256(y, low8));
-            let [mw, mh] = self.mask;
-            let c0 = _mm256_and_si256(_mm256_srai_epi32::<8>(x), mw);
-            let r0 = _mm256_and_si256(_mm256_srai_epi32::<8>(y), mh);
-            let c1 = _mm256_and_si256(_mm256_add_epi32(c0, one), mw);
-            let r1 = _mm256_sll_epi32(_mm256_and_si256(_mm256_add_epi32(r0, one), mh), self.shift);
-            let r0 = _mm256_sll_epi32(r0, self.shift);
-            // SAFETY: every index is (r << shift) | c with r < height and
-            // c < width = 2^shift (the masks): below width × height, the
-            // texels `new` was given.
-            let g = |r: __m256i, c: __m256i| unsafe { _mm256_i32gather_epi32::<4>(self.base, _mm256_or_si256(r, c)) };
-            let top = lerp8(g(r0, c0), g(r0, c1), fx);
-            let bot = lerp8(g(r1, c0), g(r1, c1), fx);
-            lerp8(top, bot, fy)
-        }
-    }
-
-    /// Bilinear samples at the points `(u, v)` into `out`: of level `a`
-    /// alone, or with `b = (level, weights)` blended with level b by
-    /// [`lerp8`] at the weights (in 1/256, one per point), as
-    /// `bilinear_piece` and `blend_levels` would give them. A last part
-    /// vector is read and written through lane masks: a short span (a
-    /// tunnel's, of about 6 points) is one vector pass, with no copies
-    /// (padded copies were 6 % slower on the tunnel).
-    ///
-    /// # Safety
-    /// The CPU has AVX2; `weights` holds at least as many words as there
-    /// are points.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn bilinear_repeat(
-        a: Repeat,
-        b: Option<(Repeat, &[u32])>,
-        u: &[f32],
-        v: &[f32],
-        out: &mut [[u8; 4]],
-    ) {
-        // SAFETY: the caller's contract, passed on.
-        unsafe {
-            match b {
-                Some((b, w)) => points::<true>(&a, &b, w, u, v, out),
-                None => points::<false>(&a, &a, &[], u, v, out),
-            }
-        }
-    }
-
-    /// `bilinear_repeat`'s loop, with (`TWO`) or without the second level.
-    ///
-    /// # Safety
-    /// As `bilinear_repeat`'s (`w` is not read without `TWO`).
-    #[inline(always)]
-    unsafe fn points<const TWO: bool>(a: &Repeat, b: &Repeat, w: &[u32], u: &[f32], v: &[f32], out: &mut [[u8; 4]]) {
-        let n = u.len().min(v.len()).min(out.len());
-        let whole = n / 8 * 8;
-        for i in (0..whole).step_by(8) {
-            // SAFETY: i + 8 ≤ n ≤ the length of u, v and out (and of w,
-            // by the caller's contract).
-            unsafe {
-                let (uf, vf) = (_mm256_loadu_ps(u.as_ptr().add(i)), _mm256_loadu_ps(v.as_ptr().add(i)));
-                let mut x = a.sample(uf, vf);
-                if TWO {
-                    x = lerp8(x, b.sample(uf, vf), _mm256_loadu_si256(w.as_ptr().add(i).cast()));
-                }
-                _mm256_storeu_si256(out.as_mut_ptr().add(i).cast(), x);
-            }
-        }
-        if whole < n {
-            let k = n - whole;
-            // Lanes below k: masked loads and stores touch no other byte.
-            let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-            let m = _mm256_cmpgt_epi32(_mm256_set1_epi32(k as i32), lanes);
-            // SAFETY: lanes below k are points whole..n of u, v, out (and
-            // w); the others are neither read nor written.
-            unsafe {
-                let uf = _mm256_maskload_ps(u.as_ptr().add(whole), m);
-                let vf = _mm256_maskload_ps(v.as_ptr().add(whole), m);
-                let mut x = a.sample(uf, vf);
-                if TWO {
-                    x = lerp8(
-                        x,
-                        b.sample(uf, vf),
-                        _mm256_maskload_epi32(w.as_ptr().add(whole).cast(), m),
-                    );
-                }
-                _mm256_maskstore_epi32(out.as_mut_ptr().add(whole).cast(), m, x);
-            }
-        }
     }
 
     /// What `trilinear_plan` needs of the texture and the sampler.
@@ -1168,128 +1016,6 @@ mod short {
     }
 }
 
-/// The bilinear kernel of `short` on sixteen lanes, for long runs where
-/// the CPU has AVX-512: the same steps in the same order on each lane,
-/// so the same bits (tested against the wrapped filter as `short` is).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
-mod wide {
-    use core::arch::x86_64::*;
-
-    /// `short::lerp8` on sixteen lanes.
-    #[inline(always)]
-    unsafe fn lerp16(a: __m512i, b: __m512i, w: __m512i) -> __m512i {
-        let m = _mm512_set1_epi32(0x00ff_00ff);
-        let round = _mm512_set1_epi32(0x0080_0080);
-        let w16 = _mm512_or_si512(w, _mm512_slli_epi32::<16>(w));
-        let iw16 = _mm512_sub_epi16(_mm512_set1_epi16(256), w16);
-        let mix = |x: __m512i, y: __m512i| {
-            _mm512_add_epi16(
-                _mm512_add_epi16(_mm512_mullo_epi16(x, iw16), _mm512_mullo_epi16(y, w16)),
-                round,
-            )
-        };
-        let even = mix(_mm512_and_si512(a, m), _mm512_and_si512(b, m));
-        let odd = mix(_mm512_srli_epi16::<8>(a), _mm512_srli_epi16::<8>(b));
-        _mm512_or_si512(_mm512_srli_epi16::<8>(even), _mm512_andnot_si512(m, odd))
-    }
-
-    /// `short::Repeat` on sixteen lanes.
-    #[derive(Clone, Copy)]
-    pub(super) struct Repeat {
-        base: *const i32,
-        size: [__m512; 2],
-        mask: [__m512i; 2],
-        shift: __m128i,
-    }
-
-    impl Repeat {
-        /// # Safety
-        /// The CPU has AVX-512 F and BW; both sides are powers of two and
-        /// `t` holds width × height texels (below 2^31).
-        #[target_feature(enable = "avx512f,avx512bw")]
-        pub(super) unsafe fn new(t: &[[u8; 4]], [w, h]: [u32; 2]) -> Self {
-            Repeat {
-                base: t.as_ptr().cast(),
-                size: [_mm512_set1_ps(w as f32), _mm512_set1_ps(h as f32)],
-                mask: [_mm512_set1_epi32(w as i32 - 1), _mm512_set1_epi32(h as i32 - 1)],
-                shift: _mm_cvtsi32_si128(w.trailing_zeros() as i32),
-            }
-        }
-
-        /// `short::Repeat::sample` at sixteen points.
-        #[inline(always)]
-        unsafe fn sample(&self, u: __m512, v: __m512) -> __m512i {
-            let fixed = |c: __m512, size: __m512| {
-                let x = _mm512_sub_ps(
-                    _mm512_mul_ps(_mm512_mul_ps(c, size), _mm512_set1_ps(256.0)),
-                    _mm512_set1_ps(128.0),
-                );
-                let x = _mm512_max_ps(x, _mm512_set1_ps(-2_147_483_648.0));
-                _mm512_cvttps_epi32(_mm512_min_ps(x, _mm512_set1_ps(2_147_483_520.0)))
-            };
-            let (x, y) = (fixed(u, self.size[0]), fixed(v, self.size[1]));
-            let (one, low8) = (_mm512_set1_epi32(1), _mm512_set1_epi32(255));
-            let (fx, fy) = (_mm512_and_si512(x, low8), _mm512_and_si512(y, low8));
-            let [mw, mh] = self.mask;
-            let c0 = _mm512_and_si512(_mm512_srai_epi32::<8>(x), mw);
-            let r0 = _mm512_and_si512(_mm512_srai_epi32::<8>(y), mh);
-            let c1 = _mm512_and_si512(_mm512_add_epi32(c0, one), mw);
-            let r1 = _mm512_sll_epi32(_mm512_and_si512(_mm512_add_epi32(r0, one), mh), self.shift);
-            let r0 = _mm512_sll_epi32(r0, self.shift);
-            // SAFETY: every index is (r << shift) | c with r < height and
-            // c < width = 2^shift (the masks): below width × height.
-            let g = |r: __m512i, c: __m512i| unsafe { _mm512_i32gather_epi32::<4>(_mm512_or_si512(r, c), self.base) };
-            let top = lerp16(g(r0, c0), g(r0, c1), fx);
-            let bot = lerp16(g(r1, c0), g(r1, c1), fx);
-            lerp16(top, bot, fy)
-        }
-    }
-
-    /// `short::bilinear_repeat` for a multiple of 16 points (any others
-    /// are left alone).
-    ///
-    /// # Safety
-    /// The CPU has AVX-512 F and BW; the weights hold at least as many
-    /// words as there are points.
-    #[target_feature(enable = "avx512f,avx512bw")]
-    pub(super) unsafe fn bilinear_repeat(
-        a: Repeat,
-        b: Option<(Repeat, &[u32])>,
-        u: &[f32],
-        v: &[f32],
-        out: &mut [[u8; 4]],
-    ) {
-        // SAFETY: the caller's contract, passed on.
-        unsafe {
-            match b {
-                Some((b, w)) => points::<true>(&a, &b, w, u, v, out),
-                None => points::<false>(&a, &a, &[], u, v, out),
-            }
-        }
-    }
-
-    /// `bilinear_repeat`'s loop, with (`TWO`) or without the second level.
-    ///
-    /// # Safety
-    /// As `bilinear_repeat`'s (`w` is not read without `TWO`).
-    #[inline(always)]
-    unsafe fn points<const TWO: bool>(a: &Repeat, b: &Repeat, w: &[u32], u: &[f32], v: &[f32], out: &mut [[u8; 4]]) {
-        let n = u.len().min(v.len()).min(out.len()) / 16 * 16;
-        for i in (0..n).step_by(16) {
-            // SAFETY: i + 16 ≤ n ≤ the length of u, v and out (and of w,
-            // by the caller's contract).
-            unsafe {
-                let (uf, vf) = (_mm512_loadu_ps(u.as_ptr().add(i)), _mm512_loadu_ps(v.as_ptr().add(i)));
-                let mut x = a.sample(uf, vf);
-                if TWO {
-                    x = lerp16(x, b.sample(uf, vf), _mm512_loadu_si512(w.as_ptr().add(i).cast()));
-                }
-                _mm512_storeu_si512(out.as_mut_ptr().add(i).cast(), x);
-            }
-        }
-    }
-}
-
 /// Nearest texels of any level under any wrap but the border's (the
 /// float sampler's): the same floor, then `wrap_index` on each axis.
 fn nearest_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32]) {
@@ -1405,54 +1131,59 @@ mod tests {
                 bilinear_piece::<PIECE, false>(&l, &u, &v, &mut got, &mut sc.bil);
                 assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
                 #[cfg(all(feature = "std", target_arch = "x86_64"))]
-                if std::is_x86_feature_detected!("avx2") {
-                    // The same samples in registers, alone and blended with
-                    // the next level (here the level turned by 90°, and
-                    // weights from 0 to 256) against `lerp8` of the two.
-                    let mut regs = vec![[0u8; 4]; n + 1];
-                    let t = &l.texels[..];
-                    // SAFETY: AVX2 was just detected; the sides are powers
-                    // of two and t holds w × h texels.
-                    let a = unsafe { short::Repeat::new(t, [w, h]) };
-                    unsafe { short::bilinear_repeat(a, None, &u, &v, &mut regs[..n]) };
-                    assert_eq!(regs[n], [0; 4], "a point past the last written");
-                    let regs: Vec<u32> = regs[..n].iter().map(|p| u32::from_le_bytes(*p)).collect();
-                    assert_eq!(regs, want, "in registers, {w}x{h}, {n} points");
+                {
+                    // The same samples in registers, eight lanes and sixteen
+                    // (each where the CPU has it), alone and blended with a
+                    // second level (here the level's texels shuffled, at
+                    // weights from 0 to 256) against `lerp8` of the two;
+                    // nothing is written past the points.
+                    use super::super::repeat;
                     let turned: Vec<[u8; 4]> = (0..w * h).map(|i| l.texels[((i * 7) % (w * h)) as usize]).collect();
+                    let mut second = vec![0u32; n];
                     let m = Level {
                         width: w,
                         height: h,
                         texels: turned,
                     };
-                    let mut second = vec![0u32; n];
                     bilinear_wrapped(&m, &u, &v, &s, &mut second);
                     let weights: Vec<u32> = (0..n).map(|_| (next() % 257) as u32).collect();
-                    let mut both = vec![[0u8; 4]; n];
-                    // SAFETY: as above, for m; the weights hold n words.
-                    unsafe {
-                        let b = short::Repeat::new(&m.texels, [w, h]);
-                        short::bilinear_repeat(a, Some((b, &weights)), &u, &v, &mut both);
-                    }
                     let blended: Vec<u32> = (0..n).map(|i| lerp8(want[i], second[i], weights[i])).collect();
-                    let both: Vec<u32> = both.iter().map(|p| u32::from_le_bytes(*p)).collect();
-                    assert_eq!(both, blended, "two levels in registers, {w}x{h}, {n} points");
-                    if std::is_x86_feature_detected!("avx512bw") {
-                        // Sixteen lanes: the whole sixteens, nothing past them.
-                        let whole = n / 16 * 16;
-                        let (mut one, mut two) = (vec![[7u8; 4]; n], vec![[7u8; 4]; n]);
-                        // SAFETY: AVX-512 was just detected; as above.
+                    type Kernel = unsafe fn(
+                        repeat::Level<'_>,
+                        Option<(repeat::Level<'_>, &[u32])>,
+                        &[f32],
+                        &[f32],
+                        &mut [[u8; 4]],
+                    );
+                    let widths: [(bool, Kernel); 2] = [
+                        (std::is_x86_feature_detected!("avx2"), repeat::bilinear8),
+                        (std::is_x86_feature_detected!("avx512bw"), repeat::bilinear16),
+                    ];
+                    let (la, lb) = ((&l.texels[..], [w, h]), (&m.texels[..], [w, h]));
+                    for (lanes, (has, kernel)) in [8, 16].into_iter().zip(widths) {
+                        if !has {
+                            continue;
+                        }
+                        let (mut one, mut two) = (vec![[7u8; 4]; n + 1], vec![[7u8; 4]; n + 1]);
+                        // SAFETY: the CPU has the kernel's features (just
+                        // detected); the sides are powers of two, each
+                        // slice holds w × h texels, the weights n words.
                         unsafe {
-                            let (a, b) = (wide::Repeat::new(t, [w, h]), wide::Repeat::new(&m.texels, [w, h]));
-                            wide::bilinear_repeat(a, None, &u, &v, &mut one);
-                            wide::bilinear_repeat(a, Some((b, &weights)), &u, &v, &mut two);
+                            kernel(la, None, &u, &v, &mut one[..n]);
+                            kernel(la, Some((lb, &weights)), &u, &v, &mut two[..n]);
                         }
                         let word = |p: &[u8; 4]| u32::from_le_bytes(*p);
-                        assert_eq!(one[..whole].iter().map(word).collect::<Vec<_>>(), want[..whole]);
-                        assert_eq!(two[..whole].iter().map(word).collect::<Vec<_>>(), blended[..whole]);
-                        assert!(
-                            one[whole..].iter().chain(&two[whole..]).all(|p| *p == [7; 4]),
-                            "{n} points"
+                        assert_eq!(
+                            one[..n].iter().map(word).collect::<Vec<_>>(),
+                            want,
+                            "{lanes} lanes, {w}x{h}, {n} points"
                         );
+                        assert_eq!(
+                            two[..n].iter().map(word).collect::<Vec<_>>(),
+                            blended,
+                            "two levels, {lanes} lanes, {w}x{h}, {n} points"
+                        );
+                        assert!(one[n] == [7; 4] && two[n] == [7; 4], "a point past the last written");
                     }
                 }
             }
