@@ -27,15 +27,34 @@ fn dist<const N: usize>(p: &Plane, v: &Vertex<N>) -> f32 {
     p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3]
 }
 
-/// The point where the edge from the inside vertex `a` to the outside
-/// vertex `b` meets the plane. Always computed from the inside end, so that
-/// the two triangles sharing an edge get the same point, bit for bit.
+/// The point where the edge between `a` and `b` (at signed distances
+/// `da`, `db` from the plane, of opposite signs) meets the plane.
+///
+/// Computed in f64 from the end nearer the plane, so that t ≤ ½: from the
+/// far end t rounds to 1 in f32 where one end is many orders of magnitude
+/// farther out (a vertex at x = −10^38), and `a + (b − a)·t` cancels to
+/// nothing, a point nowhere near the plane, which folds the clipped
+/// polygon over itself (two fan triangles then shade the same pixels).
+/// Which end is nearer depends only on the two vertices, not on their
+/// order, so that the two triangles sharing an edge get the same point,
+/// bit for bit (ties go to the smaller position bits).
 fn cut<const N: usize>(a: &Vertex<N>, da: f32, b: &Vertex<N>, db: f32) -> Vertex<N> {
-    let t = da / (da - db);
-    let lerp = |x: f32, y: f32| x + (y - x) * t;
+    let key = |v: &Vertex<N>| v.position.map(f32::to_bits);
+    let a_first = match da.abs().partial_cmp(&db.abs()) {
+        Some(core::cmp::Ordering::Less) => true,
+        Some(core::cmp::Ordering::Greater) => false,
+        _ => key(a) <= key(b),
+    };
+    let ((p, dp), (q, dq)) = if a_first {
+        ((a, da), (b, db))
+    } else {
+        ((b, db), (a, da))
+    };
+    let t = dp as f64 / (dp as f64 - dq as f64);
+    let lerp = |x: f32, y: f32| (x as f64 + (y as f64 - x as f64) * t) as f32;
     Vertex {
-        position: core::array::from_fn(|i| lerp(a.position[i], b.position[i])),
-        varyings: core::array::from_fn(|i| lerp(a.varyings[i], b.varyings[i])),
+        position: core::array::from_fn(|i| lerp(p.position[i], q.position[i])),
+        varyings: core::array::from_fn(|i| lerp(p.varyings[i], q.varyings[i])),
     }
 }
 
@@ -99,11 +118,7 @@ pub(crate) fn clip_triangle<const N: usize>(t: [Vertex<N>; 3], g: f32) -> Vec<[V
                 out.push(*a);
             }
             if (da >= 0.0) != (db >= 0.0) {
-                out.push(if da >= 0.0 {
-                    cut(a, da, b, db)
-                } else {
-                    cut(b, db, a, da)
-                });
+                out.push(cut(a, da, b, db));
             }
         }
         poly = out;

@@ -1222,3 +1222,42 @@ fn triangle_ids_differ_between_triangles_and_draws() {
         }
     }
 }
+
+/// A triangle with one vertex at x = −10^38, z = 3·10^10 (far outside the
+/// guard band and the far plane) and one behind the near plane: clipping
+/// cuts the edge between them, where from the far end the cut's t rounds
+/// to 1 and the point cancels to the origin, folding the clipped polygon
+/// over itself. Every pixel must be shaded at most once, and the pixels
+/// left of the near vertices' column (inside the triangle) at least once.
+#[test]
+fn clipping_an_edge_to_a_vertex_far_outside_keeps_the_polygon_flat() {
+    let (w, h) = (29u32, 25u32);
+    let verts: Vec<Vertex<0>> = [
+        [-1e38f32, -1e30, 30_928_534_000.0, 1.771],
+        [7.789857e-14, 1.439, 1.115, 2.45],
+        [1e-44, -1.991, -1.989, 0.75],
+    ]
+    .into_iter()
+    .map(|p| Vertex::new(p, []))
+    .collect();
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut count = vec![0u32; (w * h) as usize];
+    draw_triangles(
+        &mut fb,
+        None,
+        &verts,
+        &RasterState::new(w, h),
+        &FragmentState::default(),
+        |f| {
+            count[(f.y * w + f.x) as usize] += 1;
+            Some([255; 4])
+        },
+    )
+    .unwrap();
+    let twice: Vec<(u32, u32)> = (0..w * h)
+        .filter(|&i| count[i as usize] > 1)
+        .map(|i| (i % w, i / w))
+        .collect();
+    assert!(twice.is_empty(), "shaded twice: {twice:?}");
+    assert!(count.iter().filter(|&&c| c == 1).count() > 100);
+}
