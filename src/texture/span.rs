@@ -409,6 +409,8 @@ impl Texture {
             }
             return true;
         }
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        let _ = (a, b, u, v, s, out);
         #[allow(unreachable_code)]
         false
     }
@@ -453,6 +455,8 @@ impl Texture {
                 .then(|| ((a + 1).min(top), &weight[..n]));
             return self.bilinear_in_registers(a, b, &u[..n], &v[..n], s, &mut out[..n]);
         }
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        let _ = (u, v, d, s, out);
         #[allow(unreachable_code)]
         false
     }
@@ -765,6 +769,7 @@ const SHORT_LANES: usize = 2 * LANES;
 
 /// Runs of at least this many points take the sixteen-lane kernel where
 /// the CPU has AVX-512 (see `bilinear_in_registers`).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
 const WIDE_RUN: usize = 64;
 
 /// The lanes the blends of a run of `len` points from `start` run over:
