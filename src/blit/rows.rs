@@ -1819,6 +1819,35 @@ mod tests {
         assert_eq!(ran[2], if has >= Isa::Avx2 { cases } else { 0 });
     }
 
+    /// `start` with the 8-wide glyphs `(x, character)` of `font` drawn
+    /// over `h` rows from row `y`, a pixel at a time: a set bit is `fg`,
+    /// a clear one `bg` (or left alone without one).
+    fn glyphs_per_pixel(
+        font: &Surface<Vec<u8>>,
+        start: &Surface<Vec<u8>>,
+        glyphs: &[(u32, u32)],
+        (h, y): (usize, usize),
+        (fg, bg): (u32, Option<u32>),
+    ) -> Surface<Vec<u8>> {
+        let mut want = start.clone();
+        for &(x, c) in glyphs {
+            for r in 0..h as u32 {
+                for i in 0..8 {
+                    let v = if font.pixel(c * 8 + i, r) == Some(1) {
+                        Some(fg)
+                    } else {
+                        bg
+                    };
+                    if let Some(v) = v {
+                        let row = want.row_mut(y as u32 + r).unwrap();
+                        crate::packed::set(Format::Xrgb8888, row, 0, (x + i) as usize, v);
+                    }
+                }
+            }
+        }
+        want
+    }
+
     /// The glyph writers (one glyph, and a line of a batch, with and
     /// without the opaque table) at every vector width the CPU has,
     /// against the per-pixel rule.
@@ -1849,27 +1878,7 @@ mod tests {
                 .filter(|(k, g)| *k + 1 == n || g.0 + 8 <= glyphs[k + 1].0)
                 .map(|(_, g)| *g)
                 .collect();
-            let mut want = start.clone();
-            for &(x, c) in &glyphs {
-                for r in 0..h as u32 {
-                    for i in 0..8 {
-                        let v = if font.pixel(c * 8 + i, r) == Some(1) {
-                            Some(fg)
-                        } else {
-                            bg
-                        };
-                        if let Some(v) = v {
-                            crate::packed::set(
-                                Format::Xrgb8888,
-                                want.row_mut(y as u32 + r).unwrap(),
-                                0,
-                                (x + i) as usize,
-                                v,
-                            );
-                        }
-                    }
-                }
-            }
+            let want = glyphs_per_pixel(&font, &start, &glyphs, (h, y), (fg, bg));
             let (ds, ss) = (start.stride(), font.stride());
             for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
                 if isa > Isa::detected() {
