@@ -260,16 +260,8 @@ impl Texture {
         let top = (self.levels.len() - 1) as u32;
         if fixed_filter {
             // Level 0 with the one filter: the whole piece is one run.
-            let (u, v, linear) = (&u[..n], &v[..n], s.min_filter == Filter::Linear);
-            if linear && self.bilinear_in_registers(0, None, u, v, s, out) {
-                return;
-            }
-            let m = padded(0, n, N);
-            self.filter_level(0, linear, u, v, s, &mut first[..m], bil);
-            for (o, &p) in out.iter_mut().zip(&first[..n]) {
-                *o = p.to_le_bytes();
-            }
-            return;
+            let (u, v, linear, m) = (&u[..n], &v[..n], s.min_filter == Filter::Linear, padded(0, n, N));
+            return self.sample_levels(0, None, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
         } else if let Lod::Fixed(l) = lod {
             // One λ: one plan for the whole piece, then one run (or one
             // colour, where the levels it reads are).
@@ -278,24 +270,11 @@ impl Texture {
                 return out.fill(c);
             }
             let (u, v, m) = (&u[..n], &v[..n], padded(0, n, N));
-            if linear {
-                wt[..n].fill(w);
-                let b = (w != 0).then(|| ((a + 1).min(top), &wt[..n]));
-                if self.bilinear_in_registers(a, b, u, v, s, out) {
-                    return;
-                }
-            }
-            self.filter_level(a, linear, u, v, s, &mut first[..m], bil);
             if w != 0 {
-                self.filter_level((a + 1).min(top), linear, u, v, s, &mut second[..m], bil);
-                let wt = &mut wt[..m];
-                wt.fill(w);
-                blend_levels(&mut first[..m], &second[..m], wt);
+                wt[..m].fill(w);
             }
-            for (o, &p) in out.iter_mut().zip(&first[..n]) {
-                *o = p.to_le_bytes();
-            }
-            return;
+            let b = (w != 0).then(|| ((a + 1).min(top), &wt[..m]));
+            return self.sample_levels(a, b, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
         } else {
             // A short piece (a small triangle's span): LOD, plan and
             // samples in registers, where its points read one pair of levels.
@@ -330,22 +309,44 @@ impl Texture {
             }
             let (u, v, r) = (&u[start..end], &v[start..end], start..end);
             let lanes = start..start + padded(start, end - start, N);
-            let linear = f != 0;
-            let blend = wt[r.clone()].iter().any(|&w| w != 0);
-            if linear && self.bilinear_in_registers(a, blend.then(|| (b, &wt[r.clone()])), u, v, s, &mut out[r.clone()])
-            {
-                start = end;
-                continue;
-            }
-            self.filter_level(a, linear, u, v, s, &mut first[lanes.clone()], bil);
-            if blend {
-                self.filter_level(b, linear, u, v, s, &mut second[lanes.clone()], bil);
-                blend_levels(&mut first[lanes.clone()], &second[lanes.clone()], &wt[lanes]);
-            }
-            for (o, &p) in out[r.clone()].iter_mut().zip(&first[r]) {
-                *o = p.to_le_bytes();
-            }
+            let blend = wt[r.clone()].iter().any(|&w| w != 0).then(|| (b, &wt[lanes.clone()]));
+            let scratch = (&mut first[lanes.clone()], &mut second[lanes]);
+            self.sample_levels(a, blend, f != 0, u, v, s, &mut out[r], scratch, bil);
             start = end;
+        }
+    }
+
+    /// The points' samples of level `a` with the filter `linear`, blended
+    /// with level `b.0` at the weights `b.1` (in 1/256, as long as the
+    /// scratch arrays: the points' and any padded lanes') where given,
+    /// into `out`: in registers where `bilinear_in_registers` takes them,
+    /// else through `filter_level` and `blend_levels` with the two arrays
+    /// of `scratch` (the same bits either way).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn sample_levels<const N: usize>(
+        &self,
+        a: u32,
+        b: Option<(u32, &[u32])>,
+        linear: bool,
+        u: &[f32],
+        v: &[f32],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        (first, second): (&mut [u32], &mut [u32]),
+        bil: &mut BilinearScratch<N>,
+    ) {
+        let n = out.len();
+        if linear && self.bilinear_in_registers(a, b.map(|(k, w)| (k, &w[..n])), u, v, s, out) {
+            return;
+        }
+        self.filter_level(a, linear, u, v, s, first, bil);
+        if let Some((k, w)) = b {
+            self.filter_level(k, linear, u, v, s, second, bil);
+            blend_levels(first, second, w);
+        }
+        for (o, &p) in out.iter_mut().zip(&first[..n]) {
+            *o = p.to_le_bytes();
         }
     }
 
