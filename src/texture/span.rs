@@ -431,16 +431,8 @@ impl Texture {
             if !trilinear || n == 0 || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
                 return false;
             }
-            let l0 = &self.levels[0];
             let top = (self.levels.len() - 1) as u32;
-            let k = short::PlanConsts {
-                size: [l0.width as f32, l0.height as f32],
-                max_abs: s.lod_mode == super::LodMode::MaxAbs,
-                bias: s.lod_bias,
-                lod: [s.min_lod, s.max_lod],
-                top: top as f32,
-                band: (s.lod_mode == super::LodMode::Brilinear).then_some(s.brilinear_band),
-            };
+            let k = short::PlanConsts::new(self, s);
             let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
             // SAFETY: the CPU has AVX2; every slice of d holds n ≤ 8 points.
             if !unsafe { short::trilinear_plan(d.map(|d| &d[..n]), &k, &mut level, &mut weight) } {
@@ -884,6 +876,22 @@ mod short {
         pub band: Option<f32>,
     }
 
+    impl PlanConsts {
+        /// What `lod_piece` and `plan_piece` read of `tex` and `s`.
+        pub(super) fn new(tex: &super::Texture, s: &super::Sampler) -> Self {
+            use crate::texture::LodMode;
+            let l0 = &tex.levels[0];
+            PlanConsts {
+                size: [l0.width as f32, l0.height as f32],
+                max_abs: s.lod_mode == LodMode::MaxAbs,
+                bias: s.lod_bias,
+                lod: [s.min_lod, s.max_lod],
+                top: (tex.levels.len() - 1) as f32,
+                band: (s.lod_mode == LodMode::Brilinear).then_some(s.brilinear_band),
+            }
+        }
+    }
+
     /// `log2_branchless` on eight lanes: the same operations.
     #[inline(always)]
     unsafe fn log2(x: __m256) -> __m256 {
@@ -1253,15 +1261,7 @@ mod tests {
             let rule = LevelRule::new(&s, tex.levels.len());
             let mut sc = SpanScratch::<PIECE>::new();
             plan_piece(&lambda, &rule, &mut sc.l1, &mut sc.wt, &mut sc.lin);
-            let l0 = &tex.levels[0];
-            let k = short::PlanConsts {
-                size: [l0.width as f32, l0.height as f32],
-                max_abs: s.lod_mode == LodMode::MaxAbs,
-                bias: s.lod_bias,
-                lod: [s.min_lod, s.max_lod],
-                top: (tex.levels.len() - 1) as f32,
-                band: (s.lod_mode == LodMode::Brilinear).then_some(s.brilinear_band),
-            };
+            let k = short::PlanConsts::new(&tex, &s);
             let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
             // SAFETY: AVX2 was just detected; the slices hold n ≤ 8 points.
             assert!(unsafe { short::trilinear_plan(d, &k, &mut level, &mut weight) });
