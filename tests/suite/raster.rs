@@ -32,13 +32,18 @@ fn clip(w: u32, h: u32, x: f64, y: f64) -> Vec4 {
 
 /// Counts how often each pixel is shaded.
 fn coverage_counts(w: u32, h: u32, tris: &[[(f64, f64); 3]], rs: &RasterState) -> Vec<u32> {
-    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
-    let mut count = vec![0u32; (w * h) as usize];
     let verts: Vec<Vertex<0>> = tris
         .iter()
         .flat_map(|t| t.iter().map(|&(x, y)| Vertex::new(clip(w, h, x, y), [])))
         .collect();
-    draw_triangles(&mut fb, None, &verts, rs, &FragmentState::default(), |f| {
+    vertex_coverage_counts(w, h, &verts, rs)
+}
+
+/// Counts how often each pixel is shaded by triangles given in clip space.
+fn vertex_coverage_counts(w: u32, h: u32, verts: &[Vertex<0>], rs: &RasterState) -> Vec<u32> {
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut count = vec![0u32; (w * h) as usize];
+    draw_triangles(&mut fb, None, verts, rs, &FragmentState::default(), |f| {
         count[(f.y * w + f.x) as usize] += 1;
         Some([255; 4])
     })
@@ -1240,20 +1245,7 @@ fn clipping_an_edge_to_a_vertex_far_outside_keeps_the_polygon_flat() {
     .into_iter()
     .map(|p| Vertex::new(p, []))
     .collect();
-    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
-    let mut count = vec![0u32; (w * h) as usize];
-    draw_triangles(
-        &mut fb,
-        None,
-        &verts,
-        &RasterState::new(w, h),
-        &FragmentState::default(),
-        |f| {
-            count[(f.y * w + f.x) as usize] += 1;
-            Some([255; 4])
-        },
-    )
-    .unwrap();
+    let count = vertex_coverage_counts(w, h, &verts, &RasterState::new(w, h));
     let twice: Vec<(u32, u32)> = (0..w * h)
         .filter(|&i| count[i as usize] > 1)
         .map(|i| (i % w, i / w))

@@ -764,6 +764,23 @@ fn span_sampling_across_non_power_of_two_and_power_of_two_levels() {
     }
 }
 
+/// An 8 × 8 level of random texels (from `seed`) over levels of 4 × 4,
+/// 2 × 2 and 1 × 1 texels, each one colour of `colours`.
+fn random_over_one_colour_levels(seed: u64, colours: [[u8; 4]; 3]) -> Texture {
+    let mut rng = Rng::new(seed);
+    let level = |w: u32, texels: Vec<[u8; 4]>| rasterops::texture::Level {
+        width: w,
+        height: w,
+        texels,
+    };
+    let mut levels = vec![level(8, (0..64).map(|_| (rng.next() as u32).to_le_bytes()).collect())];
+    for (k, c) in colours.into_iter().enumerate() {
+        let w = 4 >> k;
+        levels.push(level(w, vec![c; (w * w) as usize]));
+    }
+    Texture::from_levels(levels).unwrap()
+}
+
 /// A chain whose level 0 varies and whose levels 1 to 3 are each one
 /// colour (a pattern's far levels): at every λ from −1 to 4.5 the span
 /// sampler at one λ, which returns one colour where the levels it reads
@@ -771,24 +788,7 @@ fn span_sampling_across_non_power_of_two_and_power_of_two_levels() {
 /// mip filter and wrap.
 #[test]
 fn one_colour_levels_sample_as_their_texels_do() {
-    let mut rng = Rng::new(29);
-    let level0: Vec<[u8; 4]> = (0..64).map(|_| (rng.next() as u32).to_le_bytes()).collect();
-    let flat = |w: u32, c: [u8; 4]| rasterops::texture::Level {
-        width: w,
-        height: w,
-        texels: vec![c; (w * w) as usize],
-    };
-    let levels = vec![
-        rasterops::texture::Level {
-            width: 8,
-            height: 8,
-            texels: level0,
-        },
-        flat(4, [200, 10, 60, 255]),
-        flat(2, [90, 140, 30, 128]),
-        flat(1, [5, 250, 120, 0]),
-    ];
-    let tex = Texture::from_levels(levels).unwrap();
+    let tex = random_over_one_colour_levels(29, [[200, 10, 60, 255], [90, 140, 30, 128], [5, 250, 120, 0]]);
     let n = 24;
     let u: Vec<f32> = (0..n).map(|i| -0.7 + 0.11 * i as f32).collect();
     let v: Vec<f32> = (0..n).map(|i| 1.3 - 0.07 * i as f32).collect();
@@ -825,25 +825,8 @@ fn one_colour_levels_sample_as_their_texels_do() {
 /// just outside, the span shader gives the per-fragment closure's pixels.
 #[test]
 fn flat_tail_pixels_match_the_closure_just_inside_and_outside() {
-    let mut rng = Rng::new(31);
-    let level0: Vec<[u8; 4]> = (0..64).map(|_| (rng.next() as u32).to_le_bytes()).collect();
     let c = [90, 140, 30, 255];
-    let flat = |w: u32| rasterops::texture::Level {
-        width: w,
-        height: w,
-        texels: vec![c; (w * w) as usize],
-    };
-    let levels = vec![
-        rasterops::texture::Level {
-            width: 8,
-            height: 8,
-            texels: level0,
-        },
-        flat(4),
-        flat(2),
-        flat(1),
-    ];
-    let tex = Texture::from_levels(levels).unwrap();
+    let tex = random_over_one_colour_levels(31, [c; 3]);
     let (w, h) = (64u32, 48u32);
     let rs = RasterState::new(w, h);
     let fs = FragmentState::default();
