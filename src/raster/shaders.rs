@@ -91,13 +91,71 @@ fn flat_lambda(tex: &Texture, s: &Sampler) -> Option<(f32, [u8; 4])> {
     (s.max_anisotropy <= 1.0 && !border && (mipmapped || from == 0)).then_some((from as f32 + 1.0 / 64.0, c))
 }
 
+/// The automatic mode's shared-LOD test, set up once per shader (see
+/// [`Textured::auto`]).
+#[derive(Clone, Copy, Debug)]
+struct SharedLod {
+    /// The sampler with the exact LOD.
+    exact: Sampler,
+    /// The error allowed, in 8-bit steps.
+    budget: f32,
+    /// No interval of λ wider than this (from λ = 0) whose top lies below
+    /// `far` passes [`shared_lambda_between`], so wider ones are refused
+    /// without its level bounds.
+    widest: f32,
+    /// Where the levels' differences first vanish (the flat tail), or the
+    /// top level, less a margin for the f32 arithmetic: intervals reaching
+    /// it can pass at any width.
+    far: f32,
+}
+
+impl SharedLod {
+    /// Every pair of levels an interval below `far` blends has a
+    /// difference D ≥ D_min, the smallest non-zero [`level_step`]. The
+    /// shared λ then needs D·(Δλ/2 + 2/256) + 2 ≤ budget, and
+    /// [`one_level`] at most two partial levels of width
+    /// (budget − ½)/D each: so Δλ ≤ 2·(budget − ½)/D_min covers both (a
+    /// little more for the rounding of those tests).
+    fn new(tex: &Texture, exact: Sampler, budget: f32) -> Self {
+        use crate::texture::Wrap;
+        let top = (tex.levels().len() - 1) as f32;
+        let repeat = exact.wrap_s == Wrap::Repeat && exact.wrap_t == Wrap::Repeat;
+        let range = [tex.channel_range()];
+        let d: &[u8] = match tex.level_differences().filter(|_| repeat) {
+            Some(d) => d,
+            None if top > 0.0 => &range,
+            None => &[],
+        };
+        let from = d.iter().position(|&x| x == 0).unwrap_or(d.len()) as f32;
+        let widest = match d.iter().copied().filter(|&x| x != 0).min() {
+            Some(d_min) => 2.0 * (budget - 0.5) / d_min as f32 * 1.001 + 0.001,
+            None => f32::INFINITY,
+        };
+        SharedLod {
+            exact,
+            budget,
+            widest,
+            far: from.min(top) - 0.01,
+        }
+    }
+}
+
 /// The automatic mode's one λ for pixels whose squared footprints lie in
-/// `[lo, hi]`: a level read alone where [`one_level`] allows it, else
-/// the interval's middle where its error D·(Δλ/2 + 2/256) + 2 fits
-/// `budget` (0.01 added to Δλ for the f32 LODs the pixels would compute;
-/// see [`Textured::auto`]).
-fn shared_lambda(tex: &Texture, exact: &Sampler, [lo, hi]: [f32; 2], budget: f32) -> Option<f32> {
-    let (l0, l1) = (tex.lod_for_rho2(lo, exact), tex.lod_for_rho2(hi, exact));
+/// `[lo, hi]` ([`shared_lambda_between`] of their λ interval), refusing at
+/// once intervals too wide for any level's bound.
+fn shared_lambda(tex: &Texture, sh: &SharedLod, [lo, hi]: [f32; 2]) -> Option<f32> {
+    let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
+    if l1 - l0.max(0.0) > sh.widest && l1 < sh.far {
+        return None;
+    }
+    shared_lambda_between(tex, &sh.exact, [l0, l1], sh.budget)
+}
+
+/// The one λ for pixels whose λ lie in `[l0, l1]`: a level read alone
+/// where [`one_level`] allows it, else the interval's middle where its
+/// error D·(Δλ/2 + 2/256) + 2 fits `budget` (0.01 added to Δλ for the f32
+/// LODs the pixels would compute; see [`Textured::auto`]).
+fn shared_lambda_between(tex: &Texture, exact: &Sampler, [l0, l1]: [f32; 2], budget: f32) -> Option<f32> {
     if let Some(level) = one_level(tex, exact, [l0, l1], budget) {
         return Some(level);
     }
@@ -202,7 +260,7 @@ pub struct Textured<'t> {
     flat: Option<(f32, [u8; 4])>,
     /// The automatic mode's shared LOD: the sampler with the exact LOD and
     /// the error allowed (see [`Textured::auto`]).
-    shared_lod: Option<(Sampler, f32)>,
+    shared_lod: Option<SharedLod>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
@@ -323,7 +381,7 @@ impl<'t> Textured<'t> {
         }
         let shared_lod = (sampler.min_filter == Filter::LinearMipmapLinear
             && matches!(sampler.lod_mode, LodMode::Exact | LodMode::MaxAbs))
-        .then_some((*sampler, max_error));
+        .then(|| SharedLod::new(tex, *sampler, max_error));
         // A band narrower than MIN_BAND reads one level at too few pixels
         // to repay the remap of every weight: exact LODs there.
         let band = (spare / tex.channel_range().max(1) as f32).min(0.5);
@@ -396,7 +454,7 @@ impl Textured<'_> {
                 // The automatic mode's one λ for all of it, where the flat
                 // tail (which wins) does not already give its colour.
                 shared: match (self.shared_lod.as_ref(), range, flat) {
-                    (Some((exact, budget)), Some(r), None) => shared_lambda(tex, exact, r, *budget),
+                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r),
                     _ => None,
                 },
                 flat,
@@ -426,10 +484,8 @@ impl Textured<'_> {
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
         let shared = match (self.shared_lod.as_ref(), range) {
-            (Some((exact, budget)), Some(r)) if !magnified_piece => {
-                shared_lambda(tex, exact, r, *budget).map(|l| (exact, l))
-            }
-            (Some((exact, _)), _) => self.triangle.shared.map(|l| (exact, l)),
+            (Some(sh), Some(r)) if !magnified_piece => shared_lambda(tex, sh, r).map(|l| (&sh.exact, l)),
+            (Some(sh), _) => self.triangle.shared.map(|l| (&sh.exact, l)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
@@ -507,5 +563,108 @@ pub fn bump_lit<'t>(
         n = bump_normal(n, t, b, gu * strength, gv * strength);
         let i = blinn_phong(n, normalize(light), normalize(sub(eye, p)), &material);
         Some(to_rgba8([color[0] * i, color[1] * i, color[2] * i, 1.0]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::{Level, Wrap};
+    use alloc::vec;
+
+    /// A square chain of `size`: random texels within `contrast` of grey
+    /// (a third of the levels one colour) per level where `custom`, the
+    /// levels unrelated to each other; else level 0 so and the rest its
+    /// averages.
+    fn random_chain(next: &mut impl FnMut() -> u64, size: u32, contrast: u64, custom: bool) -> Texture {
+        let mut level = |w: u32| {
+            let flat = next() % 3 == 0;
+            let base = 128 - contrast / 2;
+            let c = |n: u64| (base + if contrast == 0 { 0 } else { n % (contrast + 1) }) as u8;
+            let one = [c(next()), c(next()), c(next()), 255];
+            let texels = (0..w * w)
+                .map(|_| {
+                    if flat {
+                        one
+                    } else {
+                        [c(next()), c(next()), c(next()), 255]
+                    }
+                })
+                .collect();
+            Level {
+                width: w,
+                height: w,
+                texels,
+            }
+        };
+        if custom {
+            let levels = (0..=size.trailing_zeros()).map(|k| level(size >> k)).collect();
+            Texture::from_levels(levels).unwrap()
+        } else {
+            let mut t = Texture::from_levels(vec![level(size)]).unwrap();
+            t.generate_mipmaps(false);
+            t
+        }
+    }
+
+    /// The quick refusal in `shared_lambda` refuses only what the full
+    /// test refuses, on random chains (averaged and custom, some with flat
+    /// levels), wraps, LOD biases and clamps, budgets 6–255 and intervals
+    /// of λ from exact points to two levels wide, straddling levels, the
+    /// flat tail and the top.
+    #[test]
+    fn quick_refusal_of_a_shared_lambda_refuses_only_what_its_bounds_refuse() {
+        let mut next = crate::test_rng::xorshift(0x5eed_1a3b_d00d_0001);
+        let (mut refused, mut passed) = (0, 0);
+        for case in 0..400 {
+            let unit = |n: u64| (n % 10_000) as f32 / 10_000.0;
+            let size = 1 << (next() % 8);
+            let contrast = [0, 3, 20, 80, 255, 255][(next() % 6) as usize];
+            let tex = random_chain(&mut next, size, contrast, case % 3 == 0);
+            let mut exact = Sampler::default();
+            if case % 5 == 1 {
+                exact.wrap_t = Wrap::ClampToEdge;
+            }
+            exact.lod_bias = [0.0, 0.0, 0.5, -1.25][(next() % 4) as usize];
+            if case % 7 == 2 {
+                exact.min_lod = 0.75;
+                exact.max_lod = 2.5;
+            }
+            // Mostly tight budgets, where refusals happen.
+            let budget = 6.0 + 249.0 * unit(next()).powi(4);
+            let sh = SharedLod::new(&tex, exact, budget);
+            for k in 0..200 {
+                let lambda = -1.0 + (size.trailing_zeros() as f32 + 2.0) * unit(next());
+                let mut lo = (2.0f32).powf(2.0 * lambda);
+                let mut hi = lo * (2.0f32).powf(4.0 * unit(next()));
+                if k % 4 == 0 {
+                    // Ending within 0.02 of the flat tail or the top.
+                    let end = sh.far + 0.01 + 0.04 * (unit(next()) - 0.5) - exact.lod_bias;
+                    hi = (2.0f32).powf(2.0 * end);
+                    lo = hi / (2.0f32).powf(4.0 * unit(next()));
+                }
+                let (l0, l1) = (tex.lod_for_rho2(lo, &exact), tex.lod_for_rho2(hi, &exact));
+                let full = shared_lambda_between(&tex, &exact, [l0, l1], budget);
+                let quick = shared_lambda(&tex, &sh, [lo, hi]);
+                assert_eq!(
+                    quick.is_some(),
+                    full.is_some(),
+                    "case {case}: λ {l0}..{l1}, budget {budget}, {sh:?}"
+                );
+                if let (Some(a), Some(b)) = (quick, full) {
+                    assert_eq!(a.to_bits(), b.to_bits());
+                }
+                if full.is_none() && l1 - l0.max(0.0) > sh.widest && l1 < sh.far {
+                    refused += 1;
+                }
+                passed += full.is_some() as u32;
+            }
+        }
+        // Both outcomes are common: the quick refusal does refuse.
+        assert!(
+            refused > 3_000 && passed > 3_000,
+            "{refused} refused quickly, {passed} passed of {}",
+            400 * 200
+        );
     }
 }
