@@ -578,7 +578,7 @@ mod tests {
     /// averages.
     fn random_chain(next: &mut impl FnMut() -> u64, size: u32, contrast: u64, custom: bool) -> Texture {
         let mut level = |w: u32| {
-            let flat = next() % 3 == 0;
+            let flat = next().is_multiple_of(3);
             let base = 128 - contrast / 2;
             let c = |n: u64| (base + if contrast == 0 { 0 } else { n % (contrast + 1) }) as u8;
             let one = [c(next()), c(next()), c(next()), 255];
@@ -633,11 +633,11 @@ mod tests {
             // Mostly tight budgets, where refusals happen.
             let budget = 6.0 + 249.0 * unit(next()).powi(4);
             let sh = SharedLod::new(&tex, exact, budget);
-            for k in 0..200 {
+            for k in 0..200u32 {
                 let lambda = -1.0 + (size.trailing_zeros() as f32 + 2.0) * unit(next());
                 let mut lo = (2.0f32).powf(2.0 * lambda);
                 let mut hi = lo * (2.0f32).powf(4.0 * unit(next()));
-                if k % 4 == 0 {
+                if k.is_multiple_of(4) {
                     // Ending within 0.02 of the flat tail or the top.
                     let end = sh.far + 0.01 + 0.04 * (unit(next()) - 0.5) - exact.lod_bias;
                     hi = (2.0f32).powf(2.0 * end);
