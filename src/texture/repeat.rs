@@ -10,6 +10,13 @@
 //! [`bilinear16`] compile it for each. A last part vector is read and
 //! written through lane masks, so a short span is one vector pass with no
 //! copies (padded copies were measured 6 % slower on the tunnel).
+//!
+//! A row's two texels are neighbours in memory unless the column wraps:
+//! then [`Lanes::gather_pairs`] reads both with one load a lane where the
+//! vector's lanes all have a right neighbour. On AMD's Zen 2 a gather
+//! of eight words takes about 27 cycles and eight 8-byte loads with
+//! their shuffles about a quarter of two gathers' time, so AVX2 does that;
+//! AVX-512 (on CPUs whose gathers are fast) keeps two gathers.
 
 use core::arch::x86_64::*;
 
@@ -60,6 +67,21 @@ pub(super) trait Lanes {
     unsafe fn shr16_8(a: Self::I) -> Self::I;
     /// The words of `base` at the lanes' indices.
     unsafe fn gather(base: *const i32, idx: Self::I) -> Self::I;
+    /// The words of `base` at the lanes' indices and at the next ones.
+    ///
+    /// # Safety
+    /// Every index and its successor lie in the allocation at `base`.
+    #[inline(always)]
+    unsafe fn gather_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
+        unsafe {
+            (
+                Self::gather(base, idx),
+                Self::gather(base, Self::add32(idx, Self::splat_i(1))),
+            )
+        }
+    }
+    /// True if any lane of `a` equals the same lane of `b`.
+    unsafe fn any_eq(a: Self::I, b: Self::I) -> bool;
 }
 
 /// Eight lanes of AVX2.
@@ -177,6 +199,34 @@ impl Lanes for Avx2 {
     unsafe fn gather(base: *const i32, idx: __m256i) -> __m256i {
         unsafe { _mm256_i32gather_epi32::<4>(base, idx) }
     }
+    /// Eight 8-byte loads, one a lane, split into the two words: one load
+    /// where the gathers make two element reads (and AMD's Zen 2 takes
+    /// about 9 cycles a gather).
+    #[inline(always)]
+    unsafe fn gather_pairs(base: *const i32, idx: __m256i) -> (__m256i, __m256i) {
+        unsafe {
+            let mut at = [0i32; 8];
+            _mm256_storeu_si256(at.as_mut_ptr().cast(), idx);
+            // SAFETY: the caller's contract: words at and at + 1 are the
+            // allocation's, so are the eight bytes from at.
+            let q = |k: usize| _mm_loadl_epi64(base.add(at[k] as usize).cast());
+            let two = |i: usize, j: usize| _mm_unpacklo_epi64(q(i), q(j));
+            // Pairs 0, 1, 4, 5 and 2, 3, 6, 7: a shuffle of the two takes
+            // the first (second) words of 0..4 in the low half, of 4..8 in
+            // the high one.
+            let a = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(0, 1)), two(4, 5));
+            let b = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(2, 3)), two(6, 7));
+            let (a, b) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
+            (
+                _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
+                _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
+            )
+        }
+    }
+    #[inline(always)]
+    unsafe fn any_eq(a: __m256i, b: __m256i) -> bool {
+        _mm256_movemask_epi8(_mm256_cmpeq_epi32(a, b)) != 0
+    }
 }
 
 impl Lanes for Avx512 {
@@ -292,6 +342,10 @@ impl Lanes for Avx512 {
     unsafe fn gather(base: *const i32, idx: __m512i) -> __m512i {
         unsafe { _mm512_i32gather_epi32::<4>(idx, base) }
     }
+    #[inline(always)]
+    unsafe fn any_eq(a: __m512i, b: __m512i) -> bool {
+        _mm512_cmpeq_epi32_mask(a, b) != 0
+    }
 }
 
 /// `lerp8` on every lane: `a + (b − a)·w/256` per byte, rounded, through
@@ -358,8 +412,18 @@ impl<L: Lanes> Repeat<L> {
             // c < width = 2^shift (the masks): below width × height, the
             // texels the level holds.
             let g = |r: L::I, c: L::I| L::gather(self.base, L::or(r, c));
-            let top = lerp::<L>(g(r0, c0), g(r0, c1), fx);
-            let bottom = lerp::<L>(g(r1, c0), g(r1, c1), fx);
+            let ([t0, t1], [b0, b1]) = if L::any_eq(c0, mw) {
+                // Some lane wraps to column 0.
+                ([g(r0, c0), g(r0, c1)], [g(r1, c0), g(r1, c1)])
+            } else {
+                // SAFETY: c0 < width − 1 in every lane, so c0 + 1 is the
+                // same row's next texel.
+                let p = |r: L::I| L::gather_pairs(self.base, L::or(r, c0));
+                let ((t0, t1), (b0, b1)) = (p(r0), p(r1));
+                ([t0, t1], [b0, b1])
+            };
+            let top = lerp::<L>(t0, t1, fx);
+            let bottom = lerp::<L>(b0, b1, fx);
             lerp::<L>(top, bottom, fy)
         }
     }

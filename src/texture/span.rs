@@ -1126,7 +1126,11 @@ mod tests {
                 height: h,
                 texels: (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect(),
             };
-            for n in [1usize, 5, 8, 13, 16, 40, 64, 100] {
+            for n in [1usize, 5, 8, 13, 16, 24, 40, 64, 100] {
+                // 24 points all reading the level's last texel pair (the
+                // last row's last two columns; the one column of a width
+                // of 1), the pair loads' bound.
+                let corner = |size: u32, last: f32| (size as f32 - last + 0.3) / size as f32;
                 let coord = |next: &mut dyn FnMut() -> u64, size: u32| match next() % 3 {
                     0 => (next() % 100_000) as f32 / 1000.0 - 50.0,
                     // A texel centre or edge, give or take one ulp.
@@ -1136,8 +1140,12 @@ mod tests {
                     }
                     _ => (next() % 1000) as f32 / 1000.0,
                 };
-                let u: Vec<f32> = (0..n).map(|_| coord(&mut next, w)).collect();
-                let v: Vec<f32> = (0..n).map(|_| coord(&mut next, h)).collect();
+                let (u, v): (Vec<f32>, Vec<f32>) = if n == 24 {
+                    (vec![corner(w, 1.5); n], vec![corner(h, 0.5); n])
+                } else {
+                    let u = (0..n).map(|_| coord(&mut next, w)).collect();
+                    (u, (0..n).map(|_| coord(&mut next, h)).collect())
+                };
                 let mut want = vec![0u32; n];
                 bilinear_wrapped(&l, &u, &v, &s, &mut want);
                 let mut sc = SpanScratch::<PIECE>::new();
