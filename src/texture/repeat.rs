@@ -12,11 +12,11 @@
 //! copies (padded copies were measured 6 % slower on the tunnel).
 //!
 //! A row's two texels are neighbours in memory unless the column wraps:
-//! then [`Lanes::gather_pairs`] reads both with one load a lane where the
-//! vector's lanes all have a right neighbour. On AMD's Zen 2 a gather
-//! of eight words takes about 27 cycles and eight 8-byte loads with
-//! their shuffles about a quarter of two gathers' time, so AVX2 does that;
-//! AVX-512 (on CPUs whose gathers are fast) keeps two gathers.
+//! where no lane of a vector wraps, [`Lanes::load_pairs`] can read both
+//! with one 8-byte load a lane instead of two gathers. Which is faster
+//! depends on the CPU (three times on AMD's Zen 2, whose gathers are
+//! slow), so eight lanes time both once ([`loads_pay`]); sixteen lanes, on
+//! CPUs with AVX-512, gather.
 
 use core::arch::x86_64::*;
 
@@ -67,12 +67,14 @@ pub(super) trait Lanes {
     unsafe fn shr16_8(a: Self::I) -> Self::I;
     /// The words of `base` at the lanes' indices.
     unsafe fn gather(base: *const i32, idx: Self::I) -> Self::I;
-    /// The words of `base` at the lanes' indices and at the next ones.
+    /// The words of `base` at the lanes' indices and at the next ones,
+    /// read as one 8-byte load a lane (where that beats two gathers; two
+    /// gathers by default).
     ///
     /// # Safety
     /// Every index and its successor lie in the allocation at `base`.
     #[inline(always)]
-    unsafe fn gather_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
+    unsafe fn load_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
         unsafe {
             (
                 Self::gather(base, idx),
@@ -199,11 +201,9 @@ impl Lanes for Avx2 {
     unsafe fn gather(base: *const i32, idx: __m256i) -> __m256i {
         unsafe { _mm256_i32gather_epi32::<4>(base, idx) }
     }
-    /// Eight 8-byte loads, one a lane, split into the two words: one load
-    /// where the gathers make two element reads (and AMD's Zen 2 takes
-    /// about 9 cycles a gather).
+    /// Eight 8-byte loads, one a lane, split into the two words.
     #[inline(always)]
-    unsafe fn gather_pairs(base: *const i32, idx: __m256i) -> (__m256i, __m256i) {
+    unsafe fn load_pairs(base: *const i32, idx: __m256i) -> (__m256i, __m256i) {
         unsafe {
             let mut at = [0i32; 8];
             _mm256_storeu_si256(at.as_mut_ptr().cast(), idx);
@@ -386,9 +386,10 @@ impl<L: Lanes> Repeat<L> {
         }
     }
 
-    /// The bilinear samples at the lanes' points.
+    /// The bilinear samples at the lanes' points, a row's two texels read
+    /// together where `LOADS` and no lane's column wraps.
     #[inline(always)]
-    unsafe fn sample(&self, u: L::F, v: L::F) -> L::I {
+    unsafe fn sample<const LOADS: bool>(&self, u: L::F, v: L::F) -> L::I {
         unsafe {
             // `to_i32(c · size · 256 − 128)`: max and min take the bound
             // for NaN, as f32::max and min do.
@@ -412,13 +413,13 @@ impl<L: Lanes> Repeat<L> {
             // c < width = 2^shift (the masks): below width × height, the
             // texels the level holds.
             let g = |r: L::I, c: L::I| L::gather(self.base, L::or(r, c));
-            let ([t0, t1], [b0, b1]) = if L::any_eq(c0, mw) {
+            let ([t0, t1], [b0, b1]) = if !LOADS || L::any_eq(c0, mw) {
                 // Some lane wraps to column 0.
                 ([g(r0, c0), g(r0, c1)], [g(r1, c0), g(r1, c1)])
             } else {
                 // SAFETY: c0 < width − 1 in every lane, so c0 + 1 is the
                 // same row's next texel.
-                let p = |r: L::I| L::gather_pairs(self.base, L::or(r, c0));
+                let p = |r: L::I| L::load_pairs(self.base, L::or(r, c0));
                 let ((t0, t1), (b0, b1)) = (p(r0), p(r1));
                 ([t0, t1], [b0, b1])
             };
@@ -435,7 +436,7 @@ impl<L: Lanes> Repeat<L> {
 /// `L`'s features; with `TWO`, `w` holds at least as many words as there
 /// are points.
 #[inline(always)]
-unsafe fn points<L: Lanes, const TWO: bool>(
+unsafe fn points<L: Lanes, const TWO: bool, const LOADS: bool>(
     a: &Repeat<L>,
     b: &Repeat<L>,
     w: &[u32],
@@ -450,9 +451,9 @@ unsafe fn points<L: Lanes, const TWO: bool>(
         // SAFETY: i + N ≤ n ≤ the length of u, v and out (and of w).
         unsafe {
             let (uf, vf) = (L::load_f(u.as_ptr().add(i)), L::load_f(v.as_ptr().add(i)));
-            let mut x = a.sample(uf, vf);
+            let mut x = a.sample::<LOADS>(uf, vf);
             if TWO {
-                x = lerp::<L>(x, b.sample(uf, vf), L::load_i(w.as_ptr().add(i)));
+                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), L::load_i(w.as_ptr().add(i)));
             }
             L::store_i(out_words.add(i), x);
         }
@@ -464,9 +465,9 @@ unsafe fn points<L: Lanes, const TWO: bool>(
             let m = L::first(n - whole);
             let uf = L::load_f_masked(u.as_ptr().add(whole), m);
             let vf = L::load_f_masked(v.as_ptr().add(whole), m);
-            let mut x = a.sample(uf, vf);
+            let mut x = a.sample::<LOADS>(uf, vf);
             if TWO {
-                x = lerp::<L>(x, b.sample(uf, vf), L::load_i_masked(w.as_ptr().add(whole), m));
+                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), L::load_i_masked(w.as_ptr().add(whole), m));
             }
             L::store_i_masked(out_words.add(whole), m, x);
         }
@@ -481,17 +482,77 @@ unsafe fn points<L: Lanes, const TWO: bool>(
 /// slices hold width × height texels; the weights hold at least as many
 /// words as there are points.
 #[inline(always)]
-unsafe fn kernel<L: Lanes>(a: Level<'_>, b: Option<(Level<'_>, &[u32])>, u: &[f32], v: &[f32], out: &mut [[u8; 4]]) {
+unsafe fn kernel<L: Lanes, const LOADS: bool>(
+    a: Level<'_>,
+    b: Option<(Level<'_>, &[u32])>,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [[u8; 4]],
+) {
     unsafe {
         let ra = Repeat::<L>::new(a);
         match b {
-            Some((b, w)) => points::<L, true>(&ra, &Repeat::new(b), w, u, v, out),
-            None => points::<L, false>(&ra, &ra, &[], u, v, out),
+            Some((b, w)) => points::<L, true, LOADS>(&ra, &Repeat::new(b), w, u, v, out),
+            None => points::<L, false, LOADS>(&ra, &ra, &[], u, v, out),
         }
     }
 }
 
-/// [`kernel`] on eight lanes.
+/// Whether, on this CPU, eight 8-byte loads beat two gathers for a row's
+/// texel pairs: timed once, on first use (a few microseconds). AMD's Zen 2
+/// takes about 27 cycles a gather of eight words, so the loads take about
+/// a third of the time there (7.3 against 20.2 ns for eight pairs); the
+/// Intel CPUs measured in earlier sessions gathered eight words in about
+/// 5 cycles. Either way gives the same bits.
+pub(super) fn loads_pay() -> bool {
+    static PAY: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    // SAFETY: AVX2 is checked first.
+    *PAY.get_or_init(|| std::is_x86_feature_detected!("avx2") && unsafe { time_pairs() })
+}
+
+/// [`loads_pay`]'s timing: the best of seven rounds of each way over 64
+/// vectors of pseudo-random pairs in a 16 KiB table.
+#[target_feature(enable = "avx2")]
+unsafe fn time_pairs() -> bool {
+    let table = std::vec![[1u8; 4]; 4096];
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let idx: std::vec::Vec<u32> = (0..64 * 8)
+        .map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 4095) as u32
+        })
+        .collect();
+    let base = table.as_ptr().cast::<i32>();
+    let round = |loads: bool| {
+        let t = std::time::Instant::now();
+        let mut acc = _mm256_setzero_si256();
+        for i in (0..idx.len()).step_by(8) {
+            // SAFETY: i + 8 ≤ idx.len(); every index and its successor
+            // are below 4096, the table's length.
+            unsafe {
+                let k = Avx2::load_i(idx.as_ptr().add(i));
+                let (a, b) = if loads {
+                    Avx2::load_pairs(base, k)
+                } else {
+                    (
+                        Avx2::gather(base, k),
+                        Avx2::gather(base, Avx2::add32(k, Avx2::splat_i(1))),
+                    )
+                };
+                acc = Avx2::add32(acc, Avx2::or(a, b));
+            }
+        }
+        core::hint::black_box(acc);
+        t.elapsed()
+    };
+    let best = |loads: bool| (0..7).map(|_| round(loads)).min().unwrap_or_default();
+    best(true) < best(false)
+}
+
+/// [`kernel`] on eight lanes, reading a row's texel pairs the way
+/// [`loads_pay`] found faster.
 ///
 /// # Safety
 /// The CPU has AVX2; the rest of [`kernel`]'s contract.
@@ -504,7 +565,31 @@ pub(super) unsafe fn bilinear8(
     out: &mut [[u8; 4]],
 ) {
     // SAFETY: the caller's contract, passed on.
-    unsafe { kernel::<Avx2>(a, b, u, v, out) }
+    unsafe {
+        if loads_pay() {
+            kernel::<Avx2, true>(a, b, u, v, out)
+        } else {
+            kernel::<Avx2, false>(a, b, u, v, out)
+        }
+    }
+}
+
+/// [`kernel`] on eight lanes with pair loads (`LOADS`) or with gathers,
+/// for the tests, which check both.
+///
+/// # Safety
+/// As [`bilinear8`].
+#[cfg(test)]
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn bilinear8_as<const LOADS: bool>(
+    a: Level<'_>,
+    b: Option<(Level<'_>, &[u32])>,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [[u8; 4]],
+) {
+    // SAFETY: the caller's contract, passed on.
+    unsafe { kernel::<Avx2, LOADS>(a, b, u, v, out) }
 }
 
 /// [`kernel`] on sixteen lanes.
@@ -520,5 +605,5 @@ pub(super) unsafe fn bilinear16(
     out: &mut [[u8; 4]],
 ) {
     // SAFETY: the caller's contract, passed on.
-    unsafe { kernel::<Avx512>(a, b, u, v, out) }
+    unsafe { kernel::<Avx512, false>(a, b, u, v, out) }
 }

@@ -1177,12 +1177,16 @@ mod tests {
                         &[f32],
                         &mut [[u8; 4]],
                     );
-                    let widths: [(bool, Kernel); 2] = [
-                        (std::is_x86_feature_detected!("avx2"), repeat::bilinear8),
+                    let avx2 = std::is_x86_feature_detected!("avx2");
+                    let widths: [(bool, Kernel); 4] = [
+                        (avx2, repeat::bilinear8),
+                        (avx2, repeat::bilinear8_as::<true>),
+                        (avx2, repeat::bilinear8_as::<false>),
                         (std::is_x86_feature_detected!("avx512bw"), repeat::bilinear16),
                     ];
                     let (la, lb) = ((&l.texels[..], [w, h]), (&m.texels[..], [w, h]));
-                    for (lanes, (has, kernel)) in [8, 16].into_iter().zip(widths) {
+                    let names = ["8 lanes", "8 lanes, pair loads", "8 lanes, gathers", "16 lanes"];
+                    for (lanes, (has, kernel)) in names.into_iter().zip(widths) {
                         if !has {
                             continue;
                         }
@@ -1198,12 +1202,12 @@ mod tests {
                         assert_eq!(
                             one[..n].iter().map(word).collect::<Vec<_>>(),
                             want,
-                            "{lanes} lanes, {w}x{h}, {n} points"
+                            "{lanes}, {w}x{h}, {n} points"
                         );
                         assert_eq!(
                             two[..n].iter().map(word).collect::<Vec<_>>(),
                             blended,
-                            "two levels, {lanes} lanes, {w}x{h}, {n} points"
+                            "two levels, {lanes}, {w}x{h}, {n} points"
                         );
                         assert!(one[n] == [7; 4] && two[n] == [7; 4], "a point past the last written");
                     }
