@@ -621,7 +621,7 @@ fn nearest_piece<const N: usize, const CLAMP: bool>(
     // check), and every index above is within them.
     let t = &l.texels[..l.width as usize * l.height as usize];
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") {
+    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") && !super::repeat::loads_pay() {
         // SAFETY: the CPU has AVX2; every index is below t.len() (above).
         unsafe { short::gather(t, [&mut idx[..n]]) }
     } else {
@@ -693,11 +693,12 @@ fn bilinear_piece<const N: usize, const CLAMP: bool>(
     // Every level of a texture holds at least width × height texels (its
     // constructors check), so this never panics; it bounds the reads below.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    // With AVX2, eight texels of each corner per gather; the rest (and
-    // without AVX2, all) one loop for the four corners: four loads and
-    // stores per turn.
+    // With AVX2, eight texels of each corner per gather where gathers beat
+    // loads (`repeat::loads_pay`); the rest (and without AVX2, or with slow
+    // gathers, all) one loop for the four corners: four loads and stores
+    // per turn.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") {
+    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") && !super::repeat::loads_pay() {
         let idx = [&mut out[..n], &mut right[..n], &mut bottom[..n], &mut corner[..n]];
         // SAFETY: the CPU has AVX2; every index was built above within
         // the level (masked or clamped), so each is below t.len().
