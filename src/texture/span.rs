@@ -277,19 +277,32 @@ impl Texture {
             return self.sample_levels(a, b, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
         } else {
             // A short piece (a small triangle's span): LOD, plan and
-            // samples in registers, where its points read one pair of levels.
+            // samples in registers, where its points read one pair of levels;
+            // where they read several, its plan in the arrays.
+            let mut planned = false;
             if let Lod::Grad(d) = lod {
-                if n <= LANES && self.trilinear_in_registers(u, v, d, s, out) {
-                    return;
+                if n <= LANES {
+                    match self.trilinear_in_registers(u, v, d, s, out) {
+                        Short::Sampled => return,
+                        Short::Planned(level, weight) => {
+                            l1[..n].copy_from_slice(&level[..n]);
+                            wt[..n].copy_from_slice(&weight[..n]);
+                            lin[..n].fill(1);
+                            planned = true;
+                        }
+                        Short::Declined => {}
+                    }
                 }
             }
-            match lod {
-                Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
-                Lod::Fixed(l) => lambda[..n].fill(l),
-                Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
+            if !planned {
+                match lod {
+                    Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
+                    Lod::Fixed(l) => lambda[..n].fill(l),
+                    Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
+                }
+                let rule = LevelRule::new(s, self.levels.len());
+                plan_piece(&lambda[..n], &rule, l1, wt, lin);
             }
-            let rule = LevelRule::new(s, self.levels.len());
-            plan_piece(&lambda[..n], &rule, l1, wt, lin);
         }
         // Runs of points that read the same two levels with one filter go
         // through the array loops; a run is usually the whole piece.
@@ -419,39 +432,44 @@ impl Texture {
     /// Trilinear samples (a linear magnification filter) of at most eight
     /// points from their derivatives, as `lod_piece`, `plan_piece` and the
     /// run loop give them, with the LOD and the plan in registers
-    /// (`short::trilinear_plan`); false, writing nothing, where the points'
-    /// levels differ, a footprint is NaN, or `bilinear_in_registers`
-    /// declines the levels.
+    /// (`short::trilinear_plan`). Where the points' levels differ, or
+    /// `bilinear_in_registers` declines the levels, it writes nothing and
+    /// gives the plan to the run loop (so it is not computed twice); where a
+    /// footprint is NaN, nothing.
     #[inline(always)]
-    fn trilinear_in_registers(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) -> bool {
+    fn trilinear_in_registers(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) -> Short {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
             let n = u.len().min(v.len()).min(out.len()).min(LANES);
             let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
             if !trilinear || n == 0 || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
-                return false;
+                return Short::Declined;
             }
             let top = (self.levels.len() - 1) as u32;
             let k = short::PlanConsts::new(self, s);
             let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
             // SAFETY: the CPU has AVX2; every slice of d holds n ≤ 8 points.
             if !unsafe { short::trilinear_plan(d.map(|d| &d[..n]), &k, &mut level, &mut weight) } {
-                return false;
+                return Short::Declined;
             }
             let a = level[0];
             if level[..n].iter().any(|&l| l != a) {
-                return false;
+                return Short::Planned(level, weight);
             }
             let b = weight[..n]
                 .iter()
                 .any(|&w| w != 0)
                 .then(|| ((a + 1).min(top), &weight[..n]));
-            return self.bilinear_in_registers(a, b, &u[..n], &v[..n], s, &mut out[..n]);
+            return if self.bilinear_in_registers(a, b, &u[..n], &v[..n], s, &mut out[..n]) {
+                Short::Sampled
+            } else {
+                Short::Planned(level, weight)
+            };
         }
         #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
         let _ = (u, v, d, s, out);
         #[allow(unreachable_code)]
-        false
+        Short::Declined
     }
 
     /// One level's samples of a run: the masked loops for a power-of-two
@@ -765,6 +783,19 @@ const SHORT_LANES: usize = 2 * LANES;
 /// the CPU has AVX-512 (see `bilinear_in_registers`).
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 const WIDE_RUN: usize = 64;
+
+/// What `trilinear_in_registers` did with a short piece.
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+enum Short {
+    /// Its samples are written.
+    Sampled,
+    /// Its points' first levels and weights, for the run loop: they read
+    /// more than one pair of levels (or levels the register kernel does
+    /// not take).
+    Planned([u32; LANES], [u32; LANES]),
+    /// Nothing: the general path's.
+    Declined,
+}
 
 /// The lanes the blends of a run of `len` points from `start` run over:
 /// for a short run, `len` rounded up to whole vectors where the working
