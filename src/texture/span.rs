@@ -294,6 +294,15 @@ impl Texture {
                     }
                 }
             }
+            // Pieces of up to two vectors plan in registers too (the
+            // tunnel: 396.5 -> 390.3 instructions/px); longer ones through
+            // the compiler's loops, which beat eight at a time there (the
+            // floor's pieces of 128: 57.2 against 60.1).
+            if !planned && n > LANES && n <= 2 * LANES {
+                if let Lod::Grad(d) = lod {
+                    planned = self.plan_in_registers(d, s, n, l1, wt, lin);
+                }
+            }
             if !planned {
                 match lod {
                     Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
@@ -470,6 +479,49 @@ impl Texture {
         let _ = (u, v, d, s, out);
         #[allow(unreachable_code)]
         Short::Declined
+    }
+
+    /// `lod_piece` then `plan_piece` for the first `n` points, eight at a
+    /// time in registers (`short::trilinear_plan`), for
+    /// `LINEAR_MIPMAP_LINEAR` with `LINEAR` magnification, where every point
+    /// filters bilinearly. False, with nothing decided, without AVX2, for
+    /// other filters, or where a derivative is NaN.
+    #[inline(always)]
+    fn plan_in_registers<const N: usize>(
+        &self,
+        d: [&[f32]; 4],
+        s: &Sampler,
+        n: usize,
+        l1: &mut [u32; N],
+        wt: &mut [u32; N],
+        lin: &mut [u32; N],
+    ) -> bool {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let n = n.min(N);
+            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
+            if !trilinear || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
+                return false;
+            }
+            let k = short::PlanConsts::new(self, s);
+            for start in (0..n).step_by(LANES) {
+                let end = (start + LANES).min(n);
+                let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
+                // SAFETY: the CPU has AVX2; every slice of d holds the
+                // points start..end, at most 8.
+                if !unsafe { short::trilinear_plan(d.map(|d| &d[start..end]), &k, &mut level, &mut weight) } {
+                    return false;
+                }
+                l1[start..end].copy_from_slice(&level[..end - start]);
+                wt[start..end].copy_from_slice(&weight[..end - start]);
+            }
+            lin[..n].fill(1);
+            return true;
+        }
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        let _ = (d, s, n, l1, wt, lin);
+        #[allow(unreachable_code)]
+        false
     }
 
     /// One level's samples of a run: the masked loops for a power-of-two
