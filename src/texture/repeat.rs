@@ -350,7 +350,9 @@ impl Lanes for Avx512 {
 
 /// `lerp8` on every lane: `a + (b − a)·w/256` per byte, rounded, through
 /// 16-bit multiplies (no product or sum carries across a 16-bit half:
-/// 255·256 + 128 < 2^16).
+/// 255·256 + 128 < 2^16). (`a + ⌊((b − a)·w + 128)/256⌋` with one
+/// multiply a half and a byte add gives the same bits in two instructions
+/// fewer, but spilled more and measured no faster on the floor.)
 #[inline(always)]
 pub(super) unsafe fn lerp<L: Lanes>(a: L::I, b: L::I, w: L::I) -> L::I {
     unsafe {
@@ -606,4 +608,43 @@ pub(super) unsafe fn bilinear16(
 ) {
     // SAFETY: the caller's contract, passed on.
     unsafe { kernel::<Avx512, false>(a, b, u, v, out) }
+}
+
+#[cfg(all(test, feature = "std"))]
+mod tests {
+    use super::*;
+
+    /// The vector blend is `lerp8` at every byte value pair and weight, in
+    /// all four byte positions at once (each word's bytes equal).
+    #[test]
+    fn vector_lerp_is_lerp8_everywhere() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn check() {
+            let spread = |x: u32| x * 0x0101_0101;
+            for w in 0..=256u32 {
+                for a in 0..256u32 {
+                    for b0 in (0..256u32).step_by(8) {
+                        let b: [u32; 8] = core::array::from_fn(|k| spread(b0 + k as u32));
+                        let mut got = [0u32; 8];
+                        // SAFETY: AVX2 (this function's); eight words each.
+                        unsafe {
+                            let x = lerp::<Avx2>(
+                                Avx2::splat_i(spread(a) as i32),
+                                Avx2::load_i(b.as_ptr()),
+                                Avx2::splat_i(w as i32),
+                            );
+                            Avx2::store_i(got.as_mut_ptr(), x);
+                        }
+                        let want = b.map(|b| super::super::lerp8(spread(a), b, w));
+                        assert_eq!(got, want, "a {a}, b {b0}.., w {w}");
+                    }
+                }
+            }
+        }
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe { check() }
+    }
 }

@@ -880,9 +880,9 @@ fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
 }
 
 /// AVX2 for the bilinear path: texel gathers, eight a time, and [`lerp8`]
-/// on eight lanes for short runs padded to whole vectors (the same integer
-/// operations on each 16-bit half: no product or sum carries across a
-/// half, 255·256 + 128 < 2^16), so the same bits.
+/// on eight lanes for short runs padded to whole vectors (`repeat::lerp`:
+/// the same integer operations on each 16-bit half, no product or sum
+/// carrying across a half, 255·256 + 128 < 2^16), so the same bits.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod short {
     use core::arch::x86_64::*;
