@@ -1,5 +1,6 @@
 //! Packed rows of more than 16 bytes (1, 2 and 4 bpp at any bit offset)
-//! with AVX-512 BW lane masks: each row is walked in 64-byte chunks, each
+//! in vector chunks. With AVX-512 BW lane masks: each row is walked in
+//! 64-byte chunks, each
 //! chunk one shift of the source pair, one ternary-logic instruction (the
 //! mode and the edge mask together) and one store. The byte-stream loop
 //! of [`super::rows::packed_rows`] spends a 128-byte row's time on its two
@@ -10,8 +11,15 @@
 //! the row's end, overlapping the one before it), so no load ever
 //! overlaps an earlier store of another row. The last chunk's old bytes
 //! are read before its neighbour is stored, so the lanes they share are
-//! computed from the same old bytes and stored twice with one value. Tested against a pixel-by-pixel reference below, and the whole
-//! path against the general loop (tests/suite/blit_reference.rs).
+//! computed from the same old bytes and stored twice with one value.
+//!
+//! With AVX2 only (most AMD CPUs, many Intel ones), rows of more than 32
+//! bytes take the same walk in 32-byte chunks: the mode and the edge
+//! masks as bitwise operations, and a source window that would leave the
+//! plane's buffer (the first row's first chunk, the last row's last) read
+//! through a copy of its bytes. Both are tested against a pixel-by-pixel
+//! reference below, and the whole path against the general loop
+//! (tests/suite/blit_reference.rs).
 
 use crate::plane::{Plane, PlaneMut};
 use crate::{Rect, Rop};
@@ -32,6 +40,18 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         }
         // SAFETY: the CPU has just been found to have AVX-512 BW.
         unsafe { avx512::run(&rows, rop) };
+        return true;
+    }
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        let rows = Rows::new(dst, rect, src, sx, sy);
+        // Rows of one 32-byte chunk or less keep the byte loop: AVX2 has
+        // no byte-masked store.
+        if rows.nb <= 32 {
+            return false;
+        }
+        // SAFETY: the CPU has just been found to have AVX2.
+        unsafe { avx2::run(&rows, rop) };
         return true;
     }
     let _ = (dst, rect, src, sx, sy, rop);
@@ -271,6 +291,169 @@ mod avx512 {
     }
 }
 
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+mod avx2 {
+    use super::Rows;
+    use crate::Rop;
+    use core::arch::x86_64::*;
+
+    /// # Safety
+    /// The CPU must have AVX2; the rows span more than 32 bytes.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn run(rows: &Rows, rop: Rop) {
+        macro_rules! by_mode {
+            ($($code:literal)*) => {
+                match (rop.code(), rows.msb) {
+                    $(
+                        ($code, true) => rows.avx2::<$code, true>(),
+                        ($code, false) => rows.avx2::<$code, false>(),
+                    )*
+                    _ => unreachable!("a mode code is below 16"),
+                }
+            };
+        }
+        by_mode!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+    }
+
+    /// `Rop::apply` of mode `CODE` on 256 bits: the minterms the mode
+    /// sets (the others fold away at compile time).
+    #[inline(always)]
+    unsafe fn apply<const CODE: u8>(s: __m256i, d: __m256i) -> __m256i {
+        let ones = _mm256_set1_epi32(-1);
+        let (ns, nd) = (_mm256_xor_si256(s, ones), _mm256_xor_si256(d, ones));
+        let term = |bit: u8, x: __m256i, y: __m256i| {
+            if CODE >> bit & 1 == 1 {
+                _mm256_and_si256(x, y)
+            } else {
+                _mm256_setzero_si256()
+            }
+        };
+        let a = _mm256_or_si256(term(3, ns, nd), term(2, ns, d));
+        _mm256_or_si256(a, _mm256_or_si256(term(1, s, nd), term(0, s, d)))
+    }
+
+    /// 32 bytes of `ptr`'s buffer (`len` bytes) from offset `at`: one load
+    /// where the window lies in the buffer, else a copy of the bytes that
+    /// do (zeros for the others). Bytes outside the source row's span feed
+    /// only destination bits outside the edge masks, so their values do not
+    /// matter; reading them must only stay inside the buffer.
+    ///
+    /// # Safety
+    /// `ptr` points to `len` readable bytes.
+    #[inline(always)]
+    unsafe fn window(ptr: *const u8, len: usize, at: isize) -> __m256i {
+        if at >= 0 && at as usize + 32 <= len {
+            // SAFETY: at..at + 32 lies in the buffer (just checked).
+            return unsafe { _mm256_loadu_si256(ptr.add(at as usize).cast()) };
+        }
+        let mut buf = [0u8; 32];
+        for (i, b) in buf.iter_mut().enumerate() {
+            let k = at + i as isize;
+            if k >= 0 && (k as usize) < len {
+                // SAFETY: k lies in the buffer.
+                *b = unsafe { *ptr.add(k as usize) };
+            }
+        }
+        // SAFETY: a 32-byte read of a local array.
+        unsafe { _mm256_loadu_si256(buf.as_ptr().cast()) }
+    }
+
+    impl Rows<'_> {
+        #[target_feature(enable = "avx2")]
+        fn avx2<const CODE: u8, const MSB: bool>(&self) {
+            // Modes that ignore the destination (clear, copy, inverted
+            // copy, set) need no load of it in the middle of a row.
+            let reads_dst = (CODE >> 3 & 1) != (CODE >> 2 & 1) || (CODE >> 1 & 1) != (CODE & 1);
+            let Rows {
+                dst,
+                src,
+                d0,
+                s0,
+                nb,
+                k0,
+                sh,
+                ..
+            } = *self;
+            let (chunks, last) = (nb.div_ceil(32), nb - 32);
+            let (up, down) = if MSB { (sh, 8 - sh) } else { (8 - sh, sh) };
+            let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
+            let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
+            let mu = _mm256_set1_epi8((0xffu16 << up) as u8 as i8);
+            let (mut first_m, mut last_m) = ([0xffu8; 32], [0xffu8; 32]);
+            first_m[0] = self.first_m;
+            last_m[nb - 1 - last] = self.last_m;
+            // SAFETY: 32-byte reads of local arrays.
+            let (first_mask, last_mask) = unsafe {
+                (
+                    _mm256_loadu_si256(first_m.as_ptr().cast()),
+                    _mm256_loadu_si256(last_m.as_ptr().cast()),
+                )
+            };
+            let ones = _mm256_set1_epi32(-1);
+            // The mode's result where `m` is set, the old bits elsewhere.
+            let merge = |s: __m256i, old: __m256i, m: __m256i| {
+                let new = unsafe { apply::<CODE>(s, old) };
+                _mm256_or_si256(_mm256_and_si256(new, m), _mm256_andnot_si256(m, old))
+            };
+            for r in 0..self.h {
+                // Row r's first source and destination bytes, as offsets
+                // into the planes' buffers (rows 0 and h − 1 of both were
+                // bounds-checked).
+                let sr = s0 + r * src.stride;
+                let d = dst.ptr.wrapping_add(d0 + r * dst.stride);
+                // Destination bytes off..off + 32 from the source pairs
+                // k0 + j (+ ax, + bx): the bits of a shifted up by `up`
+                // within each byte, those of b shifted down by `down`.
+                let pair = |a: __m256i, b: __m256i| {
+                    let (a, b) = (_mm256_sll_epi16(a, cu), _mm256_srl_epi16(b, cd));
+                    _mm256_or_si256(_mm256_and_si256(mu, a), _mm256_andnot_si256(mu, b))
+                };
+                let at = sr as isize + k0;
+                // Most rows' windows all lie in the source buffer: plain
+                // loads; the first and last row may reach past its ends.
+                let inside = at >= 0 && at as usize + last + 33 <= src.len;
+                let shifted = |off: usize| {
+                    let at = at + off as isize;
+                    // SAFETY: with `inside`, at..at + 33 lies in the
+                    // buffer for every off ≤ last; `window` reads no byte
+                    // outside it.
+                    unsafe {
+                        if inside {
+                            let p = src.ptr.add(at as usize);
+                            pair(
+                                _mm256_loadu_si256(p.add(ax as usize).cast()),
+                                _mm256_loadu_si256(p.add(bx as usize).cast()),
+                            )
+                        } else {
+                            pair(window(src.ptr, src.len, at + ax), window(src.ptr, src.len, at + bx))
+                        }
+                    }
+                };
+                // SAFETY: every load and store of d below lies in the
+                // destination row's nb bytes: chunks at off ≤ nb − 64
+                // and the last at nb − 32 (nb > 32, the caller's).
+                unsafe {
+                    let old_last = _mm256_loadu_si256(d.add(last).cast());
+                    let old = _mm256_loadu_si256(d.cast());
+                    _mm256_storeu_si256(d.cast(), merge(shifted(0), old, first_mask));
+                    for c in 1..chunks - 1 {
+                        let at = d.add(32 * c);
+                        let new = if reads_dst {
+                            apply::<CODE>(shifted(32 * c), _mm256_loadu_si256(at.cast()))
+                        } else {
+                            apply::<CODE>(shifted(32 * c), ones)
+                        };
+                        _mm256_storeu_si256(at.cast(), new);
+                    }
+                    // Lanes shared with the chunk before are written again
+                    // with the same values: both come from the old bytes.
+                    _mm256_storeu_si256(d.add(last).cast(), merge(shifted(last), old_last, last_mask));
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -294,14 +477,15 @@ mod tests {
         }
     }
 
-    /// The chunked rows against a pixel-by-pixel copy through the mode,
-    /// for every phase pair, rows of 17 to 300 bytes (one chunk, two, and
-    /// many, ending anywhere in a chunk), all 16 modes and every packed
-    /// format.
+    /// The chunked rows (AVX-512 where the CPU has it, and AVX2) against a
+    /// pixel-by-pixel copy through the mode, for every phase pair, rows of
+    /// 17 to 300 bytes (one chunk, two, and many, ending anywhere in a
+    /// chunk; the first row's first and the last row's last source windows
+    /// at the buffers' ends), all 16 modes and every packed format.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[test]
     fn chunked_rows_are_the_pixel_by_pixel_copy() {
-        if !std::is_x86_feature_detected!("avx512bw") {
+        if !std::is_x86_feature_detected!("avx2") {
             return;
         }
         let mut next = crate::test_rng::xorshift(0x94d0_49bb_1331_11ebu64);
@@ -327,14 +511,27 @@ mod tests {
                     super::super::narrow::tests::packed_case(&mut next, format, (sw, dw, h), (sx, dx, w), rop);
                 let rect = Rect::new(dx as i32, 0, w, h);
                 let mut got = start.clone();
-                if !packed_rows(&got.plane_mut(), rect, &src.plane(), sx, 0, rop) {
-                    continue;
+                if packed_rows(&got.plane_mut(), rect, &src.plane(), sx, 0, rop) {
+                    assert!(
+                        got.bytes() == want.bytes(),
+                        "{format:?} {rop:?} w {w} sx {sx} dx {dx} dw {dw}"
+                    );
+                    checked += 1;
                 }
-                assert!(
-                    got.bytes() == want.bytes(),
-                    "{format:?} {rop:?} w {w} sx {sx} dx {dx} dw {dw}"
-                );
-                checked += 1;
+                // The AVX2 walk too where AVX-512 took the case.
+                let mut got = start.clone();
+                let (dp, sp) = (got.plane_mut(), src.plane());
+                let rows = Rows::new(&dp, rect, &sp, sx, 0);
+                if rows.nb > 32 {
+                    // SAFETY: the CPU has AVX2 (checked above); the rows
+                    // span more than 32 bytes.
+                    unsafe { avx2::run(&rows, rop) };
+                    assert!(
+                        got.bytes() == want.bytes(),
+                        "AVX2: {format:?} {rop:?} w {w} sx {sx} dx {dx} dw {dw}"
+                    );
+                    checked += 1;
+                }
             }
         }
         assert!(checked > 1000, "{checked}");
