@@ -191,18 +191,14 @@ mod avx512 {
     /// The CPU must have AVX-512 BW.
     #[target_feature(enable = "avx512f,avx512bw")]
     pub(super) unsafe fn run(rows: &Rows, rop: Rop) {
-        macro_rules! by_mode {
-            ($($code:literal)*) => {
-                match (rop.code(), rows.msb) {
-                    $(
-                        ($code, true) => rows.avx512::<{ super::super::narrow::table($code) }, true>(),
-                        ($code, false) => rows.avx512::<{ super::super::narrow::table($code) }, false>(),
-                    )*
-                    _ => unreachable!("a mode code is below 16"),
-                }
-            };
-        }
-        by_mode!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+        use super::super::narrow::table;
+        by_mode!(
+            rop,
+            rows.msb,
+            rows.avx512,
+            table,
+            unreachable!("a mode code is below 16")
+        )
     }
 
     impl Rows<'_> {
@@ -301,18 +297,11 @@ mod avx2 {
     /// The CPU must have AVX2; the rows span more than 32 bytes.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn run(rows: &Rows, rop: Rop) {
-        macro_rules! by_mode {
-            ($($code:literal)*) => {
-                match (rop.code(), rows.msb) {
-                    $(
-                        ($code, true) => rows.avx2::<$code, true>(),
-                        ($code, false) => rows.avx2::<$code, false>(),
-                    )*
-                    _ => unreachable!("a mode code is below 16"),
-                }
-            };
+        /// The mode's code as it is.
+        const fn code(c: u8) -> u8 {
+            c
         }
-        by_mode!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+        by_mode!(rop, rows.msb, rows.avx2, code, unreachable!("a mode code is below 16"))
     }
 
     /// `Rop::apply` of mode `CODE` on 256 bits: the minterms the mode
@@ -363,7 +352,7 @@ mod avx2 {
         fn avx2<const CODE: u8, const MSB: bool>(&self) {
             // Modes that ignore the destination (clear, copy, inverted
             // copy, set) need no load of it in the middle of a row.
-            let reads_dst = (CODE >> 3 & 1) != (CODE >> 2 & 1) || (CODE >> 1 & 1) != (CODE & 1);
+            let reads_dst = Rop::from_code(CODE).is_none_or(Rop::reads_destination);
             let Rows {
                 dst,
                 src,

@@ -275,18 +275,7 @@ mod avx512 {
     /// The CPU must have AVX-512 BW and VL.
     #[target_feature(enable = "avx512f,avx512bw,avx512vl")]
     pub(super) unsafe fn run(rows: &Rows, rop: Rop) {
-        macro_rules! by_mode {
-            ($($code:literal)*) => {
-                match (rop.code(), rows.msb) {
-                    $(
-                        ($code, true) => rows.avx512::<{ table($code) }, true>(),
-                        ($code, false) => rows.avx512::<{ table($code) }, false>(),
-                    )*
-                    _ => rows.run_words(rop),
-                }
-            };
-        }
-        by_mode!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+        by_mode!(rop, rows.msb, rows.avx512, table, rows.run_words(rop))
     }
 
     impl Rows<'_> {
