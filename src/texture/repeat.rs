@@ -82,6 +82,16 @@ pub(super) trait Lanes {
             )
         }
     }
+    /// [`Lanes::load_pairs`] at the lanes' indices and at `down` words
+    /// past them (the next row's): one pass over the indices for both.
+    ///
+    /// # Safety
+    /// Every index, and every index plus `down`, and their successors lie
+    /// in the allocation at `base`.
+    #[inline(always)]
+    unsafe fn load_two_rows(base: *const i32, idx: Self::I, down: usize) -> [(Self::I, Self::I); 2] {
+        unsafe { [Self::load_pairs(base, idx), Self::load_pairs(base.add(down), idx)] }
+    }
     /// True if any lane of `a` equals the same lane of `b`.
     unsafe fn any_eq(a: Self::I, b: Self::I) -> bool;
 }
@@ -207,25 +217,47 @@ impl Lanes for Avx2 {
         unsafe {
             let mut at = [0i32; 8];
             _mm256_storeu_si256(at.as_mut_ptr().cast(), idx);
-            // SAFETY: the caller's contract: words at and at + 1 are the
-            // allocation's, so are the eight bytes from at.
-            let q = |k: usize| _mm_loadl_epi64(base.add(at[k] as usize).cast());
-            let two = |i: usize, j: usize| _mm_unpacklo_epi64(q(i), q(j));
-            // Pairs 0, 1, 4, 5 and 2, 3, 6, 7: a shuffle of the two takes
-            // the first (second) words of 0..4 in the low half, of 4..8 in
-            // the high one.
-            let a = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(0, 1)), two(4, 5));
-            let b = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(2, 3)), two(6, 7));
-            let (a, b) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
-            (
-                _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
-                _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
-            )
+            // SAFETY: the caller's contract.
+            avx2_pairs(base, &at)
+        }
+    }
+    #[inline(always)]
+    unsafe fn load_two_rows(base: *const i32, idx: __m256i, down: usize) -> [(__m256i, __m256i); 2] {
+        unsafe {
+            let mut at = [0i32; 8];
+            _mm256_storeu_si256(at.as_mut_ptr().cast(), idx);
+            // SAFETY: the caller's contract.
+            [avx2_pairs(base, &at), avx2_pairs(base.add(down), &at)]
         }
     }
     #[inline(always)]
     unsafe fn any_eq(a: __m256i, b: __m256i) -> bool {
         _mm256_movemask_epi8(_mm256_cmpeq_epi32(a, b)) != 0
+    }
+}
+
+/// The words at `base + at[k]` and the next, for the eight `k`, as two
+/// vectors: eight 8-byte loads split into the two words.
+///
+/// # Safety
+/// AVX2; words `at[k]` and `at[k] + 1` past `base` are the allocation's.
+#[inline(always)]
+unsafe fn avx2_pairs(base: *const i32, at: &[i32; 8]) -> (__m256i, __m256i) {
+    unsafe {
+        // SAFETY: the caller's contract: the eight bytes from each at[k]
+        // are the allocation's.
+        let q = |k: usize| _mm_loadl_epi64(base.add(at[k] as usize).cast());
+        let two = |i: usize, j: usize| _mm_unpacklo_epi64(q(i), q(j));
+        // Pairs 0, 1, 4, 5 and 2, 3, 6, 7: a shuffle of the two takes the
+        // first (second) words of 0..4 in the low half, of 4..8 in the
+        // high one.
+        let a = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(0, 1)), two(4, 5));
+        let b = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(2, 3)), two(6, 7));
+        let (a, b) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
+        (
+            _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
+            _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
+        )
     }
 }
 
@@ -373,6 +405,9 @@ struct Repeat<L: Lanes> {
     size: [L::F; 2],
     mask: [L::I; 2],
     shift: __m128i,
+    /// The last row's first index, (height − 1) << shift, in every lane.
+    last_row: L::I,
+    width: usize,
 }
 
 impl<L: Lanes> Repeat<L> {
@@ -384,6 +419,8 @@ impl<L: Lanes> Repeat<L> {
                 size: [L::splat_f(w as f32), L::splat_f(h as f32)],
                 mask: [L::splat_i(w as i32 - 1), L::splat_i(h as i32 - 1)],
                 shift: _mm_cvtsi32_si128(w.trailing_zeros() as i32),
+                last_row: L::splat_i(((h - 1) << w.trailing_zeros()) as i32),
+                width: w as usize,
             }
         }
     }
@@ -418,11 +455,16 @@ impl<L: Lanes> Repeat<L> {
             let ([t0, t1], [b0, b1]) = if !LOADS || L::any_eq(c0, mw) {
                 // Some lane wraps to column 0.
                 ([g(r0, c0), g(r0, c1)], [g(r1, c0), g(r1, c1)])
-            } else {
+            } else if L::any_eq(r0, self.last_row) {
                 // SAFETY: c0 < width − 1 in every lane, so c0 + 1 is the
                 // same row's next texel.
                 let p = |r: L::I| L::load_pairs(self.base, L::or(r, c0));
                 let ((t0, t1), (b0, b1)) = (p(r0), p(r1));
+                ([t0, t1], [b0, b1])
+            } else {
+                // SAFETY: as above, and no lane's row is the last, so the
+                // row below is width words on.
+                let [(t0, t1), (b0, b1)] = L::load_two_rows(self.base, L::or(r0, c0), self.width);
                 ([t0, t1], [b0, b1])
             };
             let top = lerp::<L>(t0, t1, fx);
