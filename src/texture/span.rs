@@ -450,12 +450,10 @@ impl Texture {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
             let n = u.len().min(v.len()).min(out.len()).min(LANES);
-            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
-            if !trilinear || n == 0 || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
+            let Some(k) = self.register_plan(d, s, n).filter(|_| n > 0) else {
                 return Short::Declined;
-            }
+            };
             let top = (self.levels.len() - 1) as u32;
-            let k = short::PlanConsts::new(self, s);
             let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
             // SAFETY: the CPU has AVX2; every slice of d holds n ≤ 8 points.
             if !unsafe { short::trilinear_plan(d.map(|d| &d[..n]), &k, &mut level, &mut weight) } {
@@ -481,6 +479,17 @@ impl Texture {
         Short::Declined
     }
 
+    /// `short::trilinear_plan`'s constants, where it applies to the first
+    /// `n` points of `d` under `s`: `LINEAR_MIPMAP_LINEAR` with `LINEAR`
+    /// magnification, every slice that long, and AVX2.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[inline(always)]
+    fn register_plan(&self, d: [&[f32]; 4], s: &Sampler, n: usize) -> Option<short::PlanConsts> {
+        let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
+        (trilinear && d.iter().all(|d| d.len() >= n) && std::is_x86_feature_detected!("avx2"))
+            .then(|| short::PlanConsts::new(self, s))
+    }
+
     /// `lod_piece` then `plan_piece` for the first `n` points, eight at a
     /// time in registers (`short::trilinear_plan`), for
     /// `LINEAR_MIPMAP_LINEAR` with `LINEAR` magnification, where every point
@@ -499,11 +508,9 @@ impl Texture {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
             let n = n.min(N);
-            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
-            if !trilinear || d.iter().any(|d| d.len() < n) || !std::is_x86_feature_detected!("avx2") {
+            let Some(k) = self.register_plan(d, s, n) else {
                 return false;
-            }
-            let k = short::PlanConsts::new(self, s);
+            };
             for start in (0..n).step_by(LANES) {
                 let end = (start + LANES).min(n);
                 let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
