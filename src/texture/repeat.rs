@@ -67,20 +67,28 @@ pub(super) trait Lanes {
     unsafe fn shr16_8(a: Self::I) -> Self::I;
     /// The words of `base` at the lanes' indices.
     unsafe fn gather(base: *const i32, idx: Self::I) -> Self::I;
-    /// The words of `base` at the lanes' indices and at the next ones,
-    /// read as one 8-byte load a lane (where that beats two gathers; two
-    /// gathers by default).
+    /// The words of `base` at the lanes' indices and at the next ones, as
+    /// two gathers.
     ///
     /// # Safety
     /// Every index and its successor lie in the allocation at `base`.
     #[inline(always)]
-    unsafe fn load_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
+    unsafe fn gather_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
         unsafe {
             (
                 Self::gather(base, idx),
                 Self::gather(base, Self::add32(idx, Self::splat_i(1))),
             )
         }
+    }
+    /// [`Lanes::gather_pairs`] read as one 8-byte load a lane where that
+    /// beats two gathers (by default, the gathers).
+    ///
+    /// # Safety
+    /// As [`Lanes::gather_pairs`].
+    #[inline(always)]
+    unsafe fn load_pairs(base: *const i32, idx: Self::I) -> (Self::I, Self::I) {
+        unsafe { Self::gather_pairs(base, idx) }
     }
     /// [`Lanes::load_pairs`] at the lanes' indices and at `down` words
     /// past them (the next row's): one pass over the indices for both.
@@ -580,10 +588,7 @@ unsafe fn time_pairs() -> bool {
                 let (a, b) = if loads {
                     Avx2::load_pairs(base, k)
                 } else {
-                    (
-                        Avx2::gather(base, k),
-                        Avx2::gather(base, Avx2::add32(k, Avx2::splat_i(1))),
-                    )
+                    Avx2::gather_pairs(base, k)
                 };
                 acc = Avx2::add32(acc, Avx2::or(a, b));
             }
