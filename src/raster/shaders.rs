@@ -52,9 +52,7 @@ const MAGNIFIED_BELOW: f32 = -1.0 / 64.0;
 /// `[l0, l1]`: the largest [`Texture::level_differences`] of the level
 /// pairs that range blends, under `REPEAT`; else the channel range.
 fn level_step(tex: &Texture, s: &Sampler, l0: f32, l1: f32) -> f32 {
-    use crate::texture::Wrap;
-    let repeat = s.wrap_s == Wrap::Repeat && s.wrap_t == Wrap::Repeat;
-    match tex.level_differences().filter(|_| repeat) {
+    match repeat_differences(tex, s) {
         Some(d) if !d.is_empty() => {
             let pair = |l: f32| (l.max(0.0) as usize).min(d.len() - 1);
             d[pair(l0)..=pair(l1)].iter().copied().max().unwrap_or(255) as f32
@@ -62,6 +60,14 @@ fn level_step(tex: &Texture, s: &Sampler, l0: f32, l1: f32) -> f32 {
         Some(_) => 0.0,
         None => tex.channel_range() as f32,
     }
+}
+
+/// [`Texture::level_differences`] where `s` repeats both ways (the bounds
+/// hold there); `None` where the channel range must stand in for them.
+fn repeat_differences<'t>(tex: &'t Texture, s: &Sampler) -> Option<&'t [u8]> {
+    use crate::texture::Wrap;
+    let repeat = s.wrap_s == Wrap::Repeat && s.wrap_t == Wrap::Repeat;
+    tex.level_differences().filter(|_| repeat)
 }
 
 /// The narrowest brilinear band the automatic mode uses: a band b reads
@@ -117,11 +123,9 @@ impl SharedLod {
     /// (budget − ½)/D each: so Δλ ≤ 2·(budget − ½)/D_min covers both (a
     /// little more for the rounding of those tests).
     fn new(tex: &Texture, exact: Sampler, budget: f32) -> Self {
-        use crate::texture::Wrap;
         let top = (tex.levels().len() - 1) as f32;
-        let repeat = exact.wrap_s == Wrap::Repeat && exact.wrap_t == Wrap::Repeat;
         let range = [tex.channel_range()];
-        let d: &[u8] = match tex.level_differences().filter(|_| repeat) {
+        let d: &[u8] = match repeat_differences(tex, &exact) {
             Some(d) => d,
             None if top > 0.0 => &range,
             None => &[],
@@ -258,8 +262,9 @@ pub struct Textured<'t> {
     /// The λ above which the texture is one colour, and the colour
     /// ([`Texture::flat_tail`]), for samplers that read no border.
     flat: Option<(f32, [u8; 4])>,
-    /// The automatic mode's shared LOD: the sampler with the exact LOD and
-    /// the error allowed (see [`Textured::auto`]).
+    /// The automatic mode's shared LOD: the sampler with the exact LOD, the
+    /// error allowed and the quick refusal's bounds (see
+    /// [`Textured::auto`]).
     shared_lod: Option<SharedLod>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
