@@ -148,15 +148,21 @@ struct Plan {
 
 #[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
 impl Rows<'_> {
+    /// The source pair's shifts and offsets, `(up, down, ax, bx)` (see
+    /// [`Plan`]): for MSB-first bytes `a` is the byte itself, shifted up by
+    /// `sh`; for LSB-first ones the byte after it.
+    fn shifts<const MSB: bool>(&self) -> (u32, u32, isize, isize) {
+        if MSB {
+            (self.sh, 8 - self.sh, 0, 1)
+        } else {
+            (8 - self.sh, self.sh, 1, 0)
+        }
+    }
+
     fn plan<const MSB: bool>(&self) -> Plan {
         let (nb, snb, k0) = (self.nb, self.snb, self.k0);
         let (chunks, last) = (nb.div_ceil(64), nb.saturating_sub(64));
-        let (up, down) = if MSB {
-            (self.sh, 8 - self.sh)
-        } else {
-            (8 - self.sh, self.sh)
-        };
-        let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
+        let (up, down, ax, bx) = self.shifts::<MSB>();
         let src_lanes = |off: usize| (lanes(k0 + ax + off as isize, snb), lanes(k0 + bx + off as isize, snb));
         let mut first_m = [0xffu8; 64];
         first_m[0] = self.first_m;
@@ -360,12 +366,10 @@ mod avx2 {
                 s0,
                 nb,
                 k0,
-                sh,
                 ..
             } = *self;
             let (chunks, last) = (nb.div_ceil(32), nb - 32);
-            let (up, down) = if MSB { (sh, 8 - sh) } else { (8 - sh, sh) };
-            let (ax, bx) = if MSB { (0, 1) } else { (1, 0) };
+            let (up, down, ax, bx) = self.shifts::<MSB>();
             let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
             let mu = _mm256_set1_epi8((0xffu16 << up) as u8 as i8);
             let (mut first_m, mut last_m) = ([0xffu8; 32], [0xffu8; 32]);
