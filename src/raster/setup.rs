@@ -9,6 +9,8 @@
 //! coordinate is below 2^29 units and every product below 2^59: no
 //! overflow.
 
+use core::num::NonZeroU64;
+
 use super::{Interpolation, RasterState, Vertex};
 use crate::Rect;
 
@@ -393,8 +395,11 @@ impl<const N: usize> Setup<N> {
         if bx0 > bx1 || by0 > by1 {
             return Ok(());
         }
+        let Some((mut walk, (by0, by1))) = EdgeWalk::new(self, (by0, by1)) else {
+            return Ok(());
+        };
         for py in by0..=by1 {
-            if let Some((s, t)) = self.row_extent(py, bx0, bx1) {
+            if let Some((s, t)) = walk.next_row(bx0, bx1) {
                 f(py as u32, s as u32, t as u32 + 1)?;
             }
         }
@@ -407,7 +412,9 @@ impl<const N: usize> Setup<N> {
     /// `px` from below (a > 0) or above (a < 0), exactly, in integers.
     ///
     /// Magnitudes (module docs): every term is below 2^60, so `k` and the
-    /// quotients fit an i64.
+    /// quotients fit an i64. [`EdgeWalk`] gives the same extents a row
+    /// at a time; this is the reference its tests hold it to.
+    #[cfg(test)]
     fn row_extent(&self, py: i64, bx0: i64, bx1: i64) -> Option<(i64, i64)> {
         let cy = py * self.unit + self.half;
         let (mut lo, mut hi) = (bx0, bx1);
@@ -688,6 +695,96 @@ impl<const N: usize> Setup<N> {
     }
 }
 
+/// [`Setup::row_extent`] for consecutive rows, with what does not change
+/// from row to row worked out once per triangle. Edge `i` holds pixel
+/// `px` of row `py` inside when `d·px + k(py) ≥ 0`, `d = a·unit`, `k`
+/// stepping by `b·unit` a row. An edge with `d > 0` bounds the run from
+/// the left, `px ≥ ⌈−k/d⌉ = −⌊k/d⌋`; one with `d < 0` from the right,
+/// `px ≤ ⌊k/−d⌋`; a horizontal one (`d = 0`) bounds the rows instead,
+/// and is applied to the row range once. The edges' slopes sum to zero,
+/// so one or two edges bound each side: a row costs a division per
+/// slanted edge.
+pub(super) struct EdgeWalk {
+    /// `(k, step, |d|)` of the first left and right edges, and of the
+    /// second where there is one.
+    left: (i64, i64, NonZeroU64),
+    right: (i64, i64, NonZeroU64),
+    left2: Option<(i64, i64, NonZeroU64)>,
+    right2: Option<(i64, i64, NonZeroU64)>,
+}
+
+/// ⌊k/d⌋, exactly: for k < 0 it is −⌈|k|/d⌉ = −⌊(|k| − 1)/d⌋ − 1, and
+/// `!k` is |k| − 1 there. An unsigned divisor known not to be zero needs
+/// no checks, and small operands take the processor's 32-bit divide.
+#[inline(always)]
+fn floor_div(k: i64, d: NonZeroU64) -> i64 {
+    let neg = k >> 63;
+    (((k ^ neg) as u64 / d) as i64) ^ neg
+}
+
+impl EdgeWalk {
+    /// The walk over rows `rows` (inclusive), and the rows the
+    /// horizontal edges leave of them (`None`: none).
+    pub(super) fn new<const N: usize>(s: &Setup<N>, rows: (i64, i64)) -> Option<(Self, (i64, i64))> {
+        let (mut y0, mut y1) = rows;
+        let mut left = [None; 2];
+        let mut right = [None; 2];
+        for i in 0..3 {
+            let (a, step) = (s.a[i], s.b[i] * s.unit);
+            // k(py) = step·py + k0.
+            let k0 = s.b[i] * s.half + s.c[i] + s.bias[i] + a * s.half;
+            let d = a * s.unit;
+            let side = if d > 0 { &mut left } else { &mut right };
+            if let Some(ad) = NonZeroU64::new(d.unsigned_abs()) {
+                let slot = if side[0].is_none() { 0 } else { 1 };
+                side[slot] = Some((k0, step, ad));
+                continue;
+            }
+            // Horizontal: the rows with step·py + k0 ≥ 0 (step ≠ 0: the
+            // edge has length).
+            let ad = NonZeroU64::new(step.unsigned_abs())?;
+            if step > 0 {
+                y0 = y0.max(-floor_div(k0, ad));
+            } else {
+                y1 = y1.min(floor_div(k0, ad));
+            }
+        }
+        if y0 > y1 {
+            return None;
+        }
+        let at = |e: (i64, i64, NonZeroU64)| (e.0 + e.1 * y0, e.1, e.2);
+        Some((
+            EdgeWalk {
+                left: at(left[0]?),
+                right: at(right[0]?),
+                left2: left[1].map(at),
+                right2: right[1].map(at),
+            },
+            (y0, y1),
+        ))
+    }
+
+    /// The covered pixels `lo..=hi` of this row within `[bx0, bx1]`
+    /// (as [`Setup::row_extent`]); then steps to the next row.
+    #[inline(always)]
+    pub(super) fn next_row(&mut self, bx0: i64, bx1: i64) -> Option<(i64, i64)> {
+        let step = |e: &mut (i64, i64, NonZeroU64)| {
+            let q = floor_div(e.0, e.2);
+            e.0 += e.1;
+            q
+        };
+        let mut lo = bx0.max(-step(&mut self.left));
+        let mut hi = bx1.min(step(&mut self.right));
+        if let Some(e) = &mut self.left2 {
+            lo = lo.max(-step(e));
+        }
+        if let Some(e) = &mut self.right2 {
+            hi = hi.min(step(e));
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+}
+
 /// See [`Setup::row_footprint`].
 pub(super) struct RowFootprint {
     /// L_x of each varying, scaled.
@@ -744,5 +841,66 @@ impl RowFootprint {
         };
         let r = [num_lo / sq(sq(vhi)), num_hi / sq(sq(vlo))];
         (r[0].is_finite() && r[1].is_finite()).then_some(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The row walk gives [`Setup::row_extent`]'s run on every row of
+    /// random triangles: tiny and huge, slivers, horizontal and vertical
+    /// edges (coordinates on a coarse grid make them common), both
+    /// windings, every sub-pixel precision.
+    #[test]
+    fn edge_walk_is_row_extent_on_every_row() {
+        let mut next = crate::test_rng::xorshift(0x243f_6a88_85a3_08d3);
+        let mut ids = TriangleIds::new();
+        let (mut rows, mut runs) = (0u64, 0u64);
+        for case in 0..20_000 {
+            let mut rs = RasterState::new(256, 256);
+            rs.subpixel_bits = (next() % 9) as u32;
+            // Scales from a pixel to far past the target, on grids from
+            // 1/8 pixel to none.
+            let scale = [0.02f32, 0.1, 1.0, 8.0][case % 4];
+            let grid = [0.0f32, 8.0, 64.0][(case / 4) % 3];
+            let (cx, cy) = (
+                (next() % 1000) as f32 / 500.0 - 1.0,
+                (next() % 1000) as f32 / 500.0 - 1.0,
+            );
+            let mut coord = |c: f32| {
+                let v = c + ((next() % 2001) as f32 / 1000.0 - 1.0) * scale;
+                if grid > 0.0 {
+                    (v * grid).round() / grid
+                } else {
+                    v
+                }
+            };
+            let t: [Vertex<0>; 3] = core::array::from_fn(|_| Vertex::new([coord(cx), coord(cy), 0.0, 1.0], []));
+            let Some(s) = Setup::new(&t, &rs, 1.0 / 65536.0, &mut ids) else {
+                continue;
+            };
+            let (bx0, bx1) = (s.px0.max(-3), s.px1.min(300));
+            let (by0, by1) = (s.py0.max(-3), s.py1.min(300));
+            if bx0 > bx1 || by0 > by1 {
+                continue;
+            }
+            let walk = EdgeWalk::new(&s, (by0, by1));
+            let (y0, y1) = walk.as_ref().map_or((by1 + 1, by1), |w| w.1);
+            let mut walk = walk.map(|w| w.0);
+            for py in by0..=by1 {
+                let want = s.row_extent(py, bx0, bx1);
+                let got = if (y0..=y1).contains(&py) {
+                    walk.as_mut().and_then(|w| w.next_row(bx0, bx1))
+                } else {
+                    None
+                };
+                assert_eq!(got, want, "case {case} row {py}");
+                rows += 1;
+                runs += u64::from(want.is_some());
+            }
+        }
+        // The cases reach many rows, most of them covered.
+        assert!(rows > 200_000 && runs > rows / 2, "{rows} rows, {runs} runs");
     }
 }
