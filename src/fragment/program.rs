@@ -1100,6 +1100,12 @@ fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u
     let src: &[u8] = bytemuck::cast_slice(src);
     let n = dst.len().min(src.len());
     match live {
+        // A short run by words: a call to `memcpy` costs more than it.
+        None if n <= 32 => {
+            for (d, s) in dst[..n].chunks_exact_mut(4).zip(src[..n].chunks_exact(4)) {
+                d.copy_from_slice(s);
+            }
+        }
         None => dst[..n].copy_from_slice(&src[..n]),
         Some(live) => {
             // A select per word, not a branch: a depth test's pass or fail

@@ -356,14 +356,16 @@ impl<F> core::fmt::Debug for PerFragment<F> {
 
 impl<const N: usize, F: FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>> SpanShader<N> for PerFragment<F> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        for i in 0..span.len() {
+        let n = span.len().min(out.colors.len()).min(out.cover.len());
+        // Zipped slices of one length: no bounds check a pixel.
+        let pixels = out.colors[..n].iter_mut().zip(&mut out.cover[..n]);
+        for (i, (color, cover)) in pixels.enumerate() {
             match (self.0)(&span.fragment(i)) {
-                Some(c) => {
-                    if let Some(o) = out.colors.get_mut(i) {
-                        *o = c;
-                    }
+                Some(c) => *color = c,
+                None => {
+                    *cover = 0;
+                    out.any_discard = true;
                 }
-                None => out.discard(i),
             }
         }
     }
