@@ -349,12 +349,15 @@ impl SpanBuffers {
 }
 
 /// The triangle front end shared by every draw: count, clip, set up,
-/// cull; `f` gets each surviving piece and the clipped bounds.
+/// cull; `f` gets each surviving piece and the clipped bounds. With
+/// `centres` (coverage at pixel centres, not at samples), a triangle
+/// that covers no pixel centre is dropped before its planes are set up.
 fn for_each_setup<const N: usize>(
     vertices: &[Vertex<N>],
     raster: &RasterState,
     depth_res: f64,
     bounds: Option<Rect>,
+    centres: bool,
     stats: &mut DrawStats,
     mut f: impl FnMut(&setup::Setup<N>, Rect, &mut DrawStats) -> Result<(), Error>,
 ) -> Result<(), Error> {
@@ -390,9 +393,11 @@ fn for_each_setup<const N: usize>(
         if clip::trivially_inside(&tri, g) {
             // Unclipped: one piece, set up in place.
             // By reference: moving the set-up out would copy it.
-            match &setup::Setup::new(&tri, raster, depth_res, &mut ids) {
-                Some(s) => piece(s, bounds, stats)?,
-                None => stats.discarded += 1,
+            match &setup::Setup::build(&tri, raster, depth_res, &mut ids, centres.then_some(bounds)) {
+                setup::Built::Ready(s) => piece(s, bounds, stats)?,
+                setup::Built::Degenerate | setup::Built::Culled => stats.discarded += 1,
+                // Nothing to draw; counted as a drawn triangle would be.
+                setup::Built::Empty { affine } => stats.affine += u64::from(*affine),
             }
             continue;
         }
@@ -502,6 +507,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
         raster,
         depth_res,
         bounds,
+        true,
         &mut stats,
         |setup, bounds, stats| {
             setup.for_each_span(bounds, |y, x0, x1| {
@@ -568,6 +574,8 @@ pub fn draw_triangles_ms_with<const N: usize>(
         raster,
         depth_res,
         bounds,
+        // Samples away from the centre can be covered where no centre is.
+        false,
         &mut stats,
         |setup, bounds, stats| {
             let offsets = setup.sample_offsets(pos);
@@ -625,4 +633,75 @@ pub fn draw_indexed<const N: usize, C: StorageMut>(
         }
     }
     Ok(total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Dropping the triangles that cover no pixel centre before their
+    /// planes changes nothing a draw reports: on dense meshes of tiny
+    /// and small triangles, with culling and `Auto` interpolation, the
+    /// front end with the shortcut hands on the same spans and counts the
+    /// same stats as without it.
+    #[test]
+    fn dropping_empty_triangles_early_changes_no_span_or_stat() {
+        let mut next = crate::test_rng::xorshift(0x1319_8a2e_0370_7344);
+        let mut dropped = 0;
+        for case in 0..400 {
+            let mut rs = RasterState::new(64, 48);
+            rs.cull = [Cull::None, Cull::Back, Cull::Front][case % 3];
+            if case % 2 == 0 {
+                rs.interpolation = Interpolation::Auto { max_error: 0.01 };
+            }
+            let size = [0.004f32, 0.02, 0.1][(case / 3) % 3];
+            let mut verts = alloc::vec::Vec::new();
+            for _ in 0..60 {
+                let (cx, cy) = (
+                    (next() % 2400) as f32 / 1000.0 - 1.2,
+                    (next() % 2400) as f32 / 1000.0 - 1.2,
+                );
+                for _ in 0..3 {
+                    let r = |n: u64| (n % 2001) as f32 / 1000.0 - 1.0;
+                    let w = 0.5 + (next() % 100) as f32 / 50.0;
+                    let (x, y) = (cx + r(next()) * size, cy + r(next()) * size);
+                    verts.push(Vertex::new([x * w, y * w, 0.0, w], [r(next()), r(next())]));
+                }
+            }
+            let bounds = Some(Rect::new(3, 2, 57, 44));
+            let run = |centres: bool| {
+                let (mut stats, mut spans) = (DrawStats::default(), alloc::vec::Vec::new());
+                for_each_setup(&verts, &rs, 1e-6, bounds, centres, &mut stats, |s, b, st| {
+                    s.for_each_span(b, |y, x0, x1| {
+                        st.fragments += u64::from(x1 - x0);
+                        spans.push((y, x0, x1));
+                        Ok::<(), Error>(())
+                    })
+                })
+                .unwrap();
+                (stats, spans)
+            };
+            let (with, without) = (run(true), run(false));
+            assert_eq!(with.1, without.1, "case {case}");
+            let s = (with.0, without.0);
+            assert_eq!(
+                (s.0.triangles, s.0.discarded, s.0.fragments, s.0.affine),
+                (s.1.triangles, s.1.discarded, s.1.fragments, s.1.affine),
+                "case {case}"
+            );
+            let mut ids = setup::TriangleIds::new();
+            dropped += verts
+                .chunks_exact(3)
+                .filter(|t| {
+                    let t = [t[0], t[1], t[2]];
+                    matches!(
+                        setup::Setup::build(&t, &rs, 1e-6, &mut ids, bounds),
+                        setup::Built::Empty { .. }
+                    )
+                })
+                .count();
+        }
+        // The meshes exercise the shortcut.
+        assert!(dropped > 5_000, "{dropped} dropped");
+    }
 }

@@ -102,9 +102,10 @@ impl<const N: usize> Setup<N> {
     }
 }
 
-/// A triangle ready for traversal.
+/// A triangle's coverage: its edge functions on the snapped grid and
+/// the box of pixel centres it can cover.
 #[derive(Clone, Debug)]
-pub(crate) struct Setup<const N: usize> {
+pub(crate) struct Edges {
     /// Edge functions `E_i = a·px + b·py + c` (edge opposite vertex i).
     a: [i64; 3],
     b: [i64; 3],
@@ -114,6 +115,55 @@ pub(crate) struct Setup<const N: usize> {
     /// 2^(S+1): units per pixel.
     unit: i64,
     half: i64,
+    /// Pixel bounding box (inclusive ranges), before clipping to a target.
+    px0: i64,
+    px1: i64,
+    py0: i64,
+    py1: i64,
+}
+
+/// What [`Setup::build`] made of a triangle.
+// Built in place and matched by reference: a box would cost an
+// allocation a triangle.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Built<const N: usize> {
+    /// Set up, to be drawn.
+    Ready(Setup<N>),
+    /// Zero area after snapping, or a vertex past the window's range.
+    Degenerate,
+    /// Facing the way [`RasterState::cull`] discards.
+    Culled,
+    /// It covers no pixel centre inside the bounds it was built for, so
+    /// its interpolation planes were not computed; `affine` is whether
+    /// [`Interpolation::Auto`] chose affine interpolation for it.
+    Empty { affine: bool },
+}
+
+impl Edges {
+    /// The pixel box `(bx0, bx1, by0, by1)` inside `bounds`, if any.
+    #[inline]
+    fn box_within(&self, bounds: Rect) -> Option<(i64, i64, i64, i64)> {
+        let bx0 = self.px0.max(bounds.x as i64);
+        let bx1 = self.px1.min(bounds.right() - 1);
+        let by0 = self.py0.max(bounds.y as i64);
+        let by1 = self.py1.min(bounds.bottom() - 1);
+        (bx0 <= bx1 && by0 <= by1).then_some((bx0, bx1, by0, by1))
+    }
+
+    /// Whether the box of pixel centres holds any inside `bounds`. (A
+    /// triangle can cover none even so; finding that out would cost a
+    /// walk of its rows, which every covering triangle would pay too.)
+    #[inline]
+    fn covers_any(&self, bounds: Rect) -> bool {
+        self.box_within(bounds).is_some()
+    }
+}
+
+/// A triangle ready for traversal.
+#[derive(Clone, Debug)]
+pub(crate) struct Setup<const N: usize> {
+    /// Coverage: the edge functions and the pixel box.
+    edges: Edges,
     pub(super) depth_offset: f64,
     pub(crate) front_facing: bool,
     /// The interpolation this triangle uses (`Auto` resolved).
@@ -121,11 +171,6 @@ pub(crate) struct Setup<const N: usize> {
     /// `Interpolation::Auto`'s budget, for the per-piece decision of
     /// [`super::SpanIn::varying`].
     pub(super) auto_error: Option<f32>,
-    /// Pixel bounding box (inclusive ranges), before clipping to a target.
-    px0: i64,
-    px1: i64,
-    py0: i64,
-    py1: i64,
     pub(crate) depth_slope: [f32; 2],
     /// Twice the signed area in snapped units, before re-orientation.
     pub(crate) signed_area2: i64,
@@ -152,6 +197,23 @@ impl<const N: usize> Setup<N> {
     /// Sets up a clipped triangle; `None` for a degenerate one (zero area
     /// after snapping).
     pub(crate) fn new(t: &[Vertex<N>; 3], rs: &RasterState, depth_res: f64, ids: &mut TriangleIds) -> Option<Self> {
+        match Self::build(t, rs, depth_res, ids, None) {
+            Built::Ready(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// [`Setup::new`]; with `within`, a triangle that [`RasterState::cull`]
+    /// discards or that covers no pixel centre inside `within` stops
+    /// before its interpolation planes, which cost most of a set-up (in a
+    /// dense mesh many triangles fall between pixel centres).
+    pub(crate) fn build(
+        t: &[Vertex<N>; 3],
+        rs: &RasterState,
+        depth_res: f64,
+        ids: &mut TriangleIds,
+        within: Option<Rect>,
+    ) -> Built<N> {
         let vp = &rs.viewport;
         let s = rs.subpixel_bits.min(8);
         let unit = 1i64 << (s + 1);
@@ -169,9 +231,15 @@ impl<const N: usize> Setup<N> {
             let wy = vp.y as f64 + (1.0 - ny) * 0.5 * vp.height as f64;
             let lim = super::clip::MAX_WINDOW as f64;
             if !(wx.abs() <= lim && wy.abs() <= lim) {
-                return None;
+                return Built::Degenerate;
             }
-            let snap = |v: f64| crate::float::floor(v * (1u64 << s) as f64 + 0.5) as i64 * 2;
+            // ⌊t⌋ as an integer: |t| < 2^29 here, so the conversion is
+            // exact and one comparison corrects its rounding to zero.
+            let snap = |v: f64| {
+                let t = v * (1u64 << s) as f64 + 0.5;
+                let i = t as i64;
+                (i - i64::from(i as f64 > t)) * 2
+            };
             x[i] = snap(wx);
             y[i] = snap(wy);
             (fx[i], fy[i]) = (wx, wy);
@@ -181,7 +249,7 @@ impl<const N: usize> Setup<N> {
         let area = |x: &[i64; 3], y: &[i64; 3]| (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
         let mut area2 = area(&x, &y);
         if area2 == 0 {
-            return None;
+            return Built::Degenerate;
         }
         // In these y-down coordinates a triangle the viewer sees as
         // counter-clockwise has negative area.
@@ -213,8 +281,59 @@ impl<const N: usize> Setup<N> {
         // `unit` is 2^(s+1): an arithmetic shift is the floored division.
         let to_px_hi = |v: i64| (v - half) >> (s + 1);
         let to_px_lo = |v: i64| -((half - v) >> (s + 1));
-        let (xmin, xmax) = (*x.iter().min()?, *x.iter().max()?);
-        let (ymin, ymax) = (*y.iter().min()?, *y.iter().max()?);
+        let (xmin, xmax) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
+        let (ymin, ymax) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
+        let edges = Edges {
+            a,
+            b,
+            c,
+            bias,
+            unit,
+            half,
+            px0: to_px_lo(xmin),
+            px1: to_px_hi(xmax),
+            py0: to_px_lo(ymin),
+            py1: to_px_hi(ymax),
+        };
+        // Interpolation::Auto's choice: the affine error bound from the
+        // depth ratio across the triangle and the widest varying range.
+        let interp = || match rs.interpolation {
+            Interpolation::Auto { max_error } => {
+                let (lo, hi) = (
+                    inv_w.iter().cloned().fold(f64::MAX, f64::min),
+                    inv_w.iter().cloned().fold(f64::MIN, f64::max),
+                );
+                let r = (hi / lo) as f32;
+                let q = crate::float::sqrt(r);
+                let range = (0..N).map(|k| {
+                    let v = [var[0][k], var[1][k], var[2][k]];
+                    v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
+                });
+                let worst = range.fold(0f32, f32::max) * (q - 1.0) / (q + 1.0);
+                if lo > 0.0 && worst <= max_error {
+                    Interpolation::Affine
+                } else {
+                    Interpolation::Perspective
+                }
+            }
+            other => other,
+        };
+        if let Some(bounds) = within {
+            let culled = match rs.cull {
+                super::Cull::None => false,
+                super::Cull::Back => !front_facing,
+                super::Cull::Front => front_facing,
+            };
+            if culled {
+                return Built::Culled;
+            }
+            if !edges.covers_any(bounds) {
+                let auto = matches!(rs.interpolation, Interpolation::Auto { .. });
+                return Built::Empty {
+                    affine: auto && interp() == Interpolation::Affine,
+                };
+            }
+        }
         let inv = unit as f64 / area2 as f64;
         let dzdx = (0..3).map(|i| a[i] as f64 * inv * z[i]).sum::<f64>();
         let dzdy = (0..3).map(|i| b[i] as f64 * inv * z[i]).sum::<f64>();
@@ -257,9 +376,11 @@ impl<const N: usize> Setup<N> {
         let u_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
         let a_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| var[i][k] as f64)));
         let z_plane = plane(&lam, z);
+        // 1/unit is a power of two: multiplying by it divides exactly.
+        let per_unit = 1.0 / unit as f64;
         let vertex_px: [(f64, f64); 3] =
-            core::array::from_fn(|i| (x[i] as f64 / unit as f64 - 0.5, y[i] as f64 / unit as f64 - 0.5));
-        Some(Setup {
+            core::array::from_fn(|i| (x[i] as f64 * per_unit - 0.5, y[i] as f64 * per_unit - 0.5));
+        Built::Ready(Setup {
             id: ids.take(),
             vertex_px,
             bounds: core::cell::OnceCell::new(),
@@ -270,53 +391,25 @@ impl<const N: usize> Setup<N> {
             u_plane,
             a_plane,
             z_plane,
-            a,
-            b,
-            c,
-            bias,
-            unit,
-            half,
+            edges,
             depth_offset,
             front_facing,
             auto_error: match rs.interpolation {
                 Interpolation::Auto { max_error } => Some(max_error),
                 _ => None,
             },
-            interp: match rs.interpolation {
-                Interpolation::Auto { max_error } => {
-                    // Depth ratio across the triangle and the widest
-                    // varying range: the affine error bound.
-                    let (lo, hi) = (
-                        inv_w.iter().cloned().fold(f64::MAX, f64::min),
-                        inv_w.iter().cloned().fold(f64::MIN, f64::max),
-                    );
-                    let r = (hi / lo) as f32;
-                    let q = crate::float::sqrt(r);
-                    let range = (0..N).map(|k| {
-                        let v = [var[0][k], var[1][k], var[2][k]];
-                        v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
-                    });
-                    let worst = range.fold(0f32, f32::max) * (q - 1.0) / (q + 1.0);
-                    if lo > 0.0 && worst <= max_error {
-                        Interpolation::Affine
-                    } else {
-                        Interpolation::Perspective
-                    }
-                }
-                other => other,
-            },
-            px0: to_px_lo(xmin),
-            px1: to_px_hi(xmax),
-            py0: to_px_lo(ymin),
-            py1: to_px_hi(ymax),
+            interp: interp(),
             depth_slope: [dzdx as f32, dzdy as f32],
         })
     }
 
     #[inline]
     fn edges_at(&self, px: i64, py: i64) -> [i64; 3] {
-        let (cx, cy) = (px * self.unit + self.half, py * self.unit + self.half);
-        core::array::from_fn(|i| self.a[i] * cx + self.b[i] * cy + self.c[i])
+        let (cx, cy) = (
+            px * self.edges.unit + self.edges.half,
+            py * self.edges.unit + self.edges.half,
+        );
+        core::array::from_fn(|i| self.edges.a[i] * cx + self.edges.b[i] * cy + self.edges.c[i])
     }
 
     /// Calls `f(y, x0, x1, masks)` for each run of pixels with at least one
@@ -331,10 +424,10 @@ impl<const N: usize> Setup<N> {
         mut f: impl FnMut(u32, u32, u32, &[u16]) -> Result<(), E>,
     ) -> Result<(), E> {
         // A sample can be up to half a pixel from the centre: widen the box.
-        let bx0 = (self.px0 - 1).max(bounds.x as i64);
-        let bx1 = (self.px1 + 1).min(bounds.right() - 1);
-        let by0 = (self.py0 - 1).max(bounds.y as i64);
-        let by1 = (self.py1 + 1).min(bounds.bottom() - 1);
+        let bx0 = (self.edges.px0 - 1).max(bounds.x as i64);
+        let bx1 = (self.edges.px1 + 1).min(bounds.right() - 1);
+        let by0 = (self.edges.py0 - 1).max(bounds.y as i64);
+        let by1 = (self.edges.py1 + 1).min(bounds.bottom() - 1);
         if bx0 > bx1 || by0 > by1 {
             return Ok(());
         }
@@ -349,7 +442,8 @@ impl<const N: usize> Setup<N> {
                 let e = self.edges_at(px, py);
                 let mut m = 0u16;
                 for (k, &(ox, oy)) in offsets.iter().enumerate() {
-                    let inside = (0..3).all(|i| e[i] + self.a[i] * ox + self.b[i] * oy + self.bias[i] >= 0);
+                    let inside =
+                        (0..3).all(|i| e[i] + self.edges.a[i] * ox + self.edges.b[i] * oy + self.edges.bias[i] >= 0);
                     m |= (inside as u16) << k;
                 }
                 if m != 0 {
@@ -370,7 +464,7 @@ impl<const N: usize> Setup<N> {
     /// Sample offsets from the pixel centre in units, for positions in
     /// pixel units from the top-left corner (snapped to the unit grid).
     pub(crate) fn sample_offsets(&self, pos: &[(f32, f32)]) -> alloc::vec::Vec<(i64, i64)> {
-        let u = self.unit as f32;
+        let u = self.edges.unit as f32;
         pos.iter()
             .map(|&(x, y)| {
                 (
@@ -388,14 +482,10 @@ impl<const N: usize> Setup<N> {
         bounds: Rect,
         mut f: impl FnMut(u32, u32, u32) -> Result<(), E>,
     ) -> Result<(), E> {
-        let bx0 = self.px0.max(bounds.x as i64);
-        let bx1 = self.px1.min(bounds.right() - 1);
-        let by0 = self.py0.max(bounds.y as i64);
-        let by1 = self.py1.min(bounds.bottom() - 1);
-        if bx0 > bx1 || by0 > by1 {
+        let Some((bx0, bx1, by0, by1)) = self.edges.box_within(bounds) else {
             return Ok(());
-        }
-        let Some((mut walk, (by0, by1))) = EdgeWalk::new(self, (by0, by1)) else {
+        };
+        let Some((mut walk, (by0, by1))) = EdgeWalk::new(&self.edges, (by0, by1)) else {
             return Ok(());
         };
         for py in by0..=by1 {
@@ -416,13 +506,13 @@ impl<const N: usize> Setup<N> {
     /// at a time; this is the reference its tests hold it to.
     #[cfg(test)]
     fn row_extent(&self, py: i64, bx0: i64, bx1: i64) -> Option<(i64, i64)> {
-        let cy = py * self.unit + self.half;
+        let cy = py * self.edges.unit + self.edges.half;
         let (mut lo, mut hi) = (bx0, bx1);
         for i in 0..3 {
-            let a = self.a[i];
-            let k = self.b[i] * cy + self.c[i] + self.bias[i] + a * self.half;
+            let a = self.edges.a[i];
+            let k = self.edges.b[i] * cy + self.edges.c[i] + self.edges.bias[i] + a * self.edges.half;
             // a·unit·px + k ≥ 0.
-            let d = a * self.unit;
+            let d = a * self.edges.unit;
             if d > 0 {
                 lo = lo.max((-k).div_euclid(d) + i64::from((-k).rem_euclid(d) != 0));
             } else if d < 0 {
@@ -704,6 +794,7 @@ impl<const N: usize> Setup<N> {
 /// and is applied to the row range once. The edges' slopes sum to zero,
 /// so one or two edges bound each side: a row costs a division per
 /// slanted edge.
+#[derive(Clone, Debug)]
 pub(super) struct EdgeWalk {
     /// `(k, step, |d|)` of the first left and right edges, and of the
     /// second where there is one.
@@ -725,7 +816,8 @@ fn floor_div(k: i64, d: NonZeroU64) -> i64 {
 impl EdgeWalk {
     /// The walk over rows `rows` (inclusive), and the rows the
     /// horizontal edges leave of them (`None`: none).
-    pub(super) fn new<const N: usize>(s: &Setup<N>, rows: (i64, i64)) -> Option<(Self, (i64, i64))> {
+    #[inline(always)]
+    pub(super) fn new(s: &Edges, rows: (i64, i64)) -> Option<(Self, (i64, i64))> {
         let (mut y0, mut y1) = rows;
         let mut left = [None; 2];
         let mut right = [None; 2];
@@ -880,12 +972,12 @@ mod tests {
             let Some(s) = Setup::new(&t, &rs, 1.0 / 65536.0, &mut ids) else {
                 continue;
             };
-            let (bx0, bx1) = (s.px0.max(-3), s.px1.min(300));
-            let (by0, by1) = (s.py0.max(-3), s.py1.min(300));
+            let (bx0, bx1) = (s.edges.px0.max(-3), s.edges.px1.min(300));
+            let (by0, by1) = (s.edges.py0.max(-3), s.edges.py1.min(300));
             if bx0 > bx1 || by0 > by1 {
                 continue;
             }
-            let walk = EdgeWalk::new(&s, (by0, by1));
+            let walk = EdgeWalk::new(&s.edges, (by0, by1));
             let (y0, y1) = walk.as_ref().map_or((by1 + 1, by1), |w| w.1);
             let mut walk = walk.map(|w| w.0);
             for py in by0..=by1 {
