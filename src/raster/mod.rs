@@ -353,7 +353,7 @@ impl SpanBuffers {
 /// `centres` (coverage at pixel centres, not at samples), a triangle
 /// that covers no pixel centre is dropped before its planes are set up.
 fn for_each_setup<const N: usize>(
-    vertices: &[Vertex<N>],
+    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
     raster: &RasterState,
     depth_res: f64,
     bounds: Option<Rect>,
@@ -383,13 +383,12 @@ fn for_each_setup<const N: usize>(
         }
         f(setup, bounds, stats)
     };
-    for tri in vertices.chunks_exact(3) {
+    for tri in triangles {
         stats.triangles += 1;
-        let Some(bounds) = bounds else {
+        let (Some(bounds), Some(tri)) = (bounds, tri) else {
             stats.discarded += 1;
             continue;
         };
-        let tri = [tri[0], tri[1], tri[2]];
         if clip::trivially_inside(&tri, g) {
             // Unclipped: one piece, set up in place.
             // By reference: moving the set-up out would copy it.
@@ -435,6 +434,23 @@ fn setups<const N: usize>(
         v.retain(|s| (s.signed_area2 as i128).signum() == total.signum());
     }
     v
+}
+
+/// The triangles of a list: each three vertices in turn.
+fn listed<const N: usize>(vertices: &[Vertex<N>]) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + '_ {
+    vertices.chunks_exact(3).map(|t| Some([t[0], t[1], t[2]]))
+}
+
+/// The triangles of an index list: `None` for one with an index past the
+/// end of `vertices`.
+fn indexed<'a, const N: usize>(
+    vertices: &'a [Vertex<N>],
+    indices: &'a [u32],
+) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + 'a {
+    let get = |i: u32| vertices.get(i as usize).copied();
+    indices
+        .chunks_exact(3)
+        .map(move |t| Some([get(t[0])?, get(t[1])?, get(t[2])?]))
 }
 
 /// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
@@ -489,8 +505,22 @@ pub fn draw_triangles<const N: usize, C: StorageMut>(
 /// As [`draw_triangles`].
 pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
-    mut depth_stencil: Option<&mut DepthStencil>,
+    depth_stencil: Option<&mut DepthStencil>,
     vertices: &[Vertex<N>],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    shader: impl SpanShader<N>,
+) -> Result<DrawStats, Error> {
+    draw(color, depth_stencil, listed(vertices), raster, fragment, shader)
+}
+
+/// The single-sample draw of [`draw_triangles_with`] and
+/// [`draw_indexed_with`]: the fragment stage compiled once, then every
+/// triangle.
+fn draw<const N: usize, C: StorageMut>(
+    color: &mut Surface<C>,
+    mut depth_stencil: Option<&mut DepthStencil>,
+    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
     raster: &RasterState,
     fragment: &FragmentState,
     mut shader: impl SpanShader<N>,
@@ -503,7 +533,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     for_each_setup(
-        vertices,
+        triangles,
         raster,
         depth_res,
         bounds,
@@ -570,7 +600,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
     let mut masks = alloc::vec::Vec::new();
     for_each_setup(
-        vertices,
+        listed(vertices),
         raster,
         depth_res,
         bounds,
@@ -593,7 +623,22 @@ pub fn draw_triangles_ms_with<const N: usize>(
 
 /// Draws indexed triangles: `indices` in threes; a triangle with an index
 /// past the end of `vertices` is discarded (counted in the stats), never a
-/// panic.
+/// panic. The same pipeline as [`draw_triangles`], in one draw.
+///
+/// ```
+/// use rasterops::raster::{draw_indexed, RasterState, Vertex};
+/// use rasterops::fragment::FragmentState;
+/// use rasterops::{Format, Surface};
+/// let mut fb = Surface::new(8, 8, Format::Rgba8888)?;
+/// // The whole target as two triangles sharing a diagonal; the last index
+/// // triple points past the vertices.
+/// let v = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]].map(|[x, y]| Vertex::new([x, y, 0.0, 1.0], []));
+/// let stats = draw_indexed(&mut fb, None, &v, &[0, 1, 2, 0, 2, 3, 0, 1, 9], &RasterState::new(8, 8), &FragmentState::default(), |_| {
+///     Some([255, 0, 0, 255])
+/// })?;
+/// assert_eq!((stats.triangles, stats.discarded, stats.fragments), (3, 1, 64));
+/// # Ok::<(), rasterops::Error>(())
+/// ```
 ///
 /// # Errors
 ///
@@ -601,38 +646,47 @@ pub fn draw_triangles_ms_with<const N: usize>(
 /// is discarded).
 pub fn draw_indexed<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
-    mut depth_stencil: Option<&mut DepthStencil>,
+    depth_stencil: Option<&mut DepthStencil>,
     vertices: &[Vertex<N>],
     indices: &[u32],
     raster: &RasterState,
     fragment: &FragmentState,
-    mut shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
+    shader: impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>,
 ) -> Result<DrawStats, Error> {
-    let mut total = DrawStats::default();
-    for t in indices.chunks_exact(3) {
-        let get = |i: u32| vertices.get(i as usize).copied();
-        match (get(t[0]), get(t[1]), get(t[2])) {
-            (Some(a), Some(b), Some(c)) => {
-                let s = draw_triangles(
-                    color,
-                    depth_stencil.as_deref_mut(),
-                    &[a, b, c],
-                    raster,
-                    fragment,
-                    &mut shader,
-                )?;
-                total.triangles += s.triangles;
-                total.discarded += s.discarded;
-                total.fragments += s.fragments;
-                total.affine += s.affine;
-            }
-            _ => {
-                total.triangles += 1;
-                total.discarded += 1;
-            }
-        }
-    }
-    Ok(total)
+    draw_indexed_with(
+        color,
+        depth_stencil,
+        vertices,
+        indices,
+        raster,
+        fragment,
+        PerFragment(shader),
+    )
+}
+
+/// [`draw_indexed`] with a shader that shades a span at a time (for
+/// example [`shaders::Textured`]).
+///
+/// # Errors
+///
+/// As [`draw_indexed`].
+pub fn draw_indexed_with<const N: usize, C: StorageMut>(
+    color: &mut Surface<C>,
+    depth_stencil: Option<&mut DepthStencil>,
+    vertices: &[Vertex<N>],
+    indices: &[u32],
+    raster: &RasterState,
+    fragment: &FragmentState,
+    shader: impl SpanShader<N>,
+) -> Result<DrawStats, Error> {
+    draw(
+        color,
+        depth_stencil,
+        indexed(vertices, indices),
+        raster,
+        fragment,
+        shader,
+    )
 }
 
 #[cfg(test)]
@@ -671,7 +725,7 @@ mod tests {
             let bounds = Some(Rect::new(3, 2, 57, 44));
             let run = |centres: bool| {
                 let (mut stats, mut spans) = (DrawStats::default(), alloc::vec::Vec::new());
-                for_each_setup(&verts, &rs, 1e-6, bounds, centres, &mut stats, |s, b, st| {
+                for_each_setup(listed(&verts), &rs, 1e-6, bounds, centres, &mut stats, |s, b, st| {
                     s.for_each_span(b, |y, x0, x1| {
                         st.fragments += u64::from(x1 - x0);
                         spans.push((y, x0, x1));

@@ -1253,3 +1253,81 @@ fn clipping_an_edge_to_a_vertex_far_outside_keeps_the_polygon_flat() {
     assert!(twice.is_empty(), "shaded twice: {twice:?}");
     assert!(count.iter().filter(|&&c| c == 1).count() > 100);
 }
+
+/// An indexed draw is the draw of the triangles its indices name: on the
+/// chart's meshes, with a depth plane, back faces culled, a span shader,
+/// and some index triples past the end, `draw_indexed_with` writes the
+/// same colours and depths as `draw_triangles_with` over the list of the
+/// valid triangles, and its stats add the invalid ones as discarded.
+#[test]
+fn indexed_draws_are_the_listed_draw_of_their_triangles() {
+    use crate::scenes::{scenes, H, W};
+    use rasterops::raster::shaders::Textured;
+    use rasterops::texture::{Sampler, Texture};
+    let texels = (0..64 * 64u32)
+        .map(|i| [(i * 7) as u8, (i / 64 * 5) as u8, (i % 64 * 3) as u8, 255])
+        .collect();
+    let mut tex = Texture::from_texels(64, 64, texels).unwrap();
+    tex.generate_mipmaps(false);
+    let s = Sampler::default();
+    let fs = FragmentState {
+        depth: Some(DepthState {
+            func: CompareFunc::Less,
+            write: true,
+        }),
+        ..Default::default()
+    };
+    let mut rs = RasterState::new(W, H);
+    rs.cull = Cull::Back;
+    let mut rng = Rng::new(0x51de_0bad_cafe_f00d);
+    let mut culled = 0;
+    for scene in scenes(0.0) {
+        let n = scene.mesh.len() as u32;
+        // Every triangle, each in a random rotation of its corners (the
+        // same triangle), some with an index past the end.
+        let (mut indices, mut listed, mut bad) = (Vec::new(), Vec::new(), 0u64);
+        for t in 0..n / 3 {
+            let r = (rng.next() % 3) as u32;
+            let mut tri: [u32; 3] = core::array::from_fn(|k| 3 * t + (k as u32 + r) % 3);
+            if rng.next() % 16 == 0 {
+                tri[(rng.next() % 3) as usize] = n + (rng.next() % 5) as u32;
+                bad += 1;
+            } else {
+                listed.extend(tri.map(|i| scene.mesh[i as usize]));
+            }
+            indices.extend(tri);
+        }
+        let draw = |indexed: bool| {
+            let mut fb = Surface::new(W, H, Format::Rgba8888).unwrap();
+            let mut ds = DepthStencil::new(W, H, DepthFormat::D24S8, false).unwrap();
+            let sh = Textured::new(&tex, &s);
+            let st = if indexed {
+                draw_indexed_with(&mut fb, Some(&mut ds), &scene.mesh, &indices, &rs, &fs, sh)
+            } else {
+                draw_triangles_with(&mut fb, Some(&mut ds), &listed, &rs, &fs, sh)
+            }
+            .unwrap();
+            (fb, ds, st)
+        };
+        let ((fa, da, sa), (fb, db, sb)) = (draw(true), draw(false));
+        assert!(fa.bytes() == fb.bytes(), "{}: colours differ", scene.name);
+        for (x, y) in (0..H).flat_map(|y| (0..W).map(move |x| (x, y))) {
+            assert_eq!(
+                da.depth(x, y, 0),
+                db.depth(x, y, 0),
+                "{}: depth at ({x}, {y})",
+                scene.name
+            );
+        }
+        assert!(sb.fragments > 0, "{}: {sb:?}", scene.name);
+        culled += sb.discarded;
+        assert_eq!(
+            (sa.triangles, sa.discarded, sa.fragments),
+            (sb.triangles + bad, sb.discarded + bad, sb.fragments),
+            "{}",
+            scene.name
+        );
+    }
+    // The meshes have back faces: the culling path is exercised.
+    assert!(culled > 100, "{culled} culled");
+}
