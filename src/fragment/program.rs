@@ -1094,18 +1094,39 @@ fn color_span<P: Pixel, K: ColorKind, const DITHER: bool>(
     }
 }
 
+/// `dst.copy_from_slice(src)` for up to 32 bytes (equal lengths): the
+/// first and the last `k` bytes, `k` the largest power of two up to the
+/// length, which between them cover it.
+#[inline(always)]
+fn copy_short(dst: &mut [u8], src: &[u8]) {
+    fn two<const K: usize>(dst: &mut [u8], src: &[u8]) {
+        let n = dst.len();
+        let (head, tail) = (&src[..K], &src[n - K..]);
+        let (head, tail): (&[u8; K], &[u8; K]) = (head.try_into().unwrap(), tail.try_into().unwrap());
+        let (head, tail) = (*head, *tail);
+        dst[..K].copy_from_slice(&head);
+        dst[n - K..].copy_from_slice(&tail);
+    }
+    let n = dst.len().min(src.len());
+    let (dst, src) = (&mut dst[..n], &src[..n]);
+    match n {
+        16.. => two::<16>(dst, src),
+        8.. => two::<8>(dst, src),
+        4.. => two::<4>(dst, src),
+        n => dst[..n].copy_from_slice(&src[..n]),
+    }
+}
+
 /// Byte-order RGBA, colour replaced, every channel written: the fragment
 /// colours are the stored bytes.
 fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let src: &[u8] = bytemuck::cast_slice(src);
     let n = dst.len().min(src.len());
     match live {
-        // A short run by words: a call to `memcpy` costs more than it.
-        None if n <= 32 => {
-            for (d, s) in dst[..n].chunks_exact_mut(4).zip(src[..n].chunks_exact(4)) {
-                d.copy_from_slice(s);
-            }
-        }
+        // A short run as two fixed-size copies that overlap in the middle
+        // (a loop would be turned back into a call to `memcpy`, which
+        // costs more than a small triangle's 3-pixel span).
+        None if n <= 32 => copy_short(&mut dst[..n], &src[..n]),
         None => dst[..n].copy_from_slice(&src[..n]),
         Some(live) => {
             // A select per word, not a branch: a depth test's pass or fail
@@ -1391,6 +1412,19 @@ fn straight_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The overlapping short copy writes exactly the source bytes at every
+    /// length up to 32, and nothing past the end.
+    #[test]
+    fn short_copies_are_copies() {
+        let src: [u8; 40] = core::array::from_fn(|i| i as u8 + 1);
+        for n in 0..=32 {
+            let mut dst = [0u8; 40];
+            copy_short(&mut dst[..n], &src[..n]);
+            assert_eq!(&dst[..n], &src[..n], "length {n}");
+            assert!(dst[n..].iter().all(|&b| b == 0), "length {n}");
+        }
+    }
 
     /// `unorm` against `DepthFormat::quantize` on every f32 in [0, 1]
     /// (every 61st in debug builds), and on the values around the ties.
