@@ -364,7 +364,9 @@ impl<const N: usize> Setup<N> {
         // extrapolation steep: it keeps the snapped planes.
         let exact_area = (fx[1] - fx[0]) * (fy[2] - fy[0]) - (fy[1] - fy[0]) * (fx[2] - fx[0]);
         let snapped_area = area2 as f64 / (unit * unit) as f64;
-        let exact_lam = (exact_area >= snapped_area / 2.0).then(|| {
+        // Without varyings nothing reads these planes' values (1/w only
+        // divides varyings), so the snapped ones serve.
+        let exact_lam = (N > 0 && exact_area >= snapped_area / 2.0).then(|| {
             core::array::from_fn(|i| {
                 let (j, k) = ((i + 1) % 3, (i + 2) % 3);
                 let (dx, dy) = (fx[k] - fx[j], fy[k] - fy[j]);
