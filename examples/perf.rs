@@ -747,6 +747,29 @@ fn raster_cases(t: &Timer) {
         fill / (w * h) as f64,
         (fill / (w * h) as f64) / (ours / frags as f64)
     );
+    // The same triangles through an index list, against the list: an
+    // indexed draw should cost what its triangles cost.
+    let indices: Vec<u32> = (0..small.len() as u32).collect();
+    let mut fb3 = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let (indexed, listed) = t.pair(
+        || {
+            rasterops::raster::draw_indexed(&mut fb2, None, black_box(&small), &indices, &rs, &fs, |_| {
+                Some([200, 100, 50, 255])
+            })
+            .unwrap();
+        },
+        || {
+            draw_triangles(&mut fb3, None, black_box(&small), &rs, &fs, |_| {
+                Some([200, 100, 50, 255])
+            })
+            .unwrap();
+        },
+    );
+    println!(
+        "{{\"case\":\"tri_small_triangles_indexed\",\"count\":10000,\"triangles_per_s\":{:.0},\"peer\":\"self:tri_small_triangles\",\"ratio\":{:.4}}}",
+        10_000.0 / (indexed * 1e-9),
+        listed / indexed
+    );
 }
 
 /// The floor scene in the fragment states of issue 10, each against the
