@@ -140,9 +140,15 @@ impl Texture {
     ) {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the function only enables AVX2 for the compiler, and
+            // SAFETY: the functions only enable AVX2 for the compiler, and
             // the CPU has just been found to have it.
-            return unsafe { self.sample_span_avx2(u, v, lod, s, out, sc) };
+            return unsafe {
+                match lod {
+                    Lod::Grad(d) => self.sample_grad_avx2(u, v, d, s, out, sc),
+                    Lod::Fixed(l) => self.sample_fixed_avx2(u, v, l, s, out, sc),
+                    Lod::PerPoint(_) => self.sample_span_avx2(u, v, lod, s, out, sc),
+                }
+            };
         }
         self.sample_span_any(u, v, lod, s, out, sc)
     }
@@ -161,6 +167,40 @@ impl Texture {
         sc: &mut SpanScratch<N>,
     ) {
         self.sample_span_any(u, v, lod, s, out, sc)
+    }
+
+    /// [`Texture::sample_span_avx2`] for one kind of LOD each: with the
+    /// kind known, the other kinds' paths drop out, and with them the
+    /// set-up the compiler hoists for them to the function's entry (a
+    /// small triangle's span of 6 points paid about 200 instructions of
+    /// it a call).
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn sample_fixed_avx2<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lambda: f32,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch<N>,
+    ) {
+        self.sample_span_any(u, v, Lod::Fixed(lambda), s, out, sc)
+    }
+
+    /// See [`Texture::sample_fixed_avx2`].
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn sample_grad_avx2<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        d: [&[f32]; 4],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch<N>,
+    ) {
+        self.sample_span_any(u, v, Lod::Grad(d), s, out, sc)
     }
 
     #[inline(always)]
