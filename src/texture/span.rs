@@ -219,6 +219,12 @@ impl Texture {
             Lod::PerPoint(l) => n = n.min(l.len()),
             Lod::Fixed(_) => {}
         }
+        // One piece (every span up to `N` points) outside the loop: in a
+        // loop the compiler hoists every path's invariants to its entry,
+        // which a short span pays for in full.
+        if n <= N {
+            return self.sample_piece(&u[..n], &v[..n], lod, s, &mut out[..n], sc);
+        }
         let mut start = 0;
         while start < n {
             let end = (start + N).min(n);
