@@ -83,18 +83,27 @@ fn finite<const N: usize>(t: &[Vertex<N>; 3]) -> bool {
 pub(crate) fn trivially_inside<const N: usize>(t: &[Vertex<N>; 3], g: f32) -> bool {
     // `dist` to each of `planes(g)`, written out: with coefficients ±1 and
     // 0 the dot products are these sums, bit for bit (finite inputs).
-    finite(t)
-        && t.iter().all(|v| {
-            let [x, y, z, w] = v.position;
-            let gw = g * w;
-            (z + w >= 0.0)
-                & (w - z >= 0.0)
-                & (w >= W_EPS)
-                & (x + gw >= 0.0)
-                & (gw - x >= 0.0)
-                & (y + gw >= 0.0)
-                & (gw - y >= 0.0)
-        })
+    // Branch-free over the three vertices (the common case passes every
+    // test, and a short-circuit a value costs more than the tests).
+    t.iter().fold(true, |inside, v| {
+        let [x, y, z, w] = v.position;
+        let gw = g * w;
+        let finite = v
+            .varyings
+            .iter()
+            .fold(x.is_finite() & y.is_finite() & z.is_finite() & w.is_finite(), |f, c| {
+                f & c.is_finite()
+            });
+        inside
+            & finite
+            & (z + w >= 0.0)
+            & (w - z >= 0.0)
+            & (w >= W_EPS)
+            & (x + gw >= 0.0)
+            & (gw - x >= 0.0)
+            & (y + gw >= 0.0)
+            & (gw - y >= 0.0)
+    })
 }
 
 /// The triangles left of `t` after clipping (a fan of the clipped
