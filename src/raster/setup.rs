@@ -375,8 +375,24 @@ impl<const N: usize> Setup<N> {
         });
         let vary = exact_lam.as_ref().unwrap_or(&lam);
         let inv_w_plane = plane(vary, inv_w);
-        let u_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64)));
-        let a_plane = core::array::from_fn(|k| plane(vary, core::array::from_fn(|i| var[i][k] as f64)));
+        // Affine interpolation reads the varyings' planes, every other
+        // mode the planes of varying/w: only one set is needed.
+        let interp = interp();
+        let affine = interp == Interpolation::Affine;
+        let u_plane = core::array::from_fn(|k| {
+            if affine {
+                [0.0; 3]
+            } else {
+                plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64))
+            }
+        });
+        let a_plane = core::array::from_fn(|k| {
+            if affine {
+                plane(vary, core::array::from_fn(|i| var[i][k] as f64))
+            } else {
+                [0.0; 3]
+            }
+        });
         let z_plane = plane(&lam, z);
         // 1/unit is a power of two: multiplying by it divides exactly.
         let per_unit = 1.0 / unit as f64;
@@ -400,7 +416,7 @@ impl<const N: usize> Setup<N> {
                 Interpolation::Auto { max_error } => Some(max_error),
                 _ => None,
             },
-            interp: interp(),
+            interp,
             depth_slope: [dzdx as f32, dzdy as f32],
         })
     }
