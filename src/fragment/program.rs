@@ -388,17 +388,35 @@ impl SpanProgram {
     /// than the pixels).
     #[inline(always)]
     fn run_colour_only<C: StorageMut>(&self, color: &mut Surface<C>, span: &Span<'_>, row: Rect) {
+        let (x, y, n) = (row.x as u32, row.y as u32, row.w as usize);
+        let i0 = (row.x as i64 - span.x as i64) as usize;
+        if let Some(src) = span.color.get(i0..i0 + n) {
+            self.write_colours(color, x, y, src);
+        }
+    }
+
+    /// Whether a row whose fragments all live is the colour stage alone
+    /// ([`SpanProgram::write_colours`]): no tests, no fog.
+    pub(crate) fn colour_only(&self) -> bool {
+        self.colour_only
+    }
+
+    /// The program of a [`SpanProgram::colour_only`] one for `colors` at
+    /// pixels `x..` of row `y`, every fragment live, inside the target
+    /// and the scissor, at most [`CHUNK`] of them (longer rows write
+    /// nothing): the colour stage alone, without a [`Span`].
+    #[inline(always)]
+    pub(crate) fn write_colours<C: StorageMut>(&self, color: &mut Surface<C>, x: u32, y: u32, colors: &[[u8; 4]]) {
         let Some(write) = self.color else {
             return;
         };
-        let (x, y, n) = (row.x as u32, row.y as u32, row.w as usize);
-        let i0 = (row.x as i64 - span.x as i64) as usize;
-        let Some(src) = span.color.get(i0..i0 + n) else {
+        let n = colors.len();
+        if n > CHUNK {
             return;
-        };
+        }
         if let Some(dst) = self.pixels(color, x, y, n) {
             // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
-            unsafe { write(dst, src, None, x, y, &self.ctx) };
+            unsafe { write(dst, colors, None, x, y, &self.ctx) };
         }
     }
 

@@ -532,6 +532,11 @@ fn draw<const N: usize, C: StorageMut>(
     let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), fragment, false);
     let depth_res = depth_resolution(depth_stencil.as_deref());
     let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
+    // A row that needs nothing but its colours (no tests, no fog) goes
+    // from the shader's colours to the target without a `Span`: for a
+    // small triangle's span of a few pixels, building one and checking
+    // it costs more than the write.
+    let colours_only = program.colour_only() && !buf.need_depth && buf.fog_k.is_none();
     for_each_setup(
         triangles,
         raster,
@@ -543,6 +548,11 @@ fn draw<const N: usize, C: StorageMut>(
             setup.for_each_span(bounds, |y, x0, x1| {
                 let any_discard = buf.shade(setup, y, x0, x1, &mut shader, None);
                 stats.fragments += (x1 - x0) as u64;
+                if colours_only && !any_discard && buf.n <= CHUNK {
+                    // Spans lie inside `bounds`: the scissor and the target.
+                    program.write_colours(color, x0, y, &buf.colors[..buf.n]);
+                    return Ok(());
+                }
                 // Coverage only when something was discarded, so that full
                 // spans keep the fragment layer's fast paths.
                 let span = buf.span(setup, x0, y, any_discard);
