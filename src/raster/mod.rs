@@ -122,6 +122,18 @@ pub enum Cull {
     Front,
 }
 
+impl Cull {
+    /// Whether a triangle facing the viewer or not (`front_facing`) is
+    /// discarded.
+    pub(crate) fn discards(self, front_facing: bool) -> bool {
+        match self {
+            Cull::None => false,
+            Cull::Back => !front_facing,
+            Cull::Front => front_facing,
+        }
+    }
+}
+
 /// How varyings are interpolated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -367,20 +379,16 @@ fn for_each_setup<const N: usize>(
     };
     let g = clip::guard_band(&raster.viewport);
     let mut ids = setup::TriangleIds::new();
+    // A triangle that `Interpolation::Auto` resolved to affine.
+    let auto = matches!(raster.interpolation, Interpolation::Auto { .. });
+    let affine = move |interp: Interpolation| u64::from(auto && interp == Interpolation::Affine);
     // Cull, count and draw one set-up piece.
     let mut piece = |setup: &setup::Setup<N>, bounds: Rect, stats: &mut DrawStats| -> Result<(), Error> {
-        let culled = match raster.cull {
-            Cull::None => false,
-            Cull::Back => !setup.front_facing,
-            Cull::Front => setup.front_facing,
-        };
-        if culled {
+        if raster.cull.discards(setup.front_facing) {
             stats.discarded += 1;
             return Ok(());
         }
-        if matches!(raster.interpolation, Interpolation::Auto { .. }) && setup.interp == Interpolation::Affine {
-            stats.affine += 1;
-        }
+        stats.affine += affine(setup.interp);
         f(setup, bounds, stats)
     };
     for tri in triangles {
@@ -396,7 +404,7 @@ fn for_each_setup<const N: usize>(
                 setup::Built::Ready(s) => piece(s, bounds, stats)?,
                 setup::Built::Degenerate | setup::Built::Culled => stats.discarded += 1,
                 // Nothing to draw; counted as a drawn triangle would be.
-                setup::Built::Empty { affine } => stats.affine += u64::from(*affine),
+                setup::Built::Empty { interp } => stats.affine += affine(*interp),
             }
             continue;
         }

@@ -134,9 +134,9 @@ pub(crate) enum Built<const N: usize> {
     /// Facing the way [`RasterState::cull`] discards.
     Culled,
     /// It covers no pixel centre inside the bounds it was built for, so
-    /// its interpolation planes were not computed; `affine` is whether
-    /// [`Interpolation::Auto`] chose affine interpolation for it.
-    Empty { affine: bool },
+    /// its interpolation planes were not computed; `interp` is the
+    /// interpolation it would have used (`Auto` resolved).
+    Empty { interp: Interpolation },
 }
 
 impl Edges {
@@ -148,14 +148,6 @@ impl Edges {
         let by0 = self.py0.max(bounds.y as i64);
         let by1 = self.py1.min(bounds.bottom() - 1);
         (bx0 <= bx1 && by0 <= by1).then_some((bx0, bx1, by0, by1))
-    }
-
-    /// Whether the box of pixel centres holds any inside `bounds`. (A
-    /// triangle can cover none even so; finding that out would cost a
-    /// walk of its rows, which every covering triangle would pay too.)
-    #[inline]
-    fn covers_any(&self, bounds: Rect) -> bool {
-        self.box_within(bounds).is_some()
     }
 }
 
@@ -319,19 +311,15 @@ impl<const N: usize> Setup<N> {
             other => other,
         };
         if let Some(bounds) = within {
-            let culled = match rs.cull {
-                super::Cull::None => false,
-                super::Cull::Back => !front_facing,
-                super::Cull::Front => front_facing,
-            };
-            if culled {
+            if rs.cull.discards(front_facing) {
                 return Built::Culled;
             }
-            if !edges.covers_any(bounds) {
-                let auto = matches!(rs.interpolation, Interpolation::Auto { .. });
-                return Built::Empty {
-                    affine: auto && interp() == Interpolation::Affine,
-                };
+            // A box of pixel centres with none inside the bounds. (A
+            // triangle can cover none even so; finding that out would
+            // cost a walk of its rows, which every covering triangle
+            // would pay too.)
+            if edges.box_within(bounds).is_none() {
+                return Built::Empty { interp: interp() };
             }
         }
         let inv = unit as f64 / area2 as f64;
