@@ -74,8 +74,18 @@ fn planes(g: f32) -> [Plane; 7] {
 }
 
 fn finite<const N: usize>(t: &[Vertex<N>; 3]) -> bool {
-    t.iter()
-        .all(|v| v.position.iter().chain(v.varyings.iter()).all(|c| c.is_finite()))
+    t.iter().all(finite_vertex)
+}
+
+/// Every coordinate and varying of `v` finite (without a branch a value).
+#[inline(always)]
+fn finite_vertex<const N: usize>(v: &Vertex<N>) -> bool {
+    let [x, y, z, w] = v.position;
+    v.varyings
+        .iter()
+        .fold(x.is_finite() & y.is_finite() & z.is_finite() & w.is_finite(), |f, c| {
+            f & c.is_finite()
+        })
 }
 
 /// True when clipping would return `t` itself: finite, and every vertex
@@ -88,14 +98,8 @@ pub(crate) fn trivially_inside<const N: usize>(t: &[Vertex<N>; 3], g: f32) -> bo
     t.iter().fold(true, |inside, v| {
         let [x, y, z, w] = v.position;
         let gw = g * w;
-        let finite = v
-            .varyings
-            .iter()
-            .fold(x.is_finite() & y.is_finite() & z.is_finite() & w.is_finite(), |f, c| {
-                f & c.is_finite()
-            });
         inside
-            & finite
+            & finite_vertex(v)
             & (z + w >= 0.0)
             & (w - z >= 0.0)
             & (w >= W_EPS)
