@@ -249,13 +249,6 @@ struct SpanBuffers {
     cover_ones: bool,
 }
 
-/// Makes `v` at least `n` long (new entries zero).
-fn grow<T: Copy + Default>(v: &mut alloc::vec::Vec<T>, n: usize) {
-    if v.len() < n {
-        v.resize(n, T::default());
-    }
-}
-
 impl SpanBuffers {
     fn new(raster: &RasterState, fragment: &FragmentState, n: usize, depth_plane: bool) -> Self {
         let fog_k = raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some());
@@ -269,6 +262,21 @@ impl SpanBuffers {
             fog_k,
             n: 0,
             cover_ones: true,
+        }
+    }
+
+    /// Makes every buffer at least `n` long (new coverage 1, the rest
+    /// zero). Spans of up to [`CHUNK`] never need it after the first.
+    #[cold]
+    fn grow_to(&mut self, n: usize) {
+        let n = n.max(CHUNK);
+        self.colors.resize(n, [0; 4]);
+        self.cover.resize(n, 1);
+        if self.need_depth {
+            self.depths.resize(n, 0.0);
+        }
+        if self.fog_k.is_some() {
+            self.fogs.resize(n, 0.0);
         }
     }
 
@@ -290,54 +298,65 @@ impl SpanBuffers {
         self.n = n;
         // The buffers only grow: a span rewrites its first `n` entries
         // (the shader every colour, see `SpanShader::shade`).
-        grow(&mut self.colors, n);
+        if self.colors.len() < n {
+            self.grow_to(n);
+        }
         match mask {
             Some(m) => {
-                grow(&mut self.cover, n);
                 self.cover[..n].copy_from_slice(&m[..n]);
                 self.cover_ones = false;
             }
-            None => {
-                // All ones stay all ones until a shader discards.
-                if self.cover.len() < n {
-                    self.cover.resize(n, 1);
-                }
-                if !self.cover_ones {
-                    self.cover.fill(1);
-                    self.cover_ones = true;
-                }
+            // All ones stay all ones until a shader discards.
+            None if !self.cover_ones => {
+                self.cover.fill(1);
+                self.cover_ones = true;
             }
+            None => {}
         }
-        if self.need_depth {
-            grow(&mut self.depths, n);
-        }
-        if self.fog_k.is_some() {
-            grow(&mut self.fogs, n);
-        }
-        let mut any_discard = false;
-        // A plain loop: `step_by` divides to size itself, which costs more
-        // than a short span's shading.
-        let mut start = 0;
-        while start < n {
-            let end = (start + CHUNK).min(n);
-            let piece = SpanIn::new(setup, y, x0 + start as u32, end - start, (x0, x1), &self.w);
-            if self.need_depth {
-                piece.depth(&mut self.depths[start..end]);
+        // A small triangle's span is one piece: no loop to set up.
+        let any_discard = if n <= CHUNK {
+            self.shade_piece(setup, y, (x0, x1), 0, n, shader)
+        } else {
+            let mut any_discard = false;
+            // A plain loop: `step_by` divides to size itself.
+            let mut start = 0;
+            while start < n {
+                let end = (start + CHUNK).min(n);
+                any_discard |= self.shade_piece(setup, y, (x0, x1), start, end, shader);
+                start = end;
             }
-            if let Some(k) = self.fog_k {
-                piece.varying(k, &mut self.fogs[start..end]);
-            }
-            let mut out = SpanOut {
-                colors: &mut self.colors[start..end],
-                cover: &mut self.cover[start..end],
-                any_discard: false,
-            };
-            shader.shade(&piece, &mut out);
-            any_discard |= out.any_discard;
-            start = end;
-        }
+            any_discard
+        };
         self.cover_ones &= !any_discard;
         any_discard
+    }
+
+    /// Shades entries `start..end` (at most [`CHUNK`]) of the span
+    /// `run` of row `y`. True if any was discarded.
+    #[inline(always)]
+    fn shade_piece<const N: usize>(
+        &mut self,
+        setup: &setup::Setup<N>,
+        y: u32,
+        run: (u32, u32),
+        start: usize,
+        end: usize,
+        shader: &mut impl SpanShader<N>,
+    ) -> bool {
+        let piece = SpanIn::new(setup, y, run.0 + start as u32, end - start, run, &self.w);
+        if self.need_depth {
+            piece.depth(&mut self.depths[start..end]);
+        }
+        if let Some(k) = self.fog_k {
+            piece.varying(k, &mut self.fogs[start..end]);
+        }
+        let mut out = SpanOut {
+            colors: &mut self.colors[start..end],
+            cover: &mut self.cover[start..end],
+            any_discard: false,
+        };
+        shader.shade(&piece, &mut out);
+        out.any_discard
     }
 
     /// The span of the last `shade`, with its coverage if asked.
