@@ -93,20 +93,17 @@ fn finite_vertex<const N: usize>(v: &Vertex<N>) -> bool {
 pub(crate) fn trivially_inside<const N: usize>(t: &[Vertex<N>; 3], g: f32) -> bool {
     // `dist` to each of `planes(g)`, written out: with coefficients ±1 and
     // 0 the dot products are these sums, bit for bit (finite inputs).
-    // Branch-free over the three vertices (the common case passes every
-    // test, and a short-circuit a value costs more than the tests).
+    // Lane i of `t ± p` is the pair of planes of coordinate i (x, y
+    // against G·w, z against w); lane 3 is 2w and w − w, which is 0 only
+    // for a finite w, and an infinite or NaN x, y or z fails its own
+    // lane: so the position needs no finiteness test of its own. Four
+    // lanes of one form, folded without a branch, compile to vector code.
     t.iter().fold(true, |inside, v| {
-        let [x, y, z, w] = v.position;
-        let gw = g * w;
-        inside
-            & finite_vertex(v)
-            & (z + w >= 0.0)
-            & (w - z >= 0.0)
-            & (w >= W_EPS)
-            & (x + gw >= 0.0)
-            & (gw - x >= 0.0)
-            & (y + gw >= 0.0)
-            & (gw - y >= 0.0)
+        let p = v.position;
+        let gw = g * p[3];
+        let t = [gw, gw, p[3], p[3]];
+        let planes = (0..4).fold(true, |ok, i| ok & (t[i] + p[i] >= 0.0) & (t[i] - p[i] >= 0.0));
+        inside & planes & (p[3] >= W_EPS) & v.varyings.iter().fold(true, |f, c| f & c.is_finite())
     })
 }
 
@@ -175,11 +172,17 @@ mod tests {
                 near(edge(next()), next()),
                 w,
             ];
-            let v = Vertex::<0>::new(p, []);
-            let by_planes = planes(g)
-                .iter()
-                .enumerate()
-                .all(|(i, pl)| dist(pl, &v) >= if i == 2 { W_EPS } else { 0.0 });
+            let mut v = Vertex::<0>::new(p, []);
+            // Now and then a coordinate that is not finite: never inside.
+            let odd = next().is_multiple_of(8);
+            if odd {
+                v.position[(next() % 4) as usize] = [f32::INFINITY, f32::NEG_INFINITY, f32::NAN][(next() % 3) as usize];
+            }
+            let by_planes = !odd
+                && planes(g)
+                    .iter()
+                    .enumerate()
+                    .all(|(i, pl)| dist(pl, &v) >= if i == 2 { W_EPS } else { 0.0 });
             let got = trivially_inside(&[v, v, v], g);
             assert_eq!(got, by_planes, "{p:?}");
             if got {
