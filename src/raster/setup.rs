@@ -362,7 +362,9 @@ impl<const N: usize> Setup<N> {
             })
         });
         let vary = exact_lam.as_ref().unwrap_or(&lam);
-        let inv_w_plane = plane(vary, inv_w);
+        // Without varyings nothing reads 1/w either, nor the vertices in
+        // pixels (the varyings' derivative bounds).
+        let inv_w_plane = if N == 0 { [0.0; 3] } else { plane(vary, inv_w) };
         // Affine interpolation reads the varyings' planes, every other
         // mode the planes of varying/w: only one set is needed.
         let interp = interp();
@@ -384,8 +386,11 @@ impl<const N: usize> Setup<N> {
         let z_plane = plane(&lam, z);
         // 1/unit is a power of two: multiplying by it divides exactly.
         let per_unit = 1.0 / unit as f64;
-        let vertex_px: [(f64, f64); 3] =
-            core::array::from_fn(|i| (x[i] as f64 * per_unit - 0.5, y[i] as f64 * per_unit - 0.5));
+        let vertex_px: [(f64, f64); 3] = if N == 0 {
+            [(0.0, 0.0); 3]
+        } else {
+            core::array::from_fn(|i| (x[i] as f64 * per_unit - 0.5, y[i] as f64 * per_unit - 0.5))
+        };
         Built::Ready(Setup {
             id: ids.take(),
             vertex_px,
