@@ -496,7 +496,7 @@ impl<const N: usize> Setup<N> {
         let Some((bx0, bx1, by0, by1)) = self.edges.box_within(bounds) else {
             return Ok(());
         };
-        let Some((mut walk, (by0, by1))) = EdgeWalk::new(&self.edges, (by0, by1)) else {
+        let Some((mut walk, (by0, by1))) = EdgeWalk::new(&self.edges, (by0, by1), bx0) else {
             return Ok(());
         };
         for py in by0..=by1 {
@@ -804,7 +804,9 @@ impl<const N: usize> Setup<N> {
 /// `px ≤ ⌊k/−d⌋`; a horizontal one (`d = 0`) bounds the rows instead,
 /// and is applied to the row range once. The edges' slopes sum to zero,
 /// so one or two edges bound each side: a row costs a division per
-/// slanted edge.
+/// slanted edge. `k` is taken at the box's first column `x0` rather than
+/// at column 0: near a small triangle it then fits 32 bits and the
+/// quotient is a few pixels, which divides faster.
 #[derive(Clone, Debug)]
 pub(super) struct EdgeWalk {
     /// `(k, step, |d|)` of the first left and right edges, and of the
@@ -813,6 +815,8 @@ pub(super) struct EdgeWalk {
     right: (i64, i64, NonZeroU64),
     left2: Option<(i64, i64, NonZeroU64)>,
     right2: Option<(i64, i64, NonZeroU64)>,
+    /// The column the `k` are taken at.
+    x0: i64,
 }
 
 /// ⌊k/d⌋, exactly: for k < 0 it is −⌈|k|/d⌉ = −⌊(|k| − 1)/d⌋ − 1, and
@@ -828,7 +832,7 @@ impl EdgeWalk {
     /// The walk over rows `rows` (inclusive), and the rows the
     /// horizontal edges leave of them (`None`: none).
     #[inline(always)]
-    pub(super) fn new(s: &Edges, rows: (i64, i64)) -> Option<(Self, (i64, i64))> {
+    pub(super) fn new(s: &Edges, rows: (i64, i64), x0: i64) -> Option<(Self, (i64, i64))> {
         let (mut y0, mut y1) = rows;
         let mut left = [None; 2];
         let mut right = [None; 2];
@@ -855,13 +859,15 @@ impl EdgeWalk {
         if y0 > y1 {
             return None;
         }
-        let at = |e: (i64, i64, NonZeroU64)| (e.0 + e.1 * y0, e.1, e.2);
+        // k at column x0: d·x0 added.
+        let at = |e: (i64, i64, NonZeroU64), sign: i64| (e.0 + e.1 * y0 + sign * e.2.get() as i64 * x0, e.1, e.2);
         Some((
             EdgeWalk {
-                left: at(left[0]?),
-                right: at(right[0]?),
-                left2: left[1].map(at),
-                right2: right[1].map(at),
+                left: at(left[0]?, 1),
+                right: at(right[0]?, -1),
+                left2: left[1].map(|e| at(e, 1)),
+                right2: right[1].map(|e| at(e, -1)),
+                x0,
             },
             (y0, y1),
         ))
@@ -876,13 +882,14 @@ impl EdgeWalk {
             e.0 += e.1;
             q
         };
-        let mut lo = bx0.max(-step(&mut self.left));
-        let mut hi = bx1.min(step(&mut self.right));
+        let x0 = self.x0;
+        let mut lo = bx0.max(x0 - step(&mut self.left));
+        let mut hi = bx1.min(x0 + step(&mut self.right));
         if let Some(e) = &mut self.left2 {
-            lo = lo.max(-step(e));
+            lo = lo.max(x0 - step(e));
         }
         if let Some(e) = &mut self.right2 {
-            hi = hi.min(step(e));
+            hi = hi.min(x0 + step(e));
         }
         (lo <= hi).then_some((lo, hi))
     }
@@ -988,7 +995,7 @@ mod tests {
             if bx0 > bx1 || by0 > by1 {
                 continue;
             }
-            let walk = EdgeWalk::new(&s.edges, (by0, by1));
+            let walk = EdgeWalk::new(&s.edges, (by0, by1), bx0);
             let (y0, y1) = walk.as_ref().map_or((by1 + 1, by1), |w| w.1);
             let mut walk = walk.map(|w| w.0);
             for py in by0..=by1 {
