@@ -225,13 +225,7 @@ impl<const N: usize> Setup<N> {
             if !(wx.abs() <= lim && wy.abs() <= lim) {
                 return Built::Degenerate;
             }
-            // ⌊t⌋ as an integer: |t| < 2^29 here, so the conversion is
-            // exact and one comparison corrects its rounding to zero.
-            let snap = |v: f64| {
-                let t = v * (1u64 << s) as f64 + 0.5;
-                let i = t as i64;
-                (i - i64::from(i as f64 > t)) * 2
-            };
+            let snap = |v: f64| floor_small(v * (1u64 << s) as f64 + 0.5) * 2;
             x[i] = snap(wx);
             y[i] = snap(wy);
             (fx[i], fy[i]) = (wx, wy);
@@ -819,6 +813,21 @@ pub(super) struct EdgeWalk {
     x0: i64,
 }
 
+/// ⌊t⌋ for |t| < 2^51 (a window position in sub-pixel units is under
+/// 2^29). Adding 1.5·2^52 rounds t to an integer n (to nearest) that
+/// lands in the low bits of the sum, exactly; one comparison turns the
+/// rounding into a floor. A checked float-to-integer conversion costs
+/// twice the instructions, for a NaN or an overflow that cannot occur
+/// here, and sits on the set-up's critical path (a small triangle's
+/// set-up took 8 % less time without it).
+#[inline(always)]
+fn floor_small(t: f64) -> i64 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let m = t + MAGIC;
+    let n = m.to_bits() as i64 - MAGIC.to_bits() as i64;
+    n - i64::from(m - MAGIC > t)
+}
+
 /// ⌊k/d⌋, exactly: for k < 0 it is −⌈|k|/d⌉ = −⌊(|k| − 1)/d⌋ − 1, and
 /// `!k` is |k| − 1 there. An unsigned divisor known not to be zero needs
 /// no checks, and small operands take the processor's 32-bit divide.
@@ -962,6 +971,42 @@ mod tests {
     /// random triangles: tiny and huge, slivers, horizontal and vertical
     /// edges (coordinates on a coarse grid make them common), both
     /// windings, every sub-pixel precision.
+    /// `floor_small` is the floor, checked against the conversion it
+    /// replaced (truncation corrected by one comparison), at ties, at
+    /// their neighbours one ulp away, at integers and at random values
+    /// up to the bound, of both signs.
+    #[test]
+    fn floor_small_is_the_floor() {
+        let reference = |t: f64| {
+            let i = t as i64;
+            i - i64::from(i as f64 > t)
+        };
+        let mut next = crate::test_rng::xorshift(0x5eed_f100_0000_0001);
+        let mut checked = 0;
+        for _ in 0..200_000 {
+            let r = next();
+            let scale = [1.0, 1e3, (1u64 << 29) as f64, (1u64 << 50) as f64][(r % 4) as usize];
+            let base = (next() % 2_000_001) as f64 / 1e6 - 1.0;
+            let t = base * scale;
+            for t in [t, t.floor(), t.floor() + 0.5, t.floor() - 0.5] {
+                for t in [
+                    t,
+                    f64::from_bits(t.to_bits().wrapping_add(1)),
+                    f64::from_bits(t.to_bits().wrapping_sub(1)),
+                ] {
+                    if t.abs() < (1u64 << 51) as f64 {
+                        assert_eq!(floor_small(t), reference(t), "{t:e}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 2_000_000);
+        for t in [0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 1e-300, -1e-300] {
+            assert_eq!(floor_small(t), reference(t), "{t:e}");
+        }
+    }
+
     #[test]
     fn edge_walk_is_row_extent_on_every_row() {
         let mut next = crate::test_rng::xorshift(0x243f_6a88_85a3_08d3);
