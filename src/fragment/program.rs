@@ -201,6 +201,9 @@ pub(crate) struct SpanProgram {
     ctx: ColorCtx,
     /// Whether the tests read fragment depths, fog reads them, or neither.
     needs_depth: bool,
+    /// Whether the depth test is on (a state's test, and a plane with
+    /// depth): without it nothing reads or writes a fragment's depth.
+    depth_test: bool,
     /// Per-fragment reference path instead (indexed targets, or forced).
     reference: bool,
     /// Neither tests nor fog, and a colour stage: a span whose fragments
@@ -277,6 +280,7 @@ impl SpanProgram {
                 raw_mask: super::color_mask_bits(format, state.color_mask),
             },
             needs_depth: tests.is_some() && depth.is_some() || state.fog.is_some(),
+            depth_test: depth.is_some(),
             colour_only: tests.is_none() && state.fog.is_none() && color.is_some() && !reference,
             reference,
             scratch: core::cell::RefCell::new(Box::new(Scratch {
@@ -393,6 +397,11 @@ impl SpanProgram {
         if let Some(src) = span.color.get(i0..i0 + n) {
             self.write_colours(color, x, y, src);
         }
+    }
+
+    /// See the field: a plane whose depth test is off needs no depths.
+    pub(crate) fn depth_test(&self) -> bool {
+        self.depth_test
     }
 
     /// Whether a row whose fragments all live is the colour stage alone

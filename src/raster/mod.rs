@@ -239,8 +239,9 @@ struct SpanBuffers {
     fogs: alloc::vec::Vec<f32>,
     /// The varying that carries the fog distance, when fog is on.
     fog_k: Option<usize>,
-    /// Whether anything reads the depths: a depth/stencil plane, or fog
-    /// by window depth. Without, they are not computed.
+    /// Whether anything reads the depths: a depth test, or fog by window
+    /// depth. Without, they are not computed (a plane whose test is off
+    /// is neither read nor written).
     need_depth: bool,
     w: span::WCache,
     /// The length of the last shaded span.
@@ -250,10 +251,10 @@ struct SpanBuffers {
 }
 
 impl SpanBuffers {
-    fn new(raster: &RasterState, fragment: &FragmentState, n: usize, depth_plane: bool) -> Self {
+    fn new(raster: &RasterState, fragment: &FragmentState, n: usize, depth_test: bool) -> Self {
         let fog_k = raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some());
         SpanBuffers {
-            need_depth: depth_plane || (fragment.fog.is_some() && fog_k.is_none()),
+            need_depth: depth_test || (fragment.fog.is_some() && fog_k.is_none()),
             w: span::WCache::new(),
             colors: alloc::vec::Vec::new(),
             depths: alloc::vec::Vec::new(),
@@ -558,7 +559,7 @@ fn draw<const N: usize, C: StorageMut>(
     // The fragment stage, compiled once for the whole draw.
     let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), fragment, false);
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
+    let mut buf = SpanBuffers::new(raster, fragment, N, program.depth_test());
     // A row that needs nothing but its colours (no tests, no fog) goes
     // from the shader's colours to the target without a `Span`: for a
     // small triangle's span of a few pixels, building one and checking
@@ -634,7 +635,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     let program = ms.program(depth_stencil.as_deref(), fragment, false);
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N, depth_stencil.is_some());
+    let mut buf = SpanBuffers::new(raster, fragment, N, program.depth_test());
     let mut masks = alloc::vec::Vec::new();
     for_each_setup(
         listed(vertices),

@@ -1331,3 +1331,72 @@ fn indexed_draws_are_the_listed_draw_of_their_triangles() {
     // The meshes have back faces: the culling path is exercised.
     assert!(culled > 100, "{culled} culled");
 }
+
+/// A plane whose depth test is off is neither read nor written (GL writes
+/// depth only while the test is enabled): with a cleared plane attached,
+/// overlapping triangles at random depths draw in submission order, as
+/// with no plane at all, and the plane keeps its clear value. The same
+/// draw with the test on must differ, or the scene proves nothing.
+#[test]
+fn a_plane_with_its_depth_test_off_is_neither_read_nor_written() {
+    let (w, h) = (48u32, 40u32);
+    let mut rng = Rng::new(0xd0e5_0ff0_0000_0001);
+    let mut verts: Vec<Vertex<1>> = Vec::new();
+    for t in 0..60 {
+        let z = (rng.next() % 2001) as f32 / 1000.0 - 1.0;
+        for _ in 0..3 {
+            let x = (rng.next() % 2001) as f32 / 1000.0 - 1.0;
+            let y = (rng.next() % 2001) as f32 / 1000.0 - 1.0;
+            verts.push(Vertex::new([x, y, z, 1.0], [t as f32]));
+        }
+    }
+    let shader = |f: &FragmentIn<'_, 1>| Some([f.varyings[0] as u8 * 4, (f.depth * 255.0) as u8, f.x as u8, 255]);
+    let rs = RasterState::new(w, h);
+    let draw = |plane: Option<DepthFormat>, fs: &FragmentState| {
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut ds = plane.map(|f| {
+            let mut d = DepthStencil::new(w, h, f, f == DepthFormat::D24S8).unwrap();
+            d.clear_depth(0.25);
+            d
+        });
+        draw_triangles(&mut fb, ds.as_mut(), &verts, &rs, fs, shader).unwrap();
+        (fb, ds)
+    };
+    let off = FragmentState::default();
+    let (reference, _) = draw(None, &off);
+    for format in [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F] {
+        let (fb, ds) = draw(Some(format), &off);
+        assert!(fb.bytes() == reference.bytes(), "{format:?}: colours differ");
+        let ds = ds.unwrap();
+        let clear = format.quantize(0.25);
+        for (x, y) in (0..h).flat_map(|y| (0..w).map(move |x| (x, y))) {
+            assert_eq!(ds.depth(x, y, 0), Some(clear), "{format:?} at ({x}, {y})");
+        }
+        let on = FragmentState {
+            depth: Some(DepthState {
+                func: CompareFunc::Always,
+                write: true,
+            }),
+            ..Default::default()
+        };
+        let (_, written) = draw(Some(format), &on);
+        let written = written.unwrap();
+        let changed = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| written.depth(x, y, 0) != Some(clear))
+            .count();
+        assert!(changed > 500, "{format:?}: the test on wrote {changed} depths");
+        let less = FragmentState {
+            depth: Some(DepthState {
+                func: CompareFunc::Less,
+                write: true,
+            }),
+            ..Default::default()
+        };
+        let (tested, _) = draw(Some(format), &less);
+        assert!(
+            tested.bytes() != reference.bytes(),
+            "{format:?}: the depth test changes nothing here"
+        );
+    }
+}
