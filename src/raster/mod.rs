@@ -285,8 +285,10 @@ impl SpanBuffers {
     /// `x0 + i` keeps coverage `mask[i]` (`None`: 1) unless the shader
     /// discards it.
     /// True if any was discarded.
+    /// `PLAIN`: the draw has neither depths nor fog (`need_depth` false,
+    /// `fog_k` none), known when the loop is compiled.
     #[inline(always)]
-    fn shade<const N: usize>(
+    fn shade<const PLAIN: bool, const N: usize>(
         &mut self,
         setup: &setup::Setup<N>,
         y: u32,
@@ -316,14 +318,14 @@ impl SpanBuffers {
         }
         // A small triangle's span is one piece: no loop to set up.
         let any_discard = if n <= CHUNK {
-            self.shade_piece(setup, y, (x0, x1), 0, n, shader)
+            self.shade_piece::<PLAIN, N>(setup, y, (x0, x1), 0, n, shader)
         } else {
             let mut any_discard = false;
             // A plain loop: `step_by` divides to size itself.
             let mut start = 0;
             while start < n {
                 let end = (start + CHUNK).min(n);
-                any_discard |= self.shade_piece(setup, y, (x0, x1), start, end, shader);
+                any_discard |= self.shade_piece::<PLAIN, N>(setup, y, (x0, x1), start, end, shader);
                 start = end;
             }
             any_discard
@@ -335,7 +337,7 @@ impl SpanBuffers {
     /// Shades entries `start..end` (at most [`CHUNK`]) of the span
     /// `run` of row `y`. True if any was discarded.
     #[inline(always)]
-    fn shade_piece<const N: usize>(
+    fn shade_piece<const PLAIN: bool, const N: usize>(
         &mut self,
         setup: &setup::Setup<N>,
         y: u32,
@@ -345,11 +347,15 @@ impl SpanBuffers {
         shader: &mut impl SpanShader<N>,
     ) -> bool {
         let piece = SpanIn::new(setup, y, run.0 + start as u32, end - start, run, &self.w);
-        if self.need_depth {
-            piece.depth(&mut self.depths[start..end]);
-        }
-        if let Some(k) = self.fog_k {
-            piece.varying(k, &mut self.fogs[start..end]);
+        if PLAIN {
+            debug_assert!(!self.need_depth && self.fog_k.is_none());
+        } else {
+            if self.need_depth {
+                piece.depth(&mut self.depths[start..end]);
+            }
+            if let Some(k) = self.fog_k {
+                piece.varying(k, &mut self.fogs[start..end]);
+            }
         }
         let mut out = SpanOut {
             colors: &mut self.colors[start..end],
@@ -547,11 +553,11 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
 /// triangle.
 fn draw<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
-    mut depth_stencil: Option<&mut DepthStencil>,
+    depth_stencil: Option<&mut DepthStencil>,
     triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
     raster: &RasterState,
     fragment: &FragmentState,
-    mut shader: impl SpanShader<N>,
+    shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let bounds = draw_bounds(fragment, raster, color.bounds())?;
@@ -563,22 +569,66 @@ fn draw<const N: usize, C: StorageMut>(
     // A row that needs nothing but its colours (no tests, no fog) goes
     // from the shader's colours to the target without a `Span`: for a
     // small triangle's span of a few pixels, building one and checking
-    // it costs more than the write.
-    let colours_only = program.colour_only() && !buf.need_depth && buf.fog_k.is_none();
+    // it costs more than the write. Such draws get their own loop, with
+    // what they skip known to the compiler.
+    let plain = program.colour_only() && !buf.need_depth && buf.fog_k.is_none();
+    let target = Target {
+        color,
+        depth_stencil,
+        program: &program,
+    };
+    if plain {
+        draw_spans::<true, N, C>(
+            target, triangles, raster, depth_res, bounds, &mut stats, &mut buf, shader,
+        )?;
+    } else {
+        draw_spans::<false, N, C>(
+            target, triangles, raster, depth_res, bounds, &mut stats, &mut buf, shader,
+        )?;
+    }
+    Ok(stats)
+}
+
+/// Where [`draw`]'s fragments go.
+struct Target<'a, C: StorageMut> {
+    color: &'a mut Surface<C>,
+    depth_stencil: Option<&'a mut DepthStencil>,
+    program: &'a SpanProgram,
+}
+
+/// [`draw`]'s loop over triangles and spans; `PLAIN`: the program is
+/// [`SpanProgram::colour_only`] and the draw has no depths or fog.
+#[allow(clippy::too_many_arguments)]
+fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
+    target: Target<'_, C>,
+    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
+    raster: &RasterState,
+    depth_res: f64,
+    bounds: Option<Rect>,
+    stats: &mut DrawStats,
+    buf: &mut SpanBuffers,
+    mut shader: impl SpanShader<N>,
+) -> Result<(), Error> {
+    let Target {
+        color,
+        mut depth_stencil,
+        program,
+    } = target;
     for_each_setup(
         triangles,
         raster,
         depth_res,
         bounds,
         true,
-        &mut stats,
+        stats,
         |setup, bounds, stats| {
             setup.for_each_span(bounds, |y, x0, x1| {
-                let any_discard = buf.shade(setup, y, x0, x1, &mut shader, None);
-                stats.fragments += (x1 - x0) as u64;
-                if colours_only && !any_discard && buf.n <= CHUNK {
+                let n = (x1 - x0) as usize;
+                let any_discard = buf.shade::<PLAIN, N>(setup, y, x0, x1, &mut shader, None);
+                stats.fragments += n as u64;
+                if PLAIN && !any_discard && n <= CHUNK {
                     // Spans lie inside `bounds`: the scissor and the target.
-                    program.write_colours(color, x0, y, &buf.colors[..buf.n]);
+                    program.write_colours(color, x0, y, &buf.colors[..n]);
                     return Ok(());
                 }
                 // Coverage only when something was discarded, so that full
@@ -590,8 +640,7 @@ fn draw<const N: usize, C: StorageMut>(
                 Ok(())
             })
         },
-    )?;
-    Ok(stats)
+    )
 }
 
 /// Draws a triangle list into a multisampled buffer: coverage is tested at
@@ -648,7 +697,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
         |setup, bounds, stats| {
             let offsets = setup.sample_offsets(pos);
             setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
-                buf.shade(setup, y, x0, x1, &mut shader, Some(m));
+                buf.shade::<false, N>(setup, y, x0, x1, &mut shader, Some(m));
                 stats.fragments += (x1 - x0) as u64;
                 let span = buf.span(setup, x0, y, true);
                 ms.run(&program, depth_stencil.as_deref_mut(), &span);
