@@ -416,17 +416,23 @@ impl SpanProgram {
     /// nothing): the colour stage alone, without a [`Span`].
     #[inline(always)]
     pub(crate) fn write_colours<C: StorageMut>(&self, color: &mut Surface<C>, x: u32, y: u32, colors: &[[u8; 4]]) {
+        if let Some(dst) = self.pixels(color, x, y, colors.len()) {
+            self.write_colours_into(dst, x, y, colors);
+        }
+    }
+
+    /// [`SpanProgram::write_colours`] into `dst`, the bytes of those
+    /// pixels (for a caller that finds them itself).
+    #[inline(always)]
+    pub(crate) fn write_colours_into(&self, dst: &mut [u8], x: u32, y: u32, colors: &[[u8; 4]]) {
         let Some(write) = self.color else {
             return;
         };
-        let n = colors.len();
-        if n > CHUNK {
+        if colors.len() > CHUNK {
             return;
         }
-        if let Some(dst) = self.pixels(color, x, y, n) {
-            // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
-            unsafe { write(dst, colors, None, x, y, &self.ctx) };
-        }
+        // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
+        unsafe { write(dst, colors, None, x, y, &self.ctx) };
     }
 
     /// The bytes of pixels `x..x + n` of row `y` of `color` (`None`

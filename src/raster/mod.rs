@@ -614,6 +614,8 @@ fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
         mut depth_stencil,
         program,
     } = target;
+    // Where row y's pixels start, found once per draw for the plain rows.
+    let (stride, bpp) = (color.stride(), color.format().bytes_per_pixel().unwrap_or(4));
     for_each_setup(
         triangles,
         raster,
@@ -627,8 +629,13 @@ fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
                 let any_discard = buf.shade::<PLAIN, N>(setup, y, x0, x1, &mut shader, None);
                 stats.fragments += n as u64;
                 if PLAIN && !any_discard && n <= CHUNK {
-                    // Spans lie inside `bounds`: the scissor and the target.
-                    program.write_colours(color, x0, y, &buf.colors[..n]);
+                    // Spans lie inside `bounds`: the scissor and the target,
+                    // so the row's pixels are one range of the storage (which
+                    // `get_mut` checks all the same).
+                    let start = y as usize * stride + x0 as usize * bpp;
+                    if let Some(dst) = color.bytes_mut().get_mut(start..start + n * bpp) {
+                        program.write_colours_into(dst, x0, y, &buf.colors[..n]);
+                    }
                     return Ok(());
                 }
                 // Coverage only when something was discarded, so that full
