@@ -276,8 +276,10 @@ struct TriangleFacts {
     id: u32,
     /// λ ≤ 0 at every pixel: level 0 with the mag filter, exactly.
     magnified: bool,
-    /// The automatic mode's one λ for all of it.
-    shared: Option<f32>,
+    /// The automatic mode's one λ for all of it, and the one colour of
+    /// the levels it reads where they are uniform (asked once a triangle,
+    /// not once a span).
+    shared: Option<(f32, Option<[u8; 4]>)>,
     /// λ in the texture's flat tail at every pixel: this colour, exactly.
     flat: Option<[u8; 4]>,
 }
@@ -459,7 +461,9 @@ impl Textured<'_> {
                 // The automatic mode's one λ for all of it, where the flat
                 // tail (which wins) does not already give its colour.
                 shared: match (self.shared_lod.as_ref(), range, flat) {
-                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r),
+                    (Some(sh), Some(r), None) => {
+                        shared_lambda(tex, sh, r).map(|l| (l, tex.constant_at_lod(l, &sh.exact)))
+                    }
                     _ => None,
                 },
                 flat,
@@ -489,8 +493,10 @@ impl Textured<'_> {
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
         let shared = match (self.shared_lod.as_ref(), range) {
-            (Some(sh), Some(r)) if !magnified_piece => shared_lambda(tex, sh, r).map(|l| (&sh.exact, l)),
-            (Some(sh), _) => self.triangle.shared.map(|l| (&sh.exact, l)),
+            (Some(sh), Some(r)) if !magnified_piece => {
+                shared_lambda(tex, sh, r).map(|l| (&sh.exact, l, tex.constant_at_lod(l, &sh.exact)))
+            }
+            (Some(sh), _) => self.triangle.shared.map(|(l, c)| (&sh.exact, l, c)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
@@ -499,10 +505,10 @@ impl Textured<'_> {
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
         }
-        if let Some((exact, lambda)) = shared {
+        if let Some((exact, lambda, constant)) = shared {
             // Levels of one colour each (a pattern's far levels): that
             // colour, without the coordinates.
-            if let Some(c) = tex.constant_at_lod(lambda, exact) {
+            if let Some(c) = constant {
                 return out.colors().fill(c);
             }
             span.varying(0, u);
