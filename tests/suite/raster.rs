@@ -1363,6 +1363,10 @@ fn a_plane_with_its_depth_test_off_is_neither_read_nor_written() {
         (fb, ds)
     };
     let off = FragmentState::default();
+    let test = |func| FragmentState {
+        depth: Some(DepthState { func, write: true }),
+        ..Default::default()
+    };
     let (reference, _) = draw(None, &off);
     for format in [DepthFormat::D16, DepthFormat::D24S8, DepthFormat::D32F] {
         let (fb, ds) = draw(Some(format), &off);
@@ -1372,28 +1376,14 @@ fn a_plane_with_its_depth_test_off_is_neither_read_nor_written() {
         for (x, y) in (0..h).flat_map(|y| (0..w).map(move |x| (x, y))) {
             assert_eq!(ds.depth(x, y, 0), Some(clear), "{format:?} at ({x}, {y})");
         }
-        let on = FragmentState {
-            depth: Some(DepthState {
-                func: CompareFunc::Always,
-                write: true,
-            }),
-            ..Default::default()
-        };
-        let (_, written) = draw(Some(format), &on);
+        let (_, written) = draw(Some(format), &test(CompareFunc::Always));
         let written = written.unwrap();
         let changed = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .filter(|&(x, y)| written.depth(x, y, 0) != Some(clear))
             .count();
         assert!(changed > 500, "{format:?}: the test on wrote {changed} depths");
-        let less = FragmentState {
-            depth: Some(DepthState {
-                func: CompareFunc::Less,
-                write: true,
-            }),
-            ..Default::default()
-        };
-        let (tested, _) = draw(Some(format), &less);
+        let (tested, _) = draw(Some(format), &test(CompareFunc::Less));
         assert!(
             tested.bytes() != reference.bytes(),
             "{format:?}: the depth test changes nothing here"
