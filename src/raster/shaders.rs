@@ -4,7 +4,7 @@
 //! sampler needs a LOD.
 
 use super::{FragmentIn, SpanIn, SpanOut, SpanShader, CHUNK};
-use crate::texture::{to_rgba8, Filter, Sampler, Texture};
+use crate::texture::{to_rgba8, Filter, FixedPlan, Sampler, Texture};
 
 /// One colour everywhere.
 pub fn flat<const N: usize>(rgba: [u8; 4]) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> {
@@ -257,6 +257,8 @@ pub struct Textured<'t> {
     tex: &'t Texture,
     sampler: Sampler,
     needs_lod: bool,
+    /// What λ = 0 reads (the magnified pieces' plan), planned once.
+    plan0: FixedPlan,
     /// What was proven of the last triangle seen.
     triangle: TriangleFacts,
     /// The λ above which the texture is one colour, and the colour
@@ -279,7 +281,7 @@ struct TriangleFacts {
     /// The automatic mode's one λ for all of it, and the one colour of
     /// the levels it reads where they are uniform (asked once a triangle,
     /// not once a span).
-    shared: Option<(f32, Option<[u8; 4]>)>,
+    shared: Option<(f32, FixedPlan, Option<[u8; 4]>)>,
     /// λ in the texture's flat tail at every pixel: this colour, exactly.
     flat: Option<[u8; 4]>,
 }
@@ -309,6 +311,7 @@ impl<'t> Textured<'t> {
             tex,
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
+            plan0: tex.fixed_plan(0.0, sampler),
             triangle: TriangleFacts {
                 id: u32::MAX,
                 magnified: false,
@@ -461,9 +464,10 @@ impl Textured<'_> {
                 // The automatic mode's one λ for all of it, where the flat
                 // tail (which wins) does not already give its colour.
                 shared: match (self.shared_lod.as_ref(), range, flat) {
-                    (Some(sh), Some(r), None) => {
-                        shared_lambda(tex, sh, r).map(|l| (l, tex.constant_at_lod(l, &sh.exact)))
-                    }
+                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| {
+                        let plan = tex.fixed_plan(l, &sh.exact);
+                        (l, plan, tex.constant_of_plan(plan.0, plan.1))
+                    }),
                     _ => None,
                 },
                 flat,
@@ -494,18 +498,18 @@ impl Textured<'_> {
         // enough for the budget.
         let shared = match (self.shared_lod.as_ref(), range) {
             (Some(sh), Some(r)) if !magnified_piece => {
-                shared_lambda(tex, sh, r).map(|l| (&sh.exact, l, tex.constant_at_lod(l, &sh.exact)))
+                shared_lambda(tex, sh, r).map(|l| (&sh.exact, l, None, tex.constant_at_lod(l, &sh.exact)))
             }
-            (Some(sh), _) => self.triangle.shared.map(|(l, c)| (&sh.exact, l, c)),
+            (Some(sh), _) => self.triangle.shared.map(|(l, plan, c)| (&sh.exact, l, Some(plan), c)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {
             span.varying(0, u);
             span.varying(1, v);
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, s, out.colors(), sampler);
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(self.plan0), s, out.colors(), sampler);
         }
-        if let Some((exact, lambda, constant)) = shared {
+        if let Some((exact, lambda, plan, constant)) = shared {
             // Levels of one colour each (a pattern's far levels): that
             // colour, without the coordinates.
             if let Some(c) = constant {
@@ -513,7 +517,7 @@ impl Textured<'_> {
             }
             span.varying(0, u);
             span.varying(1, v);
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, exact, out.colors(), sampler);
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, plan, exact, out.colors(), sampler);
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

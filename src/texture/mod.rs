@@ -38,7 +38,7 @@ mod repeat;
 mod span;
 mod two_part;
 
-pub(crate) use span::SpanScratch;
+pub(crate) use span::{FixedPlan, SpanScratch};
 
 pub use env::{cube_face, reflect, reflection_map, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
 pub use two_part::{box_map, cylinder_map, sphere_map_uv};
@@ -782,7 +782,7 @@ impl Texture {
     /// sampler on one point.
     pub fn sample_lod_rgba8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [u8; 4] {
         let mut out = [[0u8; 4]];
-        self.sample_lod_span_rgba8_in(&[u], &[v], lambda, s, &mut out, &mut SpanScratch::<1>::new());
+        self.sample_lod_span_rgba8_in(&[u], &[v], lambda, None, s, &mut out, &mut SpanScratch::<1>::new());
         out[0]
     }
 

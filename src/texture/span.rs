@@ -57,13 +57,20 @@ impl<const N: usize> SpanScratch<N> {
     }
 }
 
+/// What one λ reads, from [`fixed_plan`]: the first level, the weight in
+/// 1/256 of the level above it, and whether the filter is bilinear. A
+/// caller that samples many spans at one λ (a small triangle's) plans it
+/// once.
+pub(crate) type FixedPlan = (u32, u32, bool);
+
 /// How the LOD of a span is given.
 #[derive(Clone, Copy)]
 enum Lod<'a> {
     /// Per-point derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y]`.
     Grad([&'a [f32]; 4]),
-    /// One λ for every point (`textureLod`).
-    Fixed(f32),
+    /// One λ for every point (`textureLod`), with its plan where the
+    /// caller has it (see [`FixedPlan`]).
+    Fixed(f32, Option<FixedPlan>),
     /// A λ per point.
     PerPoint(&'a [f32]),
 }
@@ -110,23 +117,31 @@ impl Texture {
         self.sample_span(u, v, Lod::PerPoint(lambda), s, out, &mut SpanScratch::<PIECE>::new())
     }
 
-    /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays.
+    /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays,
+    /// and `plan`, where given, `fixed_plan(lambda, s)`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn sample_lod_span_rgba8_in<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         lambda: f32,
+        plan: Option<FixedPlan>,
         s: &Sampler,
         out: &mut [[u8; 4]],
         scratch: &mut SpanScratch<N>,
     ) {
-        self.sample_span(u, v, Lod::Fixed(lambda), s, out, scratch)
+        self.sample_span(u, v, Lod::Fixed(lambda, plan), s, out, scratch)
+    }
+
+    /// What `lambda` reads under `s` (see [`FixedPlan`]).
+    pub(crate) fn fixed_plan(&self, lambda: f32, s: &Sampler) -> FixedPlan {
+        fixed_plan(self, lambda, s)
     }
 
     /// [`Texture::sample_lod_rgba8`] at `n` points, all at level of detail
     /// `lambda`; each point gives what it gives alone.
     pub fn sample_lod_span_rgba8(&self, u: &[f32], v: &[f32], lambda: f32, s: &Sampler, out: &mut [[u8; 4]]) {
-        self.sample_span(u, v, Lod::Fixed(lambda), s, out, &mut SpanScratch::<PIECE>::new())
+        self.sample_span(u, v, Lod::Fixed(lambda, None), s, out, &mut SpanScratch::<PIECE>::new())
     }
 
     fn sample_span<const N: usize>(
@@ -145,7 +160,7 @@ impl Texture {
             return unsafe {
                 match lod {
                     Lod::Grad(d) => self.sample_grad_avx2(u, v, d, s, out, sc),
-                    Lod::Fixed(l) => self.sample_fixed_avx2(u, v, l, s, out, sc),
+                    Lod::Fixed(l, plan) => self.sample_fixed_avx2(u, v, l, plan, s, out, sc),
                     Lod::PerPoint(_) => self.sample_span_avx2(u, v, lod, s, out, sc),
                 }
             };
@@ -176,16 +191,18 @@ impl Texture {
     /// it a call).
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
     fn sample_fixed_avx2<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
         lambda: f32,
+        plan: Option<FixedPlan>,
         s: &Sampler,
         out: &mut [[u8; 4]],
         sc: &mut SpanScratch<N>,
     ) {
-        self.sample_span_any(u, v, Lod::Fixed(lambda), s, out, sc)
+        self.sample_span_any(u, v, Lod::Fixed(lambda, plan), s, out, sc)
     }
 
     /// See [`Texture::sample_fixed_avx2`].
@@ -217,7 +234,7 @@ impl Texture {
         match lod {
             Lod::Grad(d) => n = d.iter().fold(n, |n, d| n.min(d.len())),
             Lod::PerPoint(l) => n = n.min(l.len()),
-            Lod::Fixed(_) => {}
+            Lod::Fixed(..) => {}
         }
         // One piece (every span up to `N` points) outside the loop: in a
         // loop the compiler hoists every path's invariants to its entry,
@@ -281,7 +298,7 @@ impl Texture {
             for (i, o) in out.iter_mut().enumerate() {
                 *o = to_rgba8(match lod {
                     Lod::Grad(d) => self.sample(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
-                    Lod::Fixed(l) => self.sample_lod(u[i], v[i], l, s),
+                    Lod::Fixed(l, _) => self.sample_lod(u[i], v[i], l, s),
                     Lod::PerPoint(l) => self.sample_lod(u[i], v[i], l[i], s),
                 });
             }
@@ -308,10 +325,10 @@ impl Texture {
             // Level 0 with the one filter: the whole piece is one run.
             let (u, v, linear, m) = (&u[..n], &v[..n], s.min_filter == Filter::Linear, padded(0, n, N));
             return self.sample_levels(0, None, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
-        } else if let Lod::Fixed(l) = lod {
+        } else if let Lod::Fixed(l, plan) = lod {
             // One λ: one plan for the whole piece, then one run (or one
             // colour, where the levels it reads are).
-            let (a, w, linear) = fixed_plan(self, l, s);
+            let (a, w, linear) = plan.unwrap_or_else(|| fixed_plan(self, l, s));
             if let Some(c) = self.constant_of_plan(a, w) {
                 return out.fill(c);
             }
@@ -352,7 +369,7 @@ impl Texture {
             if !planned {
                 match lod {
                     Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
-                    Lod::Fixed(l) => lambda[..n].fill(l),
+                    Lod::Fixed(l, _) => lambda[..n].fill(l),
                     Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
                 }
                 let rule = LevelRule::new(s, self.levels.len());
