@@ -409,6 +409,8 @@ impl<'t> Textured<'t> {
         }
         Textured {
             sampler: s,
+            // The plan of λ = 0 under the sampler the pieces use.
+            plan0: tex.fixed_plan(0.0, &s),
             shared_lod,
             ..Textured::new(tex, sampler)
         }
