@@ -967,10 +967,6 @@ impl RowFootprint {
 mod tests {
     use super::*;
 
-    /// The row walk gives [`Setup::row_extent`]'s run on every row of
-    /// random triangles: tiny and huge, slivers, horizontal and vertical
-    /// edges (coordinates on a coarse grid make them common), both
-    /// windings, every sub-pixel precision.
     /// `floor_small` is the floor, checked against the conversion it
     /// replaced (truncation corrected by one comparison), at ties, at
     /// their neighbours one ulp away, at integers and at random values
@@ -1007,6 +1003,10 @@ mod tests {
         }
     }
 
+    /// The row walk gives [`Setup::row_extent`]'s run on every row of
+    /// random triangles: tiny and huge, slivers, horizontal and vertical
+    /// edges (coordinates on a coarse grid make them common), both
+    /// windings, every sub-pixel precision.
     #[test]
     fn edge_walk_is_row_extent_on_every_row() {
         let mut next = crate::test_rng::xorshift(0x243f_6a88_85a3_08d3);

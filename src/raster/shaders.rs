@@ -147,6 +147,14 @@ impl SharedLod {
 /// The automatic mode's one λ for pixels whose squared footprints lie in
 /// `[lo, hi]` ([`shared_lambda_between`] of their λ interval), refusing at
 /// once intervals too wide for any level's bound.
+/// `lambda` with its plan under `exact` and, where the levels it reads
+/// are each one colour, the colour every point gets: what a span at that
+/// λ needs, worked out once for all the spans that share it.
+fn planned(tex: &Texture, exact: &Sampler, lambda: f32) -> (f32, FixedPlan, Option<[u8; 4]>) {
+    let plan = tex.fixed_plan(lambda, exact);
+    (lambda, plan, tex.constant_of_plan(plan.0, plan.1))
+}
+
 fn shared_lambda(tex: &Texture, sh: &SharedLod, [lo, hi]: [f32; 2]) -> Option<f32> {
     let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
     if l1 - l0.max(0.0) > sh.widest && l1 < sh.far {
@@ -466,10 +474,7 @@ impl Textured<'_> {
                 // The automatic mode's one λ for all of it, where the flat
                 // tail (which wins) does not already give its colour.
                 shared: match (self.shared_lod.as_ref(), range, flat) {
-                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| {
-                        let plan = tex.fixed_plan(l, &sh.exact);
-                        (l, plan, tex.constant_of_plan(plan.0, plan.1))
-                    }),
+                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l)),
                     _ => None,
                 },
                 flat,
@@ -500,9 +505,9 @@ impl Textured<'_> {
         // enough for the budget.
         let shared = match (self.shared_lod.as_ref(), range) {
             (Some(sh), Some(r)) if !magnified_piece => {
-                shared_lambda(tex, sh, r).map(|l| (&sh.exact, l, None, tex.constant_at_lod(l, &sh.exact)))
+                shared_lambda(tex, sh, r).map(|l| (&sh.exact, planned(tex, &sh.exact, l)))
             }
-            (Some(sh), _) => self.triangle.shared.map(|(l, plan, c)| (&sh.exact, l, Some(plan), c)),
+            (Some(sh), _) => self.triangle.shared.map(|p| (&sh.exact, p)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
@@ -511,7 +516,7 @@ impl Textured<'_> {
             span.varying(1, v);
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(self.plan0), s, out.colors(), sampler);
         }
-        if let Some((exact, lambda, plan, constant)) = shared {
+        if let Some((exact, (lambda, plan, constant))) = shared {
             // Levels of one colour each (a pattern's far levels): that
             // colour, without the coordinates.
             if let Some(c) = constant {
@@ -519,7 +524,7 @@ impl Textured<'_> {
             }
             span.varying(0, u);
             span.varying(1, v);
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, plan, exact, out.colors(), sampler);
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, Some(plan), exact, out.colors(), sampler);
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

@@ -269,19 +269,13 @@ impl Texture {
         None
     }
 
-    /// The sample every point gets at level of detail `lambda` under `s`
-    /// (any finite coordinates; not for `CLAMP_TO_BORDER`, whose border
-    /// colour a point may read) where the level or the two levels that λ
+    /// The sample every point gets at the λ planned as first level `a`
+    /// and weight `w` (in 1/256) of the level above ([`Texture::fixed_plan`];
+    /// any finite coordinates; not for `CLAMP_TO_BORDER`, whose border
+    /// colour a point may read) where the level or the two levels it
     /// reads are each one colour: the far levels of a regular pattern.
     /// The span sampler's own result there, bit for bit (a blend of equal
     /// texels is that texel); `None` elsewhere.
-    pub(crate) fn constant_at_lod(&self, lambda: f32, s: &Sampler) -> Option<[u8; 4]> {
-        let (a, w, _) = span::fixed_plan(self, lambda, s);
-        self.constant_of_plan(a, w)
-    }
-
-    /// [`Texture::constant_at_lod`] from the plan of its λ: first level
-    /// `a`, weight `w` (in 1/256) of the level above.
     pub(crate) fn constant_of_plan(&self, a: u32, w: u32) -> Option<[u8; 4]> {
         let ca = (*self.uniform.get(a as usize)?)?;
         if w == 0 {
