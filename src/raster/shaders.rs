@@ -4,7 +4,7 @@
 //! sampler needs a LOD.
 
 use super::{FragmentIn, SpanIn, SpanOut, SpanShader, CHUNK};
-use crate::texture::{to_rgba8, Filter, FixedPlan, Sampler, Texture};
+use crate::texture::{to_rgba8, Filter, FixedPlan, KernelPlan, Sampler, Texture};
 
 /// One colour everywhere.
 pub fn flat<const N: usize>(rgba: [u8; 4]) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> {
@@ -144,17 +144,42 @@ impl SharedLod {
     }
 }
 
+/// `lambda` with its plan under `exact` and, where the levels it reads
+/// are each one colour, the colour every point gets: what a span at that
+/// λ needs, worked out once for all the spans that share it, and the
+/// plan ready for the vector kernel where it takes it.
+fn planned<'t>(tex: &'t Texture, exact: &Sampler, lambda: f32) -> SharedPlan<'t> {
+    let plan = tex.fixed_plan(lambda, exact);
+    SharedPlan {
+        lambda,
+        plan,
+        constant: tex.constant_of_plan(plan.0, plan.1),
+        kernel: tex.kernel_plan(plan, exact),
+    }
+}
+
+/// A λ shared by many pixels, worked out once for them all (see
+/// [`planned`]).
+#[derive(Clone, Copy)]
+struct SharedPlan<'t> {
+    lambda: f32,
+    plan: FixedPlan,
+    /// The one colour every point gets, where the levels read are each
+    /// one colour.
+    constant: Option<[u8; 4]>,
+    /// The plan ready for the vector kernel, where it takes it.
+    kernel: Option<KernelPlan<'t>>,
+}
+
+/// λ = 0's plan under `s`, and the plan ready for the vector kernel.
+fn plan0<'t>(tex: &'t Texture, s: &Sampler) -> (FixedPlan, Option<KernelPlan<'t>>) {
+    let plan = tex.fixed_plan(0.0, s);
+    (plan, tex.kernel_plan(plan, s))
+}
+
 /// The automatic mode's one λ for pixels whose squared footprints lie in
 /// `[lo, hi]` ([`shared_lambda_between`] of their λ interval), refusing at
 /// once intervals too wide for any level's bound.
-/// `lambda` with its plan under `exact` and, where the levels it reads
-/// are each one colour, the colour every point gets: what a span at that
-/// λ needs, worked out once for all the spans that share it.
-fn planned(tex: &Texture, exact: &Sampler, lambda: f32) -> (f32, FixedPlan, Option<[u8; 4]>) {
-    let plan = tex.fixed_plan(lambda, exact);
-    (lambda, plan, tex.constant_of_plan(plan.0, plan.1))
-}
-
 fn shared_lambda(tex: &Texture, sh: &SharedLod, [lo, hi]: [f32; 2]) -> Option<f32> {
     let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
     if l1 - l0.max(0.0) > sh.widest && l1 < sh.far {
@@ -265,10 +290,11 @@ pub struct Textured<'t> {
     tex: &'t Texture,
     sampler: Sampler,
     needs_lod: bool,
-    /// What λ = 0 reads (the magnified pieces' plan), planned once.
-    plan0: FixedPlan,
+    /// What λ = 0 reads (the magnified pieces' plan), planned once, and
+    /// the plan ready for the vector kernel where it takes it.
+    plan0: (FixedPlan, Option<KernelPlan<'t>>),
     /// What was proven of the last triangle seen.
-    triangle: TriangleFacts,
+    triangle: TriangleFacts<'t>,
     /// The λ above which the texture is one colour, and the colour
     /// ([`Texture::flat_tail`]), for samplers that read no border.
     flat: Option<(f32, [u8; 4])>,
@@ -282,14 +308,14 @@ pub struct Textured<'t> {
 
 /// What [`Textured`] proved of the last triangle it shaded, from the
 /// triangle's bounds.
-struct TriangleFacts {
+struct TriangleFacts<'t> {
     id: u32,
     /// λ ≤ 0 at every pixel: level 0 with the mag filter, exactly.
     magnified: bool,
     /// The automatic mode's one λ for all of it, and the one colour of
     /// the levels it reads where they are uniform (asked once a triangle,
     /// not once a span).
-    shared: Option<(f32, FixedPlan, Option<[u8; 4]>)>,
+    shared: Option<SharedPlan<'t>>,
     /// λ in the texture's flat tail at every pixel: this colour, exactly.
     flat: Option<[u8; 4]>,
 }
@@ -319,7 +345,7 @@ impl<'t> Textured<'t> {
             tex,
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
-            plan0: tex.fixed_plan(0.0, sampler),
+            plan0: plan0(tex, sampler),
             triangle: TriangleFacts {
                 id: u32::MAX,
                 magnified: false,
@@ -418,7 +444,7 @@ impl<'t> Textured<'t> {
         Textured {
             sampler: s,
             // The plan of λ = 0 under the sampler the pieces use.
-            plan0: tex.fixed_plan(0.0, &s),
+            plan0: plan0(tex, &s),
             shared_lod,
             ..Textured::new(tex, sampler)
         }
@@ -512,19 +538,32 @@ impl Textured<'_> {
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {
-            span.varying(0, u);
-            span.varying(1, v);
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(self.plan0), s, out.colors(), sampler);
+            span.varying_pair([0, 1], u, v);
+            let (plan, kernel) = self.plan0;
+            if kernel.is_some_and(|k| k.sample(&u[..n], &v[..n], out.colors())) {
+                return;
+            }
+            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(plan), s, out.colors(), sampler);
         }
-        if let Some((exact, (lambda, plan, constant))) = shared {
+        if let Some((exact, p)) = shared {
             // Levels of one colour each (a pattern's far levels): that
             // colour, without the coordinates.
-            if let Some(c) = constant {
+            if let Some(c) = p.constant {
                 return out.colors().fill(c);
             }
-            span.varying(0, u);
-            span.varying(1, v);
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, Some(plan), exact, out.colors(), sampler);
+            span.varying_pair([0, 1], u, v);
+            if p.kernel.is_some_and(|k| k.sample(&u[..n], &v[..n], out.colors())) {
+                return;
+            }
+            return tex.sample_lod_span_rgba8_in(
+                &u[..n],
+                &v[..n],
+                p.lambda,
+                Some(p.plan),
+                exact,
+                out.colors(),
+                sampler,
+            );
         }
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);

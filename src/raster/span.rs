@@ -198,6 +198,59 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         true
     }
 
+    /// Varyings `k0` and `k1` at each pixel into `out0` and `out1`: the
+    /// values [`SpanIn::varying`] gives each, bit for bit (the lanes from
+    /// `len()` up to the next multiple of four may be overwritten too).
+    /// Perspective-correct ones in one pass, four pixels a step: a small
+    /// triangle's span is about six pixels, which a loop the compiler
+    /// vectorizes takes one at a time in its remainder.
+    ///
+    /// ```
+    /// use rasterops::raster::{SpanIn, CHUNK};
+    /// fn uv(span: &SpanIn<'_, 2>) -> ([f32; CHUNK], [f32; CHUNK]) {
+    ///     let (mut u, mut v) = ([0.0; CHUNK], [0.0; CHUNK]);
+    ///     span.varying_pair([0, 1], &mut u, &mut v);
+    ///     (u, v)
+    /// }
+    /// ```
+    #[inline(always)]
+    pub fn varying_pair(&self, [k0, k1]: [usize; 2], out0: &mut [f32; CHUNK], out1: &mut [f32; CHUNK]) {
+        let s = self.setup;
+        if !(self.perspective() && s.auto_error.is_none() && k0 < N && k1 < N) {
+            self.varying(k0, out0);
+            return self.varying(k1, out1);
+        }
+        let (fy, n) = (self.y as f64, self.len);
+        // `Setup::eval`'s sums, (p0·x + p1·y) + p2, in that order (the
+        // same bits), with p1·y taken once; the planes copied out so that
+        // the loop keeps them in registers.
+        let (pw, pa, pb) = (s.inv_w_plane, s.u_plane[k0], s.u_plane[k1]);
+        let (yw, ya, yb) = (pw[1] * fy, pa[1] * fy, pb[1] * fy);
+        let groups = n.div_ceil(4).min(CHUNK / 4);
+        // Pixel coordinates four at a time, stepped exactly (integers).
+        let x0: [f64; 4] = core::array::from_fn(|l| px(self.x, l));
+        let mut put = |g: usize, x: [f64; 4], r: [f64; 4]| {
+            let a: [f32; 4] = core::array::from_fn(|l| ((pa[0] * x[l] + ya + pa[2]) * r[l]) as f32);
+            let b: [f32; 4] = core::array::from_fn(|l| ((pb[0] * x[l] + yb + pb[2]) * r[l]) as f32);
+            out0[4 * g..4 * g + 4].copy_from_slice(&a);
+            out1[4 * g..4 * g + 4].copy_from_slice(&b);
+        };
+        let mut x = x0;
+        if pw[0] == 0.0 {
+            // A row of constant depth: one division serves it (see `w`).
+            let r = [s.inv_v(x0[0], fy); 4];
+            for g in 0..groups {
+                put(g, x, r);
+                x = x.map(|x| x + 4.0);
+            }
+        } else {
+            for g in 0..groups {
+                put(g, x, x.map(|x| 1.0 / (pw[0] * x + yw + pw[2])));
+                x = x.map(|x| x + 4.0);
+            }
+        }
+    }
+
     /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
     /// pixel (analytic, as [`FragmentIn::derivatives`]).
     #[inline(always)]

@@ -38,7 +38,7 @@ mod repeat;
 mod span;
 mod two_part;
 
-pub(crate) use span::{FixedPlan, SpanScratch};
+pub(crate) use span::{FixedPlan, KernelPlan, SpanScratch};
 
 pub use env::{cube_face, reflect, reflection_map, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
 pub use two_part::{box_map, cylinder_map, sphere_map_uv};

@@ -482,16 +482,24 @@ impl<L: Lanes> Repeat<L> {
     }
 }
 
+/// The second level's weights (in 1/256): one a point, or one for all
+/// (a λ shared by a whole triangle).
+#[derive(Clone, Copy)]
+pub(super) enum Weights<'a> {
+    Each(&'a [u32]),
+    All(u32),
+}
+
 /// The points' samples of `a`, blended with `b`'s at `w` where `TWO`.
 ///
 /// # Safety
-/// `L`'s features; with `TWO`, `w` holds at least as many words as there
-/// are points.
+/// `L`'s features; with `TWO` and [`Weights::Each`], the weights hold at
+/// least as many words as there are points.
 #[inline(always)]
 unsafe fn points<L: Lanes, const TWO: bool, const LOADS: bool>(
     a: &Repeat<L>,
     b: &Repeat<L>,
-    w: &[u32],
+    w: Weights<'_>,
     u: &[f32],
     v: &[f32],
     out: &mut [[u8; 4]],
@@ -499,27 +507,40 @@ unsafe fn points<L: Lanes, const TWO: bool, const LOADS: bool>(
     let n = u.len().min(v.len()).min(out.len());
     let whole = n / L::N * L::N;
     let out_words = out.as_mut_ptr().cast::<u32>();
+    let all = match w {
+        // SAFETY: `L`'s features (the caller's).
+        Weights::All(x) => Some(unsafe { L::splat_i(x as i32) }),
+        Weights::Each(_) => None,
+    };
+    let each = match w {
+        Weights::Each(e) => e.as_ptr(),
+        Weights::All(_) => core::ptr::null(),
+    };
     for i in (0..whole).step_by(L::N) {
-        // SAFETY: i + N ≤ n ≤ the length of u, v and out (and of w).
+        // SAFETY: i + N ≤ n ≤ the length of u, v and out (and of the
+        // weights, where they are per point).
         unsafe {
             let (uf, vf) = (L::load_f(u.as_ptr().add(i)), L::load_f(v.as_ptr().add(i)));
             let mut x = a.sample::<LOADS>(uf, vf);
             if TWO {
-                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), L::load_i(w.as_ptr().add(i)));
+                let wv = all.unwrap_or_else(|| L::load_i(each.add(i)));
+                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), wv);
             }
             L::store_i(out_words.add(i), x);
         }
     }
     if whole < n {
         // SAFETY: the lanes below n − whole are points whole..n of u, v,
-        // out (and w); the masked loads and store touch no other byte.
+        // out (and of per-point weights); the masked loads and store touch
+        // no other byte.
         unsafe {
             let m = L::first(n - whole);
             let uf = L::load_f_masked(u.as_ptr().add(whole), m);
             let vf = L::load_f_masked(v.as_ptr().add(whole), m);
             let mut x = a.sample::<LOADS>(uf, vf);
             if TWO {
-                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), L::load_i_masked(w.as_ptr().add(whole), m));
+                let wv = all.unwrap_or_else(|| L::load_i_masked(each.add(whole), m));
+                x = lerp::<L>(x, b.sample::<LOADS>(uf, vf), wv);
             }
             L::store_i_masked(out_words.add(whole), m, x);
         }
@@ -527,16 +548,16 @@ unsafe fn points<L: Lanes, const TWO: bool, const LOADS: bool>(
 }
 
 /// The kernel on `L`'s lanes: level `a` alone, or blended with level
-/// `b.0` at the weights `b.1` (in 1/256, one a point).
+/// `b.0` at the weights `b.1` (in 1/256).
 ///
 /// # Safety
 /// `L`'s features; both levels' sides are powers of two and their texel
-/// slices hold width × height texels; the weights hold at least as many
-/// words as there are points.
+/// slices hold width × height texels; weights given one a point hold at
+/// least as many words as there are points.
 #[inline(always)]
 unsafe fn kernel<L: Lanes, const LOADS: bool>(
     a: Level<'_>,
-    b: Option<(Level<'_>, &[u32])>,
+    b: Option<(Level<'_>, Weights<'_>)>,
     u: &[f32],
     v: &[f32],
     out: &mut [[u8; 4]],
@@ -545,7 +566,7 @@ unsafe fn kernel<L: Lanes, const LOADS: bool>(
         let ra = Repeat::<L>::new(a);
         match b {
             Some((b, w)) => points::<L, true, LOADS>(&ra, &Repeat::new(b), w, u, v, out),
-            None => points::<L, false, LOADS>(&ra, &ra, &[], u, v, out),
+            None => points::<L, false, LOADS>(&ra, &ra, Weights::All(0), u, v, out),
         }
     }
 }
@@ -608,7 +629,7 @@ unsafe fn time_pairs() -> bool {
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn bilinear8(
     a: Level<'_>,
-    b: Option<(Level<'_>, &[u32])>,
+    b: Option<(Level<'_>, Weights<'_>)>,
     u: &[f32],
     v: &[f32],
     out: &mut [[u8; 4]],
@@ -632,7 +653,7 @@ pub(super) unsafe fn bilinear8(
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn bilinear8_as<const LOADS: bool>(
     a: Level<'_>,
-    b: Option<(Level<'_>, &[u32])>,
+    b: Option<(Level<'_>, Weights<'_>)>,
     u: &[f32],
     v: &[f32],
     out: &mut [[u8; 4]],
@@ -648,7 +669,7 @@ pub(super) unsafe fn bilinear8_as<const LOADS: bool>(
 #[target_feature(enable = "avx512f,avx512bw")]
 pub(super) unsafe fn bilinear16(
     a: Level<'_>,
-    b: Option<(Level<'_>, &[u32])>,
+    b: Option<(Level<'_>, Weights<'_>)>,
     u: &[f32],
     v: &[f32],
     out: &mut [[u8; 4]],

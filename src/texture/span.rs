@@ -6,6 +6,8 @@
 //! (borders, anisotropy, non-finite or huge coordinates) are the float
 //! sampler's, rounded.
 
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+use super::repeat;
 use super::{lerp8, to_rgba8, wrap_index, Filter, Level, LevelRule, Sampler, Texture, Wrap};
 
 /// Points per internal piece (the arrays live on the stack).
@@ -62,6 +64,98 @@ impl<const N: usize> SpanScratch<N> {
 /// caller that samples many spans at one λ (a small triangle's) plans it
 /// once.
 pub(crate) type FixedPlan = (u32, u32, bool);
+
+/// A level as the vector kernel reads it: its texels (width × height of
+/// them) and its power-of-two sides.
+type KernelLevel<'t> = (&'t [[u8; 4]], [u32; 2]);
+
+/// A [`FixedPlan`] ready for the vector kernel ([`Texture::kernel_plan`]):
+/// the level read and, with its weight in 1/256, the level blended in.
+#[derive(Clone, Copy)]
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+pub(crate) struct KernelPlan<'t> {
+    a: KernelLevel<'t>,
+    b: Option<(KernelLevel<'t>, u32)>,
+    /// Level 0's sides × 256, for the span sampler's range test
+    /// ([`fixed_range`]).
+    scale: [f32; 2],
+}
+
+impl KernelPlan<'_> {
+    /// The samples at the points into `out`, the ones the span sampler
+    /// gives at the plan's λ; false, writing nothing, where a coordinate
+    /// lies outside the range the kernel computes exactly (NaN included),
+    /// which the span sampler takes point by point.
+    #[inline(always)]
+    pub(crate) fn sample(&self, u: &[f32], v: &[f32], out: &mut [[u8; 4]]) -> bool {
+        let n = u.len().min(v.len()).min(out.len());
+        if !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+            return false;
+        }
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let b = self.b.map(|(l, w)| (l, repeat::Weights::All(w)));
+            // SAFETY: a plan exists only where the CPU has AVX2
+            // (`kernel_plan`); its levels are the kernel's.
+            unsafe { run_kernel(self.a, b, &u[..n], &v[..n], &mut out[..n]) };
+            return true;
+        }
+        #[allow(unreachable_code)]
+        false
+    }
+}
+
+/// Whether every coordinate `c` has |c| · `scale` < 2·10⁹, `scale` level
+/// 0's side × 256 (exact): inside the range where the fixed-point loops'
+/// conversions are exact. One compare a coordinate, false for NaN and the
+/// infinities too.
+#[inline(always)]
+fn fixed_range(c: &[f32], scale: f32) -> bool {
+    c.iter().fold(true, |ok, x| ok & (x.abs() * scale < 2.0e9))
+}
+
+/// The vector kernel over the points: sixteen lanes for long runs where
+/// the CPU has AVX-512, eight for the rest (zmm for runs of 16 to 63
+/// points made the tunnel 4 % slower, the floor's pieces of 128 gain
+/// 8–11 %).
+///
+/// # Safety
+/// The CPU has AVX2; weights given one a point hold as many words as
+/// there are points.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[inline(always)]
+unsafe fn run_kernel(
+    a: KernelLevel<'_>,
+    b: Option<(KernelLevel<'_>, repeat::Weights<'_>)>,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [[u8; 4]],
+) {
+    let n = u.len().min(v.len()).min(out.len());
+    let whole = if n >= WIDE_RUN && std::is_x86_feature_detected!("avx512bw") {
+        n / 16 * 16
+    } else {
+        0
+    };
+    #[inline(always)]
+    fn part(w: repeat::Weights<'_>, r: core::ops::Range<usize>) -> repeat::Weights<'_> {
+        match w {
+            repeat::Weights::Each(e) => repeat::Weights::Each(&e[r]),
+            all => all,
+        }
+    }
+    if whole > 0 {
+        let b = b.map(|(l, w)| (l, part(w, 0..whole)));
+        // SAFETY: the CPU has AVX-512; the levels are the kernel's; the
+        // weights, where given per point, hold `whole` words.
+        unsafe { repeat::bilinear16(a, b, &u[..whole], &v[..whole], &mut out[..whole]) };
+    }
+    if whole < n {
+        let b = b.map(|(l, w)| (l, part(w, whole..n)));
+        // SAFETY: the CPU has AVX2; as above, for the rest.
+        unsafe { repeat::bilinear8(a, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
+    }
+}
 
 /// How the LOD of a span is given.
 #[derive(Clone, Copy)]
@@ -272,13 +366,7 @@ impl Texture {
         // exact (texel coordinates in 1/256 below 2^31 at level 0, the
         // largest); borders and anisotropy are the float filters' too.
         let l0 = &self.levels[0];
-        // One compare a coordinate: false for NaN and the infinities too
-        // (size · 256 is exact, so this is |c| · size · 256 < 2e9).
-        let small = |c: &[f32], size: u32| {
-            let scale = size as f32 * 256.0;
-            c.iter().fold(true, |ok, x| ok & (x.abs() * scale < 2.0e9))
-        };
-        let finite = small(u, l0.width) & small(v, l0.height);
+        let finite = fixed_range(u, l0.width as f32 * 256.0) & fixed_range(v, l0.height as f32 * 256.0);
         let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
         let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
         if !finite && n > 1 && !border && !aniso {
@@ -452,18 +540,11 @@ impl Texture {
     ) -> bool {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
-            use super::repeat;
-            let level = |k: u32| {
-                let l = &self.levels[k as usize];
-                (s.wrap_s == Wrap::Repeat
-                    && s.wrap_t == Wrap::Repeat
-                    && l.width.is_power_of_two()
-                    && l.height.is_power_of_two())
-                .then(|| (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height]))
+            let Some(la) = self.kernel_level(a, s) else {
+                return false;
             };
-            let Some(la) = level(a) else { return false };
             let lb = match b {
-                Some((k, w)) => match level(k) {
+                Some((k, w)) => match self.kernel_level(k, s) {
                     Some(lb) => Some((lb, w)),
                     None => return false,
                 },
@@ -473,26 +554,8 @@ impl Texture {
             if lb.is_some_and(|(_, w)| w.len() < n) || !std::is_x86_feature_detected!("avx2") {
                 return false;
             }
-            // Long runs on sixteen lanes where the CPU has AVX-512; short
-            // ones stay on eight (zmm for runs of 16 to 63 points made the
-            // tunnel 4 % slower, the floor's pieces of 128 gain 8–11 %).
-            let whole = if n >= WIDE_RUN && std::is_x86_feature_detected!("avx512bw") {
-                n / 16 * 16
-            } else {
-                0
-            };
-            if whole > 0 {
-                let b = lb.map(|(l, w)| (l, &w[..whole]));
-                // SAFETY: the CPU has AVX-512; both levels' sides are powers
-                // of two and their slices hold width × height texels; the
-                // weights hold `whole` words.
-                unsafe { repeat::bilinear16(la, b, &u[..whole], &v[..whole], &mut out[..whole]) };
-            }
-            if whole < n {
-                let b = lb.map(|(l, w)| (l, &w[whole..n]));
-                // SAFETY: the CPU has AVX2; as above, for the rest.
-                unsafe { repeat::bilinear8(la, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
-            }
+            // SAFETY: AVX2, just detected; the weights hold n words.
+            unsafe { run_kernel(la, lb.map(|(l, w)| (l, repeat::Weights::Each(w))), u, v, out) };
             return true;
         }
         #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
@@ -501,6 +564,52 @@ impl Texture {
         false
     }
 
+    /// Level `k` as the vector kernel reads it, where it repeats both ways
+    /// with power-of-two sides.
+    #[inline(always)]
+    #[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+    fn kernel_level(&self, k: u32, s: &Sampler) -> Option<KernelLevel<'_>> {
+        let l = self.levels.get(k as usize)?;
+        (s.wrap_s == Wrap::Repeat
+            && s.wrap_t == Wrap::Repeat
+            && l.width.is_power_of_two()
+            && l.height.is_power_of_two())
+        .then(|| (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height]))
+    }
+
+    /// `plan` (from [`Texture::fixed_plan`] under `s`) made ready for the
+    /// vector kernel, where it reads bilinear levels that the kernel takes
+    /// and the CPU has AVX2: what a triangle whose pixels share one λ
+    /// samples every span with, nothing about the levels asked again.
+    pub(crate) fn kernel_plan(&self, (a, w, linear): FixedPlan, s: &Sampler) -> Option<KernelPlan<'_>> {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if std::is_x86_feature_detected!("avx2") {
+            // The choice `sample_piece` makes: without mipmaps, one filter
+            // both ways reads level 0 whatever the plan.
+            let one_filter = matches!(
+                (s.min_filter, s.mag_filter),
+                (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
+            );
+            let (a, w, linear) = if one_filter {
+                (0, 0, s.min_filter == Filter::Linear)
+            } else {
+                (a, w, linear)
+            };
+            let top = (self.levels.len() - 1) as u32;
+            let b = match w {
+                0 => None,
+                w => Some((self.kernel_level((a + 1).min(top), s)?, w)),
+            };
+            let l0 = &self.levels[0];
+            return linear.then_some(()).and(self.kernel_level(a, s)).map(|a| KernelPlan {
+                a,
+                b,
+                scale: [l0.width as f32 * 256.0, l0.height as f32 * 256.0],
+            });
+        }
+        let _ = (a, w, linear, s);
+        None
+    }
     /// Trilinear samples (a linear magnification filter) of at most eight
     /// points from their derivatives, as `lod_piece`, `plan_piece` and the
     /// run loop give them, with the LOD and the plan in registers
@@ -1326,7 +1435,7 @@ mod tests {
                     let blended: Vec<u32> = (0..n).map(|i| lerp8(want[i], second[i], weights[i])).collect();
                     type Kernel = unsafe fn(
                         repeat::Level<'_>,
-                        Option<(repeat::Level<'_>, &[u32])>,
+                        Option<(repeat::Level<'_>, repeat::Weights<'_>)>,
                         &[f32],
                         &[f32],
                         &mut [[u8; 4]],
@@ -1350,7 +1459,7 @@ mod tests {
                         // slice holds w × h texels, the weights n words.
                         unsafe {
                             kernel(la, None, &u, &v, &mut one[..n]);
-                            kernel(la, Some((lb, &weights)), &u, &v, &mut two[..n]);
+                            kernel(la, Some((lb, repeat::Weights::Each(&weights))), &u, &v, &mut two[..n]);
                         }
                         let word = |p: &[u8; 4]| u32::from_le_bytes(*p);
                         assert_eq!(
@@ -1376,6 +1485,103 @@ mod tests {
     /// brilinear bands (NaN and 0.5 among them), both LOD modes, 1 to 8
     /// points, chains of 1 to 10 levels.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    /// A plan made ready for the kernel samples what the span sampler
+    /// gives at its λ, on random power-of-two chains at every λ class
+    /// (magnified, between levels, past the top), over runs of every
+    /// length up to a span's (the sixteen-lane split included), with
+    /// coordinates near the kernel's range bound on both sides, huge and
+    /// NaN: inside it, the same bits; outside, it declines and writes
+    /// nothing. Plans it cannot take (no `REPEAT`, sides not powers of
+    /// two, nearest filters) it declines at once.
+    #[test]
+    fn kernel_plans_sample_what_the_span_sampler_gives() {
+        use crate::texture::Filter::*;
+        let avx2 = std::is_x86_feature_detected!("avx2");
+        let mut next = crate::test_rng::xorshift(0x9b05_688c_2b3e_6c1fu64);
+        let (mut sampled, mut declined) = (0, 0);
+        for case in 0..600 {
+            let (w, h) = (1u32 << (next() % 7), 1u32 << (next() % 6));
+            let texels = (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect();
+            let mut tex = Texture::from_texels(w, h, texels).unwrap();
+            tex.generate_mipmaps(false);
+            let filters = [
+                (LinearMipmapLinear, Linear),
+                (LinearMipmapNearest, Linear),
+                (Linear, Linear),
+            ];
+            let (min_filter, mag_filter) = filters[case % 3];
+            let s = Sampler {
+                min_filter,
+                mag_filter,
+                ..Sampler::default()
+            };
+            let lambda = (next() % 1000) as f32 / 100.0 - 2.0;
+            let plan = tex.fixed_plan(lambda, &s);
+            let Some(k) = tex.kernel_plan(plan, &s) else {
+                assert!(!avx2, "case {case}: declined a plan it takes");
+                continue;
+            };
+            let n = 1 + (next() % 128) as usize;
+            // |c|·size·256 < 2e9 is the kernel's range: coordinates
+            // either side of it now and then.
+            let edge = 2.0e9 / (256.0 * w.max(h) as f32);
+            let coord = |next: &mut dyn FnMut() -> u64| match next() % 40 {
+                0 => edge * 0.999,
+                1 => -edge * 1.001,
+                2 => f32::NAN,
+                3 => 1e30,
+                _ => (next() % 20000) as f32 / 1000.0 - 10.0,
+            };
+            let outside = next().is_multiple_of(4);
+            let u: Vec<f32> = (0..n)
+                .map(|_| {
+                    if outside {
+                        coord(&mut next)
+                    } else {
+                        (next() % 9000) as f32 / 700.0 - 6.0
+                    }
+                })
+                .collect();
+            let v: Vec<f32> = (0..n).map(|_| (next() % 9000) as f32 / 700.0 - 6.0).collect();
+            let mut want = vec![[0u8; 4]; n];
+            tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut want);
+            let mut got = vec![[7u8; 4]; n];
+            let in_range = |c: f32| c.abs() * w as f32 * 256.0 < 2.0e9;
+            if k.sample(&u, &v, &mut got) {
+                assert!(u.iter().all(|&c| in_range(c)), "case {case}: sampled out of range");
+                assert_eq!(got, want, "case {case}: {w}x{h}, λ {lambda}, {n} points, {s:?}");
+                sampled += 1;
+            } else {
+                assert!(!u.iter().all(|&c| in_range(c)), "case {case}: declined in range");
+                assert!(got.iter().all(|&p| p == [7; 4]), "case {case}: wrote while declining");
+                declined += 1;
+            }
+        }
+        if avx2 {
+            assert!(sampled > 300 && declined > 20, "{sampled} sampled, {declined} declined");
+        }
+        // Plans the kernel does not take.
+        let mut tex = Texture::from_texels(6, 4, vec![[9; 4]; 24]).unwrap();
+        tex.generate_mipmaps(false);
+        let s = Sampler::default();
+        assert!(
+            tex.kernel_plan(tex.fixed_plan(0.5, &s), &s).is_none(),
+            "sides not powers of two"
+        );
+        let mut tex = Texture::from_texels(8, 8, vec![[9; 4]; 64]).unwrap();
+        tex.generate_mipmaps(false);
+        let clamp = Sampler {
+            wrap_t: Wrap::ClampToEdge,
+            ..s
+        };
+        assert!(
+            tex.kernel_plan(tex.fixed_plan(0.5, &clamp), &clamp).is_none(),
+            "clamped"
+        );
+        let near = Sampler::with_filter(NearestMipmapLinear);
+        assert!(tex.kernel_plan(tex.fixed_plan(0.5, &near), &near).is_none(), "nearest");
+    }
+
     #[test]
     fn trilinear_plan_in_registers_is_lod_piece_then_plan_piece() {
         use crate::texture::LodMode;

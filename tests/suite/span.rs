@@ -183,6 +183,16 @@ impl SpanShader<3> for Checker {
                 }
             }
         }
+        // Two varyings in one pass: what `varying` gives each, bit for
+        // bit (a varying past N included: zeros).
+        for ks in [[0, 1], [2, 0], [1, 3]] {
+            let (mut p0, mut p1) = ([7f32; CHUNK], [7f32; CHUNK]);
+            span.varying_pair(ks, &mut p0, &mut p1);
+            for (k, p) in ks.into_iter().zip([&p0, &p1]) {
+                span.varying(k, &mut plain);
+                self.mismatches += (0..n).filter(|&i| p[i].to_bits() != plain[i].to_bits()).count();
+            }
+        }
         self.pixels += n;
         #[allow(clippy::needless_range_loop)] // three arrays, one index
         for i in 0..n {
