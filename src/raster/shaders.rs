@@ -540,8 +540,12 @@ impl Textured<'_> {
         if lod_free || magnified_piece {
             span.varying_pair([0, 1], u, v);
             let (plan, kernel) = self.plan0;
-            if kernel.is_some_and(|k| k.sample(&u[..n], &v[..n], out.colors())) {
-                return;
+            // (`if let`, not a closure: one would be compiled apart, without
+            // AVX2.)
+            if let Some(k) = kernel {
+                if k.sample(&u[..n], &v[..n], out.colors()) {
+                    return;
+                }
             }
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(plan), s, out.colors(), sampler);
         }
@@ -552,8 +556,10 @@ impl Textured<'_> {
                 return out.colors().fill(c);
             }
             span.varying_pair([0, 1], u, v);
-            if p.kernel.is_some_and(|k| k.sample(&u[..n], &v[..n], out.colors())) {
-                return;
+            if let Some(k) = p.kernel {
+                if k.sample(&u[..n], &v[..n], out.colors()) {
+                    return;
+                }
             }
             return tex.sample_lod_span_rgba8_in(
                 &u[..n],
