@@ -529,11 +529,13 @@ impl Textured<'_> {
         // The automatic mode's one λ for the piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
+        let piece: Option<SharedPlan<'_>>;
         let shared = match (self.shared_lod.as_ref(), range) {
             (Some(sh), Some(r)) if !magnified_piece => {
-                shared_lambda(tex, sh, r).map(|l| (&sh.exact, planned(tex, &sh.exact, l)))
+                piece = shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l));
+                piece.as_ref().map(|p| (&sh.exact, p))
             }
-            (Some(sh), _) => self.triangle.shared.map(|p| (&sh.exact, p)),
+            (Some(sh), _) => self.triangle.shared.as_ref().map(|p| (&sh.exact, p)),
             _ => None,
         };
         let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
@@ -556,7 +558,7 @@ impl Textured<'_> {
                 return out.colors().fill(c);
             }
             span.varying_pair([0, 1], u, v);
-            if let Some(k) = p.kernel {
+            if let Some(k) = &p.kernel {
                 if k.sample(&u[..n], &v[..n], out.colors()) {
                     return;
                 }
