@@ -43,6 +43,17 @@ fn magnified<const N: usize>(bounds: &[[f32; 2]; N], tex: &Texture, s: &Sampler)
 /// costs less than proving it unneeded.
 const BOUNDED_PIECE: usize = 16;
 
+/// The automatic mode bounds pieces down to this length in triangles
+/// whose λ interval is at most [`NARROW_TRIANGLE`] times the widest a
+/// shared λ allows: too wide for one λ over the whole triangle, their
+/// rows often fit one each (the tunnel at budget 32: 231.8 -> 227.5
+/// instructions a pixel). Elsewhere short pieces seldom fit and the
+/// bounds cost more than they save: at budget 8 the tunnel paid 12
+/// instructions a pixel more for bounding every piece of 8 or more, 24
+/// with a factor of 4 here, none with 1.5.
+const NARROW_PIECE: usize = 4;
+const NARROW_TRIANGLE: f32 = 1.5;
+
 /// λ below this (over a piece, from its footprint range) counts as provably
 /// magnified: the margin covers the gap between the exact derivatives the
 /// range bounds and the f32 ones a pixel's LOD is computed from.
@@ -318,6 +329,9 @@ struct TriangleFacts<'t> {
     shared: Option<SharedPlan<'t>>,
     /// λ in the texture's flat tail at every pixel: this colour, exactly.
     flat: Option<[u8; 4]>,
+    /// Not shared, but its λ interval narrow enough that short pieces are
+    /// worth bounding (see [`NARROW_PIECE`]).
+    narrow: bool,
 }
 
 /// The texture's size and the sampler, not the texels or working arrays.
@@ -351,6 +365,7 @@ impl<'t> Textured<'t> {
                 magnified: false,
                 shared: None,
                 flat: None,
+                narrow: false,
             },
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
@@ -494,15 +509,24 @@ impl Textured<'_> {
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
             let flat = range.and_then(|r| self.flat_colour(r));
+            // The automatic mode's one λ for all of it, where the flat
+            // tail (which wins) does not already give its colour.
+            let shared = match (self.shared_lod.as_ref(), range, flat) {
+                (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l)),
+                _ => None,
+            };
+            let narrow = match (self.shared_lod.as_ref(), range, &shared, flat) {
+                (Some(sh), Some([lo, hi]), None, None) => {
+                    let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
+                    l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest
+                }
+                _ => false,
+            };
             self.triangle = TriangleFacts {
                 id: span.triangle_id(),
                 magnified: whole,
-                // The automatic mode's one λ for all of it, where the flat
-                // tail (which wins) does not already give its colour.
-                shared: match (self.shared_lod.as_ref(), range, flat) {
-                    (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l)),
-                    _ => None,
-                },
+                shared,
+                narrow,
                 flat,
             };
         }
@@ -515,7 +539,8 @@ impl Textured<'_> {
         // derivatives or LODs. Only for pieces long enough to repay the
         // bounds.
         let lod_free = !self.needs_lod || self.triangle.magnified;
-        let range = if !lod_free && self.triangle.shared.is_none() && s.max_anisotropy <= 1.0 && n >= BOUNDED_PIECE {
+        let long = n >= BOUNDED_PIECE || (self.triangle.narrow && n >= NARROW_PIECE);
+        let range = if !lod_free && self.triangle.shared.is_none() && s.max_anisotropy <= 1.0 && long {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             span.footprint_range([0, 1], [tw, th], max_abs)
