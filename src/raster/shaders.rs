@@ -188,11 +188,10 @@ fn plan0<'t>(tex: &'t Texture, s: &Sampler) -> (FixedPlan, Option<KernelPlan<'t>
     (plan, tex.kernel_plan(plan, s))
 }
 
-/// The automatic mode's one λ for pixels whose squared footprints lie in
-/// `[lo, hi]` ([`shared_lambda_between`] of their λ interval), refusing at
-/// once intervals too wide for any level's bound.
-fn shared_lambda(tex: &Texture, sh: &SharedLod, [lo, hi]: [f32; 2]) -> Option<f32> {
-    let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
+/// The automatic mode's one λ for pixels whose λ lie in `[l0, l1]`
+/// ([`shared_lambda_between`]), refusing at once intervals too wide for
+/// any level's bound.
+fn shared_lambda(tex: &Texture, sh: &SharedLod, [l0, l1]: [f32; 2]) -> Option<f32> {
     if l1 - l0.max(0.0) > sh.widest && l1 < sh.far {
         return None;
     }
@@ -487,11 +486,18 @@ impl Textured<'_> {
         self.shade_any(span, out)
     }
 
-    /// The texture's one colour where squared footprints in `[lo, _]` put
-    /// every pixel's λ in its flat tail (see `flat`): exactly the samples.
-    fn flat_colour(&self, [lo, _]: [f32; 2]) -> Option<[u8; 4]> {
+    /// The λ of a squared footprint under the shader's sampler (whose
+    /// LOD, bias and clamps included, is the exact sampler's: the automatic
+    /// mode changes only the level weights).
+    fn lambda(&self, rho2: f32) -> f32 {
+        self.tex.lod_for_rho2(rho2, &self.sampler)
+    }
+
+    /// The texture's one colour where λ at or above `l0` puts every
+    /// pixel in its flat tail (see `flat`): exactly the samples.
+    fn flat_colour(&self, l0: f32) -> Option<[u8; 4]> {
         let (above, c) = self.flat?;
-        (self.tex.lod_for_rho2(lo, &self.sampler) >= above).then_some(c)
+        (l0 >= above).then_some(c)
     }
 
     #[inline(always)]
@@ -508,20 +514,16 @@ impl Textured<'_> {
             let range = (!whole && (self.shared_lod.is_some() || self.flat.is_some()))
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
-            let flat = range.and_then(|r| self.flat_colour(r));
+            let l0 = range.map(|[lo, _]| self.lambda(lo));
+            let flat = l0.and_then(|l0| self.flat_colour(l0));
             // The automatic mode's one λ for all of it, where the flat
             // tail (which wins) does not already give its colour.
-            let shared = match (self.shared_lod.as_ref(), range, flat) {
-                (Some(sh), Some(r), None) => shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l)),
-                _ => None,
-            };
-            let narrow = match (self.shared_lod.as_ref(), range, &shared, flat) {
-                (Some(sh), Some([lo, hi]), None, None) => {
-                    let (l0, l1) = (tex.lod_for_rho2(lo, &sh.exact), tex.lod_for_rho2(hi, &sh.exact));
-                    l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest
-                }
-                _ => false,
-            };
+            let (mut shared, mut narrow) = (None, false);
+            if let (Some(sh), Some(l0), Some([_, hi]), None) = (self.shared_lod.as_ref(), l0, range, flat) {
+                let l1 = self.lambda(hi);
+                shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
+                narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
+            }
             self.triangle = TriangleFacts {
                 id: span.triangle_id(),
                 magnified: whole,
@@ -547,17 +549,18 @@ impl Textured<'_> {
         } else {
             None
         };
-        let magnified_piece = range.is_some_and(|[_, hi]| tex.lod_for_rho2(hi, s) <= MAGNIFIED_BELOW);
-        if let Some(c) = range.and_then(|r| self.flat_colour(r)) {
+        let lambdas = range.map(|[lo, hi]| [self.lambda(lo), self.lambda(hi)]);
+        let magnified_piece = lambdas.is_some_and(|[_, l1]| l1 <= MAGNIFIED_BELOW);
+        if let Some(c) = lambdas.and_then(|[l0, _]| self.flat_colour(l0)) {
             return out.colors().fill(c);
         }
         // The automatic mode's one λ for the piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
         let piece: Option<SharedPlan<'_>>;
-        let shared = match (self.shared_lod.as_ref(), range) {
-            (Some(sh), Some(r)) if !magnified_piece => {
-                piece = shared_lambda(tex, sh, r).map(|l| planned(tex, &sh.exact, l));
+        let shared = match (self.shared_lod.as_ref(), lambdas) {
+            (Some(sh), Some(l)) if !magnified_piece => {
+                piece = shared_lambda(tex, sh, l).map(|l| planned(tex, &sh.exact, l));
                 piece.as_ref().map(|p| (&sh.exact, p))
             }
             (Some(sh), _) => self.triangle.shared.as_ref().map(|p| (&sh.exact, p)),
@@ -739,7 +742,7 @@ mod tests {
                 }
                 let (l0, l1) = (tex.lod_for_rho2(lo, &exact), tex.lod_for_rho2(hi, &exact));
                 let full = shared_lambda_between(&tex, &exact, [l0, l1], budget);
-                let quick = shared_lambda(&tex, &sh, [lo, hi]);
+                let quick = shared_lambda(&tex, &sh, [l0, l1]);
                 assert_eq!(
                     quick.is_some(),
                     full.is_some(),
