@@ -667,6 +667,41 @@ impl<const N: usize> Setup<N> {
         }
     }
 
+    /// Upper bounds on |varying k| for `k` in `ks`, as perspective-correct
+    /// interpolation computes it (in f64, then rounded to f32) at any pixel
+    /// centre of the triangle's box, so at any pixel it covers: where 1/w
+    /// is provably positive over the box, the largest |u/w| there over the
+    /// smallest 1/w, both affine and so extreme at the box's corners, with
+    /// the evaluation's roundings on top (each plane's sum errs by at most
+    /// 3 ulps of its terms' absolute sum, which is convex and so also
+    /// largest at a corner) and the rounding to f32. `None` where 1/w is
+    /// not, or a varying is past N.
+    pub(super) fn varying_bounds(&self, ks: [usize; 2]) -> Option<[f64; 2]> {
+        if ks.iter().any(|&k| k >= N) {
+            return None;
+        }
+        let e = &self.edges;
+        let corners =
+            [(e.px0, e.py0), (e.px1, e.py0), (e.px0, e.py1), (e.px1, e.py1)].map(|(x, y)| (x as f64, y as f64));
+        let terms = |p: &[f64; 3]| corners.map(|(x, y)| (p[0] * x).abs() + (p[1] * y).abs() + p[2].abs());
+        let most = |t: [f64; 4]| t.into_iter().fold(0.0, f64::max);
+        let q = self.inv_w_plane;
+        let q_min = corners
+            .map(|(x, y)| Self::eval(&q, x, y))
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        // 2^-40 and 2^-48 are far above the few ulps (2^-53) each
+        // operation can add, this bound's own included.
+        let q_lo = q_min * (1.0 - 1.0 / (1u64 << 40) as f64) - most(terms(&q)) / (1u64 << 48) as f64;
+        if !(q_lo > 0.0 && q_lo.is_finite()) {
+            return None;
+        }
+        // 2^-22 more for the rounding to f32 (2^-24).
+        let bound = |k: usize| most(terms(&self.u_plane[k])) * (1.0 + 1.0 / (1u64 << 22) as f64) / q_lo;
+        let b = [bound(ks[0]), bound(ks[1])];
+        b.iter().all(|b| b.is_finite()).then_some(b)
+    }
+
     /// `[min, max]` of ρ² (as [`Setup::row_footprint`]) over the whole
     /// triangle, so over every pixel centre it covers: ∂a/∂x = L_x(y)/V²
     /// and ∂a/∂y = L_y(x)/V², the numerators sums of squares of linear

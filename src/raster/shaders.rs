@@ -305,6 +305,9 @@ pub struct Textured<'t> {
     plan0: (FixedPlan, Option<KernelPlan<'t>>),
     /// What was proven of the last triangle seen.
     triangle: TriangleFacts<'t>,
+    /// The last triangle whose coordinates the kernel's range test was
+    /// asked about, and the answer (see [`in_range`]).
+    in_range: (u32, bool),
     /// The λ above which the texture is one colour, and the colour
     /// ([`Texture::flat_tail`]), for samplers that read no border.
     flat: Option<(f32, [u8; 4])>,
@@ -331,6 +334,22 @@ struct TriangleFacts<'t> {
     /// Not shared, but its λ interval narrow enough that short pieces are
     /// worth bounding (see [`NARROW_PIECE`]).
     narrow: bool,
+}
+
+/// Whether every texture coordinate of the span's triangle passes the
+/// kernel's range test (the triangle's varying bounds, [`KernelPlan::covers`]),
+/// worked out at the first span of a triangle that asks and kept in
+/// `known` with the triangle's id: then its spans skip the test. The
+/// answer is the same for every plan (level 0's sides decide).
+#[inline(always)]
+fn in_range<const N: usize>(known: &mut (u32, bool), span: &SpanIn<'_, N>, k: &KernelPlan<'_>) -> bool {
+    if known.0 != span.triangle_id() {
+        *known = (
+            span.triangle_id(),
+            span.triangle_varying_bounds([0, 1]).is_some_and(|b| k.covers(b)),
+        );
+    }
+    known.1
 }
 
 /// The texture's size and the sampler, not the texels or working arrays.
@@ -366,6 +385,7 @@ impl<'t> Textured<'t> {
                 flat: None,
                 narrow: false,
             },
+            in_range: (u32::MAX, false),
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
@@ -573,7 +593,8 @@ impl Textured<'_> {
             // (`if let`, not a closure: one would be compiled apart, without
             // AVX2.)
             if let Some(k) = kernel {
-                if k.sample(&u[..n], &v[..n], out.colors()) {
+                let proven = in_range(&mut self.in_range, span, &k);
+                if k.sample(&u[..n], &v[..n], out.colors(), proven) {
                     return;
                 }
             }
@@ -587,7 +608,8 @@ impl Textured<'_> {
             }
             span.varying_pair([0, 1], u, v);
             if let Some(k) = &p.kernel {
-                if k.sample(&u[..n], &v[..n], out.colors()) {
+                let proven = in_range(&mut self.in_range, span, k);
+                if k.sample(&u[..n], &v[..n], out.colors(), proven) {
                     return;
                 }
             }

@@ -317,6 +317,20 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
     }
 
+    /// Upper bounds on |varying k| for `k` in `ks` at every pixel of the
+    /// triangle, as [`SpanIn::varying`] gives them (the same for each of
+    /// its spans), where interpolation is perspective-correct and 1/w
+    /// provably positive over the triangle's box; `None` elsewhere. What
+    /// lets a shader prove once a triangle what it would test every span
+    /// (a sampler's coordinate range, say).
+    pub fn triangle_varying_bounds(&self, ks: [usize; 2]) -> Option<[f64; 2]> {
+        let s = self.setup;
+        if !(self.perspective() && s.auto_error.is_none()) {
+            return None;
+        }
+        s.varying_bounds(ks)
+    }
+
     /// Window depth at each pixel.
     pub fn depth(&self, out: &mut [f32]) {
         let n = out.len().min(self.len);

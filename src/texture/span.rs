@@ -86,10 +86,13 @@ impl KernelPlan<'_> {
     /// gives at the plan's λ; false, writing nothing, where a coordinate
     /// lies outside the range the kernel computes exactly (NaN included),
     /// which the span sampler takes point by point.
+    /// With `proven` the caller has shown the test passes ([`KernelPlan::covers`])
+    /// and it is skipped. (A false claim changes samples, never memory
+    /// safety: the kernel wraps every index into its level.)
     #[inline(always)]
-    pub(crate) fn sample(&self, u: &[f32], v: &[f32], out: &mut [[u8; 4]]) -> bool {
+    pub(crate) fn sample(&self, u: &[f32], v: &[f32], out: &mut [[u8; 4]], proven: bool) -> bool {
         let n = u.len().min(v.len()).min(out.len());
-        if !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+        if !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
             return false;
         }
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -102,6 +105,14 @@ impl KernelPlan<'_> {
         }
         #[allow(unreachable_code)]
         false
+    }
+
+    /// Whether coordinates bounded by `bound` in magnitude (u, v) all pass
+    /// the range test of [`KernelPlan::sample`]: |c| · scale < 2·10⁹ in
+    /// f32, whose product rounds by at most 2^-24, here with 2^-20 spare.
+    pub(crate) fn covers(&self, bound: [f64; 2]) -> bool {
+        let limit = 2.0e9 * (1.0 - 1.0 / (1u32 << 20) as f64);
+        (bound[0] * self.scale[0] as f64) < limit && (bound[1] * self.scale[1] as f64) < limit
     }
 }
 
@@ -1547,7 +1558,7 @@ mod tests {
             tex.sample_lod_span_rgba8(&u, &v, lambda, &s, &mut want);
             let mut got = vec![[7u8; 4]; n];
             let in_range = |c: f32| c.abs() * w as f32 * 256.0 < 2.0e9;
-            if k.sample(&u, &v, &mut got) {
+            if k.sample(&u, &v, &mut got, false) {
                 assert!(u.iter().all(|&c| in_range(c)), "case {case}: sampled out of range");
                 assert_eq!(got, want, "case {case}: {w}x{h}, λ {lambda}, {n} points, {s:?}");
                 sampled += 1;

@@ -150,6 +150,8 @@ struct Checker {
     /// bit), or `Interpolation::Auto`'s budget, which a span may spend on
     /// interpolating a piece linearly.
     tolerance: f32,
+    /// Spans whose triangle had varying bounds (checked against them).
+    bounded: usize,
 }
 
 impl SpanShader<3> for Checker {
@@ -180,6 +182,19 @@ impl SpanShader<3> for Checker {
                     && same(depth[i], f.depth))
                 {
                     self.mismatches += 1;
+                }
+            }
+        }
+        // The triangle's bounds hold every value its spans give.
+        for ks in [[0, 1], [2, 1]] {
+            if let Some(b) = span.triangle_varying_bounds(ks) {
+                self.bounded += 1;
+                for (k, b) in ks.into_iter().zip(b) {
+                    span.varying(k, &mut plain);
+                    // (NaN is no value within a bound.)
+                    self.mismatches += (0..n)
+                        .filter(|&i| plain[i].is_nan() || plain[i].abs() as f64 > b)
+                        .count();
                 }
             }
         }
@@ -231,6 +246,7 @@ const INTERPS: [Interpolation; 5] = [
 fn span_values_are_the_fragments_values_and_discards_hold() {
     let mut rng = Rng::new(11);
     let (w, h) = (150u32, 90u32);
+    let mut bounded = 0;
     for case in 0..200 {
         let verts = triangle(&mut rng);
         let mut rs = RasterState::new(w, h);
@@ -245,6 +261,7 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
                 Interpolation::Auto { max_error } => max_error,
                 _ => 0.0,
             },
+            bounded: 0,
         };
         let sa = draw_triangles_with(&mut a, None, &verts, &rs, &fs, &mut checker).unwrap();
         let sb = draw_triangles(&mut b, None, &verts, &rs, &fs, |f| {
@@ -253,9 +270,12 @@ fn span_values_are_the_fragments_values_and_discards_hold() {
         .unwrap();
         assert_eq!(checker.mismatches, 0, "case {case} {:?}", rs.interpolation);
         assert_eq!(checker.pixels as u64, sa.fragments);
+        bounded += checker.bounded;
         assert_eq!(sa, sb);
         assert!(a.bytes() == b.bytes(), "case {case}");
     }
+    // The perspective-correct triangles (about a fifth) had their bounds.
+    assert!(bounded > 500, "{bounded} spans bounded");
 }
 
 /// Rows of constant depth (a floor's, two vertices at one depth on one
@@ -290,6 +310,7 @@ fn rows_of_constant_and_nearly_constant_depth_are_the_fragments_values() {
             mismatches: 0,
             pixels: 0,
             tolerance: 0.0,
+            bounded: 0,
         };
         draw_triangles_with(&mut fb, None, &verts, &rs, &fs, &mut checker).unwrap();
         assert!(checker.pixels > 100, "case {case}");
@@ -425,6 +446,68 @@ fn the_floor_scene_is_identical_span_and_per_fragment() {
             assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?}");
         }
     }
+}
+
+/// Texture coordinates at the edge of the fixed-point range (|u| · side ·
+/// 256 near 2·10⁹): a triangle whose bounds prove every pixel in range
+/// skips the span's range test, one whose bounds do not takes it, and a
+/// span with a pixel out of range goes point by point. Every way must
+/// draw per-pixel sampling's pixels, magnified (the kernel's λ = 0 plan)
+/// and without mipmaps; and the automatic mode, whose shared λ takes the
+/// same kernel, stays within its budget of them.
+#[test]
+fn coordinates_at_the_range_edge_draw_the_closures_pixels() {
+    let mut rng = Rng::new(21);
+    let (w, h) = (160u32, 100u32);
+    let size = 64u32;
+    let texels = (0..size * size).map(|_| (rng.next() as u32).to_le_bytes()).collect();
+    let mut tex = Texture::from_texels(size, size, texels).unwrap();
+    tex.generate_mipmaps(false);
+    let edge = 2.0e9 / (256.0 * size as f32);
+    let (mut differs, mut auto_px) = (0usize, 0usize);
+    for case in 0..160 {
+        let s = match case % 3 {
+            0 => Sampler::with_filter(Filter::Linear),
+            _ => Sampler::default(),
+        };
+        // Around the edge on either side, or well inside.
+        let at = [0.995, 0.9995, 1.0005, 1.005, 0.5][(rng.next() % 5) as usize];
+        let sign = if rng.next().is_multiple_of(2) { 1.0 } else { -1.0 };
+        let base = [sign * edge * at, edge * 0.25];
+        // Texels per pixel from magnified (0.05) to minified (4).
+        let k = [0.05f32, 0.3, 1.0, 4.0][(rng.next() % 4) as usize] * w as f32 / size as f32;
+        let verts: Vec<Vertex<2>> = triangle(&mut rng)
+            .into_iter()
+            .map(|v| {
+                let uv = [base[0] + v.varyings[0] * k, base[1] + v.varyings[1] * k];
+                Vertex::new(v.position, uv)
+            })
+            .collect();
+        let rs = RasterState::new(w, h);
+        let fs = FragmentState::default();
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
+        draw_triangles(&mut b, None, &verts, &rs, &fs, textured(&tex, &s)).unwrap();
+        assert!(a.bytes() == b.bytes(), "case {case}: {s:?}, at {at}, k {k}");
+        let mut c = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let st = draw_triangles_with(&mut c, None, &verts, &rs, &fs, Textured::auto(&tex, &s, 32.0)).unwrap();
+        let worst = a
+            .bytes()
+            .iter()
+            .zip(c.bytes())
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        assert!(worst <= 32, "case {case}: auto off by {worst}");
+        differs += (a.bytes() != c.bytes()) as usize;
+        auto_px += st.fragments as usize;
+    }
+    // The automatic mode took its shortcuts (not the exact path throughout).
+    assert!(
+        differs > 10 && auto_px > 100_000,
+        "{differs} cases differ, {auto_px} pixels"
+    );
 }
 
 /// The magnified-piece shortcut where it is closest to wrong: receding
