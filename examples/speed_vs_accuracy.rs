@@ -837,9 +837,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             mode gains only what the budget \
             buys: on the floor and the grazing quad, whose rows are long, most pieces share a λ; the tunnel and the sphere are \
             meshes of small triangles, whose spans (about six pixels) are too short to repay a piece's bound, so each triangle \
-            takes the same test once, with bounds over the whole triangle, and shares one λ across its spans where they fit. \
-            At 8/255 on the checker (levels up to 99 steps apart) only the far triangles fit, and those are in the flat tail, \
-            which exact trilinear draws as one colour too. Times are as noisy as the \
+            takes the same test once, with bounds over the whole triangle, and shares one λ across its spans where they fit \
+            (a triangle just too wide for that bounds its rows of four pixels or more instead). A shared λ is planned once \
+            and sampled straight through the vector kernel, the triangle's coordinates proven inside the fixed-point range \
+            once rather than tested every span. At 8/255 on the checker (levels up to 99 steps apart) only the far \
+            triangles fit, and those are in the flat tail, which exact trilinear draws as one colour too: on the tunnel \
+            1.5 % of the spans that need a per-pixel LOD leave that path. Times are as noisy as the \
             rest of this page; `cargo run --release --example perf` pairs the same comparison on the perf floor and the \
             tunnel.\n\n\
             | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment (same run, interleaved) | speed-up |\n|---|---|---|---|---|---|\n";
