@@ -86,9 +86,11 @@ impl KernelPlan<'_> {
     /// gives at the plan's λ; false, writing nothing, where a coordinate
     /// lies outside the range the kernel computes exactly (NaN included),
     /// which the span sampler takes point by point.
-    /// With `proven` the caller has shown the test passes ([`KernelPlan::covers`])
-    /// and it is skipped. (A false claim changes samples, never memory
-    /// safety: the kernel wraps every index into its level.)
+    ///
+    /// With `proven` the caller has shown that the test passes
+    /// ([`KernelPlan::covers`]) and it is skipped. (A false claim changes
+    /// samples, never memory safety: the kernel wraps every index into
+    /// its level.)
     #[inline(always)]
     pub(crate) fn sample(&self, u: &[f32], v: &[f32], out: &mut [[u8; 4]], proven: bool) -> bool {
         let n = u.len().min(v.len()).min(out.len());
