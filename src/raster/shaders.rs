@@ -352,6 +352,36 @@ fn in_range<const N: usize>(known: &mut (u32, bool), span: &SpanIn<'_, N>, k: &K
     known.1
 }
 
+/// A span at a λ shared by its piece or its triangle: the levels' one
+/// colour where they are each uniform, else the samples at the plan, through
+/// the vector kernel where it takes them.
+#[inline(always)]
+fn shade_shared<const N: usize>(
+    tex: &Texture,
+    span: &SpanIn<'_, N>,
+    out: &mut SpanOut<'_>,
+    exact: &Sampler,
+    p: &SharedPlan<'_>,
+    scratch: &mut TexturedScratch,
+    known: &mut (u32, bool),
+) {
+    // Levels of one colour each (a pattern's far levels): that colour,
+    // without the coordinates.
+    if let Some(c) = p.constant {
+        return out.colors().fill(c);
+    }
+    let n = span.len();
+    let TexturedScratch { u, v, sampler, .. } = scratch;
+    span.varying_pair([0, 1], u, v);
+    if let Some(k) = &p.kernel {
+        let proven = in_range(known, span, k);
+        if k.sample(&u[..n], &v[..n], out.colors(), proven) {
+            return;
+        }
+    }
+    tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], p.lambda, Some(p.plan), exact, out.colors(), sampler);
+}
+
 /// The texture's size and the sampler, not the texels or working arrays.
 impl core::fmt::Debug for Textured<'_> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -555,6 +585,11 @@ impl Textured<'_> {
         if let Some(c) = self.triangle.flat {
             return out.colors().fill(c);
         }
+        // A triangle sharing one λ (never a magnified one, so no piece of
+        // it is bounded): straight to its plan.
+        if let (Some(sh), Some(p)) = (self.shared_lod.as_ref(), self.triangle.shared.as_ref()) {
+            return shade_shared(tex, span, out, &sh.exact, p, &mut self.scratch, &mut self.in_range);
+        }
         // A piece provably magnified throughout (λ ≤ 0 at every pixel, from
         // exact bounds of the footprint along the row) samples level 0 with
         // the mag filter: the full path's result, without per-pixel
@@ -562,7 +597,7 @@ impl Textured<'_> {
         // bounds.
         let lod_free = !self.needs_lod || self.triangle.magnified;
         let long = n >= BOUNDED_PIECE || (self.triangle.narrow && n >= NARROW_PIECE);
-        let range = if !lod_free && self.triangle.shared.is_none() && s.max_anisotropy <= 1.0 && long {
+        let range = if !lod_free && s.max_anisotropy <= 1.0 && long {
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
             span.footprint_range([0, 1], [tw, th], max_abs)
@@ -577,17 +612,14 @@ impl Textured<'_> {
         // The automatic mode's one λ for the piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
         // enough for the budget.
-        let piece: Option<SharedPlan<'_>>;
-        let shared = match (self.shared_lod.as_ref(), lambdas) {
+        let piece = match (self.shared_lod.as_ref(), lambdas) {
             (Some(sh), Some(l)) if !magnified_piece => {
-                piece = shared_lambda(tex, sh, l).map(|l| planned(tex, &sh.exact, l));
-                piece.as_ref().map(|p| (&sh.exact, p))
+                shared_lambda(tex, sh, l).map(|l| (&sh.exact, planned(tex, &sh.exact, l)))
             }
-            (Some(sh), _) => self.triangle.shared.as_ref().map(|p| (&sh.exact, p)),
             _ => None,
         };
-        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         if lod_free || magnified_piece {
+            let TexturedScratch { u, v, sampler, .. } = &mut *self.scratch;
             span.varying_pair([0, 1], u, v);
             let (plan, kernel) = self.plan0;
             // (`if let`, not a closure: one would be compiled apart, without
@@ -600,29 +632,10 @@ impl Textured<'_> {
             }
             return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(plan), s, out.colors(), sampler);
         }
-        if let Some((exact, p)) = shared {
-            // Levels of one colour each (a pattern's far levels): that
-            // colour, without the coordinates.
-            if let Some(c) = p.constant {
-                return out.colors().fill(c);
-            }
-            span.varying_pair([0, 1], u, v);
-            if let Some(k) = &p.kernel {
-                let proven = in_range(&mut self.in_range, span, k);
-                if k.sample(&u[..n], &v[..n], out.colors(), proven) {
-                    return;
-                }
-            }
-            return tex.sample_lod_span_rgba8_in(
-                &u[..n],
-                &v[..n],
-                p.lambda,
-                Some(p.plan),
-                exact,
-                out.colors(),
-                sampler,
-            );
+        if let Some((exact, p)) = &piece {
+            return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);
         }
+        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);
         span.varying_with_derivatives(1, v, dvdx, dvdy);
