@@ -18,11 +18,7 @@ pub fn vertex_color(f: &FragmentIn<'_, 4>) -> Option<[u8; 4]> {
 
 /// True if the sampler's result depends on the LOD.
 fn needs_lod(s: &Sampler) -> bool {
-    s.max_anisotropy > 1.0
-        || !matches!(
-            (s.min_filter, s.mag_filter),
-            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
-        )
+    s.max_anisotropy > 1.0 || !s.one_filter()
 }
 
 /// Whether the whole triangle is magnified (λ ≤ 0 at every pixel, from
@@ -353,8 +349,7 @@ fn in_range<const N: usize>(known: &mut (u32, bool), span: &SpanIn<'_, N>, k: &K
 }
 
 /// A span at a λ shared by its piece or its triangle: the levels' one
-/// colour where they are each uniform, else the samples at the plan, through
-/// the vector kernel where it takes them.
+/// colour where they are each uniform, else [`sample_planned`].
 #[inline(always)]
 fn shade_shared<const N: usize>(
     tex: &Texture,
@@ -370,16 +365,36 @@ fn shade_shared<const N: usize>(
     if let Some(c) = p.constant {
         return out.colors().fill(c);
     }
+    let plan = (p.lambda, p.plan, p.kernel.as_ref());
+    sample_planned(tex, span, out, exact, plan, scratch, known)
+}
+
+/// A span's samples at one λ under `s`, planned (`plan`, and the plan
+/// ready for the vector kernel where it takes it): u and v in one pass,
+/// then the kernel, its coordinate range proven once a triangle
+/// ([`in_range`]) or else tested, and the span sampler where it declines.
+#[inline(always)]
+fn sample_planned<const N: usize>(
+    tex: &Texture,
+    span: &SpanIn<'_, N>,
+    out: &mut SpanOut<'_>,
+    s: &Sampler,
+    (lambda, plan, kernel): (f32, FixedPlan, Option<&KernelPlan<'_>>),
+    scratch: &mut TexturedScratch,
+    known: &mut (u32, bool),
+) {
     let n = span.len();
     let TexturedScratch { u, v, sampler, .. } = scratch;
     span.varying_pair([0, 1], u, v);
-    if let Some(k) = &p.kernel {
+    // (`if let`, not a closure: one would be compiled apart, without
+    // AVX2.)
+    if let Some(k) = kernel {
         let proven = in_range(known, span, k);
         if k.sample(&u[..n], &v[..n], out.colors(), proven) {
             return;
         }
     }
-    tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], p.lambda, Some(p.plan), exact, out.colors(), sampler);
+    tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, Some(plan), s, out.colors(), sampler);
 }
 
 /// The texture's size and the sampler, not the texels or working arrays.
@@ -619,18 +634,9 @@ impl Textured<'_> {
             _ => None,
         };
         if lod_free || magnified_piece {
-            let TexturedScratch { u, v, sampler, .. } = &mut *self.scratch;
-            span.varying_pair([0, 1], u, v);
-            let (plan, kernel) = self.plan0;
-            // (`if let`, not a closure: one would be compiled apart, without
-            // AVX2.)
-            if let Some(k) = kernel {
-                let proven = in_range(&mut self.in_range, span, &k);
-                if k.sample(&u[..n], &v[..n], out.colors(), proven) {
-                    return;
-                }
-            }
-            return tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], 0.0, Some(plan), s, out.colors(), sampler);
+            let (plan, kernel) = &self.plan0;
+            let plan = (0.0, *plan, kernel.as_ref());
+            return sample_planned(tex, span, out, s, plan, &mut self.scratch, &mut self.in_range);
         }
         if let Some((exact, p)) = &piece {
             return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);

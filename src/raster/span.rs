@@ -216,7 +216,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     #[inline(always)]
     pub fn varying_pair(&self, [k0, k1]: [usize; 2], out0: &mut [f32; CHUNK], out1: &mut [f32; CHUNK]) {
         let s = self.setup;
-        if !(self.perspective() && s.auto_error.is_none() && k0 < N && k1 < N) {
+        if !(self.plain_perspective() && k0 < N && k1 < N) {
             self.varying(k0, out0);
             return self.varying(k1, out1);
         }
@@ -324,11 +324,18 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     /// lets a shader prove once a triangle what it would test every span
     /// (a sampler's coordinate range, say).
     pub fn triangle_varying_bounds(&self, ks: [usize; 2]) -> Option<[f64; 2]> {
-        let s = self.setup;
-        if !(self.perspective() && s.auto_error.is_none()) {
-            return None;
-        }
-        s.varying_bounds(ks)
+        self.plain_perspective()
+            .then(|| self.setup.varying_bounds(ks))
+            .flatten()
+    }
+
+    /// Whether [`SpanIn::varying`] gives every pixel its perspective-correct
+    /// value (`Setup::persp_a`), with no piece interpolated linearly
+    /// (`Interpolation::Auto`'s budget): what [`SpanIn::varying_pair`]
+    /// computes in one pass and [`SpanIn::triangle_varying_bounds`] bounds.
+    #[inline(always)]
+    fn plain_perspective(&self) -> bool {
+        self.perspective() && self.setup.auto_error.is_none()
     }
 
     /// Window depth at each pixel.

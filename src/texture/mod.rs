@@ -523,6 +523,16 @@ fn brilinear(f: f32, b: f32) -> f32 {
 }
 
 impl Sampler {
+    /// One filter both ways and no mipmaps (`NEAREST` or `LINEAR` for
+    /// both): λ decides nothing, every point reads level 0 with that
+    /// filter.
+    pub(crate) fn one_filter(&self) -> bool {
+        matches!(
+            (self.min_filter, self.mag_filter),
+            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
+        )
+    }
+
     /// λ clamped to `[min_lod, max_lod]` as `f32::clamp` would, but
     /// without its panic when `min_lod > max_lod` or either is NaN (then
     /// the bounds apply in turn, the upper last).

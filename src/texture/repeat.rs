@@ -22,7 +22,7 @@ use core::arch::x86_64::*;
 
 /// A level as the kernel reads it: its texels (width × height of them,
 /// below 2^31) and its power-of-two width and height.
-pub(super) type Level<'a> = (&'a [[u8; 4]], [u32; 2]);
+pub(super) type Level<'a> = super::span::KernelLevel<'a>;
 
 /// The vector operations of the kernel, on `N` lanes of 32 bits.
 ///

@@ -66,8 +66,8 @@ impl<const N: usize> SpanScratch<N> {
 pub(crate) type FixedPlan = (u32, u32, bool);
 
 /// A level as the vector kernel reads it: its texels (width × height of
-/// them) and its power-of-two sides.
-type KernelLevel<'t> = (&'t [[u8; 4]], [u32; 2]);
+/// them) and its power-of-two sides (`repeat::Level`, which is this).
+pub(super) type KernelLevel<'t> = (&'t [[u8; 4]], [u32; 2]);
 
 /// A [`FixedPlan`] ready for the vector kernel ([`Texture::kernel_plan`]):
 /// the level read and, with its weight in 1/256, the level blended in.
@@ -417,12 +417,8 @@ impl Texture {
         // Per point: the first level, the second, the second's weight in
         // 1/256 and the filter (GL's rule, `LevelRule`). With one filter
         // both ways and no mipmaps λ decides nothing: level 0, no LOD.
-        let fixed_filter = matches!(
-            (s.min_filter, s.mag_filter),
-            (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
-        );
         let top = (self.levels.len() - 1) as u32;
-        if fixed_filter {
+        if s.one_filter() {
             // Level 0 with the one filter: the whole piece is one run.
             let (u, v, linear, m) = (&u[..n], &v[..n], s.min_filter == Filter::Linear, padded(0, n, N));
             return self.sample_levels(0, None, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
@@ -599,11 +595,7 @@ impl Texture {
         if std::is_x86_feature_detected!("avx2") {
             // The choice `sample_piece` makes: without mipmaps, one filter
             // both ways reads level 0 whatever the plan.
-            let one_filter = matches!(
-                (s.min_filter, s.mag_filter),
-                (Filter::Nearest, Filter::Nearest) | (Filter::Linear, Filter::Linear)
-            );
-            let (a, w, linear) = if one_filter {
+            let (a, w, linear) = if s.one_filter() {
                 (0, 0, s.min_filter == Filter::Linear)
             } else {
                 (a, w, linear)
