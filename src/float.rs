@@ -110,6 +110,77 @@ pub(crate) fn log2f(x: f32) -> f32 {
     e as f32 + p
 }
 
+/// The LOD's `log2f` with selects instead of branches.
+#[inline(always)]
+pub(crate) fn log2_branchless(x: f32) -> f32 {
+    let sub = x < f32::MIN_POSITIVE;
+    let y = if sub { x * (1u64 << 32) as f32 } else { x };
+    let bits = y.to_bits();
+    let e = ((bits >> 23) & 0xff) as i32 - 127 - if sub { 32 } else { 0 };
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let p = t * (2.885_39 + t2 * (0.961_797 + t2 * (0.577_078 + t2 * 0.412_198)));
+    let r = e as f32 + p;
+    let r = if x == f32::INFINITY { x } else { r };
+    if x > 0.0 {
+        r
+    } else {
+        f32::NEG_INFINITY
+    }
+}
+
+/// [`log2_branchless`] of four values, lane by lane the same operations
+/// (so the same bits): SSE2 vectors on x86-64, where it is the baseline.
+#[inline(always)]
+pub(crate) fn log2_x4(x: [f32; 4]) -> [f32; 4] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline; the loads and the
+        // store move four f32 of the arrays.
+        unsafe {
+            let x = _mm_loadu_ps(x.as_ptr());
+            // (Functions, not closures: a closure may be compiled apart.)
+            #[inline(always)]
+            fn c(k: f32) -> __m128 {
+                // SAFETY: SSE2, the baseline.
+                unsafe { _mm_set1_ps(k) }
+            }
+            #[inline(always)]
+            fn pick(m: __m128, a: __m128, b: __m128) -> __m128 {
+                // SAFETY: SSE2, the baseline.
+                unsafe { _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)) }
+            }
+            let sub = _mm_cmplt_ps(x, c(f32::MIN_POSITIVE));
+            let y = pick(sub, _mm_mul_ps(x, c((1u64 << 32) as f32)), x);
+            let bits = _mm_castps_si128(y);
+            let e = _mm_sub_epi32(
+                _mm_and_si128(_mm_srli_epi32::<23>(bits), _mm_set1_epi32(0xff)),
+                _mm_set1_epi32(127),
+            );
+            let e = _mm_sub_epi32(e, _mm_and_si128(_mm_castps_si128(sub), _mm_set1_epi32(32)));
+            let m = _mm_castsi128_ps(_mm_or_si128(
+                _mm_and_si128(bits, _mm_set1_epi32(0x007f_ffff)),
+                _mm_set1_epi32(0x3f80_0000),
+            ));
+            let t = _mm_div_ps(_mm_sub_ps(m, c(1.0)), _mm_add_ps(m, c(1.0)));
+            let t2 = _mm_mul_ps(t, t);
+            let inner = _mm_add_ps(c(0.577_078), _mm_mul_ps(t2, c(0.412_198)));
+            let inner = _mm_add_ps(c(0.961_797), _mm_mul_ps(t2, inner));
+            let p = _mm_mul_ps(t, _mm_add_ps(c(2.885_39), _mm_mul_ps(t2, inner)));
+            let r = _mm_add_ps(_mm_cvtepi32_ps(e), p);
+            let r = pick(_mm_cmpeq_ps(x, c(f32::INFINITY)), x, r);
+            let r = pick(_mm_cmpgt_ps(x, _mm_setzero_ps()), r, c(f32::NEG_INFINITY));
+            let mut out = [0.0f32; 4];
+            _mm_storeu_ps(out.as_mut_ptr(), r);
+            out
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    x.map(log2_branchless)
+}
+
 pub(crate) fn log2(x: f64) -> f64 {
     // x = m · 2^e with m in [1, 2); log2 m by the atanh series.
     let bits = x.to_bits();

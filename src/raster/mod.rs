@@ -16,7 +16,7 @@ pub mod shaders;
 mod span;
 
 pub use math::{Mat4, Vec4};
-pub use setup::FragmentIn;
+pub use setup::{FragmentIn, LodLine};
 pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 
 use crate::fragment::{check_target, DepthStencil, FragmentState, Span, SpanProgram};

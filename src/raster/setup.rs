@@ -636,6 +636,7 @@ impl<const N: usize> Setup<N> {
     /// largest squared component). Along a row ∂a/∂x = L_x/V² with L_x
     /// constant and ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and
     /// positive inside the triangle.
+    #[inline(always)]
     pub(super) fn row_footprint(&self, [ku, kv]: [usize; 2], scale: [f64; 2], max_abs: bool, y: f64) -> RowFootprint {
         let v = &self.inv_w_plane;
         if self.interp == Interpolation::Affine {
@@ -648,16 +649,21 @@ impl<const N: usize> Setup<N> {
                 max_abs,
             };
         }
-        let l = |k: usize, m: usize| {
-            let u = &self.u_plane[k];
-            let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale[m];
+        // (A function, not a closure: a closure may be compiled apart,
+        // without the caller's AVX2.)
+        #[inline(always)]
+        fn l(u: &[f64; 3], v: &[f64; 3], y: f64, scale: f64) -> (f64, f64, f64) {
+            let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale;
             (
-                (u[1] * v[0] - u[0] * v[1]) * scale[m],
-                (u[1] * v[2] - u[2] * v[1]) * scale[m],
+                (u[1] * v[0] - u[0] * v[1]) * scale,
+                (u[1] * v[2] - u[2] * v[1]) * scale,
                 lx,
             )
-        };
-        let (a, b) = (l(ku, 0), l(kv, 1));
+        }
+        let (a, b) = (
+            l(&self.u_plane[ku], v, y, scale[0]),
+            l(&self.u_plane[kv], v, y, scale[1]),
+        );
         RowFootprint {
             lx: [a.2, b.2],
             p: [a.0, b.0],
@@ -939,6 +945,45 @@ impl EdgeWalk {
     }
 }
 
+/// The LOD along a piece of a row as a model: at pixel `i` of the piece
+/// the larger of two lines, `max(x[0] + i·x[1], y[0] + i·y[1])`, within
+/// `error` of the exact λ (log2 of GL's scale factor, before bias and
+/// clamps) at every pixel centre. From [`SpanIn::lod_line`].
+///
+/// [`SpanIn::lod_line`]: super::SpanIn::lod_line
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LodLine {
+    /// λ along ∂/∂x at the first pixel, and its step a pixel.
+    pub x: [f32; 2],
+    /// λ along ∂/∂y, the same way (−∞ where it never wins).
+    pub y: [f32; 2],
+    /// The largest distance between the model and the exact λ.
+    pub error: f32,
+}
+
+impl LodLine {
+    /// The model's λ at pixel `i` of the piece.
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> f32 {
+        let i = i as f32;
+        (self.x[0] + i * self.x[1]).max(self.y[0] + i * self.y[1])
+    }
+
+    /// `[lo, hi]` holding the exact λ and the model's over pixels
+    /// `0..n` (`n` ≥ 1): each line is extreme at an end, and their
+    /// larger lies between the larger of their minimums and the largest
+    /// end; `error` on each side.
+    pub fn bounds(&self, n: usize) -> [f32; 2] {
+        let last = n.max(1) - 1;
+        let ends = |l: [f32; 2]| {
+            let b = l[0] + last as f32 * l[1];
+            [l[0].min(b), l[0].max(b)]
+        };
+        let (x, y) = (ends(self.x), ends(self.y));
+        [x[0].max(y[0]) - self.error, x[1].max(y[1]) + self.error]
+    }
+}
+
 /// See [`Setup::row_footprint`].
 pub(super) struct RowFootprint {
     /// L_x of each varying, scaled.
@@ -995,6 +1040,65 @@ impl RowFootprint {
         };
         let r = [num_lo / sq(sq(vhi)), num_hi / sq(sq(vlo))];
         (r[0].is_finite() && r[1].is_finite()).then_some(r)
+    }
+
+    /// The LOD along the pixel centres `x0..=x1` (x1 ≥ x0) as a
+    /// [`LodLine`], for GL's scale factor (not `max_abs`). With
+    /// λ_x = ½·log2 L_x² − 2·log2 V and λ_y = ½·log2 L_y² − 2·log2 V, so
+    /// λ = max(λ_x, λ_y), each chord errs by at most (x1 − x0)²/8 times
+    /// its largest |second derivative|: (−2·log2 V)″ = 2·v²/(V²·ln 2) > 0,
+    /// and (½·ln L_y²)″ = (|p|²·L_y² − 2·(L_y·p)²)/L_y⁴ lies within
+    /// ±|p|²/L_y², L_y² at its smallest over the row. Where L_y² stays at or
+    /// below L_x² at both ends it does so between (it is convex), and λ_x
+    /// alone is λ. `None` where V is not positive, λ_y's curvature has no
+    /// bound (L_y crosses zero where it counts) or a value is not finite.
+    #[inline(always)]
+    pub(super) fn lod_line(&self, x0: f64, x1: f64) -> Option<LodLine> {
+        let (p, q, lx) = (&self.p, &self.q, &self.lx);
+        let (va, vb) = (
+            self.v[0] * x0 + self.v[1] + self.v[2],
+            self.v[0] * x1 + self.v[1] + self.v[2],
+        );
+        if self.max_abs || !(x1 >= x0 && va > 0.0 && vb > 0.0 && va < f64::INFINITY && vb < f64::INFINITY) {
+            return None;
+        }
+        let sq = |t: f64| t * t;
+        let (vmin, dx) = (va.min(vb), x1 - x0);
+        let ln2 = core::f64::consts::LN_2;
+        let (ra, rb) = (1.0 / sq(sq(va)), 1.0 / sq(sq(vb)));
+        let tx = sq(lx[0]) + sq(lx[1]);
+        let s = |x: f64| sq(p[0] * x + q[0]) + sq(p[1] * x + q[1]);
+        let (sa, sb) = (s(x0), s(x1));
+        // λ at the ends in f32 (as the pixels' own LOD), four lanes at
+        // once: [λ_x, λ_x, λ_y, λ_y] at [x0, x1, x0, x1].
+        let rho2 = [tx * ra, tx * rb, sa * ra, sb * rb];
+        let l = crate::float::log2_x4([rho2[0] as f32, rho2[1] as f32, rho2[2] as f32, rho2[3] as f32]);
+        let l = [0.5 * l[0], 0.5 * l[1], 0.5 * l[2], 0.5 * l[3]];
+        let inv = 1.0 / (dx as f32).max(1.0);
+        let line = |a: f32, b: f32| [a, (b - a) * inv];
+        let ex = sq((vb - va) / vmin) / (4.0 * ln2);
+        let (y, err) = if sa.max(sb) > tx {
+            let aa = sq(p[0]) + sq(p[1]);
+            let mut smin = sa.min(sb);
+            let xv = -(p[0] * q[0] + p[1] * q[1]) / aa;
+            if xv > x0 && xv < x1 {
+                smin = smin.min(s(xv));
+            }
+            // (Not positive, or NaN: no bound.)
+            if smin.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
+                return None;
+            }
+            (line(l[2], l[3]), ex + sq(dx) * aa / (8.0 * ln2 * smin))
+        } else {
+            ([f32::NEG_INFINITY, 0.0], ex)
+        };
+        let x = line(l[0], l[1]);
+        // 1e-4 for the f32 ends (log2 within 1e-5) and the f32 steps.
+        let error = (err + 1e-4) as f32;
+        // Finite throughout (λ_x's ends, and λ_y's where it counts), so
+        // the lines are numbers at every pixel.
+        let finite = x[0].is_finite() && x[1].is_finite() && y[1].is_finite() && y[0] < f32::INFINITY;
+        (finite && error < f32::INFINITY).then_some(LodLine { x, y, error })
     }
 }
 

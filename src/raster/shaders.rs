@@ -4,7 +4,7 @@
 //! sampler needs a LOD.
 
 use super::{FragmentIn, SpanIn, SpanOut, SpanShader, CHUNK};
-use crate::texture::{to_rgba8, Filter, FixedPlan, KernelPlan, Sampler, Texture};
+use crate::texture::{to_rgba8, Filter, FixedPlan, KernelPlan, LinePlan, Sampler, Texture};
 
 /// One colour everywhere.
 pub fn flat<const N: usize>(rgba: [u8; 4]) -> impl FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]> {
@@ -120,6 +120,9 @@ struct SharedLod {
     /// top level, less a margin for the f32 arithmetic: intervals reaching
     /// it can pass at any width.
     far: f32,
+    /// The largest error of a span's LOD model that fits the budget at
+    /// every level (see [`line_fits`]).
+    line_error: f32,
 }
 
 impl SharedLod {
@@ -142,11 +145,13 @@ impl SharedLod {
             Some(d_min) => 2.0 * (budget - 0.5) / d_min as f32 * 1.001 + 0.001,
             None => f32::INFINITY,
         };
+        let d_max = d.iter().copied().max().unwrap_or(0) as f32;
         SharedLod {
             exact,
             budget,
             widest,
             far: from.min(top) - 0.01,
+            line_error: (budget - 2.0) / d_max - (0.005 + 2.0 / 256.0),
         }
     }
 }
@@ -240,6 +245,26 @@ fn one_level(tex: &Texture, s: &Sampler, [l0, l1]: [f32; 2], budget: f32) -> Opt
     (err(d, 1.0 - (a - d)).max(above) <= budget).then_some(d + 1.0)
 }
 
+/// Whether pixels `0..n` of a span may sample at the λ of its model
+/// `line` within the budget: the model within `line.error` of the exact
+/// λ, the pixels' f32 LODs within 0.005 of it, so a blend moves by at
+/// most D·(error + 0.005 + 2/256) + 2 (D the largest [`level_step`] over
+/// the levels the interval reads, 2/256 and 2 for weights and blends
+/// rounded, as [`shared_lambda_between`]).
+#[inline(always)]
+fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, n: usize) -> bool {
+    // Within the budget at the largest difference of any two levels: no
+    // need to ask which ones the span reads.
+    if line.error <= sh.line_error {
+        return true;
+    }
+    let [lo, hi] = line.bounds(n);
+    let s = &sh.exact;
+    let (l0, l1) = (s.clamp_lod(lo + s.lod_bias), s.clamp_lod(hi + s.lod_bias));
+    let r = level_step(tex, s, l0, l1);
+    r * (line.error + 0.005 + 2.0 / 256.0) + 2.0 <= sh.budget
+}
+
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
 /// only for samplers that need a LOD (mipmapped or anisotropic ones).
 /// This per-fragment form is the reference for [`Textured`], which gives
@@ -311,6 +336,9 @@ pub struct Textured<'t> {
     /// error allowed and the quick refusal's bounds (see
     /// [`Textured::auto`]).
     shared_lod: Option<SharedLod>,
+    /// The automatic mode's LOD from a model of each span's λ, where the
+    /// kernel takes the sampler (see [`Textured::auto`]).
+    line: Option<LinePlan<'t>>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
@@ -410,6 +438,9 @@ impl core::fmt::Debug for Textured<'_> {
 struct TexturedScratch {
     u: [f32; CHUNK],
     v: [f32; CHUNK],
+    /// Levels and blend weights a pixel, for the LOD model's spans.
+    levels: [u32; CHUNK],
+    weights: [u32; CHUNK],
     /// ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
     d: [[f32; CHUNK]; 4],
     sampler: crate::texture::SpanScratch,
@@ -433,9 +464,12 @@ impl<'t> Textured<'t> {
             in_range: (u32::MAX, false),
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
+            line: None,
             scratch: alloc::boxed::Box::new(TexturedScratch {
                 u: [0.0; CHUNK],
                 v: [0.0; CHUNK],
+                levels: [0; CHUNK],
+                weights: [0; CHUNK],
                 d: [[0.0; CHUNK]; 4],
                 sampler: crate::texture::SpanScratch::new(),
             }),
@@ -520,11 +554,17 @@ impl<'t> Textured<'t> {
         if shared_lod.is_none() && s.lod_mode != LodMode::Brilinear {
             return Textured::new(tex, sampler);
         }
+        // The LOD model's error comes out of the whole budget: only where
+        // the pieces use the exact LOD (no brilinear band).
+        let line = shared_lod
+            .filter(|_| s.lod_mode == LodMode::Exact)
+            .and_then(|_| tex.line_plan(&s));
         Textured {
             sampler: s,
             // The plan of λ = 0 under the sampler the pieces use.
             plan0: plan0(tex, &s),
             shared_lod,
+            line,
             ..Textured::new(tex, sampler)
         }
     }
@@ -641,7 +681,33 @@ impl Textured<'_> {
         if let Some((exact, p)) = &piece {
             return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);
         }
-        let TexturedScratch { u, v, d, sampler } = &mut *self.scratch;
+        // The automatic mode's LOD from the span's model, where its error
+        // fits the budget.
+        if let (Some(lp), Some(sh)) = (self.line.as_ref(), self.shared_lod.as_ref()) {
+            if let Some(line) = span.lod_line([0, 1], [tex.size().0 as f32, tex.size().1 as f32]) {
+                if line_fits(tex, sh, &line, n) {
+                    let TexturedScratch {
+                        u, v, levels, weights, ..
+                    } = &mut *self.scratch;
+                    span.varying_pair([0, 1], u, v);
+                    let proven = match &self.plan0.1 {
+                        Some(k) => in_range(&mut self.in_range, span, k),
+                        None => false,
+                    };
+                    if lp.sample(
+                        &u[..n],
+                        &v[..n],
+                        [line.x, line.y],
+                        out.colors(),
+                        proven,
+                        [levels, weights],
+                    ) {
+                        return;
+                    }
+                }
+            }
+        }
+        let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);
         span.varying_with_derivatives(1, v, dvdx, dvdy);
@@ -743,6 +809,67 @@ mod tests {
             t.generate_mipmaps(false);
             t
         }
+    }
+
+    /// `line_fits` takes a span's LOD model just inside its bound
+    /// D·(error + 0.005 + 2/256) + 2 ≤ budget and refuses it just outside,
+    /// D the largest level difference the model's interval reads: on
+    /// random chains (so D differs from level to level and the quick
+    /// test at the largest D decides only some), models of many errors
+    /// at every λ, biases included.
+    #[test]
+    fn lod_models_are_taken_just_inside_their_bound_and_not_outside() {
+        let mut next = crate::test_rng::xorshift(0x5eed_1a3b_d00d_0002);
+        let unit = |n: u64| (n % 10_000) as f32 / 10_000.0;
+        let (mut quick, mut full) = (0, 0);
+        for case in 0..300 {
+            let size = 1 << (1 + next() % 7);
+            let contrast = [20, 80, 255][(next() % 3) as usize];
+            let tex = random_chain(&mut next, size, contrast, case % 2 == 0);
+            let exact = Sampler {
+                lod_bias: [0.0, 0.5, -1.25][(next() % 3) as usize],
+                ..Sampler::default()
+            };
+            let top = size.trailing_zeros() as f32;
+            for _ in 0..20 {
+                let error = 0.2 * unit(next()).powi(2) + 1e-4;
+                let line = crate::raster::LodLine {
+                    x: [-1.0 + (top + 2.0) * unit(next()), 0.05 * (unit(next()) - 0.5)],
+                    y: [f32::NEG_INFINITY, 0.0],
+                    error,
+                };
+                let n = 1 + (next() % 16) as usize;
+                let [lo, hi] = line.bounds(n);
+                let (l0, l1) = (
+                    exact.clamp_lod(lo + exact.lod_bias),
+                    exact.clamp_lod(hi + exact.lod_bias),
+                );
+                let d = level_step(&tex, &exact, l0, l1);
+                let bound = d * (error + 0.005 + 2.0 / 256.0) + 2.0;
+                let at = |budget: f32| line_fits(&tex, &SharedLod::new(&tex, exact, budget), &line, n);
+                assert!(
+                    at(bound + 0.01),
+                    "case {case}: {line:?} refused at {} (D {d})",
+                    bound + 0.01
+                );
+                assert!(
+                    !at(bound - 0.01),
+                    "case {case}: {line:?} taken at {} (D {d})",
+                    bound - 0.01
+                );
+                let sh = SharedLod::new(&tex, exact, bound + 0.01);
+                if line.error <= sh.line_error {
+                    quick += 1;
+                } else {
+                    full += 1;
+                }
+            }
+        }
+        // Both tests decide some.
+        assert!(
+            quick > 500 && full > 500,
+            "{quick} by the quick test, {full} by the levels'"
+        );
     }
 
     /// The quick refusal in `shared_lambda` refuses only what the full

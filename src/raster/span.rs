@@ -9,7 +9,7 @@
 
 use core::cell::{Cell, Ref, RefCell};
 
-use super::setup::Setup;
+use super::setup::{LodLine, Setup};
 use super::{FragmentIn, Interpolation};
 
 /// The most pixels a [`SpanIn`] covers; longer runs come in pieces.
@@ -229,24 +229,35 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let groups = n.div_ceil(4).min(CHUNK / 4);
         // Pixel coordinates four at a time, stepped exactly (integers).
         let x0: [f64; 4] = core::array::from_fn(|l| px(self.x, l));
-        let mut put = |g: usize, x: [f64; 4], r: [f64; 4]| {
-            let a: [f32; 4] = core::array::from_fn(|l| ((pa[0] * x[l] + ya + pa[2]) * r[l]) as f32);
-            let b: [f32; 4] = core::array::from_fn(|l| ((pb[0] * x[l] + yb + pb[2]) * r[l]) as f32);
-            out0[4 * g..4 * g + 4].copy_from_slice(&a);
-            out1[4 * g..4 * g + 4].copy_from_slice(&b);
-        };
+        // (A function, not a closure: a closure may be compiled apart,
+        // without the caller's AVX2.)
+        #[inline(always)]
+        fn along(p: [f64; 3], py: f64, x: [f64; 4], r: [f64; 4], out: &mut [f32]) {
+            for l in 0..4 {
+                out[l] = ((p[0] * x[l] + py + p[2]) * r[l]) as f32;
+            }
+        }
+
         let mut x = x0;
         if pw[0] == 0.0 {
             // A row of constant depth: one division serves it (see `w`).
             let r = [s.inv_v(x0[0], fy); 4];
             for g in 0..groups {
-                put(g, x, r);
-                x = x.map(|x| x + 4.0);
+                along(pa, ya, x, r, &mut out0[4 * g..4 * g + 4]);
+                along(pb, yb, x, r, &mut out1[4 * g..4 * g + 4]);
+                x = [x[0] + 4.0, x[1] + 4.0, x[2] + 4.0, x[3] + 4.0];
             }
         } else {
             for g in 0..groups {
-                put(g, x, x.map(|x| 1.0 / (pw[0] * x + yw + pw[2])));
-                x = x.map(|x| x + 4.0);
+                let r = [
+                    1.0 / (pw[0] * x[0] + yw + pw[2]),
+                    1.0 / (pw[0] * x[1] + yw + pw[2]),
+                    1.0 / (pw[0] * x[2] + yw + pw[2]),
+                    1.0 / (pw[0] * x[3] + yw + pw[2]),
+                ];
+                along(pa, ya, x, r, &mut out0[4 * g..4 * g + 4]);
+                along(pb, yb, x, r, &mut out1[4 * g..4 * g + 4]);
+                x = [x[0] + 4.0, x[1] + 4.0, x[2] + 4.0, x[3] + 4.0];
             }
         }
     }
@@ -303,6 +314,42 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let (x0, x1) = (self.x as f64, (self.x as usize + self.len - 1) as f64);
         let [lo, hi] = row.range(x0, x1)?;
         Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
+    }
+
+    /// The LOD of varyings `ku`, `kv` (the texture coordinates) scaled by
+    /// `scale` (the texture's size) along the piece, as two lines whose
+    /// larger is within a proven distance of the exact λ = log2 ρ (GL's
+    /// scale factor, before bias and clamps) at every pixel: what a shader
+    /// whose budget allows an error in λ can use instead of derivatives at
+    /// every pixel. The distance is the chords' (second order in the
+    /// piece's length) plus 1e-4 for the f32 ends; the pixels' own f32
+    /// LODs lie within about 1e-5 of the exact λ too. `None` where
+    /// unknown (a varying `≥ N`, an empty piece, 1/w not positive, a
+    /// curvature without a bound).
+    ///
+    /// ```
+    /// use rasterops::raster::SpanIn;
+    /// // The model's λ at each pixel, where it is within 0.05 of exact.
+    /// fn lods(span: &SpanIn<'_, 2>, size: [f32; 2], out: &mut [f32]) -> bool {
+    ///     match span.lod_line([0, 1], size) {
+    ///         Some(line) if line.error <= 0.05 => {
+    ///             for (i, o) in out[..span.len()].iter_mut().enumerate() {
+    ///                 *o = line.at(i);
+    ///             }
+    ///             true
+    ///         }
+    ///         _ => false,
+    ///     }
+    /// }
+    /// ```
+    #[inline(always)]
+    pub fn lod_line(&self, [ku, kv]: [usize; 2], scale: [f32; 2]) -> Option<LodLine> {
+        if ku >= N || kv >= N || self.len == 0 {
+            return None;
+        }
+        let sc = [scale[0] as f64, scale[1] as f64];
+        let row = self.setup.row_footprint([ku, kv], sc, false, self.y as f64);
+        row.lod_line(self.x as f64, (self.x as usize + self.len - 1) as f64)
     }
 
     /// [`SpanIn::footprint_range`] over the whole triangle the span

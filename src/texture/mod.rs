@@ -38,7 +38,7 @@ mod repeat;
 mod span;
 mod two_part;
 
-pub(crate) use span::{FixedPlan, KernelPlan, SpanScratch};
+pub(crate) use span::{FixedPlan, KernelPlan, LinePlan, SpanScratch};
 
 pub use env::{cube_face, reflect, reflection_map, sphere_map_gl, sphere_map_lecture, CubeFace, CubeMap};
 pub use two_part::{box_map, cylinder_map, sphere_map_uv};
@@ -537,7 +537,7 @@ impl Sampler {
     /// without its panic when `min_lod > max_lod` or either is NaN (then
     /// the bounds apply in turn, the upper last).
     #[inline(always)]
-    fn clamp_lod(&self, lambda: f32) -> f32 {
+    pub(crate) fn clamp_lod(&self, lambda: f32) -> f32 {
         let l = if lambda < self.min_lod { self.min_lod } else { lambda };
         if l > self.max_lod {
             self.max_lod

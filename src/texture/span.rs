@@ -118,6 +118,114 @@ impl KernelPlan<'_> {
     }
 }
 
+/// Trilinear sampling at a LOD given as a model, two lines whose larger
+/// is λ before bias and clamps at each point (a span's
+/// [`LodLine`](crate::raster::LodLine)), straight through the vector
+/// kernel: [`Texture::line_plan`].
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+pub(crate) struct LinePlan<'t> {
+    tex: &'t Texture,
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    k: short::PlanConsts,
+    /// Level 0's sides × 256 (see [`KernelPlan::scale`]).
+    scale: [f32; 2],
+}
+
+impl LinePlan<'_> {
+    /// The samples at the points into `out`, each what the span sampler
+    /// gives at its λ from `lines` (`[x, y]`, each a value at the first
+    /// point and a step), a run of points that read one pair of levels at
+    /// a time: false, writing nothing, where a coordinate lies outside the
+    /// kernel's range (unless `proven`, as [`KernelPlan::sample`]) or the
+    /// working arrays `levels` and `weights` hold fewer words than the
+    /// points rounded up to a multiple of 8.
+    #[inline(always)]
+    pub(crate) fn sample(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lines: [[f32; 2]; 2],
+        out: &mut [[u8; 4]],
+        proven: bool,
+        [levels, weights]: [&mut [u32]; 2],
+    ) -> bool {
+        let n = u.len().min(v.len()).min(out.len());
+        let padded = n.div_ceil(LANES) * LANES;
+        if n == 0 || levels.len().min(weights.len()) < padded {
+            return false;
+        }
+        if !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+            return false;
+        }
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let (levels, weights) = (&mut levels[..padded], &mut weights[..padded]);
+            // SAFETY: a plan exists only where the CPU has AVX2
+            // (`line_plan`); both arrays hold whole vectors.
+            unsafe { short::line_plan(lines, &self.k, levels, weights) };
+            let (tex, top) = (self.tex, (self.tex.levels.len() - 1) as u32);
+            // (A function, not a closure: see `varying_pair`.)
+            #[inline(always)]
+            fn level(tex: &Texture, k: u32) -> KernelLevel<'_> {
+                let l = &tex.levels[k as usize];
+                (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height])
+            }
+            let mut start = 0;
+            while start < n {
+                let a = levels[start];
+                let end = levels[start..n].iter().position(|&l| l != a).map_or(n, |k| start + k);
+                let w = &weights[start..end];
+                let b = if w.iter().any(|&w| w != 0) {
+                    Some((level(tex, (a + 1).min(top)), repeat::Weights::Each(w)))
+                } else {
+                    None
+                };
+                // SAFETY: AVX2 as above; every level repeats both ways
+                // with power-of-two sides (`line_plan`), and the weights
+                // hold a word a point.
+                unsafe { run_kernel(level(tex, a), b, &u[start..end], &v[start..end], &mut out[start..end]) };
+                start = end;
+            }
+            return true;
+        }
+        #[allow(unreachable_code)]
+        {
+            let _ = (lines, levels, weights);
+            false
+        }
+    }
+}
+
+impl Texture {
+    /// A [`LinePlan`] for `s`, where it applies: `LINEAR_MIPMAP_LINEAR`
+    /// with `LINEAR` magnification and the exact LOD, no anisotropy,
+    /// `REPEAT` both ways on levels of power-of-two sides (the kernel's),
+    /// and AVX2.
+    pub(crate) fn line_plan(&self, s: &Sampler) -> Option<LinePlan<'_>> {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
+            let kernel = (0..self.levels.len() as u32).all(|k| self.kernel_level(k, s).is_some());
+            let l0 = &self.levels[0];
+            return (trilinear
+                && kernel
+                && s.lod_mode == super::LodMode::Exact
+                && s.max_anisotropy <= 1.0
+                && std::is_x86_feature_detected!("avx2"))
+            .then(|| LinePlan {
+                tex: self,
+                k: short::PlanConsts::new(self, s),
+                scale: [l0.width as f32 * 256.0, l0.height as f32 * 256.0],
+            });
+        }
+        #[allow(unreachable_code)]
+        {
+            let _ = s;
+            None
+        }
+    }
+}
+
 /// Whether every coordinate `c` has |c| · `scale` < 2·10⁹, `scale` level
 /// 0's side × 256 (exact): inside the range where the fixed-point loops'
 /// conversions are exact. One compare a coordinate, false for NaN and the
@@ -756,9 +864,9 @@ impl Texture {
         for (i, o) in out.iter_mut().enumerate() {
             let (ux, vx, uy, vy) = (d0[i] * w, d1[i] * h, d2[i] * w, d3[i] * h);
             let lambda = if max_abs {
-                log2_branchless(ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()))
+                crate::float::log2_branchless(ux.abs().max(vx.abs()).max(uy.abs()).max(vy.abs()))
             } else {
-                0.5 * log2_branchless((ux * ux + vx * vx).max(uy * uy + vy * vy))
+                0.5 * crate::float::log2_branchless((ux * ux + vx * vx).max(uy * uy + vy * vy))
             };
             *o = s.clamp_lod(lambda + s.lod_bias);
         }
@@ -824,26 +932,6 @@ pub(super) fn to_i32(x: f32) -> i32 {
 fn floor_i32(x: f32) -> i32 {
     let t = to_i32(x);
     t - i32::from(t as f32 > x)
-}
-
-/// The LOD's `log2f` with selects instead of branches.
-#[inline(always)]
-fn log2_branchless(x: f32) -> f32 {
-    let sub = x < f32::MIN_POSITIVE;
-    let y = if sub { x * (1u64 << 32) as f32 } else { x };
-    let bits = y.to_bits();
-    let e = ((bits >> 23) & 0xff) as i32 - 127 - if sub { 32 } else { 0 };
-    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    let p = t * (2.885_39 + t2 * (0.961_797 + t2 * (0.577_078 + t2 * 0.412_198)));
-    let r = e as f32 + p;
-    let r = if x == f32::INFINITY { x } else { r };
-    if x > 0.0 {
-        r
-    } else {
-        f32::NEG_INFINITY
-    }
 }
 
 /// Nearest texels of a power-of-two, repeating level, or with `CLAMP` of
@@ -1235,6 +1323,19 @@ mod short {
             let sq = |a: __m256, b: __m256| _mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b));
             _mm256_mul_ps(_mm256_set1_ps(0.5), log2(_mm256_max_ps(sq(ux, vx), sq(uy, vy))))
         };
+        // SAFETY: the CPU has AVX2 (this function's contract).
+        unsafe { plan_lanes(lambda, k, level, weight) };
+        true
+    }
+
+    /// The first level and the second's weight in 1/256 of eight points
+    /// whose λ before bias and clamps is `lambda`: `trilinear_plan`'s tail,
+    /// which is `lod_piece`'s clamps and `plan_piece`.
+    ///
+    /// # Safety
+    /// The CPU has AVX2.
+    #[inline(always)]
+    unsafe fn plan_lanes(lambda: __m256, k: &PlanConsts, level: &mut [u32; 8], weight: &mut [u32; 8]) {
         // `clamp_lod(λ + bias)`: the lower bound, then the upper.
         let l = _mm256_add_ps(lambda, _mm256_set1_ps(k.bias));
         let (lo, hi) = (_mm256_set1_ps(k.lod[0]), _mm256_set1_ps(k.lod[1]));
@@ -1279,7 +1380,37 @@ mod short {
             _mm256_storeu_si256(level.as_mut_ptr().cast(), _mm256_andnot_si256(m, d));
             _mm256_storeu_si256(weight.as_mut_ptr().cast(), _mm256_andnot_si256(m, w));
         }
-        true
+    }
+
+    /// `plan_lanes` of every point of a piece whose λ before bias and
+    /// clamps at point i is max(x[0] + i·x[1], y[0] + i·y[1]) (a
+    /// `LodLine`'s model, the same operations), eight at a time: the
+    /// levels and weights of points past the piece are written too.
+    ///
+    /// # Safety
+    /// The CPU has AVX2; both arrays are of one length, a multiple of 8.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn line_plan([x, y]: [[f32; 2]; 2], k: &PlanConsts, levels: &mut [u32], weights: &mut [u32]) {
+        let n = levels.len().min(weights.len()) / 8 * 8;
+        let mut i = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
+        let (x0, xs, y0, ys) = (
+            _mm256_set1_ps(x[0]),
+            _mm256_set1_ps(x[1]),
+            _mm256_set1_ps(y[0]),
+            _mm256_set1_ps(y[1]),
+        );
+        for start in (0..n).step_by(8) {
+            let lambda = _mm256_max_ps(
+                _mm256_add_ps(x0, _mm256_mul_ps(i, xs)),
+                _mm256_add_ps(y0, _mm256_mul_ps(i, ys)),
+            );
+            let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
+            // SAFETY: the CPU has AVX2 (this function's contract).
+            unsafe { plan_lanes(lambda, k, &mut level, &mut weight) };
+            levels[start..start + 8].copy_from_slice(&level);
+            weights[start..start + 8].copy_from_slice(&weight);
+            i = _mm256_add_ps(i, _mm256_set1_ps(8.0));
+        }
     }
 
     /// `a ← lerp8(a, b, w)` on `a.len()` lanes (a multiple of 8).
@@ -1585,6 +1716,114 @@ mod tests {
         );
         let near = Sampler::with_filter(NearestMipmapLinear);
         assert!(tex.kernel_plan(tex.fixed_plan(0.5, &near), &near).is_none(), "nearest");
+    }
+
+    /// `LinePlan::sample` against the span sampler at each point's own λ
+    /// (the model's value, biased and clamped): the same bits, whether the
+    /// points read one pair of levels or cross several (lines steep enough
+    /// to cross levels within a span, both lines winning somewhere, biases
+    /// and clamps, magnified and past the top), declining out of range
+    /// and with arrays too short, and declining samplers it cannot take.
+    #[test]
+    fn line_plans_sample_what_the_span_sampler_gives() {
+        let avx2 = std::is_x86_feature_detected!("avx2");
+        let mut next = crate::test_rng::xorshift(0x51ed_270b_9c3a_11e5u64);
+        let (mut sampled, mut crossed, mut declined) = (0, 0, 0);
+        let unit = |n: u64| (n % 100_000) as f32 / 100_000.0;
+        for case in 0..600 {
+            let (w, h) = (1u32 << (next() % 7), 1u32 << (next() % 6));
+            let texels = (0..w * h).map(|_| (next() as u32).to_le_bytes()).collect();
+            let mut tex = Texture::from_texels(w, h, texels).unwrap();
+            tex.generate_mipmaps(false);
+            let mut s = Sampler {
+                lod_bias: [0.0, 0.0, 0.75, -1.5][case % 4],
+                ..Sampler::default()
+            };
+            if case % 5 == 3 {
+                (s.min_lod, s.max_lod) = (0.5, 2.25);
+            }
+            let Some(lp) = tex.line_plan(&s) else {
+                assert!(!avx2, "case {case}: declined a sampler it takes");
+                continue;
+            };
+            let n = 1 + (next() % 128) as usize;
+            let top = (tex.levels.len() - 1) as f32;
+            let line = |next: &mut dyn FnMut() -> u64| {
+                let steep = [0.0, 0.002, 0.02, 0.2][(next() % 4) as usize];
+                [-1.5 + (top + 3.0) * unit(next()), steep * (2.0 * unit(next()) - 1.0)]
+            };
+            let x = line(&mut next);
+            let y = if next().is_multiple_of(3) {
+                [f32::NEG_INFINITY, 0.0]
+            } else {
+                line(&mut next)
+            };
+            // Past the kernel's range along u (|u|·w·256 < 2e9).
+            let edge = 2.0e9 / (256.0 * w as f32);
+            let outside = next().is_multiple_of(8);
+            let u: Vec<f32> = (0..n)
+                .map(|i| {
+                    if outside && i == n / 2 {
+                        edge * 1.001
+                    } else {
+                        (next() % 9000) as f32 / 700.0 - 6.0
+                    }
+                })
+                .collect();
+            let v: Vec<f32> = (0..n).map(|_| (next() % 9000) as f32 / 700.0 - 6.0).collect();
+            let lambda: Vec<f32> = (0..n)
+                .map(|i| {
+                    let i = i as f32;
+                    s.clamp_lod((x[0] + i * x[1]).max(y[0] + i * y[1]) + s.lod_bias)
+                })
+                .collect();
+            let mut want = vec![[0u8; 4]; n];
+            tex.sample_lambda_span_rgba8(&u, &v, &lambda, &s, &mut want);
+            let mut got = vec![[7u8; 4]; n];
+            let (mut levels, mut weights) = ([0u32; PIECE], [0u32; PIECE]);
+            let short = next().is_multiple_of(10);
+            let m = if short { n.div_ceil(8) * 8 - 1 } else { PIECE };
+            if lp.sample(&u, &v, [x, y], &mut got, false, [&mut levels[..m], &mut weights[..m]]) {
+                assert!(!outside && !short, "case {case}: sampled out of range or short");
+                assert_eq!(got, want, "case {case}: {w}x{h}, lines {x:?} {y:?}, {n} points, {s:?}");
+                sampled += 1;
+                let floor = |l: f32| l.max(0.0).min(top) as u32;
+                crossed += usize::from(lambda.iter().any(|&l| floor(l) != floor(lambda[0])));
+            } else {
+                assert!(outside || short, "case {case}: declined in range");
+                assert!(got.iter().all(|&p| p == [7; 4]), "case {case}: wrote while declining");
+                declined += 1;
+            }
+        }
+        if avx2 {
+            assert!(
+                sampled > 300 && crossed > 50 && declined > 50,
+                "{sampled} sampled, {crossed} crossing levels, {declined} declined"
+            );
+        }
+        let mut tex = Texture::from_texels(8, 8, vec![[9; 4]; 64]).unwrap();
+        tex.generate_mipmaps(false);
+        let d = Sampler::default();
+        for s in [
+            Sampler {
+                wrap_t: Wrap::ClampToEdge,
+                ..d
+            },
+            Sampler::with_filter(Filter::LinearMipmapNearest),
+            Sampler {
+                lod_mode: crate::texture::LodMode::Brilinear,
+                ..d
+            },
+            Sampler {
+                max_anisotropy: 2.0,
+                ..d
+            },
+        ] {
+            assert!(tex.line_plan(&s).is_none(), "{s:?}");
+        }
+        let mut odd = Texture::from_texels(6, 4, vec![[9; 4]; 24]).unwrap();
+        odd.generate_mipmaps(false);
+        assert!(odd.line_plan(&d).is_none(), "sides not powers of two");
     }
 
     #[test]

@@ -326,3 +326,25 @@ fn shared_lambda_stays_within_a_budget_swept_through_its_bound() {
         }
     }
 }
+
+/// The LOD model of each span (`SpanIn::lod_line`) is what tight budgets
+/// buy with the exact LOD: budgets swept finely from 6 to just below the
+/// first brilinear band (5 + 0.05·195 = 14.75) stay within themselves on
+/// every scene, and more budget moves more pixels. The model is taken:
+/// at a budget of 6 the tunnel (small triangles whose λ no shared one
+/// covers) changes over 1500 pixels, where without the model it changed
+/// 248; the model is so close to the exact λ (within 0.01 at 90 % of the
+/// tunnel's pixels) that most pixels keep their exact value.
+#[test]
+fn lod_models_stay_within_a_budget_swept_through_their_bound() {
+    let tex = checker();
+    let s = Sampler::default();
+    for scene in scenes(0.0) {
+        let budgets: Vec<f32> = (0..18).map(|k| 6.0 + k as f32 / 2.0).collect();
+        let changed = within_budgets(&scene.mesh, &tex, &s, budgets.iter().copied(), scene.name);
+        if scene.name == "tunnel" {
+            assert!(changed[0] > 1500, "{changed:?}");
+        }
+        assert!(changed[17] > changed[0], "{}: {changed:?}", scene.name);
+    }
+}

@@ -696,6 +696,107 @@ fn footprint_ranges_bound_every_pixel() {
     assert!(checker.pieces > 1000);
 }
 
+/// `lod_line` against every pixel's own λ (log2 of GL's scale factor
+/// from its f32 derivatives, in f64): the model within its `error` at
+/// every pixel (1e-5 more for the pixels' f32 derivatives), `bounds`
+/// holding both, and the error not far above what the pixels show where
+/// it is more than the f32 margin (so a bound that dropped a curvature
+/// term, or halved one, fails here).
+struct LodLineChecker {
+    scale: [f32; 2],
+    spans: usize,
+    /// Spans whose λ_y line is in play.
+    with_y: usize,
+    /// The largest (seen deviation − margin) / (error − margin) over spans
+    /// with an error well above the margin, and how many.
+    tightest: f64,
+    curved: usize,
+}
+
+impl SpanShader<2> for LodLineChecker {
+    fn shade(&mut self, span: &SpanIn<'_, 2>, _out: &mut SpanOut<'_>) {
+        let n = span.len();
+        let Some(line) = span.lod_line([0, 1], self.scale) else {
+            return;
+        };
+        assert!(line.error >= 1e-4 && line.error.is_finite(), "{line:?}");
+        let mut v = [0f32; CHUNK];
+        let (mut ux, mut uy, mut vx, mut vy) = ([0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK], [0f32; CHUNK]);
+        span.varying_with_derivatives(0, &mut v, &mut ux, &mut uy);
+        span.varying_with_derivatives(1, &mut v, &mut vx, &mut vy);
+        let sc = [self.scale[0] as f64, self.scale[1] as f64];
+        let [lo, hi] = line.bounds(n);
+        let mut seen = 0f64;
+        for i in 0..n {
+            let (x2, y2) = footprint_parts([ux[i], vx[i], uy[i], vy[i]], sc, false);
+            let exact = 0.5 * x2.max(y2).log2();
+            let model = line.at(i) as f64;
+            let off = (model - exact).abs();
+            assert!(
+                off <= line.error as f64 + 1e-5,
+                "pixel {i} of {n}: model {model}, exact {exact}, error bound {}",
+                line.error
+            );
+            for l in [exact, model] {
+                assert!(
+                    l >= lo as f64 - 1e-5 && l <= hi as f64 + 1e-5,
+                    "{l} outside [{lo}, {hi}]"
+                );
+            }
+            seen = seen.max(off);
+        }
+        if line.error > 2e-3 {
+            self.tightest = self.tightest.max((seen - 1e-4) / (line.error as f64 - 1e-4));
+            self.curved += 1;
+        }
+        self.with_y += usize::from(line.y[0] > f32::NEG_INFINITY);
+        self.spans += 1;
+    }
+}
+
+#[test]
+fn lod_lines_hold_every_pixel_and_are_tight() {
+    let mut rng = Rng::new(29);
+    let (w, h) = (160u32, 120u32);
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut checker = LodLineChecker {
+        scale: [64.0, 32.0],
+        spans: 0,
+        with_y: 0,
+        tightest: 0.0,
+        curved: 0,
+    };
+    for case in 0..300 {
+        checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
+        let tri3 = triangle(&mut rng);
+        let tri: Vec<Vertex<2>> = tri3
+            .iter()
+            .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
+            .collect();
+        let mut rs = RasterState::new(w, h);
+        if case % 7 == 6 {
+            rs.interpolation = Interpolation::Affine;
+        }
+        draw_triangles_with(&mut fb, None, &tri, &rs, &FragmentState::default(), &mut checker).unwrap();
+    }
+    eprintln!(
+        "{} spans, {} with λ_y, {} curved, tightest {:.3}",
+        checker.spans, checker.with_y, checker.curved, checker.tightest
+    );
+    assert!(
+        checker.spans > 3000 && checker.with_y > 500 && checker.curved > 100,
+        "{} {} {}",
+        checker.spans,
+        checker.with_y,
+        checker.curved
+    );
+    assert!(
+        checker.tightest > 0.5,
+        "the error bound is loose: {:.3}",
+        checker.tightest
+    );
+}
+
 /// `triangle_footprint_range` holds every pixel of its triangle, and every
 /// piece's own range: it is the same for each span of a triangle (checked
 /// across its spans), contains each pixel's ρ² from its own derivatives
