@@ -963,7 +963,7 @@ pub struct LodLine {
 
 impl LodLine {
     /// The model's λ at pixel `i` of the piece.
-    #[inline(always)]
+    #[inline]
     pub fn at(&self, i: usize) -> f32 {
         let i = i as f32;
         (self.x[0] + i * self.x[1]).max(self.y[0] + i * self.y[1])
@@ -973,6 +973,7 @@ impl LodLine {
     /// `0..n` (`n` ≥ 1): each line is extreme at an end, and their
     /// larger lies between the larger of their minimums and the largest
     /// end; `error` on each side.
+    #[inline(always)]
     pub fn bounds(&self, n: usize) -> [f32; 2] {
         let last = n.max(1) - 1;
         let ends = |l: [f32; 2]| {

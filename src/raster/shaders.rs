@@ -123,6 +123,10 @@ struct SharedLod {
     /// The largest error of a span's LOD model that fits the budget at
     /// every level (see [`line_fits`]).
     line_error: f32,
+    /// The widest interval of λ whose middle lies within the budget of
+    /// every λ in it at every level (the middle test of
+    /// [`shared_lambda_between`] at the largest level difference).
+    one_lambda: f32,
 }
 
 impl SharedLod {
@@ -152,6 +156,7 @@ impl SharedLod {
             widest,
             far: from.min(top) - 0.01,
             line_error: (budget - 2.0) / d_max - (0.005 + 2.0 / 256.0),
+            one_lambda: 2.0 * ((budget - 2.0) / d_max - 2.0 / 256.0) - 0.01,
         }
     }
 }
@@ -651,24 +656,37 @@ impl Textured<'_> {
         // derivatives or LODs. Only for pieces long enough to repay the
         // bounds.
         let lod_free = !self.needs_lod || self.triangle.magnified;
+        let size = [tex.size().0 as f32, tex.size().1 as f32];
+        // The automatic mode's model of the piece's λ, where it has one:
+        // its interval is the piece's bounds, tighter than the footprint's
+        // and for every piece, however short.
+        let line = match &self.line {
+            Some(_) if !lod_free => span.lod_line([0, 1], size),
+            _ => None,
+        };
         let long = n >= BOUNDED_PIECE || (self.triangle.narrow && n >= NARROW_PIECE);
-        let range = if !lod_free && s.max_anisotropy <= 1.0 && long {
-            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+        // (The model's interval, before bias and clamps.)
+        let model = line.map(|l| (l, l.bounds(n)));
+        let lambdas = if let Some((_, [lo, hi])) = model {
+            Some([s.clamp_lod(lo + s.lod_bias), s.clamp_lod(hi + s.lod_bias)])
+        } else if !lod_free && s.max_anisotropy <= 1.0 && long {
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            span.footprint_range([0, 1], [tw, th], max_abs)
+            span.footprint_range([0, 1], size, max_abs)
+                .map(|[lo, hi]| [self.lambda(lo), self.lambda(hi)])
         } else {
             None
         };
-        let lambdas = range.map(|[lo, hi]| [self.lambda(lo), self.lambda(hi)]);
         let magnified_piece = lambdas.is_some_and(|[_, l1]| l1 <= MAGNIFIED_BELOW);
         if let Some(c) = lambdas.and_then(|[l0, _]| self.flat_colour(l0)) {
             return out.colors().fill(c);
         }
-        // The automatic mode's one λ for the piece, where its interval
+        // The automatic mode's one λ for a long piece, where its interval
         // (plus 0.01 for the f32 LODs the pixels would compute) is narrow
-        // enough for the budget.
+        // enough for the budget. (Short pieces with a model gain nothing
+        // from it: the kernel's one weight saves about what the plan
+        // costs.)
         let piece = match (self.shared_lod.as_ref(), lambdas) {
-            (Some(sh), Some(l)) if !magnified_piece => {
+            (Some(sh), Some(l)) if !magnified_piece && (model.is_none() || long) => {
                 shared_lambda(tex, sh, l).map(|l| (&sh.exact, planned(tex, &sh.exact, l)))
             }
             _ => None,
@@ -681,29 +699,29 @@ impl Textured<'_> {
         if let Some((exact, p)) = &piece {
             return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);
         }
-        // The automatic mode's LOD from the span's model, where its error
-        // fits the budget.
-        if let (Some(lp), Some(sh)) = (self.line.as_ref(), self.shared_lod.as_ref()) {
-            if let Some(line) = span.lod_line([0, 1], [tex.size().0 as f32, tex.size().1 as f32]) {
-                if line_fits(tex, sh, &line, n) {
-                    let TexturedScratch {
-                        u, v, levels, weights, ..
-                    } = &mut *self.scratch;
-                    span.varying_pair([0, 1], u, v);
-                    let proven = match &self.plan0.1 {
-                        Some(k) => in_range(&mut self.in_range, span, k),
-                        None => false,
-                    };
-                    if lp.sample(
-                        &u[..n],
-                        &v[..n],
-                        [line.x, line.y],
-                        out.colors(),
-                        proven,
-                        [levels, weights],
-                    ) {
-                        return;
-                    }
+        // Else the model: one λ for the piece where its interval is narrow
+        // enough for the budget at any level (the middle test of
+        // `shared_lambda_between` at the largest level difference), or
+        // the model's λ at every pixel where its error fits.
+        if let (Some(lp), Some(sh), Some((line, [lo, hi]))) = (self.line.as_ref(), self.shared_lod.as_ref(), model) {
+            let one = hi - lo <= sh.one_lambda;
+            if one || line_fits(tex, sh, &line, n) {
+                let TexturedScratch {
+                    u, v, levels, weights, ..
+                } = &mut *self.scratch;
+                span.varying_pair([0, 1], u, v);
+                let proven = match &self.plan0.1 {
+                    Some(k) => in_range(&mut self.in_range, span, k),
+                    None => false,
+                };
+                let (u, v) = (&u[..n], &v[..n]);
+                let done = if one {
+                    lp.sample_one(0.5 * (lo + hi), u, v, out.colors(), proven)
+                } else {
+                    lp.sample(u, v, [line.x, line.y], out.colors(), proven, [levels, weights])
+                };
+                if done {
+                    return;
                 }
             }
         }

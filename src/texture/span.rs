@@ -164,26 +164,28 @@ impl LinePlan<'_> {
             // (`line_plan`); both arrays hold whole vectors.
             unsafe { short::line_plan(lines, &self.k, levels, weights) };
             let (tex, top) = (self.tex, (self.tex.levels.len() - 1) as u32);
-            // (A function, not a closure: see `varying_pair`.)
-            #[inline(always)]
-            fn level(tex: &Texture, k: u32) -> KernelLevel<'_> {
-                let l = &tex.levels[k as usize];
-                (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height])
-            }
             let mut start = 0;
             while start < n {
                 let a = levels[start];
                 let end = levels[start..n].iter().position(|&l| l != a).map_or(n, |k| start + k);
                 let w = &weights[start..end];
                 let b = if w.iter().any(|&w| w != 0) {
-                    Some((level(tex, (a + 1).min(top)), repeat::Weights::Each(w)))
+                    Some((kernel_level_of(tex, (a + 1).min(top)), repeat::Weights::Each(w)))
                 } else {
                     None
                 };
                 // SAFETY: AVX2 as above; every level repeats both ways
                 // with power-of-two sides (`line_plan`), and the weights
                 // hold a word a point.
-                unsafe { run_kernel(level(tex, a), b, &u[start..end], &v[start..end], &mut out[start..end]) };
+                unsafe {
+                    run_kernel(
+                        kernel_level_of(tex, a),
+                        b,
+                        &u[start..end],
+                        &v[start..end],
+                        &mut out[start..end],
+                    )
+                };
                 start = end;
             }
             return true;
@@ -194,6 +196,53 @@ impl LinePlan<'_> {
             false
         }
     }
+}
+
+impl LinePlan<'_> {
+    /// The samples at the points into `out`, all at the λ (before bias and
+    /// clamps) `lambda`: one plan, one weight for every point. False,
+    /// writing nothing, where a coordinate lies outside the kernel's range
+    /// (unless `proven`, as [`KernelPlan::sample`]).
+    #[inline(always)]
+    pub(crate) fn sample_one(&self, lambda: f32, u: &[f32], v: &[f32], out: &mut [[u8; 4]], proven: bool) -> bool {
+        let n = u.len().min(v.len()).min(out.len());
+        if n == 0 || !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+            return false;
+        }
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
+            let line = [[lambda, 0.0], [f32::NEG_INFINITY, 0.0]];
+            // SAFETY: a plan exists only where the CPU has AVX2
+            // (`line_plan`); both arrays are one vector.
+            unsafe { short::line_plan(line, &self.k, &mut level, &mut weight) };
+            let (tex, top, a) = (self.tex, (self.tex.levels.len() - 1) as u32, level[0]);
+            let b = if weight[0] != 0 {
+                Some((kernel_level_of(tex, (a + 1).min(top)), repeat::Weights::All(weight[0])))
+            } else {
+                None
+            };
+            // SAFETY: AVX2 as above; every level repeats both ways with
+            // power-of-two sides (`line_plan`).
+            unsafe { run_kernel(kernel_level_of(tex, a), b, &u[..n], &v[..n], &mut out[..n]) };
+            return true;
+        }
+        #[allow(unreachable_code)]
+        {
+            let _ = lambda;
+            false
+        }
+    }
+}
+
+/// Level `k` of a texture whose levels the kernel takes, as it reads it.
+/// (A function, not a closure: a closure may be compiled apart, without
+/// the caller's AVX2.)
+#[inline(always)]
+#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+fn kernel_level_of(tex: &Texture, k: u32) -> KernelLevel<'_> {
+    let l = &tex.levels[k as usize];
+    (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height])
 }
 
 impl Texture {
@@ -1719,7 +1768,8 @@ mod tests {
     }
 
     /// `LinePlan::sample` against the span sampler at each point's own λ
-    /// (the model's value, biased and clamped): the same bits, whether the
+    /// (the model's value, biased and clamped), and `LinePlan::sample_one`
+    /// against it at the first point's: the same bits, whether the
     /// points read one pair of levels or cross several (lines steep enough
     /// to cross levels within a span, both lines winning somewhere, biases
     /// and clamps, magnified and past the top), declining out of range
@@ -1777,7 +1827,21 @@ mod tests {
                     s.clamp_lod((x[0] + i * x[1]).max(y[0] + i * y[1]) + s.lod_bias)
                 })
                 .collect();
+            // One λ for all the points: the span sampler at that λ.
             let mut want = vec![[0u8; 4]; n];
+            let mut got = vec![[7u8; 4]; n];
+            tex.sample_lod_span_rgba8(&u, &v, lambda[0], &s, &mut want);
+            if lp.sample_one(x[0].max(y[0]), &u, &v, &mut got, false) {
+                assert!(!outside, "case {case}: sampled one λ out of range");
+                assert_eq!(
+                    got, want,
+                    "case {case}: {w}x{h}, one λ {}, {n} points, {s:?}",
+                    lambda[0]
+                );
+            } else {
+                assert!(outside, "case {case}: declined one λ in range");
+                assert!(got.iter().all(|&p| p == [7; 4]), "case {case}: wrote while declining");
+            }
             tex.sample_lambda_span_rgba8(&u, &v, &lambda, &s, &mut want);
             let mut got = vec![[7u8; 4]; n];
             let (mut levels, mut weights) = ([0u32; PIECE], [0u32; PIECE]);
