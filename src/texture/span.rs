@@ -211,14 +211,10 @@ impl LinePlan<'_> {
         }
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
-            let (mut level, mut weight) = ([0u32; LANES], [0u32; LANES]);
-            let line = [[lambda, 0.0], [f32::NEG_INFINITY, 0.0]];
-            // SAFETY: a plan exists only where the CPU has AVX2
-            // (`line_plan`); both arrays are one vector.
-            unsafe { short::line_plan(line, &self.k, &mut level, &mut weight) };
-            let (tex, top, a) = (self.tex, (self.tex.levels.len() - 1) as u32, level[0]);
-            let b = if weight[0] != 0 {
-                Some((kernel_level_of(tex, (a + 1).min(top)), repeat::Weights::All(weight[0])))
+            let (a, w) = self.k.plan_one(lambda);
+            let (tex, top) = (self.tex, (self.tex.levels.len() - 1) as u32);
+            let b = if w != 0 {
+                Some((kernel_level_of(tex, (a + 1).min(top)), repeat::Weights::All(w)))
             } else {
                 None
             };
@@ -1282,6 +1278,30 @@ mod short {
     }
 
     impl PlanConsts {
+        /// `plan_lanes` of one λ (before bias and clamps), in scalar
+        /// code: the same operations, so the same level and weight. Only
+        /// for the exact LOD (no brilinear band).
+        #[inline(always)]
+        pub(super) fn plan_one(&self, lambda: f32) -> (u32, u32) {
+            debug_assert!(self.band.is_none());
+            let l = lambda + self.bias;
+            let l = if l < self.lod[0] { self.lod[0] } else { l };
+            let l = if l > self.lod[1] { self.lod[1] } else { l };
+            let lam = if l.is_nan() { 0.0 } else { l };
+            if lam <= 0.0 {
+                return (0, 0);
+            }
+            let ll = lam.min(self.top);
+            let d = super::to_i32(ll);
+            let f = if d as f32 >= self.top { 0.0 } else { ll - d as f32 };
+            let w = (super::to_i32(f * 256.0 + 0.5) as u32).min(256);
+            if w == 256 {
+                (d as u32 + 1, 0)
+            } else {
+                (d as u32, w)
+            }
+        }
+
         /// What `lod_piece` and `plan_piece` read of `tex` and `s`.
         pub(super) fn new(tex: &super::Texture, s: &super::Sampler) -> Self {
             use crate::texture::LodMode;
@@ -1438,6 +1458,7 @@ mod short {
     ///
     /// # Safety
     /// The CPU has AVX2; both arrays are of one length, a multiple of 8.
+    #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn line_plan([x, y]: [[f32; 2]; 2], k: &PlanConsts, levels: &mut [u32], weights: &mut [u32]) {
         let n = levels.len().min(weights.len()) / 8 * 8;
