@@ -127,6 +127,12 @@ struct SharedLod {
     /// every λ in it at every level (the middle test of
     /// [`shared_lambda_between`] at the largest level difference).
     one_lambda: f32,
+    /// Below this λ the levels differ by less than the largest difference
+    /// (the checker's levels 0–3 by 80, 3 and 4 by 99), and both tests may
+    /// take the limits at the largest difference there.
+    below: f32,
+    line_error_below: f32,
+    one_lambda_below: f32,
 }
 
 impl SharedLod {
@@ -149,14 +155,24 @@ impl SharedLod {
             Some(d_min) => 2.0 * (budget - 0.5) / d_min as f32 * 1.001 + 0.001,
             None => f32::INFINITY,
         };
-        let d_max = d.iter().copied().max().unwrap_or(0) as f32;
+        let d_max = d.iter().copied().max().unwrap_or(0);
+        // The pairs of levels below the first with the largest difference.
+        let below = d.iter().position(|&x| x == d_max).unwrap_or(0);
+        let d_below = d[..below].iter().copied().max().unwrap_or(0);
+        // D·((w + 0.01)/2 + 2/256) + 2 ≤ budget and
+        // D·(e + 0.005 + 2/256) + 2 ≤ budget, solved for w and e.
+        let one_lambda = |d: u8| 2.0 * ((budget - 2.0) / d as f32 - 2.0 / 256.0) - 0.01;
+        let line_error = |d: u8| (budget - 2.0) / d as f32 - (0.005 + 2.0 / 256.0);
         SharedLod {
             exact,
             budget,
             widest,
             far: from.min(top) - 0.01,
-            line_error: (budget - 2.0) / d_max - (0.005 + 2.0 / 256.0),
-            one_lambda: 2.0 * ((budget - 2.0) / d_max - 2.0 / 256.0) - 0.01,
+            line_error: line_error(d_max),
+            one_lambda: one_lambda(d_max),
+            below: below as f32,
+            line_error_below: line_error(d_below),
+            one_lambda_below: one_lambda(d_below),
         }
     }
 }
@@ -257,10 +273,11 @@ fn one_level(tex: &Texture, s: &Sampler, [l0, l1]: [f32; 2], budget: f32) -> Opt
 /// the levels the interval reads, 2/256 and 2 for weights and blends
 /// rounded, as [`shared_lambda_between`]).
 #[inline(always)]
-fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, n: usize) -> bool {
-    // Within the budget at the largest difference of any two levels: no
-    // need to ask which ones the span reads.
-    if line.error <= sh.line_error {
+fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, n: usize, low: bool) -> bool {
+    // Within the budget at the largest difference of any two levels the
+    // span may read (`low`: all below `SharedLod::below`): no need to ask
+    // which ones it reads.
+    if line.error <= if low { sh.line_error_below } else { sh.line_error } {
         return true;
     }
     let [lo, hi] = line.bounds(n);
@@ -268,6 +285,31 @@ fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, n: us
     let (l0, l1) = (s.clamp_lod(lo + s.lod_bias), s.clamp_lod(hi + s.lod_bias));
     let r = level_step(tex, s, l0, l1);
     r * (line.error + 0.005 + 2.0 / 256.0) + 2.0 <= sh.budget
+}
+
+/// How a piece with the LOD model `line` (its interval `[lo, hi]` before
+/// bias and clamps, `top` the biased and clamped upper end) samples
+/// within the budget: `Some(true)` at the interval's middle for every
+/// pixel, where it is narrow enough at the largest level difference it
+/// may read (the middle test of [`shared_lambda_between`]; clamps only
+/// narrow the interval); `Some(false)` at the model's λ at each pixel,
+/// where [`line_fits`]; else `None`.
+#[inline(always)]
+fn model_use(
+    tex: &Texture,
+    sh: &SharedLod,
+    line: &crate::raster::LodLine,
+    [lo, hi]: [f32; 2],
+    top: f32,
+    n: usize,
+) -> Option<bool> {
+    // (Every pair of levels the interval reads lies below `below` where
+    // its top's does: the pair of λ ≤ 0 is the first.)
+    let low = top.max(0.0) < sh.below;
+    if hi - lo <= if low { sh.one_lambda_below } else { sh.one_lambda } {
+        return Some(true);
+    }
+    line_fits(tex, sh, line, n, low).then_some(false)
 }
 
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
@@ -700,12 +742,12 @@ impl Textured<'_> {
             return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);
         }
         // Else the model: one λ for the piece where its interval is narrow
-        // enough for the budget at any level (the middle test of
-        // `shared_lambda_between` at the largest level difference), or
-        // the model's λ at every pixel where its error fits.
+        // enough for the budget at the levels it may read (the middle test
+        // of `shared_lambda_between` at their largest difference), or the
+        // model's λ at every pixel where its error fits.
         if let (Some(lp), Some(sh), Some((line, [lo, hi]))) = (self.line.as_ref(), self.shared_lod.as_ref(), model) {
-            let one = hi - lo <= sh.one_lambda;
-            if one || line_fits(tex, sh, &line, n) {
+            let top = lambdas.map_or(f32::INFINITY, |[_, l1]| l1);
+            if let Some(one) = model_use(tex, sh, &line, [lo, hi], top, n) {
                 let TexturedScratch {
                     u, v, levels, weights, ..
                 } = &mut *self.scratch;
@@ -829,30 +871,37 @@ mod tests {
         }
     }
 
-    /// `line_fits` takes a span's LOD model just inside its bound
-    /// D·(error + 0.005 + 2/256) + 2 ≤ budget and refuses it just outside,
-    /// D the largest level difference the model's interval reads: on
-    /// random chains (so D differs from level to level and the quick
-    /// test at the largest D decides only some), models of many errors
-    /// at every λ, biases included.
+    /// `model_use` takes a piece's LOD model just inside its bounds and
+    /// not outside, D from `level_step` itself: the model's λ at each
+    /// pixel exactly where D·(error + 0.005 + 2/256) + 2 fits (the quick
+    /// test at the largest difference the piece may read, then the levels'
+    /// own), one λ never outside D·((hi − lo + 0.01)/2 + 2/256) + 2 and
+    /// always inside it where D is that largest difference. On random
+    /// chains (so D differs from level to level), clamped wraps (D the
+    /// channel range), biases, models of many errors and widths at every
+    /// λ.
     #[test]
-    fn lod_models_are_taken_just_inside_their_bound_and_not_outside() {
+    fn lod_models_are_taken_just_inside_their_bounds_and_not_outside() {
         let mut next = crate::test_rng::xorshift(0x5eed_1a3b_d00d_0002);
         let unit = |n: u64| (n % 10_000) as f32 / 10_000.0;
-        let (mut quick, mut full) = (0, 0);
+        let (mut one, mut quick, mut full) = (0, 0, 0);
         for case in 0..300 {
             let size = 1 << (1 + next() % 7);
             let contrast = [20, 80, 255][(next() % 3) as usize];
             let tex = random_chain(&mut next, size, contrast, case % 2 == 0);
             let exact = Sampler {
                 lod_bias: [0.0, 0.5, -1.25][(next() % 3) as usize],
+                wrap_s: if case % 5 == 1 { Wrap::ClampToEdge } else { Wrap::Repeat },
                 ..Sampler::default()
             };
             let top = size.trailing_zeros() as f32;
             for _ in 0..20 {
                 let error = 0.2 * unit(next()).powi(2) + 1e-4;
                 let line = crate::raster::LodLine {
-                    x: [-1.0 + (top + 2.0) * unit(next()), 0.05 * (unit(next()) - 0.5)],
+                    x: [
+                        -1.0 + (top + 2.0) * unit(next()),
+                        0.1 * (unit(next()) - 0.5) * unit(next()),
+                    ],
                     y: [f32::NEG_INFINITY, 0.0],
                     error,
                 };
@@ -863,30 +912,43 @@ mod tests {
                     exact.clamp_lod(hi + exact.lod_bias),
                 );
                 let d = level_step(&tex, &exact, l0, l1);
-                let bound = d * (error + 0.005 + 2.0 / 256.0) + 2.0;
-                let at = |budget: f32| line_fits(&tex, &SharedLod::new(&tex, exact, budget), &line, n);
-                assert!(
-                    at(bound + 0.01),
-                    "case {case}: {line:?} refused at {} (D {d})",
-                    bound + 0.01
-                );
-                assert!(
-                    !at(bound - 0.01),
-                    "case {case}: {line:?} taken at {} (D {d})",
-                    bound - 0.01
-                );
-                let sh = SharedLod::new(&tex, exact, bound + 0.01);
-                if line.error <= sh.line_error {
-                    quick += 1;
+                let b_each = d * (error + 0.005 + 2.0 / 256.0) + 2.0;
+                let b_one = d * ((hi - lo + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
+                let sh = |budget: f32| SharedLod::new(&tex, exact, budget);
+                let at = |budget: f32| model_use(&tex, &sh(budget), &line, [lo, hi], l1, n);
+                // The largest difference the quick tests take here.
+                let below = sh(8.0).below;
+                let d_tier = if l1.max(0.0) < below {
+                    level_step(&tex, &exact, 0.0, below - 1.0)
                 } else {
-                    full += 1;
+                    level_step(&tex, &exact, 0.0, top)
+                };
+                assert_ne!(
+                    at(b_one - 0.01),
+                    Some(true),
+                    "case {case}: {line:?} one λ outside (D {d})"
+                );
+                if d == d_tier {
+                    assert_eq!(at(b_one + 0.01), Some(true), "case {case}: {line:?} (D {d})");
+                    one += 1;
+                }
+                if b_each + 0.01 < b_one - 0.01 {
+                    assert_eq!(at(b_each + 0.01), Some(false), "case {case}: {line:?} (D {d})");
+                    assert_eq!(at(b_each - 0.01), None, "case {case}: {line:?} (D {d})");
+                    let low = l1.max(0.0) < below;
+                    let s = sh(b_each + 0.01);
+                    if line.error <= if low { s.line_error_below } else { s.line_error } {
+                        quick += 1;
+                    } else {
+                        full += 1;
+                    }
                 }
             }
         }
-        // Both tests decide some.
+        // Every test decides some.
         assert!(
-            quick > 500 && full > 500,
-            "{quick} by the quick test, {full} by the levels'"
+            one > 300 && quick > 300 && full > 100,
+            "{one} one λ, {quick} by the quick test, {full} by the levels'"
         );
     }
 
