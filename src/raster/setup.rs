@@ -172,6 +172,10 @@ pub(crate) struct Setup<const N: usize> {
     id: u32,
     /// Cached [`FragmentIn::derivative_bounds`].
     bounds: core::cell::OnceCell<[[f32; 2]; N]>,
+    /// The row-independent parts of [`Setup::row_footprint`], for the
+    /// varyings and scale first asked about (a shader asks about one pair
+    /// every span).
+    footprint: core::cell::OnceCell<FootprintPlanes>,
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
     /// indices; centres included) of: 1/w, each varying/w, each varying,
     /// and window depth. Interpolation is then one multiply-add per term.
@@ -389,6 +393,7 @@ impl<const N: usize> Setup<N> {
             id: ids.take(),
             vertex_px,
             bounds: core::cell::OnceCell::new(),
+            footprint: core::cell::OnceCell::new(),
             signed_area2,
             inv_w_plane,
             grad_f32: core::array::from_fn(|k| [u_plane[k][0] as f32, u_plane[k][1] as f32]),
@@ -637,7 +642,18 @@ impl<const N: usize> Setup<N> {
     /// constant and ∂a/∂y = L_y(x)/V² with L_y linear, V = 1/w linear and
     /// positive inside the triangle.
     #[inline(always)]
-    pub(super) fn row_footprint(&self, [ku, kv]: [usize; 2], scale: [f64; 2], max_abs: bool, y: f64) -> RowFootprint {
+    ///
+    /// With `cache` the parts the same on every row are kept for the
+    /// triangle's later rows (worth it where every span asks, as
+    /// `SpanIn::lod_line` does; not where only long ones do).
+    pub(super) fn row_footprint(
+        &self,
+        [ku, kv]: [usize; 2],
+        scale: [f64; 2],
+        max_abs: bool,
+        y: f64,
+        cache: bool,
+    ) -> RowFootprint {
         let v = &self.inv_w_plane;
         if self.interp == Interpolation::Affine {
             let d = |k: usize, i: usize, m: usize| self.a_plane[k][i] * scale[m];
@@ -649,27 +665,52 @@ impl<const N: usize> Setup<N> {
                 max_abs,
             };
         }
-        // (A function, not a closure: a closure may be compiled apart,
-        // without the caller's AVX2.)
-        #[inline(always)]
-        fn l(u: &[f64; 3], v: &[f64; 3], y: f64, scale: f64) -> (f64, f64, f64) {
-            let lx = ((u[0] * v[1] - u[1] * v[0]) * y + (u[0] * v[2] - u[2] * v[0])) * scale;
-            (
-                (u[1] * v[0] - u[0] * v[1]) * scale,
-                (u[1] * v[2] - u[2] * v[1]) * scale,
-                lx,
-            )
-        }
-        let (a, b) = (
-            l(&self.u_plane[ku], v, y, scale[0]),
-            l(&self.u_plane[kv], v, y, scale[1]),
-        );
+        let key = ([ku, kv], scale);
+        let cached = if cache {
+            Some(self.footprint.get_or_init(|| self.footprint_planes(key)))
+        } else {
+            None
+        };
+        let direct;
+        let f = match cached {
+            Some(f) if f.key == key => f,
+            _ => {
+                direct = self.footprint_planes(key);
+                &direct
+            }
+        };
         RowFootprint {
-            lx: [a.2, b.2],
-            p: [a.0, b.0],
-            q: [a.1, b.1],
+            lx: [
+                (f.lx[0][0] * y + f.lx[0][1]) * scale[0],
+                (f.lx[1][0] * y + f.lx[1][1]) * scale[1],
+            ],
+            p: f.p,
+            q: f.q,
             v: [v[0], v[1] * y, v[2]],
             max_abs,
+        }
+    }
+
+    /// The row-independent parts of [`Setup::row_footprint`] (perspective).
+    #[inline(always)]
+    fn footprint_planes(&self, key: ([usize; 2], [f64; 2])) -> FootprintPlanes {
+        let ([ku, kv], scale) = key;
+        let v = &self.inv_w_plane;
+        // L_x = ((u0·v1 − u1·v0)·y + (u0·v2 − u2·v0))·s, L_y = p·x + q with
+        // p = (u1·v0 − u0·v1)·s, q = (u1·v2 − u2·v1)·s.
+        let l = |u: &[f64; 3], s: f64| {
+            (
+                [u[0] * v[1] - u[1] * v[0], u[0] * v[2] - u[2] * v[0]],
+                (u[1] * v[0] - u[0] * v[1]) * s,
+                (u[1] * v[2] - u[2] * v[1]) * s,
+            )
+        };
+        let (a, b) = (l(&self.u_plane[ku], scale[0]), l(&self.u_plane[kv], scale[1]));
+        FootprintPlanes {
+            key,
+            lx: [a.0, b.0],
+            p: [a.1, b.1],
+            q: [a.2, b.2],
         }
     }
 
@@ -983,6 +1024,17 @@ impl LodLine {
         let (x, y) = (ends(self.x), ends(self.y));
         [x[0].max(y[0]) - self.error, x[1].max(y[1]) + self.error]
     }
+}
+
+/// The parts of [`Setup::row_footprint`] the same on every row, for the
+/// varyings and scale of `key`: L_x's two terms before the scale, and p
+/// and q scaled.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FootprintPlanes {
+    key: ([usize; 2], [f64; 2]),
+    lx: [[f64; 2]; 2],
+    p: [f64; 2],
+    q: [f64; 2],
 }
 
 /// See [`Setup::row_footprint`].

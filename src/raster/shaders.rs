@@ -621,11 +621,18 @@ impl<const N: usize> SpanShader<N> for Textured<'_> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
         if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the function only enables AVX2 for the compiler, and
+            // SAFETY: the functions only enable AVX2 for the compiler, and
             // the CPU has just been found to have it.
-            return unsafe { self.shade_avx2(span, out) };
+            return unsafe {
+                if self.line.is_some() {
+                    self.shade_model_avx2(span, out)
+                } else {
+                    self.shade_avx2(span, out)
+                }
+            };
         }
-        self.shade_any(span, out)
+        // (No LOD model without AVX2: see `Texture::line_plan`.)
+        self.shade_any::<N, false>(span, out)
     }
 }
 
@@ -635,7 +642,17 @@ impl Textured<'_> {
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[target_feature(enable = "avx2")]
     fn shade_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        self.shade_any(span, out)
+        self.shade_any::<N, false>(span, out)
+    }
+
+    /// [`Textured::shade_avx2`] with the automatic mode's LOD model
+    /// ([`SpanIn::lod_line`]): compiled apart, so that the other modes pay
+    /// nothing for it (the exact path paid 3.5 instructions a pixel on the
+    /// tunnel for its branches).
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    fn shade_model_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        self.shade_any::<N, true>(span, out)
     }
 
     /// The λ of a squared footprint under the shader's sampler (whose
@@ -653,7 +670,7 @@ impl Textured<'_> {
     }
 
     #[inline(always)]
-    fn shade_any<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+    fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
         let (tex, s) = (self.tex, &self.sampler);
         if self.needs_lod && self.triangle.id != span.triangle_id() {
@@ -661,9 +678,14 @@ impl Textured<'_> {
             // The footprint range over the whole triangle, where something
             // uses it: small triangles (a tunnel's, a sphere's) get from it
             // what their spans are too short to repay a piece's bounds for.
+            // Not with the LOD model, whose bounds every piece has: the
+            // triangle's cost the tunnel at budget 8 more (about 320
+            // instructions a triangle) than the few triangles it shares a
+            // λ over or finds flat save.
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let range = (!whole && (self.shared_lod.is_some() || self.flat.is_some()))
+            let bound = !MODEL && (self.shared_lod.is_some() || self.flat.is_some());
+            let range = (!whole && bound)
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
             let l0 = range.map(|[lo, _]| self.lambda(lo));
@@ -703,7 +725,7 @@ impl Textured<'_> {
         // its interval is the piece's bounds, tighter than the footprint's
         // and for every piece, however short.
         let line = match &self.line {
-            Some(_) if !lod_free => span.lod_line([0, 1], size),
+            Some(_) if MODEL && !lod_free => span.lod_line([0, 1], size),
             _ => None,
         };
         let long = n >= BOUNDED_PIECE || (self.triangle.narrow && n >= NARROW_PIECE);
@@ -745,7 +767,9 @@ impl Textured<'_> {
         // enough for the budget at the levels it may read (the middle test
         // of `shared_lambda_between` at their largest difference), or the
         // model's λ at every pixel where its error fits.
-        if let (Some(lp), Some(sh), Some((line, [lo, hi]))) = (self.line.as_ref(), self.shared_lod.as_ref(), model) {
+        if let (true, Some(lp), Some(sh), Some((line, [lo, hi]))) =
+            (MODEL, self.line.as_ref(), self.shared_lod.as_ref(), model)
+        {
             let top = lambdas.map_or(f32::INFINITY, |[_, l1]| l1);
             if let Some(one) = model_use(tex, sh, &line, [lo, hi], top, n) {
                 let TexturedScratch {

@@ -310,7 +310,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
             return None;
         }
         let sc = [scale[0] as f64, scale[1] as f64];
-        let row = self.setup.row_footprint([ku, kv], sc, max_abs, self.y as f64);
+        let row = self.setup.row_footprint([ku, kv], sc, max_abs, self.y as f64, false);
         let (x0, x1) = (self.x as f64, (self.x as usize + self.len - 1) as f64);
         let [lo, hi] = row.range(x0, x1)?;
         Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
@@ -348,7 +348,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
             return None;
         }
         let sc = [scale[0] as f64, scale[1] as f64];
-        let row = self.setup.row_footprint([ku, kv], sc, false, self.y as f64);
+        let row = self.setup.row_footprint([ku, kv], sc, false, self.y as f64, true);
         row.lod_line(self.x as f64, (self.x as usize + self.len - 1) as f64)
     }
 
