@@ -1116,9 +1116,16 @@ impl RowFootprint {
             return None;
         }
         let sq = |t: f64| t * t;
-        let (vmin, dx) = (va.min(vb), x1 - x0);
-        let ln2 = core::f64::consts::LN_2;
-        let (ra, rb) = (1.0 / sq(sq(va)), 1.0 / sq(sq(vb)));
+        let dx = x1 - x0;
+        // 1/V at both ends from one division (it is on the span's critical
+        // path); a product out of range gives a λ that is not finite, and
+        // no model.
+        let inv = 1.0 / (va * vb);
+        let (iva, ivb) = (vb * inv, va * inv);
+        let (ra, rb) = (sq(sq(iva)), sq(sq(ivb)));
+        // 1/(4·ln 2) and 1/(8·ln 2), rounded: a relative 1e-16 under the
+        // 1e-4 added below.
+        let (c4, c8) = (0.360_673_760_222_240_9, 0.180_336_880_111_120_4);
         let tx = sq(lx[0]) + sq(lx[1]);
         let s = |x: f64| sq(p[0] * x + q[0]) + sq(p[1] * x + q[1]);
         let (sa, sb) = (s(x0), s(x1));
@@ -1129,7 +1136,7 @@ impl RowFootprint {
         let l = [0.5 * l[0], 0.5 * l[1], 0.5 * l[2], 0.5 * l[3]];
         let inv = 1.0 / (dx as f32).max(1.0);
         let line = |a: f32, b: f32| [a, (b - a) * inv];
-        let ex = sq((vb - va) / vmin) / (4.0 * ln2);
+        let ex = sq((vb - va) * iva.max(ivb)) * c4;
         let (y, err) = if sa.max(sb) > tx {
             let aa = sq(p[0]) + sq(p[1]);
             let mut smin = sa.min(sb);
@@ -1141,7 +1148,7 @@ impl RowFootprint {
             if smin.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
                 return None;
             }
-            (line(l[2], l[3]), ex + sq(dx) * aa / (8.0 * ln2 * smin))
+            (line(l[2], l[3]), ex + sq(dx) * aa * c8 / smin)
         } else {
             ([f32::NEG_INFINITY, 0.0], ex)
         };

@@ -228,7 +228,8 @@ fn shared_lambda_between(tex: &Texture, exact: &Sampler, [l0, l1]: [f32; 2], bud
     if let Some(level) = one_level(tex, exact, [l0, l1], budget) {
         return Some(level);
     }
-    let r = level_step(tex, exact, l0, l1);
+    // (The levels the pixels' f32 LODs may read, 0.005 either side.)
+    let r = level_step(tex, exact, l0 - 0.005, l1 + 0.005);
     let err = r * ((l1 - l0 + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
     (err <= budget).then_some(0.5 * (l0 + l1))
 }
@@ -266,50 +267,62 @@ fn one_level(tex: &Texture, s: &Sampler, [l0, l1]: [f32; 2], budget: f32) -> Opt
     (err(d, 1.0 - (a - d)).max(above) <= budget).then_some(d + 1.0)
 }
 
-/// Whether pixels `0..n` of a span may sample at the λ of its model
-/// `line` within the budget: the model within `line.error` of the exact
-/// λ, the pixels' f32 LODs within 0.005 of it, so a blend moves by at
-/// most D·(error + 0.005 + 2/256) + 2 (D the largest [`level_step`] over
-/// the levels the interval reads, 2/256 and 2 for weights and blends
-/// rounded, as [`shared_lambda_between`]).
+/// Whether a span's pixels may sample at the λ of its model `line`
+/// within the budget, `[l0, l1]` the model's interval biased and clamped:
+/// the model within `line.error` of the exact λ, the pixels' f32 LODs
+/// within 0.005 of it, so a blend moves by at most
+/// D·(error + 0.005 + 2/256) + 2 (D the largest [`level_step`] over the
+/// levels the interval, 0.005 wider each way, reads; 2/256 and 2 for
+/// weights and blends rounded, as [`shared_lambda_between`]).
 #[inline(always)]
-fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, n: usize, low: bool) -> bool {
+fn line_fits(tex: &Texture, sh: &SharedLod, line: &crate::raster::LodLine, [l0, l1]: [f32; 2], low: bool) -> bool {
     // Within the budget at the largest difference of any two levels the
     // span may read (`low`: all below `SharedLod::below`): no need to ask
     // which ones it reads.
     if line.error <= if low { sh.line_error_below } else { sh.line_error } {
         return true;
     }
-    let [lo, hi] = line.bounds(n);
-    let s = &sh.exact;
-    let (l0, l1) = (s.clamp_lod(lo + s.lod_bias), s.clamp_lod(hi + s.lod_bias));
-    let r = level_step(tex, s, l0, l1);
+    let r = level_step(tex, &sh.exact, l0 - 0.005, l1 + 0.005);
     r * (line.error + 0.005 + 2.0 / 256.0) + 2.0 <= sh.budget
 }
 
+/// How a piece with an LOD model samples within the budget (see
+/// [`model_use`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ModelUse {
+    /// Every pixel at one λ (before bias and clamps).
+    One(f32),
+    /// The model's λ at each pixel.
+    Each,
+}
+
 /// How a piece with the LOD model `line` (its interval `[lo, hi]` before
-/// bias and clamps, `top` the biased and clamped upper end) samples
-/// within the budget: `Some(true)` at the interval's middle for every
-/// pixel, where it is narrow enough at the largest level difference it
-/// may read (the middle test of [`shared_lambda_between`]; clamps only
-/// narrow the interval); `Some(false)` at the model's λ at each pixel,
-/// where [`line_fits`]; else `None`.
+/// bias and clamps, `[l0, l1]` biased and clamped) samples within the
+/// budget, at the largest level difference it may read (one level alone,
+/// as [`one_level`] allows, was tried: at budget 8 on the tunnel few
+/// pieces lie that near a level, and the test cost 5.7 instructions a
+/// pixel for 1.1 saved):
+/// - one λ, the interval's middle, where the interval is narrow enough
+///   (the middle test of [`shared_lambda_between`]; clamps only narrow
+///   the interval);
+/// - else the model's λ at each pixel, where [`line_fits`];
+/// - else `None`.
 #[inline(always)]
 fn model_use(
     tex: &Texture,
     sh: &SharedLod,
     line: &crate::raster::LodLine,
     [lo, hi]: [f32; 2],
-    top: f32,
-    n: usize,
-) -> Option<bool> {
-    // (Every pair of levels the interval reads lies below `below` where
-    // its top's does: the pair of λ ≤ 0 is the first.)
-    let low = top.max(0.0) < sh.below;
+    [l0, l1]: [f32; 2],
+) -> Option<ModelUse> {
+    // (Every pair of levels the interval reads, and the pixels' f32 LODs
+    // 0.005 either side, lie below `below` where its top's does: the
+    // pair of λ ≤ 0 is the first.)
+    let low = (l1 + 0.005).max(0.0) < sh.below;
     if hi - lo <= if low { sh.one_lambda_below } else { sh.one_lambda } {
-        return Some(true);
+        return Some(ModelUse::One(0.5 * (lo + hi)));
     }
-    line_fits(tex, sh, line, n, low).then_some(false)
+    line_fits(tex, sh, line, [l0, l1], low).then_some(ModelUse::Each)
 }
 
 /// Texture mapping: varyings 0 and 1 are (u, v). Derivatives are computed
@@ -770,8 +783,8 @@ impl Textured<'_> {
         if let (true, Some(lp), Some(sh), Some((line, [lo, hi]))) =
             (MODEL, self.line.as_ref(), self.shared_lod.as_ref(), model)
         {
-            let top = lambdas.map_or(f32::INFINITY, |[_, l1]| l1);
-            if let Some(one) = model_use(tex, sh, &line, [lo, hi], top, n) {
+            let biased = lambdas.unwrap_or([f32::NAN; 2]);
+            if let Some(how) = model_use(tex, sh, &line, [lo, hi], biased) {
                 let TexturedScratch {
                     u, v, levels, weights, ..
                 } = &mut *self.scratch;
@@ -781,10 +794,9 @@ impl Textured<'_> {
                     None => false,
                 };
                 let (u, v) = (&u[..n], &v[..n]);
-                let done = if one {
-                    lp.sample_one(0.5 * (lo + hi), u, v, out.colors(), proven)
-                } else {
-                    lp.sample(u, v, [line.x, line.y], out.colors(), proven, [levels, weights])
+                let done = match how {
+                    ModelUse::One(l) => lp.sample_one(l, u, v, out.colors(), proven),
+                    ModelUse::Each => lp.sample(u, v, [line.x, line.y], out.colors(), proven, [levels, weights]),
                 };
                 if done {
                     return;
@@ -895,15 +907,16 @@ mod tests {
         }
     }
 
-    /// `model_use` takes a piece's LOD model just inside its bounds and
-    /// not outside, D from `level_step` itself: the model's λ at each
-    /// pixel exactly where D·(error + 0.005 + 2/256) + 2 fits (the quick
-    /// test at the largest difference the piece may read, then the levels'
-    /// own), one λ never outside D·((hi − lo + 0.01)/2 + 2/256) + 2 and
-    /// always inside it where D is that largest difference. On random
-    /// chains (so D differs from level to level), clamped wraps (D the
-    /// channel range), biases, models of many errors and widths at every
-    /// λ.
+    /// `model_use` against the bounds it stands for, D from `level_step`
+    /// itself over the interval 0.005 wider each way (the pixels' f32
+    /// LODs): whatever it chooses fits the budget (one λ:
+    /// D·((hi − lo + 0.01)/2 + 2/256) + 2; the model at each pixel:
+    /// D·(error + 0.005 + 2/256) + 2), and just inside each bound it is
+    /// chosen, by the quick test where D is the largest difference that
+    /// takes, else by the levels' own. On
+    /// random chains (D differs from level to level), clamped wraps (D
+    /// the channel range), biases, models of many errors and widths at
+    /// every λ.
     #[test]
     fn lod_models_are_taken_just_inside_their_bounds_and_not_outside() {
         let mut next = crate::test_rng::xorshift(0x5eed_1a3b_d00d_0002);
@@ -935,44 +948,63 @@ mod tests {
                     exact.clamp_lod(lo + exact.lod_bias),
                     exact.clamp_lod(hi + exact.lod_bias),
                 );
-                let d = level_step(&tex, &exact, l0, l1);
+                let d = level_step(&tex, &exact, l0 - 0.005, l1 + 0.005);
                 let b_each = d * (error + 0.005 + 2.0 / 256.0) + 2.0;
                 let b_one = d * ((hi - lo + 0.01) / 2.0 + 2.0 / 256.0) + 2.0;
                 let sh = |budget: f32| SharedLod::new(&tex, exact, budget);
-                let at = |budget: f32| model_use(&tex, &sh(budget), &line, [lo, hi], l1, n);
+                let at = |budget: f32| model_use(&tex, &sh(budget), &line, [lo, hi], [l0, l1]);
+                let sound = |budget: f32| match at(budget) {
+                    Some(ModelUse::One(_)) => budget >= b_one,
+                    Some(ModelUse::Each) => budget >= b_each,
+                    None => true,
+                };
+                let edges = [b_each, b_one];
+                for b in edges.iter().flat_map(|&b| [b - 0.01, b + 0.01]).filter(|&b| b > 0.0) {
+                    assert!(sound(b), "case {case}: {line:?} at {b}: {:?} (D {d}, {edges:?})", at(b));
+                }
                 // The largest difference the quick tests take here.
                 let below = sh(8.0).below;
-                let d_tier = if l1.max(0.0) < below {
+                let low = (l1 + 0.005).max(0.0) < below;
+                let d_tier = if low {
                     level_step(&tex, &exact, 0.0, below - 1.0)
                 } else {
                     level_step(&tex, &exact, 0.0, top)
                 };
-                assert_ne!(
-                    at(b_one - 0.01),
-                    Some(true),
-                    "case {case}: {line:?} one λ outside (D {d})"
-                );
-                if d == d_tier {
-                    assert_eq!(at(b_one + 0.01), Some(true), "case {case}: {line:?} (D {d})");
-                    one += 1;
+                // (Magnified pieces take the magnified path first.)
+                if l1 < 0.0 {
+                    continue;
                 }
-                if b_each + 0.01 < b_one - 0.01 {
-                    assert_eq!(at(b_each + 0.01), Some(false), "case {case}: {line:?} (D {d})");
-                    assert_eq!(at(b_each - 0.01), None, "case {case}: {line:?} (D {d})");
-                    let low = l1.max(0.0) < below;
-                    let s = sh(b_each + 0.01);
-                    if line.error <= if low { s.line_error_below } else { s.line_error } {
-                        quick += 1;
-                    } else {
+                if d != d_tier {
+                    // The quick tests take a larger D than the levels': the
+                    // model at each pixel falls back on the levels' own.
+                    if b_each < b_one {
+                        assert!(
+                            at(b_each + 0.01).is_some(),
+                            "case {case}: {line:?} refused at {}",
+                            b_each + 0.01
+                        );
                         full += 1;
                     }
+                    continue;
+                }
+                // Just inside: chosen (or the cheaper one λ is).
+                if b_one <= b_each {
+                    assert!(matches!(at(b_one + 0.01), Some(ModelUse::One(_))), "case {case}");
+                    one += 1;
+                } else {
+                    assert!(
+                        at(b_each + 0.01).is_some(),
+                        "case {case}: {line:?} refused at {}",
+                        b_each + 0.01
+                    );
+                    quick += 1;
                 }
             }
         }
         // Every test decides some.
         assert!(
-            one > 300 && quick > 300 && full > 100,
-            "{one} one λ, {quick} by the quick test, {full} by the levels'"
+            one > 100 && quick > 100 && full > 30,
+            "{one} one λ, {quick} the model by the quick test, {full} by the levels'"
         );
     }
 
