@@ -386,6 +386,8 @@ pub struct Textured<'t> {
     plan0: (FixedPlan, Option<KernelPlan<'t>>),
     /// What was proven of the last triangle seen.
     triangle: TriangleFacts<'t>,
+    /// Whether the triangles' bounds pay, in the LOD model's mode.
+    score: TriangleScore,
     /// The last triangle whose coordinates the kernel's range test was
     /// asked about, and the answer (see [`in_range`]).
     in_range: (u32, bool),
@@ -401,6 +403,33 @@ pub struct Textured<'t> {
     line: Option<LinePlan<'t>>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
+}
+
+/// How often a triangle's bounds have recently paid (found it flat or a
+/// λ it shares) in the LOD model's mode: each success adds 3, each
+/// failure takes 1 (so they pay from about one triangle in four); below
+/// zero the bounds are skipped but for one triangle in 16, which keeps
+/// the score current. Only which shortcut a triangle takes depends on
+/// it, each within the budget.
+struct TriangleScore {
+    score: i32,
+    skipped: u32,
+}
+
+impl TriangleScore {
+    #[inline(always)]
+    fn ask(&mut self) -> bool {
+        if self.score >= 0 {
+            return true;
+        }
+        self.skipped += 1;
+        self.skipped.is_multiple_of(16)
+    }
+
+    #[inline(always)]
+    fn tell(&mut self, paid: bool) {
+        self.score = (self.score + if paid { 3 } else { -1 }).clamp(-8, 8);
+    }
 }
 
 /// What [`Textured`] proved of the last triangle it shaded, from the
@@ -522,6 +551,7 @@ impl<'t> Textured<'t> {
                 narrow: false,
             },
             in_range: (u32::MAX, false),
+            score: TriangleScore { score: 0, skipped: 0 },
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
             line: None,
@@ -691,13 +721,16 @@ impl Textured<'_> {
             // The footprint range over the whole triangle, where something
             // uses it: small triangles (a tunnel's, a sphere's) get from it
             // what their spans are too short to repay a piece's bounds for.
-            // Not with the LOD model, whose bounds every piece has: the
-            // triangle's cost the tunnel at budget 8 more (about 320
-            // instructions a triangle) than the few triangles it shares a
-            // λ over or finds flat save.
+            // With the LOD model every piece has bounds, and the triangle's
+            // (about 320 instructions on the tunnel) pay only where many
+            // triangles share a λ or are flat: the sphere's at budget 8
+            // (440 instructions a pixel with them, 515 without), not the
+            // tunnel's (258 with, 256 without). So the model's mode asks
+            // while it gains (see `TriangleScore`).
             let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
             let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let bound = !MODEL && (self.shared_lod.is_some() || self.flat.is_some());
+            let asked = !MODEL || self.score.ask();
+            let bound = asked && (self.shared_lod.is_some() || self.flat.is_some());
             let range = (!whole && bound)
                 .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
                 .flatten();
@@ -710,6 +743,9 @@ impl Textured<'_> {
                 let l1 = self.lambda(hi);
                 shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
                 narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
+            }
+            if MODEL && bound && !whole {
+                self.score.tell(shared.is_some() || flat.is_some());
             }
             self.triangle = TriangleFacts {
                 id: span.triangle_id(),
