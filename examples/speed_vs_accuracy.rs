@@ -840,9 +840,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             takes the same test once, with bounds over the whole triangle, and shares one λ across its spans where they fit \
             (a triangle just too wide for that bounds its rows of four pixels or more instead). A shared λ is planned once \
             and sampled straight through the vector kernel, the triangle's coordinates proven inside the fixed-point range \
-            once rather than tested every span. At 8/255 on the checker (levels up to 99 steps apart) only the far \
-            triangles fit, and those are in the flat tail, which exact trilinear draws as one colour too: on the tunnel \
-            1.5 % of the spans that need a per-pixel LOD leave that path. Times are as noisy as the \
+            once rather than tested every span. Budgets too tight for a brilinear band (below about 15/255 on the \
+            checker, whose levels lie up to 99 steps apart) take a model of each span's λ instead: two lines whose \
+            larger is within a proven distance of the exact λ at every pixel (`SpanIn::lod_line`, about 0.01 on the \
+            tunnel), computed from the span's ends without per-pixel derivatives; the span then samples at the middle \
+            of the model's interval where that is narrow enough, else at the model's λ at each pixel, straight through \
+            the vector kernel. Times are as noisy as the \
             rest of this page; `cargo run --release --example perf` pairs the same comparison on the perf floor and the \
             tunnel.\n\n\
             | scene | budget | largest deviation from exact | ns/fragment | exact trilinear ns/fragment (same run, interleaved) | speed-up |\n|---|---|---|---|---|---|\n";
