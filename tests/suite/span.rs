@@ -234,6 +234,14 @@ fn triangle(rng: &mut Rng) -> Vec<Vertex<3>> {
         .collect()
 }
 
+/// [`triangle`] with its first two varyings only (texture coordinates).
+fn uv_triangle(rng: &mut Rng) -> Vec<Vertex<2>> {
+    triangle(rng)
+        .iter()
+        .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
+        .collect()
+}
+
 const INTERPS: [Interpolation; 5] = [
     Interpolation::Perspective,
     Interpolation::Affine,
@@ -768,11 +776,7 @@ fn lod_lines_hold_every_pixel_and_are_tight() {
     };
     for case in 0..300 {
         checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
-        let tri3 = triangle(&mut rng);
-        let tri: Vec<Vertex<2>> = tri3
-            .iter()
-            .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
-            .collect();
+        let tri = uv_triangle(&mut rng);
         let mut rs = RasterState::new(w, h);
         if case % 7 == 6 {
             rs.interpolation = Interpolation::Affine;
@@ -863,11 +867,7 @@ fn triangle_footprint_ranges_bound_every_pixel_and_piece() {
     for case in 0..400 {
         checker.max_abs = case % 2 == 1;
         checker.scale = [[64.0, 32.0], [1.0, 256.0], [512.0, 512.0]][case % 3];
-        let tri3 = triangle(&mut rng);
-        let tri: Vec<Vertex<2>> = tri3
-            .iter()
-            .map(|v| Vertex::new(v.position, [v.varyings[0], v.varyings[1]]))
-            .collect();
+        let tri = uv_triangle(&mut rng);
         let mut rs = RasterState::new(w, h);
         if case % 5 == 4 {
             rs.interpolation = Interpolation::Affine;
