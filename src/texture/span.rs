@@ -94,7 +94,7 @@ impl KernelPlan<'_> {
     #[inline(always)]
     pub(crate) fn sample(&self, u: &[f32], v: &[f32], out: &mut [[u8; 4]], proven: bool) -> bool {
         let n = u.len().min(v.len()).min(out.len());
-        if !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+        if !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -154,7 +154,7 @@ impl LinePlan<'_> {
         if n == 0 || levels.len().min(weights.len()) < padded {
             return false;
         }
-        if !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+        if !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -196,9 +196,7 @@ impl LinePlan<'_> {
             false
         }
     }
-}
 
-impl LinePlan<'_> {
     /// The samples at the points into `out`, all at the λ (before bias and
     /// clamps) `lambda`: one plan, one weight for every point. False,
     /// writing nothing, where a coordinate lies outside the kernel's range
@@ -206,7 +204,7 @@ impl LinePlan<'_> {
     #[inline(always)]
     pub(crate) fn sample_one(&self, lambda: f32, u: &[f32], v: &[f32], out: &mut [[u8; 4]], proven: bool) -> bool {
         let n = u.len().min(v.len()).min(out.len());
-        if n == 0 || !proven && !(fixed_range(&u[..n], self.scale[0]) & fixed_range(&v[..n], self.scale[1])) {
+        if n == 0 || !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -269,6 +267,13 @@ impl Texture {
             None
         }
     }
+}
+
+/// [`fixed_range`] of both coordinates, `scale` level 0's sides × 256:
+/// the kernel's range test.
+#[inline(always)]
+fn fixed_range_uv(u: &[f32], v: &[f32], scale: [f32; 2]) -> bool {
+    fixed_range(u, scale[0]) & fixed_range(v, scale[1])
 }
 
 /// Whether every coordinate `c` has |c| · `scale` < 2·10⁹, `scale` level
