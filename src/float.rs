@@ -134,7 +134,7 @@ pub(crate) fn log2_branchless(x: f32) -> f32 {
 /// (so the same bits): SSE2 vectors on x86-64, where it is the baseline.
 #[inline(always)]
 pub(crate) fn log2_x4(x: [f32; 4]) -> [f32; 4] {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(rasterops_sse2)]
     {
         use core::arch::x86_64::*;
         // SAFETY: SSE2 is part of the x86-64 baseline; the loads and the
@@ -177,7 +177,7 @@ pub(crate) fn log2_x4(x: [f32; 4]) -> [f32; 4] {
             out
         }
     }
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(not(rasterops_sse2))]
     x.map(log2_branchless)
 }
 

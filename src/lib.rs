@@ -50,6 +50,7 @@ extern crate std;
 
 pub mod blit;
 mod convert;
+pub mod cpu;
 #[cfg(feature = "embedded-graphics")]
 pub mod eg;
 mod error;

@@ -29,8 +29,8 @@ use crate::{Rect, Rop};
 /// having done nothing, elsewhere. Source and destination must not share
 /// bytes (the packed strategy's condition).
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx512bw") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx512() {
         let rows = Rows::new(dst, rect, src, sx, sy);
         // A row of one chunk is stored with a lane mask over 64 bytes; the
         // next row's load would wait for that store if it reached into
@@ -42,8 +42,8 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         unsafe { avx512::run(&rows, rop) };
         return true;
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
         let rows = Rows::new(dst, rect, src, sx, sy);
         // Rows of one 32-byte chunk or less keep the byte loop: AVX2 has
         // no byte-masked store.
@@ -59,7 +59,7 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
 }
 
 /// One call's rows, the mode aside.
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 struct Rows<'a> {
     dst: &'a PlaneMut,
     src: &'a Plane,
@@ -79,7 +79,7 @@ struct Rows<'a> {
     last_m: u8,
 }
 
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 impl<'a> Rows<'a> {
     fn new(dst: &'a PlaneMut, rect: Rect, src: &'a Plane, sx: u32, sy: u32) -> Self {
         let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
@@ -109,7 +109,7 @@ impl<'a> Rows<'a> {
 
 /// The lanes `i` of a 64-byte window starting at byte `start` of a span
 /// of `len` bytes for which `start + i` lies in the span.
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 fn lanes(start: isize, len: usize) -> u64 {
     let ones = |k: isize| match k {
         ..=0 => 0,
@@ -121,7 +121,7 @@ fn lanes(start: isize, len: usize) -> u64 {
 
 /// The per-call constants of the chunk walk, as scalars (the vector loop
 /// loads them).
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 struct Plan {
     /// Chunks a row, and where the last one starts (nb − 64, or 0).
     chunks: usize,
@@ -146,7 +146,7 @@ struct Plan {
     row_lanes: u64,
 }
 
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 impl Rows<'_> {
     /// The source pair's shifts and offsets, `(up, down, ax, bx)` (see
     /// [`Plan`]): for MSB-first bytes `a` is the byte itself, shifted up by
@@ -187,7 +187,7 @@ impl Rows<'_> {
     }
 }
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 mod avx512 {
     use super::{Plan, Rows};
     use crate::Rop;
@@ -293,7 +293,7 @@ mod avx512 {
     }
 }
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 mod avx2 {
     use super::Rows;
     use crate::Rop;
@@ -450,6 +450,7 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(rasterops_x86)]
     use crate::Format;
 
     /// `lanes` against its definition, lane by lane.
@@ -475,10 +476,10 @@ mod tests {
     /// 17 to 300 bytes (one chunk, two, and many, ending anywhere in a
     /// chunk; the first row's first and the last row's last source windows
     /// at the buffers' ends), all 16 modes and every packed format.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[test]
     fn chunked_rows_are_the_pixel_by_pixel_copy() {
-        if !std::is_x86_feature_detected!("avx2") {
+        if !crate::cpu::avx2() {
             return;
         }
         let mut next = crate::test_rng::xorshift(0x94d0_49bb_1331_11ebu64);

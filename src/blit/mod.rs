@@ -30,7 +30,7 @@ use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
 /// bit order `$msb`: one monomorphised loop per mode, the mode a constant
 /// (`$conv` maps the code to what the loop takes, as a const fn); `$other`
 /// for codes past 15, which no `Rop` has.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 macro_rules! by_mode {
     ($rop:expr, $msb:expr, $rows:ident . $method:ident, $conv:path, $other:expr) => {
         by_mode!(@ $rop, $msb, $rows.$method, $conv, $other; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)

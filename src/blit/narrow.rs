@@ -21,8 +21,8 @@ pub(super) const MAX_BYTES: usize = 16;
 /// spans are both at most [`MAX_BYTES`] long.
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
     let rows = Rows::new(dst, rect, src, sx, sy);
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if dst.stride >= 8 && std::is_x86_feature_detected!("avx512bw") && std::is_x86_feature_detected!("avx512vl") {
+    #[cfg(rasterops_x86)]
+    if dst.stride >= 8 && crate::cpu::avx512() {
         // SAFETY: the CPU has just been found to have AVX-512 BW and VL.
         return unsafe { avx512::run(&rows, rop) };
     }
@@ -246,7 +246,7 @@ unsafe fn read<const N: usize>(p: *const u8) -> [u8; N] {
     unsafe { p.cast::<[u8; N]>().read_unaligned() }
 }
 
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 /// The ternary-logic immediate of `d' = m ? f(s, d) : d` for mode
 /// `code`, with operands (s, d, m): bit `4s + 2d + m` of the table.
 pub(super) const fn table(code: u8) -> i32 {
@@ -265,7 +265,7 @@ pub(super) const fn table(code: u8) -> i32 {
     imm
 }
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 mod avx512 {
     use super::{table, Rows};
     use crate::Rop;
@@ -416,8 +416,8 @@ pub(super) mod tests {
                     words.bytes() == want.bytes(),
                     "words: {format:?} {rop:?} w {w} sx {sx} dx {dx}"
                 );
-                #[cfg(all(feature = "std", target_arch = "x86_64"))]
-                if std::is_x86_feature_detected!("avx512bw") && std::is_x86_feature_detected!("avx512vl") {
+                #[cfg(rasterops_x86)]
+                if crate::cpu::avx512() {
                     let mut wide = start.clone();
                     // SAFETY: AVX-512 BW and VL were just detected.
                     unsafe { avx512::run(&Rows::new(&wide.plane_mut(), rect, &src.plane(), sx, 0), rop) };

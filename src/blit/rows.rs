@@ -69,7 +69,7 @@ pub(super) fn same_format_rows_at(
     if rop == Rop::COPY && nb <= SHORT_ROW {
         return short_rows(dst, d0, src, s0, (nb, h), bottom_up);
     }
-    if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(Isa::detected(), dst, d0, src, s0, (nb, h), bottom_up) {
+    if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(crate::cpu::level(), dst, d0, src, s0, (nb, h), bottom_up) {
         return;
     }
     let mut tmp = if overlap && rop != Rop::COPY {
@@ -160,8 +160,8 @@ fn medium_rows(
     (nb, h): (usize, usize),
     bottom_up: bool,
 ) -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if isa.min(Isa::detected()) >= Isa::Avx2 && (SHORT_ROW + 1..=MEDIUM_ROW).contains(&nb) {
+    #[cfg(rasterops_x86)]
+    if isa.min(crate::cpu::level()) >= Isa::Avx2 && (SHORT_ROW + 1..=MEDIUM_ROW).contains(&nb) {
         let last = h.saturating_sub(1);
         let (sp, dp, ss, ds) = if bottom_up {
             (
@@ -185,7 +185,7 @@ fn medium_rows(
         // Rows of 128 bytes or more as 64-byte words (as few stores as
         // memmove's); shorter ones as 32-byte words, which waste less
         // on the overlapping last word (96-byte rows: 1.1x faster).
-        if isa.min(Isa::detected()) == Isa::Avx512 && nb >= 128 {
+        if isa.min(crate::cpu::level()) == Isa::Avx512 && nb >= 128 {
             // SAFETY: as below, and the CPU has AVX-512 F.
             unsafe {
                 match nb.div_ceil(64) {
@@ -214,7 +214,7 @@ fn medium_rows(
 
 /// The pointer walk of [`medium_rows`]: the first row visited, the steps
 /// to the next, the row length and the row count.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 struct MediumWalk {
     sp: *const u8,
     dp: *mut u8,
@@ -224,7 +224,7 @@ struct MediumWalk {
     h: usize,
 }
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 impl MediumWalk {
     /// Each row as `K` 32-byte words, the last one ending at the row's end
     /// (overlapping the one before it when the length is not a multiple of
@@ -446,14 +446,14 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
     if super::masked::packed_rows(dst, rect, src, sx, sy, rop) {
         return;
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx512bw") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx512() {
         // SAFETY: the CPU has just been found to have AVX-512 BW (and so
         // AVX2).
         return unsafe { packed_rows_avx512(dst, rect, src, sx, sy, rop) };
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
         // SAFETY: the CPU has just been found to have AVX2.
         return unsafe { packed_rows_avx2(dst, rect, src, sx, sy, rop) };
     }
@@ -461,14 +461,14 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
 }
 
 /// [`packed_rows`] compiled for AVX2, with the AVX2 shifter inlined.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn packed_rows_avx2(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
     packed_rows_body::<true, false>(dst, rect, src, sx, sy, rop)
 }
 
 /// [`packed_rows`] with the 64-byte AVX-512 shifter.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2,avx512f,avx512bw")]
 fn packed_rows_avx512(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
     packed_rows_body::<true, true>(dst, rect, src, sx, sy, rop)
@@ -590,13 +590,13 @@ fn shifted_byte(s: &[u8], k: isize, sh: u32, msb: bool) -> u8 {
 #[inline(always)]
 fn shift_pair<const AVX2: bool, const WIDE: bool>(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
     let n = o.len().min(s.len().saturating_sub(at + 1));
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if WIDE && n >= 64 {
         // SAFETY: WIDE is true only inside `packed_rows_avx512`, which runs
         // only on a CPU with AVX-512 BW.
         return unsafe { shift_pair_avx512(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb) };
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if AVX2 && n >= 32 {
         // SAFETY: AVX2 is true only inside `packed_rows_avx2`, which runs
         // only on a CPU with AVX2.
@@ -608,7 +608,7 @@ fn shift_pair<const AVX2: bool, const WIDE: bool>(o: &mut [u8], s: &[u8], at: us
 /// [`shift_pair`] with AVX-512 BW, for 64 bytes or more, 64 per step:
 /// [`shift_pair_avx2`]'s 16-bit-lane shifts on twice the width, the two
 /// halves masked and joined in one ternary-logic instruction.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx512f,avx512bw")]
 #[inline]
 fn shift_pair_avx512(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
@@ -641,7 +641,7 @@ fn shift_pair_avx512(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
 /// byte shifts, so each byte is shifted inside 16-bit lanes and the bits
 /// that crossed into its neighbour byte are masked off; a last step ending
 /// at the row's end overlaps the one before (writing the same values).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 #[inline]
 fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
@@ -674,7 +674,7 @@ fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
 
 /// `step(j)` over `0..n` (at least `width`) in steps of `width`, the last
 /// ending at `n` and overlapping the one before (writing the same values).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[inline(always)]
 fn overlapping_steps(n: usize, width: usize, mut step: impl FnMut(usize)) {
     let mut j = 0;
@@ -818,8 +818,8 @@ pub(super) fn permuted_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy
 }
 
 fn permute_row(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
         // SAFETY: the CPU has just been found to have AVX2.
         return unsafe { permute_row_avx2(d, s, shift, keep, ones) };
     }
@@ -827,7 +827,7 @@ fn permute_row(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u3
 }
 
 /// The same loop compiled for AVX2 (8 pixels a step).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn permute_row_avx2(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
     permute_row_any(d, s, shift, keep, ones)
@@ -910,42 +910,20 @@ fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
     }
 }
 
-/// The widest vector instructions a loop may use: what the CPU has, or
-/// less where a test asks for it (so that every twin is tested on a CPU
-/// that would pick the widest).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
-pub(super) enum Isa {
-    Baseline,
-    Avx2,
-    Avx512,
-}
-
-impl Isa {
-    /// What this CPU has (AVX-512 meaning F and VL).
-    pub(super) fn detected() -> Isa {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        {
-            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl") {
-                return Isa::Avx512;
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
-            }
-        }
-        Isa::Baseline
-    }
-}
+/// The widest vector instructions a loop may use: [`crate::cpu::level`],
+/// or less where a test asks for it (so that every twin is tested on a
+/// CPU that would pick the widest).
+pub(super) use crate::cpu::Level as Isa;
 
 /// Mono expansion in copy mode, full plane mask, whole-byte destination.
 pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, fg: u32, bg: Option<u32>) {
-    mono_direct_on(Isa::detected(), dst, rect, src, sx, sy, (fg, bg))
+    mono_direct_on(crate::cpu::level(), dst, rect, src, sx, sy, (fg, bg))
 }
 
 /// [`mono_direct`] with vector instructions up to `isa` (and up to what
 /// the CPU has, whatever `isa` asks).
 fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, (fg, bg): (u32, Option<u32>)) {
-    let isa = isa.min(Isa::detected());
+    let isa = isa.min(crate::cpu::level());
     let fmt = dst.format;
     let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
     fmt.store_exact(fg, &mut fgb);
@@ -967,7 +945,7 @@ fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy
         bg: bgb,
     };
     let (opaque, msb) = (bg.is_some(), src.format.msb_first());
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if isa == Isa::Avx512 && fmt.bytes_per_pixel() == Some(4) && phase == 0 {
         // SAFETY: `isa` is at most what the CPU has: AVX-512 F and VL.
         return unsafe {
@@ -979,7 +957,7 @@ fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy
             }
         };
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if isa >= Isa::Avx2 {
         // SAFETY: `isa` is at most what the CPU has: AVX2 at least.
         return unsafe { mono_rows_avx2(&rows, fmt, opaque, msb) };
@@ -990,7 +968,7 @@ fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy
 
 /// Each byte with its bits in the other order: an MSB-first source byte as
 /// the lane mask of its eight pixels.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 static REVERSED: [u8; 256] = {
     let mut t = [0u8; 256];
     let mut n = 0;
@@ -1001,7 +979,7 @@ static REVERSED: [u8; 256] = {
     t
 };
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 impl MonoRows {
     /// Byte-aligned 32 bpp expansion with AVX-512 (VL, on 256-bit
     /// vectors: the 512-bit twin measured 1.6x slower): each source byte
@@ -1054,7 +1032,7 @@ impl MonoRows {
 }
 
 /// [`mono_rows_any`] compiled for AVX2: eight 32-bit pixels a vector.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn mono_rows_avx2(rows: &MonoRows, fmt: crate::Format, opaque: bool, msb: bool) {
     mono_rows_any(rows, fmt, opaque, msb)
@@ -1124,7 +1102,7 @@ impl GlyphLine {
         msb: bool,
         count: usize,
     ) -> Self {
-        Self::new_on(Isa::detected(), dst_stride, src_stride, (fg, bg), msb, count)
+        Self::new_on(crate::cpu::level(), dst_stride, src_stride, (fg, bg), msb, count)
     }
 
     /// [`GlyphLine::new`] for writes with vector instructions up to `isa`
@@ -1139,7 +1117,7 @@ impl GlyphLine {
     ) -> Self {
         let (fg32, bg32) = (u32::from_ne_bytes(fg), bg.map(u32::from_ne_bytes));
         // With AVX-512 the byte is the lane mask itself: no table.
-        let isa = isa.min(Isa::detected());
+        let isa = isa.min(crate::cpu::level());
         let wide = isa == Isa::Avx512;
         let table = bg32.filter(|_| count >= 64 && !wide).map(|b| {
             let mut t = Box::new([[0u32; 8]; 256]);
@@ -1185,7 +1163,7 @@ impl GlyphLine {
             return;
         }
         let isa = self.isa;
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         match isa {
             // SAFETY: the CPU has AVX-512 F and VL.
             Isa::Avx512 => unsafe { self.write_avx512() },
@@ -1193,7 +1171,7 @@ impl GlyphLine {
             Isa::Avx2 => unsafe { self.write_avx2() },
             Isa::Baseline => self.write::<false>(),
         }
-        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        #[cfg(not(rasterops_x86))]
         {
             let _ = isa;
             self.write::<false>();
@@ -1201,13 +1179,13 @@ impl GlyphLine {
         self.n = 0;
     }
 
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn write_avx2(&self) {
         self.write::<false>()
     }
 
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx512f,avx512vl")]
     fn write_avx512(&self) {
         self.write::<true>()
@@ -1250,7 +1228,7 @@ pub(super) unsafe fn glyph8(
     msb: bool,
 ) {
     // SAFETY: the caller's contract, passed on.
-    unsafe { glyph8_on(Isa::detected(), dst, src, h, (fg32, bg32), msb) }
+    unsafe { glyph8_on(crate::cpu::level(), dst, src, h, (fg32, bg32), msb) }
 }
 
 /// [`glyph8`] with vector instructions up to `isa` (and up to what the CPU
@@ -1266,7 +1244,7 @@ unsafe fn glyph8_on(
     (fg32, bg32): (u32, Option<u32>),
     msb: bool,
 ) {
-    let isa = isa.min(Isa::detected());
+    let isa = isa.min(crate::cpu::level());
     let g = GlyphRows {
         h,
         dst_stride: dst.1,
@@ -1282,7 +1260,7 @@ unsafe fn glyph8_on(
     // row) now, so they are in L1 when it comes (1.6x at a 4000-byte
     // stride; at a 4 KiB stride the rows share an L1 set and it does not
     // help).
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(rasterops_sse2)]
     for r in 0..h {
         let ahead = dst.0.wrapping_add(r * dst.1 + 64) as *const i8;
         // SAFETY: a prefetch is a hint that never faults, whatever the
@@ -1290,7 +1268,7 @@ unsafe fn glyph8_on(
         // past the plane.
         unsafe { core::arch::x86_64::_mm_prefetch(ahead, core::arch::x86_64::_MM_HINT_T0) };
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if isa == Isa::Avx512 {
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn avx512(g: &GlyphRows, one: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
@@ -1303,7 +1281,7 @@ unsafe fn glyph8_on(
         unsafe { avx512(&g, &one, bg32.is_some(), msb) };
         return;
     }
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     if isa >= Isa::Avx2 {
         #[target_feature(enable = "avx2")]
         unsafe fn avx2(g: &GlyphRows, one: &[(*mut u8, *const u8)], opaque: bool, msb: bool) {
@@ -1356,7 +1334,7 @@ impl GlyphRows<'_> {
     /// `out` holds eight pixels; `WIDE` only where the CPU has AVX-512.
     #[inline(always)]
     unsafe fn put<const OPAQUE: bool, const MSB: bool, const WIDE: bool>(&self, out: *mut [u32; 8], b: u8) {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         if WIDE {
             use core::arch::x86_64::*;
             let k = if MSB { REVERSED[b as usize] } else { b };
@@ -1684,7 +1662,7 @@ mod tests {
             }
             let rect = Rect::new(dx as i32, 0, w, h);
             for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
-                if isa > Isa::detected() {
+                if isa > crate::cpu::level() {
                     continue;
                 }
                 let mut got = start.clone();
@@ -1722,16 +1700,16 @@ mod tests {
             let mut words = vec![0u8; n];
             shift_pair_words(&mut words, &s, at, sh, msb);
             assert_eq!(words, want, "words n {n} sh {sh} msb {msb}");
-            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            #[cfg(rasterops_x86)]
             {
                 let (x, y) = (&s[at..at + n], &s[at + 1..at + 1 + n]);
-                if n >= 32 && std::is_x86_feature_detected!("avx2") {
+                if n >= 32 && crate::cpu::avx2() {
                     let mut o = vec![0u8; n];
                     // SAFETY: AVX2 was just detected.
                     unsafe { shift_pair_avx2(&mut o, x, y, sh, msb) };
                     assert_eq!(o, want, "avx2 n {n} sh {sh} msb {msb}");
                 }
-                if n >= 64 && std::is_x86_feature_detected!("avx512bw") {
+                if n >= 64 && crate::cpu::avx512() {
                     let mut o = vec![0u8; n];
                     // SAFETY: AVX-512 BW was just detected.
                     unsafe { shift_pair_avx512(&mut o, x, y, sh, msb) };
@@ -1814,7 +1792,7 @@ mod tests {
         // The twins this CPU has all ran (Baseline never does: it declines).
         assert_eq!(ran[0], 0);
         let cases = 6 * (MEDIUM_ROW - SHORT_ROW);
-        let has = Isa::detected();
+        let has = crate::cpu::level();
         assert_eq!(ran[1], if has >= Isa::Avx2 { cases } else { 0 });
         assert_eq!(ran[2], if has >= Isa::Avx2 { cases } else { 0 });
     }
@@ -1881,7 +1859,7 @@ mod tests {
             let want = glyphs_per_pixel(&font, &start, &glyphs, (h, y), (fg, bg));
             let (ds, ss) = (start.stride(), font.stride());
             for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
-                if isa > Isa::detected() {
+                if isa > crate::cpu::level() {
                     continue;
                 }
                 let at =

@@ -62,8 +62,8 @@ impl Fog {
     /// Fogs `colors` into `out`, fragment `k` at fog distance `dist(k)`:
     /// [`Fog::apply`] of each, with linear fog in a loop that vectorises.
     pub(crate) fn apply_span(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if matches!(self.mode, FogMode::Linear { .. }) && std::is_x86_feature_detected!("avx2") {
+        #[cfg(rasterops_x86)]
+        if matches!(self.mode, FogMode::Linear { .. }) && crate::cpu::avx2() {
             // SAFETY: the function only enables AVX2 for the compiler, and
             // the CPU has just been found to have it.
             return unsafe { self.apply_span_avx2(colors, dist, out) };
@@ -73,7 +73,7 @@ impl Fog {
 
     /// [`Fog::apply_span`] compiled for AVX2: the same operations, so the
     /// same bits, eight lanes where the baseline has four.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn apply_span_avx2(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
         self.apply_span_any(colors, dist, out)

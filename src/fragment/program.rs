@@ -153,20 +153,16 @@ type ColorFn = unsafe fn(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, 
 
 /// Whether the loops may be the AVX2 twins (decided once per program).
 fn has_avx2() -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
-        return true;
-    }
-    false
+    crate::cpu::avx2()
 }
 
 /// The AVX2 twin of a loop when `$avx2` (detected once per program), else
 /// the baseline loop, as the fn pointer type `$ty`.
 macro_rules! twin {
     ($avx2:expr, $base:ident, $fast:ident, [$($g:tt)*], $ty:ty) => {{
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         let f: $ty = if $avx2 { $fast::<$($g)*> } else { $base::<$($g)*> };
-        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        #[cfg(not(rasterops_x86))]
         let f: $ty = {
             let _ = $avx2;
             $base::<$($g)*>
@@ -837,7 +833,7 @@ const ST_WORD: u8 = 1;
 const ST_BYTES: u8 = 2;
 
 /// [`tests`] compiled for AVX2.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn tests_avx2<D: DepthKind, const F: u8, const WRITE: bool, const ST: u8>(
     words: &mut [u32],
@@ -1078,7 +1074,7 @@ impl ColorKind for Logic {
 }
 
 /// [`color_span`] compiled for AVX2.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn color_span_avx2<P: Pixel, K: ColorKind, const DITHER: bool>(
     dst: &mut [u8],
@@ -1289,7 +1285,7 @@ fn solid_over_rgba(row: &mut [u8], rgba: [u8; 4]) {
 /// [`SolidFn`] with AVX2: [`src_over_rgba_avx2`]'s arithmetic with the
 /// source and its inverse alpha hoisted out of the loop, a cache line (16
 /// pixels) per step.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn solid_over_rgba_avx2(row: &mut [u8], rgba: [u8; 4]) {
     use core::arch::x86_64::*;
@@ -1388,7 +1384,7 @@ fn pick_color(format: Format, state: &FragmentState, avx2: bool) -> Option<Color
 /// [`src_over_rgba`] compiled for AVX2, with the all-written case in
 /// explicit vector code: 8 pixels per step, the same arithmetic in 16-bit
 /// lanes (`vpmullw`), byte shuffles for the alpha, saturating adds.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
     use core::arch::x86_64::*;
@@ -1436,7 +1432,7 @@ fn src_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: 
 }
 
 /// [`straight_over_rgba`] compiled for AVX2.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn straight_over_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
     straight_over_rgba(dst, src, live, x, y, ctx)

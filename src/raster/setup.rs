@@ -576,8 +576,8 @@ impl<const N: usize> Setup<N> {
     /// operations in the same order, in a loop that vectorises (`x0 + i`
     /// fits in an i32: targets are at most `MAX_VIEWPORT` wide).
     pub(super) fn depth_row(&self, y: f64, x0: u32, out: &mut [f32]) {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if std::is_x86_feature_detected!("avx2") {
+        #[cfg(rasterops_x86)]
+        if crate::cpu::avx2() {
             // SAFETY: the function only enables AVX2 for the compiler, and
             // the CPU has just been found to have it.
             return unsafe { self.depth_row_avx2(y, x0, out) };
@@ -587,7 +587,7 @@ impl<const N: usize> Setup<N> {
 
     /// [`Setup::depth_row`] compiled for AVX2: the same operations, so the
     /// same bits, four f64 lanes where the baseline has two.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn depth_row_avx2(&self, y: f64, x0: u32, out: &mut [f32]) {
         self.depth_row_any(y, x0, out)

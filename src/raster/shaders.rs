@@ -662,8 +662,8 @@ impl<'t> Textured<'t> {
 
 impl<const N: usize> SpanShader<N> for Textured<'_> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if std::is_x86_feature_detected!("avx2") {
+        #[cfg(rasterops_x86)]
+        if crate::cpu::avx2() {
             // SAFETY: the functions only enable AVX2 for the compiler, and
             // the CPU has just been found to have it.
             return unsafe {
@@ -674,15 +674,18 @@ impl<const N: usize> SpanShader<N> for Textured<'_> {
                 }
             };
         }
-        // (No LOD model without AVX2: see `Texture::line_plan`.)
-        self.shade_any::<N, false>(span, out)
+        if self.line.is_some() {
+            self.shade_any::<N, true>(span, out)
+        } else {
+            self.shade_any::<N, false>(span, out)
+        }
     }
 }
 
 impl Textured<'_> {
     /// The interpolation loops compiled for AVX2 (4 lanes of f64 where the
     /// baseline has 2): same operations, so the same bits.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn shade_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         self.shade_any::<N, false>(span, out)
@@ -692,7 +695,7 @@ impl Textured<'_> {
     /// ([`SpanIn::lod_line`]): compiled apart, so that the other modes pay
     /// nothing for it (the exact path paid 3.5 instructions a pixel on the
     /// tunnel for its branches).
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn shade_model_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         self.shade_any::<N, true>(span, out)

@@ -67,8 +67,8 @@ fn row_pass(texels: &[[u8; 4]], r: usize, out: &mut [i16]) {
 /// A of the level and B of the next at any point, under `REPEAT`; `None`
 /// for a chain whose levels do not halve exactly.
 pub(crate) fn level_differences(levels: &[Level]) -> Option<Vec<u8>> {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
         // SAFETY: the function only enables AVX2 for the compiler, and the
         // CPU has just been found to have it.
         return unsafe { level_differences_avx2(levels) };
@@ -77,7 +77,7 @@ pub(crate) fn level_differences(levels: &[Level]) -> Option<Vec<u8>> {
 }
 
 /// [`level_differences`] compiled for AVX2 (sixteen lanes of the i16 loops).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
 fn level_differences_avx2(levels: &[Level]) -> Option<Vec<u8>> {
     level_differences_any(levels)

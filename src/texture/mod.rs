@@ -33,7 +33,6 @@ mod env;
 #[cfg(feature = "std")]
 mod level_diff;
 mod levels;
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
 mod repeat;
 mod span;
 mod two_part;

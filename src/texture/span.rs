@@ -6,7 +6,6 @@
 //! (borders, anisotropy, non-finite or huge coordinates) are the float
 //! sampler's, rounded.
 
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
 use super::repeat;
 use super::{lerp8, to_rgba8, wrap_index, Filter, Level, LevelRule, Sampler, Texture, Wrap};
 
@@ -72,7 +71,6 @@ pub(super) type KernelLevel<'t> = (&'t [[u8; 4]], [u32; 2]);
 /// A [`FixedPlan`] ready for the vector kernel ([`Texture::kernel_plan`]):
 /// the level read and, with its weight in 1/256, the level blended in.
 #[derive(Clone, Copy)]
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
 pub(crate) struct KernelPlan<'t> {
     a: KernelLevel<'t>,
     b: Option<(KernelLevel<'t>, u32)>,
@@ -97,16 +95,10 @@ impl KernelPlan<'_> {
         if !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        {
-            let b = self.b.map(|(l, w)| (l, repeat::Weights::All(w)));
-            // SAFETY: a plan exists only where the CPU has AVX2
-            // (`kernel_plan`); its levels are the kernel's.
-            unsafe { run_kernel(self.a, b, &u[..n], &v[..n], &mut out[..n]) };
-            return true;
-        }
-        #[allow(unreachable_code)]
-        false
+        let b = self.b.map(|(l, w)| (l, repeat::Weights::All(w)));
+        // SAFETY: the plan's levels are the kernel's (`kernel_plan`).
+        unsafe { run_kernel(self.a, b, &u[..n], &v[..n], &mut out[..n]) };
+        true
     }
 
     /// Whether coordinates bounded by `bound` in magnitude (u, v) all pass
@@ -122,11 +114,9 @@ impl KernelPlan<'_> {
 /// is λ before bias and clamps at each point (a span's
 /// [`LodLine`](crate::raster::LodLine)), straight through the vector
 /// kernel: [`Texture::line_plan`].
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
 pub(crate) struct LinePlan<'t> {
     tex: &'t Texture,
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    k: short::PlanConsts,
+    k: PlanConsts,
     /// Level 0's sides × 256 (see [`KernelPlan::scale`]).
     scale: [f32; 2],
 }
@@ -157,12 +147,9 @@ impl LinePlan<'_> {
         if !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
             let (levels, weights) = (&mut levels[..padded], &mut weights[..padded]);
-            // SAFETY: a plan exists only where the CPU has AVX2
-            // (`line_plan`); both arrays hold whole vectors.
-            unsafe { short::line_plan(lines, &self.k, levels, weights) };
+            line_levels(lines, &self.k, levels, weights);
             let (tex, top) = (self.tex, (self.tex.levels.len() - 1) as u32);
             let mut start = 0;
             while start < n {
@@ -174,9 +161,8 @@ impl LinePlan<'_> {
                 } else {
                     None
                 };
-                // SAFETY: AVX2 as above; every level repeats both ways
-                // with power-of-two sides (`line_plan`), and the weights
-                // hold a word a point.
+                // SAFETY: every level repeats both ways with power-of-two
+                // sides (`line_plan`), and the weights hold a word a point.
                 unsafe {
                     run_kernel(
                         kernel_level_of(tex, a),
@@ -188,13 +174,8 @@ impl LinePlan<'_> {
                 };
                 start = end;
             }
-            return true;
         }
-        #[allow(unreachable_code)]
-        {
-            let _ = (lines, levels, weights);
-            false
-        }
+        true
     }
 
     /// The samples at the points into `out`, all at the λ (before bias and
@@ -207,7 +188,6 @@ impl LinePlan<'_> {
         if n == 0 || !proven && !fixed_range_uv(&u[..n], &v[..n], self.scale) {
             return false;
         }
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
         {
             let (a, w) = self.k.plan_one(lambda);
             let (tex, top) = (self.tex, (self.tex.levels.len() - 1) as u32);
@@ -216,16 +196,11 @@ impl LinePlan<'_> {
             } else {
                 None
             };
-            // SAFETY: AVX2 as above; every level repeats both ways with
-            // power-of-two sides (`line_plan`).
+            // SAFETY: every level repeats both ways with power-of-two
+            // sides (`line_plan`).
             unsafe { run_kernel(kernel_level_of(tex, a), b, &u[..n], &v[..n], &mut out[..n]) };
-            return true;
         }
-        #[allow(unreachable_code)]
-        {
-            let _ = lambda;
-            false
-        }
+        true
     }
 }
 
@@ -233,7 +208,6 @@ impl LinePlan<'_> {
 /// (A function, not a closure: a closure may be compiled apart, without
 /// the caller's AVX2.)
 #[inline(always)]
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
 fn kernel_level_of(tex: &Texture, k: u32) -> KernelLevel<'_> {
     let l = &tex.levels[k as usize];
     (&l.texels[..l.width as usize * l.height as usize], [l.width, l.height])
@@ -242,30 +216,16 @@ fn kernel_level_of(tex: &Texture, k: u32) -> KernelLevel<'_> {
 impl Texture {
     /// A [`LinePlan`] for `s`, where it applies: `LINEAR_MIPMAP_LINEAR`
     /// with `LINEAR` magnification and the exact LOD, no anisotropy,
-    /// `REPEAT` both ways on levels of power-of-two sides (the kernel's),
-    /// and AVX2.
+    /// `REPEAT` both ways on levels of power-of-two sides (the kernel's).
     pub(crate) fn line_plan(&self, s: &Sampler) -> Option<LinePlan<'_>> {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        {
-            let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
-            let kernel = (0..self.levels.len() as u32).all(|k| self.kernel_level(k, s).is_some());
-            let l0 = &self.levels[0];
-            return (trilinear
-                && kernel
-                && s.lod_mode == super::LodMode::Exact
-                && s.max_anisotropy <= 1.0
-                && std::is_x86_feature_detected!("avx2"))
-            .then(|| LinePlan {
-                tex: self,
-                k: short::PlanConsts::new(self, s),
-                scale: [l0.width as f32 * 256.0, l0.height as f32 * 256.0],
-            });
-        }
-        #[allow(unreachable_code)]
-        {
-            let _ = s;
-            None
-        }
+        let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
+        let kernel = (0..self.levels.len() as u32).all(|k| self.kernel_level(k, s).is_some());
+        let l0 = &self.levels[0];
+        (trilinear && kernel && s.lod_mode == super::LodMode::Exact && s.max_anisotropy <= 1.0).then(|| LinePlan {
+            tex: self,
+            k: PlanConsts::new(self, s),
+            scale: [l0.width as f32 * 256.0, l0.height as f32 * 256.0],
+        })
     }
 }
 
@@ -286,14 +246,14 @@ fn fixed_range(c: &[f32], scale: f32) -> bool {
 }
 
 /// The vector kernel over the points: sixteen lanes for long runs where
-/// the CPU has AVX-512, eight for the rest (zmm for runs of 16 to 63
-/// points made the tunnel 4 % slower, the floor's pieces of 128 gain
-/// 8–11 %).
+/// the CPU has AVX-512, eight for the rest where it has AVX2 (zmm for runs
+/// of 16 to 63 points made the tunnel 4 % slower, the floor's pieces of
+/// 128 gain 8–11 %), four portable lanes elsewhere: the same bits.
 ///
 /// # Safety
-/// The CPU has AVX2; weights given one a point hold as many words as
-/// there are points.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+/// The levels are the kernel's (power-of-two sides, width × height
+/// texels); weights given one a point hold as many words as there are
+/// points.
 #[inline(always)]
 unsafe fn run_kernel(
     a: KernelLevel<'_>,
@@ -302,30 +262,36 @@ unsafe fn run_kernel(
     v: &[f32],
     out: &mut [[u8; 4]],
 ) {
-    let n = u.len().min(v.len()).min(out.len());
-    let whole = if n >= WIDE_RUN && std::is_x86_feature_detected!("avx512bw") {
-        n / 16 * 16
-    } else {
-        0
-    };
-    #[inline(always)]
-    fn part(w: repeat::Weights<'_>, r: core::ops::Range<usize>) -> repeat::Weights<'_> {
-        match w {
-            repeat::Weights::Each(e) => repeat::Weights::Each(&e[r]),
-            all => all,
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
+        let n = u.len().min(v.len()).min(out.len());
+        let whole = if n >= WIDE_RUN && crate::cpu::avx512() {
+            n / 16 * 16
+        } else {
+            0
+        };
+        #[inline(always)]
+        fn part(w: repeat::Weights<'_>, r: core::ops::Range<usize>) -> repeat::Weights<'_> {
+            match w {
+                repeat::Weights::Each(e) => repeat::Weights::Each(&e[r]),
+                all => all,
+            }
         }
+        if whole > 0 {
+            let b = b.map(|(l, w)| (l, part(w, 0..whole)));
+            // SAFETY: the CPU has AVX-512; the levels are the kernel's;
+            // the weights, where given per point, hold `whole` words.
+            unsafe { repeat::bilinear16(a, b, &u[..whole], &v[..whole], &mut out[..whole]) };
+        }
+        if whole < n {
+            let b = b.map(|(l, w)| (l, part(w, whole..n)));
+            // SAFETY: the CPU has AVX2; as above, for the rest.
+            unsafe { repeat::bilinear8(a, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
+        }
+        return;
     }
-    if whole > 0 {
-        let b = b.map(|(l, w)| (l, part(w, 0..whole)));
-        // SAFETY: the CPU has AVX-512; the levels are the kernel's; the
-        // weights, where given per point, hold `whole` words.
-        unsafe { repeat::bilinear16(a, b, &u[..whole], &v[..whole], &mut out[..whole]) };
-    }
-    if whole < n {
-        let b = b.map(|(l, w)| (l, part(w, whole..n)));
-        // SAFETY: the CPU has AVX2; as above, for the rest.
-        unsafe { repeat::bilinear8(a, b, &u[whole..n], &v[whole..n], &mut out[whole..n]) };
-    }
+    // SAFETY: the caller's contract, passed on.
+    unsafe { repeat::bilinear4(a, b, u, v, out) }
 }
 
 /// How the LOD of a span is given.
@@ -418,8 +384,8 @@ impl Texture {
         out: &mut [[u8; 4]],
         sc: &mut SpanScratch<N>,
     ) {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if std::is_x86_feature_detected!("avx2") {
+        #[cfg(rasterops_x86)]
+        if crate::cpu::avx2() {
             // SAFETY: the functions only enable AVX2 for the compiler, and
             // the CPU has just been found to have it.
             return unsafe {
@@ -435,7 +401,7 @@ impl Texture {
 
     /// The same loops compiled for AVX2 (8 lanes of 32 bits where the
     /// baseline has 4): same operations, so the same bits.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn sample_span_avx2<const N: usize>(
         &self,
@@ -454,7 +420,7 @@ impl Texture {
     /// set-up the compiler hoists for them to the function's entry (a
     /// small triangle's span of 6 points paid about 200 instructions of
     /// it a call).
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
     fn sample_fixed_avx2<const N: usize>(
@@ -471,7 +437,7 @@ impl Texture {
     }
 
     /// See [`Texture::sample_fixed_avx2`].
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
     fn sample_grad_avx2<const N: usize>(
         &self,
@@ -705,7 +671,7 @@ impl Texture {
         s: &Sampler,
         out: &mut [[u8; 4]],
     ) -> bool {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         {
             let Some(la) = self.kernel_level(a, s) else {
                 return false;
@@ -718,14 +684,14 @@ impl Texture {
                 None => None,
             };
             let n = u.len().min(v.len()).min(out.len());
-            if lb.is_some_and(|(_, w)| w.len() < n) || !std::is_x86_feature_detected!("avx2") {
+            if lb.is_some_and(|(_, w)| w.len() < n) || !crate::cpu::avx2() {
                 return false;
             }
             // SAFETY: AVX2, just detected; the weights hold n words.
             unsafe { run_kernel(la, lb.map(|(l, w)| (l, repeat::Weights::Each(w))), u, v, out) };
             return true;
         }
-        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        #[cfg(not(rasterops_x86))]
         let _ = (a, b, u, v, s, out);
         #[allow(unreachable_code)]
         false
@@ -734,7 +700,6 @@ impl Texture {
     /// Level `k` as the vector kernel reads it, where it repeats both ways
     /// with power-of-two sides.
     #[inline(always)]
-    #[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
     fn kernel_level(&self, k: u32, s: &Sampler) -> Option<KernelLevel<'_>> {
         let l = self.levels.get(k as usize)?;
         (s.wrap_s == Wrap::Repeat
@@ -749,8 +714,7 @@ impl Texture {
     /// and the CPU has AVX2: what a triangle whose pixels share one λ
     /// samples every span with, nothing about the levels asked again.
     pub(crate) fn kernel_plan(&self, (a, w, linear): FixedPlan, s: &Sampler) -> Option<KernelPlan<'_>> {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
-        if std::is_x86_feature_detected!("avx2") {
+        {
             // The choice `sample_piece` makes: without mipmaps, one filter
             // both ways reads level 0 whatever the plan.
             let (a, w, linear) = if s.one_filter() {
@@ -764,14 +728,12 @@ impl Texture {
                 w => Some((self.kernel_level((a + 1).min(top), s)?, w)),
             };
             let l0 = &self.levels[0];
-            return linear.then_some(()).and(self.kernel_level(a, s)).map(|a| KernelPlan {
+            linear.then_some(()).and(self.kernel_level(a, s)).map(|a| KernelPlan {
                 a,
                 b,
                 scale: [l0.width as f32 * 256.0, l0.height as f32 * 256.0],
-            });
+            })
         }
-        let _ = (a, w, linear, s);
-        None
     }
     /// Trilinear samples (a linear magnification filter) of at most eight
     /// points from their derivatives, as `lod_piece`, `plan_piece` and the
@@ -782,7 +744,7 @@ impl Texture {
     /// footprint is NaN, nothing.
     #[inline(always)]
     fn trilinear_in_registers(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) -> Short {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         {
             let n = u.len().min(v.len()).min(out.len()).min(LANES);
             let Some(k) = self.register_plan(d, s, n).filter(|_| n > 0) else {
@@ -808,7 +770,7 @@ impl Texture {
                 Short::Planned(level, weight)
             };
         }
-        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        #[cfg(not(rasterops_x86))]
         let _ = (u, v, d, s, out);
         #[allow(unreachable_code)]
         Short::Declined
@@ -817,12 +779,11 @@ impl Texture {
     /// `short::trilinear_plan`'s constants, where it applies to the first
     /// `n` points of `d` under `s`: `LINEAR_MIPMAP_LINEAR` with `LINEAR`
     /// magnification, every slice that long, and AVX2.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[inline(always)]
-    fn register_plan(&self, d: [&[f32]; 4], s: &Sampler, n: usize) -> Option<short::PlanConsts> {
+    fn register_plan(&self, d: [&[f32]; 4], s: &Sampler, n: usize) -> Option<PlanConsts> {
         let trilinear = s.min_filter == Filter::LinearMipmapLinear && s.mag_filter == Filter::Linear;
-        (trilinear && d.iter().all(|d| d.len() >= n) && std::is_x86_feature_detected!("avx2"))
-            .then(|| short::PlanConsts::new(self, s))
+        (trilinear && d.iter().all(|d| d.len() >= n) && crate::cpu::avx2()).then(|| PlanConsts::new(self, s))
     }
 
     /// `lod_piece` then `plan_piece` for the first `n` points, eight at a
@@ -840,7 +801,7 @@ impl Texture {
         wt: &mut [u32; N],
         lin: &mut [u32; N],
     ) -> bool {
-        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        #[cfg(rasterops_x86)]
         {
             let n = n.min(N);
             let Some(k) = self.register_plan(d, s, n) else {
@@ -860,7 +821,7 @@ impl Texture {
             lin[..n].fill(1);
             return true;
         }
-        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        #[cfg(not(rasterops_x86))]
         let _ = (d, s, n, l1, wt, lin);
         #[allow(unreachable_code)]
         false
@@ -1012,14 +973,14 @@ fn nearest_piece<const N: usize, const CLAMP: bool>(
     // Every level holds at least width × height texels (its constructors
     // check), and every index above is within them.
     let t = &l.texels[..l.width as usize * l.height as usize];
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") && !super::repeat::loads_pay() {
+    #[cfg(rasterops_x86)]
+    let done = if n >= LANES && crate::cpu::avx2() && !super::repeat::loads_pay() {
         // SAFETY: the CPU has AVX2; every index is below t.len() (above).
         unsafe { short::gather(t, [&mut idx[..n]]) }
     } else {
         0
     };
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    #[cfg(not(rasterops_x86))]
     let done = 0;
     for (o, &k) in out[..done].iter_mut().zip(idx.iter()) {
         *o = k;
@@ -1089,8 +1050,8 @@ fn bilinear_piece<const N: usize, const CLAMP: bool>(
     // loads (`repeat::loads_pay`); the rest (and without AVX2, or with slow
     // gathers, all) one loop for the four corners: four loads and stores
     // per turn.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    let done = if n >= LANES && std::is_x86_feature_detected!("avx2") && !super::repeat::loads_pay() {
+    #[cfg(rasterops_x86)]
+    let done = if n >= LANES && crate::cpu::avx2() && !super::repeat::loads_pay() {
         let idx = [&mut out[..n], &mut right[..n], &mut bottom[..n], &mut corner[..n]];
         // SAFETY: the CPU has AVX2; every index was built above within
         // the level (masked or clamped), so each is below t.len().
@@ -1098,7 +1059,7 @@ fn bilinear_piece<const N: usize, const CLAMP: bool>(
     } else {
         0
     };
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    #[cfg(not(rasterops_x86))]
     let done = 0;
     for i in done..n {
         for k in [&mut out[i], &mut right[i], &mut bottom[i], &mut corner[i]] {
@@ -1118,8 +1079,8 @@ fn bilinear_piece<const N: usize, const CLAMP: bool>(
     // it a point at a time.
     // With AVX2 every whole vector goes through the 16-bit multiplies of
     // `short` (the compiler's loop multiplies in 32 bits, two µops each).
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    let done = if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    let done = if crate::cpu::avx2() {
         let whole = if lanes <= SHORT_LANES && lanes.is_multiple_of(LANES) {
             lanes
         } else {
@@ -1138,7 +1099,7 @@ fn bilinear_piece<const N: usize, const CLAMP: bool>(
     } else {
         0
     };
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    #[cfg(not(rasterops_x86))]
     let done = 0;
     let (right, bottom, corner, fx, fy) = (&right[..n], &bottom[..n], &corner[..n], &fx[..n], &fy[..n]);
     for i in done..n {
@@ -1155,11 +1116,11 @@ const SHORT_LANES: usize = 2 * LANES;
 
 /// Runs of at least this many points take the sixteen-lane kernel where
 /// the CPU has AVX-512 (see `bilinear_in_registers`).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 const WIDE_RUN: usize = 64;
 
 /// What `trilinear_in_registers` did with a short piece.
-#[cfg_attr(not(all(feature = "std", target_arch = "x86_64")), allow(dead_code))]
+#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 enum Short {
     /// Its samples are written.
     Sampled,
@@ -1191,8 +1152,8 @@ fn padded(start: usize, len: usize, cap: usize) -> usize {
 #[inline(always)]
 fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
     let n = a.len().min(b.len()).min(w.len());
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
         let whole = n / LANES * LANES;
         // SAFETY: the CPU has AVX2; b and w hold at least `whole` words.
         unsafe { short::levels(&mut a[..whole], &b[..whole], &w[..whole]) };
@@ -1205,7 +1166,7 @@ fn blend_levels(a: &mut [u32], b: &[u32], w: &[u32]) {
 /// on eight lanes for short runs padded to whole vectors (`repeat::lerp`:
 /// the same integer operations on each 16-bit half, no product or sum
 /// carrying across a half, 255·256 + 128 < 2^16), so the same bits.
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[cfg(rasterops_x86)]
 mod short {
     use core::arch::x86_64::*;
 
@@ -1268,59 +1229,7 @@ mod short {
         n
     }
 
-    /// What `trilinear_plan` needs of the texture and the sampler.
-    pub(super) struct PlanConsts {
-        /// Level 0's width and height.
-        pub size: [f32; 2],
-        pub max_abs: bool,
-        pub bias: f32,
-        /// `min_lod`, `max_lod`.
-        pub lod: [f32; 2],
-        /// The top level's index.
-        pub top: f32,
-        /// The brilinear band, for `LodMode::Brilinear`.
-        pub band: Option<f32>,
-    }
-
-    impl PlanConsts {
-        /// `plan_lanes` of one λ (before bias and clamps), in scalar
-        /// code: the same operations, so the same level and weight. Only
-        /// for the exact LOD (no brilinear band).
-        #[inline(always)]
-        pub(super) fn plan_one(&self, lambda: f32) -> (u32, u32) {
-            debug_assert!(self.band.is_none());
-            let l = lambda + self.bias;
-            let l = if l < self.lod[0] { self.lod[0] } else { l };
-            let l = if l > self.lod[1] { self.lod[1] } else { l };
-            let lam = if l.is_nan() { 0.0 } else { l };
-            if lam <= 0.0 {
-                return (0, 0);
-            }
-            let ll = lam.min(self.top);
-            let d = super::to_i32(ll);
-            let f = if d as f32 >= self.top { 0.0 } else { ll - d as f32 };
-            let w = (super::to_i32(f * 256.0 + 0.5) as u32).min(256);
-            if w == 256 {
-                (d as u32 + 1, 0)
-            } else {
-                (d as u32, w)
-            }
-        }
-
-        /// What `lod_piece` and `plan_piece` read of `tex` and `s`.
-        pub(super) fn new(tex: &super::Texture, s: &super::Sampler) -> Self {
-            use crate::texture::LodMode;
-            let l0 = &tex.levels[0];
-            PlanConsts {
-                size: [l0.width as f32, l0.height as f32],
-                max_abs: s.lod_mode == LodMode::MaxAbs,
-                bias: s.lod_bias,
-                lod: [s.min_lod, s.max_lod],
-                top: (tex.levels.len() - 1) as f32,
-                band: (s.lod_mode == LodMode::Brilinear).then_some(s.brilinear_band),
-            }
-        }
-    }
+    use super::PlanConsts;
 
     /// `log2_branchless` on eight lanes: the same operations.
     #[inline(always)]
@@ -1504,6 +1413,85 @@ mod short {
     }
 }
 
+/// What the register plans (`short::trilinear_plan`, [`line_levels`])
+/// need of the texture and the sampler.
+pub(super) struct PlanConsts {
+    /// Level 0's width and height (for the footprints of
+    /// `short::trilinear_plan`).
+    #[cfg(rasterops_x86)]
+    pub size: [f32; 2],
+    #[cfg(rasterops_x86)]
+    pub max_abs: bool,
+    pub bias: f32,
+    /// `min_lod`, `max_lod`.
+    pub lod: [f32; 2],
+    /// The top level's index.
+    pub top: f32,
+    /// The brilinear band, for `LodMode::Brilinear`.
+    pub band: Option<f32>,
+}
+
+impl PlanConsts {
+    /// `plan_lanes` of one λ (before bias and clamps), in scalar
+    /// code: the same operations, so the same level and weight. Only
+    /// for the exact LOD (no brilinear band).
+    #[inline(always)]
+    pub(super) fn plan_one(&self, lambda: f32) -> (u32, u32) {
+        debug_assert!(self.band.is_none());
+        let l = lambda + self.bias;
+        let l = if l < self.lod[0] { self.lod[0] } else { l };
+        let l = if l > self.lod[1] { self.lod[1] } else { l };
+        let lam = if l.is_nan() { 0.0 } else { l };
+        if lam <= 0.0 {
+            return (0, 0);
+        }
+        let ll = lam.min(self.top);
+        let d = to_i32(ll);
+        let f = if d as f32 >= self.top { 0.0 } else { ll - d as f32 };
+        let w = (to_i32(f * 256.0 + 0.5) as u32).min(256);
+        if w == 256 {
+            (d as u32 + 1, 0)
+        } else {
+            (d as u32, w)
+        }
+    }
+
+    /// What `lod_piece` and `plan_piece` read of `tex` and `s`.
+    pub(super) fn new(tex: &Texture, s: &Sampler) -> Self {
+        use crate::texture::LodMode;
+        PlanConsts {
+            #[cfg(rasterops_x86)]
+            size: [tex.levels[0].width as f32, tex.levels[0].height as f32],
+            #[cfg(rasterops_x86)]
+            max_abs: s.lod_mode == LodMode::MaxAbs,
+            bias: s.lod_bias,
+            lod: [s.min_lod, s.max_lod],
+            top: (tex.levels.len() - 1) as f32,
+            band: (s.lod_mode == LodMode::Brilinear).then_some(s.brilinear_band),
+        }
+    }
+}
+
+/// The first level and weight of each point of a piece whose λ before
+/// bias and clamps at point i is max(x[0] + i·x[1], y[0] + i·y[1]) (a
+/// `LodLine`'s model): `short::line_plan` where the CPU has AVX2, else the
+/// same operations a point at a time ([`PlanConsts::plan_one`]; `max` as
+/// `vmaxps` takes it, the second operand where either is NaN).
+/// `levels` and `weights` are of one length, a multiple of 8.
+fn line_levels(lines: [[f32; 2]; 2], k: &PlanConsts, levels: &mut [u32], weights: &mut [u32]) {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
+        // SAFETY: the CPU has AVX2; the caller gives whole vectors.
+        return unsafe { short::line_plan(lines, k, levels, weights) };
+    }
+    let [x, y] = lines;
+    for (i, (l, w)) in levels.iter_mut().zip(weights.iter_mut()).enumerate() {
+        let fi = i as f32;
+        let (a, b) = (x[0] + fi * x[1], y[0] + fi * y[1]);
+        (*l, *w) = k.plan_one(if a > b { a } else { b });
+    }
+}
+
 /// Nearest texels of any level under any wrap but the border's (the
 /// float sampler's): the same floor, then `wrap_index` on each axis.
 fn nearest_wrapped(l: &Level, u: &[f32], v: &[f32], s: &Sampler, out: &mut [u32]) {
@@ -1626,10 +1614,9 @@ mod tests {
                 let mut got = vec![0u32; padded(0, n, PIECE)];
                 bilinear_piece::<PIECE, false>(&l, &u, &v, &mut got, &mut sc.bil);
                 assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
-                #[cfg(all(feature = "std", target_arch = "x86_64"))]
                 {
-                    // The same samples in registers, eight lanes and sixteen
-                    // (each where the CPU has it), alone and blended with a
+                    // The same samples in registers, four portable lanes,
+                    // eight and sixteen (each where the CPU has it), alone and blended with a
                     // second level (here the level's texels shuffled, at
                     // weights from 0 to 256) against `lerp8` of the two;
                     // nothing is written past the points.
@@ -1651,16 +1638,20 @@ mod tests {
                         &[f32],
                         &mut [[u8; 4]],
                     );
-                    let avx2 = std::is_x86_feature_detected!("avx2");
-                    let widths: [(bool, Kernel); 4] = [
-                        (avx2, repeat::bilinear8),
-                        (avx2, repeat::bilinear8_as::<true>),
-                        (avx2, repeat::bilinear8_as::<false>),
-                        (std::is_x86_feature_detected!("avx512bw"), repeat::bilinear16),
-                    ];
+                    #[allow(unused_mut)]
+                    let mut widths: Vec<(&str, bool, Kernel)> = vec![("4 portable lanes", true, repeat::bilinear4)];
+                    #[cfg(rasterops_x86)]
+                    {
+                        let avx2 = crate::cpu::avx2();
+                        widths.extend([
+                            ("8 lanes", avx2, repeat::bilinear8 as Kernel),
+                            ("8 lanes, pair loads", avx2, repeat::bilinear8_as::<true>),
+                            ("8 lanes, gathers", avx2, repeat::bilinear8_as::<false>),
+                            ("16 lanes", crate::cpu::avx512(), repeat::bilinear16),
+                        ]);
+                    }
                     let (la, lb) = ((&l.texels[..], [w, h]), (&m.texels[..], [w, h]));
-                    let names = ["8 lanes", "8 lanes, pair loads", "8 lanes, gathers", "16 lanes"];
-                    for (lanes, (has, kernel)) in names.into_iter().zip(widths) {
+                    for (lanes, has, kernel) in widths {
                         if !has {
                             continue;
                         }
@@ -1695,7 +1686,6 @@ mod tests {
     /// infinite, of both signs), biases, LOD clamps (crossed ones too),
     /// brilinear bands (NaN and 0.5 among them), both LOD modes, 1 to 8
     /// points, chains of 1 to 10 levels.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
     /// A plan made ready for the kernel samples what the span sampler
     /// gives at its λ, on random power-of-two chains at every λ class
     /// (magnified, between levels, past the top), over runs of every
@@ -1707,7 +1697,6 @@ mod tests {
     #[test]
     fn kernel_plans_sample_what_the_span_sampler_gives() {
         use crate::texture::Filter::*;
-        let avx2 = std::is_x86_feature_detected!("avx2");
         let mut next = crate::test_rng::xorshift(0x9b05_688c_2b3e_6c1fu64);
         let (mut sampled, mut declined) = (0, 0);
         for case in 0..600 {
@@ -1729,8 +1718,7 @@ mod tests {
             let lambda = (next() % 1000) as f32 / 100.0 - 2.0;
             let plan = tex.fixed_plan(lambda, &s);
             let Some(k) = tex.kernel_plan(plan, &s) else {
-                assert!(!avx2, "case {case}: declined a plan it takes");
-                continue;
+                panic!("case {case}: declined a plan it takes");
             };
             let n = 1 + (next() % 128) as usize;
             // |c|·size·256 < 2e9 is the kernel's range: coordinates
@@ -1768,7 +1756,7 @@ mod tests {
                 declined += 1;
             }
         }
-        if avx2 {
+        {
             assert!(sampled > 300 && declined > 20, "{sampled} sampled, {declined} declined");
         }
         // Plans the kernel does not take.
@@ -1802,7 +1790,6 @@ mod tests {
     /// and with arrays too short, and declining samplers it cannot take.
     #[test]
     fn line_plans_sample_what_the_span_sampler_gives() {
-        let avx2 = std::is_x86_feature_detected!("avx2");
         let mut next = crate::test_rng::xorshift(0x51ed_270b_9c3a_11e5u64);
         let (mut sampled, mut crossed, mut declined) = (0, 0, 0);
         let unit = |n: u64| (n % 100_000) as f32 / 100_000.0;
@@ -1819,8 +1806,7 @@ mod tests {
                 (s.min_lod, s.max_lod) = (0.5, 2.25);
             }
             let Some(lp) = tex.line_plan(&s) else {
-                assert!(!avx2, "case {case}: declined a sampler it takes");
-                continue;
+                panic!("case {case}: declined a sampler it takes");
             };
             let n = 1 + (next() % 128) as usize;
             let top = (tex.levels.len() - 1) as f32;
@@ -1885,7 +1871,7 @@ mod tests {
                 declined += 1;
             }
         }
-        if avx2 {
+        {
             assert!(
                 sampled > 300 && crossed > 50 && declined > 50,
                 "{sampled} sampled, {crossed} crossing levels, {declined} declined"
@@ -1916,10 +1902,11 @@ mod tests {
         assert!(odd.line_plan(&d).is_none(), "sides not powers of two");
     }
 
+    #[cfg(rasterops_x86)]
     #[test]
     fn trilinear_plan_in_registers_is_lod_piece_then_plan_piece() {
         use crate::texture::LodMode;
-        if !std::is_x86_feature_detected!("avx2") {
+        if !crate::cpu::avx2() {
             return;
         }
         let mut next = crate::test_rng::xorshift(0x510e_527f_ade6_82d1u64);
@@ -1967,7 +1954,7 @@ mod tests {
             let rule = LevelRule::new(&s, tex.levels.len());
             let mut sc = SpanScratch::<PIECE>::new();
             plan_piece(&lambda, &rule, &mut sc.l1, &mut sc.wt, &mut sc.lin);
-            let k = short::PlanConsts::new(&tex, &s);
+            let k = PlanConsts::new(&tex, &s);
             let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
             // SAFETY: AVX2 was just detected; the slices hold n ≤ 8 points.
             assert!(unsafe { short::trilinear_plan(d, &k, &mut level, &mut weight) });
@@ -1986,10 +1973,10 @@ mod tests {
 
     /// The AVX2 blends against `lerp8` word by word: every weight from 0
     /// to 256 with random words, and the extremes of every byte.
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[cfg(rasterops_x86)]
     #[test]
     fn vector_blends_are_lerp8() {
-        if !std::is_x86_feature_detected!("avx2") {
+        if !crate::cpu::avx2() {
             return;
         }
         let mut next = crate::test_rng::xorshift(0x6a09_e667_f3bc_c909u64);
