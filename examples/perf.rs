@@ -2,13 +2,19 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment]
+//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment | sizes]
+//! [-- --isa baseline | avx2 | avx512]
+//!
+//! `--isa` caps the instruction-set level for the whole run (as the
+//! environment variable `RASTEROPS_ISA` does); the first line names the
+//! level and the CPU.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use rasterops::{blit, BlitOptions, Format, MonoOptions, Rect, Rop, Surface};
 
+#[derive(Clone, Copy)]
 struct Timer {
     samples: usize,
     min_sample_ns: u128,
@@ -144,6 +150,75 @@ fn main() {
     let mut spin = 0u64;
     while warm.elapsed().as_millis() < 300 {
         spin = black_box(spin.wrapping_mul(6364136223846793005).wrapping_add(1));
+    }
+    let args: Vec<String> = std::env::args().collect();
+    let level = match args.iter().position(|a| a == "--isa").and_then(|i| args.get(i + 1)) {
+        Some(name) => rasterops::cpu::Level::from_name(name).unwrap_or_else(|| panic!("--isa {name}: not a level")),
+        None => rasterops::cpu::Level::Avx512,
+    };
+    rasterops::cpu::with_level(level, || run_cases(&t, raster_only, blit_only));
+}
+
+/// The CPU's model name, for the first line of a run.
+fn cpu_name() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| {
+            c.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Copies of every common size between two surfaces as users allocate
+/// them (`Surface::new`, so two equal allocations), against a row-by-row
+/// `copy_from_slice` over the same two buffers.
+fn copy_sizes(t: &Timer) {
+    for size in [16u32, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512] {
+        let src = filled(size, size, Format::Xrgb8888, 1);
+        let mut dst = Surface::new(size, size, Format::Xrgb8888).unwrap();
+        let r = Rect::from_size(size, size);
+        let o = BlitOptions::new();
+        let row = size as usize * 4;
+        let (ours, peer) = {
+            let dst = std::cell::RefCell::new(&mut dst);
+            t.pair(
+                || blit::copy(black_box(&src), r, &mut **dst.borrow_mut(), 0, 0, &o).unwrap(),
+                || {
+                    let mut d = dst.borrow_mut();
+                    for (d, s) in d
+                        .bytes_mut()
+                        .chunks_exact_mut(row)
+                        .zip(black_box(src.bytes()).chunks_exact(row))
+                    {
+                        d.copy_from_slice(s);
+                    }
+                },
+            )
+        };
+        line(
+            "blit_copy_xrgb8888_sizes",
+            size,
+            size,
+            ours,
+            "memcpy",
+            peer,
+            (size * size) as f64,
+        );
+    }
+}
+
+fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
+    let t = *t;
+    println!(
+        "{{\"isa\":\"{}\",\"cpu\":\"{}\"}}",
+        rasterops::cpu::level().name(),
+        cpu_name()
+    );
+    if std::env::args().any(|a| a == "sizes") {
+        copy_sizes(&t);
+        return;
     }
     if std::env::args().any(|a| a == "fragment") {
         fragment_cases(&t);

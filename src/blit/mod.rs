@@ -48,6 +48,7 @@ macro_rules! by_mode {
 
 mod general;
 mod masked;
+mod memory;
 mod narrow;
 mod plan;
 mod rows;

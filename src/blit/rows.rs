@@ -90,9 +90,9 @@ pub(super) fn same_format_rows_at(
             if rop == Rop::COPY {
                 // memcpy / memmove straight, the bandwidth limit.
                 if overlap {
-                    core::ptr::copy(sp, dp, nb);
+                    super::memory::copy(sp, dp, nb);
                 } else {
-                    core::ptr::copy_nonoverlapping(sp, dp, nb);
+                    super::memory::copy_nonoverlapping(sp, dp, nb);
                 }
             } else if overlap {
                 core::ptr::copy(sp, tmp.as_mut_ptr(), nb);
@@ -379,7 +379,7 @@ fn gapped_moves(
             if !carried {
                 copy_gaps(dp.add(nb), stride, saved.as_mut_ptr().cast(), gap, gap, rows - 1);
             }
-            core::ptr::copy(sp, dp, len);
+            super::memory::copy(sp, dp, len);
             let at = dp.add(nb);
             if carried {
                 copy_gaps(at.offset(-delta), stride, at, stride, gap, rows - 1);
