@@ -63,6 +63,8 @@ mod plane;
 pub mod raster;
 mod rect;
 mod rop;
+#[doc(hidden)]
+pub mod route;
 mod surface;
 #[cfg(test)]
 mod test_rng;

@@ -449,28 +449,38 @@ fn run(job: Job<'_>) -> Result<(), Error> {
     let (rect, dst) = (plan.rect, &plan.dst);
     match (plan.strategy(), &plan.src) {
         (plan::Strategy::MonoDirect, Source::Mono { plane, x, y, fg, bg }) => {
+            crate::route::taken("blit:mono_direct");
             rows::mono_direct(dst, rect, plane, *x, *y, *fg, *bg)
         }
         (plan::Strategy::SameFormat(r), Source::Surface { plane, x, y, .. }) => {
+            crate::route::taken("blit:same_format");
             rows::same_format_rows(dst, rect, plane, *x, *y, r, plan.overlap, plan.bottom_up)
         }
         (plan::Strategy::Solid(Rop::COPY), Source::Solid(v)) if dst.format.bytes_per_pixel().is_some() => {
+            crate::route::taken("blit:fill");
             rows::fill(dst, rect, *v)
         }
         (plan::Strategy::Solid(r), Source::Solid(v)) => {
+            crate::route::taken("blit:solid_rows");
             let row = repeated_row(dst.format, *v, dst.span(rect.x as u32, rect.y as u32, rect.w).2);
             rows::solid_rows(dst, rect, r, &row)
         }
         (plan::Strategy::Packed(r), Source::Surface { plane, x, y, .. }) => {
+            crate::route::taken("blit:packed");
             rows::packed_rows(dst, rect, plane, *x, *y, r)
         }
         (plan::Strategy::Permute(t), Source::Surface { plane, x, y, .. }) => {
+            crate::route::taken("blit:permute");
             rows::permuted_rows(dst, rect, plane, *x, *y, t)
         }
         (plan::Strategy::Walked(r, forward), Source::Surface { plane, x, y, .. }) => {
+            crate::route::taken("blit:walked");
             rows::walked_rows(dst, rect, plane, *x, *y, r, plan.plane_mask, plan.key, forward)
         }
-        _ => general::run(&plan),
+        _ => {
+            crate::route::taken("blit:general");
+            general::run(&plan)
+        }
     }
     Ok(())
 }
@@ -895,6 +905,7 @@ impl MonoEntry {
             return Route::Clipped;
         };
         if let Some((s0, d0)) = self.line_glyph(sp, dp, s, dx, dy) {
+            crate::route::taken("mono:line");
             return Route::Line {
                 s0,
                 d0,
@@ -907,9 +918,11 @@ impl MonoEntry {
             let (slo, shi) = sp.addresses(sx, sy, s.w, s.h);
             let (dlo, dhi) = dp.addresses(dx as u32, dy as u32, s.w, s.h);
             if shi <= dlo || dhi <= slo {
+                crate::route::taken("mono:direct");
                 return Route::Direct { rect, sx, sy };
             }
         }
+        crate::route::taken("mono:plan");
         Route::Plan { rect, sx, sy }
     }
 

@@ -271,6 +271,7 @@ pub(super) fn plain_copy(
         return false;
     }
     let rows = (nb, h as usize);
+    crate::route::taken("blit:plain_copy");
     super::rows::same_format_rows_at(dst, d0, src, s0, rows, Rop::COPY, overlap, dlo > slo);
     true
 }
@@ -288,6 +289,7 @@ pub(super) fn plain_fill(dst: &PlaneMut, rect: Rect, raw: u32, rop: Rop, plane_m
     if !plain || rect.is_empty() {
         return false;
     }
+    crate::route::taken("blit:plain_fill");
     super::rows::fill(dst, rect, raw);
     true
 }

@@ -64,14 +64,18 @@ pub(super) fn same_format_rows_at(
         && gap <= MAX_GAP
         && gap * 4 <= nb
     {
+        crate::route::taken("rows:gapped_moves");
         return gapped_moves(dst.ptr, d0, src.ptr, s0, dst.stride, nb, h, bottom_up);
     }
     if rop == Rop::COPY && nb <= SHORT_ROW {
+        crate::route::taken("rows:short");
         return short_rows(dst, d0, src, s0, (nb, h), bottom_up);
     }
     if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(crate::cpu::level(), dst, d0, src, s0, (nb, h), bottom_up) {
+        crate::route::taken("rows:medium_avx2");
         return;
     }
+    crate::route::taken(if h == 1 { "rows:one_block" } else { "rows:each_row" });
     let mut tmp = if overlap && rop != Rop::COPY {
         vec![0u8; nb]
     } else {
@@ -441,11 +445,14 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
     let (_, _, nb) = dst.span(rect.x as u32, rect.y as u32, rect.w);
     let (_, _, snb) = src.span(sx, sy, rect.w);
     if nb.max(snb) <= super::narrow::MAX_BYTES {
+        crate::route::taken("packed:narrow");
         return super::narrow::packed_rows(dst, rect, src, sx, sy, rop);
     }
     if super::masked::packed_rows(dst, rect, src, sx, sy, rop) {
+        crate::route::taken("packed:masked");
         return;
     }
+    crate::route::taken("packed:shifter");
     #[cfg(rasterops_x86)]
     if crate::cpu::avx512() {
         // SAFETY: the CPU has just been found to have AVX-512 BW (and so
@@ -924,6 +931,11 @@ pub(super) fn mono_direct(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
 /// the CPU has, whatever `isa` asks).
 fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, (fg, bg): (u32, Option<u32>)) {
     let isa = isa.min(crate::cpu::level());
+    crate::route::taken(match isa {
+        Isa::Baseline => "mono_direct:baseline",
+        Isa::Avx2 => "mono_direct:avx2",
+        Isa::Avx512 => "mono_direct:avx512",
+    });
     let fmt = dst.format;
     let (mut fgb, mut bgb) = ([0u8; 4], [0u8; 4]);
     fmt.store_exact(fg, &mut fgb);

@@ -161,10 +161,17 @@ fn has_avx2() -> bool {
 macro_rules! twin {
     ($avx2:expr, $base:ident, $fast:ident, [$($g:tt)*], $ty:ty) => {{
         #[cfg(rasterops_x86)]
-        let f: $ty = if $avx2 { $fast::<$($g)*> } else { $base::<$($g)*> };
+        let f: $ty = if $avx2 {
+            crate::route::taken(concat!("program:", stringify!($fast)));
+            $fast::<$($g)*>
+        } else {
+            crate::route::taken(concat!("program:", stringify!($base)));
+            $base::<$($g)*>
+        };
         #[cfg(not(rasterops_x86))]
         let f: $ty = {
             let _ = $avx2;
+            crate::route::taken(concat!("program:", stringify!($base)));
             $base::<$($g)*>
         };
         f

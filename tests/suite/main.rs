@@ -47,6 +47,7 @@ mod overlap;
 mod published_tables;
 mod raster;
 mod rop_tables;
+mod routes;
 mod shading;
 mod span;
 mod terminal;
