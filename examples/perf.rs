@@ -483,75 +483,80 @@ fn fragment_cases(t: &Timer) {
     use rasterops::fragment::{
         self, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState, Span,
     };
+    // Composites at a large size and at 64² (where the per-row driver
+    // cost shows).
+    for (w, h) in [(1024u32, 1024u32), (64, 64)] {
+        let px = (w * h) as f64;
+        let r = Rect::from_size(w, h);
+        // A premultiplied source with per-pixel alpha.
+        let mut src_pm = tiny_skia::Pixmap::new(w, h).unwrap();
+        let mut x = 0x1234_5678u32;
+        for p in src_pm.pixels_mut() {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            let a = (x >> 24) as u8;
+            *p = tiny_skia::PremultipliedColorU8::from_rgba(
+                (x as u8).min(a),
+                ((x >> 8) as u8).min(a),
+                ((x >> 16) as u8).min(a),
+                a,
+            )
+            .unwrap();
+        }
+        let mut dst_ours = tiny_skia::Pixmap::new(w, h).unwrap();
+        let mut dst_peer = tiny_skia::Pixmap::new(w, h).unwrap();
+        dst_ours.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
+        dst_peer.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
+        let over = FragmentState {
+            color: ColorOp::Blend(BlendState::premultiplied_over()),
+            ..Default::default()
+        };
+        let paint = tiny_skia::PixmapPaint::default(); // SourceOver
+        let (ours, peer) = t.pair(
+            || {
+                let s = Surface::from_pixmap(&src_pm).unwrap();
+                let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
+                fragment::composite(black_box(&s), r, &mut d, 0, 0, &over).unwrap()
+            },
+            || {
+                dst_peer.draw_pixmap(
+                    0,
+                    0,
+                    black_box(src_pm.as_ref()),
+                    &paint,
+                    tiny_skia::Transform::identity(),
+                    None,
+                )
+            },
+        );
+        line(
+            "blend_srcover_rgba8",
+            w,
+            h,
+            ours,
+            "tiny-skia:draw_pixmap_source_over",
+            peer,
+            px,
+        );
+
+        // A constant 50 % colour.
+        let mut fill_paint = tiny_skia::Paint::default();
+        fill_paint.set_color_rgba8(200, 100, 50, 128);
+        fill_paint.anti_alias = false;
+        let rect = tiny_skia::Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap();
+        let premul = [100u8, 50, 25, 128];
+        let (ours, peer) = t.pair(
+            || {
+                let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
+                fragment::fill_rect(&mut d, black_box(r), premul, &over).unwrap()
+            },
+            || dst_peer.fill_rect(black_box(rect), &fill_paint, tiny_skia::Transform::identity(), None),
+        );
+        line("fill_alpha50_rgba8", w, h, ours, "tiny-skia:fill_rect", peer, px);
+    }
     let (w, h) = (1024u32, 1024u32);
     let px = (w * h) as f64;
-    let r = Rect::from_size(w, h);
-    // A premultiplied source with per-pixel alpha.
-    let mut src_pm = tiny_skia::Pixmap::new(w, h).unwrap();
-    let mut x = 0x1234_5678u32;
-    for p in src_pm.pixels_mut() {
-        x ^= x << 13;
-        x ^= x >> 17;
-        x ^= x << 5;
-        let a = (x >> 24) as u8;
-        *p = tiny_skia::PremultipliedColorU8::from_rgba(
-            (x as u8).min(a),
-            ((x >> 8) as u8).min(a),
-            ((x >> 16) as u8).min(a),
-            a,
-        )
-        .unwrap();
-    }
-    let mut dst_ours = tiny_skia::Pixmap::new(w, h).unwrap();
-    let mut dst_peer = tiny_skia::Pixmap::new(w, h).unwrap();
-    dst_ours.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
-    dst_peer.fill(tiny_skia::Color::from_rgba8(10, 20, 30, 255));
-    let over = FragmentState {
-        color: ColorOp::Blend(BlendState::premultiplied_over()),
-        ..Default::default()
-    };
-    let paint = tiny_skia::PixmapPaint::default(); // SourceOver
-    let (ours, peer) = t.pair(
-        || {
-            let s = Surface::from_pixmap(&src_pm).unwrap();
-            let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
-            fragment::composite(black_box(&s), r, &mut d, 0, 0, &over).unwrap()
-        },
-        || {
-            dst_peer.draw_pixmap(
-                0,
-                0,
-                black_box(src_pm.as_ref()),
-                &paint,
-                tiny_skia::Transform::identity(),
-                None,
-            )
-        },
-    );
-    line(
-        "blend_srcover_rgba8",
-        w,
-        h,
-        ours,
-        "tiny-skia:draw_pixmap_source_over",
-        peer,
-        px,
-    );
-
-    // A constant 50 % colour.
-    let mut fill_paint = tiny_skia::Paint::default();
-    fill_paint.set_color_rgba8(200, 100, 50, 128);
-    fill_paint.anti_alias = false;
-    let rect = tiny_skia::Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap();
-    let premul = [100u8, 50, 25, 128];
-    let (ours, peer) = t.pair(
-        || {
-            let mut d = Surface::from_pixmap_mut(&mut dst_ours).unwrap();
-            fragment::fill_rect(&mut d, black_box(r), premul, &over).unwrap()
-        },
-        || dst_peer.fill_rect(black_box(rect), &fill_paint, tiny_skia::Transform::identity(), None),
-    );
-    line("fill_alpha50_rgba8", w, h, ours, "tiny-skia:fill_rect", peer, px);
 
     // Depth-tested spans, half the fragments passing.
     let mut color = Surface::new(w, h, Format::Rgba8888).unwrap();
