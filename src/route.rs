@@ -1,7 +1,7 @@
 //! Which loop a call took, for tests: a fast path that silently falls
 //! back to the general loop writes the same pixels, so only a record of
 //! the route can tell. Each plan, program or kernel choice calls
-//! [`taken`] with a fixed name; the record is kept only on a thread
+//! `taken` with a fixed name; the record is kept only on a thread
 //! inside [`trace`], so the cost elsewhere is one relaxed load.
 
 #[cfg(feature = "std")]
