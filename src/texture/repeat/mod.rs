@@ -4,19 +4,21 @@
 //! blends of `span::bilinear_piece` (then `span::blend_levels`), with the
 //! same operations in the same order on each lane, so the same bits.
 //!
-//! One kernel serves two widths: [`Lanes`] names the few vector
-//! operations it needs, on eight lanes with AVX2 ([`Avx2`]) and on sixteen
-//! with AVX-512 ([`Avx512`]); the entry points [`bilinear8`] and
-//! [`bilinear16`] compile it for each. A last part vector is read and
-//! written through lane masks, so a short span is one vector pass with no
-//! copies (padded copies were measured 6 % slower on the tunnel).
+//! One kernel serves three widths: [`Lanes`] names the few vector
+//! operations it needs, on four portable lanes (`portable::Wide4`, the
+//! kernel on every CPU: plain arrays that SSE2, NEON and simd128 keep in
+//! one register), on eight with AVX2 and on sixteen with AVX-512
+//! (`x86.rs`); the entry points `bilinear4`, `bilinear8` and `bilinear16`
+//! compile it for each. A last part vector is read and written through
+//! lane masks, so a short span is one vector pass with no copies (padded
+//! copies were measured 6 % slower on the tunnel).
 //!
 //! A row's two texels are neighbours in memory unless the column wraps:
 //! where no lane of a vector wraps, [`Lanes::load_pairs`] can read both
 //! with one 8-byte load a lane instead of two gathers. Which is faster
 //! depends on the CPU (three times on AMD's Zen 2, whose gathers are
-//! slow), so eight lanes time both once ([`loads_pay`]); sixteen lanes, on
-//! CPUs with AVX-512, gather.
+//! slow), so eight lanes time both once (`loads_pay`); sixteen lanes, on
+//! CPUs with AVX-512, gather; four portable lanes load each texel.
 
 mod portable;
 #[cfg(rasterops_x86)]
