@@ -30,7 +30,7 @@ pub(super) use x86::{bilinear16, bilinear8, loads_pay, Avx2};
 
 /// A level as the kernel reads it: its texels (width × height of them,
 /// below 2^31) and its power-of-two width and height.
-pub(super) type Level<'a> = super::span::KernelLevel<'a>;
+pub(super) type Level<'a> = (&'a [[u8; 4]], [u32; 2]);
 
 /// The vector operations of the kernel, on `N` lanes of 32 bits.
 ///

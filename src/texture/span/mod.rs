@@ -65,8 +65,8 @@ impl<const N: usize> SpanScratch<N> {
 pub(crate) type FixedPlan = (u32, u32, bool);
 
 /// A level as the vector kernel reads it: its texels (width × height of
-/// them) and its power-of-two sides (`repeat::Level`, which is this).
-pub(super) type KernelLevel<'t> = (&'t [[u8; 4]], [u32; 2]);
+/// them) and its power-of-two sides.
+pub(super) type KernelLevel<'t> = repeat::Level<'t>;
 
 /// A [`FixedPlan`] ready for the vector kernel ([`Texture::kernel_plan`]):
 /// the level read and, with its weight in 1/256, the level blended in.
