@@ -127,3 +127,23 @@ fn combine(msb_first: bool, a: u8, b: u8, sh: u32) -> u8 {
         (((b as u16) << 8 | a as u16) >> sh) as u8
     }
 }
+
+/// The bits written of a packed row's first and last destination bytes,
+/// for `bits` bits from bit `dphase` of the first over `nb` bytes (a row
+/// of one byte has both edges in the first; the last is then 0xff).
+pub(crate) fn edge_masks(msb: bool, dphase: usize, bits: usize, nb: usize) -> (u8, u8) {
+    let end = dphase + bits - 8 * (nb - 1);
+    if nb == 1 {
+        (byte_mask(msb, dphase, end), 0xff)
+    } else {
+        (byte_mask(msb, dphase, 8), byte_mask(msb, 0, end))
+    }
+}
+
+/// Where a packed row's destination byte j finds its source bits: source
+/// stream bytes k0 + j and k0 + j + 1 (k0 is −1 or 0), shifted by `sh`
+/// (0..8) bits.
+pub(crate) fn source_offset(sphase: usize, dphase: usize) -> (isize, u32) {
+    let base = sphase as isize - dphase as isize;
+    (base.div_euclid(8), base.rem_euclid(8) as u32)
+}

@@ -21,7 +21,6 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::packed;
 use crate::plane::{Plane, PlaneMut};
 use crate::surface::{Storage, StorageMut};
 use crate::{clip_blit, Error, Format, Rect, Rop, Rop3, Surface};
@@ -47,9 +46,8 @@ macro_rules! by_mode {
 }
 
 mod general;
-mod masked;
 mod memory;
-mod narrow;
+mod packed;
 mod plan;
 mod rows;
 mod shared;
@@ -467,7 +465,7 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         }
         (plan::Strategy::Packed(r), Source::Surface { plane, x, y, .. }) => {
             crate::route::taken("blit:packed");
-            rows::packed_rows(dst, rect, plane, *x, *y, r)
+            packed::packed_rows(dst, rect, plane, *x, *y, r)
         }
         (plan::Strategy::Permute(t), Source::Surface { plane, x, y, .. }) => {
             crate::route::taken("blit:permute");
@@ -527,8 +525,8 @@ fn tile_into(fmt: Format, tile_row: &[u8], pw: usize, px0: usize, out: &mut [u8]
         }
         None => {
             for i in 0..n {
-                let v = packed::get(fmt, tile_row, 0, (px0 + i) % pw);
-                packed::set(fmt, out, phase as u8, i, v);
+                let v = crate::packed::get(fmt, tile_row, 0, (px0 + i) % pw);
+                crate::packed::set(fmt, out, phase as u8, i, v);
             }
         }
     }

@@ -1,4 +1,6 @@
+use super::loops::*;
 use super::*;
+use crate::texture::{lerp8, Level};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -32,7 +34,7 @@ fn clamped_filters_are_the_wrapped_ones() {
             assert_eq!(&got[..n], &want[..], "{w}x{h}, {n} points");
             nearest_wrapped(&l, &u, &v, &s, &mut want);
             let mut got = vec![0u32; n];
-            nearest_piece::<PIECE, true>(&l, &u, &v, &mut got, &mut sc.bil.idx);
+            nearest_piece::<true>(&l, &u, &v, &mut got);
             assert_eq!(got, want, "nearest, {w}x{h}, {n} points");
         }
     }
@@ -364,115 +366,4 @@ fn line_plans_sample_what_the_span_sampler_gives() {
     let mut odd = Texture::from_texels(6, 4, vec![[9; 4]; 24]).unwrap();
     odd.generate_mipmaps(false);
     assert!(odd.line_plan(&d).is_none(), "sides not powers of two");
-}
-
-#[cfg(rasterops_x86)]
-#[test]
-fn trilinear_plan_in_registers_is_lod_piece_then_plan_piece() {
-    use crate::texture::LodMode;
-    if !crate::cpu::avx2() {
-        return;
-    }
-    let mut next = crate::test_rng::xorshift(0x510e_527f_ade6_82d1u64);
-    let special = [
-        0.0f32,
-        -0.0,
-        1e-40,
-        -3e-39,
-        1e30,
-        f32::INFINITY,
-        f32::NEG_INFINITY,
-        1.0,
-        0.5,
-    ];
-    for case in 0..4000 {
-        let n = 1 + case % 8;
-        let size = 1u32 << (next() % 10);
-        let tex = Texture::from_texels(size, size, vec![[0; 4]; (size * size) as usize]).unwrap();
-        let mut tex = tex;
-        tex.generate_mipmaps(false);
-        let mut s = Sampler::default();
-        let pick = |next: &mut dyn FnMut() -> u64, a: &[f32]| a[(next() % a.len() as u64) as usize];
-        // Biases near 66 lift the footprints of about 2^−66 texels
-        // (squares below f32's normal range) into the chain.
-        s.lod_bias = pick(&mut next, &[0.0, 0.5, -1.25, 3.0, 100.0, -100.0, 66.0, 70.5]);
-        s.min_lod = pick(&mut next, &[-1000.0, 0.0, 1.5, 4.0]);
-        s.max_lod = pick(&mut next, &[1000.0, 2.0, 0.25, 7.5]);
-        s.lod_mode = [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(next() % 3) as usize];
-        s.brilinear_band = pick(&mut next, &[0.375, 0.0, 0.1, 0.5, 0.7, f32::NAN]);
-        let d: Vec<Vec<f32>> = (0..4)
-            .map(|_| {
-                (0..n)
-                    .map(|_| match next() % 5 {
-                        0 => pick(&mut next, &special),
-                        1 => (next() % 100_000) as f32 / 1e6 - 0.05,
-                        2 => (next() % 1000) as f32 * 1e-23,
-                        _ => (next() % 1000) as f32 / 1000.0 * 2f32.powi((next() % 20) as i32 - 14),
-                    })
-                    .collect()
-            })
-            .collect();
-        let d = [&d[0][..], &d[1][..], &d[2][..], &d[3][..]];
-        let mut lambda = vec![0f32; n];
-        tex.lod_piece(d, &s, &mut lambda);
-        let rule = LevelRule::new(&s, tex.levels.len());
-        let mut sc = SpanScratch::<PIECE>::new();
-        plan_piece(&lambda, &rule, &mut sc.l1, &mut sc.wt, &mut sc.lin);
-        let k = PlanConsts::new(&tex, &s);
-        let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
-        // SAFETY: AVX2 was just detected; the slices hold n ≤ 8 points.
-        assert!(unsafe { short::trilinear_plan(d, &k, &mut level, &mut weight) });
-        assert_eq!(
-            &level[..n],
-            &sc.l1[..n],
-            "case {case}: levels, λ {lambda:?}, d {d:?}, {s:?}"
-        );
-        assert_eq!(
-            &weight[..n],
-            &sc.wt[..n],
-            "case {case}: weights, λ {lambda:?}, d {d:?}, {s:?}"
-        );
-    }
-}
-
-/// The AVX2 blends against `lerp8` word by word: every weight from 0
-/// to 256 with random words, and the extremes of every byte.
-#[cfg(rasterops_x86)]
-#[test]
-fn vector_blends_are_lerp8() {
-    if !crate::cpu::avx2() {
-        return;
-    }
-    let mut next = crate::test_rng::xorshift(0x6a09_e667_f3bc_c909u64);
-    let edge = [0u32, 0xffff_ffff, 0x00ff_00ff, 0xff00_ff00];
-    for w in 0..=256u32 {
-        for round in 0..4 {
-            let word = |next: &mut dyn FnMut() -> u64, i: usize| {
-                if round == 0 {
-                    edge[i % 4]
-                } else {
-                    next() as u32
-                }
-            };
-            let a: Vec<u32> = (0..16).map(|i| word(&mut next, i)).collect();
-            let b: Vec<u32> = (0..16).map(|i| word(&mut next, i + 1)).collect();
-            let ws: Vec<u32> = (0..16)
-                .map(|i| if i % 3 == 0 { w } else { (next() % 257) as u32 })
-                .collect();
-            let mut got = a.clone();
-            // SAFETY: AVX2 was just detected; all slices hold 16 words.
-            unsafe { short::levels(&mut got, &b, &ws) };
-            let want: Vec<u32> = (0..16).map(|i| lerp8(a[i], b[i], ws[i])).collect();
-            assert_eq!(got, want, "levels, w {w}");
-            let (fx, fy) = (&ws, &ws.iter().rev().copied().collect::<Vec<_>>());
-            let (r, c) = (&b, &a.iter().map(|x| x.rotate_left(8)).collect::<Vec<_>>());
-            let mut got = a.clone();
-            // SAFETY: as above.
-            unsafe { short::bilinear(&mut got, [r, &b, c, fx, fy]) };
-            let want: Vec<u32> = (0..16)
-                .map(|i| lerp8(lerp8(a[i], r[i], fx[i]), lerp8(b[i], c[i], fx[i]), fy[i]))
-                .collect();
-            assert_eq!(got, want, "bilinear, w {w}");
-        }
-    }
 }

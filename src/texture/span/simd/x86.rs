@@ -1,7 +1,9 @@
-//! AVX2 for the bilinear path: texel gathers, eight a time, and [`lerp8`]
+//! AVX2 twins of the span sampler's loops. The piece loop compiled for
+//! AVX2; for the bilinear path: texel gathers, eight a time, and [`lerp8`]
 //! on eight lanes for short runs padded to whole vectors (`repeat::lerp`:
 //! the same integer operations on each 16-bit half, no product or sum
-//! carrying across a half, 255·256 + 128 < 2^16), so the same bits.
+//! carrying across a half, 255·256 + 128 < 2^16), so the same bits; the
+//! LOD plans of eight points in registers.
 
 use core::arch::x86_64::*;
 
@@ -9,7 +11,7 @@ use core::arch::x86_64::*;
 #[inline(always)]
 unsafe fn lerp8(a: __m256i, b: __m256i, w: __m256i) -> __m256i {
     // SAFETY: the callers enable AVX2.
-    unsafe { super::super::repeat::lerp::<super::super::repeat::Avx2>(a, b, w) }
+    unsafe { crate::texture::repeat::lerp::<crate::texture::repeat::Avx2>(a, b, w) }
 }
 
 /// Eight words of `s` from word `i` (the caller's slices hold them).
@@ -64,7 +66,9 @@ pub(super) unsafe fn gather<const K: usize>(t: &[[u8; 4]], idx: [&mut [u32]; K])
     n
 }
 
+use super::super::{FixedPlan, Lod, SpanScratch};
 use super::PlanConsts;
+use crate::texture::{Sampler, Texture};
 
 /// `log2_branchless` on eight lanes: the same operations.
 #[inline(always)]
@@ -105,11 +109,14 @@ unsafe fn log2(x: __m256) -> __m256 {
 /// part ways).
 ///
 /// # Safety
-/// The CPU has AVX2; the slices of `d` are of one length, at most 8.
+/// The CPU has AVX2; the slices of `d` are of one length, at most 8;
+/// `size` is level 0's width and height, `max_abs` whether the LOD is
+/// `LodMode::MaxAbs`'s.
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn trilinear_plan(
     d: [&[f32]; 4],
     k: &PlanConsts,
+    (size, max_abs): ([f32; 2], bool),
     level: &mut [u32; 8],
     weight: &mut [u32; 8],
 ) -> bool {
@@ -124,14 +131,14 @@ pub(super) unsafe fn trilinear_plan(
     if nan(d0) || nan(d1) || nan(d2) || nan(d3) {
         return false;
     }
-    let (w, h) = (_mm256_set1_ps(k.size[0]), _mm256_set1_ps(k.size[1]));
+    let (w, h) = (_mm256_set1_ps(size[0]), _mm256_set1_ps(size[1]));
     let (ux, vx, uy, vy) = (
         _mm256_mul_ps(d0, w),
         _mm256_mul_ps(d1, h),
         _mm256_mul_ps(d2, w),
         _mm256_mul_ps(d3, h),
     );
-    let lambda = if k.max_abs {
+    let lambda = if max_abs {
         let abs = |x: __m256| _mm256_andnot_ps(_mm256_set1_ps(-0.0), x);
         log2(_mm256_max_ps(
             _mm256_max_ps(_mm256_max_ps(abs(ux), abs(vx)), abs(uy)),
@@ -243,6 +250,193 @@ pub(super) unsafe fn levels(a: &mut [u32], b: &[u32], w: &[u32]) {
         unsafe {
             let v = lerp8(load(a, i), load(b, i), load(w, i));
             _mm256_storeu_si256(a.as_mut_ptr().add(i).cast(), v);
+        }
+    }
+}
+
+/// `Texture::sample_span_any` compiled for AVX2 (8 lanes of 32 bits where
+/// the baseline has 4): the same operations, so the same bits.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn sample_span<const N: usize>(
+    tex: &Texture,
+    u: &[f32],
+    v: &[f32],
+    lod: Lod<'_>,
+    s: &Sampler,
+    out: &mut [[u8; 4]],
+    sc: &mut SpanScratch<N>,
+) {
+    tex.sample_span_any(u, v, lod, s, out, sc)
+}
+
+/// [`sample_span`] for one kind of LOD each: with the kind known, the
+/// other kinds' paths drop out, and with them the set-up the compiler
+/// hoists for them to the function's entry (a small triangle's span of 6
+/// points paid about 200 instructions of it a call).
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn sample_fixed<const N: usize>(
+    tex: &Texture,
+    u: &[f32],
+    v: &[f32],
+    lambda: f32,
+    plan: Option<FixedPlan>,
+    s: &Sampler,
+    out: &mut [[u8; 4]],
+    sc: &mut SpanScratch<N>,
+) {
+    tex.sample_span_any(u, v, Lod::Fixed(lambda, plan), s, out, sc)
+}
+
+/// See [`sample_fixed`].
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn sample_grad<const N: usize>(
+    tex: &Texture,
+    u: &[f32],
+    v: &[f32],
+    d: [&[f32]; 4],
+    s: &Sampler,
+    out: &mut [[u8; 4]],
+    sc: &mut SpanScratch<N>,
+) {
+    tex.sample_span_any(u, v, Lod::Grad(d), s, out, sc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::span::plan::{plan_piece, PlanConsts};
+    use crate::texture::span::{SpanScratch, PIECE};
+    use crate::texture::{lerp8, LevelRule};
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    #[test]
+    fn trilinear_plan_in_registers_is_lod_piece_then_plan_piece() {
+        use crate::texture::LodMode;
+        if !crate::cpu::avx2() {
+            return;
+        }
+        let mut next = crate::test_rng::xorshift(0x510e_527f_ade6_82d1u64);
+        let special = [
+            0.0f32,
+            -0.0,
+            1e-40,
+            -3e-39,
+            1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0,
+            0.5,
+        ];
+        for case in 0..4000 {
+            let n = 1 + case % 8;
+            let size = 1u32 << (next() % 10);
+            let tex = Texture::from_texels(size, size, vec![[0; 4]; (size * size) as usize]).unwrap();
+            let mut tex = tex;
+            tex.generate_mipmaps(false);
+            let mut s = Sampler::default();
+            let pick = |next: &mut dyn FnMut() -> u64, a: &[f32]| a[(next() % a.len() as u64) as usize];
+            // Biases near 66 lift the footprints of about 2^−66 texels
+            // (squares below f32's normal range) into the chain.
+            s.lod_bias = pick(&mut next, &[0.0, 0.5, -1.25, 3.0, 100.0, -100.0, 66.0, 70.5]);
+            s.min_lod = pick(&mut next, &[-1000.0, 0.0, 1.5, 4.0]);
+            s.max_lod = pick(&mut next, &[1000.0, 2.0, 0.25, 7.5]);
+            s.lod_mode = [LodMode::Exact, LodMode::MaxAbs, LodMode::Brilinear][(next() % 3) as usize];
+            s.brilinear_band = pick(&mut next, &[0.375, 0.0, 0.1, 0.5, 0.7, f32::NAN]);
+            let d: Vec<Vec<f32>> = (0..4)
+                .map(|_| {
+                    (0..n)
+                        .map(|_| match next() % 5 {
+                            0 => pick(&mut next, &special),
+                            1 => (next() % 100_000) as f32 / 1e6 - 0.05,
+                            2 => (next() % 1000) as f32 * 1e-23,
+                            _ => (next() % 1000) as f32 / 1000.0 * 2f32.powi((next() % 20) as i32 - 14),
+                        })
+                        .collect()
+                })
+                .collect();
+            let d = [&d[0][..], &d[1][..], &d[2][..], &d[3][..]];
+            let mut lambda = vec![0f32; n];
+            tex.lod_piece(d, &s, &mut lambda);
+            let rule = LevelRule::new(&s, tex.levels.len());
+            let mut sc = SpanScratch::<PIECE>::new();
+            plan_piece(&lambda, &rule, &mut sc.l1, &mut sc.wt, &mut sc.lin);
+            let k = PlanConsts::new(&tex, &s);
+            let (mut level, mut weight) = ([0u32; 8], [0u32; 8]);
+            // SAFETY: AVX2 was just detected; the slices hold n ≤ 8 points.
+            assert!(unsafe {
+                trilinear_plan(
+                    d,
+                    &k,
+                    (
+                        [tex.levels[0].width as f32, tex.levels[0].height as f32],
+                        s.lod_mode == LodMode::MaxAbs,
+                    ),
+                    &mut level,
+                    &mut weight,
+                )
+            });
+            assert_eq!(
+                &level[..n],
+                &sc.l1[..n],
+                "case {case}: levels, λ {lambda:?}, d {d:?}, {s:?}"
+            );
+            assert_eq!(
+                &weight[..n],
+                &sc.wt[..n],
+                "case {case}: weights, λ {lambda:?}, d {d:?}, {s:?}"
+            );
+        }
+    }
+
+    /// The AVX2 blends against `lerp8` word by word: every weight from 0
+    /// to 256 with random words, and the extremes of every byte.
+    #[test]
+    fn vector_blends_are_lerp8() {
+        if !crate::cpu::avx2() {
+            return;
+        }
+        let mut next = crate::test_rng::xorshift(0x6a09_e667_f3bc_c909u64);
+        let edge = [0u32, 0xffff_ffff, 0x00ff_00ff, 0xff00_ff00];
+        for w in 0..=256u32 {
+            for round in 0..4 {
+                let word = |next: &mut dyn FnMut() -> u64, i: usize| {
+                    if round == 0 {
+                        edge[i % 4]
+                    } else {
+                        next() as u32
+                    }
+                };
+                let a: Vec<u32> = (0..16).map(|i| word(&mut next, i)).collect();
+                let b: Vec<u32> = (0..16).map(|i| word(&mut next, i + 1)).collect();
+                let ws: Vec<u32> = (0..16)
+                    .map(|i| if i % 3 == 0 { w } else { (next() % 257) as u32 })
+                    .collect();
+                let mut got = a.clone();
+                // SAFETY: AVX2 was just detected; all slices hold 16 words.
+                unsafe { levels(&mut got, &b, &ws) };
+                let want: Vec<u32> = (0..16).map(|i| lerp8(a[i], b[i], ws[i])).collect();
+                assert_eq!(got, want, "levels, w {w}");
+                let (fx, fy) = (&ws, &ws.iter().rev().copied().collect::<Vec<_>>());
+                let (r, c) = (&b, &a.iter().map(|x| x.rotate_left(8)).collect::<Vec<_>>());
+                let mut got = a.clone();
+                // SAFETY: as above.
+                unsafe { bilinear(&mut got, [r, &b, c, fx, fy]) };
+                let want: Vec<u32> = (0..16)
+                    .map(|i| lerp8(lerp8(a[i], r[i], fx[i]), lerp8(b[i], c[i], fx[i]), fy[i]))
+                    .collect();
+                assert_eq!(got, want, "bilinear, w {w}");
+            }
         }
     }
 }

@@ -3,7 +3,7 @@
 //! 64-byte chunks, each
 //! chunk one shift of the source pair, one ternary-logic instruction (the
 //! mode and the edge mask together) and one store. The byte-stream loop
-//! of [`super::rows::packed_rows`] spends a 128-byte row's time on its two
+//! of [`super::shifter::packed_rows`] spends a 128-byte row's time on its two
 //! edge bytes and a call per chunk; here the edges are lanes of the first
 //! and last chunk.
 //!
@@ -24,12 +24,11 @@
 use crate::plane::{Plane, PlaneMut};
 use crate::{Rect, Rop};
 
-/// [`super::rows::packed_rows`] for rows of more than
+/// [`super::shifter::packed_rows`] for rows of more than
 /// [`super::narrow::MAX_BYTES`] bytes on a CPU with AVX-512 BW; false,
 /// having done nothing, elsewhere. Source and destination must not share
 /// bytes (the packed strategy's condition).
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) -> bool {
-    #[cfg(rasterops_x86)]
     if crate::cpu::avx512() {
         let rows = Rows::new(dst, rect, src, sx, sy);
         // A row of one chunk is stored with a lane mask over 64 bytes; the
@@ -42,7 +41,6 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         unsafe { avx512::run(&rows, rop) };
         return true;
     }
-    #[cfg(rasterops_x86)]
     if crate::cpu::avx2() {
         let rows = Rows::new(dst, rect, src, sx, sy);
         // Rows of one 32-byte chunk or less keep the byte loop: AVX2 has
@@ -54,12 +52,10 @@ pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: 
         unsafe { avx2::run(&rows, rop) };
         return true;
     }
-    let _ = (dst, rect, src, sx, sy, rop);
     false
 }
 
 /// One call's rows, the mode aside.
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 struct Rows<'a> {
     dst: &'a PlaneMut,
     src: &'a Plane,
@@ -79,7 +75,6 @@ struct Rows<'a> {
     last_m: u8,
 }
 
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 impl<'a> Rows<'a> {
     fn new(dst: &'a PlaneMut, rect: Rect, src: &'a Plane, sx: u32, sy: u32) -> Self {
         let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
@@ -88,8 +83,8 @@ impl<'a> Rows<'a> {
         let (_, sphase, _) = src.span(sx, sy, rect.w);
         let msb = dst.format.msb_first();
         let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;
-        let (first_m, last_m) = super::rows::edge_masks(msb, dphase, bits, nb);
-        let (k0, sh) = super::rows::source_offset(sphase, dphase);
+        let (first_m, last_m) = crate::packed::edge_masks(msb, dphase, bits, nb);
+        let (k0, sh) = crate::packed::source_offset(sphase, dphase);
         Rows {
             dst,
             src,
@@ -109,7 +104,6 @@ impl<'a> Rows<'a> {
 
 /// The lanes `i` of a 64-byte window starting at byte `start` of a span
 /// of `len` bytes for which `start + i` lies in the span.
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 fn lanes(start: isize, len: usize) -> u64 {
     let ones = |k: isize| match k {
         ..=0 => 0,
@@ -121,7 +115,6 @@ fn lanes(start: isize, len: usize) -> u64 {
 
 /// The per-call constants of the chunk walk, as scalars (the vector loop
 /// loads them).
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 struct Plan {
     /// Chunks a row, and where the last one starts (nb − 64, or 0).
     chunks: usize,
@@ -146,7 +139,6 @@ struct Plan {
     row_lanes: u64,
 }
 
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 impl Rows<'_> {
     /// The source pair's shifts and offsets, `(up, down, ax, bx)` (see
     /// [`Plan`]): for MSB-first bytes `a` is the byte itself, shifted up by
@@ -187,7 +179,6 @@ impl Rows<'_> {
     }
 }
 
-#[cfg(rasterops_x86)]
 mod avx512 {
     use super::{Plan, Rows};
     use crate::Rop;
@@ -293,7 +284,6 @@ mod avx512 {
     }
 }
 
-#[cfg(rasterops_x86)]
 mod avx2 {
     use super::Rows;
     use crate::Rop;
@@ -450,7 +440,6 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(rasterops_x86)]
     use crate::Format;
 
     /// `lanes` against its definition, lane by lane.
@@ -476,7 +465,6 @@ mod tests {
     /// 17 to 300 bytes (one chunk, two, and many, ending anywhere in a
     /// chunk; the first row's first and the last row's last source windows
     /// at the buffers' ends), all 16 modes and every packed format.
-    #[cfg(rasterops_x86)]
     #[test]
     fn chunked_rows_are_the_pixel_by_pixel_copy() {
         if !crate::cpu::avx2() {

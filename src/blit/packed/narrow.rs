@@ -1,7 +1,7 @@
 //! Packed rows of at most 16 bytes (a 64-pixel 1 bpp cursor or glyph
 //! strip at any bit offset): each row is one 128-bit number, shifted into
 //! the destination's alignment, combined by the mode and merged under one
-//! edge mask. The byte-stream loop of [`super::rows::packed_rows`] spends
+//! edge mask. The byte-stream loop of [`super::shifter::packed_rows`] spends
 //! most of such a row on its edge bytes and a short copy.
 //!
 //! With AVX-512 (BW and VL) a row is a masked 16-byte load, a 128-bit
@@ -17,7 +17,7 @@ use crate::{Rect, Rop};
 /// The widest row, in bytes, this path takes.
 pub(super) const MAX_BYTES: usize = 16;
 
-/// [`super::rows::packed_rows`] for rows whose source and destination
+/// [`super::shifter::packed_rows`] for rows whose source and destination
 /// spans are both at most [`MAX_BYTES`] long.
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
     let rows = Rows::new(dst, rect, src, sx, sy);
@@ -246,9 +246,9 @@ unsafe fn read<const N: usize>(p: *const u8) -> [u8; N] {
     unsafe { p.cast::<[u8; N]>().read_unaligned() }
 }
 
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 /// The ternary-logic immediate of `d' = m ? f(s, d) : d` for mode
 /// `code`, with operands (s, d, m): bit `4s + 2d + m` of the table.
+#[cfg(rasterops_x86)]
 pub(super) const fn table(code: u8) -> i32 {
     let rop = match Rop::from_code(code) {
         Some(r) => r,

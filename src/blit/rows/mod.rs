@@ -1,0 +1,202 @@
+//! The fast strategies of the plan (`plan::Strategy`), each a tight loop
+//! over whole rows, tested against the general loop with the fast paths
+//! switched off (tests/suite/blit_reference.rs). One family a file:
+//! same-format copies (`copy.rs`), mono expansion (`mono.rs`) and batched
+//! glyphs (`glyph.rs`); the walked, permuting, solid and fill loops here.
+//! Packed rows are `super::packed`.
+
+mod copy;
+mod glyph;
+mod mono;
+
+pub(super) use copy::{same_format_rows, same_format_rows_at};
+pub(super) use glyph::{glyph8, GlyphLine};
+pub(super) use mono::mono_direct;
+
+use crate::kernel::rop_kernel;
+use crate::plane::{Plane, PlaneMut};
+use crate::{Rect, Rop};
+
+/// A two-operand blit over bytes that source and destination share,
+/// walked in address order (forward: rows top to bottom, left to right;
+/// else the reverse), everything read from memory as the walk has left
+/// it: blitter hardware's order (`Walk`). A byte at a time, or with a
+/// colour key a pixel at a time (its result compared before it is
+/// written).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn walked_rows(
+    dst: &PlaneMut,
+    rect: Rect,
+    src: &Plane,
+    sx: u32,
+    sy: u32,
+    rop: Rop,
+    mask: u32,
+    key: Option<super::ColorKey>,
+    forward: bool,
+) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    let fmt = dst.format;
+    let bpp = fmt.bytes_per_pixel().unwrap_or(1);
+    // The plane mask's bytes in the format's byte order.
+    let mut m = [0u8; 4];
+    fmt.store_exact(mask & fmt.value_mask(), &mut m);
+    // A step is a byte, or with a key a pixel.
+    let step = if key.is_some() { bpp } else { 1 };
+    let (h, n) = (rect.h as usize, nb / step);
+    for i in 0..h * n {
+        let k = if forward { i } else { h * n - 1 - i };
+        let (r, b) = (k / n, (k % n) * step);
+        // SAFETY: bytes b..b + step of row r lie inside both planes (`rows`
+        // checked their first and last rows; b + step <= nb). The bytes may
+        // alias, so they are read and written through raw pointers, and
+        // no reference to them is made.
+        unsafe {
+            let sp = src.ptr.add(s0 + r * src.stride + b);
+            let dp = dst.ptr.add(d0 + r * dst.stride + b);
+            let (mut sv, mut out) = ([0u8; 4], [0u8; 4]);
+            for j in 0..step {
+                let (s, d) = (sp.add(j).read(), dp.add(j).read());
+                (sv[j], out[j]) = (s, rop.apply(s as u32, d as u32) as u8);
+            }
+            if let Some(k) = key {
+                let cm = fmt.color_mask() & k.mask;
+                let tested = match k.rule {
+                    super::KeyRule::Source => &sv,
+                    super::KeyRule::Result => &out,
+                };
+                if crate::packed::get(fmt, &tested[..step], 0, 0) & cm == k.value & cm {
+                    continue;
+                }
+            }
+            for (j, &o) in out[..step].iter().enumerate() {
+                let mb = m[(b + j) % bpp];
+                let d = dp.add(j).read();
+                dp.add(j).write((o & mb) | (d & !mb));
+            }
+        }
+    }
+}
+
+/// A copy between 32-bit formats that only moves bytes: destination byte
+/// `k` of each pixel is source byte `t[k]`, or 0xFF where `t[k]` is 4.
+pub(super) fn permuted_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, t: [u8; 4]) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+    // Per destination byte: the shift that brings its source byte down, a
+    // mask that keeps it (0 for a constant byte), and the constants.
+    let shift: [u32; 4] = core::array::from_fn(|k| 8 * (t[k] as u32 & 3));
+    let keep: [u32; 4] = core::array::from_fn(|k| if t[k] < 4 { 0xff } else { 0 });
+    let ones = (0..4).fold(0u32, |c, k| if t[k] < 4 { c } else { c | 0xff << (8 * k) });
+    for r in 0..rect.h as usize {
+        // SAFETY: as in `same_format_rows`: both rows lie inside their
+        // planes, and the plan takes this path only when the planes do not
+        // share bytes (or reads a snapshot), so the slices do not alias.
+        let (d, s) = unsafe {
+            (
+                core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb),
+                core::slice::from_raw_parts(src.ptr.add(s0 + r * src.stride), nb),
+            )
+        };
+        permute_row(d, s, shift, keep, ones);
+    }
+}
+
+fn permute_row(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
+    #[cfg(rasterops_x86)]
+    if crate::cpu::avx2() {
+        // SAFETY: the CPU has just been found to have AVX2.
+        return unsafe { permute_row_avx2(d, s, shift, keep, ones) };
+    }
+    permute_row_any(d, s, shift, keep, ones)
+}
+
+/// The same loop compiled for AVX2 (8 pixels a step).
+#[cfg(rasterops_x86)]
+#[target_feature(enable = "avx2")]
+fn permute_row_avx2(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
+    permute_row_any(d, s, shift, keep, ones)
+}
+
+#[inline(always)]
+fn permute_row_any(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
+    for (d, s) in d.chunks_exact_mut(4).zip(s.chunks_exact(4)) {
+        let v = u32::from_le_bytes([s[0], s[1], s[2], s[3]]);
+        let mut o = ones;
+        for k in 0..4 {
+            o |= ((v >> shift[k]) & keep[k]) << (8 * k);
+        }
+        d.copy_from_slice(&o.to_le_bytes());
+    }
+}
+
+/// Solid fill of whole-byte pixels under a two-operand mode.
+pub(super) fn solid_rows(dst: &PlaneMut, rect: Rect, rop: Rop, row: &[u8]) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    let kern = rop_kernel(rop);
+    for r in 0..rect.h as usize {
+        // SAFETY: as in `same_format_rows`; the solid row is our own.
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
+        kern(d, &row[..nb]);
+    }
+}
+
+/// A copy-mode fill of whole-byte pixels: each row written from `block`,
+/// `L` bytes of whole pixels, as fixed-size copies the compiler turns into
+/// vector stores (no row buffer to build, no copy call per row).
+/// A fill in copy mode of whole-byte pixels: rows written from a block of
+/// whole pixels.
+pub(super) fn fill(dst: &PlaneMut, rect: Rect, raw: u32) {
+    let bpp = dst.format.bytes_per_pixel().unwrap_or(1);
+    let mut px = [0u8; 4];
+    dst.format.store_exact(raw, &mut px);
+    // 64 bytes of whole pixels (48 of them for 3-byte pixels), built by
+    // copies: a `%` per byte would cost a division each.
+    let mut block = [0u8; 64];
+    for c in block.chunks_exact_mut(bpp) {
+        c.copy_from_slice(&px[..bpp]);
+    }
+    match bpp {
+        3 => {
+            let mut b48 = [0u8; 48];
+            b48.copy_from_slice(&block[..48]);
+            fill_rows::<48>(dst, rect, &b48)
+        }
+        _ => fill_rows::<64>(dst, rect, &block),
+    }
+}
+
+fn fill_rows<const L: usize>(dst: &PlaneMut, rect: Rect, block: &[u8; L]) {
+    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+    // Rows that follow each other without a gap (a full-width fill of a
+    // tight surface, a clear) are one long row: the block is whole pixels
+    // repeated, so it reads the same from any pixel boundary.
+    let (nb, h) = if dst.stride == nb {
+        (nb * rect.h as usize, 1)
+    } else {
+        (nb, rect.h as usize)
+    };
+    for r in 0..h {
+        // SAFETY: as in `same_format_rows`: rows 0 and h-1 were
+        // bounds-checked by `rows`, and the rows between lie between them
+        // (a merged row spans exactly those bytes, each stride being one
+        // row).
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb) };
+        let mut chunks = d.chunks_exact_mut(L);
+        for c in &mut chunks {
+            c.copy_from_slice(block);
+        }
+        let tail = chunks.into_remainder();
+        let n = tail.len();
+        // Rows of whole blocks (a 64-pixel row of 32 bpp) call no memcpy.
+        if n > 0 {
+            tail.copy_from_slice(&block[..n]);
+        }
+    }
+}
+
+/// The widest vector instructions a loop may use: [`crate::cpu::level`],
+/// or less where a test asks for it (so that every twin is tested on a
+/// CPU that would pick the widest).
+pub(super) use crate::cpu::Level as Isa;
