@@ -174,14 +174,13 @@ pub fn with_level<R>(cap: Level, f: impl FnOnce() -> R) -> R {
 
 /// Whether the AVX2 twins may run on this thread.
 #[inline(always)]
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
 pub(crate) fn avx2() -> bool {
     level() >= Level::Avx2
 }
 
 /// Whether the AVX-512 twins may run on this thread.
 #[inline(always)]
-#[cfg_attr(not(rasterops_x86), allow(dead_code))]
+#[cfg(rasterops_x86)]
 pub(crate) fn avx512() -> bool {
     level() >= Level::Avx512
 }
