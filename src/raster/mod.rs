@@ -8,6 +8,7 @@
 //! `n + (f − n)(z_ndc + 1)/2`, front faces are counter-clockwise as seen by
 //! the viewer (configurable).
 
+mod auto;
 mod clip;
 pub mod math;
 mod setup;
@@ -15,8 +16,9 @@ pub mod shade;
 pub mod shaders;
 mod span;
 
+pub use auto::LodLine;
 pub use math::{Mat4, Vec4};
-pub use setup::{FragmentIn, LodLine};
+pub use setup::FragmentIn;
 pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 
 use crate::fragment::{check_target, DepthStencil, FragmentState, Span, SpanProgram};

@@ -9,7 +9,8 @@
 
 use core::cell::{Cell, Ref, RefCell};
 
-use super::setup::{LodLine, Setup};
+use super::auto::LodLine;
+use super::setup::Setup;
 use super::{FragmentIn, Interpolation};
 
 /// The most pixels a [`SpanIn`] covers; longer runs come in pieces.
