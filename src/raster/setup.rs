@@ -140,7 +140,215 @@ pub(crate) enum Built<const N: usize> {
     Empty { interp: Interpolation },
 }
 
+/// A triangle's vertices in window space: snapped to the sub-pixel grid
+/// (`x`, `y`, in units of 2^−(s+1) pixel), exact (`fx`, `fy`), window
+/// depth and 1/w.
+#[derive(Clone, Copy)]
+struct Window {
+    x: [i64; 3],
+    y: [i64; 3],
+    fx: [f64; 3],
+    fy: [f64; 3],
+    z: [f64; 3],
+    inv_w: [f64; 3],
+}
+
+impl Window {
+    /// The vertices of `t` through `rs`'s viewport with `s` sub-pixel
+    /// bits; `None` where one lands outside the window range the clip
+    /// stage keeps (so that no edge product overflows).
+    fn of<const N: usize>(t: &[Vertex<N>; 3], rs: &RasterState, s: u32) -> Option<Self> {
+        let vp = &rs.viewport;
+        let mut w = Window {
+            x: [0; 3],
+            y: [0; 3],
+            fx: [0.0; 3],
+            fy: [0.0; 3],
+            z: [0.0; 3],
+            inv_w: [0.0; 3],
+        };
+        for (i, v) in t.iter().enumerate() {
+            let p = v.position;
+            let pw = p[3] as f64;
+            let (nx, ny, nz) = (p[0] as f64 / pw, p[1] as f64 / pw, p[2] as f64 / pw);
+            let wx = vp.x as f64 + (nx + 1.0) * 0.5 * vp.width as f64;
+            let wy = vp.y as f64 + (1.0 - ny) * 0.5 * vp.height as f64;
+            let lim = super::clip::MAX_WINDOW as f64;
+            if !(wx.abs() <= lim && wy.abs() <= lim) {
+                return None;
+            }
+            let snap = |v: f64| floor_small(v * (1u64 << s) as f64 + 0.5) * 2;
+            w.x[i] = snap(wx);
+            w.y[i] = snap(wy);
+            (w.fx[i], w.fy[i]) = (wx, wy);
+            w.z[i] = vp.near as f64 + (vp.far as f64 - vp.near as f64) * (nz + 1.0) * 0.5;
+            w.inv_w[i] = 1.0 / pw;
+        }
+        Some(w)
+    }
+
+    /// The same triangle with its other orientation.
+    fn swap_last_two(&mut self) {
+        self.x.swap(1, 2);
+        self.y.swap(1, 2);
+        self.fx.swap(1, 2);
+        self.fy.swap(1, 2);
+        self.z.swap(1, 2);
+        self.inv_w.swap(1, 2);
+    }
+}
+
+/// A triangle's interpolation planes (see [`Setup`]'s fields) and its
+/// vertices in pixel indices.
+struct Planes<const N: usize> {
+    inv_w_plane: [f64; 3],
+    u_plane: [[f64; 3]; N],
+    a_plane: [[f64; 3]; N],
+    z_plane: [f64; 3],
+    vertex_px: [(f64, f64); 3],
+}
+
+impl<const N: usize> Planes<N> {
+    /// The planes of the triangle `w` (re-oriented so that `edges` hold
+    /// its inside, `area2` twice its snapped area) with varyings `var`;
+    /// with `affine` the varyings' own planes, else those of varying/w.
+    fn new(edges: &Edges, area2: i64, w: &Window, var: &[[f32; N]; 3], affine: bool) -> Self {
+        let Edges { a, b, c, unit, .. } = *edges;
+        let Window { x, y, fx, fy, z, inv_w } = *w;
+        // λ_i = A_i·px + B_i·py + C_i at pixel centres.
+        // The barycentric plane of the edge function a·X + b·Y + c over the
+        // doubled area, in pixel indices: X = unit·px + unit/2 (the centre).
+        let bary = |(a, b, c): (f64, f64, f64), area: f64, unit: f64| {
+            [
+                a * unit / area,
+                b * unit / area,
+                (a * (unit / 2.0) + b * (unit / 2.0) + c) / area,
+            ]
+        };
+        let lam: [[f64; 3]; 3] =
+            core::array::from_fn(|i| bary((a[i] as f64, b[i] as f64, c[i] as f64), area2 as f64, unit as f64));
+        let plane = |lam: &[[f64; 3]; 3], q: [f64; 3]| -> [f64; 3] {
+            core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum())
+        };
+        // Coverage and depth follow the snapped vertices (watertight edges,
+        // exact depth slopes); the varyings follow the exact ones, so that
+        // snapping moves no texture coordinate (on a floor to the horizon a
+        // 1/512-pixel move is many texel rows). A covered pixel centre is
+        // then at most the snapping move outside the exact triangle, and
+        // the planes extrapolate that far. A triangle that snapping
+        // flattens to under half its area (a far sliver) would make that
+        // extrapolation steep: it keeps the snapped planes.
+        let exact_area = (fx[1] - fx[0]) * (fy[2] - fy[0]) - (fy[1] - fy[0]) * (fx[2] - fx[0]);
+        let snapped_area = area2 as f64 / (unit * unit) as f64;
+        // Without varyings nothing reads these planes' values (1/w only
+        // divides varyings), so the snapped ones serve.
+        let exact_lam = (N > 0 && exact_area >= snapped_area / 2.0).then(|| {
+            core::array::from_fn(|i| {
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let (dx, dy) = (fx[k] - fx[j], fy[k] - fy[j]);
+                bary((-dy, dx, dy * fx[j] - dx * fy[j]), exact_area, 1.0)
+            })
+        });
+        let vary = exact_lam.as_ref().unwrap_or(&lam);
+        // Without varyings nothing reads 1/w either, nor the vertices in
+        // pixels (the varyings' derivative bounds).
+        let inv_w_plane = if N == 0 { [0.0; 3] } else { plane(vary, inv_w) };
+        // Affine interpolation reads the varyings' planes, every other
+        // mode the planes of varying/w: only one set is needed.
+        let u_plane = core::array::from_fn(|k| {
+            if affine {
+                [0.0; 3]
+            } else {
+                plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64))
+            }
+        });
+        let a_plane = core::array::from_fn(|k| {
+            if affine {
+                plane(vary, core::array::from_fn(|i| var[i][k] as f64))
+            } else {
+                [0.0; 3]
+            }
+        });
+        let z_plane = plane(&lam, z);
+        // 1/unit is a power of two: multiplying by it divides exactly.
+        let per_unit = 1.0 / unit as f64;
+        let vertex_px: [(f64, f64); 3] = if N == 0 {
+            [(0.0, 0.0); 3]
+        } else {
+            core::array::from_fn(|i| (x[i] as f64 * per_unit - 0.5, y[i] as f64 * per_unit - 0.5))
+        };
+        Planes {
+            inv_w_plane,
+            u_plane,
+            a_plane,
+            z_plane,
+            vertex_px,
+        }
+    }
+}
+
+/// `Interpolation::Auto`'s choice for a triangle: affine where the
+/// affine error bound (from the 1/w ratio across the triangle and the
+/// widest varying range) is within its budget; other modes as they are.
+fn resolve_interpolation<const N: usize>(mode: Interpolation, inv_w: &[f64; 3], var: &[[f32; N]; 3]) -> Interpolation {
+    let Interpolation::Auto { max_error } = mode else {
+        return mode;
+    };
+    let (lo, hi) = (
+        inv_w.iter().cloned().fold(f64::MAX, f64::min),
+        inv_w.iter().cloned().fold(f64::MIN, f64::max),
+    );
+    let r = (hi / lo) as f32;
+    let q = crate::float::sqrt(r);
+    let range = (0..N).map(|k| {
+        let v = [var[0][k], var[1][k], var[2][k]];
+        v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
+    });
+    let worst = range.fold(0f32, f32::max) * (q - 1.0) / (q + 1.0);
+    if lo > 0.0 && worst <= max_error {
+        Interpolation::Affine
+    } else {
+        Interpolation::Perspective
+    }
+}
+
 impl Edges {
+    /// The edge functions of the (counter-clockwise in these units)
+    /// snapped vertices `x`, `y` with `s` sub-pixel bits, with the
+    /// top-left rule's biases, and their box of pixel centres.
+    fn new(x: &[i64; 3], y: &[i64; 3], s: u32) -> Self {
+        let unit = 1i64 << (s + 1);
+        let (mut a, mut b, mut c, mut bias) = ([0i64; 3], [0i64; 3], [0i64; 3], [0i64; 3]);
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let (dx, dy) = (x[k] - x[j], y[k] - y[j]);
+            a[i] = -dy;
+            b[i] = dx;
+            c[i] = dy * x[j] - dx * y[j];
+            // Inside is E > 0. A left edge has dy < 0; a top edge is
+            // horizontal with dx > 0. Their centres are in.
+            bias[i] = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
+        }
+        let half = unit / 2;
+        // `unit` is 2^(s+1): an arithmetic shift is the floored division.
+        let to_px_hi = |v: i64| (v - half) >> (s + 1);
+        let to_px_lo = |v: i64| -((half - v) >> (s + 1));
+        let (xmin, xmax) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
+        let (ymin, ymax) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
+        Edges {
+            a,
+            b,
+            c,
+            bias,
+            unit,
+            half,
+            px0: to_px_lo(xmin),
+            px1: to_px_hi(xmax),
+            py0: to_px_lo(ymin),
+            py1: to_px_hi(ymax),
+        }
+    }
+
     /// The pixel box `(bx0, bx1, by0, by1)` inside `bounds`, if any.
     #[inline]
     fn box_within(&self, bounds: Rect) -> Option<(i64, i64, i64, i64)> {
@@ -211,34 +419,13 @@ impl<const N: usize> Setup<N> {
         ids: &mut TriangleIds,
         within: Option<Rect>,
     ) -> Built<N> {
-        let vp = &rs.viewport;
         let s = rs.subpixel_bits.min(8);
         let unit = 1i64 << (s + 1);
-        let mut x = [0i64; 3];
-        let mut y = [0i64; 3];
-        let mut z = [0f64; 3];
-        let mut inv_w = [0f64; 3];
-        // The exact window positions, for the attribute planes.
-        let (mut fx, mut fy) = ([0f64; 3], [0f64; 3]);
-        for i in 0..3 {
-            let p = t[i].position;
-            let w = p[3] as f64;
-            let (nx, ny, nz) = (p[0] as f64 / w, p[1] as f64 / w, p[2] as f64 / w);
-            let wx = vp.x as f64 + (nx + 1.0) * 0.5 * vp.width as f64;
-            let wy = vp.y as f64 + (1.0 - ny) * 0.5 * vp.height as f64;
-            let lim = super::clip::MAX_WINDOW as f64;
-            if !(wx.abs() <= lim && wy.abs() <= lim) {
-                return Built::Degenerate;
-            }
-            let snap = |v: f64| floor_small(v * (1u64 << s) as f64 + 0.5) * 2;
-            x[i] = snap(wx);
-            y[i] = snap(wy);
-            (fx[i], fy[i]) = (wx, wy);
-            z[i] = vp.near as f64 + (vp.far as f64 - vp.near as f64) * (nz + 1.0) * 0.5;
-            inv_w[i] = 1.0 / w;
-        }
+        let Some(mut win) = Window::of(t, rs, s) else {
+            return Built::Degenerate;
+        };
         let area = |x: &[i64; 3], y: &[i64; 3]| (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-        let mut area2 = area(&x, &y);
+        let mut area2 = area(&win.x, &win.y);
         if area2 == 0 {
             return Built::Degenerate;
         }
@@ -248,67 +435,13 @@ impl<const N: usize> Setup<N> {
         let front_facing = (area2 < 0) == rs.front_ccw;
         let mut var = [t[0].varyings, t[1].varyings, t[2].varyings];
         if area2 < 0 {
-            x.swap(1, 2);
-            y.swap(1, 2);
-            fx.swap(1, 2);
-            fy.swap(1, 2);
-            z.swap(1, 2);
-            inv_w.swap(1, 2);
+            win.swap_last_two();
             var.swap(1, 2);
             area2 = -area2;
         }
-        let (mut a, mut b, mut c, mut bias) = ([0i64; 3], [0i64; 3], [0i64; 3], [0i64; 3]);
-        for i in 0..3 {
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            let (dx, dy) = (x[k] - x[j], y[k] - y[j]);
-            a[i] = -dy;
-            b[i] = dx;
-            c[i] = dy * x[j] - dx * y[j];
-            // Inside is E > 0. A left edge has dy < 0; a top edge is
-            // horizontal with dx > 0. Their centres are in.
-            bias[i] = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
-        }
-        let half = unit / 2;
-        // `unit` is 2^(s+1): an arithmetic shift is the floored division.
-        let to_px_hi = |v: i64| (v - half) >> (s + 1);
-        let to_px_lo = |v: i64| -((half - v) >> (s + 1));
-        let (xmin, xmax) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
-        let (ymin, ymax) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
-        let edges = Edges {
-            a,
-            b,
-            c,
-            bias,
-            unit,
-            half,
-            px0: to_px_lo(xmin),
-            px1: to_px_hi(xmax),
-            py0: to_px_lo(ymin),
-            py1: to_px_hi(ymax),
-        };
-        // Interpolation::Auto's choice: the affine error bound from the
-        // depth ratio across the triangle and the widest varying range.
-        let interp = || match rs.interpolation {
-            Interpolation::Auto { max_error } => {
-                let (lo, hi) = (
-                    inv_w.iter().cloned().fold(f64::MAX, f64::min),
-                    inv_w.iter().cloned().fold(f64::MIN, f64::max),
-                );
-                let r = (hi / lo) as f32;
-                let q = crate::float::sqrt(r);
-                let range = (0..N).map(|k| {
-                    let v = [var[0][k], var[1][k], var[2][k]];
-                    v.iter().cloned().fold(f32::MIN, f32::max) - v.iter().cloned().fold(f32::MAX, f32::min)
-                });
-                let worst = range.fold(0f32, f32::max) * (q - 1.0) / (q + 1.0);
-                if lo > 0.0 && worst <= max_error {
-                    Interpolation::Affine
-                } else {
-                    Interpolation::Perspective
-                }
-            }
-            other => other,
-        };
+        let edges = Edges::new(&win.x, &win.y, s);
+        let Edges { a, b, .. } = edges;
+        let interp = || resolve_interpolation(rs.interpolation, &win.inv_w, &var);
         if let Some(bounds) = within {
             if rs.cull.discards(front_facing) {
                 return Built::Culled;
@@ -322,74 +455,18 @@ impl<const N: usize> Setup<N> {
             }
         }
         let inv = unit as f64 / area2 as f64;
-        let dzdx = (0..3).map(|i| a[i] as f64 * inv * z[i]).sum::<f64>();
-        let dzdy = (0..3).map(|i| b[i] as f64 * inv * z[i]).sum::<f64>();
+        let dzdx = (0..3).map(|i| a[i] as f64 * inv * win.z[i]).sum::<f64>();
+        let dzdy = (0..3).map(|i| b[i] as f64 * inv * win.z[i]).sum::<f64>();
         let (factor, units) = rs.polygon_offset;
         let depth_offset = factor as f64 * dzdx.abs().max(dzdy.abs()) + units as f64 * depth_res;
-        // λ_i = A_i·px + B_i·py + C_i at pixel centres.
-        // The barycentric plane of the edge function a·X + b·Y + c over the
-        // doubled area, in pixel indices: X = unit·px + unit/2 (the centre).
-        let bary = |(a, b, c): (f64, f64, f64), area: f64, unit: f64| {
-            [
-                a * unit / area,
-                b * unit / area,
-                (a * (unit / 2.0) + b * (unit / 2.0) + c) / area,
-            ]
-        };
-        let lam: [[f64; 3]; 3] =
-            core::array::from_fn(|i| bary((a[i] as f64, b[i] as f64, c[i] as f64), area2 as f64, unit as f64));
-        let plane = |lam: &[[f64; 3]; 3], q: [f64; 3]| -> [f64; 3] {
-            core::array::from_fn(|k| (0..3).map(|i| lam[i][k] * q[i]).sum())
-        };
-        // Coverage and depth follow the snapped vertices (watertight edges,
-        // exact depth slopes); the varyings follow the exact ones, so that
-        // snapping moves no texture coordinate (on a floor to the horizon a
-        // 1/512-pixel move is many texel rows). A covered pixel centre is
-        // then at most the snapping move outside the exact triangle, and
-        // the planes extrapolate that far. A triangle that snapping
-        // flattens to under half its area (a far sliver) would make that
-        // extrapolation steep: it keeps the snapped planes.
-        let exact_area = (fx[1] - fx[0]) * (fy[2] - fy[0]) - (fy[1] - fy[0]) * (fx[2] - fx[0]);
-        let snapped_area = area2 as f64 / (unit * unit) as f64;
-        // Without varyings nothing reads these planes' values (1/w only
-        // divides varyings), so the snapped ones serve.
-        let exact_lam = (N > 0 && exact_area >= snapped_area / 2.0).then(|| {
-            core::array::from_fn(|i| {
-                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-                let (dx, dy) = (fx[k] - fx[j], fy[k] - fy[j]);
-                bary((-dy, dx, dy * fx[j] - dx * fy[j]), exact_area, 1.0)
-            })
-        });
-        let vary = exact_lam.as_ref().unwrap_or(&lam);
-        // Without varyings nothing reads 1/w either, nor the vertices in
-        // pixels (the varyings' derivative bounds).
-        let inv_w_plane = if N == 0 { [0.0; 3] } else { plane(vary, inv_w) };
-        // Affine interpolation reads the varyings' planes, every other
-        // mode the planes of varying/w: only one set is needed.
         let interp = interp();
-        let affine = interp == Interpolation::Affine;
-        let u_plane = core::array::from_fn(|k| {
-            if affine {
-                [0.0; 3]
-            } else {
-                plane(vary, core::array::from_fn(|i| inv_w[i] * var[i][k] as f64))
-            }
-        });
-        let a_plane = core::array::from_fn(|k| {
-            if affine {
-                plane(vary, core::array::from_fn(|i| var[i][k] as f64))
-            } else {
-                [0.0; 3]
-            }
-        });
-        let z_plane = plane(&lam, z);
-        // 1/unit is a power of two: multiplying by it divides exactly.
-        let per_unit = 1.0 / unit as f64;
-        let vertex_px: [(f64, f64); 3] = if N == 0 {
-            [(0.0, 0.0); 3]
-        } else {
-            core::array::from_fn(|i| (x[i] as f64 * per_unit - 0.5, y[i] as f64 * per_unit - 0.5))
-        };
+        let Planes {
+            inv_w_plane,
+            u_plane,
+            a_plane,
+            z_plane,
+            vertex_px,
+        } = Planes::new(&edges, area2, &win, &var, interp == Interpolation::Affine);
         Built::Ready(Setup {
             id: ids.take(),
             vertex_px,
