@@ -199,34 +199,7 @@ impl Texture {
     ) {
         let n = out.len().min(N);
         let out = &mut out[..n];
-        // Finite, and within the range where the loops' conversions are
-        // exact (texel coordinates in 1/256 below 2^31 at level 0, the
-        // largest); borders and anisotropy are the float filters' too.
-        let l0 = &self.levels[0];
-        let finite = fixed_range(u, l0.width as f32 * 256.0) & fixed_range(v, l0.height as f32 * 256.0);
-        let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
-        let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
-        if !finite && n > 1 && !border && !aniso {
-            // Some points are not the loops': each point on its own.
-            let mut one = SpanScratch::<1>::new();
-            for i in 0..n {
-                let lod = match lod {
-                    Lod::Grad(d) => Lod::Grad(d.map(|d| &d[i..i + 1])),
-                    Lod::PerPoint(l) => Lod::PerPoint(&l[i..i + 1]),
-                    fixed => fixed,
-                };
-                self.sample_piece(&u[i..i + 1], &v[i..i + 1], lod, s, &mut out[i..i + 1], &mut one);
-            }
-            return;
-        }
-        if border || !finite || aniso {
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = to_rgba8(match lod {
-                    Lod::Grad(d) => self.sample(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
-                    Lod::Fixed(l, _) => self.sample_lod(u[i], v[i], l, s),
-                    Lod::PerPoint(l) => self.sample_lod(u[i], v[i], l[i], s),
-                });
-            }
+        if self.sample_outside_loops(u, v, lod, s, out) {
             return;
         }
         let SpanScratch {
@@ -246,7 +219,8 @@ impl Texture {
             // Level 0 with the one filter: the whole piece is one run.
             let (u, v, linear, m) = (&u[..n], &v[..n], s.min_filter == Filter::Linear, padded(0, n, N));
             return self.sample_levels(0, None, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
-        } else if let Lod::Fixed(l, plan) = lod {
+        }
+        if let Lod::Fixed(l, plan) = lod {
             // One λ: one plan for the whole piece, then one run (or one
             // colour, where the levels it reads are).
             let (a, w, linear) = plan.unwrap_or_else(|| fixed_plan(self, l, s));
@@ -259,43 +233,9 @@ impl Texture {
             }
             let b = (w != 0).then(|| ((a + 1).min(top), &wt[..m]));
             return self.sample_levels(a, b, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
-        } else {
-            // A short piece (a small triangle's span): LOD, plan and
-            // samples in registers, where its points read one pair of levels;
-            // where they read several, its plan in the arrays.
-            let mut planned = false;
-            if let Lod::Grad(d) = lod {
-                if n <= LANES {
-                    match self.trilinear_in_registers(u, v, d, s, out) {
-                        Short::Sampled => return,
-                        Short::Planned(level, weight) => {
-                            l1[..n].copy_from_slice(&level[..n]);
-                            wt[..n].copy_from_slice(&weight[..n]);
-                            lin[..n].fill(1);
-                            planned = true;
-                        }
-                        Short::Declined => {}
-                    }
-                }
-            }
-            // Pieces of up to two vectors plan in registers too (the
-            // tunnel: 396.5 -> 390.3 instructions/px); longer ones through
-            // the compiler's loops, which beat eight at a time there (the
-            // floor's pieces of 128: 57.2 against 60.1).
-            if !planned && n > LANES && n <= 2 * LANES {
-                if let Lod::Grad(d) = lod {
-                    planned = self.plan_in_registers(d, s, n, [l1, wt, lin]);
-                }
-            }
-            if !planned {
-                match lod {
-                    Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
-                    Lod::Fixed(l, _) => lambda[..n].fill(l),
-                    Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
-                }
-                let rule = LevelRule::new(s, self.levels.len());
-                plan_piece(&lambda[..n], &rule, l1, wt, lin);
-            }
+        }
+        if self.plan_points(u, v, lod, s, out, [l1, wt, lin], lambda) {
+            return;
         }
         // Runs of points that read the same two levels with one filter go
         // through the array loops; a run is usually the whole piece.
@@ -320,6 +260,92 @@ impl Texture {
             self.sample_levels(a, blend, f != 0, u, v, s, &mut out[r], scratch, bil);
             start = end;
         }
+    }
+
+    /// The piece's samples where the fixed-point loops do not serve it,
+    /// true where it wrote them: borders and anisotropy are the float
+    /// filters'; so are points outside the range where the loops'
+    /// conversions are exact (texel coordinates in 1/256 below 2^31 at
+    /// level 0, the largest), each on its own.
+    #[inline(always)]
+    fn sample_outside_loops(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) -> bool {
+        let n = out.len();
+        let l0 = &self.levels[0];
+        let finite = fixed_range(u, l0.width as f32 * 256.0) & fixed_range(v, l0.height as f32 * 256.0);
+        let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
+        let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
+        if !finite && n > 1 && !border && !aniso {
+            // Some points are not the loops': each point on its own.
+            let mut one = SpanScratch::<1>::new();
+            for i in 0..n {
+                let lod = match lod {
+                    Lod::Grad(d) => Lod::Grad(d.map(|d| &d[i..i + 1])),
+                    Lod::PerPoint(l) => Lod::PerPoint(&l[i..i + 1]),
+                    fixed => fixed,
+                };
+                self.sample_piece(&u[i..i + 1], &v[i..i + 1], lod, s, &mut out[i..i + 1], &mut one);
+            }
+            return true;
+        }
+        if border || !finite || aniso {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = to_rgba8(match lod {
+                    Lod::Grad(d) => self.sample(u[i], v[i], [d[0][i], d[1][i], d[2][i], d[3][i]], s),
+                    Lod::Fixed(l, _) => self.sample_lod(u[i], v[i], l, s),
+                    Lod::PerPoint(l) => self.sample_lod(u[i], v[i], l[i], s),
+                });
+            }
+            return true;
+        }
+        false
+    }
+
+    /// The first level, weight and filter of each point of a piece whose
+    /// λ varies, into `[l1, wt, lin]`. A short piece (a small triangle's
+    /// span) plans in registers, and where its points read one pair of
+    /// levels is sampled there too: then true, with `out` written.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn plan_points<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        [l1, wt, lin]: [&mut [u32; N]; 3],
+        lambda: &mut [f32; N],
+    ) -> bool {
+        let n = out.len();
+        if let Lod::Grad(d) = lod {
+            if n <= LANES {
+                match self.trilinear_in_registers(u, v, d, s, out) {
+                    Short::Sampled => return true,
+                    Short::Planned(level, weight) => {
+                        l1[..n].copy_from_slice(&level[..n]);
+                        wt[..n].copy_from_slice(&weight[..n]);
+                        lin[..n].fill(1);
+                        return false;
+                    }
+                    Short::Declined => {}
+                }
+            }
+            // Pieces of up to two vectors plan in registers too (the
+            // tunnel: 396.5 -> 390.3 instructions/px); longer ones through
+            // the compiler's loops, which beat eight at a time there (the
+            // floor's pieces of 128: 57.2 against 60.1).
+            if n > LANES && n <= 2 * LANES && self.plan_in_registers(d, s, n, [&mut *l1, &mut *wt, &mut *lin]) {
+                return false;
+            }
+        }
+        match lod {
+            Lod::Grad(d) => self.lod_piece(d, s, &mut lambda[..n]),
+            Lod::Fixed(l, _) => lambda[..n].fill(l),
+            Lod::PerPoint(l) => lambda[..n].copy_from_slice(&l[..n]),
+        }
+        let rule = LevelRule::new(s, self.levels.len());
+        plan_piece(&lambda[..n], &rule, l1, wt, lin);
+        false
     }
 
     /// The points' samples of level `a` with the filter `linear`, blended
