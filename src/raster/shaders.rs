@@ -369,46 +369,10 @@ impl Textured<'_> {
     #[inline(always)]
     fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
-        let (tex, s) = (self.tex, &self.sampler);
         if self.needs_lod && self.triangle.id != span.triangle_id() {
-            let whole = magnified(span.derivative_bounds(), tex, s);
-            // The footprint range over the whole triangle, where something
-            // uses it: small triangles (a tunnel's, a sphere's) get from it
-            // what their spans are too short to repay a piece's bounds for.
-            // With the LOD model every piece has bounds, and the triangle's
-            // (about 320 instructions on the tunnel) pay only where many
-            // triangles share a λ or are flat: the sphere's at budget 8
-            // (440 instructions a pixel with them, 515 without), not the
-            // tunnel's (258 with, 256 without). So the model's mode asks
-            // while it gains (see `TriangleScore`).
-            let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
-            let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-            let asked = !MODEL || self.score.ask();
-            let bound = asked && (self.shared_lod.is_some() || self.flat.is_some());
-            let range = (!whole && bound)
-                .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
-                .flatten();
-            let l0 = range.map(|[lo, _]| self.lambda(lo));
-            let flat = l0.and_then(|l0| self.flat_colour(l0));
-            // The automatic mode's one λ for all of it, where the flat
-            // tail (which wins) does not already give its colour.
-            let (mut shared, mut narrow) = (None, false);
-            if let (Some(sh), Some(l0), Some([_, hi]), None) = (self.shared_lod.as_ref(), l0, range, flat) {
-                let l1 = self.lambda(hi);
-                shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
-                narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
-            }
-            if MODEL && bound && !whole {
-                self.score.tell(shared.is_some() || flat.is_some());
-            }
-            self.triangle = TriangleFacts {
-                id: span.triangle_id(),
-                magnified: whole,
-                shared,
-                narrow,
-                flat,
-            };
+            self.learn_triangle::<N, MODEL>(span);
         }
+        let (tex, s) = (self.tex, &self.sampler);
         if let Some(c) = self.triangle.flat {
             return out.colors().fill(c);
         }
@@ -466,12 +430,82 @@ impl Textured<'_> {
         if let Some((exact, p)) = &piece {
             return shade_shared(tex, span, out, exact, p, &mut self.scratch, &mut self.in_range);
         }
-        // Else the model: one λ for the piece where its interval is narrow
-        // enough for the budget at the levels it may read (the middle test
-        // of `shared_lambda_between` at their largest difference), or the
-        // model's λ at every pixel where its error fits.
-        if let (true, Some(lp), Some(sh), Some((line, [lo, hi]))) =
-            (MODEL, self.line.as_ref(), self.shared_lod.as_ref(), model)
+        if MODEL && self.shade_model(span, out, model, lambdas) {
+            return;
+        }
+        let s = &self.sampler;
+        let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
+        let [dudx, dvdx, dudy, dvdy] = d;
+        span.varying_with_derivatives(0, u, dudx, dudy);
+        span.varying_with_derivatives(1, v, dvdx, dvdy);
+        let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
+        tex.sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+    }
+
+    /// What the spans of a new triangle share: whether it is magnified
+    /// throughout, its one λ or one colour where the budget allows one,
+    /// and whether its λ range is narrow (then shorter pieces repay their
+    /// bounds).
+    #[inline(always)]
+    fn learn_triangle<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>) {
+        let (tex, s) = (self.tex, &self.sampler);
+        let whole = magnified(span.derivative_bounds(), tex, s);
+        // The footprint range over the whole triangle, where something
+        // uses it: small triangles (a tunnel's, a sphere's) get from it
+        // what their spans are too short to repay a piece's bounds for.
+        // With the LOD model every piece has bounds, and the triangle's
+        // (about 320 instructions on the tunnel) pay only where many
+        // triangles share a λ or are flat: the sphere's at budget 8
+        // (440 instructions a pixel with them, 515 without), not the
+        // tunnel's (258 with, 256 without). So the model's mode asks
+        // while it gains (see `TriangleScore`).
+        let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
+        let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
+        let asked = !MODEL || self.score.ask();
+        let bound = asked && (self.shared_lod.is_some() || self.flat.is_some());
+        let range = (!whole && bound)
+            .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
+            .flatten();
+        let l0 = range.map(|[lo, _]| self.lambda(lo));
+        let flat = l0.and_then(|l0| self.flat_colour(l0));
+        // The automatic mode's one λ for all of it, where the flat
+        // tail (which wins) does not already give its colour.
+        let (mut shared, mut narrow) = (None, false);
+        if let (Some(sh), Some(l0), Some([_, hi]), None) = (self.shared_lod.as_ref(), l0, range, flat) {
+            let l1 = self.lambda(hi);
+            shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
+            narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
+        }
+        if MODEL && bound && !whole {
+            self.score.tell(shared.is_some() || flat.is_some());
+        }
+        self.triangle = TriangleFacts {
+            id: span.triangle_id(),
+            magnified: whole,
+            shared,
+            narrow,
+            flat,
+        };
+    }
+
+    /// The automatic mode's model of the piece's λ, where it has one: one
+    /// λ for the piece where the model's interval is narrow enough for
+    /// the budget at the levels it may read (the middle test of
+    /// `shared_lambda_between` at their largest difference), or the
+    /// model's λ at every pixel where its error fits. True where it wrote
+    /// the samples.
+    #[inline(always)]
+    fn shade_model<const N: usize>(
+        &mut self,
+        span: &SpanIn<'_, N>,
+        out: &mut SpanOut<'_>,
+        model: Option<(crate::raster::LodLine, [f32; 2])>,
+        lambdas: Option<[f32; 2]>,
+    ) -> bool {
+        let (tex, n) = (self.tex, span.len());
+        let (Some(lp), Some(sh), Some((line, [lo, hi]))) = (self.line.as_ref(), self.shared_lod.as_ref(), model) else {
+            return false;
+        };
         {
             let biased = lambdas.unwrap_or([f32::NAN; 2]);
             if let Some(how) = model_use(tex, sh, &line, [lo, hi], biased) {
@@ -488,17 +522,10 @@ impl Textured<'_> {
                     ModelUse::One(l) => lp.sample_one(l, u, v, out.colors(), proven),
                     ModelUse::Each => lp.sample(u, v, [line.x, line.y], out.colors(), proven, [levels, weights]),
                 };
-                if done {
-                    return;
-                }
+                return done;
             }
         }
-        let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
-        let [dudx, dvdx, dudy, dvdy] = d;
-        span.varying_with_derivatives(0, u, dudx, dudy);
-        span.varying_with_derivatives(1, v, dvdx, dvdy);
-        let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
-        tex.sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+        false
     }
 }
 
