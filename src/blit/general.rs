@@ -97,23 +97,7 @@ impl SourceRows {
             }
         };
         let sf = plane.format;
-        let mut selects = false;
-        if let (
-            Source::Surface { .. },
-            Some(ColorKey {
-                value,
-                rule: KeyRule::Source,
-                mask,
-            }),
-        ) = (&plan.src, plan.key)
-        {
-            let cm = sf.color_mask() & mask;
-            keep.resize(nb, 0);
-            pixel_mask(fmt, keep, phase, w, |i| {
-                packed::get(sf, raw, sphase as u8, i) & cm != value & cm
-            });
-            selects = true;
-        }
+        let mut selects = source_key(plan, raw, sphase, phase, nb, keep);
         match &plan.src {
             Source::Mono { fg, bg, .. } => {
                 self.temp.resize(nb, 0);
@@ -150,6 +134,30 @@ impl SourceRows {
             _ => (&zero[..nb], selects),
         }
     }
+}
+
+/// Where `plan` keys on the source: the pixels of the source row `raw`
+/// (from bit `sphase`) that are not the key colour, as a write mask of
+/// `nb` bytes at the destination's bit `phase` into `keep`; true then.
+fn source_key(plan: &Plan<'_>, raw: &[u8], sphase: usize, phase: usize, nb: usize, keep: &mut Vec<u8>) -> bool {
+    let (
+        Source::Surface { plane, .. },
+        Some(ColorKey {
+            value,
+            rule: KeyRule::Source,
+            mask,
+        }),
+    ) = (&plan.src, plan.key)
+    else {
+        return false;
+    };
+    let (sf, fmt) = (plane.format, plan.dst.format);
+    let cm = sf.color_mask() & mask;
+    keep.resize(nb, 0);
+    pixel_mask(fmt, keep, phase, plan.rect.w as usize, |i| {
+        packed::get(sf, raw, sphase as u8, i) & cm != value & cm
+    });
+    true
 }
 
 /// Pattern rows in the destination's format and alignment.
