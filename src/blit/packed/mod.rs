@@ -5,6 +5,26 @@
 //! shifter (`shifter.rs`). Bit addressing (edge masks, source offsets) is
 //! `crate::packed`.
 
+/// `$rows.$method::<{ $conv(code) }, MSB>()` for the mode's code and
+/// bit order `$msb`: one monomorphised loop per mode, the mode a constant
+/// (`$conv` maps the code to what the loop takes, as a const fn); `$other`
+/// for codes past 15, which no `Rop` has.
+#[cfg(rasterops_x86)]
+macro_rules! by_mode {
+    ($rop:expr, $msb:expr, $rows:ident . $method:ident, $conv:path, $other:expr) => {
+        by_mode!(@ $rop, $msb, $rows.$method, $conv, $other; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+    };
+    (@ $rop:expr, $msb:expr, $rows:ident . $method:ident, $conv:path, $other:expr; $($code:literal)*) => {
+        match ($rop.code(), $msb) {
+            $(
+                ($code, true) => $rows.$method::<{ $conv($code) }, true>(),
+                ($code, false) => $rows.$method::<{ $conv($code) }, false>(),
+            )*
+            _ => $other,
+        }
+    };
+}
+
 #[cfg(rasterops_x86)]
 mod masked;
 mod narrow;

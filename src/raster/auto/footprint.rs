@@ -211,7 +211,7 @@ impl<const N: usize> Setup<N> {
 /// `error` of the exact λ (log2 of GL's scale factor, before bias and
 /// clamps) at every pixel centre. From [`SpanIn::lod_line`].
 ///
-/// [`SpanIn::lod_line`]: super::SpanIn::lod_line
+/// [`SpanIn::lod_line`]: crate::raster::SpanIn::lod_line
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LodLine {
     /// λ along ∂/∂x at the first pixel, and its step a pixel.
