@@ -10,6 +10,7 @@
 
 mod auto;
 mod clip;
+mod edges;
 pub mod math;
 mod setup;
 pub mod shade;
