@@ -15,6 +15,7 @@ pub mod math;
 mod setup;
 pub mod shade;
 pub mod shaders;
+mod simd;
 mod span;
 mod state;
 

@@ -585,25 +585,11 @@ impl<const N: usize> Setup<N> {
     /// operations in the same order, in a loop that vectorises (`x0 + i`
     /// fits in an i32: targets are at most `MAX_VIEWPORT` wide).
     pub(super) fn depth_row(&self, y: f64, x0: u32, out: &mut [f32]) {
-        #[cfg(rasterops_x86)]
-        if crate::cpu::avx2() {
-            // SAFETY: the function only enables AVX2 for the compiler, and
-            // the CPU has just been found to have it.
-            return unsafe { self.depth_row_avx2(y, x0, out) };
-        }
-        self.depth_row_any(y, x0, out)
-    }
-
-    /// [`Setup::depth_row`] compiled for AVX2: the same operations, so the
-    /// same bits, four f64 lanes where the baseline has two.
-    #[cfg(rasterops_x86)]
-    #[target_feature(enable = "avx2")]
-    fn depth_row_avx2(&self, y: f64, x0: u32, out: &mut [f32]) {
-        self.depth_row_any(y, x0, out)
+        super::simd::depth_row(self, y, x0, out)
     }
 
     #[inline(always)]
-    fn depth_row_any(&self, y: f64, x0: u32, out: &mut [f32]) {
+    pub(super) fn depth_row_any(&self, y: f64, x0: u32, out: &mut [f32]) {
         let [a, b, c] = self.z_plane;
         let (by, off) = (b * y, self.depth_offset);
         for (i, o) in out.iter_mut().enumerate() {

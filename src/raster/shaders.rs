@@ -111,7 +111,7 @@ pub struct Textured<'t> {
     shared_lod: Option<SharedLod>,
     /// The automatic mode's LOD from a model of each span's λ, where the
     /// kernel takes the sampler (see [`Textured::auto`]).
-    line: Option<LinePlan<'t>>,
+    pub(super) line: Option<LinePlan<'t>>,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
@@ -313,45 +313,11 @@ impl<'t> Textured<'t> {
 
 impl<const N: usize> SpanShader<N> for Textured<'_> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        #[cfg(rasterops_x86)]
-        if crate::cpu::avx2() {
-            // SAFETY: the functions only enable AVX2 for the compiler, and
-            // the CPU has just been found to have it.
-            return unsafe {
-                if self.line.is_some() {
-                    self.shade_model_avx2(span, out)
-                } else {
-                    self.shade_avx2(span, out)
-                }
-            };
-        }
-        if self.line.is_some() {
-            self.shade_any::<N, true>(span, out)
-        } else {
-            self.shade_any::<N, false>(span, out)
-        }
+        super::simd::shade_textured(self, span, out)
     }
 }
 
 impl Textured<'_> {
-    /// The interpolation loops compiled for AVX2 (4 lanes of f64 where the
-    /// baseline has 2): same operations, so the same bits.
-    #[cfg(rasterops_x86)]
-    #[target_feature(enable = "avx2")]
-    fn shade_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        self.shade_any::<N, false>(span, out)
-    }
-
-    /// [`Textured::shade_avx2`] with the automatic mode's LOD model
-    /// ([`SpanIn::lod_line`]): compiled apart, so that the other modes pay
-    /// nothing for it (the exact path paid 3.5 instructions a pixel on the
-    /// tunnel for its branches).
-    #[cfg(rasterops_x86)]
-    #[target_feature(enable = "avx2")]
-    fn shade_model_avx2<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
-        self.shade_any::<N, true>(span, out)
-    }
-
     /// The λ of a squared footprint under the shader's sampler (whose
     /// LOD, bias and clamps included, is the exact sampler's: the automatic
     /// mode changes only the level weights).
@@ -367,7 +333,7 @@ impl Textured<'_> {
     }
 
     #[inline(always)]
-    fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+    pub(super) fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
         if self.needs_lod && self.triangle.id != span.triangle_id() {
             self.learn_triangle::<N, MODEL>(span);
