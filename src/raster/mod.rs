@@ -71,10 +71,10 @@ struct SpanBuffers {
 }
 
 impl SpanBuffers {
-    fn new(raster: &RasterState, fragment: &FragmentState, n: usize, depth_test: bool) -> Self {
-        let fog_k = raster.fog_varying.filter(|&k| k < n && fragment.fog.is_some());
+    fn new(raster: &RasterState, program: &SpanProgram, n: usize) -> Self {
+        let fog_k = raster.fog_varying.filter(|&k| k < n && program.reads_fog_distance());
         SpanBuffers {
-            need_depth: depth_test || (fragment.fog.is_some() && fog_k.is_none()),
+            need_depth: program.reads_depth(fog_k.is_some()),
             w: span::WCache::new(),
             colors: alloc::vec::Vec::new(),
             depths: alloc::vec::Vec::new(),
@@ -385,7 +385,7 @@ fn draw<const N: usize, C: StorageMut>(
     // The fragment stage, compiled once for the whole draw.
     let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), fragment, false);
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N, program.depth_test());
+    let mut buf = SpanBuffers::new(raster, &program, N);
     // A row that needs nothing but its colours (no tests, no fog) goes
     // from the shader's colours to the target without a `Span`: for a
     // small triangle's span of a few pixels, building one and checking
@@ -434,8 +434,7 @@ fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
         mut depth_stencil,
         program,
     } = target;
-    // Where row y's pixels start, found once per draw for the plain rows.
-    let (stride, bpp) = (color.stride(), color.format().bytes_per_pixel().unwrap_or(4));
+    let layout = program.row_layout(color);
     for_each_setup(
         triangles,
         raster,
@@ -449,13 +448,8 @@ fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
                 let any_discard = buf.shade::<PLAIN, N>(setup, y, x0, x1, &mut shader, None);
                 stats.fragments += n as u64;
                 if PLAIN && !any_discard && n <= CHUNK {
-                    // Spans lie inside `bounds`: the scissor and the target,
-                    // so the row's pixels are one range of the storage (which
-                    // `get_mut` checks all the same).
-                    let start = y as usize * stride + x0 as usize * bpp;
-                    if let Some(dst) = color.bytes_mut().get_mut(start..start + n * bpp) {
-                        program.write_colours_into(dst, x0, y, &buf.colors[..n]);
-                    }
+                    // Spans lie inside `bounds`: the scissor and the target.
+                    program.write_plain_row(color, layout, x0, y, &buf.colors[..n]);
                     return Ok(());
                 }
                 // Coverage only when something was discarded, so that full
@@ -511,7 +505,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     let program = ms.program(depth_stencil.as_deref(), fragment, false);
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
     let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, fragment, N, program.depth_test());
+    let mut buf = SpanBuffers::new(raster, &program, N);
     let mut masks = alloc::vec::Vec::new();
     for_each_setup(
         listed(vertices),

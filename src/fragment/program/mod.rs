@@ -70,6 +70,14 @@ pub(crate) struct ColorCtx {
     raw_mask: u32,
 }
 
+/// Where a surface's rows lie in its bytes (see
+/// [`SpanProgram::row_layout`]).
+#[derive(Clone, Copy)]
+pub(crate) struct RowLayout {
+    stride: usize,
+    bpp: usize,
+}
+
 /// A [`FragmentState`] compiled for one colour format and one plane.
 pub(crate) struct SpanProgram {
     state: FragmentState,
@@ -282,9 +290,16 @@ impl SpanProgram {
         }
     }
 
-    /// See the field: a plane whose depth test is off needs no depths.
-    pub(crate) fn depth_test(&self) -> bool {
-        self.depth_test
+    /// Whether the program reads a distance for fog (a fog coordinate, or
+    /// else the depth).
+    pub(crate) fn reads_fog_distance(&self) -> bool {
+        self.state.fog.is_some()
+    }
+
+    /// Whether the program reads fragment depths: for the depth test, or
+    /// for fog where no fog distance is given (`fog_distances`).
+    pub(crate) fn reads_depth(&self, fog_distances: bool) -> bool {
+        self.depth_test || self.state.fog.is_some() && !fog_distances
     }
 
     /// Whether a row whose fragments all live is the colour stage alone
@@ -316,6 +331,33 @@ impl SpanProgram {
         }
         // SAFETY: as in `stages`; `n` is at most `CHUNK`, as there.
         unsafe { write(dst, colors, None, x, y, &self.ctx) };
+    }
+
+    /// Where the rows of `color` lie in its bytes, for
+    /// [`SpanProgram::write_plain_row`] (found once per draw).
+    pub(crate) fn row_layout<C: StorageMut>(&self, color: &Surface<C>) -> RowLayout {
+        RowLayout {
+            stride: color.stride(),
+            bpp: color.format().bytes_per_pixel().unwrap_or(4),
+        }
+    }
+
+    /// [`SpanProgram::write_colours`] with the row's bytes found through
+    /// `at` (`color`'s [`SpanProgram::row_layout`]), for a caller that
+    /// writes many short rows: pixels outside the storage write nothing.
+    #[inline(always)]
+    pub(crate) fn write_plain_row<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        at: RowLayout,
+        x: u32,
+        y: u32,
+        colors: &[[u8; 4]],
+    ) {
+        let (n, start) = (colors.len(), y as usize * at.stride + x as usize * at.bpp);
+        if let Some(dst) = color.bytes_mut().get_mut(start..start + n * at.bpp) {
+            self.write_colours_into(dst, x, y, colors);
+        }
     }
 
     /// The bytes of pixels `x..x + n` of row `y` of `color` (`None`
