@@ -16,9 +16,9 @@
 //! A row's two texels are neighbours in memory unless the column wraps:
 //! where no lane of a vector wraps, [`Lanes::load_pairs`] can read both
 //! with one 8-byte load a lane instead of two gathers. Which is faster
-//! depends on the CPU (three times on AMD's Zen 2, whose gathers are
-//! slow), so eight lanes time both once (`loads_pay`); sixteen lanes, on
-//! CPUs with AVX-512, gather; four portable lanes load each texel.
+//! depends on the CPU (by about three times either way), so eight lanes
+//! take what `cpu::loads_beat_gathers` timed; sixteen lanes, on CPUs with
+//! AVX-512, gather; four portable lanes load each texel.
 
 mod portable;
 #[cfg(rasterops_x86)]
@@ -26,7 +26,7 @@ mod x86;
 #[cfg(all(test, rasterops_x86))]
 pub(super) use x86::bilinear8_as;
 #[cfg(rasterops_x86)]
-pub(super) use x86::{bilinear16, bilinear8, loads_pay, Avx2};
+pub(super) use x86::{bilinear16, bilinear8, Avx2};
 
 /// A level as the kernel reads it: its texels (width × height of them,
 /// below 2^31) and its power-of-two width and height.

@@ -297,58 +297,8 @@ impl Lanes for Avx512 {
     }
 }
 
-/// Whether, on this CPU, eight 8-byte loads beat two gathers for a row's
-/// texel pairs: timed once, on first use (a few microseconds). AMD's Zen 2
-/// takes about 27 cycles a gather of eight words, so the loads take about
-/// a third of the time there (7.3 against 20.2 ns for eight pairs); the
-/// Intel CPUs measured in earlier sessions gathered eight words in about
-/// 5 cycles. Either way gives the same bits.
-pub(in crate::texture) fn loads_pay() -> bool {
-    static PAY: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    // SAFETY: AVX2 is checked first.
-    *PAY.get_or_init(|| crate::cpu::avx2() && unsafe { time_pairs() })
-}
-
-/// [`loads_pay`]'s timing: the best of seven rounds of each way over 64
-/// vectors of pseudo-random pairs in a 16 KiB table.
-#[target_feature(enable = "avx2")]
-unsafe fn time_pairs() -> bool {
-    let table = std::vec![[1u8; 4]; 4096];
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let idx: std::vec::Vec<u32> = (0..64 * 8)
-        .map(|_| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 4095) as u32
-        })
-        .collect();
-    let base = table.as_ptr().cast::<i32>();
-    let round = |loads: bool| {
-        let t = std::time::Instant::now();
-        let mut acc = _mm256_setzero_si256();
-        for i in (0..idx.len()).step_by(8) {
-            // SAFETY: i + 8 ≤ idx.len(); every index and its successor
-            // are below 4096, the table's length.
-            unsafe {
-                let k = Avx2::load_i(idx.as_ptr().add(i));
-                let (a, b) = if loads {
-                    Avx2::load_pairs(base, k)
-                } else {
-                    Avx2::gather_pairs(base, k)
-                };
-                acc = Avx2::add32(acc, Avx2::or(a, b));
-            }
-        }
-        core::hint::black_box(acc);
-        t.elapsed()
-    };
-    let best = |loads: bool| (0..7).map(|_| round(loads)).min().unwrap_or_default();
-    best(true) < best(false)
-}
-
 /// [`kernel`] on eight lanes, reading a row's texel pairs the way
-/// [`loads_pay`] found faster.
+/// [`crate::cpu::loads_beat_gathers`] found faster.
 ///
 /// # Safety
 /// The CPU has AVX2; the rest of [`kernel`]'s contract.
@@ -362,7 +312,7 @@ pub(in crate::texture) unsafe fn bilinear8(
 ) {
     // SAFETY: the caller's contract, passed on.
     unsafe {
-        if loads_pay() {
+        if crate::cpu::loads_beat_gathers() {
             kernel::<Avx2, true>(a, b, u, v, out)
         } else {
             kernel::<Avx2, false>(a, b, u, v, out)

@@ -108,7 +108,7 @@ impl Texture {
 
 /// Each word of the index arrays replaced by the texel of `t` it names:
 /// with AVX2, eight of each array per gather where gathers beat loads
-/// (`repeat::loads_pay`); the rest (and without AVX2, or with slow
+/// (`cpu::loads_beat_gathers`); the rest (and without AVX2, or with slow
 /// gathers, all) in one loop over the arrays together: K loads and
 /// stores per turn.
 ///
@@ -118,7 +118,7 @@ impl Texture {
 pub(super) unsafe fn texels<const K: usize>(t: &[[u8; 4]], mut idx: [&mut [u32]; K]) {
     let n = idx.iter().map(|a| a.len()).min().unwrap_or(0);
     #[cfg(rasterops_x86)]
-    let done = if n >= LANES && crate::cpu::avx2() && !repeat::loads_pay() {
+    let done = if n >= LANES && crate::cpu::avx2() && !crate::cpu::loads_beat_gathers() {
         let idx = idx.each_mut().map(|a| &mut a[..n]);
         // SAFETY: the CPU has AVX2; every index is below t.len() (the
         // caller's contract).
