@@ -278,8 +278,7 @@ pub(crate) type SolidFn = unsafe fn(row: &mut [u8], rgba: [u8; 4]);
 pub(crate) fn solid_over(format: Format, state: &FragmentState) -> Option<SolidFn> {
     let plain = state.color == ColorOp::Blend(BlendState::premultiplied_over())
         && state.color_mask == [true; 4]
-        && state.fog.is_none()
-        && !state.alpha_to_coverage
+        && super::no_stage_but_colour(state)
         && matches!(format, Format::Rgba8888 | Format::Rgba8888Premul);
     plain.then(|| twin!(has_avx2(), solid_over_rgba, solid_over_rgba_avx2, [], SolidFn))
 }

@@ -26,6 +26,15 @@
 //! Files: compiling and running here; the stages' loops in
 //! `tests_stage.rs` and `colour.rs` (each with its AVX2 twins, picked
 //! through `twin.rs`); the reference path in `reference.rs`.
+//!
+//! A new stage is added inside `fragment`: its state in [`FragmentState`]
+//! and its rule in `process_fragment` (the reference, which both reference
+//! paths call); its loop in a file of its own here, picked in
+//! [`SpanProgram::with_samples`] and called in order from `stages` (the one
+//! place the chunk loop and the multisampled loop run the stages); and its
+//! "off" in [`no_stage_but_colour`] (and in [`SpanProgram::reads_depth`]
+//! if it reads depths). The rasterizer asks the program what it reads and
+//! needs no change.
 
 #[macro_use]
 mod twin;
@@ -172,7 +181,7 @@ impl SpanProgram {
             },
             needs_depth: tests.is_some() && depth.is_some() || state.fog.is_some(),
             depth_test: depth.is_some(),
-            colour_only: tests.is_none() && state.fog.is_none() && color.is_some() && !reference,
+            colour_only: tests.is_none() && no_stage_but_colour(state) && color.is_some() && !reference,
             reference,
             scratch: core::cell::RefCell::new(Box::new(Scratch {
                 live: [LIVE; CHUNK],
@@ -273,6 +282,57 @@ impl SpanProgram {
                 face,
             );
             x += n as u32;
+        }
+    }
+
+    /// Stages 2 to 4 over `live.len()` fragments that lie side by side in
+    /// the colour row and in the plane: the first at column `x` of row `y`
+    /// and at plane index `ds_start`. `fog`, if any, writes the fogged
+    /// colours of `colors` into its argument; it runs only if a fragment
+    /// survives the tests.
+    #[allow(clippy::too_many_arguments)]
+    fn stages<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        ds: Option<&mut DepthStencil>,
+        (x, y, ds_start): (u32, u32, usize),
+        colors: &[[u8; 4]],
+        fog: Option<impl FnOnce(&mut [[u8; 4]])>,
+        fogged: &mut [[u8; 4]; CHUNK],
+        z: &[f32],
+        live: &mut [u32],
+        mut all_live: bool,
+        face: &Face,
+    ) {
+        let n = live.len();
+        // 2. Stencil and depth tests.
+        if let (Some(test), Some(ds)) = (self.tests, ds) {
+            let start = ds_start - ds.index(0, y, 0);
+            let (words, stencil) = ds.row_mut(y);
+            let words = words.get_mut(start..start + n).unwrap_or(&mut []);
+            let stencil = stencil.get_mut(start..start + n).unwrap_or(&mut []);
+            // SAFETY: `test` is a baseline loop or an AVX2 twin that `new`
+            // picked only on a CPU with AVX2.
+            let count = unsafe { test(words, stencil, z, live, face) };
+            all_live = count == n;
+            if count == 0 {
+                return;
+            }
+        }
+        // 3. Fog, 4. colour.
+        let Some(write) = self.color else {
+            return;
+        };
+        let src = match fog {
+            Some(fog) => {
+                fog(&mut fogged[..n]);
+                &fogged[..n]
+            }
+            None => colors,
+        };
+        if let Some(dst) = self.pixels(color, x, y, n) {
+            // SAFETY: as for `test`.
+            unsafe { write(dst, src, (!all_live).then_some(live), x, y, &self.ctx) };
         }
     }
 
@@ -477,6 +537,14 @@ fn fill_or_zero<'a>(out: &'a mut [f32], src: Option<&'a [f32]>, i0: usize) -> &'
 
 // ---------------------------------------------------------------------------
 // Stage 2: stencil and depth tests.
+
+/// Whether `state` turns on no per-fragment stage but the colour write
+/// (for a target without a depth/stencil plane, where the tests are off):
+/// then a row whose fragments all live is the colour loop alone, and
+/// `fill_rect` may take its solid-colour loop.
+pub(crate) fn no_stage_but_colour(state: &FragmentState) -> bool {
+    state.fog.is_none() && !state.alpha_to_coverage
+}
 
 // ---------------------------------------------------------------------------
 // Stage 3: fog.

@@ -51,57 +51,6 @@ impl SpanProgram {
         }
     }
 
-    /// Stages 2 to 4 over `live.len()` fragments that lie side by side in
-    /// the colour row and in the plane: the first at column `x` of row `y`
-    /// and at plane index `ds_start`. `fog`, if any, writes the fogged
-    /// colours of `colors` into its argument; it runs only if a fragment
-    /// survives the tests.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn stages<C: StorageMut>(
-        &self,
-        color: &mut Surface<C>,
-        ds: Option<&mut DepthStencil>,
-        (x, y, ds_start): (u32, u32, usize),
-        colors: &[[u8; 4]],
-        fog: Option<impl FnOnce(&mut [[u8; 4]])>,
-        fogged: &mut [[u8; 4]; CHUNK],
-        z: &[f32],
-        live: &mut [u32],
-        mut all_live: bool,
-        face: &Face,
-    ) {
-        let n = live.len();
-        // 2. Stencil and depth tests.
-        if let (Some(test), Some(ds)) = (self.tests, ds) {
-            let start = ds_start - ds.index(0, y, 0);
-            let (words, stencil) = ds.row_mut(y);
-            let words = words.get_mut(start..start + n).unwrap_or(&mut []);
-            let stencil = stencil.get_mut(start..start + n).unwrap_or(&mut []);
-            // SAFETY: `test` is a baseline loop or an AVX2 twin that `new`
-            // picked only on a CPU with AVX2.
-            let count = unsafe { test(words, stencil, z, live, face) };
-            all_live = count == n;
-            if count == 0 {
-                return;
-            }
-        }
-        // 3. Fog, 4. colour.
-        let Some(write) = self.color else {
-            return;
-        };
-        let src = match fog {
-            Some(fog) => {
-                fog(&mut fogged[..n]);
-                &fogged[..n]
-            }
-            None => colors,
-        };
-        if let Some(dst) = self.pixels(color, x, y, n) {
-            // SAFETY: as for `test`.
-            unsafe { write(dst, src, (!all_live).then_some(live), x, y, &self.ctx) };
-        }
-    }
-
     /// The reference: `process_fragment` one fragment at a time.
     pub(super) fn run_reference<C: StorageMut>(
         &self,
