@@ -181,14 +181,33 @@ pub(super) fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]
     let (d, src) = (&mut d[..n], &src[..n]);
     match live {
         None => {
-            // (Four pixels in 16-bit lanes, as `solid_over_rgba` does,
-            // measured 1.7x slower here: the per-pixel alpha shuffle.)
-            for (p, s) in d.iter_mut().zip(src) {
+            let (body, tail) = d.split_at_mut(n / 4 * 4);
+            for (p, s) in body.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
+                let p: &mut [[u8; 4]; 4] = p.try_into().unwrap_or_else(|_| unreachable!());
+                let s: &[[u8; 4]; 4] = s.try_into().unwrap_or_else(|_| unreachable!());
+                *p = bytemuck::cast(over_words4(bytemuck::cast(*s), bytemuck::cast(*p)));
+            }
+            for (p, s) in tail.iter_mut().zip(&src[n / 4 * 4..]) {
                 *p = over_premul_word(u32::from_le_bytes(*s), u32::from_le_bytes(*p)).to_le_bytes();
             }
         }
         Some(live) => {
-            for ((p, s), &l) in d.iter_mut().zip(src).zip(live) {
+            let live = &live[..n.min(live.len())];
+            let whole = live.len() / 4 * 4;
+            let (body, tail) = d.split_at_mut(whole);
+            for ((p, s), l) in body
+                .chunks_exact_mut(4)
+                .zip(src.chunks_exact(4))
+                .zip(live.chunks_exact(4))
+            {
+                let p: &mut [[u8; 4]; 4] = p.try_into().unwrap_or_else(|_| unreachable!());
+                let s: &[[u8; 4]; 4] = s.try_into().unwrap_or_else(|_| unreachable!());
+                let old: [u32; 4] = bytemuck::cast(*p);
+                let o = over_words4(bytemuck::cast(*s), old);
+                let keep: [u32; 4] = core::array::from_fn(|i| if l[i] != 0 { o[i] } else { old[i] });
+                *p = bytemuck::cast(keep);
+            }
+            for ((p, s), &l) in tail.iter_mut().zip(&src[whole..]).zip(&live[whole..]) {
                 let o = over_premul_word(u32::from_le_bytes(*s), u32::from_le_bytes(*p));
                 let keep = u32::from_le_bytes(*p);
                 *p = if l != 0 { o } else { keep }.to_le_bytes();
@@ -239,7 +258,8 @@ pub(super) fn div255_lanes(v: u32) -> u32 {
 /// byte's 255 − source alpha, in 16-bit lanes the way SSE2 and NEON
 /// compute it: d·inv/255 rounded as `(t + 128)·257 >> 16`, a high-half
 /// multiply (for t ≤ 255² the same as `div255_lanes`), then a saturating
-/// add.
+/// add. (The shift form `(t + t/256)/256` gives the same bits but the
+/// compiler kept this loop scalar with it: 2.3 against 0.27 ns/px.)
 #[inline(always)]
 pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16] {
     let mut o = [0u8; 16];
@@ -248,6 +268,33 @@ pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16]
         o[k] = (((t as u32) * 257) >> 16) as u8;
     }
     core::array::from_fn(|k| o[k].saturating_add(s[k]))
+}
+
+/// [`over_premul_word`] of four pixels, written for 128-bit lanes with no
+/// byte shuffle and no 32-bit multiply (neither of which SSE2 has): each
+/// pixel's 255 − alpha is spread over both 16-bit halves of its word by
+/// shifts, the red-blue and green-alpha halves are multiplied in 16-bit
+/// lanes and divided as [`over_bytes16`] does (the same bits as
+/// `div255_lanes` for these products), then added with saturation.
+#[inline(always)]
+pub(super) fn over_words4(s: [u32; 4], d: [u32; 4]) -> [u32; 4] {
+    let (s, d): ([u8; 16], [u8; 16]) = (bytemuck::cast(s), bytemuck::cast(d));
+    let half = |h: usize| -> [u8; 8] {
+        let s16: [u16; 8] = core::array::from_fn(|k| s[8 * h + k] as u16);
+        let d16: [u16; 8] = core::array::from_fn(|k| d[8 * h + k] as u16);
+        let inv: [u16; 8] = core::array::from_fn(|k| 255 - s16[(k & 4) | 3]);
+        core::array::from_fn(|k| {
+            // t/255 rounded as `div255_lanes` does, all in 16 bits
+            // (t + t/256 ≤ 65 407).
+            let t = d16[k] * inv[k] + 128;
+            let q = (t + (t >> 8)) >> 8;
+            (q + s16[k]).min(255) as u8
+        })
+    };
+    let (lo, hi) = (half(0), half(1));
+    bytemuck::cast(core::array::from_fn::<u8, 16, _>(
+        |k| if k < 8 { lo[k] } else { hi[k - 8] },
+    ))
 }
 
 /// One premultiplied-over pixel, channels in the bytes of the words
@@ -483,6 +530,33 @@ mod tests {
             copy_short(&mut dst[..n], &src[..n]);
             assert_eq!(&dst[..n], &src[..n], "length {n}");
             assert!(dst[n..].iter().all(|&b| b == 0), "length {n}");
+        }
+    }
+
+    /// The four-pixel source-over against the one-pixel word rule on
+    /// random words and every alpha with the channel extremes (including
+    /// premultiplied channels above alpha, which saturate).
+    #[test]
+    fn four_pixel_over_is_the_word_rule() {
+        let mut next = crate::test_rng::xorshift(0x9e37_79b9_7f4a_7c15u64);
+        let check = |s: [u32; 4], d: [u32; 4]| {
+            let want: [u32; 4] = core::array::from_fn(|i| over_premul_word(s[i], d[i]));
+            assert_eq!(over_words4(s, d), want, "s {s:08x?} d {d:08x?}");
+        };
+        for a in 0..=255u32 {
+            for c in [0u32, 1, 127, 128, 254, 255] {
+                let px = |a: u32, c: u32| a << 24 | c << 16 | c << 8 | c;
+                check(
+                    [px(a, c), px(a, 255), px(255 - a, c), px(a, 0)],
+                    [px(c, 255 - c), px(255, 255), px(0, 0), px(a, c)],
+                );
+            }
+        }
+        for _ in 0..20_000 {
+            check(
+                core::array::from_fn(|_| next() as u32),
+                core::array::from_fn(|_| next() as u32),
+            );
         }
     }
 }
