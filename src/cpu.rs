@@ -189,72 +189,16 @@ pub(crate) fn avx512() -> bool {
 
 /// Whether, on this CPU, eight 8-byte loads beat two AVX2 gathers for
 /// eight pairs of neighbouring words (a bilinear row's texel pairs):
-/// timed once, on first use, in a few microseconds. CPUs differ by
-/// about three times either way (gathers of eight words cost from about 5
-/// to about 27 cycles); both ways read the same words, so the choice
-/// changes speed, never results. False without AVX2.
+/// timed once, on first use, in a few microseconds, with the texture
+/// kernel's own two ways (`texture::repeat`). CPUs differ by about three
+/// times either way (gathers of eight words cost from about 5 to about 27
+/// cycles); both ways read the same words, so the choice changes speed,
+/// never results. False without AVX2.
 #[cfg(rasterops_x86)]
 pub(crate) fn loads_beat_gathers() -> bool {
     static PAY: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     // SAFETY: AVX2 is checked first.
-    *PAY.get_or_init(|| avx2() && unsafe { timing::loads_win() })
-}
-
-#[cfg(rasterops_x86)]
-mod timing {
-    use core::arch::x86_64::*;
-
-    /// The best of seven rounds of each way over 64 vectors of
-    /// pseudo-random pairs in a 16 KiB table.
-    ///
-    /// # Safety
-    /// The CPU has AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn loads_win() -> bool {
-        let table = std::vec![1i32; 4096];
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let idx: std::vec::Vec<i32> = (0..64 * 8)
-            .map(|_| {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
-                (seed % 4095) as i32
-            })
-            .collect();
-        let base = table.as_ptr();
-        let round = |loads: bool| {
-            let t = std::time::Instant::now();
-            let mut acc = _mm256_setzero_si256();
-            for at in idx.chunks_exact(8) {
-                // SAFETY: every index and its successor are below 4096,
-                // the table's length; `at` holds eight of them.
-                let (a, b) = unsafe {
-                    if loads {
-                        let q = |k: usize| _mm_loadl_epi64(base.add(at[k] as usize).cast());
-                        let two = |i: usize, j: usize| _mm_unpacklo_epi64(q(i), q(j));
-                        let a = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(0, 1)), two(4, 5));
-                        let b = _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(two(2, 3)), two(6, 7));
-                        let (a, b) = (_mm256_castsi256_ps(a), _mm256_castsi256_ps(b));
-                        (
-                            _mm256_castps_si256(_mm256_shuffle_ps::<0b10_00_10_00>(a, b)),
-                            _mm256_castps_si256(_mm256_shuffle_ps::<0b11_01_11_01>(a, b)),
-                        )
-                    } else {
-                        let k = _mm256_loadu_si256(at.as_ptr().cast());
-                        (
-                            _mm256_i32gather_epi32::<4>(base, k),
-                            _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(k, _mm256_set1_epi32(1))),
-                        )
-                    }
-                };
-                acc = _mm256_add_epi32(acc, _mm256_or_si256(a, b));
-            }
-            core::hint::black_box(acc);
-            t.elapsed()
-        };
-        let best = |loads: bool| (0..7).map(|_| round(loads)).min().unwrap_or_default();
-        best(true) < best(false)
-    }
+    *PAY.get_or_init(|| avx2() && unsafe { crate::texture::loads_beat_gathers() })
 }
 
 #[cfg(all(test, feature = "std"))]

@@ -34,6 +34,8 @@ mod env;
 mod level_diff;
 mod levels;
 mod repeat;
+#[cfg(rasterops_x86)]
+pub(crate) use repeat::loads_beat_gathers;
 mod span;
 mod two_part;
 

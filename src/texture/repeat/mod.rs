@@ -26,6 +26,8 @@ mod x86;
 #[cfg(all(test, rasterops_x86))]
 pub(super) use x86::bilinear8_as;
 #[cfg(rasterops_x86)]
+pub(crate) use x86::loads_beat_gathers;
+#[cfg(rasterops_x86)]
 pub(super) use x86::{bilinear16, bilinear8, Avx2};
 
 /// A level as the kernel reads it: its texels (width × height of them,

@@ -297,6 +297,50 @@ impl Lanes for Avx512 {
     }
 }
 
+/// Whether eight 8-byte loads beat two gathers for a row's texel pairs
+/// ([`Lanes::load_pairs`] against [`Lanes::gather_pairs`], the kernel's
+/// own two ways): the best of seven rounds of each over 64 vectors of
+/// pseudo-random pairs in a 16 KiB table. [`crate::cpu::loads_beat_gathers`]
+/// runs it once.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn loads_beat_gathers() -> bool {
+    let table = std::vec![[1u8; 4]; 4096];
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let idx: std::vec::Vec<u32> = (0..64 * 8)
+        .map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 4095) as u32
+        })
+        .collect();
+    let base = table.as_ptr().cast::<i32>();
+    let round = |loads: bool| {
+        let t = std::time::Instant::now();
+        let mut acc = _mm256_setzero_si256();
+        for i in (0..idx.len()).step_by(8) {
+            // SAFETY: i + 8 ≤ idx.len(); every index and its successor
+            // are below 4096, the table's length.
+            unsafe {
+                let k = Avx2::load_i(idx.as_ptr().add(i));
+                let (a, b) = if loads {
+                    Avx2::load_pairs(base, k)
+                } else {
+                    Avx2::gather_pairs(base, k)
+                };
+                acc = Avx2::add32(acc, Avx2::or(a, b));
+            }
+        }
+        core::hint::black_box(acc);
+        t.elapsed()
+    };
+    let best = |loads: bool| (0..7).map(|_| round(loads)).min().unwrap_or_default();
+    best(true) < best(false)
+}
+
 /// [`kernel`] on eight lanes, reading a row's texel pairs the way
 /// [`crate::cpu::loads_beat_gathers`] found faster.
 ///
