@@ -3,17 +3,18 @@
 //!
 //! Every operation is one `Job` for one engine, in three parts: the
 //! *plan* (`plan.rs`) looks at the clipped job once (operands, overlap,
-//! conversion) and picks one strategy from a table of fast paths
-//! (`rows.rs`) with the general row loop (`general.rs`) as the fallback;
+//! conversion) and picks one strategy from a table of fast paths (one
+//! family a file in `rows/` and `packed/`, each with its vector twins)
+//! with the general row loop (`general.rs`) as the fallback;
 //! the general loop fetches source and pattern rows in the destination's
 //! format and alignment and a writer hands each row to the byte kernels of
 //! `src/kernel.rs`. That is where every pixel of a blit is written.
 //! A plain copy (copy mode, every plane, no key, one whole-byte format)
 //! takes the plan's lean entry, `plan::plain_copy`: the same rows and the
 //! same overlap rule, without building a plan (a plain fill likewise,
-//! `plan::plain_fill`). Packed rows of at most 16
-//! bytes are one 128-bit number each (`narrow.rs`); longer ones, with
-//! AVX-512, are 64-byte chunks whose edges are lane masks (`masked.rs`).
+//! `plan::plain_fill`). The options a caller builds are `options.rs`;
+//! mono expansion and stipple fills are `mono.rs`; memory moves go
+//! through `memory.rs`.
 //!
 //! Semantics, per pixel: `d' = (f(p, s, d) & m) | (d & !m)`, where `m` is
 //! the plane mask (a raw value of the destination format) and `f` the Rop.

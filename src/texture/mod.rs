@@ -9,7 +9,7 @@
 //! - the float sampler ([`Texture::sample`], [`Texture::sample_lod`]):
 //!   filtering in f32, RGBA f32 in [0, 1] out; it also serves borders,
 //!   anisotropy and non-finite or huge coordinates;
-//! - the fixed-point sampler (`span.rs`: [`Texture::sample_rgba8`] and the
+//! - the fixed-point sampler (`span/`: [`Texture::sample_rgba8`] and the
 //!   `*_span_rgba8` calls): 1/256-texel weights, RGBA8 out, many points a
 //!   call (a single point is a span of one).
 //!

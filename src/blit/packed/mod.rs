@@ -1,9 +1,9 @@
 //! Same-format copies of packed pixels (1, 2, 4 bpp) from any bit offset
-//! to any bit offset: rows of at most 16 bytes as one 128-bit number
-//! each (`narrow.rs`), longer ones with AVX2 or AVX-512 as 32- or 64-byte
-//! chunks whose edges are lane masks (`masked.rs`, x86-64 only), the rest through the byte-stream
-//! shifter (`shifter.rs`). Bit addressing (edge masks, source offsets) is
-//! `crate::packed`.
+//! to any bit offset: rows of at most 16 bytes as one 128-bit number each
+//! (`narrow.rs`), longer ones with AVX2 or AVX-512 as 32- or 64-byte
+//! chunks whose edges are lane masks (`masked.rs`, x86-64 only), the rest
+//! through the byte-stream shifter (`shifter.rs`). Bit addressing (edge
+//! masks, source offsets) is `crate::packed`.
 
 /// `$rows.$method::<{ $conv(code) }, MSB>()` for the mode's code and
 /// bit order `$msb`: one monomorphised loop per mode, the mode a constant

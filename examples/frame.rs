@@ -1,0 +1,100 @@
+//! One frame of a perf case, for instruction counts (which repeat on a
+//! noisy machine where wall times do not):
+//!
+//! ```text
+//! cargo build --release --example frame
+//! valgrind --tool=callgrind target/release/examples/frame tri_floor_trilinear
+//! ```
+//!
+//! Cases, with the inputs of the `examples/perf.rs` lines of those names:
+//! `tri_floor_trilinear`, `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
+//! `blit_copy_mono1_unaligned`. `--isa <level>` caps the level as in perf.
+
+#[path = "common/mod.rs"]
+mod common;
+#[path = "common/scenes.rs"]
+mod scenes;
+
+use rasterops::blit::{self, BlitOptions, MonoOptions};
+use rasterops::fragment::FragmentState;
+use rasterops::raster::shaders::Textured;
+use rasterops::raster::{draw_triangles_with, RasterState};
+use rasterops::texture::Sampler;
+use rasterops::{Format, Rect, Surface};
+
+fn filled(w: u32, h: u32, f: Format, seed: u32) -> Surface<Vec<u8>> {
+    let mut s = Surface::new(w, h, f).unwrap();
+    let mut x = seed | 1;
+    for b in s.bytes_mut() {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        *b = x as u8;
+    }
+    s
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let case = args.get(1).cloned().unwrap_or_default();
+    let level = match args.iter().position(|a| a == "--isa").and_then(|i| args.get(i + 1)) {
+        Some(name) => rasterops::cpu::Level::from_name(name).unwrap_or_else(|| panic!("--isa {name}: not a level")),
+        None => rasterops::cpu::Level::Avx512,
+    };
+    let out = rasterops::cpu::with_level(level, || run(&case));
+    println!("{case}: {out}");
+}
+
+/// The case's one frame; what it wrote (fragments or a checksum), so that
+/// nothing is optimised away.
+fn run(case: &str) -> u64 {
+    match case {
+        "tri_floor_trilinear" => {
+            let (w, h) = (1024, 1024);
+            let tex = common::checker(512, 32);
+            let verts = common::floor_vertices(w, h);
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let (rs, fs, s) = (RasterState::new(w, h), FragmentState::default(), Sampler::default());
+            draw_triangles_with(&mut fb, None, &verts, &rs, &fs, Textured::new(&tex, &s))
+                .unwrap()
+                .fragments
+        }
+        "tri_tunnel_trilinear_auto8" => {
+            let scene = scenes::scenes(0.0).into_iter().find(|s| s.name == "tunnel").unwrap();
+            let (w, h) = (scenes::W, scenes::H);
+            let tex = common::checker(256, 8);
+            let (s, rs, fs) = (Sampler::default(), RasterState::new(w, h), FragmentState::default());
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, Textured::auto(&tex, &s, 8.0))
+                .unwrap()
+                .fragments
+        }
+        "glyphs_8x16" => {
+            let font = filled(8 * 256, 16, Format::Index1Msb, 9);
+            let mut screen = filled(1024, 1024, Format::Xrgb8888, 10);
+            let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
+            for i in 0..10_000u32 {
+                let c = (i * 37) % 256;
+                let (x, y) = ((i % 128) * 8, (i / 128) * 16 % 1024);
+                blit::expand_mono(
+                    &font,
+                    Rect::new(c as i32 * 8, 0, 8, 16),
+                    &mut screen,
+                    x as i32,
+                    y as i32,
+                    &mo,
+                )
+                .unwrap();
+            }
+            screen.bytes().iter().map(|&b| b as u64).sum()
+        }
+        "blit_copy_mono1_unaligned" => {
+            let (w, h) = (1024, 1024);
+            let src = filled(w + 8, h, Format::Index1Msb, 3);
+            let mut dst = filled(w + 8, h, Format::Index1Msb, 4);
+            blit::copy(&src, Rect::new(3, 0, w, h), &mut dst, 5, 0, &BlitOptions::new()).unwrap();
+            dst.bytes().iter().map(|&b| b as u64).sum()
+        }
+        other => panic!("unknown case {other:?}: see the doc at the top of examples/frame.rs"),
+    }
+}
