@@ -267,6 +267,21 @@ fn shift_pair_words(o: &mut [u8], s: &[u8], at: usize, sh: u32, msb: bool) {
         }
         return;
     }
+    if n >= 32 {
+        // Byte by byte with one shift count for every byte: a loop the
+        // compiler turns into 16-bit-lane shifts and masks on 128-bit
+        // vectors (SSE2, NEON), 16 bytes a step.
+        let (x, y) = (&s[at..at + n], &s[at + 1..at + 1 + n]);
+        let (up, down) = if msb { (sh, 8 - sh) } else { (8 - sh, sh) };
+        for ((o, &x), &y) in o.iter_mut().zip(x).zip(y) {
+            *o = if msb {
+                x.wrapping_shl(up) | y.wrapping_shr(down)
+            } else {
+                x.wrapping_shr(down) | y.wrapping_shl(up)
+            };
+        }
+        return;
+    }
     let mut j = 0;
     while j + 8 <= n {
         o[j..j + 8].copy_from_slice(&word(j));
