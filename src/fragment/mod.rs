@@ -225,9 +225,58 @@ fn draw_span_as<C: StorageMut>(
     reference: bool,
 ) -> Result<(), Error> {
     check_target(color, depth_stencil.as_deref(), state)?;
-    let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference);
-    program.run(color, depth_stencil, span);
-    Ok(())
+    #[cfg(feature = "std")]
+    {
+        let key = ProgramKey {
+            format: color.format(),
+            plane: depth_stencil
+                .as_deref()
+                .map(|d| (d.format(), d.has_stencil(), d.samples())),
+            state: *state,
+            reference,
+            level: crate::cpu::level(),
+        };
+        LAST_PROGRAM.with(|last| {
+            let mut last = last.borrow_mut();
+            if last.as_ref().is_none_or(|(k, _)| *k != key) {
+                *last = Some((
+                    key,
+                    SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference),
+                ));
+            }
+            if let Some((_, program)) = last.as_ref() {
+                program.run(color, depth_stencil, span);
+            }
+        });
+        Ok(())
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference);
+        program.run(color, depth_stencil, span);
+        Ok(())
+    }
+}
+
+/// What a compiled [`SpanProgram`] depends on: a caller that draws span
+/// after span in one state (a software renderer's inner loop) compiles it
+/// once, not once a span (about 1 µs: a row of 1 024 fragments paid about
+/// as much for it as for the tests).
+#[cfg(feature = "std")]
+#[derive(PartialEq)]
+struct ProgramKey {
+    format: Format,
+    plane: Option<(DepthFormat, bool, u32)>,
+    state: FragmentState,
+    reference: bool,
+    level: crate::cpu::Level,
+}
+
+#[cfg(feature = "std")]
+std::thread_local! {
+    /// The last program [`draw_span`] compiled on this thread.
+    static LAST_PROGRAM: core::cell::RefCell<Option<(ProgramKey, SpanProgram)>> =
+        const { core::cell::RefCell::new(None) };
 }
 
 /// The errors of the fragment stage, the same for every span of a draw: a

@@ -341,3 +341,78 @@ fn solid_fill_over_matches_the_reference() {
         assert_eq!(got.bytes(), want.bytes(), "alpha {a}, width {w}, {format:?}, {st:?}");
     }
 }
+
+/// `draw_span` keeps the last compiled program per thread: a run of spans
+/// in a few states that repeat (so the program is reused), over two
+/// colour formats and under alternating instruction-set caps (each of
+/// which must compile its own), gives what the reference gives. The
+/// compiled run goes first, whole, so that no reference call in between
+/// replaces the kept program.
+#[test]
+fn reused_programs_match_the_reference() {
+    use rasterops::cpu::{self, Level};
+    let mut rng = Rng::new(0x005e_ed0f_5a11);
+    for round in 0..40 {
+        let pool: Vec<FragmentState> = (0..3).map(|_| state(&mut rng)).collect();
+        let (w, h) = (1 + (rng.next() % 70) as u32, 2);
+        // Two different formats the compiled loops serve (Index8 takes the
+        // per-fragment path, whatever the program).
+        let first = (rng.next() % 10) as usize;
+        let formats = [FORMATS[first], FORMATS[(first + 1 + (rng.next() % 9) as usize) % 10]];
+        let mut a: Vec<Surface<Vec<u8>>> = formats.iter().map(|&f| Surface::new(w, h, f).unwrap()).collect();
+        for s in &mut a {
+            for b in s.bytes_mut() {
+                *b = rng.next() as u8;
+            }
+        }
+        let mut b = a.clone();
+        let mut ds_a = DepthStencil::new(w, h, states::depth_format(&mut rng), rng.next() % 2 == 0).unwrap();
+        random_plane(&mut ds_a, &mut rng);
+        let mut ds_b = ds_a.clone();
+        type Draw = (FragmentState, usize, Level, bool, i32, i32, Vec<[u8; 4]>, Vec<f32>);
+        let draws: Vec<Draw> = (0..24)
+            .map(|k| {
+                let n = (rng.next() % (w as u64 + 4)) as usize;
+                (
+                    pool[(rng.next() % 3) as usize],
+                    (rng.next() % 2) as usize,
+                    [Level::Baseline, cpu::detected()][(rng.next() % 2) as usize],
+                    k % 5 != 0,
+                    (rng.next() % 4) as i32 - 2,
+                    (rng.next() % 2) as i32,
+                    rng.words(n).into_iter().map(|w| (w as u32).to_le_bytes()).collect(),
+                    (0..n).map(|_| depth(&mut rng)).collect(),
+                )
+            })
+            .collect();
+        let ra: Vec<_> = draws
+            .iter()
+            .map(|(st, t, level, plane, x, y, colors, depths)| {
+                let span = Span::new(*x, *y, colors).with_depth(depths);
+                cpu::with_level(*level, || draw_span(&mut a[*t], plane.then_some(&mut ds_a), &span, st))
+            })
+            .collect();
+        let rb: Vec<_> = draws
+            .iter()
+            .map(|(st, t, _, plane, x, y, colors, depths)| {
+                let span = Span::new(*x, *y, colors).with_depth(depths);
+                draw_span_reference(&mut b[*t], plane.then_some(&mut ds_b), &span, st)
+            })
+            .collect();
+        assert_eq!(ra, rb, "round {round}");
+        for t in 0..2 {
+            assert!(
+                a[t].bytes() == b[t].bytes(),
+                "round {round}: colour of {:?}",
+                formats[t]
+            );
+        }
+        for (y, x) in (0..h).flat_map(|y| (0..w).map(move |x| (y, x))) {
+            assert_eq!(
+                (ds_a.depth(x, y, 0), ds_a.stencil(x, y, 0)),
+                (ds_b.depth(x, y, 0), ds_b.stencil(x, y, 0)),
+                "round {round}: plane at ({x},{y})"
+            );
+        }
+    }
+}
