@@ -8,7 +8,8 @@
 //!
 //! Cases, with the inputs of the `examples/perf.rs` lines of those names:
 //! `tri_floor_trilinear`, `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
-//! `blit_copy_mono1_unaligned`. `--isa <level>` caps the level as in perf.
+//! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
+//! `span_depth_less_d24s8`. `--isa <level>` caps the level as in perf.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -94,6 +95,45 @@ fn run(case: &str) -> u64 {
             let mut dst = filled(w + 8, h, Format::Index1Msb, 4);
             blit::copy(&src, Rect::new(3, 0, w, h), &mut dst, 5, 0, &BlitOptions::new()).unwrap();
             dst.bytes().iter().map(|&b| b as u64).sum()
+        }
+        "span_depth_less_d32f" | "span_depth_less_d24s8" => {
+            use rasterops::fragment::{draw_span, CompareFunc, DepthFormat, DepthState, DepthStencil, Span};
+            let (w, h) = (1024u32, 1024u32);
+            let mut color = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let df = if case.ends_with("d32f") {
+                DepthFormat::D32F
+            } else {
+                DepthFormat::D24S8
+            };
+            let mut ds = DepthStencil::new(w, h, df, false).unwrap();
+            ds.clear_depth(0.5);
+            let colors = vec![[1u8, 2, 3, 4]; w as usize];
+            let depths: Vec<f32> = (0..w)
+                .map(|i| {
+                    if (i.wrapping_mul(2654435761u32)) >> 31 == 0 {
+                        0.25
+                    } else {
+                        0.75
+                    }
+                })
+                .collect();
+            let less = FragmentState {
+                depth: Some(DepthState {
+                    func: CompareFunc::Less,
+                    write: false,
+                }),
+                ..Default::default()
+            };
+            for y in 0..h as i32 {
+                draw_span(
+                    &mut color,
+                    Some(&mut ds),
+                    &Span::new(0, y, &colors).with_depth(&depths),
+                    &less,
+                )
+                .unwrap();
+            }
+            color.bytes().iter().map(|&b| b as u64).sum()
         }
         other => panic!("unknown case {other:?}: see the doc at the top of examples/frame.rs"),
     }
