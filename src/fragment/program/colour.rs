@@ -142,6 +142,7 @@ pub(super) fn copy_short(dst: &mut [u8], src: &[u8]) {
 
 /// Byte-order RGBA, colour replaced, every channel written: the fragment
 /// colours are the stored bytes.
+#[inline(always)]
 pub(super) fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _: u32, _: u32, _: &ColorCtx) {
     let src: &[u8] = bytemuck::cast_slice(src);
     let n = dst.len().min(src.len());
@@ -158,13 +159,42 @@ pub(super) fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _
                 return;
             };
             let s: &[[u8; 4]] = bytemuck::cast_slice(&src[..n / 4 * 4]);
-            for ((d, s), &l) in d.iter_mut().zip(s).zip(live) {
+            let select = |d: &mut [u8; 4], s: &[u8; 4], l: u32| {
                 let keep = u32::from(l != 0).wrapping_neg();
                 let (old, new) = (u32::from_ne_bytes(*d), u32::from_ne_bytes(*s));
                 *d = (new & keep | old & !keep).to_ne_bytes();
+            };
+            // Eight at a time in fixed-size arrays: one vector select each.
+            let m = d.len().min(s.len()).min(live.len());
+            let whole = m / 8 * 8;
+            let (body, tail) = d[..m].split_at_mut(whole);
+            for ((d, s), l) in body
+                .chunks_exact_mut(8)
+                .zip(s.chunks_exact(8))
+                .zip(live.chunks_exact(8))
+            {
+                let d: &mut [[u8; 4]; 8] = d.try_into().unwrap_or_else(|_| unreachable!());
+                let s: &[[u8; 4]; 8] = s.try_into().unwrap_or_else(|_| unreachable!());
+                let (old, new): ([u32; 8], [u32; 8]) = (bytemuck::cast(*d), bytemuck::cast(*s));
+                let out: [u32; 8] = core::array::from_fn(|k| {
+                    let keep = u32::from(l[k] != 0).wrapping_neg();
+                    new[k] & keep | old[k] & !keep
+                });
+                *d = bytemuck::cast(out);
+            }
+            for ((d, s), &l) in tail.iter_mut().zip(&s[whole..m]).zip(&live[whole..m]) {
+                select(d, s, l);
             }
         }
     }
+}
+
+/// [`copy_rgba`] compiled for AVX2: the masked copy's selects on eight
+/// words a vector where the baseline has four.
+#[cfg(rasterops_x86)]
+#[target_feature(enable = "avx2")]
+pub(super) fn copy_rgba_avx2(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x: u32, y: u32, ctx: &ColorCtx) {
+    copy_rgba(dst, src, live, x, y, ctx)
 }
 
 /// Premultiplied source-over on byte-order RGBA, every channel written,
@@ -394,7 +424,7 @@ pub(super) fn pick_color(format: Format, state: &FragmentState, avx2: bool) -> O
     };
     if rgba && full {
         match kind {
-            0 => return Some(copy_rgba),
+            0 => return Some(twin!(avx2, copy_rgba, copy_rgba_avx2, [], ColorFn)),
             1 => return Some(twin!(avx2, src_over_rgba, src_over_rgba_avx2, [], ColorFn)),
             2 => return Some(twin!(avx2, straight_over_rgba, straight_over_rgba_avx2, [], ColorFn)),
             _ => {}

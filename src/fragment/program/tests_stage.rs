@@ -327,7 +327,7 @@ pub(super) fn tests_loop<D: DepthKind, const F: u8, const WRITE: bool, const ST:
     once: [u32; 4],
 ) -> usize {
     let n = live.len();
-    let mut count = 0;
+    let mut count = 0u32;
     for i in 0..n {
         let w = if D::ON || ST == ST_WORD { words[i] } else { 0 };
         let s = match ST {
@@ -369,9 +369,11 @@ pub(super) fn tests_loop<D: DepthKind, const F: u8, const WRITE: bool, const ST:
             words[i] = nw;
         }
         live[i] = if pass { LIVE } else { 0 };
-        count += pass as usize;
+        // In 32 bits: a chunk is at most `CHUNK` fragments, and 64-bit
+        // lanes would halve the vector.
+        count += pass as u32;
     }
-    count
+    count as usize
 }
 
 /// The tests loop for a plane format, an optional depth test and stencil.
