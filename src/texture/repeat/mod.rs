@@ -1,7 +1,7 @@
 //! Bilinear samples of a level with power-of-two sides under `REPEAT`, and
 //! their blend with a second level, computed whole in vector registers:
 //! the coordinates, the four texel indices, the gathers and the three
-//! blends of `span::bilinear_piece` (then `span::blend_levels`), with the
+//! blends of `span::loops::bilinear_piece` (then `span::simd::blend_levels`), with the
 //! same operations in the same order on each lane, so the same bits.
 //!
 //! One kernel serves three widths: [`Lanes`] names the few vector
