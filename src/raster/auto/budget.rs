@@ -158,7 +158,7 @@ pub(in crate::raster) fn planned<'t>(tex: &'t Texture, exact: &Sampler, lambda: 
     SharedPlan {
         lambda,
         plan,
-        constant: tex.constant_of_plan(plan.0, plan.1),
+        constant: tex.constant_of_plan(plan.level, plan.weight),
         kernel: tex.kernel_plan(plan, exact),
     }
 }

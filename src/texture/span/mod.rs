@@ -223,7 +223,11 @@ impl Texture {
         if let Lod::Fixed(l, plan) = lod {
             // One λ: one plan for the whole piece, then one run (or one
             // colour, where the levels it reads are).
-            let (a, w, linear) = plan.unwrap_or_else(|| fixed_plan(self, l, s));
+            let FixedPlan {
+                level: a,
+                weight: w,
+                linear,
+            } = plan.unwrap_or_else(|| fixed_plan(self, l, s));
             if let Some(c) = self.constant_of_plan(a, w) {
                 return out.fill(c);
             }

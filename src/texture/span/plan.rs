@@ -11,7 +11,15 @@ use crate::texture::{Filter, LevelRule, Sampler, Texture, Wrap};
 /// 1/256 of the level above it, and whether the filter is bilinear. A
 /// caller that samples many spans at one λ (a small triangle's) plans it
 /// once.
-pub(crate) type FixedPlan = (u32, u32, bool);
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct FixedPlan {
+    /// The first level read.
+    pub level: u32,
+    /// The weight in 1/256 of the level above it (0: the first alone).
+    pub weight: u32,
+    /// Whether the filter is bilinear.
+    pub linear: bool,
+}
 
 /// A level as the vector kernel reads it: its texels (width × height of
 /// them) and its power-of-two sides.
@@ -213,14 +221,14 @@ impl Texture {
     /// vector kernel, where it reads bilinear levels that the kernel
     /// takes: what a triangle whose pixels share one λ
     /// samples every span with, nothing about the levels asked again.
-    pub(crate) fn kernel_plan(&self, (a, w, linear): FixedPlan, s: &Sampler) -> Option<KernelPlan<'_>> {
+    pub(crate) fn kernel_plan(&self, plan: FixedPlan, s: &Sampler) -> Option<KernelPlan<'_>> {
         {
             // The choice `sample_piece` makes: without mipmaps, one filter
             // both ways reads level 0 whatever the plan.
             let (a, w, linear) = if s.one_filter() {
                 (0, 0, s.min_filter == Filter::Linear)
             } else {
-                (a, w, linear)
+                (plan.level, plan.weight, plan.linear)
             };
             let top = (self.levels.len() - 1) as u32;
             let b = match w {
@@ -326,11 +334,15 @@ impl Texture {
 /// The plan of one λ for a whole piece: `plan_piece`'s first level,
 /// weight of the level above and filter, for a single point.
 #[inline(always)]
-pub(super) fn fixed_plan(tex: &Texture, lambda: f32, s: &Sampler) -> (u32, u32, bool) {
+pub(super) fn fixed_plan(tex: &Texture, lambda: f32, s: &Sampler) -> FixedPlan {
     let rule = LevelRule::new(s, tex.levels.len());
     let (mut a, mut w, mut linear) = ([0u32; 1], [0u32; 1], [0u32; 1]);
     plan_piece(&[lambda], &rule, &mut a, &mut w, &mut linear);
-    (a[0], w[0], linear[0] != 0)
+    FixedPlan {
+        level: a[0],
+        weight: w[0],
+        linear: linear[0] != 0,
+    }
 }
 
 /// [`LevelRule::levels`] of every λ of a piece, in a loop without branches:
