@@ -18,9 +18,22 @@ pub(crate) struct Layout {
     pub bit_offset: u8,
 }
 
+/// Where `w` pixels of a row lie in a plane's bytes ([`Layout::span`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowSpan {
+    /// The byte offset of the first pixel's first bit.
+    pub offset: usize,
+    /// The bit in that byte where the first pixel starts (0 for whole-byte
+    /// formats).
+    pub phase: usize,
+    /// The bytes the pixels touch.
+    pub bytes: usize,
+}
+
 impl Layout {
-    /// Byte offset, bit phase and byte count of `w` pixels from `(x, y)`.
-    pub fn span(&self, x: u32, y: u32, w: u32) -> (usize, usize, usize) {
+    /// Where `w` pixels from `(x, y)` lie: byte offset, bit phase and byte
+    /// count.
+    pub fn span(&self, x: u32, y: u32, w: u32) -> RowSpan {
         let bpp = self.format.bits_per_pixel() as usize;
         let bit = self.bit_offset as usize + x as usize * bpp;
         let phase = bit % 8;
@@ -29,12 +42,20 @@ impl Layout {
         // Clipping keeps every span inside; this check makes the raw row
         // slices of the engine sound even if it did not.
         assert!(x + w <= self.width && y < self.height && off + nb <= self.len);
-        (off, phase, nb)
+        RowSpan {
+            offset: off,
+            phase,
+            bytes: nb,
+        }
     }
 
     /// Offsets `[lo, hi)` that `w × h` pixels from `(x, y)` touch.
     pub fn touched(&self, x: u32, y: u32, w: u32, h: u32) -> (usize, usize) {
-        let (off0, _, nb) = self.span(x, y, w);
+        let RowSpan {
+            offset: off0,
+            bytes: nb,
+            ..
+        } = self.span(x, y, w);
         (off0, off0 + (h as usize - 1) * self.stride + nb)
     }
 
@@ -43,7 +64,11 @@ impl Layout {
     /// row between is inside.
     #[inline]
     pub fn rows(&self, x: u32, y: u32, w: u32, h: u32) -> (usize, usize) {
-        let (first, _, nb) = self.span(x, y, w);
+        let RowSpan {
+            offset: first,
+            bytes: nb,
+            ..
+        } = self.span(x, y, w);
         // The last row's span: the first's, rows later (one check, not a
         // second `span`: this runs once per blit, glyphs included).
         let rows = (h as usize).max(1);

@@ -27,7 +27,11 @@ pub(super) fn run(plan: &Plan<'_>) {
     for i in 0..h {
         let r = if plan.bottom_up { h - 1 - i } else { i };
         let dy = plan.rect.y as u32 + r;
-        let (doff, phase, nb) = plan.dst.span(plan.rect.x as u32, dy, w);
+        let crate::plane::RowSpan {
+            offset: doff,
+            phase,
+            bytes: nb,
+        } = plan.dst.span(plan.rect.x as u32, dy, w);
         let (s_row, selects) = src.fetch(plan, &zero, r, phase, nb, &mut out.wmask);
         let p_row = pat.fetch(plan, &zero, dy, phase, nb);
         // SAFETY: the destination span lies inside the destination's
@@ -82,7 +86,11 @@ impl SourceRows {
         };
         let w = plan.rect.w as usize;
         let fmt = plan.dst.format;
-        let (soff, sphase, snb) = plane.span(x, y + r, plan.rect.w);
+        let crate::plane::RowSpan {
+            offset: soff,
+            phase: sphase,
+            bytes: snb,
+        } = plane.span(x, y + r, plan.rect.w);
         // SAFETY: `span` of a rectangle inside the plane lies inside the
         // bytes its surface validated. Overlapping rows are copied aside
         // before any destination byte is borrowed, so no `&` and `&mut`

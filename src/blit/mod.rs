@@ -133,7 +133,7 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         }
         (plan::Strategy::Solid(r), Source::Solid(v)) => {
             crate::route::taken("blit:solid_rows");
-            let row = repeated_row(dst.format, *v, dst.span(rect.x as u32, rect.y as u32, rect.w).2);
+            let row = repeated_row(dst.format, *v, dst.span(rect.x as u32, rect.y as u32, rect.w).bytes);
             rows::solid_rows(dst, rect, r, &row)
         }
         (plan::Strategy::Packed(r), Source::Surface { plane, x, y, .. }) => {

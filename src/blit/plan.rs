@@ -163,7 +163,11 @@ impl<'a> Plan<'a> {
             self.bottom_up = dlo > slo;
             return;
         }
-        let (off0, phase, nb) = plane.span(*x, *y, w);
+        let crate::plane::RowSpan {
+            offset: off0,
+            phase,
+            bytes: nb,
+        } = plane.span(*x, *y, w);
         let mut snapshot = vec![0u8; nb * h as usize];
         for (r, row) in snapshot.chunks_exact_mut(nb).enumerate() {
             // SAFETY: the row lies inside the plane (validated by its

@@ -37,8 +37,8 @@ use crate::{Rect, Rop};
 /// any bit offset under a two-operand mode, by the first of the three
 /// families that takes the rows.
 pub(super) fn packed_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, rop: Rop) {
-    let (_, _, nb) = dst.span(rect.x as u32, rect.y as u32, rect.w);
-    let (_, _, snb) = src.span(sx, sy, rect.w);
+    let crate::plane::RowSpan { bytes: nb, .. } = dst.span(rect.x as u32, rect.y as u32, rect.w);
+    let crate::plane::RowSpan { bytes: snb, .. } = src.span(sx, sy, rect.w);
     if nb.max(snb) <= narrow::MAX_BYTES {
         crate::route::taken("packed:narrow");
         return narrow::packed_rows(dst, rect, src, sx, sy, rop);

@@ -52,8 +52,8 @@ impl<'a> Rows<'a> {
     fn new(dst: &'a PlaneMut, rect: Rect, src: &'a Plane, sx: u32, sy: u32) -> Self {
         let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
         let (s0, snb) = src.rows(sx, sy, rect.w, rect.h);
-        let (_, dphase, _) = dst.span(rect.x as u32, rect.y as u32, rect.w);
-        let (_, sphase, _) = src.span(sx, sy, rect.w);
+        let crate::plane::RowSpan { phase: dphase, .. } = dst.span(rect.x as u32, rect.y as u32, rect.w);
+        let crate::plane::RowSpan { phase: sphase, .. } = src.span(sx, sy, rect.w);
         assert!(nb <= MAX_BYTES && snb <= MAX_BYTES);
         let msb = dst.format.msb_first();
         let bits = rect.w as usize * dst.format.bits_per_pixel() as usize;

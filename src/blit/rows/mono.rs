@@ -36,7 +36,7 @@ fn mono_direct_on(isa: Isa, dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy
     fmt.store_exact(bg.unwrap_or(0), &mut bgb);
     let (d0, _) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
     let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
-    let (_, phase, snb) = src.span(sx, sy, rect.w);
+    let crate::plane::RowSpan { phase, bytes: snb, .. } = src.span(sx, sy, rect.w);
     let rows = MonoRows {
         // SAFETY: `rows` checked both first rows in bounds.
         dst: unsafe { dst.ptr.add(d0) },
