@@ -159,31 +159,10 @@ pub(super) fn copy_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, _
                 return;
             };
             let s: &[[u8; 4]] = bytemuck::cast_slice(&src[..n / 4 * 4]);
-            let select = |d: &mut [u8; 4], s: &[u8; 4], l: u32| {
+            for ((d, s), &l) in d.iter_mut().zip(s).zip(live) {
                 let keep = u32::from(l != 0).wrapping_neg();
                 let (old, new) = (u32::from_ne_bytes(*d), u32::from_ne_bytes(*s));
                 *d = (new & keep | old & !keep).to_ne_bytes();
-            };
-            // Eight at a time in fixed-size arrays: one vector select each.
-            let m = d.len().min(s.len()).min(live.len());
-            let whole = m / 8 * 8;
-            let (body, tail) = d[..m].split_at_mut(whole);
-            for ((d, s), l) in body
-                .chunks_exact_mut(8)
-                .zip(s.chunks_exact(8))
-                .zip(live.chunks_exact(8))
-            {
-                let d: &mut [[u8; 4]; 8] = d.try_into().unwrap_or_else(|_| unreachable!());
-                let s: &[[u8; 4]; 8] = s.try_into().unwrap_or_else(|_| unreachable!());
-                let (old, new): ([u32; 8], [u32; 8]) = (bytemuck::cast(*d), bytemuck::cast(*s));
-                let out: [u32; 8] = core::array::from_fn(|k| {
-                    let keep = u32::from(l[k] != 0).wrapping_neg();
-                    new[k] & keep | old[k] & !keep
-                });
-                *d = bytemuck::cast(out);
-            }
-            for ((d, s), &l) in tail.iter_mut().zip(&s[whole..m]).zip(&live[whole..m]) {
-                select(d, s, l);
             }
         }
     }
