@@ -23,18 +23,6 @@ use rasterops::raster::{draw_triangles_with, RasterState};
 use rasterops::texture::Sampler;
 use rasterops::{Format, Rect, Surface};
 
-fn filled(w: u32, h: u32, f: Format, seed: u32) -> Surface<Vec<u8>> {
-    let mut s = Surface::new(w, h, f).unwrap();
-    let mut x = seed | 1;
-    for b in s.bytes_mut() {
-        x ^= x << 13;
-        x ^= x >> 17;
-        x ^= x << 5;
-        *b = x as u8;
-    }
-    s
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let case = args.get(1).cloned().unwrap_or_default();
@@ -71,8 +59,8 @@ fn run(case: &str) -> u64 {
                 .fragments
         }
         "glyphs_8x16" => {
-            let font = filled(8 * 256, 16, Format::Index1Msb, 9);
-            let mut screen = filled(1024, 1024, Format::Xrgb8888, 10);
+            let font = common::filled(8 * 256, 16, Format::Index1Msb, 9);
+            let mut screen = common::filled(1024, 1024, Format::Xrgb8888, 10);
             let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
             for i in 0..10_000u32 {
                 let c = (i * 37) % 256;
@@ -91,8 +79,8 @@ fn run(case: &str) -> u64 {
         }
         "blit_copy_mono1_unaligned" => {
             let (w, h) = (1024, 1024);
-            let src = filled(w + 8, h, Format::Index1Msb, 3);
-            let mut dst = filled(w + 8, h, Format::Index1Msb, 4);
+            let src = common::filled(w + 8, h, Format::Index1Msb, 3);
+            let mut dst = common::filled(w + 8, h, Format::Index1Msb, 4);
             blit::copy(&src, Rect::new(3, 0, w, h), &mut dst, 5, 0, &BlitOptions::new()).unwrap();
             dst.bytes().iter().map(|&b| b as u64).sum()
         }

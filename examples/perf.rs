@@ -72,18 +72,6 @@ fn line(case: &str, w: u32, h: u32, ours: f64, peer: &str, peer_ns: f64, px: f64
     );
 }
 
-fn filled(w: u32, h: u32, f: Format, seed: u32) -> Surface<Vec<u8>> {
-    let mut s = Surface::new(w, h, f).unwrap();
-    let mut x = seed | 1;
-    for b in s.bytes_mut() {
-        x ^= x << 13;
-        x ^= x >> 17;
-        x ^= x << 5;
-        *b = x as u8;
-    }
-    s
-}
-
 /// The peer of a Rop blit: a plain loop of that one function over u32 rows.
 #[inline(never)]
 fn peer_rop_loop<F: Fn(u32, u32) -> u32>(dst: &mut [u32], src: &[u32], f: F) {
@@ -279,7 +267,7 @@ fn cpu_name() -> String {
 /// `copy_from_slice` over the same two buffers.
 fn copy_sizes(t: &Timer) {
     for size in [16u32, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512] {
-        let src = filled(size, size, Format::Xrgb8888, 1);
+        let src = common::filled(size, size, Format::Xrgb8888, 1);
         let mut dst = Surface::new(size, size, Format::Xrgb8888).unwrap();
         let r = Rect::from_size(size, size);
         let o = BlitOptions::new();
@@ -338,8 +326,8 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
     }
     for &(w, h) in &[(1024u32, 1024u32), (64, 64)] {
         let px = (w * h) as f64;
-        let src = filled(w, h, Format::Xrgb8888, 1);
-        let mut dst = filled(w, h, Format::Xrgb8888, 2);
+        let src = common::filled(w, h, Format::Xrgb8888, 1);
+        let mut dst = common::filled(w, h, Format::Xrgb8888, 2);
         let r = Rect::from_size(w, h);
         let sb = src.bytes().to_vec();
         let mut db = dst.bytes().to_vec();
@@ -456,8 +444,8 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
         line("copy_into_pixmap_xrgb8888", w, h, ours, "plain_loop", peer, px);
 
         // 1 bpp at bit offset 3 to bit offset 5.
-        let mono_s = filled(w + 8, h, Format::Index1Msb, 3);
-        let mut mono_d = filled(w + 8, h, Format::Index1Msb, 4);
+        let mono_s = common::filled(w + 8, h, Format::Index1Msb, 3);
+        let mut mono_d = common::filled(w + 8, h, Format::Index1Msb, 4);
         let mb = mono_s.bytes().to_vec();
         let mut md = mono_d.bytes().to_vec();
         let mrow = (w as usize).div_ceil(8);
@@ -473,8 +461,8 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
         line("blit_copy_mono1_unaligned", w, h, ours, "memcpy", peer, px);
 
         // Mono colour expansion (the glyph path) against our own fill.
-        let glyphs = filled(w, h, Format::Index1Msb, 5);
-        let mut fill_dst = filled(w, h, Format::Xrgb8888, 6);
+        let glyphs = common::filled(w, h, Format::Index1Msb, 5);
+        let mut fill_dst = common::filled(w, h, Format::Xrgb8888, 6);
         for (name, mo) in [
             (
                 "expand_mono1_to_xrgb8888",
@@ -499,11 +487,11 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
     }
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.
-    let font = filled(8 * 256, 16, Format::Index1Msb, 9);
-    let mut screen = filled(1024, 1024, Format::Xrgb8888, 10);
+    let font = common::filled(8 * 256, 16, Format::Index1Msb, 9);
+    let mut screen = common::filled(1024, 1024, Format::Xrgb8888, 10);
     let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
     let n = 10_000u32;
-    let mut fill_screen = filled(1024, 1024, Format::Xrgb8888, 11);
+    let mut fill_screen = common::filled(1024, 1024, Format::Xrgb8888, 11);
     // 128 glyphs a text line, lines one under another, wrapping at the bottom.
     let text: Vec<(Rect, i32, i32)> = (0..n)
         .map(|i| {
@@ -542,8 +530,8 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
     // 4096 8x8 tiles of 32 bpp from a tile sheet onto a screen (a tile
     // map redraw), then 1024 32x32 sprites (rows of 128 bytes), one copy
     // call a tile, against copy_from_slice per row.
-    let sheet = filled(256, 256, Format::Xrgb8888, 12);
-    let mut tiled = filled(512, 512, Format::Xrgb8888, 13);
+    let sheet = common::filled(256, 256, Format::Xrgb8888, 12);
+    let mut tiled = common::filled(512, 512, Format::Xrgb8888, 13);
     let mut tiled_b = tiled.bytes().to_vec();
     let (sheet_b, ss, ts) = (sheet.bytes().to_vec(), sheet.stride(), tiled.stride());
     for (n, size) in [(4096u32, 8u32), (1024, 32)] {

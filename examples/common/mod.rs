@@ -3,6 +3,20 @@
 
 use rasterops::{blit, Format, MonoOptions, Rect, StorageMut, Surface};
 
+/// A `w × h` surface of format `f` from `Surface::new`, its bytes a
+/// xorshift stream from `seed` (the perf cases' inputs).
+pub fn filled(w: u32, h: u32, f: Format, seed: u32) -> Surface<Vec<u8>> {
+    let mut s = Surface::new(w, h, f).unwrap();
+    let mut x = seed | 1;
+    for b in s.bytes_mut() {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        *b = x as u8;
+    }
+    s
+}
+
 const CHARS: &str = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ -.:>";
 // Five rows of three bits per glyph, top row first.
 const GLYPHS: [[u8; 5]; 41] = [
