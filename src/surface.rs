@@ -652,6 +652,36 @@ impl<C: StorageMut> Surface<C> {
         Surface::from_bytes_at_bit(bytes, r.w, r.h, stride, format, bit)
     }
 
+    #[cfg(feature = "parallel")]
+    /// The rows cut into consecutive bands of `heights` rows each (none
+    /// past the last row), each a view of its own: disjoint slices of the
+    /// bytes, so that threads can write them side by side.
+    pub(crate) fn bands_mut(&mut self, heights: impl Iterator<Item = u32>) -> Vec<SurfaceMut<'_>> {
+        let (stride, format, width, bit) = (self.stride, self.format, self.width, self.bit_offset);
+        let mut left = self.height;
+        let mut rest = self.bytes_mut();
+        let mut out = Vec::new();
+        for h in heights {
+            let h = h.min(left);
+            if h == 0 {
+                break;
+            }
+            left -= h;
+            let n = if left == 0 {
+                rest.len()
+            } else {
+                (h as usize * stride).min(rest.len())
+            };
+            let (band, r) = core::mem::take(&mut rest).split_at_mut(n);
+            rest = r;
+            // A band of a valid surface's rows is a valid surface.
+            if let Ok(band) = Surface::from_bytes_at_bit(band, width, h, stride, format, bit) {
+                out.push(band);
+            }
+        }
+        out
+    }
+
     /// The surface as a plane the blit engine writes.
     pub(crate) fn plane_mut(&mut self) -> crate::plane::PlaneMut {
         crate::plane::PlaneMut {

@@ -252,42 +252,38 @@ impl DepthStencil {
         (y as usize * self.width as usize + x as usize) * self.samples as usize + s as usize
     }
 
-    /// Writes the recorded clear into row `y` if it is still pending.
-    /// Crate code calls it before it touches a row's words or stencil.
-    #[inline]
-    pub(crate) fn ready_row(&mut self, y: u32) {
+    /// The plane's rows as the fragment stage writes them, for `f`; the
+    /// pending clear's rows that `f` wrote are then counted off.
+    pub(crate) fn with_rows<R>(&mut self, f: impl FnOnce(&mut DepthRows<'_>) -> R) -> R {
+        let (clear, pending) = match &mut self.pending {
+            Some(p) => ((p.word, p.stencil), &mut p.rows[..]),
+            None => ((0, 0), &mut [][..]),
+        };
+        let mut rows = DepthRows {
+            format: self.format,
+            row_len: self.width as usize * self.samples as usize,
+            samples: self.samples as usize,
+            words: &mut self.words[..],
+            stencil: &mut self.stencil[..],
+            clear,
+            pending,
+            written: 0,
+        };
+        let r = f(&mut rows);
+        let written = rows.written;
         if let Some(p) = &mut self.pending {
-            if p.rows.get(y as usize).copied().unwrap_or(false) {
-                self.write_pending_row(y);
+            p.left -= written;
+            if p.left == 0 {
+                self.pending = None;
             }
         }
-    }
-
-    #[cold]
-    fn write_pending_row(&mut self, y: u32) {
-        let Some(p) = &mut self.pending else {
-            return;
-        };
-        let len = self.width as usize * self.samples as usize;
-        let range = y as usize * len..(y as usize + 1) * len;
-        if let Some(w) = self.words.get_mut(range.clone()) {
-            w.fill(p.word);
-        }
-        if let Some(st) = self.stencil.get_mut(range) {
-            st.fill(p.stencil);
-        }
-        p.rows[y as usize] = false;
-        p.left -= 1;
-        if p.left == 0 {
-            self.pending = None;
-        }
+        r
     }
 
     /// Writes every pending row.
     fn ready_all(&mut self) {
-        for y in 0..self.height {
-            self.ready_row(y);
-        }
+        let h = self.height;
+        self.with_rows(|rows| (0..h).for_each(|y| rows.ready_row(y)));
     }
 
     /// The pending clear that row `y` still reads as, if any.
@@ -297,69 +293,16 @@ impl DepthStencil {
             .filter(|p| p.rows.get(y as usize).copied().unwrap_or(false))
     }
 
-    fn decode_depth(&self, word: u32) -> DepthValue {
-        match self.format {
-            DepthFormat::D16 => DepthValue::Unorm(word),
-            DepthFormat::D24S8 => DepthValue::Unorm(word >> 8),
-            DepthFormat::D32F => DepthValue::Float(f32::from_bits(word)),
-            DepthFormat::S8 => DepthValue::Unorm(0),
-        }
-    }
-
     /// The stored depth at an index (of a row made ready).
     #[inline]
-    pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
-        self.decode_depth(self.words.get(i).copied().unwrap_or(0))
-    }
-
-    #[inline]
-    pub(crate) fn set_depth_at(&mut self, i: usize, v: DepthValue) {
-        let Some(w) = self.words.get_mut(i) else {
-            return;
-        };
-        match (self.format, v) {
-            (DepthFormat::D16, DepthValue::Unorm(d)) => *w = d & 0xffff,
-            (DepthFormat::D24S8, DepthValue::Unorm(d)) => *w = (d & 0xff_ffff) << 8 | (*w & 0xff),
-            (DepthFormat::D32F, DepthValue::Float(f)) => *w = f.to_bits(),
-            _ => {}
-        }
+    fn depth_at(&self, i: usize) -> DepthValue {
+        decode_depth(self.format, self.words.get(i).copied().unwrap_or(0))
     }
 
     /// The stored stencil at an index (of a row made ready).
     #[inline]
-    pub(crate) fn stencil_at(&self, i: usize) -> u8 {
-        match self.format {
-            DepthFormat::D24S8 => self.words.get(i).copied().unwrap_or(0) as u8,
-            _ => self.stencil.get(i).copied().unwrap_or(0),
-        }
-    }
-
-    #[inline]
-    pub(crate) fn set_stencil_at(&mut self, i: usize, s: u8) {
-        match self.format {
-            DepthFormat::D24S8 => {
-                if let Some(w) = self.words.get_mut(i) {
-                    *w = (*w & !0xff) | s as u32;
-                }
-            }
-            _ => {
-                if let Some(v) = self.stencil.get_mut(i) {
-                    *v = s;
-                }
-            }
-        }
-    }
-
-    /// The depth words and the separate stencil bytes (empty for D24S8
-    /// or without stencil) of row `y`, made ready, both indexed from the
-    /// row's first sample.
-    pub(crate) fn row_mut(&mut self, y: u32) -> (&mut [u32], &mut [u8]) {
-        self.ready_row(y);
-        let len = self.width as usize * self.samples as usize;
-        let range = y as usize * len..(y as usize + 1) * len;
-        let words = self.words.get_mut(range.clone()).unwrap_or(&mut []);
-        let stencil = self.stencil.get_mut(range).unwrap_or(&mut []);
-        (words, stencil)
+    fn stencil_at(&self, i: usize) -> u8 {
+        stencil_of(self.format, &self.words, &self.stencil, i)
     }
 
     /// Stored depth of sample `s` of pixel `(x, y)`, or `None` outside.
@@ -368,7 +311,7 @@ impl DepthStencil {
             return None;
         }
         Some(match self.pending_on(y) {
-            Some(p) => self.decode_depth(p.word),
+            Some(p) => decode_depth(self.format, p.word),
             None => self.depth_at(self.index(x, y, s)),
         })
     }
@@ -432,14 +375,16 @@ impl DepthStencil {
                 plane.fill_rop(rect, word | sword, crate::Rop::COPY, mask | smask);
             }
         } else if let Some(v) = dv.filter(|_| self.format.has_depth()) {
-            for y in r.y as u32..r.bottom() as u32 {
-                for x in r.x as u32..r.right() as u32 {
-                    for smp in 0..n {
-                        let i = self.index(x, y, smp);
-                        self.set_depth_at(i, v);
+            self.with_rows(|rows| {
+                for y in r.y as u32..r.bottom() as u32 {
+                    for x in r.x as u32..r.right() as u32 {
+                        for smp in 0..n {
+                            let i = rows.index(x, y, smp);
+                            rows.set_depth_at(i, v);
+                        }
                     }
                 }
-            }
+            });
         }
         if let Some(sv) = s {
             if !self.stencil.is_empty() {
@@ -449,15 +394,17 @@ impl DepthStencil {
                     plane.fill_rop(rect, sv as u32, crate::Rop::COPY, stencil_write_mask as u32);
                 }
             } else if self.format == DepthFormat::D24S8 && !cfg!(target_endian = "little") {
-                for y in r.y as u32..r.bottom() as u32 {
-                    for x in r.x as u32..r.right() as u32 {
-                        for smp in 0..n {
-                            let i = self.index(x, y, smp);
-                            let old = self.stencil_at(i);
-                            self.set_stencil_at(i, (sv & stencil_write_mask) | (old & !stencil_write_mask));
+                self.with_rows(|rows| {
+                    for y in r.y as u32..r.bottom() as u32 {
+                        for x in r.x as u32..r.right() as u32 {
+                            for smp in 0..n {
+                                let i = rows.index(x, y, smp);
+                                let old = rows.stencil_at(i);
+                                rows.set_stencil_at(i, (sv & stencil_write_mask) | (old & !stencil_write_mask));
+                            }
                         }
                     }
-                }
+                });
             }
         }
     }
@@ -496,6 +443,190 @@ impl DepthStencil {
             left: self.height,
         });
         true
+    }
+}
+
+/// The depth a stored word holds.
+#[inline]
+fn decode_depth(format: DepthFormat, word: u32) -> DepthValue {
+    match format {
+        DepthFormat::D16 => DepthValue::Unorm(word),
+        DepthFormat::D24S8 => DepthValue::Unorm(word >> 8),
+        DepthFormat::D32F => DepthValue::Float(f32::from_bits(word)),
+        DepthFormat::S8 => DepthValue::Unorm(0),
+    }
+}
+
+/// The stencil of value `i`: packed in the word for D24S8, else the
+/// separate bytes (0 where there are none).
+#[inline]
+fn stencil_of(format: DepthFormat, words: &[u32], stencil: &[u8], i: usize) -> u8 {
+    match format {
+        DepthFormat::D24S8 => words.get(i).copied().unwrap_or(0) as u8,
+        _ => stencil.get(i).copied().unwrap_or(0),
+    }
+}
+
+/// Some rows of a [`DepthStencil`] as the fragment stage writes them: the
+/// whole plane, or a band of its rows that one thread owns (row 0 of a
+/// band is its first row). Rows still under a recorded clear are written
+/// on first touch ([`DepthRows::ready_row`]).
+pub(crate) struct DepthRows<'a> {
+    format: DepthFormat,
+    /// Values a row: width · samples.
+    row_len: usize,
+    samples: usize,
+    /// D16: value; D24S8: depth << 8 | stencil; D32F: f32 bits; S8: empty.
+    words: &'a mut [u32],
+    /// Separate stencil for D16 and D32F (empty when there is none).
+    stencil: &'a mut [u8],
+    /// The pending clear's word and stencil, and its flag a row (empty:
+    /// nothing pending).
+    clear: (u32, u8),
+    pending: &'a mut [bool],
+    /// Pending rows written through this view.
+    written: u32,
+}
+
+impl DepthRows<'_> {
+    /// The storage format.
+    pub(crate) fn format(&self) -> DepthFormat {
+        self.format
+    }
+
+    /// True when the plane has a stencil.
+    pub(crate) fn has_stencil(&self) -> bool {
+        self.format == DepthFormat::D24S8 || !self.stencil.is_empty()
+    }
+
+    /// Index of sample `s` of pixel `(x, y)`.
+    #[inline]
+    pub(crate) fn index(&self, x: u32, y: u32, s: u32) -> usize {
+        y as usize * self.row_len + x as usize * self.samples + s as usize
+    }
+
+    /// Writes the recorded clear into row `y` if it is still pending.
+    /// Crate code calls it before it touches a row's words or stencil.
+    #[inline]
+    pub(crate) fn ready_row(&mut self, y: u32) {
+        if self.pending.get(y as usize).copied().unwrap_or(false) {
+            self.write_pending_row(y);
+        }
+    }
+
+    #[cold]
+    fn write_pending_row(&mut self, y: u32) {
+        let range = y as usize * self.row_len..(y as usize + 1) * self.row_len;
+        if let Some(w) = self.words.get_mut(range.clone()) {
+            w.fill(self.clear.0);
+        }
+        if let Some(st) = self.stencil.get_mut(range) {
+            st.fill(self.clear.1);
+        }
+        self.pending[y as usize] = false;
+        self.written += 1;
+    }
+
+    /// The stored depth at an index (of a row made ready).
+    #[inline]
+    pub(crate) fn depth_at(&self, i: usize) -> DepthValue {
+        decode_depth(self.format, self.words.get(i).copied().unwrap_or(0))
+    }
+
+    #[inline]
+    pub(crate) fn set_depth_at(&mut self, i: usize, v: DepthValue) {
+        let Some(w) = self.words.get_mut(i) else {
+            return;
+        };
+        match (self.format, v) {
+            (DepthFormat::D16, DepthValue::Unorm(d)) => *w = d & 0xffff,
+            (DepthFormat::D24S8, DepthValue::Unorm(d)) => *w = (d & 0xff_ffff) << 8 | (*w & 0xff),
+            (DepthFormat::D32F, DepthValue::Float(f)) => *w = f.to_bits(),
+            _ => {}
+        }
+    }
+
+    /// The stored stencil at an index (of a row made ready).
+    #[inline]
+    pub(crate) fn stencil_at(&self, i: usize) -> u8 {
+        stencil_of(self.format, self.words, self.stencil, i)
+    }
+
+    #[inline]
+    pub(crate) fn set_stencil_at(&mut self, i: usize, s: u8) {
+        match self.format {
+            DepthFormat::D24S8 => {
+                if let Some(w) = self.words.get_mut(i) {
+                    *w = (*w & !0xff) | s as u32;
+                }
+            }
+            _ => {
+                if let Some(v) = self.stencil.get_mut(i) {
+                    *v = s;
+                }
+            }
+        }
+    }
+
+    /// The depth words and the separate stencil bytes (empty for D24S8
+    /// or without stencil) of row `y`, made ready, both indexed from the
+    /// row's first sample.
+    pub(crate) fn row_mut(&mut self, y: u32) -> (&mut [u32], &mut [u8]) {
+        self.ready_row(y);
+        let range = y as usize * self.row_len..(y as usize + 1) * self.row_len;
+        let words = self.words.get_mut(range.clone()).unwrap_or(&mut []);
+        let stencil = self.stencil.get_mut(range).unwrap_or(&mut []);
+        (words, stencil)
+    }
+
+    #[cfg(feature = "parallel")]
+    /// Splits the rows into consecutive bands of `heights` rows (the last
+    /// takes what is left), each a view of its own for one thread.
+    pub(crate) fn bands(&mut self, heights: impl Iterator<Item = u32>) -> alloc::vec::Vec<DepthRows<'_>> {
+        let (mut words, mut stencil, mut pending) = (&mut self.words[..], &mut self.stencil[..], &mut self.pending[..]);
+        let mut out = alloc::vec::Vec::new();
+        for h in heights {
+            let n = (h as usize * self.row_len).min(words.len());
+            let (w, rest_w) = core::mem::take(&mut words).split_at_mut(n);
+            words = rest_w;
+            let ns = n.min(stencil.len());
+            let (st, rest_s) = core::mem::take(&mut stencil).split_at_mut(ns);
+            stencil = rest_s;
+            let np = (h as usize).min(pending.len());
+            let (pd, rest_p) = core::mem::take(&mut pending).split_at_mut(np);
+            pending = rest_p;
+            out.push(DepthRows {
+                format: self.format,
+                row_len: self.row_len,
+                samples: self.samples,
+                words: w,
+                stencil: st,
+                clear: self.clear,
+                pending: pd,
+                written: 0,
+            });
+        }
+        out
+    }
+
+    #[cfg(feature = "parallel")]
+    /// Counts in the pending rows that bands split off this view wrote.
+    pub(crate) fn add_written(&mut self, n: u32) {
+        self.written += n;
+    }
+
+    #[cfg(feature = "parallel")]
+    /// Pending rows written through this view.
+    pub(crate) fn written(&self) -> u32 {
+        self.written
+    }
+}
+
+/// [`DepthStencil::with_rows`] of a plane if there is one.
+pub(crate) fn with_rows_of<R>(ds: Option<&mut DepthStencil>, f: impl FnOnce(Option<&mut DepthRows<'_>>) -> R) -> R {
+    match ds {
+        Some(d) => d.with_rows(|r| f(Some(r))),
+        None => f(None),
     }
 }
 

@@ -23,7 +23,8 @@ pub use fog::{Fog, FogMode};
 pub use msaa::{alpha_to_coverage, downsample, sample_positions, Multisample};
 
 use crate::{Error, Format, Rect, Rop, StorageMut, Surface};
-pub(crate) use program::SpanProgram;
+pub(crate) use depth::{with_rows_of, DepthRows};
+pub(crate) use program::{RowLayout, SpanProgram};
 
 /// What the colour stage does with a fragment that passed the tests.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -245,7 +246,7 @@ fn draw_span_as<C: StorageMut>(
                 ));
             }
             if let Some((_, program)) = last.as_ref() {
-                program.run(color, depth_stencil, span);
+                depth::with_rows_of(depth_stencil, |ds| program.run(color, ds, span));
             }
         });
         Ok(())
@@ -253,7 +254,7 @@ fn draw_span_as<C: StorageMut>(
     #[cfg(not(feature = "std"))]
     {
         let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), state, reference);
-        program.run(color, depth_stencil, span);
+        depth::with_rows_of(depth_stencil, |ds| program.run(color, ds, span));
         Ok(())
     }
 }
@@ -331,7 +332,7 @@ pub(crate) fn color_mask_bits(format: Format, mask: [bool; 4]) -> u32 {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn process_fragment<C: StorageMut>(
     color: &mut Surface<C>,
-    ds: Option<(&mut DepthStencil, usize)>,
+    ds: Option<(&mut depth::DepthRows<'_>, usize)>,
     x: u32,
     y: u32,
     z: f32,

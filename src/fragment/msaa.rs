@@ -184,6 +184,11 @@ impl Multisample {
         super::SpanProgram::with_samples(self.color.format(), ds, state, self.samples, reference)
     }
 
+    /// The samples' colours, `width · samples` columns of them.
+    pub(crate) fn color_mut(&mut self) -> &mut Surface<Vec<u8>> {
+        &mut self.color
+    }
+
     /// Runs `span` through `program` (built by [`Multisample::program`]).
     pub(crate) fn run(
         &mut self,
@@ -192,7 +197,7 @@ impl Multisample {
         span: &Span<'_>,
     ) {
         let pos = sample_positions(self.samples).unwrap_or(&P1);
-        program.run_ms(&mut self.color, depth_stencil, span, pos);
+        super::depth::with_rows_of(depth_stencil, |ds| program.run_ms(&mut self.color, ds, span, pos));
     }
 
     /// Averages each pixel's samples into `dst` (a box filter on the

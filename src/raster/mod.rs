@@ -9,6 +9,8 @@
 //! the viewer (configurable).
 
 mod auto;
+#[cfg(feature = "parallel")]
+mod bands;
 mod clip;
 mod edges;
 pub mod math;
@@ -20,12 +22,17 @@ mod span;
 mod state;
 
 pub use auto::LodLine;
+#[cfg(feature = "parallel")]
+#[doc(hidden)]
+pub use bands::with_band_rows;
 pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;
-pub use span::{PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
+pub use span::{ParallelFragment, PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
 pub use state::{Cull, DrawStats, Interpolation, RasterState, Vertex, Viewport, MAX_VIEWPORT};
 
-use crate::fragment::{check_target, DepthStencil, FragmentState, Span, SpanProgram};
+use crate::fragment::{
+    check_target, with_rows_of, DepthRows, DepthStencil, FragmentState, RowLayout, Span, SpanProgram,
+};
 use crate::{Error, Rect, StorageMut, Surface};
 
 /// The target's rectangle under the scissor and the viewport (`None`:
@@ -43,6 +50,13 @@ fn draw_bounds(fragment: &FragmentState, raster: &RasterState, target: Rect) -> 
         None => Some(target),
     }
     .and_then(|r| vp.and_then(|v| v.intersect(r))))
+}
+
+/// Without the `parallel` feature every draw is one band: `f` as it is.
+#[cfg(not(feature = "parallel"))]
+#[doc(hidden)]
+pub fn with_band_rows<R>(_rows: u32, f: impl FnOnce() -> R) -> R {
+    f()
 }
 
 /// The depth step polygon offset's `units` scale by.
@@ -75,12 +89,30 @@ impl SpanBuffers {
         let fog_k = raster.fog_varying.filter(|&k| k < n && program.reads_fog_distance());
         SpanBuffers {
             need_depth: program.reads_depth(fog_k.is_some()),
+            fog_k,
+            ..SpanBuffers::empty()
+        }
+    }
+
+    /// Empty buffers for the same draw (another thread's).
+    #[cfg(feature = "parallel")]
+    fn fresh(&self) -> Self {
+        SpanBuffers {
+            need_depth: self.need_depth,
+            fog_k: self.fog_k,
+            ..SpanBuffers::empty()
+        }
+    }
+
+    fn empty() -> Self {
+        SpanBuffers {
+            need_depth: false,
             w: span::WCache::new(),
             colors: alloc::vec::Vec::new(),
             depths: alloc::vec::Vec::new(),
             cover: alloc::vec::Vec::new(),
             fogs: alloc::vec::Vec::new(),
-            fog_k,
+            fog_k: None,
             n: 0,
             cover_ones: true,
         }
@@ -108,13 +140,13 @@ impl SpanBuffers {
     /// `PLAIN`: the draw has neither depths nor fog (`need_depth` false,
     /// `fog_k` none), known when the loop is compiled.
     #[inline(always)]
-    fn shade<const PLAIN: bool, const N: usize>(
+    fn shade<const PLAIN: bool, const N: usize, S: SpanShader<N> + ?Sized>(
         &mut self,
         setup: &setup::Setup<N>,
         y: u32,
         x0: u32,
         x1: u32,
-        shader: &mut impl SpanShader<N>,
+        shader: &mut S,
         mask: Option<&[u16]>,
     ) -> bool {
         let n = (x1 - x0) as usize;
@@ -138,14 +170,14 @@ impl SpanBuffers {
         }
         // A small triangle's span is one piece: no loop to set up.
         let any_discard = if n <= CHUNK {
-            self.shade_piece::<PLAIN, N>(setup, y, (x0, x1), 0, n, shader)
+            self.shade_piece::<PLAIN, N, S>(setup, y, (x0, x1), 0, n, shader)
         } else {
             let mut any_discard = false;
             // A plain loop: `step_by` divides to size itself.
             let mut start = 0;
             while start < n {
                 let end = (start + CHUNK).min(n);
-                any_discard |= self.shade_piece::<PLAIN, N>(setup, y, (x0, x1), start, end, shader);
+                any_discard |= self.shade_piece::<PLAIN, N, S>(setup, y, (x0, x1), start, end, shader);
                 start = end;
             }
             any_discard
@@ -157,14 +189,14 @@ impl SpanBuffers {
     /// Shades entries `start..end` (at most [`CHUNK`]) of the span
     /// `run` of row `y`. True if any was discarded.
     #[inline(always)]
-    fn shade_piece<const PLAIN: bool, const N: usize>(
+    fn shade_piece<const PLAIN: bool, const N: usize, S: SpanShader<N> + ?Sized>(
         &mut self,
         setup: &setup::Setup<N>,
         y: u32,
         run: (u32, u32),
         start: usize,
         end: usize,
-        shader: &mut impl SpanShader<N>,
+        shader: &mut S,
     ) -> bool {
         let piece = SpanIn::new(setup, y, run.0 + start as u32, end - start, run, &self.w);
         if PLAIN {
@@ -290,21 +322,40 @@ fn setups<const N: usize>(
     v
 }
 
-/// The triangles of a list: each three vertices in turn.
-fn listed<const N: usize>(vertices: &[Vertex<N>]) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + '_ {
-    vertices.chunks_exact(3).map(|t| Some([t[0], t[1], t[2]]))
+/// The triangles of a draw: a list (each three vertices in turn), or an
+/// index list into the vertices (`None` for a triangle with an index past
+/// the end).
+#[derive(Clone, Copy)]
+enum Mesh<'a, const N: usize> {
+    List(&'a [Vertex<N>]),
+    Indexed(&'a [Vertex<N>], &'a [u32]),
 }
 
-/// The triangles of an index list: `None` for one with an index past the
-/// end of `vertices`.
-fn indexed<'a, const N: usize>(
-    vertices: &'a [Vertex<N>],
-    indices: &'a [u32],
-) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + 'a {
-    let get = |i: u32| vertices.get(i as usize).copied();
-    indices
-        .chunks_exact(3)
-        .map(move |t| Some([get(t[0])?, get(t[1])?, get(t[2])?]))
+impl<'a, const N: usize> Mesh<'a, N> {
+    /// The number of triangles (a trailing partial one is ignored).
+    fn len(&self) -> usize {
+        match self {
+            Mesh::List(v) => v.len() / 3,
+            Mesh::Indexed(_, i) => i.len() / 3,
+        }
+    }
+
+    /// Triangle `t`.
+    #[inline]
+    fn get(&self, t: usize) -> Option<[Vertex<N>; 3]> {
+        match *self {
+            Mesh::List(v) => Some([v[3 * t], v[3 * t + 1], v[3 * t + 2]]),
+            Mesh::Indexed(v, i) => {
+                let get = |k: usize| v.get(i[k] as usize).copied();
+                Some([get(3 * t)?, get(3 * t + 1)?, get(3 * t + 2)?])
+            }
+        }
+    }
+
+    /// Triangles `range`, in order.
+    fn triangles(self, range: core::ops::Range<usize>) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + 'a {
+        range.map(move |t| self.get(t))
+    }
 }
 
 /// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
@@ -365,7 +416,7 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
     fragment: &FragmentState,
     shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
-    draw(color, depth_stencil, listed(vertices), raster, fragment, shader)
+    draw(color, depth_stencil, Mesh::List(vertices), raster, fragment, shader)
 }
 
 /// The single-sample draw of [`draw_triangles_with`] and
@@ -374,17 +425,22 @@ pub fn draw_triangles_with<const N: usize, C: StorageMut>(
 fn draw<const N: usize, C: StorageMut>(
     color: &mut Surface<C>,
     depth_stencil: Option<&mut DepthStencil>,
-    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
+    mesh: Mesh<'_, N>,
     raster: &RasterState,
     fragment: &FragmentState,
-    shader: impl SpanShader<N>,
+    mut shader: impl SpanShader<N>,
 ) -> Result<DrawStats, Error> {
     let mut stats = DrawStats::default();
     let bounds = draw_bounds(fragment, raster, color.bounds())?;
     check_target(color, depth_stencil.as_deref(), fragment)?;
     // The fragment stage, compiled once for the whole draw.
     let program = SpanProgram::new(color.format(), depth_stencil.as_deref(), fragment, false);
-    let depth_res = depth_resolution(depth_stencil.as_deref());
+    let front = Front {
+        raster,
+        depth_res: depth_resolution(depth_stencil.as_deref()),
+        bounds,
+        centres: true,
+    };
     let mut buf = SpanBuffers::new(raster, &program, N);
     // A row that needs nothing but its colours (no tests, no fog) goes
     // from the shader's colours to the target without a `Span`: for a
@@ -392,76 +448,176 @@ fn draw<const N: usize, C: StorageMut>(
     // it costs more than the write. Such draws get their own loop, with
     // what they skip known to the compiler.
     let plain = program.colour_only() && !buf.need_depth && buf.fog_k.is_none();
-    let target = Target {
-        color,
-        depth_stencil,
-        program: &program,
-    };
-    if plain {
-        draw_spans::<true, N, C>(
-            target, triangles, raster, depth_res, bounds, &mut stats, &mut buf, shader,
-        )?;
-    } else {
-        draw_spans::<false, N, C>(
-            target, triangles, raster, depth_res, bounds, &mut stats, &mut buf, shader,
-        )?;
-    }
+    with_rows_of(depth_stencil, |ds| {
+        let layout = program.row_layout(color);
+        let mut target = Target {
+            color,
+            ds,
+            program: &program,
+            layout,
+            y0: 0,
+        };
+        let draw = Draw {
+            mesh,
+            front: &front,
+            ms: None,
+        };
+        if plain {
+            draw.run::<true, C, _>(&mut target, &mut stats, &mut buf, &mut shader);
+        } else {
+            draw.run::<false, C, _>(&mut target, &mut stats, &mut buf, &mut shader);
+        }
+    });
     Ok(stats)
 }
 
-/// Where [`draw`]'s fragments go.
-struct Target<'a, C: StorageMut> {
-    color: &'a mut Surface<C>,
-    depth_stencil: Option<&'a mut DepthStencil>,
-    program: &'a SpanProgram,
-}
-
-/// [`draw`]'s loop over triangles and spans; `PLAIN`: the program is
-/// [`SpanProgram::colour_only`] and the draw has no depths or fog.
-#[allow(clippy::too_many_arguments)]
-fn draw_spans<const PLAIN: bool, const N: usize, C: StorageMut>(
-    target: Target<'_, C>,
-    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
-    raster: &RasterState,
+/// What the front end of a draw needs: the rasterizer state, the depth
+/// step of polygon offset, the pixels drawn (`None`: none), and whether
+/// coverage is at pixel centres (not at samples).
+struct Front<'a> {
+    raster: &'a RasterState,
     depth_res: f64,
     bounds: Option<Rect>,
-    stats: &mut DrawStats,
-    buf: &mut SpanBuffers,
-    mut shader: impl SpanShader<N>,
-) -> Result<(), Error> {
-    let Target {
-        color,
-        mut depth_stencil,
-        program,
-    } = target;
-    let layout = program.row_layout(color);
-    for_each_setup(
-        triangles,
-        raster,
-        depth_res,
-        bounds,
-        true,
-        stats,
-        |setup, bounds, stats| {
-            setup.for_each_span(bounds, |y, x0, x1| {
-                let n = (x1 - x0) as usize;
-                let any_discard = buf.shade::<PLAIN, N>(setup, y, x0, x1, &mut shader, None);
-                stats.fragments += n as u64;
-                if PLAIN && !any_discard && n <= CHUNK {
-                    // Spans lie inside `bounds`: the scissor and the target.
-                    program.write_plain_row(color, layout, x0, y, &buf.colors[..n]);
-                    return Ok(());
-                }
-                // Coverage only when something was discarded, so that full
-                // spans keep the fragment layer's fast paths.
-                let span = buf.span(setup, x0, y, any_discard);
-                // Spans lie inside `bounds`: the scissor and the target.
-                let row = Rect::new(x0 as i32, y as i32, x1 - x0, 1);
-                program.run_row(color, depth_stencil.as_deref_mut(), &span, row);
+    centres: bool,
+}
+
+/// The sample positions of a multisampled draw, and its coverage masks.
+struct Ms<'a> {
+    pos: &'a [(f32, f32)],
+    masks: alloc::vec::Vec<u16>,
+}
+
+/// A draw's triangles and how it walks them.
+struct Draw<'a, 'm, const N: usize> {
+    mesh: Mesh<'a, N>,
+    front: &'a Front<'a>,
+    ms: Option<Ms<'m>>,
+}
+
+impl<const N: usize> Draw<'_, '_, N> {
+    /// Every triangle into `target`: on several threads where the
+    /// `parallel` feature, the state and the shader allow and the work
+    /// repays them (see `bands`), else set up and drawn one at a time.
+    fn run<const PLAIN: bool, C: StorageMut, S: SpanShader<N>>(
+        mut self,
+        target: &mut Target<'_, '_, C>,
+        stats: &mut DrawStats,
+        buf: &mut SpanBuffers,
+        shader: &mut S,
+    ) {
+        #[cfg(feature = "parallel")]
+        if let Some(threads) = bands::threads(self.front) {
+            return bands::draw::<PLAIN, N, C, S>(&mut self, target, stats, buf, shader, threads);
+        }
+        let f = self.front;
+        let tris = self.mesh.triangles(0..self.mesh.len());
+        let ms = &mut self.ms;
+        let _ = for_each_setup(
+            tris,
+            f.raster,
+            f.depth_res,
+            f.bounds,
+            f.centres,
+            stats,
+            |setup, bounds, stats| {
+                stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, setup, bounds, shader, ms);
                 Ok(())
-            })
-        },
-    )
+            },
+        );
+    }
+}
+
+/// Draws the spans of `setup` inside `rows` into `target`; the fragments
+/// shaded.
+#[inline(always)]
+fn draw_setup<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShader<N> + ?Sized>(
+    target: &mut Target<'_, '_, C>,
+    buf: &mut SpanBuffers,
+    setup: &setup::Setup<N>,
+    rows: Rect,
+    shader: &mut S,
+    ms: &mut Option<Ms<'_>>,
+) -> u64 {
+    let mut fragments = 0;
+    match ms {
+        None => {
+            let _ = setup.for_each_span(rows, |y, x0, x1| {
+                fragments += target.span::<PLAIN, N, S>(buf, setup, shader, (y, x0, x1));
+                Ok::<(), core::convert::Infallible>(())
+            });
+        }
+        Some(Ms { pos, masks }) => {
+            let offsets = setup.sample_offsets(pos);
+            let _ = setup.for_each_span_ms(rows, &offsets, masks, |y, x0, x1, m| {
+                fragments += target.span_ms::<N, S>(buf, setup, shader, (y, x0, x1), m, pos);
+                Ok::<(), core::convert::Infallible>(())
+            });
+        }
+    }
+    fragments
+}
+
+/// Where a draw's fragments go: the target, or a band of its rows that
+/// one thread owns, whose row 0 is the target's row `y0`.
+struct Target<'a, 'p, C: StorageMut> {
+    color: &'a mut Surface<C>,
+    ds: Option<&'a mut DepthRows<'p>>,
+    program: &'a SpanProgram,
+    layout: RowLayout,
+    y0: u32,
+}
+
+impl<C: StorageMut> Target<'_, '_, C> {
+    /// Shades pixels `x0..x1` of row `y` of `setup` and writes them; the
+    /// fragments shaded.
+    #[inline(always)]
+    fn span<const PLAIN: bool, const N: usize, S: SpanShader<N> + ?Sized>(
+        &mut self,
+        buf: &mut SpanBuffers,
+        setup: &setup::Setup<N>,
+        shader: &mut S,
+        (y, x0, x1): (u32, u32, u32),
+    ) -> u64 {
+        let n = (x1 - x0) as usize;
+        let any_discard = buf.shade::<PLAIN, N, S>(setup, y, x0, x1, shader, None);
+        // The shader saw the target's row; the planes are addressed from
+        // their own first row.
+        let y = y - self.y0;
+        if PLAIN && !any_discard && n <= CHUNK {
+            // Spans lie inside `bounds`: the scissor and the target.
+            self.program
+                .write_plain_row(self.color, self.layout, x0, y, &buf.colors[..n]);
+            return n as u64;
+        }
+        // Coverage only when something was discarded, so that full
+        // spans keep the fragment layer's fast paths.
+        let span = buf.span(setup, x0, y, any_discard);
+        // Spans lie inside `bounds`: the scissor and the target.
+        let row = Rect::new(x0 as i32, y as i32, x1 - x0, 1);
+        self.program.run_row(self.color, self.ds.as_deref_mut(), &span, row);
+        n as u64
+    }
+
+    /// [`Target::span`] into a multisampled target, the pixels' sample
+    /// coverage `m`.
+    #[inline(always)]
+    fn span_ms<const N: usize, S: SpanShader<N> + ?Sized>(
+        &mut self,
+        buf: &mut SpanBuffers,
+        setup: &setup::Setup<N>,
+        shader: &mut S,
+        (y, x0, x1): (u32, u32, u32),
+        m: &[u16],
+        pos: &[(f32, f32)],
+    ) -> u64 {
+        buf.shade::<false, N, S>(setup, y, x0, x1, shader, Some(m));
+        let y = y - self.y0;
+        let span = buf.span(setup, x0, y, true);
+        let row = Rect::new(x0 as i32, y as i32, x1 - x0, 1);
+        self.program
+            .run_ms_row(self.color, self.ds.as_deref_mut(), &span, row, pos);
+        u64::from(x1 - x0)
+    }
 }
 
 /// Draws a triangle list into a multisampled buffer: coverage is tested at
@@ -493,7 +649,7 @@ pub fn draw_triangles_ms<const N: usize>(
 /// As [`draw_triangles_ms`].
 pub fn draw_triangles_ms_with<const N: usize>(
     ms: &mut crate::fragment::Multisample,
-    mut depth_stencil: Option<&mut DepthStencil>,
+    depth_stencil: Option<&mut DepthStencil>,
     vertices: &[Vertex<N>],
     raster: &RasterState,
     fragment: &FragmentState,
@@ -504,28 +660,34 @@ pub fn draw_triangles_ms_with<const N: usize>(
     ms.check(depth_stencil.as_deref())?;
     let program = ms.program(depth_stencil.as_deref(), fragment, false);
     let pos = crate::fragment::sample_positions(ms.samples()).unwrap_or(&[(0.5, 0.5)]);
-    let depth_res = depth_resolution(depth_stencil.as_deref());
-    let mut buf = SpanBuffers::new(raster, &program, N);
-    let mut masks = alloc::vec::Vec::new();
-    for_each_setup(
-        listed(vertices),
+    let front = Front {
         raster,
-        depth_res,
+        depth_res: depth_resolution(depth_stencil.as_deref()),
         bounds,
         // Samples away from the centre can be covered where no centre is.
-        false,
-        &mut stats,
-        |setup, bounds, stats| {
-            let offsets = setup.sample_offsets(pos);
-            setup.for_each_span_ms(bounds, &offsets, &mut masks, |y, x0, x1, m| {
-                buf.shade::<false, N>(setup, y, x0, x1, &mut shader, Some(m));
-                stats.fragments += (x1 - x0) as u64;
-                let span = buf.span(setup, x0, y, true);
-                ms.run(&program, depth_stencil.as_deref_mut(), &span);
-                Ok(())
-            })
-        },
-    )?;
+        centres: false,
+    };
+    let mut buf = SpanBuffers::new(raster, &program, N);
+    let color = ms.color_mut();
+    with_rows_of(depth_stencil, |ds| {
+        let layout = program.row_layout(color);
+        let mut target = Target {
+            color,
+            ds,
+            program: &program,
+            layout,
+            y0: 0,
+        };
+        let draw = Draw {
+            mesh: Mesh::List(vertices),
+            front: &front,
+            ms: Some(Ms {
+                pos,
+                masks: alloc::vec::Vec::new(),
+            }),
+        };
+        draw.run::<false, _, _>(&mut target, &mut stats, &mut buf, &mut shader);
+    });
     Ok(stats)
 }
 
@@ -590,7 +752,7 @@ pub fn draw_indexed_with<const N: usize, C: StorageMut>(
     draw(
         color,
         depth_stencil,
-        indexed(vertices, indices),
+        Mesh::Indexed(vertices, indices),
         raster,
         fragment,
         shader,
@@ -633,13 +795,21 @@ mod tests {
             let bounds = Some(Rect::new(3, 2, 57, 44));
             let run = |centres: bool| {
                 let (mut stats, mut spans) = (DrawStats::default(), alloc::vec::Vec::new());
-                for_each_setup(listed(&verts), &rs, 1e-6, bounds, centres, &mut stats, |s, b, st| {
-                    s.for_each_span(b, |y, x0, x1| {
-                        st.fragments += u64::from(x1 - x0);
-                        spans.push((y, x0, x1));
-                        Ok::<(), Error>(())
-                    })
-                })
+                for_each_setup(
+                    Mesh::List(&verts).triangles(0..verts.len() / 3),
+                    &rs,
+                    1e-6,
+                    bounds,
+                    centres,
+                    &mut stats,
+                    |s, b, st| {
+                        s.for_each_span(b, |y, x0, x1| {
+                            st.fragments += u64::from(x1 - x0);
+                            spans.push((y, x0, x1));
+                            Ok::<(), Error>(())
+                        })
+                    },
+                )
                 .unwrap();
                 (stats, spans)
             };

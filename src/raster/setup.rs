@@ -291,6 +291,14 @@ fn resolve_interpolation<const N: usize>(mode: Interpolation, inv_w: &[f64; 3], 
     }
 }
 
+/// A value a set-up works out on first use. Threads drawing bands share
+/// one set-up, so with the `parallel` feature it is a lock (whose read,
+/// once set, is one load).
+#[cfg(feature = "parallel")]
+type Lazy<T> = std::sync::OnceLock<T>;
+#[cfg(not(feature = "parallel"))]
+type Lazy<T> = core::cell::OnceCell<T>;
+
 /// A triangle ready for traversal.
 #[derive(Clone, Debug)]
 pub(crate) struct Setup<const N: usize> {
@@ -311,11 +319,11 @@ pub(crate) struct Setup<const N: usize> {
     /// See [`FragmentIn::triangle_id`].
     id: u32,
     /// Cached [`FragmentIn::derivative_bounds`].
-    bounds: core::cell::OnceCell<[[f32; 2]; N]>,
+    bounds: Lazy<[[f32; 2]; N]>,
     /// The row-independent parts of [`Setup::row_footprint`], for the
     /// varyings and scale first asked about (a shader asks about one pair
     /// every span).
-    pub(super) footprint: core::cell::OnceCell<FootprintPlanes>,
+    pub(super) footprint: Lazy<FootprintPlanes>,
     /// Screen-space planes `p(x, y) = p[0]·x + p[1]·y + p[2]` (pixel
     /// indices; centres included) of: 1/w, each varying/w, each varying,
     /// and window depth. Interpolation is then one multiply-add per term.
@@ -401,8 +409,8 @@ impl<const N: usize> Setup<N> {
         Built::Ready(Setup {
             id: ids.take(),
             vertex_px,
-            bounds: core::cell::OnceCell::new(),
-            footprint: core::cell::OnceCell::new(),
+            bounds: Lazy::new(),
+            footprint: Lazy::new(),
             signed_area2,
             inv_w_plane,
             grad_f32: core::array::from_fn(|k| [u_plane[k][0] as f32, u_plane[k][1] as f32]),
@@ -492,6 +500,13 @@ impl<const N: usize> Setup<N> {
                 )
             })
             .collect()
+    }
+
+    #[cfg(feature = "parallel")]
+    /// The pixel box of the triangle, `[x0, y0, x1, y1]` inclusive: the
+    /// pixels whose centres it may cover.
+    pub(crate) fn pixel_box(&self) -> [i64; 4] {
+        [self.edges.px0, self.edges.py0, self.edges.px1, self.edges.py1]
     }
 
     /// Calls `f(y, x0, x1)` for each row's run of covered pixels inside

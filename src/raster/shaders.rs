@@ -97,8 +97,6 @@ pub struct Textured<'t> {
     plan0: (FixedPlan, Option<KernelPlan<'t>>),
     /// What was proven of the last triangle seen.
     triangle: TriangleFacts<'t>,
-    /// Whether the triangles' bounds pay, in the LOD model's mode.
-    score: TriangleScore,
     /// The last triangle whose coordinates the kernel's range test was
     /// asked about, and the answer (see [`in_range`]).
     in_range: (u32, bool),
@@ -202,7 +200,6 @@ impl<'t> Textured<'t> {
                 narrow: false,
             },
             in_range: (u32::MAX, false),
-            score: TriangleScore { score: 0, skipped: 0 },
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
             line: None,
@@ -315,6 +312,20 @@ impl<const N: usize> SpanShader<N> for Textured<'_> {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         super::simd::shade_textured(self, span, out)
     }
+
+    /// The same plans, with working arrays of its own: what it keeps
+    /// between spans is what it proved of their triangle, so a fork gives
+    /// every pixel this shader's colour.
+    fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
+        let fresh = Textured::new(self.tex, &self.sampler);
+        Some(alloc::boxed::Box::new(Textured {
+            sampler: self.sampler,
+            plan0: self.plan0,
+            shared_lod: self.shared_lod,
+            line: self.line.clone(),
+            ..fresh
+        }))
+    }
 }
 
 impl Textured<'_> {
@@ -421,14 +432,14 @@ impl Textured<'_> {
         // what their spans are too short to repay a piece's bounds for.
         // With the LOD model every piece has bounds, and the triangle's
         // (about 320 instructions on the tunnel) pay only where many
-        // triangles share a λ or are flat: the sphere's at budget 8
-        // (440 instructions a pixel with them, 515 without), not the
-        // tunnel's (258 with, 256 without). So the model's mode asks
-        // while it gains (see `TriangleScore`).
+        // triangles share a λ or are flat: the sphere's at budget 8 (440
+        // instructions a pixel with them, 515 without), not quite the
+        // tunnel's (258 with, 256 without). They are asked of every
+        // triangle all the same: a choice that learned from the triangles
+        // shaded before would depend on which rows a thread draws.
         let (tw, th) = (tex.size().0 as f32, tex.size().1 as f32);
         let max_abs = s.lod_mode == crate::texture::LodMode::MaxAbs;
-        let asked = !MODEL || self.score.ask();
-        let bound = asked && (self.shared_lod.is_some() || self.flat.is_some());
+        let bound = self.shared_lod.is_some() || self.flat.is_some();
         let range = (!whole && bound)
             .then(|| span.triangle_footprint_range([0, 1], [tw, th], max_abs))
             .flatten();
@@ -441,9 +452,6 @@ impl Textured<'_> {
             let l1 = self.lambda(hi);
             shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
             narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
-        }
-        if MODEL && bound && !whole {
-            self.score.tell(shared.is_some() || flat.is_some());
         }
         self.triangle = TriangleFacts {
             id: span.triangle_id(),

@@ -464,10 +464,22 @@ pub trait SpanShader<const N: usize> {
     /// unspecified colour, as an unwritten output does in GL: the buffer
     /// is not cleared between spans.
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>);
+
+    /// A shader for another thread that gives every pixel the colour this
+    /// one gives it, whichever spans each of them sees (so its choices
+    /// may depend on the span and its triangle, never on the spans shaded
+    /// before). A draw with the `parallel` feature shades bands of rows on
+    /// several threads with such forks; `None` (the default) keeps the
+    /// whole draw on the caller's thread.
+    fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
+        None
+    }
 }
 
 /// A per-fragment shader as a [`SpanShader`]: the closure runs once per
-/// pixel with that pixel's [`FragmentIn`]; `None` discards.
+/// pixel with that pixel's [`FragmentIn`]; `None` discards. A `FnMut`
+/// closure runs on the caller's thread only; [`ParallelFragment`] is the
+/// one for a closure that may run on several threads at once.
 pub struct PerFragment<F>(pub F);
 
 impl<F> core::fmt::Debug for PerFragment<F> {
@@ -496,5 +508,66 @@ impl<const N: usize, F: FnMut(&FragmentIn<'_, N>) -> Option<[u8; 4]>> SpanShader
 impl<const N: usize, S: SpanShader<N> + ?Sized> SpanShader<N> for &mut S {
     fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         (**self).shade(span, out)
+    }
+
+    fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
+        (**self).fork()
+    }
+}
+
+/// A per-fragment shader that may run on several threads at once: a
+/// closure that is `Fn + Sync` (it keeps no state between fragments, or
+/// keeps it behind a lock). With the `parallel` feature a draw through
+/// [`draw_triangles_with`](super::draw_triangles_with) shares its rows out
+/// among rayon's threads; the pixels are those of [`PerFragment`].
+///
+/// ```
+/// use rasterops::fragment::FragmentState;
+/// use rasterops::raster::{draw_triangles_with, ParallelFragment, RasterState, Vertex};
+/// use rasterops::{Format, Surface};
+/// let mut fb = Surface::new(64, 64, Format::Rgba8888)?;
+/// let v = [
+///     Vertex::new([-1.0, -1.0, 0.0, 1.0], [0.0]),
+///     Vertex::new([3.0, -1.0, 0.0, 1.0], [2.0]),
+///     Vertex::new([-1.0, 3.0, 0.0, 1.0], [0.0]),
+/// ];
+/// let rs = RasterState::new(64, 64);
+/// let grey = ParallelFragment(|f: &rasterops::raster::FragmentIn<'_, 1>| {
+///     let g = (f.varyings[0].clamp(0.0, 1.0) * 255.0) as u8;
+///     Some([g, g, g, 255])
+/// });
+/// let st = draw_triangles_with(&mut fb, None, &v, &rs, &FragmentState::default(), grey)?;
+/// assert_eq!(st.fragments, 64 * 64);
+/// # Ok::<(), rasterops::Error>(())
+/// ```
+pub struct ParallelFragment<F>(pub F);
+
+impl<F> core::fmt::Debug for ParallelFragment<F> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("ParallelFragment(..)")
+    }
+}
+
+impl<const N: usize, F: Fn(&FragmentIn<'_, N>) -> Option<[u8; 4]> + Sync> SpanShader<N> for ParallelFragment<F> {
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        PerFragment(&self.0).shade(span, out)
+    }
+
+    fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
+        Some(alloc::boxed::Box::new(SharedFragment(&self.0)))
+    }
+}
+
+/// A [`ParallelFragment`]'s closure on another thread (its own type, so
+/// that a fork of a fork is not a new type).
+struct SharedFragment<'a, F>(&'a F);
+
+impl<const N: usize, F: Fn(&FragmentIn<'_, N>) -> Option<[u8; 4]> + Sync> SpanShader<N> for SharedFragment<'_, F> {
+    fn shade(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        PerFragment(self.0).shade(span, out)
+    }
+
+    fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
+        Some(alloc::boxed::Box::new(SharedFragment(self.0)))
     }
 }

@@ -160,6 +160,13 @@ pub struct RasterState {
     /// distance, for radial fog) into the write model's fog stage; `None`
     /// fogs by window depth.
     pub fog_varying: Option<usize>,
+    /// The most threads a draw may share its rows out to: 0 (the default)
+    /// as many as rayon's pool has (the caller's pool inside
+    /// `ThreadPool::install`, else the global one), 1 the caller's thread
+    /// only. The pixels are the same for every count. Only shaders that
+    /// [fork](super::SpanShader::fork) run on several threads, and only
+    /// with the `parallel` feature.
+    pub threads: u32,
 }
 
 impl RasterState {
@@ -174,6 +181,7 @@ impl RasterState {
             interpolation: Interpolation::Perspective,
             polygon_offset: (0.0, 0.0),
             fog_varying: None,
+            threads: 0,
         }
     }
 }

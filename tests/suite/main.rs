@@ -44,6 +44,7 @@ mod interop;
 mod msaa;
 mod never_writes;
 mod overlap;
+mod parallel;
 mod published_tables;
 mod raster;
 mod rop_tables;

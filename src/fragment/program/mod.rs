@@ -48,6 +48,7 @@ mod tests_stage;
 
 use alloc::boxed::Box;
 
+use super::depth::DepthRows;
 use super::{BlendState, ColorOp, DepthFormat, DepthStencil, FragmentState, Span};
 use crate::{Format, Rect, Rop, StorageMut, Surface};
 
@@ -72,6 +73,7 @@ type TestFn = unsafe fn(words: &mut [u32], stencil: &mut [u8], z: &[f32], live: 
 type ColorFn = unsafe fn(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]>, x0: u32, y: u32, ctx: &ColorCtx);
 
 /// What the colour loops read from the state.
+#[derive(Clone)]
 pub(crate) struct ColorCtx {
     blend: BlendState,
     rop: Rop,
@@ -87,7 +89,9 @@ pub(crate) struct RowLayout {
     bpp: usize,
 }
 
-/// A [`FragmentState`] compiled for one colour format and one plane.
+/// A [`FragmentState`] compiled for one colour format and one plane (a
+/// clone has working arrays of its own, for another thread).
+#[derive(Clone)]
 pub(crate) struct SpanProgram {
     state: FragmentState,
     format: Format,
@@ -115,6 +119,7 @@ pub(crate) struct SpanProgram {
 }
 
 /// Live masks, depths and colours of one chunk.
+#[derive(Clone)]
 struct Scratch {
     live: [u32; CHUNK],
     z: [f32; CHUNK],
@@ -196,7 +201,7 @@ impl SpanProgram {
     /// surface into `color` and `ds`, which must be in the format and
     /// plane the program was built for.
     #[inline(always)]
-    pub(crate) fn run<C: StorageMut>(&self, color: &mut Surface<C>, ds: Option<&mut DepthStencil>, span: &Span<'_>) {
+    pub(crate) fn run<C: StorageMut>(&self, color: &mut Surface<C>, ds: Option<&mut DepthRows<'_>>, span: &Span<'_>) {
         debug_assert_eq!(color.format(), self.format);
         debug_assert_eq!(ds.as_deref().map(|d| (d.format(), d.has_stencil())), self.plane);
         if let Some(row) = super::span_row(span, &self.state, color.bounds()) {
@@ -211,11 +216,13 @@ impl SpanProgram {
     pub(crate) fn run_row<C: StorageMut>(
         &self,
         color: &mut Surface<C>,
-        ds: Option<&mut DepthStencil>,
+        ds: Option<&mut DepthRows<'_>>,
         span: &Span<'_>,
         row: Rect,
     ) {
-        debug_assert_eq!(Some(row), super::span_row(span, &self.state, color.bounds()));
+        // (Its coordinates are the target's: a band of rows drawn by one
+        // thread is a target of its own, the scissor already applied.)
+        debug_assert_eq!(row.intersect(color.bounds()), Some(row));
         if self.colour_only && span.coverage.is_none() && row.w as usize <= CHUNK {
             self.run_colour_only(color, span, row)
         } else if self.reference {
@@ -229,7 +236,7 @@ impl SpanProgram {
     fn run_stages<C: StorageMut>(
         &self,
         color: &mut Surface<C>,
-        mut ds: Option<&mut DepthStencil>,
+        mut ds: Option<&mut DepthRows<'_>>,
         span: &Span<'_>,
         row: Rect,
     ) {
@@ -294,7 +301,7 @@ impl SpanProgram {
     fn stages<C: StorageMut>(
         &self,
         color: &mut Surface<C>,
-        ds: Option<&mut DepthStencil>,
+        ds: Option<&mut DepthRows<'_>>,
         (x, y, ds_start): (u32, u32, usize),
         colors: &[[u8; 4]],
         fog: Option<impl FnOnce(&mut [[u8; 4]])>,
@@ -438,19 +445,32 @@ impl SpanProgram {
     /// depth is the pixel's plus the depth slope times the sample's offset
     /// from the centre. So the samples of a row are one longer row of
     /// fragments, and the same stages run over it.
-    pub(crate) fn run_ms(
+    pub(crate) fn run_ms<C: StorageMut>(
         &self,
-        color: &mut Surface<alloc::vec::Vec<u8>>,
-        mut ds: Option<&mut DepthStencil>,
+        color: &mut Surface<C>,
+        ds: Option<&mut DepthRows<'_>>,
         span: &Span<'_>,
         pos: &[(f32, f32)],
     ) {
         let samples = pos.len().max(1);
         // The pixels: `samples` columns of the colour surface each.
         let pixels = Rect::from_size(color.width() / samples as u32, color.height());
-        let Some(row) = super::span_row(span, &self.state, pixels) else {
-            return;
-        };
+        if let Some(row) = super::span_row(span, &self.state, pixels) {
+            self.run_ms_row(color, ds, span, row, pos);
+        }
+    }
+
+    /// [`SpanProgram::run_ms`] of a span its caller has cut to the
+    /// scissor and the target already, as [`SpanProgram::run_row`].
+    pub(crate) fn run_ms_row<C: StorageMut>(
+        &self,
+        color: &mut Surface<C>,
+        mut ds: Option<&mut DepthRows<'_>>,
+        span: &Span<'_>,
+        row: Rect,
+        pos: &[(f32, f32)],
+    ) {
+        let samples = pos.len().max(1);
         let y = row.y as u32;
         let all: u16 = if samples >= 16 { 0xffff } else { (1u16 << samples) - 1 };
         if self.reference {

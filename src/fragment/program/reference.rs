@@ -2,17 +2,18 @@
 //! `fragment/mod.rs`, a fragment at a time): indexed targets use it, and
 //! tests compare the compiled loops against it.
 
-use super::super::{DepthStencil, Span};
+use super::super::depth::DepthRows;
+use super::super::Span;
 use super::*;
 use crate::{Rect, StorageMut, Surface};
 
 impl SpanProgram {
     /// The reference of [`SpanProgram::run_ms`]: `process_fragment` per
     /// covered sample.
-    pub(super) fn run_ms_reference(
+    pub(super) fn run_ms_reference<C: StorageMut>(
         &self,
-        color: &mut Surface<alloc::vec::Vec<u8>>,
-        mut depth_stencil: Option<&mut DepthStencil>,
+        color: &mut Surface<C>,
+        mut depth_stencil: Option<&mut DepthRows<'_>>,
         span: &Span<'_>,
         row: Rect,
         pos: &[(f32, f32)],
@@ -55,7 +56,7 @@ impl SpanProgram {
     pub(super) fn run_reference<C: StorageMut>(
         &self,
         color: &mut Surface<C>,
-        mut depth_stencil: Option<&mut DepthStencil>,
+        mut depth_stencil: Option<&mut DepthRows<'_>>,
         span: &Span<'_>,
         row: Rect,
     ) {

@@ -60,6 +60,7 @@ impl OpSelect {
 /// A stencil face for the tests loop: [`StencilFace::test`] as masks over
 /// the three orderings (every compare function is a union of <, =, >),
 /// and its three ops.
+#[derive(Clone)]
 pub(super) struct Face {
     /// `reference & read_mask`, the incoming value of the test.
     incoming: u32,

@@ -308,33 +308,6 @@ pub(in crate::raster) fn model_use(
     line_fits(tex, sh, line, [l0, l1], low).then_some(ModelUse::Each)
 }
 
-/// How often a triangle's bounds have recently paid (found it flat or a
-/// λ it shares) in the LOD model's mode: each success adds 3, each
-/// failure takes 1 (so they pay from about one triangle in four); below
-/// zero the bounds are skipped but for one triangle in 16, which keeps
-/// the score current. Only which shortcut a triangle takes depends on
-/// it, each within the budget.
-pub(in crate::raster) struct TriangleScore {
-    pub(in crate::raster) score: i32,
-    pub(in crate::raster) skipped: u32,
-}
-
-impl TriangleScore {
-    #[inline(always)]
-    pub(in crate::raster) fn ask(&mut self) -> bool {
-        if self.score >= 0 {
-            return true;
-        }
-        self.skipped += 1;
-        self.skipped.is_multiple_of(16)
-    }
-
-    #[inline(always)]
-    pub(in crate::raster) fn tell(&mut self, paid: bool) {
-        self.score = (self.score + if paid { 3 } else { -1 }).clamp(-8, 8);
-    }
-}
-
 /// What [`Textured`] proved of the last triangle it shaded, from the
 /// triangle's bounds.
 pub(in crate::raster) struct TriangleFacts<'t> {

@@ -71,6 +71,7 @@ impl KernelPlan<'_> {
 /// is λ before bias and clamps at each point (a span's
 /// [`LodLine`](crate::raster::LodLine)), straight through the vector
 /// kernel: [`Texture::line_plan`].
+#[derive(Clone)]
 pub(crate) struct LinePlan<'t> {
     tex: &'t Texture,
     k: PlanConsts,
@@ -376,6 +377,7 @@ pub(super) fn plan_piece<const N: usize>(
 
 /// What the register plans (`simd::trilinear_plan`, `simd::line_levels`)
 /// need of the texture and the sampler.
+#[derive(Clone)]
 pub(super) struct PlanConsts {
     pub bias: f32,
     /// `min_lod`, `max_lod`.
