@@ -2,7 +2,7 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment | sizes]
+//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment | sizes | threads]
 //! [-- --isa baseline | avx2 | avx512]
 //!
 //! `--isa` caps the instruction-set level for the whole run (as the
@@ -115,6 +115,8 @@ macro_rules! peer_rop {
 mod common;
 #[path = "common/scenes.rs"]
 mod scenes;
+#[path = "perf/threads.rs"]
+mod threads;
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
@@ -147,7 +149,10 @@ fn main() {
         Some(name) => rasterops::cpu::Level::from_name(name).unwrap_or_else(|| panic!("--isa {name}: not a level")),
         None => rasterops::cpu::Level::Avx512,
     };
-    rasterops::cpu::with_level(level, || run_cases(&t, raster_only, blit_only));
+    // Every line on one thread (draws share their rows out over rayon's
+    // pool), but the threaded ones, which build pools of their own.
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    one.install(|| rasterops::cpu::with_level(level, || run_cases(&t, raster_only, blit_only)));
 }
 
 /// `--doc`: a full run at every level this CPU has (each a run of this
@@ -320,6 +325,10 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
         floor_states(&t, &tex, &verts);
         return;
     }
+    if std::env::args().any(|a| a == "threads") {
+        threads::cases(&t);
+        return;
+    }
     if raster_only {
         raster_cases(&t);
         return;
@@ -484,6 +493,7 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
     if !blit_only {
         fragment_cases(&t);
         raster_cases(&t);
+        threads::cases(&t);
     }
 
     // 10 000 separate 8x16 glyphs onto a 1024x1024 screen.

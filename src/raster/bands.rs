@@ -29,7 +29,7 @@ use crate::{Rect, StorageMut, SurfaceMut};
 /// sample rotation every 16 at most), so that a band's own row numbers
 /// give the patterns that the target's give.
 const PATTERN_ROWS: u32 = 16;
-const BAND_ROWS: u32 = PATTERN_ROWS;
+const BAND_ROWS: u32 = 32;
 
 /// The least pixels (the triangles' boxes inside the drawn rectangle) for
 /// which a draw is shared out: under it, starting the threads costs more
@@ -38,6 +38,10 @@ const MIN_PIXELS: u64 = 32 * 1024;
 
 /// Triangles a thread sets up at a time.
 const SETUP_CHUNK: usize = 256;
+
+/// Triangles set up before the bands draw them: their set-ups (about
+/// 400–600 bytes each) stay within a core's cache.
+const BATCH: usize = 2048;
 
 std::thread_local! {
     /// Rows a band, where a test has asked for another height.
@@ -72,29 +76,43 @@ pub(super) fn threads(front: &Front<'_>) -> Option<usize> {
     (n > 1 && front.bounds.is_some()).then_some(n)
 }
 
-/// Sets up every triangle of `draw`, a chunk of them a task, in order.
-fn setups<const N: usize>(draw: &Draw<'_, '_, N>, stats: &mut DrawStats) -> alloc::vec::Vec<Setup<N>> {
-    let (mesh, f) = (draw.mesh, draw.front);
-    let chunks: alloc::vec::Vec<_> = (0..mesh.len().div_ceil(SETUP_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let tris = mesh.triangles(c * SETUP_CHUNK..((c + 1) * SETUP_CHUNK).min(mesh.len()));
-            let (mut out, mut st) = (alloc::vec::Vec::new(), DrawStats::default());
-            let _ = for_each_setup(tris, f.raster, f.depth_res, f.bounds, f.centres, &mut st, |s, _, _| {
+/// The set-ups of a chunk of triangles, and what their front end counted.
+type Chunk<const N: usize> = (alloc::vec::Vec<Setup<N>>, DrawStats);
+
+/// Sets up triangles `range` of `draw`, a chunk of them a task, into the
+/// first chunks of `chunks` (whose buffers are kept from batch to batch:
+/// fresh ones cost their pages' faults each time); how many it filled.
+fn setups<const N: usize>(
+    draw: &Draw<'_, '_, N>,
+    range: core::ops::Range<usize>,
+    stats: &mut DrawStats,
+    chunks: &mut alloc::vec::Vec<Chunk<N>>,
+) -> usize {
+    let (mesh, f, level) = (draw.mesh, draw.front, crate::cpu::level());
+    let n = range.len().div_ceil(SETUP_CHUNK);
+    if chunks.len() < n {
+        chunks.resize_with(n, || {
+            (alloc::vec::Vec::with_capacity(SETUP_CHUNK), DrawStats::default())
+        });
+    }
+    chunks[..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
+        crate::cpu::with_level(level, || {
+            let c = range.start + k * SETUP_CHUNK;
+            let tris = mesh.triangles(c..(c + SETUP_CHUNK).min(range.end));
+            out.clear();
+            *st = DrawStats::default();
+            let _ = for_each_setup(tris, f.raster, f.depth_res, f.bounds, f.centres, st, |s, _, _| {
                 out.push(s.clone());
                 Ok(())
             });
-            (out, st)
         })
-        .collect();
-    let mut all = alloc::vec::Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
-    for (part, st) in chunks {
+    });
+    for (_, st) in &chunks[..n] {
         stats.triangles += st.triangles;
         stats.discarded += st.discarded;
         stats.affine += st.affine;
-        all.extend(part);
     }
-    all
+    n
 }
 
 /// The box of pixels of `setup` inside `bounds` that can hold its
@@ -108,7 +126,9 @@ fn box_of<const N: usize>(setup: &Setup<N>, bounds: Rect, ms: bool) -> Option<(u
     (top <= bottom && left <= right).then_some((top as u32, bottom as u32, (right - left + 1) as u64))
 }
 
-/// [`Draw::run`] on `threads` threads: see the module docs.
+/// [`Draw::run`] on `threads` threads, a batch of triangles at a time
+/// (so that their set-ups are still in the cache when the bands read
+/// them): see the module docs.
 pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShader<N>>(
     draw: &mut Draw<'_, '_, N>,
     target: &mut Target<'_, '_, C>,
@@ -121,129 +141,176 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         return;
     };
     let ms = draw.ms.is_some();
-    let setups = setups(draw, stats);
-    let pixels: u64 = setups
-        .iter()
-        .filter_map(|s| box_of(s, bounds, ms))
-        .map(|(t, b, w)| u64::from(b - t + 1) * w)
-        .sum();
     let least = if BAND_ROWS_ASKED.with(Cell::get) == 0 {
         MIN_PIXELS
     } else {
         0
     };
-    let forks = if pixels >= least && shader.fork().is_some() {
-        (0..threads).filter_map(|_| shader.fork()).collect()
-    } else {
-        // Too little work, or a shader for one thread: here, in order.
-        for s in &setups {
+    let total = draw.mesh.len();
+    let mut start = 0;
+    // Until a batch has work enough to share out, the batches are drawn
+    // here, in order, with the caller's shader.
+    let mut pixels = 0u64;
+    let mut chunks = alloc::vec::Vec::new();
+    let first = loop {
+        if start >= total {
+            return;
+        }
+        let end = (start + BATCH).min(total);
+        let n = setups(draw, start..end, stats, &mut chunks);
+        pixels += chunks[..n]
+            .iter()
+            .flat_map(|c| &c.0)
+            .filter_map(|s| box_of(s, bounds, ms))
+            .map(|(t, b, w)| u64::from(b - t + 1) * w)
+            .sum::<u64>();
+        if pixels >= least && shader.fork().is_some() {
+            break n;
+        }
+        for s in chunks[..n].iter().flat_map(|c| &c.0) {
             stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, &mut draw.ms);
         }
-        return;
+        start = end;
     };
-    let rows = band_rows();
-    let count = target.color.height().div_ceil(rows) as usize;
-    let mut bins = alloc::vec![alloc::vec::Vec::<u32>::new(); count];
-    for (i, s) in setups.iter().enumerate() {
-        if let Some((top, bottom, _)) = box_of(s, bounds, ms) {
-            for bin in &mut bins[(top / rows) as usize..=((bottom / rows) as usize).min(count - 1)] {
-                bin.push(i as u32);
-            }
-        }
-    }
-    let Target { color, ds, program, .. } = target;
-    let colors = color.bands_mut(core::iter::repeat(rows));
-    let mut planes: alloc::vec::Vec<Option<DepthRows<'_>>> = match ds.as_deref_mut() {
-        Some(d) => d
-            .bands(core::iter::repeat_n(rows, count))
-            .into_iter()
-            .map(Some)
-            .collect(),
-        None => (0..count).map(|_| None).collect(),
-    };
-    planes.resize_with(count, || None);
-    let forks: alloc::vec::Vec<_> = forks;
-    let mut workers: alloc::vec::Vec<Worker<'_, '_, N>> = forks
-        .into_iter()
+    let mut workers: alloc::vec::Vec<Worker<'_, N>> = (0..threads)
+        .filter_map(|_| shader.fork())
         .map(|shader| Worker {
             shader,
-            program: (*program).clone(),
+            program: target.program.clone(),
             buf: buf.fresh(),
             ms: draw.ms.as_ref().map(|m| Ms {
                 pos: m.pos,
                 masks: alloc::vec::Vec::new(),
             }),
-            bands: alloc::vec::Vec::new(),
             fragments: 0,
         })
         .collect();
-    let mut next = 0;
-    for (k, (color, plane)) in colors.into_iter().zip(planes).enumerate() {
-        if !bins[k].is_empty() {
-            let n = workers.len();
-            workers[next % n].bands.push(Band {
-                y0: k as u32 * rows,
-                bin: core::mem::take(&mut bins[k]),
-                color,
-                plane,
-            });
-            next += 1;
-        }
-    }
-    workers
-        .par_iter_mut()
-        .for_each(|w| w.run::<PLAIN>(&setups, bounds, rows));
-    let mut written = 0;
-    for w in &workers {
-        stats.fragments += w.fragments;
-        written += w
-            .bands
-            .iter()
-            .filter_map(|b| b.plane.as_ref())
-            .map(DepthRows::written)
-            .sum::<u32>();
-    }
-    drop(workers);
-    if let Some(d) = ds.as_deref_mut() {
+    // The planes cut into bands once for the whole draw.
+    let rows = band_rows();
+    let count = target.color.height().div_ceil(rows) as usize;
+    let colors = target.color.bands_mut(core::iter::repeat(rows));
+    let mut planes: alloc::vec::Vec<Option<DepthRows<'_>>> = match target.ds.as_deref_mut() {
+        Some(d) => d
+            .bands(core::iter::repeat_n(rows, count))
+            .into_iter()
+            .map(Some)
+            .collect(),
+        None => alloc::vec::Vec::new(),
+    };
+    planes.resize_with(count, || None);
+    let mut bands: alloc::vec::Vec<BandPlanes<'_>> = colors
+        .into_iter()
+        .zip(planes)
+        .enumerate()
+        .map(|(k, (color, plane))| BandPlanes {
+            y0: k as u32 * rows,
+            color,
+            plane,
+        })
+        .collect();
+    // The rest of the draw as one task of the pool: called from outside
+    // it, each parallel step would be handed over to the pool and waited
+    // for (tens of microseconds a step on a virtual machine).
+    let level = crate::cpu::level();
+    let draw = &*draw;
+    let mut work = || {
+        crate::cpu::with_level(level, || {
+            let mut n = first;
+            loop {
+                draw_batch::<PLAIN, N>(&mut workers, &mut bands, &chunks[..n], bounds, ms, rows);
+                start = (start + BATCH).min(total);
+                if start >= total {
+                    break;
+                }
+                n = setups(draw, start..(start + BATCH).min(total), stats, &mut chunks);
+            }
+        })
+    };
+    rayon::scope(|_| work());
+    stats.fragments += workers.iter().map(|w| w.fragments).sum::<u64>();
+    let written = bands
+        .iter()
+        .filter_map(|b| b.plane.as_ref())
+        .map(DepthRows::written)
+        .sum();
+    drop(bands);
+    if let Some(d) = target.ds.as_deref_mut() {
         d.add_written(written);
     }
 }
 
-/// One band of rows and the triangles that reach it, in order.
-struct Band<'c, 'p> {
+/// One band of each plane, whose row 0 is the target's row `y0`.
+struct BandPlanes<'c> {
     y0: u32,
-    bin: alloc::vec::Vec<u32>,
     color: SurfaceMut<'c>,
-    plane: Option<DepthRows<'p>>,
+    plane: Option<DepthRows<'c>>,
 }
 
-/// What one thread draws with, and its bands.
-struct Worker<'a, 'c, const N: usize> {
+/// A band and the set-ups of a batch that reach it, in order.
+struct Band<'b, 'c, 's, const N: usize> {
+    planes: &'b mut BandPlanes<'c>,
+    bin: alloc::vec::Vec<&'s Setup<N>>,
+}
+
+/// One batch of set-ups binned to the bands and drawn by `workers`, the
+/// k-th band that any reaches by worker k mod n.
+fn draw_batch<const PLAIN: bool, const N: usize>(
+    workers: &mut [Worker<'_, N>],
+    bands: &mut [BandPlanes<'_>],
+    setups: &[Chunk<N>],
+    bounds: Rect,
+    ms: bool,
+    rows: u32,
+) {
+    let mut bins = alloc::vec![alloc::vec::Vec::<&Setup<N>>::new(); bands.len()];
+    for s in setups.iter().flat_map(|c| &c.0) {
+        if let Some((top, bottom, _)) = box_of(s, bounds, ms) {
+            let (first, last) = ((top / rows) as usize, (bottom / rows) as usize);
+            for bin in bins.iter_mut().take(last + 1).skip(first) {
+                bin.push(s);
+            }
+        }
+    }
+    let mut jobs: alloc::vec::Vec<(&mut Worker<'_, N>, alloc::vec::Vec<Band<'_, '_, '_, N>>)> =
+        workers.iter_mut().map(|w| (w, alloc::vec::Vec::new())).collect();
+    let n = jobs.len();
+    let reached = bands.iter_mut().zip(bins).filter(|(_, bin)| !bin.is_empty());
+    for (k, (planes, bin)) in reached.enumerate() {
+        jobs[k % n].1.push(Band { planes, bin });
+    }
+    jobs.par_iter_mut()
+        .for_each(|(w, bands)| w.run::<PLAIN>(bands, bounds, rows));
+}
+
+/// What one thread draws with. Aligned past a cache line pair, as its
+/// span buffers and counters change at every span: two threads' workers
+/// sharing a line made two threads slower than one on small triangles.
+#[repr(align(128))]
+struct Worker<'a, const N: usize> {
     shader: alloc::boxed::Box<dyn SpanShader<N> + Send + 'a>,
     program: SpanProgram,
     buf: SpanBuffers,
     ms: Option<Ms<'a>>,
-    bands: alloc::vec::Vec<Band<'c, 'c>>,
     fragments: u64,
 }
 
-impl<const N: usize> Worker<'_, '_, N> {
-    fn run<const PLAIN: bool>(&mut self, setups: &[Setup<N>], bounds: Rect, rows: u32) {
-        for band in &mut self.bands {
-            let top = Rect::new(bounds.x, band.y0 as i32, bounds.w, rows);
+impl<const N: usize> Worker<'_, N> {
+    fn run<const PLAIN: bool>(&mut self, bands: &mut [Band<'_, '_, '_, N>], bounds: Rect, rows: u32) {
+        for band in bands {
+            let p = &mut *band.planes;
+            let top = Rect::new(bounds.x, p.y0 as i32, bounds.w, rows);
             let Some(rect) = top.intersect(bounds) else {
                 continue;
             };
-            let layout = self.program.row_layout(&band.color);
+            let layout = self.program.row_layout(&p.color);
             let mut target = Target {
-                color: &mut band.color,
-                ds: band.plane.as_mut(),
+                color: &mut p.color,
+                ds: p.plane.as_mut(),
                 program: &self.program,
                 layout,
-                y0: band.y0,
+                y0: p.y0,
             };
-            for &i in &band.bin {
-                let s = &setups[i as usize];
+            for s in &band.bin {
                 self.fragments +=
                     draw_setup::<PLAIN, N, _, _>(&mut target, &mut self.buf, s, rect, &mut *self.shader, &mut self.ms);
             }

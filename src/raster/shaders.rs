@@ -184,6 +184,28 @@ struct TexturedScratch {
     sampler: crate::texture::SpanScratch,
 }
 
+/// Facts of no triangle yet.
+fn unknown_triangle<'t>() -> TriangleFacts<'t> {
+    TriangleFacts {
+        id: u32::MAX,
+        magnified: false,
+        shared: None,
+        flat: None,
+        narrow: false,
+    }
+}
+
+fn scratch() -> alloc::boxed::Box<TexturedScratch> {
+    alloc::boxed::Box::new(TexturedScratch {
+        u: [0.0; CHUNK],
+        v: [0.0; CHUNK],
+        levels: [0; CHUNK],
+        weights: [0; CHUNK],
+        d: [[0.0; CHUNK]; 4],
+        sampler: crate::texture::SpanScratch::new(),
+    })
+}
+
 impl<'t> Textured<'t> {
     /// The shader for a texture and a sampler.
     pub fn new(tex: &'t Texture, sampler: &'t Sampler) -> Self {
@@ -192,25 +214,12 @@ impl<'t> Textured<'t> {
             sampler: *sampler,
             needs_lod: needs_lod(sampler),
             plan0: plan0(tex, sampler),
-            triangle: TriangleFacts {
-                id: u32::MAX,
-                magnified: false,
-                shared: None,
-                flat: None,
-                narrow: false,
-            },
+            triangle: unknown_triangle(),
             in_range: (u32::MAX, false),
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
             line: None,
-            scratch: alloc::boxed::Box::new(TexturedScratch {
-                u: [0.0; CHUNK],
-                v: [0.0; CHUNK],
-                levels: [0; CHUNK],
-                weights: [0; CHUNK],
-                d: [[0.0; CHUNK]; 4],
-                sampler: crate::texture::SpanScratch::new(),
-            }),
+            scratch: scratch(),
         }
     }
 
@@ -317,13 +326,17 @@ impl<const N: usize> SpanShader<N> for Textured<'_> {
     /// between spans is what it proved of their triangle, so a fork gives
     /// every pixel this shader's colour.
     fn fork(&self) -> Option<alloc::boxed::Box<dyn SpanShader<N> + Send + '_>> {
-        let fresh = Textured::new(self.tex, &self.sampler);
         Some(alloc::boxed::Box::new(Textured {
+            tex: self.tex,
             sampler: self.sampler,
+            needs_lod: self.needs_lod,
             plan0: self.plan0,
+            triangle: unknown_triangle(),
+            in_range: (u32::MAX, false),
+            flat: self.flat,
             shared_lod: self.shared_lod,
             line: self.line.clone(),
-            ..fresh
+            scratch: scratch(),
         }))
     }
 }

@@ -1,0 +1,161 @@
+//! The threaded lines (`--only threads`, and part of the full run): each
+//! draw inside a rayon pool of two threads against the same draw inside a
+//! pool of one, samples interleaved; `ratio` is the speed-up. The first
+//! line is the machine's own ceiling: an ALU loop with no memory traffic,
+//! two of them on two threads against both on one.
+
+use std::hint::black_box;
+
+use rasterops::fragment::{
+    clear_color, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState, Multisample,
+};
+use rasterops::raster::shaders::Textured;
+use rasterops::raster::{
+    draw_triangles_ms_with, draw_triangles_with, FragmentIn, ParallelFragment, RasterState, Vertex,
+};
+use rasterops::texture::Sampler;
+use rasterops::{Format, Surface};
+
+use super::{common, line, scenes, Timer};
+
+/// About a millisecond of multiplies and adds, no memory touched.
+fn spin(seed: u64) -> u64 {
+    let mut x = seed;
+    for _ in 0..2_000_000 {
+        x = black_box(
+            x.wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407),
+        );
+    }
+    x
+}
+
+pub fn cases(t: &Timer) {
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    // `ours` on two threads, `peer` the same work on one.
+    let pair = |mut f: Box<dyn FnMut() + Send + '_>| {
+        let f = std::sync::Mutex::new(&mut f);
+        t.pair(
+            || two.install(|| (f.lock().unwrap())()),
+            || one.install(|| (f.lock().unwrap())()),
+        )
+    };
+    let (par, ser) = t.pair(
+        || {
+            two.install(|| black_box(rayon::join(|| spin(1), || spin(2))));
+        },
+        || {
+            one.install(|| black_box((spin(1), spin(2))));
+        },
+    );
+    let ceiling = ser / par;
+    println!("{{\"case\":\"threads2_ceiling\",\"ours_ns\":{par:.0},\"peer\":\"self:one_thread\",\"peer_ns\":{ser:.0},\"ratio\":{ceiling:.3}}}");
+    let threaded = |case: &str, w: u32, h: u32, (two_ns, one_ns): (f64, f64), px: f64| {
+        line(case, w, h, two_ns, "self:one_thread", one_ns, px);
+        println!(
+            "{{\"case\":\"{case}_of_ceiling\",\"w\":{w},\"h\":{h},\"ratio\":{:.3}}}",
+            one_ns / two_ns / ceiling
+        );
+    };
+
+    let tex = common::checker(512, 32);
+    let tri = Sampler::default();
+    let plain = FragmentState::default();
+    let sky = [150u8, 190, 230, 255];
+    for (w, h) in [(1024u32, 1024u32), (3840, 2160)] {
+        let verts = common::floor_vertices(w, h);
+        let rs = RasterState::new(w, h);
+        let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let px = draw_triangles_with(&mut fb, None, &verts, &rs, &plain, Textured::new(&tex, &tri))
+            .unwrap()
+            .fragments as f64;
+        let times = pair(Box::new(|| {
+            draw_triangles_with(&mut fb, None, black_box(&verts), &rs, &plain, Textured::new(&tex, &tri)).unwrap();
+        }));
+        threaded("tri_floor_trilinear_threads2", w, h, times, px);
+    }
+
+    let (w, h) = (1024u32, 1024u32);
+    let verts = common::floor_vertices(w, h);
+    let rs = RasterState::new(w, h);
+    let less = Some(DepthState {
+        func: CompareFunc::Less,
+        write: true,
+    });
+    let srcover = FragmentState {
+        color: ColorOp::Blend(BlendState::straight_over()),
+        depth: less,
+        ..plain
+    };
+    let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, false).unwrap();
+    let px = draw_triangles_with(&mut fb, None, &verts, &rs, &plain, Textured::new(&tex, &tri))
+        .unwrap()
+        .fragments as f64;
+    let times = pair(Box::new(|| {
+        clear_color(&mut fb, None, sky, [true; 4]);
+        ds.clear_rect(None, Some(1.0), Some(0), 0xff);
+        draw_triangles_with(
+            &mut fb,
+            Some(&mut ds),
+            black_box(&verts),
+            &rs,
+            &srcover,
+            Textured::new(&tex, &tri),
+        )
+        .unwrap();
+    }));
+    threaded("tri_floor_state_srcover_d24s8_threads2", w, h, times, px);
+
+    let mut ms = Multisample::new(w, h, 4, Format::Rgba8888).unwrap();
+    let mut dsm = DepthStencil::multisampled(w, h, 4, DepthFormat::D24S8, false).unwrap();
+    let depth = FragmentState { depth: less, ..plain };
+    let times = pair(Box::new(|| {
+        ms.clear(sky);
+        dsm.clear_rect(None, Some(1.0), Some(0), 0xff);
+        draw_triangles_ms_with(
+            &mut ms,
+            Some(&mut dsm),
+            black_box(&verts),
+            &rs,
+            &depth,
+            Textured::new(&tex, &tri),
+        )
+        .unwrap();
+    }));
+    threaded("tri_floor_state_msaa4_d24s8_threads2", w, h, times, px);
+
+    let scene = scenes::scenes(0.0).into_iter().find(|s| s.name == "tunnel").unwrap();
+    let (tw, th) = (scenes::W, scenes::H);
+    let ttex = common::checker(256, 8);
+    let trs = RasterState::new(tw, th);
+    let mut tfb = Surface::new(tw, th, Format::Rgba8888).unwrap();
+    let tpx = draw_triangles_with(&mut tfb, None, &scene.mesh, &trs, &plain, Textured::new(&ttex, &tri))
+        .unwrap()
+        .fragments as f64;
+    let times = pair(Box::new(|| {
+        let sh = Textured::auto(&ttex, &tri, 8.0);
+        draw_triangles_with(&mut tfb, None, black_box(&scene.mesh), &trs, &plain, sh).unwrap();
+    }));
+    threaded("tri_tunnel_trilinear_auto8_threads2", tw, th, times, tpx);
+
+    // 10 000 small flat triangles of about 20 pixels (perf's
+    // tri_small_triangles), through a closure that may run on any thread.
+    let mut small: Vec<Vertex<0>> = Vec::new();
+    for i in 0..10_000u32 {
+        let (x, y) = ((i % 100) as f32 * 10.0 + 2.0, (i / 100) as f32 * 10.0 + 2.0);
+        let to = |px: f32, py: f32| [px / w as f32 * 2.0 - 1.0, 1.0 - py / h as f32 * 2.0, 0.0, 1.0];
+        small.push(Vertex::new(to(x, y), []));
+        small.push(Vertex::new(to(x + 6.5, y), []));
+        small.push(Vertex::new(to(x, y + 6.5), []));
+    }
+    let flat = |_: &FragmentIn<'_, 0>| Some([200, 100, 50, 255]);
+    let spx = draw_triangles_with(&mut fb, None, &small, &rs, &plain, ParallelFragment(flat))
+        .unwrap()
+        .fragments as f64;
+    let times = pair(Box::new(|| {
+        draw_triangles_with(&mut fb, None, black_box(&small), &rs, &plain, ParallelFragment(flat)).unwrap();
+    }));
+    threaded("tri_small_triangles_threads2", w, h, times, spx);
+}
