@@ -48,6 +48,8 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+#[cfg(feature = "parallel")]
+mod bands;
 pub mod blit;
 mod convert;
 pub mod cpu;
@@ -83,4 +85,15 @@ pub use error::Error;
 pub use format::{Format, Pixel, PixelFormat};
 pub use rect::{clip_blit, exposed, Exposed, Rect};
 pub use rop::{Rop, Rop3};
+
+#[cfg(feature = "parallel")]
+#[doc(hidden)]
+pub use bands::with_split_from;
+
+/// Without the `parallel` feature no 2D call is shared out: `f` as it is.
+#[cfg(not(feature = "parallel"))]
+#[doc(hidden)]
+pub fn with_split_from<R>(_pixels: u64, f: impl FnOnce() -> R) -> R {
+    f()
+}
 pub use surface::{OwnedSurface, RawBytes, Storage, StorageMut, Surface, SurfaceMut, SurfaceRef, MAX_DIMENSION};

@@ -14,7 +14,7 @@ use rasterops::raster::{
     draw_triangles_ms_with, draw_triangles_with, FragmentIn, ParallelFragment, RasterState, Vertex,
 };
 use rasterops::texture::Sampler;
-use rasterops::{Format, Surface};
+use rasterops::{blit, with_split_from, BlitOptions, Format, MonoOptions, Rect, Surface};
 
 use super::{common, line, scenes, Timer};
 
@@ -158,4 +158,110 @@ pub fn cases(t: &Timer) {
         draw_triangles_with(&mut fb, None, black_box(&small), &rs, &plain, ParallelFragment(flat)).unwrap();
     }));
     threaded("tri_small_triangles_threads2", w, h, times, spx);
+
+    // The same 64 triangles a draw (too little to share out): the cost
+    // of a two-thread pool to work that stays on the caller's thread.
+    let few = &small[..64 * 3];
+    let fpx = draw_triangles_with(&mut fb, None, few, &rs, &plain, ParallelFragment(flat))
+        .unwrap()
+        .fragments as f64;
+    let times = pair(Box::new(|| {
+        draw_triangles_with(&mut fb, None, black_box(few), &rs, &plain, ParallelFragment(flat)).unwrap();
+    }));
+    threaded("tri_small_triangles64_threads2", w, h, times, fpx);
+
+    two_d(&pair, &threaded);
+}
+
+type Pair<'a> = dyn Fn(Box<dyn FnMut() + Send + '_>) -> (f64, f64) + 'a;
+type Threaded<'a> = dyn Fn(&str, u32, u32, (f64, f64), f64) + 'a;
+
+/// The large 2D calls at 4K, the threshold they are shared out from, and
+/// the small calls that stay on the caller's thread.
+fn two_d(pair: &Pair<'_>, threaded: &Threaded<'_>) {
+    let (w, h) = (3840u32, 2160u32);
+    let px = f64::from(w * h);
+    let r = Rect::from_size(w, h);
+    let mut fb = common::filled(w, h, Format::Rgba8888, 1);
+    let times = pair(Box::new(|| fb.fill(black_box(r), 0xff56_3412)));
+    threaded("fill_rgba8_threads2", w, h, times, px);
+
+    let src = common::filled(w, h, Format::Xrgb8888, 2);
+    let mut dst = common::filled(w, h, Format::Xrgb8888, 3);
+    let o = BlitOptions::new();
+    let times = pair(Box::new(|| blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap()));
+    threaded("blit_copy_xrgb8888_threads2", w, h, times, px);
+
+    // Per-pixel alpha over an opaque destination (perf's blend_srcover_rgba8).
+    let over = FragmentState {
+        color: ColorOp::Blend(BlendState::straight_over()),
+        ..FragmentState::default()
+    };
+    let sprite = common::filled(w, h, Format::Rgba8888, 4);
+    let mut fb = common::filled(w, h, Format::Rgba8888, 5);
+    let times = pair(Box::new(|| {
+        rasterops::fragment::composite(black_box(&sprite), r, &mut fb, 0, 0, &over).unwrap()
+    }));
+    threaded("blend_srcover_rgba8_threads2", w, h, times, px);
+
+    let bits = common::filled(w, h, Format::Index1Msb, 6);
+    let mut screen = common::filled(w, h, Format::Xrgb8888, 7);
+    let mo = MonoOptions::opaque(0x00ff_ffff, 0x0000_0040);
+    let times = pair(Box::new(|| {
+        blit::expand_mono(black_box(&bits), r, &mut screen, 0, 0, &mo).unwrap()
+    }));
+    threaded("expand_mono_xrgb8888_threads2", w, h, times, px);
+
+    // Where sharing out starts to pay: square calls of each size, shared
+    // out whatever their size, two threads against one. The shipped
+    // threshold (512 × 512) is the first size where every call gains.
+    for size in [64u32, 128, 256, 384, 512, 768, 1024] {
+        let r = Rect::from_size(size, size);
+        let spx = f64::from(size * size);
+        let mut fb = common::filled(size, size, Format::Rgba8888, 8);
+        let times = pair(Box::new(|| with_split_from(0, || fb.fill(black_box(r), 0xff56_3412))));
+        threaded("split_fill_rgba8", size, size, times, spx);
+        let src = common::filled(size, size, Format::Xrgb8888, 9);
+        let mut dst = common::filled(size, size, Format::Xrgb8888, 10);
+        let times = pair(Box::new(|| {
+            with_split_from(0, || blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap())
+        }));
+        threaded("split_blit_copy_xrgb8888", size, size, times, spx);
+        let sprite = common::filled(size, size, Format::Rgba8888, 11);
+        let mut fb = common::filled(size, size, Format::Rgba8888, 12);
+        let times = pair(Box::new(|| {
+            with_split_from(0, || {
+                rasterops::fragment::composite(black_box(&sprite), r, &mut fb, 0, 0, &over).unwrap()
+            })
+        }));
+        threaded("split_blend_srcover_rgba8", size, size, times, spx);
+    }
+
+    // Small work as the shipped threshold leaves it: one 8×16 glyph a
+    // call and 64² blits, in a pool of two against a pool of one.
+    let font = common::filled(8 * 256, 16, Format::Index1Msb, 13);
+    let mut screen = common::filled(1024, 1024, Format::Xrgb8888, 14);
+    let text: Vec<(Rect, i32, i32)> = (0..10_000u32)
+        .map(|i| {
+            let c = (i * 37) % 256;
+            (
+                Rect::new(c as i32 * 8, 0, 8, 16),
+                (i % 128 * 8) as i32,
+                (i / 128 * 16 % 1024) as i32,
+            )
+        })
+        .collect();
+    let times = pair(Box::new(|| {
+        for &(r, x, y) in black_box(&text) {
+            blit::expand_mono(&font, r, &mut screen, x, y, &mo).unwrap();
+        }
+    }));
+    threaded("glyphs_8x16_threads2", 8, 16, times, 10_000.0 * 128.0);
+    let r = Rect::from_size(64, 64);
+    let src = common::filled(64, 64, Format::Xrgb8888, 15);
+    let mut dst = common::filled(64, 64, Format::Xrgb8888, 16);
+    let times = pair(Box::new(|| blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap()));
+    threaded("blit_copy_xrgb8888_64_threads2", 64, 64, times, 4096.0);
+    let times = pair(Box::new(|| dst.fill(black_box(r), 0x0012_3456)));
+    threaded("fill_xrgb8888_64_threads2", 64, 64, times, 4096.0);
 }

@@ -292,7 +292,72 @@ pub fn copy_exposing<S: Storage, D: StorageMut>(
 
 /// Clips a surface-to-surface transfer and runs it (copy and ternary
 /// blits alike); a clipped-away blit still reports a bad format pair.
+impl Pattern {
+    /// The pattern for a band of rows whose row 0 is the destination's row
+    /// `y0`: the tile's origin moved with the rows.
+    #[cfg(feature = "parallel")]
+    fn in_band(&self, y0: u32) -> Pattern {
+        match self {
+            Pattern::None => Pattern::None,
+            Pattern::Solid(v) => Pattern::Solid(*v),
+            Pattern::Tile {
+                data,
+                w,
+                h,
+                stride,
+                ox,
+                oy,
+            } => Pattern::Tile {
+                data: data.clone(),
+                w: *w,
+                h: *h,
+                stride: *stride,
+                ox: *ox,
+                oy: shift_origin(*oy, y0, *h),
+            },
+        }
+    }
+}
+
+/// A tile origin `oy` moved up by `y0` rows, reduced modulo the tile's
+/// height `h` so that no origin wraps around.
+#[cfg(feature = "parallel")]
+fn shift_origin(oy: i32, y0: u32, h: u32) -> i32 {
+    (i64::from(oy) - i64::from(y0)).rem_euclid(i64::from(h.max(1))) as i32
+}
+
+/// A blit from one surface to another: on the pool in bands of rows when
+/// it is large ([`crate::bands`]), here otherwise.
 fn surface_job<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    (dst_x, dst_y): (i32, i32),
+    pat: Pattern,
+    rop: Rop3,
+    opts: &BlitOptions<'_>,
+) -> Result<(), Error> {
+    #[cfg(feature = "parallel")]
+    if D::EXCLUSIVE {
+        let size = (dst.width(), dst.height());
+        if let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) {
+            // The destination is borrowed exclusively, so the source
+            // shares none of its bytes: one plain view serves every band.
+            let src = src.view(s)?;
+            let band = |band: &mut crate::SurfaceMut<'_>, _: Rect, y0: u32| {
+                let at = (dx, dy - y0 as i32);
+                surface_job_here(&src, src.bounds(), band, at, pat.in_band(y0), rop, opts)
+            };
+            if let Some(done) = crate::bands::split_rows(dst, Rect::new(dx, dy, s.w, s.h), band) {
+                return done;
+            }
+        }
+    }
+    surface_job_here(src, src_rect, dst, (dst_x, dst_y), pat, rop, opts)
+}
+
+/// [`surface_job`] on this thread.
+fn surface_job_here<S: Storage, D: StorageMut>(
     src: &Surface<S>,
     src_rect: Rect,
     dst: &mut Surface<D>,
@@ -420,6 +485,21 @@ impl<C: StorageMut> Surface<C> {
         let Some(r) = rect.intersect(self.bounds()) else {
             return;
         };
+        #[cfg(feature = "parallel")]
+        {
+            let band = |band: &mut crate::SurfaceMut<'_>, r: Rect, _: u32| {
+                band.fill_rows(r, raw, rop, plane_mask);
+                Ok(())
+            };
+            if crate::bands::split_rows(self, r, band).is_some() {
+                return;
+            }
+        }
+        self.fill_rows(r, raw, rop, plane_mask);
+    }
+
+    /// [`Surface::fill_rop`] of a rectangle inside the surface, here.
+    fn fill_rows(&mut self, r: Rect, raw: u32, rop: Rop, plane_mask: u32) {
         let dst = self.plane_mut();
         if plan::plain_fill(&dst, r, raw, rop, plane_mask) {
             return;
@@ -471,12 +551,40 @@ impl<C: StorageMut> Surface<C> {
             let Some(r) = rect.intersect(self.bounds()) else {
                 return Ok(());
             };
+            #[cfg(feature = "parallel")]
+            {
+                let band = |band: &mut crate::SurfaceMut<'_>, r: Rect, y0: u32| {
+                    let origin = (origin.0, shift_origin(origin.1, y0, bits.height()));
+                    fill_transparent_stipple(band, r, bits, *fg, origin, pd, plane_mask)
+                };
+                if let Some(done) = crate::bands::split_rows(self, r, band) {
+                    return done;
+                }
+            }
             return fill_transparent_stipple(self, r, bits, *fg, *origin, pd, plane_mask);
         }
         let pat = pattern_for(brush, self.format())?;
         let Some(r) = rect.intersect(self.bounds()) else {
             return Ok(());
         };
+        #[cfg(feature = "parallel")]
+        {
+            let band = |band: &mut crate::SurfaceMut<'_>, r: Rect, y0: u32| {
+                run(Job {
+                    dst: band.plane_mut(),
+                    rect: r,
+                    src: Source::None,
+                    pat: pat.in_band(y0),
+                    rop,
+                    plane_mask,
+                    key: None,
+                    walk: Walk::Memmove,
+                })
+            };
+            if let Some(done) = crate::bands::split_rows(self, r, band) {
+                return done;
+            }
+        }
         run(Job {
             dst: self.plane_mut(),
             rect: r,

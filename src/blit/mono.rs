@@ -75,6 +75,20 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     dst_y: i32,
     opts: &MonoOptions,
 ) -> Result<(), Error> {
+    // A large bitmap: each band of destination rows expands its part.
+    #[cfg(feature = "parallel")]
+    if D::EXCLUSIVE && src.format().bits_per_pixel() == 1 {
+        let size = (dst.width(), dst.height());
+        if let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) {
+            let src = src.view(s)?;
+            let band = |band: &mut crate::SurfaceMut<'_>, _: Rect, y0: u32| {
+                expand_mono(&src, src.bounds(), band, dx, dy - y0 as i32, opts)
+            };
+            if let Some(done) = crate::bands::split_rows(dst, Rect::new(dx, dy, s.w, s.h), band) {
+                return done;
+            }
+        }
+    }
     // One glyph or bitmap, the commonest call: the batch's routes without
     // its line.
     if src.format().bits_per_pixel() == 1 && !opts.invert_source {

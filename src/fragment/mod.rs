@@ -435,8 +435,44 @@ pub fn composite<S: crate::Storage, D: StorageMut>(
     ) else {
         return Ok(());
     };
-    let f = src.format();
     check_target(dst, None, state)?;
+    #[cfg(feature = "parallel")]
+    if D::EXCLUSIVE {
+        // The destination is borrowed exclusively: a plain view of the
+        // source serves every band.
+        let src = src.view(s)?;
+        let rows = |band: &mut crate::SurfaceMut<'_>, r: Rect, y0: u32| {
+            let from = Rect::new(r.x - dx, r.y + y0 as i32 - dy, r.w, r.h);
+            composite_rows(&src, from, band, (r.x, r.y), &in_band(state, y0))
+        };
+        if let Some(done) = crate::bands::split_rows(dst, Rect::new(dx, dy, s.w, s.h), rows) {
+            return done;
+        }
+    }
+    composite_rows(src, s, dst, (dx, dy), state)
+}
+
+/// `state` for a band of rows whose row 0 is the target's row `y0`: its
+/// scissor moved with the rows.
+#[cfg(feature = "parallel")]
+fn in_band(state: &FragmentState, y0: u32) -> FragmentState {
+    FragmentState {
+        scissor: state
+            .scissor
+            .map(|c| Rect::new(c.x, c.y.saturating_sub(y0 as i32), c.w, c.h)),
+        ..*state
+    }
+}
+
+/// [`composite`] of `s` (inside `src`) to `(dx, dy)`, clipped already.
+fn composite_rows<S: crate::Storage, D: StorageMut>(
+    src: &Surface<S>,
+    s: Rect,
+    dst: &mut Surface<D>,
+    (dx, dy): (i32, i32),
+    state: &FragmentState,
+) -> Result<(), Error> {
+    let f = src.format();
     let program = SpanProgram::new(dst.format(), None, state, false);
     let mut colors: alloc::vec::Vec<[u8; 4]> = alloc::vec::Vec::with_capacity(s.w as usize);
     for r in 0..s.h {
@@ -470,6 +506,22 @@ pub fn fill_rect<D: StorageMut>(
         return Ok(());
     };
     check_target(dst, None, state)?;
+    #[cfg(feature = "parallel")]
+    if let Some(done) =
+        crate::bands::split_rows(dst, r, |band, r, y0| fill_rect_rows(band, r, rgba, &in_band(state, y0)))
+    {
+        return done;
+    }
+    fill_rect_rows(dst, r, rgba, state)
+}
+
+/// [`fill_rect`] of a rectangle inside `dst`.
+fn fill_rect_rows<D: StorageMut>(
+    dst: &mut Surface<D>,
+    r: Rect,
+    rgba: [u8; 4],
+    state: &FragmentState,
+) -> Result<(), Error> {
     if let Some(solid) = program::solid_over(dst.format(), state) {
         let Some(r) = state.scissor.map_or(Some(r), |s| s.intersect(r)) else {
             return Ok(());

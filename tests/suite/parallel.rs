@@ -301,3 +301,145 @@ fn a_full_screen_draw_is_the_same_in_every_band() {
         .iter()
         .all(|&(d, _)| d == Some(DepthValue::Unorm((0.75 * 16_777_215.0f64).round() as u32))));
 }
+
+/// The large 2D calls (fills under every Rop, copies and ternary blits
+/// between two surfaces with conversions, keys, plane masks and tiled
+/// brushes, pattern and stipple fills, mono expansion, `composite` and
+/// `fill_rect` under blend states, scissors and dither) in a pool of three
+/// threads and in a pool of one: every byte the same. Half the cases are
+/// past the size at which a call is shared out; the other half are small
+/// and shared out anyway (`with_split_from(0)`), so that bands of a few
+/// rows, and more bands than rows, are tried.
+#[test]
+fn a_large_2d_call_on_several_threads_is_the_call_on_one() {
+    use rasterops::{blit, with_split_from, BlitOptions, Brush, KeyRule, MonoOptions, Rop, Rop3};
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let many = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+    let formats = [
+        Format::Xrgb8888,
+        Format::Rgba8888,
+        Format::Rgb565Le,
+        Format::Index8,
+        Format::Rgb888,
+        Format::Index4Msb,
+    ];
+    let mut rng = Rng::new(0x2d2d);
+    for case in 0..64 {
+        let large = case % 2 == 0;
+        let (w, h) = if large {
+            (520 + (rng.next() % 200) as u32, 520 + (rng.next() % 300) as u32)
+        } else {
+            (1 + (rng.next() % 90) as u32, 1 + (rng.next() % 70) as u32)
+        };
+        let (sf, df) = (pick(&mut rng, &formats), pick(&mut rng, &formats));
+        let df = if !sf.is_indexed() && df.is_indexed() {
+            Format::Xrgb8888
+        } else {
+            df
+        };
+        let mut src = Surface::new(w, h, sf).unwrap();
+        let n = src.bytes().len();
+        src.bytes_mut().copy_from_slice(&rng.bytes(n));
+        let mut mono = Surface::new(w + 9, h, Format::Index1Msb).unwrap();
+        let n = mono.bytes().len();
+        mono.bytes_mut().copy_from_slice(&rng.bytes(n));
+        let mut tile = Surface::new(1 + (rng.next() % 9) as u32, 1 + (rng.next() % 19) as u32, df).unwrap();
+        let n = tile.bytes().len();
+        tile.bytes_mut().copy_from_slice(&rng.bytes(n));
+        let mut dst0 = Surface::new(w + 7, h + 5, df).unwrap();
+        let n = dst0.bytes().len();
+        dst0.bytes_mut().copy_from_slice(&rng.bytes(n));
+        let palette: Vec<u32> = (0..256).map(|_| rng.next() as u32).collect();
+        let rect = Rect::new(
+            (rng.next() % 9) as i32 - 4,
+            (rng.next() % 23) as i32 - 4,
+            w,
+            h - (rng.next() % (h as u64).min(9)) as u32,
+        );
+        let (dx, dy) = ((rng.next() % 11) as i32 - 3, (rng.next() % 17) as i32 - 3);
+        // Tile origins anywhere, the extremes included.
+        let origin = match rng.next() % 4 {
+            0 => (i32::MIN + (rng.next() % 7) as i32, i32::MAX - (rng.next() % 7) as i32),
+            _ => ((rng.next() % 41) as i32 - 20, (rng.next() % 41) as i32 - 20),
+        };
+        let rop = Rop::ALL[(rng.next() % 16) as usize];
+        let rop3 = Rop3((rng.next() % 256) as u8);
+        let raw = rng.next() as u32;
+        let mask = if rng.next() % 2 == 0 {
+            u32::MAX
+        } else {
+            rng.next() as u32
+        };
+        let mut fs = states::fragment_state(&mut rng, 600);
+        fs.alpha_to_coverage = false;
+        if df.is_indexed() && !matches!(fs.color, ColorOp::Logic(_) | ColorOp::Replace) {
+            fs.color = ColorOp::Replace;
+        }
+        let kind = (case / 2) % 9;
+        let tile = || tile.view(tile.bounds()).unwrap();
+        let bits = || mono.view(mono.bounds()).unwrap();
+        let call = |dst: &mut Surface<Vec<u8>>| match kind {
+            0 => dst.fill_rop(rect, raw, rop, mask),
+            1 => {
+                let mut o = BlitOptions::new().rop(rop).plane_mask(mask).palette(&palette);
+                if raw % 3 == 0 {
+                    o = o.color_key(raw & sf.value_mask(), KeyRule::Source);
+                }
+                blit::copy(&src, rect, dst, dx, dy, &o).unwrap();
+            }
+            2 if !sf.is_indexed() => composite(&src, rect, dst, dx, dy, &fs).unwrap(),
+            3 => {
+                let brush = Brush::Tile {
+                    tile: tile(),
+                    origin,
+                    palette: None,
+                };
+                let o = BlitOptions::new().plane_mask(mask).palette(&palette);
+                blit::copy_rop3(&src, rect, dst, dx, dy, &brush, rop3, &o).unwrap();
+            }
+            4 => {
+                let brush = Brush::Tile {
+                    tile: tile(),
+                    origin,
+                    palette: None,
+                };
+                dst.fill_pattern(rect, &brush, rop3, mask).unwrap();
+            }
+            5 => {
+                let bg = (raw % 2 == 0).then_some(raw >> 7);
+                let brush = Brush::Stipple {
+                    bits: bits(),
+                    fg: raw,
+                    bg,
+                    origin,
+                };
+                // A transparent stipple takes the two-operand modes only.
+                let rop3 = if bg.is_none() { Rop3::PATCOPY } else { rop3 };
+                dst.fill_pattern(rect, &brush, rop3, mask).unwrap();
+            }
+            6 | 7 => {
+                let mut o = if kind == 6 {
+                    MonoOptions::transparent(raw)
+                } else {
+                    MonoOptions::opaque(raw, raw.rotate_left(9))
+                };
+                o = o.rop(rop).plane_mask(mask).invert_source(raw % 5 == 0);
+                // A source starting inside a byte.
+                let from = Rect::new(rect.x + (raw % 7) as i32, rect.y, rect.w, rect.h);
+                blit::expand_mono(&bits(), from, dst, dx, dy, &o).unwrap();
+            }
+            _ => fill_rect(dst, rect, raw.to_le_bytes(), &fs).unwrap(),
+        };
+        let run = |pool: &rayon::ThreadPool| {
+            let mut dst = dst0.clone();
+            // Large calls meet the threshold as shipped; small ones are
+            // shared out whatever their size.
+            pool.install(|| with_split_from(if large { 512 * 512 } else { 0 }, || call(&mut dst)));
+            dst.bytes().to_vec()
+        };
+        let (a, b) = (run(&one), run(&many));
+        if let Some(i) = a.iter().zip(&b).position(|(x, y)| x != y) {
+            panic!("case {case} (kind {kind}, {sf:?} -> {df:?}, {rect:?}): byte {i} differs");
+        }
+    }
+}
