@@ -10,6 +10,8 @@
 //! the split is taken from [`MIN_PIXELS`] up, where two threads measured
 //! faster than one (docs/PERF.md's threaded lines).
 
+use core::sync::atomic::{AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 
 use crate::{Error, Rect, StorageMut, Surface, SurfaceMut};
@@ -25,19 +27,43 @@ std::thread_local! {
     static SPLIT_FROM: core::cell::Cell<u64> = const { core::cell::Cell::new(MIN_PIXELS) };
 }
 
+/// How many [`with_split_from`] calls are running on any thread: while
+/// none is, the threshold is [`MIN_PIXELS`] without a thread-local read
+/// (a glyph's call is some 600 instructions; each one counts).
+static ASKED: AtomicUsize = AtomicUsize::new(0);
+
 /// Runs `f` with large 2D calls on this thread shared out from `pixels`
 /// up instead of [`MIN_PIXELS`] (0: every call), for the perf example's
 /// threshold sweep and for tests of small bands.
 #[doc(hidden)]
 pub fn with_split_from<R>(pixels: u64, f: impl FnOnce() -> R) -> R {
-    let old = SPLIT_FROM.with(|c| c.replace(pixels));
-    let r = f();
-    SPLIT_FROM.with(|c| c.set(old));
-    r
+    struct Restore(u64);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            SPLIT_FROM.with(|c| c.set(self.0));
+            ASKED.fetch_sub(1, Ordering::Relaxed);
+        }
+    }
+    ASKED.fetch_add(1, Ordering::Relaxed);
+    let _restore = Restore(SPLIT_FROM.with(|c| c.replace(pixels)));
+    f()
 }
 
+#[inline]
 fn split_from() -> u64 {
-    SPLIT_FROM.with(|c| c.get())
+    if ASKED.load(Ordering::Relaxed) == 0 {
+        MIN_PIXELS
+    } else {
+        SPLIT_FROM.with(|c| c.get())
+    }
+}
+
+/// Whether a call writing `rect` of a `C` is shared out: checked before
+/// any of its preparation for the bands, so that a small call pays two
+/// comparisons and a thread-local read (the pool's size is asked last).
+#[inline]
+pub(crate) fn wants_split<C: StorageMut>(rect: Rect) -> bool {
+    C::EXCLUSIVE && u64::from(rect.w) * u64::from(rect.h) >= split_from() && rayon::current_num_threads() > 1
 }
 
 /// Runs `f(band, rect, y0)` over bands of the rows of `dst` on the pool,
@@ -52,10 +78,10 @@ pub(crate) fn split_rows<C: StorageMut>(
     rect: Rect,
     f: impl Fn(&mut SurfaceMut<'_>, Rect, u32) -> Result<(), Error> + Sync,
 ) -> Option<Result<(), Error>> {
-    let threads = rayon::current_num_threads() as u32;
-    if !C::EXCLUSIVE || threads < 2 || u64::from(rect.w) * u64::from(rect.h) < split_from() {
+    if !wants_split::<C>(rect) {
         return None;
     }
+    let threads = rayon::current_num_threads() as u32;
     let (top, bottom) = (rect.y.max(0) as u32, (rect.bottom().max(0) as u32).min(dst.height()));
     // Two bands a thread, their edges on multiples of ALIGN.
     let n = 2 * threads;

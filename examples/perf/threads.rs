@@ -31,6 +31,13 @@ fn spin(seed: u64) -> u64 {
 }
 
 pub fn cases(t: &Timer) {
+    // From a thread outside every pool, as an application's main thread
+    // calls: each side then enters its pool the same way (from inside the
+    // perf run's one-thread pool, only the two-thread side would).
+    std::thread::scope(|s| s.spawn(|| pooled(t)).join().unwrap());
+}
+
+fn pooled(t: &Timer) {
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     // `ours` on two threads, `peer` the same work on one.
@@ -165,13 +172,22 @@ pub fn cases(t: &Timer) {
     let fpx = draw_triangles_with(&mut fb, None, few, &rs, &plain, ParallelFragment(flat))
         .unwrap()
         .fragments as f64;
+    // A batch of draws a sample, so that entering the pool (microseconds
+    // on a virtual machine, and no part of the draw) is not what is timed.
     let times = pair(Box::new(|| {
-        draw_triangles_with(&mut fb, None, black_box(few), &rs, &plain, ParallelFragment(flat)).unwrap();
+        for _ in 0..SMALL_BATCH {
+            draw_triangles_with(&mut fb, None, black_box(few), &rs, &plain, ParallelFragment(flat)).unwrap();
+        }
     }));
-    threaded("tri_small_triangles64_threads2", w, h, times, fpx);
+    threaded("tri_small_triangles64_threads2", w, h, times, fpx * SMALL_BATCH as f64);
 
     two_d(&pair, &threaded);
 }
+
+/// Calls of small work a sample (see `tri_small_triangles64_threads2`):
+/// about a millisecond of work, against some microseconds to enter a pool
+/// from outside it (the one-thread side runs in the pool it is in).
+const SMALL_BATCH: usize = 100;
 
 type Pair<'a> = dyn Fn(Box<dyn FnMut() + Send + '_>) -> (f64, f64) + 'a;
 type Threaded<'a> = dyn Fn(&str, u32, u32, (f64, f64), f64) + 'a;
@@ -260,8 +276,32 @@ fn two_d(pair: &Pair<'_>, threaded: &Threaded<'_>) {
     let r = Rect::from_size(64, 64);
     let src = common::filled(64, 64, Format::Xrgb8888, 15);
     let mut dst = common::filled(64, 64, Format::Xrgb8888, 16);
-    let times = pair(Box::new(|| blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap()));
-    threaded("blit_copy_xrgb8888_64_threads2", 64, 64, times, 4096.0);
-    let times = pair(Box::new(|| dst.fill(black_box(r), 0x0012_3456)));
-    threaded("fill_xrgb8888_64_threads2", 64, 64, times, 4096.0);
+    let times = pair(Box::new(|| {
+        for _ in 0..SMALL_BATCH {
+            for _ in 0..10 {
+                blit::copy(black_box(&src), r, &mut dst, 0, 0, &o).unwrap();
+            }
+        }
+    }));
+    threaded(
+        "blit_copy_xrgb8888_64_threads2",
+        64,
+        64,
+        times,
+        4096.0 * 10.0 * SMALL_BATCH as f64,
+    );
+    let times = pair(Box::new(|| {
+        for _ in 0..SMALL_BATCH {
+            for _ in 0..10 {
+                dst.fill(black_box(r), 0x0012_3456);
+            }
+        }
+    }));
+    threaded(
+        "fill_xrgb8888_64_threads2",
+        64,
+        64,
+        times,
+        4096.0 * 10.0 * SMALL_BATCH as f64,
+    );
 }

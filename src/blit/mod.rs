@@ -338,9 +338,14 @@ fn surface_job<S: Storage, D: StorageMut>(
     opts: &BlitOptions<'_>,
 ) -> Result<(), Error> {
     #[cfg(feature = "parallel")]
-    if D::EXCLUSIVE {
+    // The source rectangle bounds the clipped one: most small calls
+    // stop at this one test.
+    if crate::bands::wants_split::<D>(src_rect) {
         let size = (dst.width(), dst.height());
-        if let Some((s, dx, dy)) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size) {
+        let clipped = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size);
+        if let Some((s, dx, dy)) =
+            clipped.filter(|&(s, dx, dy)| crate::bands::wants_split::<D>(Rect::new(dx, dy, s.w, s.h)))
+        {
             // The destination is borrowed exclusively, so the source
             // shares none of its bytes: one plain view serves every band.
             let src = src.view(s)?;

@@ -437,7 +437,7 @@ pub fn composite<S: crate::Storage, D: StorageMut>(
     };
     check_target(dst, None, state)?;
     #[cfg(feature = "parallel")]
-    if D::EXCLUSIVE {
+    if crate::bands::wants_split::<D>(Rect::new(dx, dy, s.w, s.h)) {
         // The destination is borrowed exclusively: a plain view of the
         // source serves every band.
         let src = src.view(s)?;

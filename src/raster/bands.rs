@@ -9,12 +9,14 @@
 //!
 //! Bands of rows, not tiles: a span stays whole (a shader's per-span
 //! choices, such as the automatic mode's, cannot change with the split),
-//! and a band's planes are contiguous memory. The bands are interleaved
-//! among the threads (band k to thread k mod n), which spreads a scene
+//! and a band's planes are contiguous memory. The bands are handed out
+//! to whichever thread is free, the costliest first, which spreads a scene
 //! whose cost changes with height (a floor's far rows against its near
 //! ones) evenly.
 
 use core::cell::Cell;
+use core::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 
@@ -39,9 +41,12 @@ const MIN_PIXELS: u64 = 32 * 1024;
 /// Triangles a thread sets up at a time.
 const SETUP_CHUNK: usize = 256;
 
-/// Triangles set up before the bands draw them: their set-ups (about
-/// 400–600 bytes each) stay within a core's cache.
-const BATCH: usize = 2048;
+/// Triangles set up before the bands draw them. Each batch hands work to
+/// the threads twice (set-up, then the bands), tens of microseconds each
+/// on a virtual machine, so a batch is large: 2048 gave 10 000 small
+/// triangles 1.1–1.2× on two threads, 8192 1.6–1.9×, and their set-ups
+/// (400–600 bytes each, some 4 MB) still fit a last-level cache.
+const BATCH: usize = 8192;
 
 std::thread_local! {
     /// Rows a band, where a test has asked for another height.
@@ -79,6 +84,30 @@ pub(super) fn threads(front: &Front<'_>) -> Option<usize> {
 /// The set-ups of a chunk of triangles, and what their front end counted.
 type Chunk<const N: usize> = (alloc::vec::Vec<Setup<N>>, DrawStats);
 
+std::thread_local! {
+    /// The set-up buffers of this thread's last draw on several threads,
+    /// one list a vertex-attribute count: fresh ones (a batch's set-ups
+    /// are about a megabyte) cost a page fault every 4 KiB at each draw.
+    static SPARE: core::cell::RefCell<alloc::vec::Vec<alloc::boxed::Box<dyn core::any::Any>>> =
+        const { core::cell::RefCell::new(alloc::vec::Vec::new()) };
+}
+
+/// This thread's spare set-up buffers for `N` attributes, or none.
+fn spare_chunks<const N: usize>() -> alloc::vec::Vec<Chunk<N>> {
+    SPARE.with(|spare| {
+        let mut spare = spare.borrow_mut();
+        let found = spare.iter().position(|b| b.is::<alloc::vec::Vec<Chunk<N>>>());
+        found
+            .and_then(|i| spare.swap_remove(i).downcast::<alloc::vec::Vec<Chunk<N>>>().ok())
+            .map_or_else(alloc::vec::Vec::new, |b| *b)
+    })
+}
+
+/// Keeps `chunks` for this thread's next draw.
+fn keep_chunks<const N: usize>(chunks: alloc::vec::Vec<Chunk<N>>) {
+    SPARE.with(|spare| spare.borrow_mut().push(alloc::boxed::Box::new(chunks)));
+}
+
 /// Sets up triangles `range` of `draw`, a chunk of them a task, into the
 /// first chunks of `chunks` (whose buffers are kept from batch to batch:
 /// fresh ones cost their pages' faults each time); how many it filled.
@@ -91,8 +120,14 @@ fn setups<const N: usize>(
     let (mesh, f, level) = (draw.mesh, draw.front, crate::cpu::level());
     let n = range.len().div_ceil(SETUP_CHUNK);
     if chunks.len() < n {
+        // Sized to the triangles, not the chunk: a whole chunk's set-ups
+        // (about 128 KiB) would come from mmap and its page faults at
+        // every draw of a few triangles.
         chunks.resize_with(n, || {
-            (alloc::vec::Vec::with_capacity(SETUP_CHUNK), DrawStats::default())
+            (
+                alloc::vec::Vec::with_capacity(range.len().min(SETUP_CHUNK)),
+                DrawStats::default(),
+            )
         });
     }
     chunks[..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
@@ -147,31 +182,50 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         0
     };
     let total = draw.mesh.len();
-    let mut start = 0;
-    // Until a batch has work enough to share out, the batches are drawn
-    // here, in order, with the caller's shader.
-    let mut pixels = 0u64;
-    let mut chunks = alloc::vec::Vec::new();
-    let first = loop {
-        if start >= total {
-            return;
-        }
-        let end = (start + BATCH).min(total);
-        let n = setups(draw, start..end, stats, &mut chunks);
-        pixels += chunks[..n]
-            .iter()
-            .flat_map(|c| &c.0)
-            .filter_map(|s| box_of(s, bounds, ms))
-            .map(|(t, b, w)| u64::from(b - t + 1) * w)
-            .sum::<u64>();
-        if pixels >= least && shader.fork().is_some() {
-            break n;
-        }
-        for s in chunks[..n].iter().flat_map(|c| &c.0) {
-            stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, &mut draw.ms);
-        }
+    // Whether the shader can run on other threads, asked when first needed.
+    let mut forks: Option<bool> = None;
+    // Until the triangles so far reach enough pixels to share out, each
+    // is set up and drawn here, in order, as on one thread (a draw of a
+    // few small triangles pays nothing for the pool); the rest of that
+    // chunk's set-ups start the first batch for the bands.
+    let (mut start, mut pixels) = (0, 0u64);
+    let mut chunks = spare_chunks::<N>();
+    if chunks.is_empty() {
+        chunks.push((alloc::vec::Vec::new(), DrawStats::default()));
+    }
+    let pending = &mut chunks[0].0;
+    pending.clear();
+    while start < total && pending.is_empty() {
+        let end = (start + SETUP_CHUNK).min(total);
+        let f = draw.front;
+        let ms_state = &mut draw.ms;
+        let _ = for_each_setup(
+            draw.mesh.triangles(start..end),
+            f.raster,
+            f.depth_res,
+            f.bounds,
+            f.centres,
+            stats,
+            |s, _, stats| {
+                let px = box_of(s, bounds, ms).map_or(0, |(t, b, w)| u64::from(b - t + 1) * w);
+                let share = !pending.is_empty()
+                    || (pixels + px >= least && *forks.get_or_insert_with(|| shader.fork().is_some()));
+                if !share {
+                    pixels += px;
+                    stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, ms_state);
+                } else {
+                    pending.push(s.clone());
+                }
+                Ok(())
+            },
+        );
         start = end;
-    };
+    }
+    if pending.is_empty() {
+        keep_chunks(chunks);
+        return;
+    }
+    let first = 1;
     let mut workers: alloc::vec::Vec<Worker<'_, N>> = (0..threads)
         .filter_map(|_| shader.fork())
         .map(|shader| Worker {
@@ -218,15 +272,17 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
             let mut n = first;
             loop {
                 draw_batch::<PLAIN, N>(&mut workers, &mut bands, &chunks[..n], bounds, ms, rows);
-                start = (start + BATCH).min(total);
                 if start >= total {
                     break;
                 }
-                n = setups(draw, start..(start + BATCH).min(total), stats, &mut chunks);
+                let end = (start + BATCH).min(total);
+                n = setups(draw, start..end, stats, &mut chunks);
+                start = end;
             }
         })
     };
     rayon::scope(|_| work());
+    keep_chunks(chunks);
     stats.fragments += workers.iter().map(|w| w.fragments).sum::<u64>();
     let written = bands
         .iter()
@@ -252,8 +308,16 @@ struct Band<'b, 'c, 's, const N: usize> {
     bin: alloc::vec::Vec<&'s Setup<N>>,
 }
 
-/// One batch of set-ups binned to the bands and drawn by `workers`, the
-/// k-th band that any reaches by worker k mod n.
+/// The cost of a triangle to a band it reaches beyond its pixels (its
+/// edge set-up and the rows it is walked on), in pixels, for ordering the
+/// bands by their work.
+const TRIANGLE_PIXELS: u64 = 16;
+
+/// One batch of set-ups binned to the bands and drawn by `workers`. The
+/// bands are handed out one at a time, the costliest first, to whichever
+/// worker is free (a band under a lock that only the worker who claims it
+/// takes): a fixed share per thread left one thread idle while the other
+/// drew the last of a batch's few bands.
 fn draw_batch<const PLAIN: bool, const N: usize>(
     workers: &mut [Worker<'_, N>],
     bands: &mut [BandPlanes<'_>],
@@ -262,24 +326,33 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
     ms: bool,
     rows: u32,
 ) {
-    let mut bins = alloc::vec![alloc::vec::Vec::<&Setup<N>>::new(); bands.len()];
+    let mut bins = alloc::vec![(0u64, alloc::vec::Vec::<&Setup<N>>::new()); bands.len()];
     for s in setups.iter().flat_map(|c| &c.0) {
-        if let Some((top, bottom, _)) = box_of(s, bounds, ms) {
+        if let Some((top, bottom, w)) = box_of(s, bounds, ms) {
             let (first, last) = ((top / rows) as usize, (bottom / rows) as usize);
-            for bin in bins.iter_mut().take(last + 1).skip(first) {
+            for (k, (work, bin)) in bins.iter_mut().enumerate().take(last + 1).skip(first) {
+                let (band_top, band_bottom) = (k as u32 * rows, k as u32 * rows + rows - 1);
+                let h = bottom.min(band_bottom) - top.max(band_top) + 1;
+                *work += u64::from(h) * w + TRIANGLE_PIXELS;
                 bin.push(s);
             }
         }
     }
-    let mut jobs: alloc::vec::Vec<(&mut Worker<'_, N>, alloc::vec::Vec<Band<'_, '_, '_, N>>)> =
-        workers.iter_mut().map(|w| (w, alloc::vec::Vec::new())).collect();
-    let n = jobs.len();
-    let reached = bands.iter_mut().zip(bins).filter(|(_, bin)| !bin.is_empty());
-    for (k, (planes, bin)) in reached.enumerate() {
-        jobs[k % n].1.push(Band { planes, bin });
-    }
-    jobs.par_iter_mut()
-        .for_each(|(w, bands)| w.run::<PLAIN>(bands, bounds, rows));
+    let mut reached: alloc::vec::Vec<(u64, Mutex<Band<'_, '_, '_, N>>)> = bands
+        .iter_mut()
+        .zip(bins)
+        .filter(|(_, (_, bin))| !bin.is_empty())
+        .map(|(planes, (work, bin))| (work, Mutex::new(Band { planes, bin })))
+        .collect();
+    reached.sort_by_key(|&(work, _)| core::cmp::Reverse(work));
+    let next = AtomicUsize::new(0);
+    workers.par_iter_mut().for_each(|w| {
+        while let Some((_, band)) = reached.get(next.fetch_add(1, Ordering::Relaxed)) {
+            // Each band is claimed once, so its lock is never contended.
+            let mut band = band.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+            w.run::<PLAIN>(&mut band, bounds, rows);
+        }
+    });
 }
 
 /// What one thread draws with. Aligned past a cache line pair, as its
@@ -295,12 +368,12 @@ struct Worker<'a, const N: usize> {
 }
 
 impl<const N: usize> Worker<'_, N> {
-    fn run<const PLAIN: bool>(&mut self, bands: &mut [Band<'_, '_, '_, N>], bounds: Rect, rows: u32) {
-        for band in bands {
+    fn run<const PLAIN: bool>(&mut self, band: &mut Band<'_, '_, '_, N>, bounds: Rect, rows: u32) {
+        {
             let p = &mut *band.planes;
             let top = Rect::new(bounds.x, p.y0 as i32, bounds.w, rows);
             let Some(rect) = top.intersect(bounds) else {
-                continue;
+                return;
             };
             let layout = self.program.row_layout(&p.color);
             let mut target = Target {
