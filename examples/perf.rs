@@ -2,7 +2,7 @@
 //! same data; one JSON object per line (see DESIGN.md, "Performance
 //! contract"). `ratio` = peer time / our time: above 1, we are faster.
 //!
-//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment | sizes | threads]
+//! cargo run --release --example perf [-- --quick] [-- --only raster | states | fragment | sizes | threads | scaling]
 //! [-- --isa baseline | avx2 | avx512]
 //!
 //! `--isa` caps the instruction-set level for the whole run (as the
@@ -327,6 +327,10 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
     }
     if std::env::args().any(|a| a == "threads") {
         threads::cases(&t);
+        return;
+    }
+    if std::env::args().any(|a| a == "scaling") {
+        threads::scaling(&t);
         return;
     }
     if raster_only {

@@ -15,7 +15,7 @@
 //! ones) evenly.
 
 use core::cell::Cell;
-use core::sync::atomic::{AtomicUsize, Ordering};
+use core::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
@@ -65,10 +65,80 @@ pub fn with_band_rows<R>(rows: u32, f: impl FnOnce() -> R) -> R {
     r
 }
 
-fn band_rows() -> u32 {
+/// Rows a band for `threads` threads over `height` rows: 32, or 16 where
+/// that leaves fewer than eight bands a thread (the bands' costs differ,
+/// and a thread with one band too many holds up the draw: modelled, 16
+/// threads drew a 1024-row floor 9.5 times as fast in bands of 32 rows).
+fn band_rows(threads: usize, height: u32) -> u32 {
     match BAND_ROWS_ASKED.with(Cell::get) {
+        0 if (height.div_ceil(BAND_ROWS) as usize) < 8 * threads => PATTERN_ROWS,
         0 => BAND_ROWS,
         r => r,
+    }
+}
+
+/// What [`profile_draws`] measured of the draws `f` made on several
+/// threads, for the perf example's scaling model (docs/SCALING.md): the
+/// work on the caller's thread alone, and per batch of triangles the
+/// set-up time of each chunk (a task each), the binning (the caller's
+/// thread) and each band's drawing time, in the order the bands are
+/// handed out. Times in nanoseconds.
+#[doc(hidden)]
+#[derive(Clone, Debug, Default)]
+pub struct DrawProfile {
+    /// On the caller's thread: the triangles drawn before the bands take
+    /// over, cutting the planes, starting the workers, summing up.
+    pub serial_ns: u64,
+    /// The batches, in order.
+    pub batches: alloc::vec::Vec<BatchProfile>,
+}
+
+/// One batch of a [`DrawProfile`].
+#[doc(hidden)]
+#[derive(Clone, Debug, Default)]
+pub struct BatchProfile {
+    /// Each chunk's set-up (empty for the first batch, set up serially).
+    pub setup_ns: alloc::vec::Vec<u64>,
+    /// Binning the set-ups to the bands, on one thread.
+    pub bin_ns: u64,
+    /// Each band's drawing, in the order they are handed out.
+    pub band_ns: alloc::vec::Vec<u64>,
+}
+
+static PROFILING: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);
+static PROFILE: Mutex<Option<DrawProfile>> = Mutex::new(None);
+
+/// Runs `f` recording what its draws on several threads spend where
+/// ([`DrawProfile`]); one profile at a time in the process. Timing costs
+/// two clock reads a band and a chunk while it runs, nothing otherwise.
+#[doc(hidden)]
+pub fn profile_draws<R>(f: impl FnOnce() -> R) -> (R, DrawProfile) {
+    *profile() = Some(DrawProfile::default());
+    PROFILING.store(true, Ordering::SeqCst);
+    let r = f();
+    PROFILING.store(false, Ordering::SeqCst);
+    (r, profile().take().unwrap_or_default())
+}
+
+fn profile() -> std::sync::MutexGuard<'static, Option<DrawProfile>> {
+    PROFILE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// A clock started only while profiling.
+fn clock() -> Option<std::time::Instant> {
+    PROFILING.load(Ordering::Relaxed).then(std::time::Instant::now)
+}
+
+fn ns(since: Option<std::time::Instant>) -> u64 {
+    since.map_or(0, |t| t.elapsed().as_nanos() as u64)
+}
+
+/// Adds to the profile being recorded, if one is.
+fn record(f: impl FnOnce(&mut DrawProfile)) {
+    if PROFILING.load(Ordering::Relaxed) {
+        if let Some(p) = profile().as_mut() {
+            f(p);
+        }
     }
 }
 
@@ -130,7 +200,11 @@ fn setups<const N: usize>(
             )
         });
     }
+    let times: alloc::vec::Vec<AtomicU64> = (0..if PROFILING.load(Ordering::Relaxed) { n } else { 0 })
+        .map(|_| AtomicU64::new(0))
+        .collect();
     chunks[..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
+        let t = clock();
         crate::cpu::with_level(level, || {
             let c = range.start + k * SETUP_CHUNK;
             let tris = mesh.triangles(c..(c + SETUP_CHUNK).min(range.end));
@@ -140,6 +214,15 @@ fn setups<const N: usize>(
                 out.push(s.clone());
                 Ok(())
             });
+        });
+        if let Some(slot) = times.get(k) {
+            slot.store(ns(t), Ordering::Relaxed);
+        }
+    });
+    record(|p| {
+        p.batches.push(BatchProfile {
+            setup_ns: times.iter().map(|t| t.load(Ordering::Relaxed)).collect(),
+            ..BatchProfile::default()
         })
     });
     for (_, st) in &chunks[..n] {
@@ -188,6 +271,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     // is set up and drawn here, in order, as on one thread (a draw of a
     // few small triangles pays nothing for the pool); the rest of that
     // chunk's set-ups start the first batch for the bands.
+    let serial = clock();
     let (mut start, mut pixels) = (0, 0u64);
     let mut chunks = spare_chunks::<N>();
     if chunks.is_empty() {
@@ -223,6 +307,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     }
     if pending.is_empty() {
         keep_chunks(chunks);
+        record(|p| p.serial_ns += ns(serial));
         return;
     }
     let first = 1;
@@ -240,7 +325,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         })
         .collect();
     // The planes cut into bands once for the whole draw.
-    let rows = band_rows();
+    let rows = band_rows(threads, bounds.h);
     let count = target.color.height().div_ceil(rows) as usize;
     let colors = target.color.bands_mut(core::iter::repeat(rows));
     let mut planes: alloc::vec::Vec<Option<DepthRows<'_>>> = match target.ds.as_deref_mut() {
@@ -281,7 +366,12 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
             }
         })
     };
+    record(|p| {
+        p.serial_ns += ns(serial);
+        p.batches.push(BatchProfile::default());
+    });
     rayon::scope(|_| work());
+    let serial = clock();
     keep_chunks(chunks);
     stats.fragments += workers.iter().map(|w| w.fragments).sum::<u64>();
     let written = bands
@@ -293,6 +383,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     if let Some(d) = target.ds.as_deref_mut() {
         d.add_written(written);
     }
+    record(|p| p.serial_ns += ns(serial));
 }
 
 /// One band of each plane, whose row 0 is the target's row `y0`.
@@ -326,6 +417,7 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
     ms: bool,
     rows: u32,
 ) {
+    let binning = clock();
     let mut bins = alloc::vec![(0u64, alloc::vec::Vec::<&Setup<N>>::new()); bands.len()];
     for s in setups.iter().flat_map(|c| &c.0) {
         if let Some((top, bottom, w)) = box_of(s, bounds, ms) {
@@ -346,11 +438,28 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
         .collect();
     reached.sort_by_key(|&(work, _)| core::cmp::Reverse(work));
     let next = AtomicUsize::new(0);
-    workers.par_iter_mut().for_each(|w| {
-        while let Some((_, band)) = reached.get(next.fetch_add(1, Ordering::Relaxed)) {
-            // Each band is claimed once, so its lock is never contended.
-            let mut band = band.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-            w.run::<PLAIN>(&mut band, bounds, rows);
+    let profiling = PROFILING.load(Ordering::Relaxed);
+    let times: alloc::vec::Vec<AtomicU64> = (0..if profiling { reached.len() } else { 0 })
+        .map(|_| AtomicU64::new(0))
+        .collect();
+    let bin_ns = ns(binning);
+    workers.par_iter_mut().for_each(|w| loop {
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        let Some((_, band)) = reached.get(k) else {
+            break;
+        };
+        let t = clock();
+        // Each band is claimed once, so its lock is never contended.
+        let mut band = band.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        w.run::<PLAIN>(&mut band, bounds, rows);
+        if let Some(slot) = times.get(k) {
+            slot.store(ns(t), Ordering::Relaxed);
+        }
+    });
+    record(|p| {
+        if let Some(b) = p.batches.last_mut() {
+            b.bin_ns = bin_ns;
+            b.band_ns = times.iter().map(|t| t.load(Ordering::Relaxed)).collect();
         }
     });
 }

@@ -24,7 +24,7 @@ mod state;
 pub use auto::LodLine;
 #[cfg(feature = "parallel")]
 #[doc(hidden)]
-pub use bands::with_band_rows;
+pub use bands::{profile_draws, with_band_rows, BatchProfile, DrawProfile};
 pub use math::{Mat4, Vec4};
 pub use setup::FragmentIn;
 pub use span::{ParallelFragment, PerFragment, SpanIn, SpanOut, SpanShader, CHUNK};
