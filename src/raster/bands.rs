@@ -7,6 +7,11 @@
 //! the same fragments in the same order, so the planes are bit for bit
 //! those of one thread (tests/suite/parallel.rs compares every byte).
 //!
+//! Binned, not band-scissored: a band draws only the set-ups whose box
+//! reaches it (a small triangle reaches one band, two where it straddles),
+//! where scissoring would have every band test every triangle of the
+//! mesh; llvmpipe bins for the same reason.
+//!
 //! Bands of rows, not tiles: a span stays whole (a shader's per-span
 //! choices, such as the automatic mode's, cannot change with the split),
 //! and a band's planes are contiguous memory. The bands are handed out
