@@ -114,7 +114,9 @@ pub fn with_general_path<R>(f: impl FnOnce() -> R) -> R {
 fn run(job: Job<'_>) -> Result<(), Error> {
     let mut plan = plan::Plan::new(job);
     if !plan.writes {
-        return Ok(());
+        // Nothing is written (a plane mask of 0, the no-op code), but a
+        // bad conversion is the same error as when something is.
+        return plan.check_conversion();
     }
     plan.prepare()?;
     let (rect, dst) = (plan.rect, &plan.dst);

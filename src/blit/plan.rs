@@ -191,7 +191,7 @@ impl<'a> Plan<'a> {
     }
 
     /// A surface source must convert to the destination's format.
-    fn check_conversion(&mut self) -> Result<(), Error> {
+    pub fn check_conversion(&mut self) -> Result<(), Error> {
         let fmt = self.dst.format;
         if let Source::Surface { plane, palette, .. } = &self.src {
             super::check_conversion(plane.format, fmt, palette.is_some())?;

@@ -158,3 +158,61 @@ fn noop_mode_and_zero_mask_never_write() {
     d.fill_rop(d.bounds(), 0x1234, Rop::SET, 0);
     assert_eq!(mem, before);
 }
+
+/// A conversion that needs a palette is an error even when the call would
+/// write nothing: a plane mask of 0 or the no-op code, through
+/// `copy_rop3`, `copy_rop3_in` and `copy` alike, clipped or not (the same
+/// error the call reports when it does write).
+#[test]
+fn a_missing_palette_is_reported_when_nothing_is_written() {
+    use rasterops::blit::{Brush, Region};
+    use rasterops::Rop3;
+    let indexed = Surface::new(4, 4, Format::Index8).unwrap();
+    let mut direct = Surface::new(4, 4, Format::Rgba8888).unwrap();
+    let full = BlitOptions::new();
+    let masked = BlitOptions::new().plane_mask(0);
+    for (rop, opts) in [
+        (Rop3::SRCCOPY, &masked),
+        (Rop3::NOP, &full),
+        (Rop3::NOP, &masked),
+        (Rop3::SRCCOPY, &full),
+    ] {
+        for at in [0, 100] {
+            let got = blit::copy_rop3(
+                &indexed,
+                indexed.bounds(),
+                &mut direct,
+                at,
+                at,
+                &Brush::Solid(0),
+                rop,
+                opts,
+            );
+            assert_eq!(got, Err(Error::MissingPalette), "copy_rop3 {rop:?} at {at}");
+        }
+        // The same two surfaces as regions of one buffer.
+        let mut buf = vec![0u8; 16 + 64];
+        let (src, dst) = (
+            Region::new(0, 4, 4, 4, Format::Index8),
+            Region::new(16, 4, 4, 16, Format::Rgba8888),
+        );
+        let got = blit::copy_rop3_in(
+            &mut buf,
+            &src,
+            Rect::from_size(4, 4),
+            &dst,
+            0,
+            0,
+            &Brush::Solid(0),
+            rop,
+            opts,
+        );
+        assert_eq!(got, Err(Error::MissingPalette), "copy_rop3_in {rop:?}");
+    }
+    for opts in [&masked, &full.rop(Rop::NOOP)] {
+        for at in [0, 100] {
+            let got = blit::copy(&indexed, indexed.bounds(), &mut direct, at, at, opts);
+            assert_eq!(got, Err(Error::MissingPalette), "copy at {at}");
+        }
+    }
+}
