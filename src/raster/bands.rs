@@ -270,46 +270,14 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         0
     };
     let total = draw.mesh.len();
-    // Whether the shader can run on other threads, asked when first needed.
-    let mut forks: Option<bool> = None;
-    // Until the triangles so far reach enough pixels to share out, each
-    // is set up and drawn here, in order, as on one thread (a draw of a
-    // few small triangles pays nothing for the pool); the rest of that
-    // chunk's set-ups start the first batch for the bands.
     let serial = clock();
-    let (mut start, mut pixels) = (0, 0u64);
     let mut chunks = spare_chunks::<N>();
     if chunks.is_empty() {
         chunks.push((alloc::vec::Vec::new(), DrawStats::default()));
     }
     let pending = &mut chunks[0].0;
     pending.clear();
-    while start < total && pending.is_empty() {
-        let end = (start + SETUP_CHUNK).min(total);
-        let f = draw.front;
-        let ms_state = &mut draw.ms;
-        let _ = for_each_setup(
-            draw.mesh.triangles(start..end),
-            f.raster,
-            f.depth_res,
-            f.bounds,
-            f.centres,
-            stats,
-            |s, _, stats| {
-                let px = box_of(s, bounds, ms).map_or(0, |(t, b, w)| u64::from(b - t + 1) * w);
-                let share = !pending.is_empty()
-                    || (pixels + px >= least && *forks.get_or_insert_with(|| shader.fork().is_some()));
-                if !share {
-                    pixels += px;
-                    stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, ms_state);
-                } else {
-                    pending.push(s.clone());
-                }
-                Ok(())
-            },
-        );
-        start = end;
-    }
+    let mut start = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending);
     if pending.is_empty() {
         keep_chunks(chunks);
         record(|p| p.serial_ns += ns(serial));
@@ -331,27 +299,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         .collect();
     // The planes cut into bands once for the whole draw.
     let rows = band_rows(threads, bounds.h);
-    let count = target.color.height().div_ceil(rows) as usize;
-    let colors = target.color.bands_mut(core::iter::repeat(rows));
-    let mut planes: alloc::vec::Vec<Option<DepthRows<'_>>> = match target.ds.as_deref_mut() {
-        Some(d) => d
-            .bands(core::iter::repeat_n(rows, count))
-            .into_iter()
-            .map(Some)
-            .collect(),
-        None => alloc::vec::Vec::new(),
-    };
-    planes.resize_with(count, || None);
-    let mut bands: alloc::vec::Vec<BandPlanes<'_>> = colors
-        .into_iter()
-        .zip(planes)
-        .enumerate()
-        .map(|(k, (color, plane))| BandPlanes {
-            y0: k as u32 * rows,
-            color,
-            plane,
-        })
-        .collect();
+    let mut bands = cut_planes(target.color, target.ds.as_deref_mut(), rows);
     // The rest of the draw as one task of the pool: called from outside
     // it, each parallel step would be handed over to the pool and waited
     // for (tens of microseconds a step on a virtual machine).
@@ -389,6 +337,85 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         d.add_written(written);
     }
     record(|p| p.serial_ns += ns(serial));
+}
+
+/// Sets up and draws the triangles here, in order, as on one thread,
+/// until they reach `least` pixels (a draw of a few small triangles pays
+/// nothing for the pool); the set-ups of the rest of that chunk go to
+/// `pending`, the first batch for the bands (left empty if every triangle
+/// was drawn). The first triangle not yet set up.
+fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShader<N>>(
+    draw: &mut Draw<'_, '_, N>,
+    target: &mut Target<'_, '_, C>,
+    stats: &mut DrawStats,
+    buf: &mut SpanBuffers,
+    shader: &mut S,
+    least: u64,
+    pending: &mut alloc::vec::Vec<Setup<N>>,
+) -> usize {
+    let (f, total, ms) = (draw.front, draw.mesh.len(), draw.ms.is_some());
+    let Some(bounds) = f.bounds else {
+        return total;
+    };
+    // Whether the shader can run on other threads, asked when first needed.
+    let mut forks: Option<bool> = None;
+    let (mut start, mut pixels) = (0, 0u64);
+    while start < total && pending.is_empty() {
+        let end = (start + SETUP_CHUNK).min(total);
+        let ms_state = &mut draw.ms;
+        let _ = for_each_setup(
+            draw.mesh.triangles(start..end),
+            f.raster,
+            f.depth_res,
+            f.bounds,
+            f.centres,
+            stats,
+            |s, _, stats| {
+                let px = box_of(s, bounds, ms).map_or(0, |(t, b, w)| u64::from(b - t + 1) * w);
+                let share = !pending.is_empty()
+                    || (pixels + px >= least && *forks.get_or_insert_with(|| shader.fork().is_some()));
+                if share {
+                    pending.push(s.clone());
+                } else {
+                    pixels += px;
+                    stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, ms_state);
+                }
+                Ok(())
+            },
+        );
+        start = end;
+    }
+    start
+}
+
+/// The colour plane and the depth and stencil rows (if any) cut into
+/// bands of `rows` rows, the last taking what is left.
+fn cut_planes<'c, C: StorageMut>(
+    color: &'c mut crate::Surface<C>,
+    ds: Option<&'c mut DepthRows<'_>>,
+    rows: u32,
+) -> alloc::vec::Vec<BandPlanes<'c>> {
+    let count = color.height().div_ceil(rows) as usize;
+    let mut planes: alloc::vec::Vec<Option<DepthRows<'c>>> = match ds {
+        Some(d) => d
+            .bands(core::iter::repeat_n(rows, count))
+            .into_iter()
+            .map(Some)
+            .collect(),
+        None => alloc::vec::Vec::new(),
+    };
+    planes.resize_with(count, || None);
+    color
+        .bands_mut(core::iter::repeat(rows))
+        .into_iter()
+        .zip(planes)
+        .enumerate()
+        .map(|(k, (color, plane))| BandPlanes {
+            y0: k as u32 * rows,
+            color,
+            plane,
+        })
+        .collect()
 }
 
 /// One band of each plane, whose row 0 is the target's row `y0`.
