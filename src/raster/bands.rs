@@ -41,7 +41,7 @@ const BAND_ROWS: u32 = 32;
 /// The least pixels (the triangles' boxes inside the drawn rectangle) for
 /// which a draw is shared out: under it, starting the threads costs more
 /// than they save.
-const MIN_PIXELS: u64 = 32 * 1024;
+const MIN_PIXELS: u64 = 16 * 1024;
 
 /// Triangles a thread sets up at a time.
 const SETUP_CHUNK: usize = 256;
@@ -184,16 +184,18 @@ fn keep_chunks<const N: usize>(chunks: alloc::vec::Vec<Chunk<N>>) {
 }
 
 /// Sets up triangles `range` of `draw`, a chunk of them a task, into the
-/// first chunks of `chunks` (whose buffers are kept from batch to batch:
-/// fresh ones cost their pages' faults each time); how many it filled.
+/// chunks of `chunks` from `skip` on (whose buffers are kept from batch to
+/// batch: fresh ones cost their pages' faults each time); the chunks in
+/// use, the `skip` first among them.
 fn setups<const N: usize>(
     draw: &Draw<'_, '_, N>,
     range: core::ops::Range<usize>,
     stats: &mut DrawStats,
     chunks: &mut alloc::vec::Vec<Chunk<N>>,
+    skip: usize,
 ) -> usize {
     let (mesh, f, level) = (draw.mesh, draw.front, crate::cpu::level());
-    let n = range.len().div_ceil(SETUP_CHUNK);
+    let n = skip + range.len().div_ceil(SETUP_CHUNK);
     if chunks.len() < n {
         // Sized to the triangles, not the chunk: a whole chunk's set-ups
         // (about 128 KiB) would come from mmap and its page faults at
@@ -208,7 +210,7 @@ fn setups<const N: usize>(
     let times: alloc::vec::Vec<AtomicU64> = (0..if PROFILING.load(Ordering::Relaxed) { n } else { 0 })
         .map(|_| AtomicU64::new(0))
         .collect();
-    chunks[..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
+    chunks[skip..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
         let t = clock();
         crate::cpu::with_level(level, || {
             let c = range.start + k * SETUP_CHUNK;
@@ -230,7 +232,7 @@ fn setups<const N: usize>(
             ..BatchProfile::default()
         })
     });
-    for (_, st) in &chunks[..n] {
+    for (_, st) in &chunks[skip..n] {
         stats.triangles += st.triangles;
         stats.discarded += st.discarded;
         stats.affine += st.affine;
@@ -283,7 +285,6 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         record(|p| p.serial_ns += ns(serial));
         return;
     }
-    let first = 1;
     let mut workers: alloc::vec::Vec<Worker<'_, N>> = (0..threads)
         .filter_map(|_| shader.fork())
         .map(|shader| Worker {
@@ -305,24 +306,33 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     // for (tens of microseconds a step on a virtual machine).
     let level = crate::cpu::level();
     let draw = &*draw;
+    // Batches of equal size, none over BATCH: a small last one would hand
+    // the threads a few bands' work for the cost of two hand-overs.
+    let left = total - start;
+    let batch = left.div_ceil(left.div_ceil(BATCH).max(1)).max(1);
     let mut work = || {
         crate::cpu::with_level(level, || {
-            let mut n = first;
+            // The first batch: the set-ups left from above, and a batch more.
+            let mut n = 1;
+            if start < total {
+                let end = (start + batch).min(total);
+                n = setups(draw, start..end, stats, &mut chunks, 1);
+                start = end;
+            } else {
+                record(|p| p.batches.push(BatchProfile::default()));
+            }
             loop {
                 draw_batch::<PLAIN, N>(&mut workers, &mut bands, &chunks[..n], bounds, ms, rows);
                 if start >= total {
                     break;
                 }
-                let end = (start + BATCH).min(total);
-                n = setups(draw, start..end, stats, &mut chunks);
+                let end = (start + batch).min(total);
+                n = setups(draw, start..end, stats, &mut chunks, 0);
                 start = end;
             }
         })
     };
-    record(|p| {
-        p.serial_ns += ns(serial);
-        p.batches.push(BatchProfile::default());
-    });
+    record(|p| p.serial_ns += ns(serial));
     rayon::scope(|_| work());
     let serial = clock();
     keep_chunks(chunks);
