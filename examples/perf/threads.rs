@@ -198,6 +198,25 @@ fn two_d(pair: &Pair<'_>, threaded: &Threaded<'_>) {
     let (w, h) = (3840u32, 2160u32);
     let px = f64::from(w * h);
     let r = Rect::from_size(w, h);
+    // The memory bus's own ceiling at this size: a plain memset and memcpy
+    // of 4K XRGB planes, row bands on two threads against one, no
+    // library code. A 2D call cannot beat these ratios.
+    {
+        use rayon::prelude::*;
+        let bytes = (w * h * 4) as usize;
+        let row = (w * 4) as usize;
+        let (src, mut dst) = (vec![7u8; bytes], vec![0u8; bytes]);
+        let times = pair(Box::new(|| {
+            dst.par_chunks_mut(row * 64).for_each(|c| c.fill(black_box(0x56)));
+        }));
+        threaded("threads2_memset_ceiling", w, h, times, px);
+        let times = pair(Box::new(|| {
+            dst.par_chunks_mut(row * 64)
+                .zip(src.par_chunks(row * 64))
+                .for_each(|(d, s)| d.copy_from_slice(black_box(s)));
+        }));
+        threaded("threads2_memcpy_ceiling", w, h, times, px);
+    }
     let mut fb = common::filled(w, h, Format::Rgba8888, 1);
     let times = pair(Box::new(|| fb.fill(black_box(r), 0xff56_3412)));
     threaded("fill_rgba8_threads2", w, h, times, px);
