@@ -9,6 +9,7 @@ fn main() {
     println!("cargo::rustc-check-cfg=cfg(rasterops_portable)");
     println!("cargo::rustc-check-cfg=cfg(rasterops_sse2)");
     println!("cargo::rustc-check-cfg=cfg(rasterops_x86)");
+    println!("cargo::rustc-check-cfg=cfg(docsrs)");
     println!("cargo::rerun-if-changed=build.rs");
     let x86_64 = std::env::var("CARGO_CFG_TARGET_ARCH").is_ok_and(|a| a == "x86_64");
     let portable = std::env::var_os("CARGO_CFG_RASTEROPS_PORTABLE").is_some();
