@@ -876,6 +876,27 @@ fn raster_cases(t: &Timer) {
         (w * h) as f64,
     );
 
+    // Trilinear with 1/w exact every 16 pixels and affine (issue 31),
+    // against perspective-correct trilinear in the same run.
+    for (name, interp) in [
+        ("tri_floor_trilinear_every16", Interpolation::PerspectiveEvery(16)),
+        ("tri_floor_trilinear_affine", Interpolation::Affine),
+    ] {
+        let (cheap, exact) = t.pair(
+            || run(&mut fb, interp, &tri, &mut covered),
+            || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
+        );
+        line(
+            name,
+            w,
+            h,
+            cheap * (w * h) as f64 / px,
+            "self:tri_floor_trilinear",
+            exact * (w * h) as f64 / px,
+            (w * h) as f64,
+        );
+    }
+
     // The automatic mode (issue 5): within 32/255 of exact trilinear at
     // every pixel, against exact trilinear in the same run.
     let mut fb_c = Surface::new(w, h, Format::Rgba8888).unwrap();

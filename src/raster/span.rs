@@ -157,11 +157,43 @@ impl<'a, const N: usize> SpanIn<'a, N> {
                     *o = Setup::<N>::eval(p, px(x0 as u32, i), fy) as f32;
                 }
             }
+            Interpolation::PerspectiveEvery(step) => self.every(k, step, out),
             _ => {
                 for (i, o) in out.iter_mut().enumerate() {
                     *o = self.fragment(i).varyings[k];
                 }
             }
+        }
+    }
+
+    /// [`Interpolation::PerspectiveEvery`] for varying `k`: exact at every
+    /// `step`-th pixel of the run, from its first, and linear between two
+    /// anchors, the last anchor the run's last pixel; the operations of
+    /// [`Setup::fragment`] in its order (the same bits), with each anchor's
+    /// division done once for its segment instead of once a pixel.
+    fn every(&self, k: usize, step: u32, out: &mut [f32]) {
+        let (s, fy) = (self.setup, self.y as f64);
+        let (run0, last) = (i64::from(self.run.0), i64::from(self.run.1) - 1);
+        let (step, x0) = (i64::from(step.max(1)), i64::from(self.x));
+        let exact = |x: i64| {
+            let fx = x as f64;
+            s.persp_a(k, fx, fy, s.inv_v(fx, fy)) as f32
+        };
+        let mut i = 0;
+        while i < out.len() {
+            let xa = run0 + (x0 + i as i64 - run0) / step * step;
+            let xb = (xa + step).min(last);
+            let end = ((xa + step - x0) as usize).min(out.len());
+            if xb <= xa {
+                out[i..end].fill(exact(xa));
+            } else {
+                let (va, vb, d) = (exact(xa), exact(xb), (xb - xa) as f32);
+                for (j, o) in out[i..end].iter_mut().enumerate() {
+                    let t = (x0 + (i + j) as i64 - xa) as f32 / d;
+                    *o = va + (vb - va) * t;
+                }
+            }
+            i = end;
         }
     }
 
