@@ -377,7 +377,8 @@ fn scaling_here(t: &Timer) {
          16 where that gives fewer than eight bands a thread). The model hands the chunks\n\
          and the bands, in the library's order (the bands costliest first), to whichever of *p* threads is\n\
          free first, as rayon and the bands' own queue do, and adds the serial parts: the speed-up is the\n\
-         one-thread total over that critical path. Hand-overs between threads (microseconds each phase on a\n\
+         one-thread total over that critical path (the library also sets up the next batch while the bands draw\n\
+         this one; the model does not overlap them, so it errs low). Hand-overs between threads (microseconds each phase on a\n\
          virtual machine) and memory bandwidth are not modelled; the two-thread ratio measured in the same\n\
          run stands beside the modelled one to show what they cost here. Each count's speed-up is over\n\
          its own profile's one-thread total; `banded / serial` is that total (bands of 32 rows) over\n\

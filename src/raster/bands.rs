@@ -1,5 +1,6 @@
 //! A draw on several threads: the triangles set up once each (in chunks,
-//! on the pool), binned to bands of the target's rows, and each band drawn
+//! on the pool, the next batch while the bands draw this one), binned to
+//! bands of the target's rows, and each band drawn
 //! by one thread into views of its own rows of every plane, split with
 //! `split_at_mut` so that no two threads can reach one byte. A band draws
 //! the triangles that reach it in submission order, and a span is a whole
@@ -43,7 +44,7 @@ const BAND_ROWS: u32 = 32;
 /// than they save.
 const MIN_PIXELS: u64 = 16 * 1024;
 
-/// Triangles a thread sets up at a time.
+/// The most triangles a thread sets up at a time.
 const SETUP_CHUNK: usize = 256;
 
 /// Triangles set up before the bands draw them. Each batch hands work to
@@ -192,17 +193,17 @@ fn setups<const N: usize>(
     range: core::ops::Range<usize>,
     stats: &mut DrawStats,
     chunks: &mut alloc::vec::Vec<Chunk<N>>,
-    skip: usize,
+    (skip, per): (usize, usize),
 ) -> usize {
     let (mesh, f, level) = (draw.mesh, draw.front, crate::cpu::level());
-    let n = skip + range.len().div_ceil(SETUP_CHUNK);
+    let n = skip + range.len().div_ceil(per);
     if chunks.len() < n {
         // Sized to the triangles, not the chunk: a whole chunk's set-ups
         // (about 128 KiB) would come from mmap and its page faults at
         // every draw of a few triangles.
         chunks.resize_with(n, || {
             (
-                alloc::vec::Vec::with_capacity(range.len().min(SETUP_CHUNK)),
+                alloc::vec::Vec::with_capacity(range.len().min(per)),
                 DrawStats::default(),
             )
         });
@@ -213,8 +214,8 @@ fn setups<const N: usize>(
     chunks[skip..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
         let t = clock();
         crate::cpu::with_level(level, || {
-            let c = range.start + k * SETUP_CHUNK;
-            let tris = mesh.triangles(c..(c + SETUP_CHUNK).min(range.end));
+            let c = range.start + k * per;
+            let tris = mesh.triangles(c..(c + per).min(range.end));
             out.clear();
             *st = DrawStats::default();
             let _ = for_each_setup(tris, f.raster, f.depth_res, f.bounds, f.centres, st, |s, _, _| {
@@ -279,7 +280,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     }
     let pending = &mut chunks[0].0;
     pending.clear();
-    let mut start = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending);
+    let start = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending);
     if pending.is_empty() {
         keep_chunks(chunks);
         record(|p| p.serial_ns += ns(serial));
@@ -312,24 +313,16 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     let batch = left.div_ceil(left.div_ceil(BATCH).max(1)).max(1);
     let mut work = || {
         crate::cpu::with_level(level, || {
-            // The first batch: the set-ups left from above, and a batch more.
-            let mut n = 1;
-            if start < total {
-                let end = (start + batch).min(total);
-                n = setups(draw, start..end, stats, &mut chunks, 1);
-                start = end;
-            } else {
-                record(|p| p.batches.push(BatchProfile::default()));
-            }
-            loop {
-                draw_batch::<PLAIN, N>(&mut workers, &mut bands, &chunks[..n], bounds, ms, rows);
-                if start >= total {
-                    break;
-                }
-                let end = (start + batch).min(total);
-                n = setups(draw, start..end, stats, &mut chunks, 0);
-                start = end;
-            }
+            let geometry = (bounds, ms, rows);
+            draw_batches::<PLAIN, N>(
+                draw,
+                &mut workers,
+                &mut bands,
+                &mut chunks,
+                (start, batch),
+                stats,
+                geometry,
+            );
         })
     };
     record(|p| p.serial_ns += ns(serial));
@@ -398,6 +391,52 @@ fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: Sp
     start
 }
 
+/// The batches of a draw from triangle `start` on, `batch` at a time:
+/// the set-ups already in `chunks[..1]` and a batch more first, then each
+/// batch's bands drawn while the next is set up (into the other set of
+/// buffers): one hand-over a batch, not two.
+fn draw_batches<const PLAIN: bool, const N: usize>(
+    draw: &Draw<'_, '_, N>,
+    workers: &mut [Worker<'_, N>],
+    bands: &mut [BandPlanes<'_>],
+    chunks: &mut alloc::vec::Vec<Chunk<N>>,
+    (mut start, batch): (usize, usize),
+    stats: &mut DrawStats,
+    geometry: (Rect, bool, u32),
+) {
+    let total = draw.mesh.len();
+    // Four chunks a thread at least, so that no thread waits long for
+    // the last chunk (modelled at 16 threads: 22 chunks of 256 left the
+    // tunnel's set-up at 0.7 of linear).
+    let per = batch.div_ceil(4 * workers.len().max(1)).clamp(32, SETUP_CHUNK);
+    // The first batch: the set-ups left from above, and a batch more.
+    let mut n = 1;
+    if start < total {
+        let end = (start + batch).min(total);
+        n = setups(draw, start..end, stats, chunks, (1, per));
+        start = end;
+    } else {
+        record(|p| p.batches.push(BatchProfile::default()));
+    }
+    // Each batch's bands drawn while the next batch is set up (into
+    // the other set of buffers): one hand-over a batch, not two.
+    let mut next = spare_chunks::<N>();
+    for k in 0.. {
+        if start >= total {
+            draw_batch::<PLAIN, N>(workers, bands, &chunks[..n], geometry, k);
+            break;
+        }
+        let end = (start + batch).min(total);
+        let (_, m) = rayon::join(
+            || draw_batch::<PLAIN, N>(workers, bands, &chunks[..n], geometry, k),
+            || setups(draw, start..end, stats, &mut next, (0, per)),
+        );
+        (start, n) = (end, m);
+        core::mem::swap(chunks, &mut next);
+    }
+    keep_chunks(next);
+}
+
 /// The colour plane and the depth and stencil rows (if any) cut into
 /// bands of `rows` rows, the last taking what is left.
 fn cut_planes<'c, C: StorageMut>(
@@ -455,9 +494,8 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
     workers: &mut [Worker<'_, N>],
     bands: &mut [BandPlanes<'_>],
     setups: &[Chunk<N>],
-    bounds: Rect,
-    ms: bool,
-    rows: u32,
+    (bounds, ms, rows): (Rect, bool, u32),
+    batch: usize,
 ) {
     let binning = clock();
     let mut bins = alloc::vec![(0u64, alloc::vec::Vec::<&Setup<N>>::new()); bands.len()];
@@ -499,7 +537,7 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
         }
     });
     record(|p| {
-        if let Some(b) = p.batches.last_mut() {
+        if let Some(b) = p.batches.get_mut(batch) {
             b.bin_ns = bin_ns;
             b.band_ns = times.iter().map(|t| t.load(Ordering::Relaxed)).collect();
         }
