@@ -158,7 +158,38 @@ pub(super) fn threads(front: &Front<'_>) -> Option<usize> {
 }
 
 /// The set-ups of a chunk of triangles, and what their front end counted.
-type Chunk<const N: usize> = (alloc::vec::Vec<Setup<N>>, DrawStats);
+/// A chunk of a batch's set-ups, what their front end counted, and the
+/// set-ups binned to the bands by the task that made them (per band: its
+/// work estimate and the indices of the set-ups that reach it, in order),
+/// so that no thread bins a whole batch alone.
+#[derive(Default)]
+struct Chunk<const N: usize> {
+    setups: alloc::vec::Vec<Setup<N>>,
+    stats: DrawStats,
+    bins: alloc::vec::Vec<(u64, alloc::vec::Vec<u32>)>,
+}
+
+impl<const N: usize> Chunk<N> {
+    /// Bins the set-ups to `count` bands of `rows` rows.
+    fn bin(&mut self, (bounds, ms, rows): (Rect, bool, u32), count: usize) {
+        self.bins.resize_with(count, Default::default);
+        for (work, bin) in &mut self.bins {
+            *work = 0;
+            bin.clear();
+        }
+        for (i, s) in self.setups.iter().enumerate() {
+            if let Some((top, bottom, w)) = box_of(s, bounds, ms) {
+                let (first, last) = ((top / rows) as usize, (bottom / rows) as usize);
+                for (k, (work, bin)) in self.bins.iter_mut().enumerate().take(last + 1).skip(first) {
+                    let (band_top, band_bottom) = (k as u32 * rows, k as u32 * rows + rows - 1);
+                    let h = bottom.min(band_bottom) - top.max(band_top) + 1;
+                    *work += u64::from(h) * w + TRIANGLE_PIXELS;
+                    bin.push(i as u32);
+                }
+            }
+        }
+    }
+}
 
 std::thread_local! {
     /// The set-up buffers of this thread's last draw on several threads,
@@ -194,6 +225,7 @@ fn setups<const N: usize>(
     stats: &mut DrawStats,
     chunks: &mut alloc::vec::Vec<Chunk<N>>,
     (skip, per): (usize, usize),
+    (geometry, count): ((Rect, bool, u32), usize),
 ) -> usize {
     let (mesh, f, level) = (draw.mesh, draw.front, crate::cpu::level());
     let n = skip + range.len().div_ceil(per);
@@ -201,27 +233,27 @@ fn setups<const N: usize>(
         // Sized to the triangles, not the chunk: a whole chunk's set-ups
         // (about 128 KiB) would come from mmap and its page faults at
         // every draw of a few triangles.
-        chunks.resize_with(n, || {
-            (
-                alloc::vec::Vec::with_capacity(range.len().min(per)),
-                DrawStats::default(),
-            )
+        chunks.resize_with(n, || Chunk {
+            setups: alloc::vec::Vec::with_capacity(range.len().min(per)),
+            ..Chunk::default()
         });
     }
     let times: alloc::vec::Vec<AtomicU64> = (0..if PROFILING.load(Ordering::Relaxed) { n } else { 0 })
         .map(|_| AtomicU64::new(0))
         .collect();
-    chunks[skip..n].par_iter_mut().enumerate().for_each(|(k, (out, st))| {
+    chunks[skip..n].par_iter_mut().enumerate().for_each(|(k, chunk)| {
         let t = clock();
         crate::cpu::with_level(level, || {
             let c = range.start + k * per;
             let tris = mesh.triangles(c..(c + per).min(range.end));
+            let (out, st) = (&mut chunk.setups, &mut chunk.stats);
             out.clear();
             *st = DrawStats::default();
             let _ = for_each_setup(tris, f.raster, f.depth_res, f.bounds, f.centres, st, |s, _, _| {
                 out.push(s.clone());
                 Ok(())
             });
+            chunk.bin(geometry, count);
         });
         if let Some(slot) = times.get(k) {
             slot.store(ns(t), Ordering::Relaxed);
@@ -233,7 +265,7 @@ fn setups<const N: usize>(
             ..BatchProfile::default()
         })
     });
-    for (_, st) in &chunks[skip..n] {
+    for Chunk { stats: st, .. } in &chunks[skip..n] {
         stats.triangles += st.triangles;
         stats.discarded += st.discarded;
         stats.affine += st.affine;
@@ -276,9 +308,9 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     let serial = clock();
     let mut chunks = spare_chunks::<N>();
     if chunks.is_empty() {
-        chunks.push((alloc::vec::Vec::new(), DrawStats::default()));
+        chunks.push(Chunk::default());
     }
-    let pending = &mut chunks[0].0;
+    let pending = &mut chunks[0].setups;
     pending.clear();
     let start = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending);
     if pending.is_empty() {
@@ -410,10 +442,12 @@ fn draw_batches<const PLAIN: bool, const N: usize>(
     // tunnel's set-up at 0.7 of linear).
     let per = batch.div_ceil(4 * workers.len().max(1)).clamp(32, SETUP_CHUNK);
     // The first batch: the set-ups left from above, and a batch more.
+    let count = bands.len();
+    chunks[0].bin(geometry, count);
     let mut n = 1;
     if start < total {
         let end = (start + batch).min(total);
-        n = setups(draw, start..end, stats, chunks, (1, per));
+        n = setups(draw, start..end, stats, chunks, (1, per), (geometry, count));
         start = end;
     } else {
         record(|p| p.batches.push(BatchProfile::default()));
@@ -429,7 +463,7 @@ fn draw_batches<const PLAIN: bool, const N: usize>(
         let end = (start + batch).min(total);
         let (_, m) = rayon::join(
             || draw_batch::<PLAIN, N>(workers, bands, &chunks[..n], geometry, k),
-            || setups(draw, start..end, stats, &mut next, (0, per)),
+            || setups(draw, start..end, stats, &mut next, (0, per), (geometry, count)),
         );
         (start, n) = (end, m);
         core::mem::swap(chunks, &mut next);
@@ -477,7 +511,8 @@ struct BandPlanes<'c> {
 /// A band and the set-ups of a batch that reach it, in order.
 struct Band<'b, 'c, 's, const N: usize> {
     planes: &'b mut BandPlanes<'c>,
-    bin: alloc::vec::Vec<&'s Setup<N>>,
+    /// Per chunk, its set-ups and the indices of those reaching the band.
+    parts: alloc::vec::Vec<(&'s [Setup<N>], &'s [u32])>,
 }
 
 /// The cost of a triangle to a band it reaches beyond its pixels (its
@@ -494,27 +529,27 @@ fn draw_batch<const PLAIN: bool, const N: usize>(
     workers: &mut [Worker<'_, N>],
     bands: &mut [BandPlanes<'_>],
     setups: &[Chunk<N>],
-    (bounds, ms, rows): (Rect, bool, u32),
+    (bounds, _, rows): (Rect, bool, u32),
     batch: usize,
 ) {
     let binning = clock();
-    let mut bins = alloc::vec![(0u64, alloc::vec::Vec::<&Setup<N>>::new()); bands.len()];
-    for s in setups.iter().flat_map(|c| &c.0) {
-        if let Some((top, bottom, w)) = box_of(s, bounds, ms) {
-            let (first, last) = ((top / rows) as usize, (bottom / rows) as usize);
-            for (k, (work, bin)) in bins.iter_mut().enumerate().take(last + 1).skip(first) {
-                let (band_top, band_bottom) = (k as u32 * rows, k as u32 * rows + rows - 1);
-                let h = bottom.min(band_bottom) - top.max(band_top) + 1;
-                *work += u64::from(h) * w + TRIANGLE_PIXELS;
-                bin.push(s);
+    // Each band's parts, chunk by chunk: the set-ups in submission order.
+    let mut parts: alloc::vec::Vec<(u64, alloc::vec::Vec<_>)> = (0..bands.len())
+        .map(|_| (0, alloc::vec::Vec::with_capacity(setups.len())))
+        .collect();
+    for chunk in setups {
+        for ((work, part), (w, bin)) in parts.iter_mut().zip(&chunk.bins) {
+            if !bin.is_empty() {
+                *work += w;
+                part.push((&chunk.setups[..], &bin[..]));
             }
         }
     }
     let mut reached: alloc::vec::Vec<(u64, Mutex<Band<'_, '_, '_, N>>)> = bands
         .iter_mut()
-        .zip(bins)
-        .filter(|(_, (_, bin))| !bin.is_empty())
-        .map(|(planes, (work, bin))| (work, Mutex::new(Band { planes, bin })))
+        .zip(parts)
+        .filter(|(_, (_, part))| !part.is_empty())
+        .map(|(planes, (work, parts))| (work, Mutex::new(Band { planes, parts })))
         .collect();
     reached.sort_by_key(|&(work, _)| core::cmp::Reverse(work));
     let next = AtomicUsize::new(0);
@@ -572,7 +607,11 @@ impl<const N: usize> Worker<'_, N> {
                 layout,
                 y0: p.y0,
             };
-            for s in &band.bin {
+            for s in band
+                .parts
+                .iter()
+                .flat_map(|&(setups, bin)| bin.iter().map(move |&i| &setups[i as usize]))
+            {
                 self.fragments +=
                     draw_setup::<PLAIN, N, _, _>(&mut target, &mut self.buf, s, rect, &mut *self.shader, &mut self.ms);
             }
