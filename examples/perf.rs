@@ -781,7 +781,7 @@ fn tunnel_lines(t: &Timer) {
 
 fn raster_cases(t: &Timer) {
     use rasterops::fragment::FragmentState;
-    use rasterops::raster::{draw_triangles, draw_triangles_with, Interpolation, RasterState, Vertex};
+    use rasterops::raster::{draw_triangles, draw_triangles_with, Interpolation, RasterState};
     use rasterops::texture::{Filter, Sampler};
     let (w, h) = (1024u32, 1024u32);
     let tex = common::checker(512, 32);
@@ -924,14 +924,7 @@ fn raster_cases(t: &Timer) {
     floor_states(t, &tex, &verts);
 
     // 10 000 small flat triangles of about 20 pixels.
-    let mut small: Vec<Vertex<0>> = Vec::new();
-    for i in 0..10_000u32 {
-        let (x, y) = ((i % 100) as f32 * 10.0 + 2.0, (i / 100) as f32 * 10.0 + 2.0);
-        let to = |px: f32, py: f32| [px / w as f32 * 2.0 - 1.0, 1.0 - py / h as f32 * 2.0, 0.0, 1.0];
-        small.push(Vertex::new(to(x, y), []));
-        small.push(Vertex::new(to(x + 6.5, y), []));
-        small.push(Vertex::new(to(x, y + 6.5), []));
-    }
+    let small = common::small_triangles(w, h, 10_000);
     let rs = RasterState::new(w, h);
     let mut frags = 0;
     let mut fb2 = Surface::new(w, h, Format::Rgba8888).unwrap();

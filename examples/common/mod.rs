@@ -278,3 +278,16 @@ pub fn sphere(r: f32, slices: u32, stacks: u32, mvp: &rasterops::raster::Mat4) -
     }
     out
 }
+
+/// `count` small flat triangles of about 20 pixels each, 100 to a row on a
+/// 10-pixel grid of a `w × h` target (perf's `tri_small_triangles`).
+pub fn small_triangles(w: u32, h: u32, count: u32) -> Vec<rasterops::raster::Vertex<0>> {
+    use rasterops::raster::Vertex;
+    let to = |px: f32, py: f32| [px / w as f32 * 2.0 - 1.0, 1.0 - py / h as f32 * 2.0, 0.0, 1.0];
+    (0..count)
+        .flat_map(|i| {
+            let (x, y) = ((i % 100) as f32 * 10.0 + 2.0, (i / 100) as f32 * 10.0 + 2.0);
+            [to(x, y), to(x + 6.5, y), to(x, y + 6.5)].map(|p| Vertex::new(p, []))
+        })
+        .collect()
+}

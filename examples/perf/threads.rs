@@ -10,9 +10,7 @@ use rasterops::fragment::{
     clear_color, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState, Multisample,
 };
 use rasterops::raster::shaders::Textured;
-use rasterops::raster::{
-    draw_triangles_ms_with, draw_triangles_with, FragmentIn, ParallelFragment, RasterState, Vertex,
-};
+use rasterops::raster::{draw_triangles_ms_with, draw_triangles_with, FragmentIn, ParallelFragment, RasterState};
 use rasterops::texture::Sampler;
 use rasterops::{blit, with_split_from, BlitOptions, Format, MonoOptions, Rect, Surface};
 
@@ -149,14 +147,7 @@ fn pooled(t: &Timer) {
 
     // 10 000 small flat triangles of about 20 pixels (perf's
     // tri_small_triangles), through a closure that may run on any thread.
-    let mut small: Vec<Vertex<0>> = Vec::new();
-    for i in 0..10_000u32 {
-        let (x, y) = ((i % 100) as f32 * 10.0 + 2.0, (i / 100) as f32 * 10.0 + 2.0);
-        let to = |px: f32, py: f32| [px / w as f32 * 2.0 - 1.0, 1.0 - py / h as f32 * 2.0, 0.0, 1.0];
-        small.push(Vertex::new(to(x, y), []));
-        small.push(Vertex::new(to(x + 6.5, y), []));
-        small.push(Vertex::new(to(x, y + 6.5), []));
-    }
+    let small = common::small_triangles(w, h, 10_000);
     let flat = |_: &FragmentIn<'_, 0>| Some([200, 100, 50, 255]);
     let spx = draw_triangles_with(&mut fb, None, &small, &rs, &plain, ParallelFragment(flat))
         .unwrap()

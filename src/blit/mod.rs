@@ -343,24 +343,43 @@ fn surface_job<S: Storage, D: StorageMut>(
     // The source rectangle bounds the clipped one: most small calls
     // stop at this one test.
     if crate::bands::wants_split::<D>(src_rect) {
-        let size = (dst.width(), dst.height());
-        let clipped = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size);
-        if let Some((s, dx, dy)) =
-            clipped.filter(|&(s, dx, dy)| crate::bands::wants_split::<D>(Rect::new(dx, dy, s.w, s.h)))
-        {
-            // The destination is borrowed exclusively, so the source
-            // shares none of its bytes: one plain view serves every band.
-            let src = src.view(s)?;
-            let band = |band: &mut crate::SurfaceMut<'_>, _: Rect, y0: u32| {
-                let at = (dx, dy - y0 as i32);
-                surface_job_here(&src, src.bounds(), band, at, pat.in_band(y0), rop, opts)
-            };
-            if let Some(done) = crate::bands::split_rows(dst, Rect::new(dx, dy, s.w, s.h), band) {
-                return done;
-            }
+        let band = |src: &crate::SurfaceRef<'_>, band: &mut crate::SurfaceMut<'_>, at: (i32, i32), y0: u32| {
+            surface_job_here(src, src.bounds(), band, at, pat.in_band(y0), rop, opts)
+        };
+        if let Some(done) = split_blit(src, src_rect, dst, (dst_x, dst_y), band) {
+            return done;
         }
     }
     surface_job_here(src, src_rect, dst, (dst_x, dst_y), pat, rop, opts)
+}
+
+/// A blit of `src_rect` of `src` to `(dst_x, dst_y)` shared out in bands
+/// of destination rows ([`crate::bands`]): `f(src, band, at, y0)` is the
+/// same blit of a plain view of the clipped source to `at` in the band
+/// whose row 0 is the destination's row `y0`. `None` if the call stays
+/// here. Out of line, so that a glyph's call does not carry its frame.
+#[cfg(feature = "parallel")]
+#[inline(never)]
+fn split_blit<S: Storage, D: StorageMut>(
+    src: &Surface<S>,
+    src_rect: Rect,
+    dst: &mut Surface<D>,
+    (dst_x, dst_y): (i32, i32),
+    f: impl Fn(&crate::SurfaceRef<'_>, &mut crate::SurfaceMut<'_>, (i32, i32), u32) -> Result<(), Error> + Sync,
+) -> Option<Result<(), Error>> {
+    let size = (dst.width(), dst.height());
+    let (s, dx, dy) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size)?;
+    let rect = Rect::new(dx, dy, s.w, s.h);
+    if !crate::bands::wants_split::<D>(rect) {
+        return None;
+    }
+    // The destination is borrowed exclusively, so the source shares none
+    // of its bytes: one plain view serves every band.
+    let src = match src.view(s) {
+        Ok(v) => v,
+        Err(e) => return Some(Err(e)),
+    };
+    crate::bands::split_rows(dst, rect, |band, _, y0| f(&src, band, (dx, dy - y0 as i32), y0))
 }
 
 /// [`surface_job`] on this thread.

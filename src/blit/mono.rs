@@ -49,33 +49,6 @@ pub(super) fn fill_transparent_stipple<D: StorageMut>(
     expand_mono_many(bits, &glyphs, dst, &opts)
 }
 
-/// A large bitmap, each band of destination rows expanding its part, on
-/// the pool ([`crate::bands`]); `None` if it stays here. Kept out of
-/// [`expand_mono`] so that a glyph's call does not carry its frame.
-#[cfg(feature = "parallel")]
-#[inline(never)]
-fn expand_mono_split<S: Storage, D: StorageMut>(
-    src: &Surface<S>,
-    src_rect: Rect,
-    dst: &mut Surface<D>,
-    (dst_x, dst_y): (i32, i32),
-    opts: &MonoOptions,
-) -> Option<Result<(), Error>> {
-    let size = (dst.width(), dst.height());
-    let (s, dx, dy) = clip_blit(src_rect, (src.width(), src.height()), dst_x, dst_y, size)?;
-    if !crate::bands::wants_split::<D>(Rect::new(dx, dy, s.w, s.h)) {
-        return None;
-    }
-    let src = match src.view(s) {
-        Ok(v) => v,
-        Err(e) => return Some(Err(e)),
-    };
-    let band = |band: &mut crate::SurfaceMut<'_>, _: Rect, y0: u32| {
-        expand_mono(&src, src.bounds(), band, dx, dy - y0 as i32, opts)
-    };
-    crate::bands::split_rows(dst, Rect::new(dx, dy, s.w, s.h), band)
-}
-
 /// Draws the 1 bpp `src_rect` of `src` (a glyph, a cursor mask) at
 /// `(dst_x, dst_y)`: set bits in `opts.fg`, clear bits in `opts.bg` or left
 /// alone when `bg` is `None`, under `opts.rop` and the plane mask.
@@ -106,7 +79,11 @@ pub fn expand_mono<S: Storage, D: StorageMut>(
     // this one test.
     #[cfg(feature = "parallel")]
     if src.format().bits_per_pixel() == 1 && crate::bands::wants_split::<D>(src_rect) {
-        if let Some(done) = expand_mono_split(src, src_rect, dst, (dst_x, dst_y), opts) {
+        // A large bitmap: each band of destination rows expands its part.
+        let band = |src: &crate::SurfaceRef<'_>, band: &mut crate::SurfaceMut<'_>, (x, y): (i32, i32), _: u32| {
+            expand_mono(src, src.bounds(), band, x, y, opts)
+        };
+        if let Some(done) = split_blit(src, src_rect, dst, (dst_x, dst_y), band) {
             return done;
         }
     }

@@ -593,28 +593,19 @@ struct Worker<'a, const N: usize> {
 
 impl<const N: usize> Worker<'_, N> {
     fn run<const PLAIN: bool>(&mut self, band: &mut Band<'_, '_, '_, N>, bounds: Rect, rows: u32) {
-        {
-            let p = &mut *band.planes;
-            let top = Rect::new(bounds.x, p.y0 as i32, bounds.w, rows);
-            let Some(rect) = top.intersect(bounds) else {
-                return;
-            };
-            let layout = self.program.row_layout(&p.color);
-            let mut target = Target {
-                color: &mut p.color,
-                ds: p.plane.as_mut(),
-                program: &self.program,
-                layout,
-                y0: p.y0,
-            };
-            for s in band
-                .parts
-                .iter()
-                .flat_map(|&(setups, bin)| bin.iter().map(move |&i| &setups[i as usize]))
-            {
-                self.fragments +=
-                    draw_setup::<PLAIN, N, _, _>(&mut target, &mut self.buf, s, rect, &mut *self.shader, &mut self.ms);
-            }
+        let p = &mut *band.planes;
+        let top = Rect::new(bounds.x, p.y0 as i32, bounds.w, rows);
+        let Some(rect) = top.intersect(bounds) else {
+            return;
+        };
+        let mut target = Target::new(&mut p.color, p.plane.as_mut(), &self.program, p.y0);
+        let setups = band
+            .parts
+            .iter()
+            .flat_map(|&(setups, bin)| bin.iter().map(move |&i| &setups[i as usize]));
+        for s in setups {
+            self.fragments +=
+                draw_setup::<PLAIN, N, _, _>(&mut target, &mut self.buf, s, rect, &mut *self.shader, &mut self.ms);
         }
     }
 }

@@ -449,14 +449,7 @@ fn draw<const N: usize, C: StorageMut>(
     // what they skip known to the compiler.
     let plain = program.colour_only() && !buf.need_depth && buf.fog_k.is_none();
     with_rows_of(depth_stencil, |ds| {
-        let layout = program.row_layout(color);
-        let mut target = Target {
-            color,
-            ds,
-            program: &program,
-            layout,
-            y0: 0,
-        };
+        let mut target = Target::new(color, ds, &program, 0);
         let draw = Draw {
             mesh,
             front: &front,
@@ -567,7 +560,20 @@ struct Target<'a, 'p, C: StorageMut> {
     y0: u32,
 }
 
-impl<C: StorageMut> Target<'_, '_, C> {
+impl<'a, 'p, C: StorageMut> Target<'a, 'p, C> {
+    /// The planes `color` and `ds` written through `program`, their row 0
+    /// the target's row `y0`.
+    fn new(color: &'a mut Surface<C>, ds: Option<&'a mut DepthRows<'p>>, program: &'a SpanProgram, y0: u32) -> Self {
+        let layout = program.row_layout(color);
+        Target {
+            color,
+            ds,
+            program,
+            layout,
+            y0,
+        }
+    }
+
     /// Shades pixels `x0..x1` of row `y` of `setup` and writes them; the
     /// fragments shaded.
     #[inline(always)]
@@ -670,14 +676,7 @@ pub fn draw_triangles_ms_with<const N: usize>(
     let mut buf = SpanBuffers::new(raster, &program, N);
     let color = ms.color_mut();
     with_rows_of(depth_stencil, |ds| {
-        let layout = program.row_layout(color);
-        let mut target = Target {
-            color,
-            ds,
-            program: &program,
-            layout,
-            y0: 0,
-        };
+        let mut target = Target::new(color, ds, &program, 0);
         let draw = Draw {
             mesh: Mesh::List(vertices),
             front: &front,
