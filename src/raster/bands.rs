@@ -26,8 +26,9 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use super::front::for_each_setup;
 use super::setup::Setup;
-use super::{draw_setup, for_each_setup, Draw, DrawStats, Front, Ms, SpanBuffers, SpanShader, Target};
+use super::{draw_setup, Draw, DrawStats, Front, Ms, SpanBuffers, SpanShader, Target};
 use crate::fragment::{DepthRows, SpanProgram};
 use crate::{Rect, StorageMut, SurfaceMut};
 

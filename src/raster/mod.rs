@@ -13,6 +13,7 @@ mod auto;
 mod bands;
 mod clip;
 mod edges;
+mod front;
 pub mod math;
 mod setup;
 pub mod shade;
@@ -34,6 +35,7 @@ use crate::fragment::{
     check_target, with_rows_of, DepthRows, DepthStencil, FragmentState, RowLayout, Span, SpanProgram,
 };
 use crate::{Error, Rect, StorageMut, Surface};
+use front::{for_each_setup, Front, Mesh};
 
 /// The target's rectangle under the scissor and the viewport (`None`:
 /// nothing is drawn); a target past [`MAX_VIEWPORT`] is an error.
@@ -238,126 +240,6 @@ impl SpanBuffers {
     }
 }
 
-/// The triangle front end shared by every draw: count, clip, set up,
-/// cull; `f` gets each surviving piece and the clipped bounds. With
-/// `centres` (coverage at pixel centres, not at samples), a triangle
-/// that covers no pixel centre is dropped before its planes are set up.
-fn for_each_setup<const N: usize>(
-    triangles: impl Iterator<Item = Option<[Vertex<N>; 3]>>,
-    raster: &RasterState,
-    depth_res: f64,
-    bounds: Option<Rect>,
-    centres: bool,
-    stats: &mut DrawStats,
-    mut f: impl FnMut(&setup::Setup<N>, Rect, &mut DrawStats) -> Result<(), Error>,
-) -> Result<(), Error> {
-    let raster = &RasterState {
-        viewport: raster.viewport.clamped(),
-        ..*raster
-    };
-    let g = clip::guard_band(&raster.viewport);
-    let mut ids = setup::TriangleIds::new();
-    // A triangle that `Interpolation::Auto` resolved to affine.
-    let auto = matches!(raster.interpolation, Interpolation::Auto { .. });
-    let affine = move |interp: Interpolation| u64::from(auto && interp == Interpolation::Affine);
-    // Cull, count and draw one set-up piece.
-    let mut piece = |setup: &setup::Setup<N>, bounds: Rect, stats: &mut DrawStats| -> Result<(), Error> {
-        if raster.cull.discards(setup.front_facing) {
-            stats.discarded += 1;
-            return Ok(());
-        }
-        stats.affine += affine(setup.interp);
-        f(setup, bounds, stats)
-    };
-    for tri in triangles {
-        stats.triangles += 1;
-        let (Some(bounds), Some(tri)) = (bounds, tri) else {
-            stats.discarded += 1;
-            continue;
-        };
-        if clip::trivially_inside(&tri, g) {
-            // Unclipped: one piece, set up in place.
-            // By reference: moving the set-up out would copy it.
-            match &setup::Setup::build(&tri, raster, depth_res, &mut ids, centres.then_some(bounds)) {
-                setup::Built::Ready(s) => piece(s, bounds, stats)?,
-                setup::Built::Degenerate | setup::Built::Culled => stats.discarded += 1,
-                // Nothing to draw; counted as a drawn triangle would be.
-                setup::Built::Empty { interp } => stats.affine += affine(*interp),
-            }
-            continue;
-        }
-        let polys = clip::clip_triangle(tri, g);
-        if polys.is_empty() {
-            stats.discarded += 1;
-        }
-        let pieces = setups(&polys, raster, depth_res, &mut ids);
-        if pieces.is_empty() && !polys.is_empty() {
-            stats.discarded += 1;
-        }
-        for setup in pieces {
-            piece(&setup, bounds, stats)?;
-        }
-    }
-    Ok(())
-}
-
-/// Sets up the pieces of a clipped triangle. In exact arithmetic the
-/// pieces of the clipped (convex) polygon all wind the same way; a piece
-/// that snapping turned the other way is a numerical sliver that would
-/// overlap its neighbours, so it is dropped.
-fn setups<const N: usize>(
-    polys: &[[Vertex<N>; 3]],
-    raster: &RasterState,
-    depth_res: f64,
-    ids: &mut setup::TriangleIds,
-) -> alloc::vec::Vec<setup::Setup<N>> {
-    let mut v: alloc::vec::Vec<setup::Setup<N>> = polys
-        .iter()
-        .filter_map(|t| setup::Setup::new(t, raster, depth_res, ids))
-        .collect();
-    if v.len() > 1 {
-        let total: i128 = v.iter().map(|s| s.signed_area2 as i128).sum();
-        v.retain(|s| (s.signed_area2 as i128).signum() == total.signum());
-    }
-    v
-}
-
-/// The triangles of a draw: a list (each three vertices in turn), or an
-/// index list into the vertices (`None` for a triangle with an index past
-/// the end).
-#[derive(Clone, Copy)]
-enum Mesh<'a, const N: usize> {
-    List(&'a [Vertex<N>]),
-    Indexed(&'a [Vertex<N>], &'a [u32]),
-}
-
-impl<'a, const N: usize> Mesh<'a, N> {
-    /// The number of triangles (a trailing partial one is ignored).
-    fn len(&self) -> usize {
-        match self {
-            Mesh::List(v) => v.len() / 3,
-            Mesh::Indexed(_, i) => i.len() / 3,
-        }
-    }
-
-    /// Triangle `t`.
-    #[inline]
-    fn get(&self, t: usize) -> Option<[Vertex<N>; 3]> {
-        match *self {
-            Mesh::List(v) => Some([v[3 * t], v[3 * t + 1], v[3 * t + 2]]),
-            Mesh::Indexed(v, i) => {
-                let get = |k: usize| v.get(i[k] as usize).copied();
-                Some([get(3 * t)?, get(3 * t + 1)?, get(3 * t + 2)?])
-            }
-        }
-    }
-
-    /// Triangles `range`, in order.
-    fn triangles(self, range: core::ops::Range<usize>) -> impl Iterator<Item = Option<[Vertex<N>; 3]>> + 'a {
-        range.map(move |t| self.get(t))
-    }
-}
-
 /// Draws a triangle list (`vertices.len() / 3` triangles; a trailing
 /// partial triangle is ignored) into `color` and `depth_stencil`. The
 /// shader returns a fragment's RGBA8 colour, or `None` to discard it.
@@ -462,16 +344,6 @@ fn draw<const N: usize, C: StorageMut>(
         }
     });
     Ok(stats)
-}
-
-/// What the front end of a draw needs: the rasterizer state, the depth
-/// step of polygon offset, the pixels drawn (`None`: none), and whether
-/// coverage is at pixel centres (not at samples).
-struct Front<'a> {
-    raster: &'a RasterState,
-    depth_res: f64,
-    bounds: Option<Rect>,
-    centres: bool,
 }
 
 /// The sample positions of a multisampled draw, and its coverage masks.

@@ -3,8 +3,9 @@
 //! over a piece's λ both call [`LevelRule::levels`], which has no branch
 //! on the data, so that the loop vectorises.
 
+use super::sampler::brilinear;
 use super::span::to_i32;
-use super::{brilinear, Filter, LodMode, Sampler};
+use super::{Filter, LodMode, Sampler};
 
 /// How a sampler's minification filter uses the mip chain.
 #[derive(Clone, Copy, PartialEq, Eq)]
