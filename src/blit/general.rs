@@ -43,8 +43,14 @@ pub(super) fn run(plan: &Plan<'_>) {
 }
 
 /// Source rows in the destination's format and alignment.
-struct SourceRows {
+struct SourceRows<'a> {
     solid: Vec<u8>,
+    /// The live variant's mono background and palette, read once here:
+    /// read in the row loop, LLVM may test them speculatively while the
+    /// source is another variant, whose bytes there were never written
+    /// (memcheck reports every such branch).
+    mono_bg: Option<u32>,
+    palette: &'a [u32],
     /// The converted, expanded or shifted row.
     temp: Vec<u8>,
     /// A source row read aside (overlapping rows of one stride).
@@ -52,9 +58,16 @@ struct SourceRows {
     argb: Vec<u32>,
 }
 
-impl SourceRows {
-    fn new(plan: &Plan<'_>, max_nb: usize) -> Self {
+impl<'a> SourceRows<'a> {
+    fn new(plan: &Plan<'a>, max_nb: usize) -> Self {
+        let (mono_bg, palette) = match plan.src {
+            Source::Mono { bg, .. } => (bg, &[][..]),
+            Source::Surface { palette, .. } => (None, palette.unwrap_or(&[])),
+            _ => (None, &[][..]),
+        };
         SourceRows {
+            mono_bg,
+            palette,
             solid: match plan.src {
                 Source::Solid(v) => repeated_row(plan.dst.format, v, max_nb),
                 _ => Vec::new(),
@@ -107,7 +120,8 @@ impl SourceRows {
         let sf = plane.format;
         let mut selects = source_key(plan, raw, sphase, phase, nb, keep);
         match &plan.src {
-            Source::Mono { fg, bg, .. } => {
+            Source::Mono { fg, .. } => {
+                let bg = self.mono_bg;
                 self.temp.resize(nb, 0);
                 let msb = sf.msb_first();
                 let bit =
@@ -123,7 +137,7 @@ impl SourceRows {
                 }
                 (&self.temp[..nb], selects)
             }
-            Source::Surface { palette, .. } => {
+            Source::Surface { .. } => {
                 if sf == fmt && !fmt.is_packed() {
                     return (raw, selects);
                 }
@@ -132,7 +146,7 @@ impl SourceRows {
                     shift_bits(fmt.msb_first(), raw, sphase, &mut self.temp, phase);
                 } else if let Some((dec, enc)) = plan.encode {
                     self.argb.resize(w, 0);
-                    dec(raw, sphase, &mut self.argb, palette.unwrap_or(&[]));
+                    dec(raw, sphase, &mut self.argb, self.palette);
                     enc(&self.argb, &mut self.temp, phase);
                 } else {
                     convert::reindex(sf, raw, sphase, fmt, &mut self.temp, phase, w);
