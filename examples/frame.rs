@@ -85,7 +85,7 @@ fn run(case: &str) -> u64 {
             dst.bytes().iter().map(|&b| b as u64).sum()
         }
         "span_depth_less_d32f" | "span_depth_less_d24s8" => {
-            use rasterops::fragment::{draw_span, CompareFunc, DepthFormat, DepthState, DepthStencil, Span};
+            use rasterops::fragment::{draw_span, DepthFormat, DepthState, DepthStencil, Span};
             let (w, h) = (1024u32, 1024u32);
             let mut color = Surface::new(w, h, Format::Rgba8888).unwrap();
             let df = if case.ends_with("d32f") {
@@ -107,8 +107,8 @@ fn run(case: &str) -> u64 {
                 .collect();
             let less = FragmentState {
                 depth: Some(DepthState {
-                    func: CompareFunc::Less,
                     write: false,
+                    ..Default::default()
                 }),
                 ..Default::default()
             };

@@ -585,9 +585,7 @@ fn run_cases(t: &Timer, raster_only: bool, blit_only: bool) {
 
 /// The write-model cases (issue 3), 1024x1024.
 fn fragment_cases(t: &Timer) {
-    use rasterops::fragment::{
-        self, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState, Span,
-    };
+    use rasterops::fragment::{self, BlendState, ColorOp, DepthFormat, DepthState, DepthStencil, FragmentState, Span};
     // Composites at a large size and at 64² (where the per-row driver
     // cost shows).
     for (w, h) in [(1024u32, 1024u32), (64, 64)] {
@@ -673,8 +671,8 @@ fn fragment_cases(t: &Timer) {
         .collect();
     let less = FragmentState {
         depth: Some(DepthState {
-            func: CompareFunc::Less,
             write: false,
+            ..Default::default()
         }),
         ..Default::default()
     };
@@ -986,7 +984,7 @@ fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops
     let tri = Sampler::default();
     let less = Some(DepthState {
         func: CompareFunc::Less,
-        write: true,
+        ..Default::default()
     });
     let over = ColorOp::Blend(BlendState::straight_over());
     let stencil = Some(StencilState::both(StencilFace {
@@ -998,7 +996,7 @@ fn floor_states(t: &Timer, tex: &rasterops::texture::Texture, verts: &[rasterops
     let fog = Some(Fog {
         mode: FogMode::Linear { start: 0.9, end: 1.0 },
         color: [128, 128, 140, 255],
-        color_f32: None,
+        ..Default::default()
     });
     let plain = FragmentState::default();
     let cases: Vec<(&str, Format, Option<DepthFormat>, FragmentState)> = vec![

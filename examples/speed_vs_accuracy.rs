@@ -313,7 +313,10 @@ fn depth_points() -> Vec<Point> {
                 CompareFunc::Less
             };
             let st = FragmentState {
-                depth: Some(DepthState { func, write: true }),
+                depth: Some(DepthState {
+                    func,
+                    ..Default::default()
+                }),
                 ..Default::default()
             };
             let mut c = Surface::new(W, H, Format::Rgba8888).unwrap();
@@ -465,7 +468,7 @@ fn fog_points() -> Vec<Point> {
     let fog = Fog {
         mode: FogMode::Exp2 { density: 0.06 },
         color: [200, 210, 230, 255],
-        color_f32: None,
+        ..Default::default()
     };
     let base = [40u8, 120, 60, 255];
     let p = proj();

@@ -10,9 +10,7 @@
 mod common;
 
 use common::{checker, Font};
-use rasterops::fragment::{
-    BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, Fog, FogMode, FragmentState,
-};
+use rasterops::fragment::{BlendState, ColorOp, DepthFormat, DepthState, DepthStencil, Fog, FogMode, FragmentState};
 use rasterops::raster::{draw_triangles, Mat4, RasterState, Vertex};
 use rasterops::texture::{to_rgba8, Sampler};
 use rasterops::{blit, BlitOptions, Format, MonoOptions, Surface};
@@ -47,7 +45,7 @@ fn scene(order: &[usize], depth_write_translucent: bool, fog: bool) -> Surface<V
     let fog_state = fog.then_some(Fog {
         mode: FogMode::Exp2 { density: 0.09 },
         color: [170, 200, 230, 255],
-        color_f32: None,
+        ..Default::default()
     });
     let opaque = FragmentState {
         depth: Some(DepthState::default()),
@@ -107,8 +105,8 @@ fn scene(order: &[usize], depth_write_translucent: bool, fog: bool) -> Surface<V
     .collect();
     let translucent = FragmentState {
         depth: Some(DepthState {
-            func: CompareFunc::Less,
             write: depth_write_translucent,
+            ..Default::default()
         }),
         color: ColorOp::Blend(BlendState::straight_over()),
         ..Default::default()

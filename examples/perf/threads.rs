@@ -86,7 +86,7 @@ fn pooled(t: &Timer) {
     let rs = RasterState::new(w, h);
     let less = Some(DepthState {
         func: CompareFunc::Less,
-        write: true,
+        ..Default::default()
     });
     let srcover = FragmentState {
         color: ColorOp::Blend(BlendState::straight_over()),

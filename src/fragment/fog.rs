@@ -26,7 +26,7 @@ pub enum FogMode {
 ///
 /// ```
 /// use rasterops::fragment::{Fog, FogMode};
-/// let fog = Fog { mode: FogMode::Linear { start: 0.0, end: 10.0 }, color: [200, 200, 200, 255], color_f32: None };
+/// let fog = Fog { mode: FogMode::Linear { start: 0.0, end: 10.0 }, color: [200, 200, 200, 255], ..Default::default() };
 /// // A quarter of the way into the fog: 3/4 of the colour, 1/4 of the fog's.
 /// assert_eq!(fog.factor(2.5), 0.75);
 /// assert_eq!(fog.apply([0, 100, 200, 77], 2.5), [50, 125, 200, 77]);
@@ -41,6 +41,17 @@ pub struct Fog {
     /// (clamped to [0, 1]): when set it replaces `color`, so that a colour
     /// between two 8-bit values (0.5 grey) fogs towards exactly that.
     pub color_f32: Option<[f32; 4]>,
+}
+
+impl Default for Fog {
+    /// GL's initial fog state: `GL_EXP` with density 1, colour (0, 0, 0, 0).
+    fn default() -> Self {
+        Fog {
+            mode: FogMode::Exp { density: 1.0 },
+            color: [0; 4],
+            color_f32: None,
+        }
+    }
 }
 
 impl Fog {

@@ -61,3 +61,83 @@ fn debug_output_summarises() {
         "{t}"
     );
 }
+
+/// The state structs' growth policy (README, "State structs grow"): every
+/// literal of one in the README, the examples and the rustdoc examples
+/// fills the rest from a base (`..Default::default()` or a constructor), so
+/// that a field added in a minor release breaks none of them.
+#[test]
+fn state_struct_literals_in_docs_and_examples_fill_from_a_base() {
+    const GROWING: [&str; 9] = [
+        "FragmentState",
+        "BlendState",
+        "DepthState",
+        "StencilState",
+        "StencilFace",
+        "Sampler",
+        "RasterState",
+        "Viewport",
+        "Fog",
+    ];
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut texts: Vec<(String, String)> = Vec::new();
+    let mut dirs = vec![root.join("examples"), root.join("src")];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                // In src/, only the documentation is what users copy.
+                let text = if path.starts_with(root.join("src")) {
+                    text.lines()
+                        .filter_map(|l| {
+                            let l = l.trim_start();
+                            l.strip_prefix("///").or_else(|| l.strip_prefix("//!"))
+                        })
+                        .collect::<Vec<_>>()
+                        .join("\n")
+                } else {
+                    text
+                };
+                texts.push((path.display().to_string(), text));
+            }
+        }
+    }
+    texts.push(("README.md".into(), std::fs::read_to_string(root.join("README.md")).unwrap()));
+    let mut literals = 0;
+    let mut bad = Vec::new();
+    for (file, text) in &texts {
+        for name in GROWING {
+            let needle = format!("{name} {{");
+            for (at, _) in text.match_indices(&needle) {
+                let before = &text[..at];
+                let line = &before[before.rfind('\n').map_or(0, |i| i + 1)..];
+                let preceded = before.chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_');
+                // A definition, an impl, or a return type is not a literal.
+                let declares = ["struct ", "impl ", "enum "].iter().any(|k| line.contains(k));
+                if preceded || declares || line.trim_end().ends_with("->") {
+                    continue;
+                }
+                // The literal's body, to its matching brace.
+                let body_start = at + needle.len();
+                let mut depth = 1;
+                let end = text[body_start..]
+                    .char_indices()
+                    .find(|&(_, c)| {
+                        depth += (c == '{') as i32 - (c == '}') as i32;
+                        depth == 0
+                    })
+                    .map_or(text.len(), |(i, _)| body_start + i);
+                literals += 1;
+                if !text[body_start..end].contains("..") {
+                    let lineno = before.matches('\n').count() + 1;
+                    bad.push(format!("{file}:{lineno}: {name} {{ .. }} without a base"));
+                }
+            }
+        }
+    }
+    assert!(literals > 20, "only {literals} literals found: is the scan looking in the right place?");
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
