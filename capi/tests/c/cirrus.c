@@ -567,6 +567,72 @@ static void hostile(void) {
     printf("hostile arguments: checked\n");
 }
 
+/* ---- Glyph batches, ternary blits and exposures, against their singles. */
+
+static void batches(void) {
+    enum { W = 64, H = 32 };
+    /* A 1 bpp font of eight 8x8 glyphs, and random text drawn two ways. */
+    uint8_t font[8 * 8];
+    for (size_t i = 0; i < sizeof font; i++) font[i] = (uint8_t)next();
+    RopsSurface *f = NULL, *one = NULL, *many = NULL;
+    expect(rops_surface_wrap(font, sizeof font, 8, 64, 1, ROPS_FORMAT_INDEX1_MSB, &f), ROPS_OK, "font");
+    expect(rops_surface_new(W, H, ROPS_FORMAT_RGB565_LE, &one), ROPS_OK, "one");
+    expect(rops_surface_new(W, H, ROPS_FORMAT_RGB565_LE, &many), ROPS_OK, "many");
+    RopsGlyph text[40];
+    for (int i = 0; i < 40; i++) {
+        text[i] = (RopsGlyph){{0, (int32_t)(8 * pick(8)), 8, 8}, (int32_t)pick(W) - 4, (int32_t)pick(H) - 4};
+    }
+    for (int transparent = 0; transparent < 2; transparent++) {
+        RopsMonoOptions mo = {0xf800, 0x001f, (uint32_t)transparent, 6, 0xffffffffu, 0};
+        for (int i = 0; i < 40; i++)
+            expect(rops_expand_mono(f, text[i].src, one, text[i].dst_x, text[i].dst_y, &mo), ROPS_OK, "glyph");
+        expect(rops_expand_mono_many(f, text, 40, many, &mo), ROPS_OK, "glyphs");
+    }
+    RopsSurfaceInfo a, b;
+    rops_surface_info(one, &a);
+    rops_surface_info(many, &b);
+    CHECK(memcmp(a.data, b.data, a.len) == 0, "a glyph batch differs from its glyphs drawn one by one");
+
+    /* ROP3 0xCC is the source copy, 0x66 source xor destination. */
+    expect(rops_copy_rop3(many, (RopsRect){3, 2, 40, 20}, one, 10, 5, NULL, 0xcc, NULL), ROPS_ERR_NULL_POINTER,
+           "rop3 without a brush");
+    RopsBrush solid = {ROPS_BRUSH_SOLID, 0x1234, 0, 0, NULL, 0, 0, NULL, 0};
+    expect(rops_copy_rop3(many, (RopsRect){3, 2, 40, 20}, one, 10, 5, &solid, 0xcc, NULL), ROPS_OK, "rop3 copy");
+    RopsSurface *ref = NULL;
+    expect(rops_surface_new(W, H, ROPS_FORMAT_RGB565_LE, &ref), ROPS_OK, "ref");
+    RopsSurfaceInfo r;
+    rops_surface_info(ref, &r);
+    memcpy(r.data, b.data, b.len);
+    expect(rops_copy(many, (RopsRect){3, 2, 40, 20}, many, 10, 5, NULL), ROPS_OK, "copy onto itself");
+    rops_surface_info(one, &a);
+    for (size_t y = 5; y < 25; y++)
+        CHECK(memcmp(a.data + y * a.stride + 20, b.data + y * b.stride + 20, 80) == 0, "ROP3 0xCC row %zu", y);
+    expect(rops_copy_rop3(ref, (RopsRect){0, 0, W, H}, ref, 0, 0, &solid, 0x66, NULL), ROPS_OK, "rop3 xor self");
+    int zero = 1;
+    for (size_t i = 0; i < r.len; i++) zero &= r.data[i] == 0;
+    CHECK(zero, "a surface xored with itself by ROP3 0x66 is not zero");
+
+    /* rops_exposed gives what rops_copy_exposing reports. */
+    RopsRect e1[4], e2[4];
+    size_t n1 = 0, n2 = 0;
+    for (int i = 0; i < 200; i++) {
+        RopsRect sr = {(int32_t)pick(80) - 20, (int32_t)pick(60) - 20, (uint32_t)pick(70), (uint32_t)pick(50)};
+        int32_t dx = (int32_t)pick(80) - 20, dy = (int32_t)pick(60) - 20;
+        expect(rops_copy_exposing(ref, sr, one, dx, dy, NULL, e1, &n1), ROPS_OK, "copy_exposing");
+        expect(rops_exposed(sr, W, H, dx, dy, W, H, e2, &n2), ROPS_OK, "exposed");
+        CHECK(n1 == n2 && memcmp(e1, e2, n1 * sizeof e1[0]) == 0, "exposures differ at case %d", i);
+        for (size_t k = 0; k < n2; k++)
+            CHECK(e2[k].w > 0 && e2[k].h > 0 && e2[k].x >= 0 && e2[k].y >= 0 && e2[k].x + (int64_t)e2[k].w <= W &&
+                      e2[k].y + (int64_t)e2[k].h <= H,
+                  "exposure %zu outside the destination at case %d", k, i);
+    }
+    rops_surface_free(f);
+    rops_surface_free(one);
+    rops_surface_free(many);
+    rops_surface_free(ref);
+    printf("glyph batches, ROP3 and exposures checked\n");
+}
+
 /* ---- A textured quad and a depth test, against what they must give. --- */
 
 static void draw(void) {
@@ -634,6 +700,7 @@ int main(int argc, char **argv) {
     byte_walk(cases);
     refused();
     hostile();
+    batches();
     draw();
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
