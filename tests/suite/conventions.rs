@@ -105,7 +105,10 @@ fn state_struct_literals_in_docs_and_examples_fill_from_a_base() {
             }
         }
     }
-    texts.push(("README.md".into(), std::fs::read_to_string(root.join("README.md")).unwrap()));
+    texts.push((
+        "README.md".into(),
+        std::fs::read_to_string(root.join("README.md")).unwrap(),
+    ));
     let mut literals = 0;
     let mut bad = Vec::new();
     for (file, text) in &texts {
@@ -114,7 +117,10 @@ fn state_struct_literals_in_docs_and_examples_fill_from_a_base() {
             for (at, _) in text.match_indices(&needle) {
                 let before = &text[..at];
                 let line = &before[before.rfind('\n').map_or(0, |i| i + 1)..];
-                let preceded = before.chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_');
+                let preceded = before
+                    .chars()
+                    .next_back()
+                    .is_some_and(|c| c.is_alphanumeric() || c == '_');
                 // A definition, an impl, or a return type is not a literal.
                 let declares = ["struct ", "impl ", "enum "].iter().any(|k| line.contains(k));
                 if preceded || declares || line.trim_end().ends_with("->") {
@@ -138,6 +144,9 @@ fn state_struct_literals_in_docs_and_examples_fill_from_a_base() {
             }
         }
     }
-    assert!(literals > 20, "only {literals} literals found: is the scan looking in the right place?");
+    assert!(
+        literals > 20,
+        "only {literals} literals found: is the scan looking in the right place?"
+    );
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
