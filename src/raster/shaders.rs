@@ -110,6 +110,8 @@ pub struct Textured<'t> {
     /// The automatic mode's LOD from a model of each span's λ, where the
     /// kernel takes the sampler (see [`Textured::auto`]).
     pub(super) line: Option<LinePlan<'t>>,
+    /// Derivatives per 2×2 quad ([`Textured::quad_lod`]).
+    quad: bool,
     /// Working arrays, kept for the whole draw (boxed: about 9 KiB).
     scratch: alloc::boxed::Box<TexturedScratch>,
 }
@@ -219,7 +221,32 @@ impl<'t> Textured<'t> {
             flat: flat_lambda(tex, sampler),
             shared_lod: None,
             line: None,
+            quad: false,
             scratch: scratch(),
+        }
+    }
+
+    /// The cheaper LOD of GPUs and CPU rasterizers: each 2×2 quad's
+    /// derivatives, those at its top-left pixel, shared by its four pixels
+    /// (GL leaves implementations this latitude), so the LOD changes in
+    /// steps of two pixels. The pixels of the per-fragment closure that
+    /// samples with [`FragmentIn::quad_derivatives`], bit for bit. The
+    /// automatic mode's shortcuts are not taken with it.
+    ///
+    /// ```
+    /// use rasterops::raster::shaders::Textured;
+    /// use rasterops::texture::{Sampler, Texture};
+    /// let tex = Texture::from_texels(1, 1, vec![[9, 9, 9, 255]])?;
+    /// let s = Sampler::default();
+    /// let _shader = Textured::new(&tex, &s).quad_lod();
+    /// # Ok::<(), rasterops::Error>(())
+    /// ```
+    pub fn quad_lod(self) -> Self {
+        Textured {
+            quad: true,
+            shared_lod: None,
+            line: None,
+            ..self
         }
     }
 
@@ -336,6 +363,7 @@ impl<const N: usize> SpanShader<N> for Textured<'_> {
             flat: self.flat,
             shared_lod: self.shared_lod,
             line: self.line.clone(),
+            quad: self.quad,
             scratch: scratch(),
         }))
     }
@@ -359,6 +387,19 @@ impl Textured<'_> {
     #[inline(always)]
     pub(super) fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
+        if self.quad && self.needs_lod {
+            // Quads reach past the triangle, where its bounds prove
+            // nothing: no shortcut, each quad's derivatives.
+            let s = &self.sampler;
+            let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
+            let [dudx, dvdx, dudy, dvdy] = d;
+            span.varying_with_quad_derivatives(0, u, dudx, dudy);
+            span.varying_with_quad_derivatives(1, v, dvdx, dvdy);
+            let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
+            return self
+                .tex
+                .sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+        }
         if self.needs_lod && self.triangle.id != span.triangle_id() {
             self.learn_triangle::<N, MODEL>(span);
         }

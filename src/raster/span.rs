@@ -295,6 +295,40 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
+    /// Varying `k` at each pixel (as [`SpanIn::varying`]) and the
+    /// derivatives of its 2×2 quad, those at the quad's top-left pixel
+    /// (`x & !1`, `y & !1`), as [`FragmentIn::quad_derivatives`] gives them
+    /// (the same bits): one evaluation serves two pixels.
+    pub fn varying_with_quad_derivatives(&self, k: usize, out: &mut [f32], dx: &mut [f32], dy: &mut [f32]) {
+        let s = self.setup;
+        let n = self.len.min(out.len()).min(dx.len()).min(dy.len());
+        self.varying(k, out);
+        if k >= N || s.interp == Interpolation::Affine {
+            let (gx, gy) = match k < N {
+                true => (s.a_plane[k][0] as f32, s.a_plane[k][1] as f32),
+                false => (0.0, 0.0),
+            };
+            dx[..n].fill(gx);
+            dy[..n].fill(gy);
+            return;
+        }
+        let fy = f64::from(self.y & !1);
+        let mut i = 0;
+        while i < n {
+            let xq = (self.x + i as u32) & !1;
+            // `Setup::derivatives` at the quad's corner, in its order.
+            let fx = f64::from(xq);
+            let r = s.inv_v(fx, fy);
+            let a = s.persp_a(k, fx, fy, r) as f32;
+            let (ddx, ddy) = (s.persp_d(k, 0, a, r as f32), s.persp_d(k, 1, a, r as f32));
+            // This pixel, and the next if it is in the same quad.
+            let end = (xq as usize + 2 - self.x as usize).min(n);
+            dx[i..end].fill(ddx);
+            dy[i..end].fill(ddy);
+            i = end;
+        }
+    }
+
     /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
     /// pixel (analytic, as [`FragmentIn::derivatives`]).
     #[inline(always)]

@@ -1057,3 +1057,51 @@ fn flat_tail_pixels_match_the_closure_just_inside_and_outside() {
         }
     }
 }
+
+/// Per-pixel sampling with the quad's derivatives (those at its top-left
+/// pixel), no shortcut: what `Textured::quad_lod` must draw.
+fn quad<'t>(tex: &'t Texture, s: &'t Sampler) -> impl FnMut(&FragmentIn<'_, 2>) -> Option<[u8; 4]> + 't {
+    move |f| {
+        let (dx, dy) = f.quad_derivatives();
+        Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
+    }
+}
+
+#[test]
+fn quad_lod_span_shader_draws_the_quad_closures_pixels() {
+    let mut rng = Rng::new(31);
+    let (w, h) = (161u32, 97u32);
+    let mut differs_from_exact = 0;
+    for case in 0..150 {
+        let tex = texture(&mut rng);
+        let s = sampler(&mut rng);
+        let mut verts: Vec<Vertex<2>> = Vec::new();
+        for _ in 0..1 + rng.next() % 3 {
+            for v in triangle(&mut rng) {
+                let k = 1.0 + (rng.next() % 8) as f32;
+                verts.push(Vertex::new(v.position, [v.varyings[0] * k, v.varyings[1] * k]));
+            }
+        }
+        let mut rs = RasterState::new(w, h);
+        rs.interpolation = INTERPS[(rng.next() % 4) as usize];
+        let fs = FragmentState::default();
+        let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
+        let mut c = Surface::new(w, h, Format::Rgba8888).unwrap();
+        draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s).quad_lod()).unwrap();
+        draw_triangles(&mut b, None, &verts, &rs, &fs, quad(&tex, &s)).unwrap();
+        assert!(
+            a.bytes() == b.bytes(),
+            "case {case}: {s:?} {:?} {:?}",
+            tex.size(),
+            rs.interpolation
+        );
+        draw_triangles(&mut c, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
+        differs_from_exact += usize::from(a.bytes() != c.bytes());
+    }
+    // The quads' LOD is another method: it must show somewhere.
+    assert!(
+        differs_from_exact > 10,
+        "{differs_from_exact} cases differ from the exact LOD"
+    );
+}
