@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Cases, with the inputs of the `examples/perf.rs` lines of those names:
-//! `tri_floor_trilinear`, `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
+//! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`. `--isa <level>` caps the level as in perf.
 
@@ -38,13 +38,15 @@ fn main() {
 /// nothing is optimised away.
 fn run(case: &str) -> u64 {
     match case {
-        "tri_floor_trilinear" => {
+        "tri_floor_trilinear" | "tri_floor_trilinear_quadlod" => {
             let (w, h) = (1024, 1024);
             let tex = common::checker(512, 32);
             let verts = common::floor_vertices(w, h);
             let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
             let (rs, fs, s) = (RasterState::new(w, h), FragmentState::default(), Sampler::default());
-            draw_triangles_with(&mut fb, None, &verts, &rs, &fs, Textured::new(&tex, &s))
+            let sh = Textured::new(&tex, &s);
+            let sh = if case.ends_with("quadlod") { sh.quad_lod() } else { sh };
+            draw_triangles_with(&mut fb, None, &verts, &rs, &fs, sh)
                 .unwrap()
                 .fragments
         }

@@ -755,6 +755,24 @@ fn tunnel_lines(t: &Timer) {
     };
     let px = exact(&mut fb) as f64;
     let mut fb_b = Surface::new(w, h, Format::Rgba8888).unwrap();
+    let (quad, exact_t) = t.pair(
+        || {
+            let sh = Textured::new(&tex, &s).quad_lod();
+            draw_triangles_with(&mut fb_b, None, black_box(&scene.mesh), &rs, &fs, sh).unwrap();
+        },
+        || {
+            exact(&mut fb);
+        },
+    );
+    line(
+        "tri_tunnel_trilinear_quadlod",
+        w,
+        h,
+        quad,
+        "self:tri_tunnel_trilinear",
+        exact_t,
+        px,
+    );
     for budget in [8u32, 32] {
         let (auto, exact_t) = t.pair(
             || {
@@ -894,6 +912,25 @@ fn raster_cases(t: &Timer) {
             (w * h) as f64,
         );
     }
+
+    // Per-quad LOD on the span path (issue 31), against the exact LOD.
+    let rs_q = RasterState::new(w, h);
+    let (quad, exact) = t.pair(
+        || {
+            let sh = rasterops::raster::shaders::Textured::new(&tex, &tri).quad_lod();
+            draw_triangles_with(&mut fb, None, black_box(&verts), &rs_q, &fs, sh).unwrap();
+        },
+        || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
+    );
+    line(
+        "tri_floor_trilinear_quadlod",
+        w,
+        h,
+        quad * (w * h) as f64 / px,
+        "self:tri_floor_trilinear",
+        exact * (w * h) as f64 / px,
+        (w * h) as f64,
+    );
 
     // The automatic mode (issue 5): within 32/255 of exact trilinear at
     // every pixel, against exact trilinear in the same run.

@@ -389,12 +389,28 @@ impl Textured<'_> {
         let n = span.len();
         if self.quad && self.needs_lod {
             // Quads reach past the triangle, where its bounds prove
-            // nothing: no shortcut, each quad's derivatives.
+            // nothing: only the shortcuts that bounds over the quads'
+            // own corners prove (magnified, or past the one-colour λ).
+            if n >= BOUNDED_PIECE && self.sampler.max_anisotropy <= 1.0 {
+                let size = [self.tex.size().0 as f32, self.tex.size().1 as f32];
+                let max_abs = self.sampler.lod_mode == crate::texture::LodMode::MaxAbs;
+                if let Some([lo, hi]) = span.quad_footprint_range([0, 1], size, max_abs) {
+                    let (l0, l1) = (self.lambda(lo), self.lambda(hi));
+                    if l1 <= MAGNIFIED_BELOW {
+                        let (plan, kernel) = &self.plan0;
+                        let plan = (0.0, *plan, kernel.as_ref());
+                        let (tex, s) = (self.tex, &self.sampler);
+                        return sample_planned(tex, span, out, s, plan, &mut self.scratch, &mut self.in_range);
+                    }
+                    if let Some(c) = self.flat_colour(l0) {
+                        return out.colors().fill(c);
+                    }
+                }
+            }
             let s = &self.sampler;
             let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
             let [dudx, dvdx, dudy, dvdy] = d;
-            span.varying_with_quad_derivatives(0, u, dudx, dudy);
-            span.varying_with_quad_derivatives(1, v, dvdx, dvdy);
+            span.varying_pair_with_quad_derivatives([0, 1], [u, v], [dudx, dvdx, dudy, dvdy]);
             let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
             return self
                 .tex

@@ -295,37 +295,63 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
-    /// Varying `k` at each pixel (as [`SpanIn::varying`]) and the
-    /// derivatives of its 2×2 quad, those at the quad's top-left pixel
-    /// (`x & !1`, `y & !1`), as [`FragmentIn::quad_derivatives`] gives them
-    /// (the same bits): one evaluation serves two pixels.
-    pub fn varying_with_quad_derivatives(&self, k: usize, out: &mut [f32], dx: &mut [f32], dy: &mut [f32]) {
+    /// Varyings `k0`, `k1` at each pixel (as [`SpanIn::varying_pair`])
+    /// into `out[0]`, `out[1]`, and the derivatives of each pixel's 2×2 quad,
+    /// those at its top-left pixel (`x & !1`, `y & !1`), as
+    /// [`FragmentIn::quad_derivatives`] gives them (the same bits), into
+    /// `d = [∂k0/∂x, ∂k1/∂x, ∂k0/∂y, ∂k1/∂y]`: one evaluation serves a
+    /// quad's two pixels of the row, and on an even row the quad's corner
+    /// is a pixel of the span, whose 1/w it already has.
+    pub fn varying_pair_with_quad_derivatives(
+        &self,
+        [k0, k1]: [usize; 2],
+        [o0, o1]: [&mut [f32; CHUNK]; 2],
+        d: [&mut [f32]; 4],
+    ) {
         let s = self.setup;
-        let n = self.len.min(out.len()).min(dx.len()).min(dy.len());
-        self.varying(k, out);
-        if k >= N || s.interp == Interpolation::Affine {
-            let (gx, gy) = match k < N {
-                true => (s.a_plane[k][0] as f32, s.a_plane[k][1] as f32),
-                false => (0.0, 0.0),
-            };
-            dx[..n].fill(gx);
-            dy[..n].fill(gy);
+        let [d0x, d1x, d0y, d1y] = d;
+        let n = [&*d0x, &*d1x, &*d0y, &*d1y]
+            .iter()
+            .fold(self.len, |n, d| n.min(d.len()));
+        self.varying_pair([k0, k1], o0, o1);
+        if k0 >= N || k1 >= N || s.interp == Interpolation::Affine {
+            for (k, dx, dy) in [(k0, &mut *d0x, &mut *d0y), (k1, &mut *d1x, &mut *d1y)] {
+                let g = if k < N { s.a_plane[k] } else { [0.0; 3] };
+                dx[..n].fill(g[0] as f32);
+                dy[..n].fill(g[1] as f32);
+            }
             return;
         }
+        // Each quad's derivatives once (a loop over quads that
+        // vectorises), then each pixel takes its quad's.
         let fy = f64::from(self.y & !1);
-        let mut i = 0;
-        while i < n {
-            let xq = (self.x + i as u32) & !1;
+        let (x0, odd) = (self.x & !1, (self.x & 1) as usize);
+        let quads = (n + odd).div_ceil(2).min(CHUNK / 2 + 1);
+        let mut q = [[0f32; CHUNK / 2 + 1]; 4];
+        // Indexed, not zipped: the zip of four arrays measured 9 % more
+        // instructions on the floor (callgrind).
+        #[allow(clippy::needless_range_loop)]
+        for j in 0..quads {
             // `Setup::derivatives` at the quad's corner, in its order.
-            let fx = f64::from(xq);
+            let fx = f64::from(x0 + 2 * j as u32);
             let r = s.inv_v(fx, fy);
-            let a = s.persp_a(k, fx, fy, r) as f32;
-            let (ddx, ddy) = (s.persp_d(k, 0, a, r as f32), s.persp_d(k, 1, a, r as f32));
-            // This pixel, and the next if it is in the same quad.
-            let end = (xq as usize + 2 - self.x as usize).min(n);
-            dx[i..end].fill(ddx);
-            dy[i..end].fill(ddy);
-            i = end;
+            let (a0, a1) = (s.persp_a(k0, fx, fy, r) as f32, s.persp_a(k1, fx, fy, r) as f32);
+            let rf = r as f32;
+            q[0][j] = s.persp_d(k0, 0, a0, rf);
+            q[1][j] = s.persp_d(k1, 0, a1, rf);
+            q[2][j] = s.persp_d(k0, 1, a0, rf);
+            q[3][j] = s.persp_d(k1, 1, a1, rf);
+        }
+        // Each quad's value twice (an interleaving store that vectorises),
+        // from the pixel before the span where it starts at an odd x.
+        let mut pairs = [0f32; CHUNK + 2];
+        for (d, q) in [d0x, d1x, d0y, d1y].into_iter().zip(&q) {
+            for (pair, &v) in pairs.chunks_exact_mut(2).zip(&q[..quads]) {
+                pair[0] = v;
+                pair[1] = v;
+            }
+            let m = n.min(2 * quads - odd);
+            d[..m].copy_from_slice(&pairs[odd..odd + m]);
         }
     }
 
@@ -379,6 +405,24 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         let sc = [scale[0] as f64, scale[1] as f64];
         let row = self.setup.row_footprint([ku, kv], sc, max_abs, self.y as f64, false);
         let (x0, x1) = (self.x as f64, (self.x as usize + self.len - 1) as f64);
+        let [lo, hi] = row.range(x0, x1)?;
+        Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
+    }
+
+    /// [`SpanIn::footprint_range`] for the quads' derivatives
+    /// ([`SpanIn::varying_pair_with_quad_derivatives`]): bounds over the quads'
+    /// top-left pixels, which lie on row `y & !1` from `x & !1` on, where
+    /// the triangle's bounds say nothing; `None` where 1/w is not positive
+    /// all along them.
+    pub fn quad_footprint_range(&self, [ku, kv]: [usize; 2], scale: [f32; 2], max_abs: bool) -> Option<[f32; 2]> {
+        if ku >= N || kv >= N || self.len == 0 {
+            return None;
+        }
+        let sc = [scale[0] as f64, scale[1] as f64];
+        let row = self
+            .setup
+            .row_footprint([ku, kv], sc, max_abs, f64::from(self.y & !1), false);
+        let (x0, x1) = (f64::from(self.x & !1), (self.x as usize + self.len - 1) as f64);
         let [lo, hi] = row.range(x0, x1)?;
         Some([(lo * (1.0 - 1e-4)) as f32, (hi * (1.0 + 1e-4)) as f32])
     }

@@ -68,7 +68,7 @@ pub enum LodMode {
     /// [`Sampler::brilinear_band`] of a level and blends, steeper, only
     /// between ("brilinear"). Its result is within `R·band + 2` 8-bit
     /// steps of trilinear's, R the texture's
-    /// [`channel_range`](Texture::channel_range).
+    /// [`channel_range`](super::Texture::channel_range).
     Brilinear,
 }
 
@@ -104,7 +104,7 @@ pub struct Sampler {
     /// Cube maps only: bilinear footprints that reach past a face's edge
     /// read the adjacent face (`GL_TEXTURE_CUBE_MAP_SEAMLESS`, and
     /// Vulkan's only behaviour), instead of clamping to the edge within
-    /// the face (GL's default, `false`). See [`CubeMap::sample`].
+    /// the face (GL's default, `false`). See [`CubeMap::sample`](super::CubeMap::sample).
     pub seamless_cube: bool,
 }
 

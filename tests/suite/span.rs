@@ -452,6 +452,12 @@ fn the_floor_scene_is_identical_span_and_per_fragment() {
             draw_triangles(&mut b, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
             assert!(st.fragments > (w * h / 3) as u64);
             assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?}");
+            // The quads' LOD, whose magnified and one-colour pieces take
+            // bounds of their own.
+            let sh = Textured::new(&tex, &s).quad_lod();
+            draw_triangles_with(&mut a, None, &verts, &rs, &fs, sh).unwrap();
+            draw_triangles(&mut b, None, &verts, &rs, &fs, quad(&tex, &s)).unwrap();
+            assert!(a.bytes() == b.bytes(), "quad LOD: {f:?} {lod_mode:?}");
         }
     }
 }
