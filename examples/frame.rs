@@ -7,7 +7,8 @@
 //! ```
 //!
 //! Cases, with the inputs of the `examples/perf.rs` lines of those names:
-//! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
+//! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_floor_trilinear_aniso2`,
+//! `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`. `--isa <level>` caps the level as in perf.
 
@@ -38,12 +39,17 @@ fn main() {
 /// nothing is optimised away.
 fn run(case: &str) -> u64 {
     match case {
-        "tri_floor_trilinear" | "tri_floor_trilinear_quadlod" => {
+        "tri_floor_trilinear" | "tri_floor_trilinear_quadlod" | "tri_floor_trilinear_aniso2" => {
             let (w, h) = (1024, 1024);
             let tex = common::checker(512, 32);
             let verts = common::floor_vertices(w, h);
             let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
-            let (rs, fs, s) = (RasterState::new(w, h), FragmentState::default(), Sampler::default());
+            let (rs, fs) = (RasterState::new(w, h), FragmentState::default());
+            let max_anisotropy = if case.ends_with("aniso2") { 2.0 } else { 1.0 };
+            let s = Sampler {
+                max_anisotropy,
+                ..Sampler::default()
+            };
             let sh = Textured::new(&tex, &s);
             let sh = if case.ends_with("quadlod") { sh.quad_lod() } else { sh };
             draw_triangles_with(&mut fb, None, &verts, &rs, &fs, sh)

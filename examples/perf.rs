@@ -932,6 +932,54 @@ fn raster_cases(t: &Timer) {
         (w * h) as f64,
     );
 
+    // Anisotropic filtering, its probes through the fixed-point sampler
+    // (issue 31), against trilinear; with the mean probes a pixel, counted
+    // by EXT_texture_filter_anisotropic's rule from each fragment's
+    // derivatives.
+    for (name, max) in [
+        ("tri_floor_trilinear_aniso2", 2.0f32),
+        ("tri_floor_trilinear_aniso16", 16.0),
+    ] {
+        let s = Sampler {
+            max_anisotropy: max,
+            ..tri
+        };
+        let (aniso, exact) = t.pair(
+            || run(&mut fb, Interpolation::Perspective, &s, &mut covered),
+            || run(&mut fb_b, Interpolation::Perspective, &tri, &mut covered_b),
+        );
+        line(
+            name,
+            w,
+            h,
+            aniso * (w * h) as f64 / px,
+            "self:tri_floor_trilinear",
+            exact * (w * h) as f64 / px,
+            (w * h) as f64,
+        );
+        let size = tex.size().0 as f32;
+        let (mut probes, mut frags) = (0u64, 0u64);
+        draw_triangles(&mut fb, None, &verts, &RasterState::new(w, h), &fs, |f| {
+            let (dx, dy) = f.derivatives();
+            let lx = size * (dx[0] * dx[0] + dx[1] * dx[1]).sqrt();
+            let ly = size * (dy[0] * dy[0] + dy[1] * dy[1]).sqrt();
+            let (major, minor) = (lx.max(ly), lx.min(ly));
+            let n = if minor > 0.0 {
+                (major / minor).clamp(1.0, max)
+            } else {
+                max
+            };
+            probes += (n + 0.999) as u64;
+            frags += 1;
+            Some([0; 4])
+        })
+        .unwrap();
+        println!(
+            "{{\"case\":\"{name}_probes\",\"mean_probes_per_px\":{:.2}}}",
+            probes as f64 / frags as f64
+        );
+    }
+
     // The automatic mode (issue 5): within 32/255 of exact trilinear at
     // every pixel, against exact trilinear in the same run.
     let mut fb_c = Surface::new(w, h, Format::Rgba8888).unwrap();

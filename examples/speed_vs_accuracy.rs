@@ -75,8 +75,9 @@ enum Shader {
     Exact,
     /// Its automatic mode with this budget (8-bit steps from exact).
     Auto(f32),
-    /// A per-fragment closure with per-2×2-quad derivatives (the span
-    /// shader has no quad mode).
+    /// The span shader with per-2×2-quad derivatives
+    /// (`Textured::quad_lod`, the pixels of a per-fragment closure with
+    /// `FragmentIn::quad_derivatives`).
     QuadLod,
 }
 
@@ -151,10 +152,7 @@ fn render(scene: &Scene, tex: &Texture, m: &Method) -> (Surface<Vec<u8>>, u64) {
     let st = match m.shader {
         Shader::Exact => draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, Textured::new(tex, s)),
         Shader::Auto(e) => draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, Textured::auto(tex, s, e)),
-        Shader::QuadLod => draw_triangles(&mut fb, None, &scene.mesh, &rs, &fs, |f| {
-            let (dx, dy) = f.quad_derivatives();
-            Some(tex.sample_rgba8(f.varyings[0], f.varyings[1], [dx[0], dx[1], dy[0], dy[1]], s))
-        }),
+        Shader::QuadLod => draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, Textured::new(tex, s).quad_lod()),
     }
     .unwrap();
     (fb, st.fragments)

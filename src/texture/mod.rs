@@ -48,7 +48,7 @@ pub use two_part::{box_map, cylinder_map, sphere_map_uv};
 
 use alloc::vec::Vec;
 
-use crate::float::{floorf, log2f};
+use crate::float::{floorf, log2_branchless, log2f};
 use crate::{Error, Storage, Surface};
 use levels::LevelRule;
 
@@ -549,43 +549,99 @@ impl Texture {
     /// N = min(⌈ρ_max / ρ_min⌉, max_anisotropy) probes along the major
     /// axis, each a mip-filtered sample at λ = log2(ρ_max / N).
     fn sample_aniso(&self, u: f32, v: f32, d: [f32; 4], s: &Sampler) -> [f32; 4] {
-        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
-        let [dudx, dvdx, dudy, dvdy] = d;
-        let lx = crate::float::sqrt((dudx * w).powi_(2) + (dvdx * h).powi_(2));
-        let ly = crate::float::sqrt((dudy * w).powi_(2) + (dvdy * h).powi_(2));
-        let (major, minor, axis) = if lx >= ly {
-            (lx, ly, (dudx, dvdx))
-        } else {
-            (ly, lx, (dudy, dvdy))
-        };
-        // GL's MAX_TEXTURE_MAX_ANISOTROPY: 16 here, so that no sampler
-        // setting can ask for billions of probes.
-        let max_aniso = s.max_anisotropy.min(MAX_ANISOTROPY);
-        let n = if minor > 0.0 {
-            (major / minor).min(max_aniso).max(1.0)
-        } else {
-            max_aniso
-        };
-        let n = (n + 0.999) as u32;
-        let lambda = s.clamp_lod(log2f(major / n as f32) + s.lod_bias);
+        let p = self.aniso_probes(d, s);
         let mut acc = [0f32; 4];
-        for k in 0..n {
-            let t = (k as f32 + 0.5) / n as f32 - 0.5;
-            let c = self.sample_lod(u + axis.0 * t, v + axis.1 * t, lambda, s);
+        for k in 0..p.count {
+            let (pu, pv) = p.at(u, v, k);
+            let c = self.sample_lod(pu, pv, p.lambda, s);
             for i in 0..4 {
-                acc[i] += c[i] / n as f32;
+                acc[i] += c[i] / p.count as f32;
             }
         }
         acc
     }
+
+    /// The probes of an anisotropic sample with derivatives `d`: how many,
+    /// at which λ, along which axis. Both samplers take them from here.
+    #[inline(always)]
+    pub(crate) fn aniso_probes(&self, d: [f32; 4], s: &Sampler) -> AnisoProbes {
+        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
+        let [dudx, dvdx, dudy, dvdy] = d;
+        // The footprint's axes squared: no root is needed. (Selects, not
+        // branches: a span's points are taken in a loop that vectorises.)
+        let lx2 = (dudx * w) * (dudx * w) + (dvdx * h) * (dvdx * h);
+        let ly2 = (dudy * w) * (dudy * w) + (dvdy * h) * (dvdy * h);
+        let x_major = lx2 >= ly2;
+        let major2 = if x_major { lx2 } else { ly2 };
+        let minor2 = if x_major { ly2 } else { lx2 };
+        let axis = if x_major { (dudx, dvdx) } else { (dudy, dvdy) };
+        // GL's MAX_TEXTURE_MAX_ANISOTROPY: 16 here, so that no sampler
+        // setting can ask for billions of probes.
+        let max_aniso = s.max_anisotropy.min(MAX_ANISOTROPY);
+        // N = ⌈min(ρ_max/ρ_min, max)⌉ (as ⌊n + 0.999⌋): one, and one more
+        // for each k ≥ 2 whose (k − 0.999)² the squared ratio reaches, at
+        // most the limit's own count; the limit where ρ_min is 0; none for
+        // NaN.
+        let cap = (max_aniso.max(1.0) + 0.999) as u32;
+        let r2 = major2 / minor2;
+        let over: u32 = ANISO_THRESHOLDS.iter().map(|&t| u32::from(r2 >= t)).sum();
+        let count = if minor2 > 0.0 { (1 + over).min(cap) } else { cap };
+        let count = if major2 >= 0.0 { count } else { 0 };
+        // λ = log2(ρ_max / N).
+        let lambda = 0.5 * log2_branchless(major2) - log2_branchless(count as f32);
+        AnisoProbes {
+            count,
+            lambda: s.clamp_lod(lambda + s.lod_bias),
+            axis,
+        }
+    }
 }
 
-trait FloatExt {
-    fn powi_(self, n: i32) -> f32;
+/// `(k − 0.999)²` for k = 2 to 16: the squared ratios at which an
+/// anisotropic sample takes its k-th probe.
+const ANISO_THRESHOLDS: [f32; 15] = {
+    let mut t = [0f32; 15];
+    let mut k = 0;
+    while k < 15 {
+        let d = (k + 2) as f32 - 0.999;
+        t[k] = d * d;
+        k += 1;
+    }
+    t
+};
+
+/// `(k + ½)/N − ½` for N = 1 to 16 probes: where probe k lies along the
+/// major axis (the divisions done once, here, with the same bits).
+const PROBE_OFFSETS: [[f32; 16]; 17] = {
+    let mut t = [[0f32; 16]; 17];
+    let mut n = 1;
+    while n <= 16 {
+        let mut k = 0;
+        while k < n {
+            t[n][k] = (k as f32 + 0.5) / n as f32 - 0.5;
+            k += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+/// See [`Texture::aniso_probes`].
+#[derive(Clone, Copy)]
+pub(crate) struct AnisoProbes {
+    /// 0 (NaN derivatives) to [`MAX_ANISOTROPY`].
+    pub count: u32,
+    pub lambda: f32,
+    /// The major axis in texture coordinates (one pixel's step).
+    pub axis: (f32, f32),
 }
-impl FloatExt for f32 {
-    fn powi_(self, n: i32) -> f32 {
-        (0..n).fold(1.0, |a, _| a * self)
+
+impl AnisoProbes {
+    /// Probe `k`'s coordinates, spread evenly over the major axis.
+    #[inline(always)]
+    pub fn at(&self, u: f32, v: f32, k: u32) -> (f32, f32) {
+        let t = PROBE_OFFSETS[self.count.min(16) as usize][k as usize & 15];
+        (u + self.axis.0 * t, v + self.axis.1 * t)
     }
 }
 

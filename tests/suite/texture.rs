@@ -606,26 +606,62 @@ fn channel_range_sees_the_last_texel() {
     assert_eq!(tex.channel_range(), 90);
 }
 
-/// The RGBA8 sampler with anisotropic filtering is the float sampler
-/// rounded: the fixed-point shortcut must not be taken for it.
+/// The RGBA8 sampler with anisotropic filtering takes the probes of
+/// EXT_texture_filter_anisotropic (N = min(⌈ρ_max/ρ_min⌉, max), evenly
+/// along the major axis, each at λ = log2(ρ_max/N)) through the fixed-point
+/// sampler and rounds their mean: against that written out here from the
+/// extension's formula, bit for bit, and within 2 steps of the float
+/// sampler's average.
 #[test]
-fn rgba8_sampling_with_anisotropy_is_the_float_sampler_rounded() {
+fn rgba8_sampling_with_anisotropy_is_the_mean_of_its_probes() {
     let mut rng = Rng::new(7);
     let tex = random_texture(&mut rng, 32, 32);
-    let s = Sampler {
-        max_anisotropy: 8.0,
-        ..Sampler::default()
-    };
-    for i in 0..200 {
-        let (u, v) = ((i as f32 * 0.137).fract(), (i as f32 * 0.291).fract());
-        // A footprint 8x longer in u than in v.
-        let d = [0.25, 0.0, 0.0, 0.03125];
-        assert_eq!(
-            tex.sample_rgba8(u, v, d, &s),
-            to_rgba8(tex.sample(u, v, d, &s)),
-            "at ({u}, {v})"
-        );
+    let mut tex = tex;
+    tex.generate_mipmaps(false);
+    let mut worst = 0f32;
+    let mut probes_seen = std::collections::BTreeSet::new();
+    for max in [2.0f32, 4.0, 8.0, 16.0] {
+        let s = Sampler {
+            max_anisotropy: max,
+            ..Sampler::default()
+        };
+        for i in 0..300 {
+            let (u, v) = ((i as f32 * 0.137).fract(), (i as f32 * 0.291).fract());
+            // Footprints from round to 20x longer one way, either axis.
+            let (a, b) = (0.01 + (i % 7) as f32 * 0.02, 0.01 + (i % 3) as f32 * 0.004);
+            let d = if i % 2 == 0 { [a, 0.0, 0.0, b] } else { [0.0, b, a, 0.0] };
+            let (w, h) = (32.0f32, 32.0f32);
+            let lx = ((d[0] * w).powi(2) + (d[1] * h).powi(2)).sqrt();
+            let ly = ((d[2] * w).powi(2) + (d[3] * h).powi(2)).sqrt();
+            let (major, minor, axis) = if lx >= ly {
+                (lx, ly, (d[0], d[1]))
+            } else {
+                (ly, lx, (d[2], d[3]))
+            };
+            let n = ((major / minor).min(max).max(1.0) + 0.999) as u32;
+            probes_seen.insert(n);
+            let lambda = (major / n as f32).log2();
+            let mut sum = [0u32; 4];
+            for k in 0..n {
+                let t = (k as f32 + 0.5) / n as f32 - 0.5;
+                let c = tex.sample_lod_rgba8(u + axis.0 * t, v + axis.1 * t, lambda, &s);
+                for ch in 0..4 {
+                    sum[ch] += c[ch] as u32;
+                }
+            }
+            let want = sum.map(|t| ((2 * t + n) / (2 * n)) as u8);
+            let got = tex.sample_rgba8(u, v, d, &s);
+            assert_eq!(got, want, "at ({u}, {v}), {n} probes, max {max}");
+            let float = tex.sample(u, v, d, &s);
+            for ch in 0..4 {
+                worst = worst.max((got[ch] as f32 - float[ch] * 255.0).abs());
+            }
+        }
     }
+    // Each probe within one step of the float probe rounded (1.5 of the
+    // float value), and the mean rounded: 2 steps at most.
+    assert!(worst <= 2.0, "{worst} steps from the float sampler");
+    assert!(probes_seen.len() >= 8, "probe counts {probes_seen:?}");
 }
 
 /// The GL/Vulkan cube map table (face, s_c, t_c, |r_c|), typed in for the

@@ -82,6 +82,23 @@ enum Lod<'a> {
     PerPoint(&'a [f32]),
 }
 
+/// `t / c` rounded to nearest, half up (`(2t + c) / 2c`), for sums `t` of
+/// `c` bytes (at most 255 · c) and counts `c` of 1 to 16 (0 for `c = 0`), by a
+/// multiply: `⌈2^24 / 2c⌉` is exact over that range (tested for every pair).
+#[inline(always)]
+fn mean_rounded(t: u32, c: u32) -> u8 {
+    const RECIP: [u64; 17] = {
+        let mut r = [0u64; 17];
+        let mut c = 1;
+        while c <= 16 {
+            r[c] = (1u64 << 24).div_ceil(2 * c as u64);
+            c += 1;
+        }
+        r
+    };
+    ((u64::from(2 * t + c) * RECIP[c.min(16) as usize]) >> 24) as u8
+}
+
 impl Texture {
     /// [`Texture::sample_rgba8`] at `n` points: `out[i]` is the sample at
     /// `(u[i], v[i])` with derivatives `d[0][i]` = ∂u/∂x, `d[1][i]` =
@@ -278,7 +295,7 @@ impl Texture {
         let finite = fixed_range(u, l0.width as f32 * 256.0) & fixed_range(v, l0.height as f32 * 256.0);
         let border = s.wrap_s == Wrap::ClampToBorder || s.wrap_t == Wrap::ClampToBorder;
         let aniso = matches!(lod, Lod::Grad(_)) && s.max_anisotropy > 1.0;
-        if !finite && n > 1 && !border && !aniso {
+        if !finite && n > 1 && !border {
             // Some points are not the loops': each point on its own.
             let mut one = SpanScratch::<1>::new();
             for i in 0..n {
@@ -289,6 +306,10 @@ impl Texture {
                 };
                 self.sample_piece(&u[i..i + 1], &v[i..i + 1], lod, s, &mut out[i..i + 1], &mut one);
             }
+            return true;
+        }
+        if let (true, true, Lod::Grad(d)) = (aniso, !border && finite, lod) {
+            self.sample_aniso_span(u, v, d, s, out);
             return true;
         }
         if border || !finite || aniso {
@@ -302,6 +323,83 @@ impl Texture {
             return true;
         }
         false
+    }
+
+    /// Anisotropic samples through the fixed-point sampler: each point's
+    /// probes ([`Texture::aniso_probes`], as the float sampler takes them)
+    /// gathered into one span of points at their λ, sampled together, and
+    /// each point the rounded mean of its probes. A probe costs what a
+    /// trilinear sample costs.
+    fn sample_aniso_span(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) {
+        const CAP: usize = 256;
+        let mut scratch = SpanScratch::<PIECE>::new();
+        let (mut pu, mut pv, mut pl) = ([0f32; CAP], [0f32; CAP], [0f32; CAP]);
+        let mut probed = [[0u8; 4]; CAP];
+        let (mut count, mut lambda, mut ax, mut ay) = ([0u32; CAP], [0f32; CAP], [0f32; CAP], [0f32; CAP]);
+        let n = out.len().min(u.len()).min(v.len());
+        let mut start = 0;
+        while start < n {
+            let end = (start + CAP).min(n);
+            // Every point's probes first, in a loop of its own.
+            #[allow(clippy::needless_range_loop)]
+            for i in start..end {
+                let p = self.aniso_probes([d[0][i], d[1][i], d[2][i], d[3][i]], s);
+                let j = i - start;
+                (count[j], lambda[j], ax[j], ay[j]) = (p.count, p.lambda, p.axis.0, p.axis.1);
+            }
+            // Then the probes, as many points at a time as fit.
+            let (mut m, mut first) = (0, start);
+            for i in start..end {
+                let j = i - start;
+                let c = count[j].min(super::MAX_ANISOTROPY as u32);
+                if m + c as usize > CAP {
+                    let probes = (&pu[..m], &pv[..m], &pl[..m]);
+                    let counts = &count[first - start..j];
+                    self.mean_of_probes(probes, counts, s, (&mut probed, &mut scratch), &mut out[first..i]);
+                    (m, first) = (0, i);
+                }
+                let p = crate::texture::AnisoProbes {
+                    count: c,
+                    lambda: lambda[j],
+                    axis: (ax[j], ay[j]),
+                };
+                for k in 0..c {
+                    (pu[m], pv[m]) = p.at(u[i], v[i], k);
+                    pl[m] = p.lambda;
+                    m += 1;
+                }
+                count[j] = c;
+            }
+            let probes = (&pu[..m], &pv[..m], &pl[..m]);
+            let counts = &count[first - start..end - start];
+            self.mean_of_probes(probes, counts, s, (&mut probed, &mut scratch), &mut out[first..end]);
+            start = end;
+        }
+    }
+
+    /// Samples the probes `(u, v, λ)`, then writes each point the rounded
+    /// mean of its `counts[i]` probes, which follow each other (no probes:
+    /// transparent black, as the float sampler gives NaN derivatives).
+    fn mean_of_probes(
+        &self,
+        (u, v, lambda): (&[f32], &[f32], &[f32]),
+        counts: &[u32],
+        s: &Sampler,
+        (probed, scratch): (&mut [[u8; 4]], &mut SpanScratch<PIECE>),
+        out: &mut [[u8; 4]],
+    ) {
+        let m = u.len();
+        self.sample_span(u, v, Lod::PerPoint(lambda), s, &mut probed[..m], scratch);
+        let mut at = 0;
+        for (o, &c) in out.iter_mut().zip(counts) {
+            // The four channels in 16-bit lanes (16 probes of 255 fit).
+            let sum = probed[at..at + c as usize].iter().fold(0u64, |acc, p| {
+                let w = u32::from_le_bytes(*p) as u64;
+                acc + ((w & 0xff) | (w & 0xff00) << 8 | (w & 0xff_0000) << 16 | (w & 0xff00_0000) << 24)
+            });
+            *o = core::array::from_fn(|ch| mean_rounded((sum >> (16 * ch)) as u32 & 0xffff, c));
+            at += c as usize;
+        }
     }
 
     /// The first level, weight and filter of each point of a piece whose

@@ -367,3 +367,15 @@ fn line_plans_sample_what_the_span_sampler_gives() {
     odd.generate_mipmaps(false);
     assert!(odd.line_plan(&d).is_none(), "sides not powers of two");
 }
+
+/// The multiply in `mean_rounded` is `(2t + c) / 2c` for every sum and
+/// count the anisotropic mean can give.
+#[test]
+fn mean_rounded_is_the_rounded_division() {
+    for c in 1..=16u32 {
+        for t in 0..=255 * c {
+            assert_eq!(u32::from(super::mean_rounded(t, c)), (2 * t + c) / (2 * c), "{t} / {c}");
+        }
+    }
+    assert_eq!(super::mean_rounded(0, 0), 0);
+}
