@@ -158,6 +158,51 @@ fn render(scene: &Scene, tex: &Texture, m: &Method) -> (Surface<Vec<u8>>, u64) {
     (fb, st.fragments)
 }
 
+/// When to pick each texture method, each rule followed by what this
+/// run measured of it against trilinear on the texture scenes (time
+/// ratio and RMS error, both from the table above).
+fn pick_guide(points: &[Point], scenes: &[&str]) -> String {
+    let guide: [(&str, &str); 16] = [
+        ("NEAREST", "Pixel art and magnified textures only: minified, it aliases (the largest errors and flicker here)."),
+        ("LINEAR", "Magnified textures without mipmaps (UI, sprites drawn at 1:1 or larger): minified, it aliases as NEAREST does."),
+        ("NEAREST_MIPMAP_NEAREST", "Emulating early hardware that had it; otherwise LINEAR_MIPMAP_NEAREST costs little more and errs less."),
+        ("LINEAR_MIPMAP_NEAREST", "A cheaper trilinear where visible steps between mip levels are acceptable (moving scenes hide them)."),
+        ("NEAREST_MIPMAP_LINEAR", "Rarely: blocky texels with smooth level changes; trilinear is about as fast."),
+        ("trilinear", "The default: minified and magnified surfaces alike, and the reference the cheaper methods are measured against."),
+        ("trilinear, max-abs LOD", "Matching a GPU that uses the max-of-axes LOD approximation; on its own no faster here."),
+        ("brilinear", "Trilinear's look for slightly less time where the texture has little detail between levels; the automatic mode picks its band for you."),
+        ("trilinear, per-quad LOD", "Matching GPU images (their LOD changes in steps of two pixels); with analytic derivatives it saves nothing here."),
+        ("trilinear, perspective every 16", "Emulating span-subdivision renderers (Quake); on rows of constant depth it equals perspective-correct."),
+        ("trilinear, affine", "Emulating PS1-style renderers, or small screen-facing triangles (sprites, text); on deep surfaces it bends (errors 3x trilinear's on the floor)."),
+        ("aniso 2x", "Surfaces seen at a grazing angle (floors, roads, walls along the view): the error halves, at several times trilinear's time."),
+        ("aniso 4x", "Grazing surfaces where 2x still blurs; costs about what 2x does where few footprints are longer than 2:1."),
+        ("aniso 16x", "The sharpest grazing surfaces; on round footprints (the tunnel, the sphere) anisotropy buys nothing (here it errs a little more), so do not turn it on there."),
+        ("trilinear, auto (within 8/255)", "Trilinear's pixels to within 8 steps for less time: the automatic mode, proven at every pixel."),
+        ("trilinear, auto (within 32/255)", "The same with a looser budget: faster where the scene allows (long rows of nearly constant depth)."),
+    ];
+    let get = |scene: &str, method: &str| points.iter().find(|p| p.scene == scene && p.method == method);
+    let mut out = String::from(
+        "\n## Which method to pick\n\nEach rule, then this run's figures on the four texture scenes: the method's time over \
+         trilinear's and its RMS error (trilinear's in brackets).\n\n",
+    );
+    for (method, rule) in guide {
+        let figures: Vec<String> = scenes
+            .iter()
+            .filter_map(|&sc| {
+                let (m, t) = (get(sc, method)?, get(sc, "trilinear")?);
+                Some(format!(
+                    "{sc} {:.2}×, RMS {:.1} ({:.1})",
+                    m.ns_per_px / t.ns_per_px,
+                    m.rmse,
+                    t.rmse
+                ))
+            })
+            .collect();
+        out += &format!("- **{method}**: {rule} _{}._\n", figures.join("; "));
+    }
+    out
+}
+
 struct Point {
     scene: &'static str,
     method: &'static str,
@@ -827,6 +872,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             best.method, best.rmse, cheapest_good.method, cheapest_good.ns_per_px
         );
     }
+    doc += &pick_guide(&points, &s0.iter().map(|s| s.name).collect::<Vec<_>>());
     doc += "\n## The automatic mode\n\n`Textured::auto(texture, sampler, budget)` draws trilinear to within `budget` 8-bit steps of \
             exact trilinear at every pixel and channel (the bound is in its documentation and tested on every scene in \
             tests/suite/auto.rs). It spends the budget on one λ for a whole piece of a row where the piece's exact footprint \
