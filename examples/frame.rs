@@ -10,7 +10,8 @@
 //! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_floor_trilinear_aniso2`,
 //! `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
-//! `span_depth_less_d24s8`. `--isa <level>` caps the level as in perf.
+//! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
+//! (1024², premultiplied source-over). `--isa <level>` caps the level as in perf.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -130,6 +131,28 @@ fn run(case: &str) -> u64 {
                 .unwrap();
             }
             color.bytes().iter().map(|&b| b as u64).sum()
+        }
+        "blend_srcover_rgba8" | "fill_alpha50_rgba8" => {
+            use rasterops::fragment::{self, BlendState, ColorOp};
+            let (w, h) = (1024, 1024);
+            let mut src = common::filled(w, h, Format::Rgba8888Premul, 11);
+            // Premultiplied: no channel above its alpha.
+            for p in src.bytes_mut().chunks_exact_mut(4) {
+                let a = p[3];
+                p[..3].iter_mut().for_each(|c| *c = (*c).min(a));
+            }
+            let mut dst = common::filled(w, h, Format::Rgba8888Premul, 12);
+            let over = FragmentState {
+                color: ColorOp::Blend(BlendState::premultiplied_over()),
+                ..Default::default()
+            };
+            let r = Rect::new(0, 0, w, h);
+            if case.starts_with("blend") {
+                fragment::composite(&src, r, &mut dst, 0, 0, &over).unwrap();
+            } else {
+                fragment::fill_rect(&mut dst, r, [100, 50, 25, 128], &over).unwrap();
+            }
+            dst.bytes().iter().map(|&b| b as u64).sum()
         }
         other => panic!("unknown case {other:?}: see the doc at the top of examples/frame.rs"),
     }

@@ -271,6 +271,16 @@ pub(super) fn div255_lanes(v: u32) -> u32 {
 /// compiler kept this loop scalar with it: 2.3 against 0.27 ns/px.)
 #[inline(always)]
 pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16] {
+    #[cfg(rasterops_sse2)]
+    return super::sse2::over_bytes16(d, s, inv);
+    #[cfg(not(rasterops_sse2))]
+    over_bytes16_portable(d, s, inv)
+}
+
+/// [`over_bytes16`] in portable code (the lanes NEON and simd128 have).
+#[cfg(any(test, not(rasterops_sse2)))]
+#[inline(always)]
+pub(super) fn over_bytes16_portable(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16] {
     let mut o = [0u8; 16];
     for k in 0..16 {
         let t = d[k] as u16 * inv[k] + 128;
@@ -287,6 +297,16 @@ pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16]
 /// `div255_lanes` for these products), then added with saturation.
 #[inline(always)]
 pub(super) fn over_words4(s: [u32; 4], d: [u32; 4]) -> [u32; 4] {
+    #[cfg(rasterops_sse2)]
+    return super::sse2::over_words4(s, d);
+    #[cfg(not(rasterops_sse2))]
+    over_words4_portable(s, d)
+}
+
+/// [`over_words4`] in portable code.
+#[cfg(any(test, not(rasterops_sse2)))]
+#[inline(always)]
+pub(super) fn over_words4_portable(s: [u32; 4], d: [u32; 4]) -> [u32; 4] {
     let (s, d): ([u8; 16], [u8; 16]) = (bytemuck::cast(s), bytemuck::cast(d));
     let half = |h: usize| -> [u8; 8] {
         let s16: [u16; 8] = core::array::from_fn(|k| s[8 * h + k] as u16);
@@ -566,6 +586,28 @@ mod tests {
                 core::array::from_fn(|_| next() as u32),
                 core::array::from_fn(|_| next() as u32),
             );
+        }
+    }
+
+    /// The 16-byte over (the solid fill's step), wherever it is compiled
+    /// apart from the portable form, against the portable form on every
+    /// alpha and every destination byte.
+    #[test]
+    fn sixteen_byte_over_is_the_portable_form() {
+        for a in 0..=255u16 {
+            let inv = [255 - a; 16];
+            for d0 in (0..=255u8).step_by(16) {
+                let d: [u8; 16] = core::array::from_fn(|k| d0.wrapping_add(k as u8));
+                let s: [u8; 16] = core::array::from_fn(|k| (a as u8).wrapping_add(k as u8 * 17));
+                assert_eq!(
+                    over_bytes16(d, s, inv),
+                    over_bytes16_portable(d, s, inv),
+                    "a {a} d {d:?}"
+                );
+                let sw: [u32; 4] = bytemuck::cast(s);
+                let dw: [u32; 4] = bytemuck::cast(d);
+                assert_eq!(over_words4(sw, dw), over_words4_portable(sw, dw), "a {a} d {d:?}");
+            }
         }
     }
 }

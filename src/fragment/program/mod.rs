@@ -39,6 +39,8 @@
 #[macro_use]
 mod twin;
 mod colour;
+#[cfg(rasterops_sse2)]
+mod sse2;
 use colour::pick_color;
 pub(crate) use colour::solid_over;
 use tests_stage::{pick_tests, Face, NO_FACE};
