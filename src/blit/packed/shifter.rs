@@ -148,7 +148,47 @@ fn shift_pair<const AVX2: bool, const WIDE: bool>(o: &mut [u8], s: &[u8], at: us
         // only on a CPU with AVX2.
         return unsafe { shift_pair_avx2(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb) };
     }
+    #[cfg(rasterops_sse2)]
+    if n >= 16 {
+        return shift_pair_sse2(&mut o[..n], &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb);
+    }
     shift_pair_words(&mut o[..n], s, at, sh, msb)
+}
+
+/// [`shift_pair_avx2`] on 16 bytes a step with SSE2, the x86-64 baseline
+/// (the portable byte loop's 8-bit shifts have no x86 instruction, and
+/// the compiler widens them to 16-bit lanes and packs back).
+#[cfg(rasterops_sse2)]
+#[inline(always)]
+fn shift_pair_sse2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
+    use core::arch::x86_64::*;
+    let n = o.len().min(x.len()).min(y.len());
+    if n < 16 {
+        return;
+    }
+    let (up, down) = if msb { (sh, 8 - sh) } else { (8 - sh, sh) };
+    let (a, b) = if msb { (x, y) } else { (y, x) };
+    // SAFETY: SSE2 is part of x86-64; no pointer is read here.
+    let (cu, cd, mu, md) = unsafe {
+        (
+            _mm_cvtsi32_si128(up as i32),
+            _mm_cvtsi32_si128(down as i32),
+            _mm_set1_epi8((0xffu8 << up) as i8),
+            _mm_set1_epi8((0xffu8 >> down) as i8),
+        )
+    };
+    let step = |j: usize| {
+        // SAFETY: every j passed is at most n − 16, and n is at most the
+        // length of o, a and b (as in `shift_pair_avx2`); SSE2 as above.
+        unsafe {
+            let va = _mm_loadu_si128(a.as_ptr().add(j).cast());
+            let vb = _mm_loadu_si128(b.as_ptr().add(j).cast());
+            let hi = _mm_and_si128(_mm_sll_epi16(va, cu), mu);
+            let lo = _mm_and_si128(_mm_srl_epi16(vb, cd), md);
+            _mm_storeu_si128(o.as_mut_ptr().add(j).cast(), _mm_or_si128(hi, lo));
+        }
+    };
+    overlapping_steps(n, 16, step);
 }
 
 /// [`shift_pair`] with AVX-512 BW, for 64 bytes or more, 64 per step:
@@ -220,7 +260,7 @@ fn shift_pair_avx2(o: &mut [u8], x: &[u8], y: &[u8], sh: u32, msb: bool) {
 
 /// `step(j)` over `0..n` (at least `width`) in steps of `width`, the last
 /// ending at `n` and overlapping the one before (writing the same values).
-#[cfg(rasterops_x86)]
+#[cfg(rasterops_sse2)]
 #[inline(always)]
 fn overlapping_steps(n: usize, width: usize, mut step: impl FnMut(usize)) {
     let mut j = 0;
@@ -322,6 +362,14 @@ mod tests {
             let mut words = vec![0u8; n];
             shift_pair_words(&mut words, &s, at, sh, msb);
             assert_eq!(words, want, "words n {n} sh {sh} msb {msb}");
+            #[cfg(rasterops_sse2)]
+            {
+                let mut o = vec![0u8; n];
+                shift_pair_sse2(&mut o, &s[at..at + n], &s[at + 1..at + 1 + n], sh, msb);
+                if n >= 16 {
+                    assert_eq!(o, want, "sse2 n {n} sh {sh} msb {msb}");
+                }
+            }
             #[cfg(rasterops_x86)]
             {
                 let (x, y) = (&s[at..at + n], &s[at + 1..at + 1 + n]);

@@ -5,11 +5,10 @@
 //! same operations in the same order on each lane, so the same bits.
 //!
 //! One kernel serves three widths: [`Lanes`] names the few vector
-//! operations it needs, on four portable lanes (`portable::Wide4`, the
-//! kernel on every CPU: plain arrays that SSE2, NEON and simd128 keep in
-//! one register), on eight with AVX2 and on sixteen with AVX-512
-//! (`x86.rs`); the entry points `bilinear4`, `bilinear8` and `bilinear16`
-//! compile it for each. A last part vector is read and written through
+//! operations it needs, on four lanes (SSE2 on x86-64, `sse2.rs`;
+//! elsewhere `portable::Wide4`, plain arrays for NEON and simd128), on
+//! eight with AVX2 and on sixteen with AVX-512 (`x86.rs`); the entry
+//! points `bilinear4`, `bilinear8` and `bilinear16` compile it for each. A last part vector is read and written through
 //! lane masks, so a short span is one vector pass with no copies (padded
 //! copies were measured 6 % slower on the tunnel).
 //!
@@ -18,9 +17,13 @@
 //! with one 8-byte load a lane instead of two gathers. Which is faster
 //! depends on the CPU (by about three times either way), so eight lanes
 //! take what `cpu::loads_beat_gathers` timed; sixteen lanes, on CPUs with
-//! AVX-512, gather; four portable lanes load each texel.
+//! AVX-512, gather; four SSE2 lanes, which have no gather, load pairs;
+//! four portable lanes load each texel.
 
+#[cfg(any(test, not(rasterops_sse2)))]
 mod portable;
+#[cfg(rasterops_sse2)]
+mod sse2;
 #[cfg(rasterops_x86)]
 mod x86;
 #[cfg(all(test, rasterops_x86))]
@@ -307,6 +310,33 @@ unsafe fn kernel<L: Lanes, const LOADS: bool>(
 /// # Safety
 /// [`kernel`]'s contract on the levels and weights (no CPU feature).
 pub(super) unsafe fn bilinear4(
+    a: Level<'_>,
+    b: Option<(Level<'_>, Weights<'_>)>,
+    u: &[f32],
+    v: &[f32],
+    out: &mut [[u8; 4]],
+) {
+    // SAFETY: the caller's contract, passed on; SSE2 needs no check on
+    // x86-64. (With no hardware gather, a row's two texels as one 8-byte
+    // load always beat two word loads.)
+    #[cfg(rasterops_sse2)]
+    unsafe {
+        kernel::<sse2::Sse2, true>(a, b, u, v, out)
+    }
+    // SAFETY: the caller's contract, passed on.
+    #[cfg(not(rasterops_sse2))]
+    unsafe {
+        kernel::<portable::Wide4, false>(a, b, u, v, out)
+    }
+}
+
+/// [`bilinear4`] on the portable lanes wherever it is compiled otherwise,
+/// for the tests that compare the two.
+///
+/// # Safety
+/// As [`bilinear4`].
+#[cfg(all(test, rasterops_sse2))]
+pub(super) unsafe fn bilinear4_portable(
     a: Level<'_>,
     b: Option<(Level<'_>, Weights<'_>)>,
     u: &[f32],

@@ -105,7 +105,9 @@ fn repeating_bilinear_is_the_wrapped_one() {
                     &mut [[u8; 4]],
                 );
                 #[allow(unused_mut)]
-                let mut widths: Vec<(&str, bool, Kernel)> = vec![("4 portable lanes", true, repeat::bilinear4)];
+                let mut widths: Vec<(&str, bool, Kernel)> = vec![("4 lanes", true, repeat::bilinear4)];
+                #[cfg(rasterops_sse2)]
+                widths.push(("4 portable lanes", true, repeat::bilinear4_portable));
                 #[cfg(rasterops_x86)]
                 {
                     let avx2 = crate::cpu::avx2();

@@ -22,15 +22,19 @@ const WIDE_RUN: usize = 64;
 
 /// Whether a run of bilinear samples goes through the register kernel
 /// (`run_kernel`) rather than the array loops (`filter_level`, then
-/// `blend_levels`): where the kernel has vectors of eight lanes or more.
+/// `blend_levels`): on x86-64, whose four SSE2 lanes (`repeat::sse2`)
+/// already beat the loops (the floor at `--isa baseline` 1.8–1.95× tiny-
+/// skia against 1.55–1.65× through the loops, interleaved runs), and
+/// wherever there are eight lanes or more. The portable four lanes, which
+/// the compiler spills, measured slower than the loops.
 #[inline(always)]
 pub(super) fn kernel_beats_loops() -> bool {
-    crate::cpu::avx2()
+    cfg!(rasterops_sse2) || crate::cpu::avx2()
 }
 
 /// The vector kernel over the points: sixteen lanes for long runs where
 /// the CPU has AVX-512, eight for the rest where it has AVX2, four
-/// portable lanes elsewhere: the same bits.
+/// elsewhere (SSE2 on x86-64, portable code off it): the same bits.
 ///
 /// # Safety
 /// The levels are the kernel's (power-of-two sides, width × height
