@@ -11,7 +11,7 @@
 //! `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
-//! (1024², premultiplied source-over). `--isa <level>` caps the level as in perf.
+//! (1024², premultiplied source-over; with `_64`, 64² drawn 256 times). `--isa <level>` caps the level as in perf.
 
 #[path = "common/mod.rs"]
 mod common;
@@ -132,9 +132,14 @@ fn run(case: &str) -> u64 {
             }
             color.bytes().iter().map(|&b| b as u64).sum()
         }
-        "blend_srcover_rgba8" | "fill_alpha50_rgba8" => {
+        "blend_srcover_rgba8" | "fill_alpha50_rgba8" | "blend_srcover_rgba8_64" | "fill_alpha50_rgba8_64" => {
             use rasterops::fragment::{self, BlendState, ColorOp};
-            let (w, h) = (1024, 1024);
+            // 64² drawn 256 times: as many pixels as one 1024² call.
+            let (w, h, times) = if case.ends_with("_64") {
+                (64, 64, 256)
+            } else {
+                (1024, 1024, 1)
+            };
             let mut src = common::filled(w, h, Format::Rgba8888Premul, 11);
             // Premultiplied: no channel above its alpha.
             for p in src.bytes_mut().chunks_exact_mut(4) {
@@ -147,10 +152,12 @@ fn run(case: &str) -> u64 {
                 ..Default::default()
             };
             let r = Rect::new(0, 0, w, h);
-            if case.starts_with("blend") {
-                fragment::composite(&src, r, &mut dst, 0, 0, &over).unwrap();
-            } else {
-                fragment::fill_rect(&mut dst, r, [100, 50, 25, 128], &over).unwrap();
+            for _ in 0..times {
+                if case.starts_with("blend") {
+                    fragment::composite(&src, r, &mut dst, 0, 0, &over).unwrap();
+                } else {
+                    fragment::fill_rect(&mut dst, r, [100, 50, 25, 128], &over).unwrap();
+                }
             }
             dst.bytes().iter().map(|&b| b as u64).sum()
         }

@@ -189,6 +189,15 @@ pub(super) fn src_over_rgba(dst: &mut [u8], src: &[[u8; 4]], live: Option<&[u32]
     let n = d.len().min(src.len());
     let (d, src) = (&mut d[..n], &src[..n]);
     match live {
+        #[cfg(rasterops_sse2)]
+        None => {
+            let src_bytes: &[u8] = bytemuck::cast_slice(src);
+            let done = super::sse2::src_over_row(bytemuck::cast_slice_mut(d), src_bytes);
+            for (p, s) in d[done..].iter_mut().zip(&src[done..]) {
+                *p = over_premul_word(u32::from_le_bytes(*s), u32::from_le_bytes(*p)).to_le_bytes();
+            }
+        }
+        #[cfg(not(rasterops_sse2))]
         None => {
             let (body, tail) = d.split_at_mut(n / 4 * 4);
             for (p, s) in body.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
@@ -361,6 +370,11 @@ pub(crate) fn solid_over(format: Format, state: &FragmentState) -> Option<SolidF
 
 /// [`SolidFn`] without SIMD: [`over_premul_word`] of each pixel.
 pub(super) fn solid_over_rgba(row: &mut [u8], rgba: [u8; 4]) {
+    #[cfg(rasterops_sse2)]
+    let row = {
+        let done = super::sse2::solid_over_row(row, rgba);
+        &mut row[done..]
+    };
     let inv = 255 - rgba[3] as u16;
     let body = row.len() / 16 * 16;
     let (main, tail) = row.split_at_mut(body);
@@ -548,6 +562,7 @@ pub(super) fn straight_over_rgba_avx2(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::vec::Vec;
 
     /// The overlapping short copy writes exactly the source bytes at every
     /// length up to 32, and nothing past the end.
@@ -586,6 +601,33 @@ mod tests {
                 core::array::from_fn(|_| next() as u32),
                 core::array::from_fn(|_| next() as u32),
             );
+        }
+    }
+
+    /// The row loop of source-over, every length to 40 with random
+    /// premultiplied and saturating pixels, against the word rule pixel by
+    /// pixel, and nothing written past the row.
+    #[test]
+    fn source_over_rows_are_the_word_rule() {
+        let mut next = crate::test_rng::xorshift(0x2545_f491_4f6c_dd1du64);
+        let ctx = ColorCtx {
+            blend: BlendState::premultiplied_over(),
+            rop: Rop::COPY,
+            raw_mask: !0,
+        };
+        for n in 0..=40usize {
+            for _ in 0..50 {
+                let src: Vec<[u8; 4]> = (0..n).map(|_| (next() as u32).to_le_bytes()).collect();
+                let start: Vec<u8> = (0..4 * n + 8).map(|_| next() as u8).collect();
+                let mut got = start.clone();
+                src_over_rgba(&mut got[..4 * n], &src, None, 0, 0, &ctx);
+                let mut want = start.clone();
+                for (p, s) in want[..4 * n].chunks_exact_mut(4).zip(&src) {
+                    let d = u32::from_le_bytes([p[0], p[1], p[2], p[3]]);
+                    p.copy_from_slice(&over_premul_word(u32::from_le_bytes(*s), d).to_le_bytes());
+                }
+                assert_eq!(got, want, "n {n}");
+            }
         }
     }
 

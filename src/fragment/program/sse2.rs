@@ -53,3 +53,69 @@ pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16]
         bytemuck::cast(_mm_adds_epu8(_mm_packus_epi16(lo, hi), bytemuck::cast(s)))
     }
 }
+
+/// Premultiplied source-over of a row of `n` = `dst.len() / 4` pixels from
+/// `src` (as many bytes), eight pixels a step, even and odd bytes in
+/// 16-bit lanes without unpacking (pixman's way); returns how many
+/// pixels it did (a multiple of 8), the caller does the rest.
+#[inline(always)]
+pub(super) fn src_over_row(dst: &mut [u8], src: &[u8]) -> usize {
+    let n = dst.len().min(src.len()) / 32 * 32;
+    for (d, s) in dst[..n].chunks_exact_mut(32).zip(src[..n].chunks_exact(32)) {
+        // SAFETY: `d` and `s` are 32 bytes each (chunks_exact): two
+        // unaligned 16-byte loads and stores inside them; SSE2 as above.
+        unsafe {
+            let (dp, sp) = (d.as_mut_ptr().cast::<__m128i>(), s.as_ptr().cast::<__m128i>());
+            for k in 0..2 {
+                let out = over_even_odd(_mm_loadu_si128(sp.add(k)), _mm_loadu_si128(dp.add(k)));
+                _mm_storeu_si128(dp.add(k), out);
+            }
+        }
+    }
+    n / 4
+}
+
+/// Four pixels of [`super::colour::over_premul_word`], the even bytes (R,
+/// B) and the odd (G, A) each in the low byte of a 16-bit lane.
+#[inline(always)]
+fn over_even_odd(s: __m128i, d: __m128i) -> __m128i {
+    // SAFETY: as in `scale16`.
+    unsafe {
+        let low = _mm_set1_epi16(0xff);
+        let a = _mm_srli_epi32::<24>(s);
+        let inv = _mm_xor_si128(_mm_or_si128(a, _mm_slli_epi32::<16>(a)), low);
+        let even = scale16(_mm_and_si128(d, low), inv);
+        let odd = scale16(_mm_srli_epi16::<8>(d), inv);
+        _mm_adds_epu8(_mm_or_si128(even, _mm_slli_epi16::<8>(odd)), s)
+    }
+}
+
+/// One premultiplied colour over a row of byte-order RGBA, 16 pixels a
+/// step (the source and its 255 − alpha hoisted out of the loop); returns
+/// how many bytes it did (a multiple of 64), the caller does the rest.
+#[inline(always)]
+pub(super) fn solid_over_row(row: &mut [u8], rgba: [u8; 4]) -> usize {
+    let n = row.len() / 64 * 64;
+    // SAFETY: as in `scale16`.
+    let (s, inv) = unsafe {
+        (
+            _mm_set1_epi32(i32::from_le_bytes(rgba)),
+            _mm_set1_epi16(255 - rgba[3] as i16),
+        )
+    };
+    for d in row[..n].chunks_exact_mut(64) {
+        // SAFETY: `d` is 64 bytes (chunks_exact): four unaligned 16-byte
+        // loads and stores inside it; SSE2 as above.
+        unsafe {
+            let p = d.as_mut_ptr().cast::<__m128i>();
+            for k in 0..4 {
+                let v = _mm_loadu_si128(p.add(k));
+                let zero = _mm_setzero_si128();
+                let lo = scale16(_mm_unpacklo_epi8(v, zero), inv);
+                let hi = scale16(_mm_unpackhi_epi8(v, zero), inv);
+                _mm_storeu_si128(p.add(k), _mm_adds_epu8(_mm_packus_epi16(lo, hi), s));
+            }
+        }
+    }
+    n
+}
