@@ -8,6 +8,7 @@
 //!
 //! Cases, with the inputs of the `examples/perf.rs` lines of those names:
 //! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_floor_trilinear_aniso2`,
+//! `tri_floor_trilinear_affine`, `tri_floor_trilinear_every16`,
 //! `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
@@ -21,7 +22,7 @@ mod scenes;
 use rasterops::blit::{self, BlitOptions, MonoOptions};
 use rasterops::fragment::FragmentState;
 use rasterops::raster::shaders::Textured;
-use rasterops::raster::{draw_triangles_with, RasterState};
+use rasterops::raster::{draw_triangles_with, Interpolation, RasterState};
 use rasterops::texture::Sampler;
 use rasterops::{Format, Rect, Surface};
 
@@ -40,12 +41,21 @@ fn main() {
 /// nothing is optimised away.
 fn run(case: &str) -> u64 {
     match case {
-        "tri_floor_trilinear" | "tri_floor_trilinear_quadlod" | "tri_floor_trilinear_aniso2" => {
+        "tri_floor_trilinear"
+        | "tri_floor_trilinear_quadlod"
+        | "tri_floor_trilinear_aniso2"
+        | "tri_floor_trilinear_affine"
+        | "tri_floor_trilinear_every16" => {
             let (w, h) = (1024, 1024);
             let tex = common::checker(512, 32);
             let verts = common::floor_vertices(w, h);
             let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
-            let (rs, fs) = (RasterState::new(w, h), FragmentState::default());
+            let (mut rs, fs) = (RasterState::new(w, h), FragmentState::default());
+            rs.interpolation = match case {
+                "tri_floor_trilinear_affine" => Interpolation::Affine,
+                "tri_floor_trilinear_every16" => Interpolation::PerspectiveEvery(16),
+                _ => Interpolation::Perspective,
+            };
             let max_anisotropy = if case.ends_with("aniso2") { 2.0 } else { 1.0 };
             let s = Sampler {
                 max_anisotropy,

@@ -194,6 +194,7 @@ fn unknown_triangle<'t>() -> TriangleFacts<'t> {
         shared: None,
         flat: None,
         narrow: false,
+        affine: None,
     }
 }
 
@@ -423,6 +424,9 @@ impl Textured<'_> {
         if let Some(c) = self.triangle.flat {
             return out.colors().fill(c);
         }
+        if let Some(p) = self.triangle.affine.as_ref() {
+            return shade_shared(tex, span, out, s, p, &mut self.scratch, &mut self.in_range);
+        }
         // A triangle sharing one λ (never a magnified one, so no piece of
         // it is bounded): straight to its plan.
         if let (Some(sh), Some(p)) = (self.shared_lod.as_ref(), self.triangle.shared.as_ref()) {
@@ -523,12 +527,21 @@ impl Textured<'_> {
             shared = shared_lambda(tex, sh, [l0, l1]).map(|l| planned(tex, &sh.exact, l));
             narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
         }
+        // Affine: the derivatives, and so λ, are the triangle's (not for
+        // anisotropy, whose probes take the per-pixel path).
+        let affine = match span.affine_derivatives([0, 1]) {
+            Some(d) if !whole && flat.is_none() && s.max_anisotropy <= 1.0 => {
+                Some(planned(tex, s, tex.lod_of_derivatives(d, s)))
+            }
+            _ => None,
+        };
         self.triangle = TriangleFacts {
             id: span.triangle_id(),
             magnified: whole,
             shared,
             narrow,
             flat,
+            affine,
         };
     }
 

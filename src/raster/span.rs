@@ -355,6 +355,19 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
     }
 
+    /// Under affine interpolation, the derivatives of varyings `k0`, `k1`
+    /// that every pixel of the triangle has, `[∂k0/∂x, ∂k1/∂x, ∂k0/∂y,
+    /// ∂k1/∂y]` (what [`SpanIn::varying_with_derivatives`] writes at
+    /// each); `None` under any other interpolation or for a varying `≥ N`.
+    pub fn affine_derivatives(&self, [k0, k1]: [usize; 2]) -> Option<[f32; 4]> {
+        let s = self.setup;
+        if s.interp != Interpolation::Affine || k0 >= N || k1 >= N {
+            return None;
+        }
+        let (g0, g1) = (s.a_plane[k0], s.a_plane[k1]);
+        Some([g0[0] as f32, g1[0] as f32, g0[1] as f32, g1[1] as f32])
+    }
+
     /// Varying `k` and its screen-space derivatives `∂/∂x`, `∂/∂y` at each
     /// pixel (analytic, as [`FragmentIn::derivatives`]).
     #[inline(always)]

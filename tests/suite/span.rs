@@ -438,26 +438,32 @@ fn the_floor_scene_is_identical_span_and_per_fragment() {
         .iter()
         .map(|&i| Vertex::new(mvp.apply([c[i].0, 0.0, c[i].1, 1.0]), [uv[i].0, uv[i].1]))
         .collect();
-    for f in FILTERS {
+    // Affine too: its triangles share one λ, which the span shader plans
+    // once for each.
+    for (f, interpolation) in FILTERS
+        .into_iter()
+        .flat_map(|f| [(f, Interpolation::Perspective), (f, Interpolation::Affine)])
+    {
         for lod_mode in [LodMode::Exact, LodMode::Brilinear] {
             let s = Sampler {
                 lod_mode,
                 ..Sampler::with_filter(f)
             };
-            let rs = RasterState::new(w, h);
+            let mut rs = RasterState::new(w, h);
+            rs.interpolation = interpolation;
             let fs = FragmentState::default();
             let mut a = Surface::new(w, h, Format::Rgba8888).unwrap();
             let mut b = Surface::new(w, h, Format::Rgba8888).unwrap();
             let st = draw_triangles_with(&mut a, None, &verts, &rs, &fs, Textured::new(&tex, &s)).unwrap();
             draw_triangles(&mut b, None, &verts, &rs, &fs, raw(&tex, &s)).unwrap();
             assert!(st.fragments > (w * h / 3) as u64);
-            assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?}");
+            assert!(a.bytes() == b.bytes(), "{f:?} {lod_mode:?} {interpolation:?}");
             // The quads' LOD, whose magnified and one-colour pieces take
             // bounds of their own.
             let sh = Textured::new(&tex, &s).quad_lod();
             draw_triangles_with(&mut a, None, &verts, &rs, &fs, sh).unwrap();
             draw_triangles(&mut b, None, &verts, &rs, &fs, quad(&tex, &s)).unwrap();
-            assert!(a.bytes() == b.bytes(), "quad LOD: {f:?} {lod_mode:?}");
+            assert!(a.bytes() == b.bytes(), "quad LOD: {f:?} {lod_mode:?} {interpolation:?}");
         }
     }
 }

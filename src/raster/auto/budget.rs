@@ -320,6 +320,9 @@ pub(in crate::raster) struct TriangleFacts<'t> {
     pub(in crate::raster) shared: Option<SharedPlan<'t>>,
     /// λ in the texture's flat tail at every pixel: this colour, exactly.
     pub(in crate::raster) flat: Option<[u8; 4]>,
+    /// Interpolated affinely, every pixel has the triangle's derivatives
+    /// and so one λ: its plan, exactly the per-pixel path's.
+    pub(in crate::raster) affine: Option<SharedPlan<'t>>,
     /// Not shared, but its λ interval narrow enough that short pieces are
     /// worth bounding (see [`NARROW_PIECE`]).
     pub(in crate::raster) narrow: bool,

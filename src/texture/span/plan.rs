@@ -310,6 +310,16 @@ impl Texture {
         true
     }
 
+    /// The λ the span sampler computes at a point whose derivatives are
+    /// `d` = `[∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y]` ([`Texture::lod_piece`] of one
+    /// point): for a run of points that all share them (an affine
+    /// triangle's), the λ of every one.
+    pub(crate) fn lod_of_derivatives(&self, d: [f32; 4], s: &Sampler) -> f32 {
+        let mut out = [0.0];
+        self.lod_piece([&[d[0]], &[d[1]], &[d[2]], &[d[3]]], s, &mut out);
+        out[0]
+    }
+
     /// [`Texture::lod`] of every point, in a loop without branches (the
     /// same operations, so the same bits).
     #[inline(always)]
