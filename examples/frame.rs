@@ -9,7 +9,8 @@
 //! Cases, with the inputs of the `examples/perf.rs` lines of those names:
 //! `tri_floor_trilinear`, `tri_floor_trilinear_quadlod`, `tri_floor_trilinear_aniso2`,
 //! `tri_floor_trilinear_affine`, `tri_floor_trilinear_every16`,
-//! `tri_tunnel_trilinear_auto8`, `glyphs_8x16`,
+//! `tri_tunnel_trilinear_auto8`, `tri_tunnel_trilinear`, `tri_tunnel_trilinear_quadlod`,
+//! `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
 //! (1024², premultiplied source-over; with `_64`, 64² drawn 256 times). `--isa <level>` caps the level as in perf.
@@ -67,13 +68,18 @@ fn run(case: &str) -> u64 {
                 .unwrap()
                 .fragments
         }
-        "tri_tunnel_trilinear_auto8" => {
+        "tri_tunnel_trilinear_auto8" | "tri_tunnel_trilinear" | "tri_tunnel_trilinear_quadlod" => {
             let scene = scenes::scenes(0.0).into_iter().find(|s| s.name == "tunnel").unwrap();
             let (w, h) = (scenes::W, scenes::H);
             let tex = common::checker(256, 8);
             let (s, rs, fs) = (Sampler::default(), RasterState::new(w, h), FragmentState::default());
             let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
-            draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, Textured::auto(&tex, &s, 8.0))
+            let sh = match case {
+                "tri_tunnel_trilinear" => Textured::new(&tex, &s),
+                "tri_tunnel_trilinear_quadlod" => Textured::new(&tex, &s).quad_lod(),
+                _ => Textured::auto(&tex, &s, 8.0),
+            };
+            draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, sh)
                 .unwrap()
                 .fragments
         }

@@ -302,6 +302,7 @@ impl<'a, const N: usize> SpanIn<'a, N> {
     /// `d = [∂k0/∂x, ∂k1/∂x, ∂k0/∂y, ∂k1/∂y]`: one evaluation serves a
     /// quad's two pixels of the row, and on an even row the quad's corner
     /// is a pixel of the span, whose 1/w it already has.
+    #[inline(always)]
     pub fn varying_pair_with_quad_derivatives(
         &self,
         [k0, k1]: [usize; 2],
@@ -322,12 +323,28 @@ impl<'a, const N: usize> SpanIn<'a, N> {
             }
             return;
         }
+        // Working arrays as short as the span allows: zeroing chunk-sized
+        // ones cost a short span (the tunnel's) a memset each.
+        let quads = (n + (self.x & 1) as usize).div_ceil(2);
+        if quads <= 16 {
+            self.quads_into::<16, 32>([k0, k1], n, [d0x, d1x, d0y, d1y]);
+        } else {
+            self.quads_into::<{ CHUNK / 2 + 1 }, { CHUNK + 2 }>([k0, k1], n, [d0x, d1x, d0y, d1y]);
+        }
+    }
+
+    /// The quads' derivatives of [`SpanIn::varying_pair_with_quad_derivatives`]
+    /// into its `d`, for a span of `n` pixels over at most `Q` quads, `P`
+    /// = 2`Q`.
+    #[inline(always)]
+    fn quads_into<const Q: usize, const P: usize>(&self, [k0, k1]: [usize; 2], n: usize, d: [&mut [f32]; 4]) {
+        let s = self.setup;
         // Each quad's derivatives once (a loop over quads that
         // vectorises), then each pixel takes its quad's.
         let fy = f64::from(self.y & !1);
         let (x0, odd) = (self.x & !1, (self.x & 1) as usize);
-        let quads = (n + odd).div_ceil(2).min(CHUNK / 2 + 1);
-        let mut q = [[0f32; CHUNK / 2 + 1]; 4];
+        let quads = (n + odd).div_ceil(2).min(Q);
+        let mut q = [[0f32; Q]; 4];
         // Indexed, not zipped: the zip of four arrays measured 9 % more
         // instructions on the floor (callgrind).
         #[allow(clippy::needless_range_loop)]
@@ -344,8 +361,8 @@ impl<'a, const N: usize> SpanIn<'a, N> {
         }
         // Each quad's value twice (an interleaving store that vectorises),
         // from the pixel before the span where it starts at an odd x.
-        let mut pairs = [0f32; CHUNK + 2];
-        for (d, q) in [d0x, d1x, d0y, d1y].into_iter().zip(&q) {
+        let mut pairs = [0f32; P];
+        for (d, q) in d.into_iter().zip(&q) {
             for (pair, &v) in pairs.chunks_exact_mut(2).zip(&q[..quads]) {
                 pair[0] = v;
                 pair[1] = v;
