@@ -216,7 +216,7 @@ impl Texture {
     ) {
         let n = out.len().min(N);
         let out = &mut out[..n];
-        if self.sample_outside_loops(u, v, lod, s, out) {
+        if self.sample_outside_loops(u, v, lod, s, out, sc) {
             return;
         }
         let SpanScratch {
@@ -289,7 +289,15 @@ impl Texture {
     /// conversions are exact (texel coordinates in 1/256 below 2^31 at
     /// level 0, the largest), each on its own.
     #[inline(always)]
-    fn sample_outside_loops(&self, u: &[f32], v: &[f32], lod: Lod<'_>, s: &Sampler, out: &mut [[u8; 4]]) -> bool {
+    fn sample_outside_loops<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        lod: Lod<'_>,
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        sc: &mut SpanScratch<N>,
+    ) -> bool {
         let n = out.len();
         let l0 = &self.levels[0];
         let finite = fixed_range(u, l0.width as f32 * 256.0) & fixed_range(v, l0.height as f32 * 256.0);
@@ -309,7 +317,7 @@ impl Texture {
             return true;
         }
         if let (true, true, Lod::Grad(d)) = (aniso, !border && finite, lod) {
-            self.sample_aniso_span(u, v, d, s, out);
+            self.sample_aniso_span(u, v, d, s, out, sc);
             return true;
         }
         if border || !finite || aniso {
@@ -330,22 +338,38 @@ impl Texture {
     /// gathered into one span of points at their λ, sampled together, and
     /// each point the rounded mean of its probes. A probe costs what a
     /// trilinear sample costs.
-    fn sample_aniso_span(&self, u: &[f32], v: &[f32], d: [&[f32]; 4], s: &Sampler, out: &mut [[u8; 4]]) {
-        const CAP: usize = 256;
-        let mut scratch = SpanScratch::<PIECE>::new();
+    #[inline(always)]
+    fn sample_aniso_span<const N: usize>(
+        &self,
+        u: &[f32],
+        v: &[f32],
+        d: [&[f32]; 4],
+        s: &Sampler,
+        out: &mut [[u8; 4]],
+        scratch: &mut SpanScratch<N>,
+    ) {
+        // Points and probes a turn: small, as the arrays are zeroed at
+        // every call (a piece at a time); chunk-sized ones and a scratch
+        // of its own cost the floor a 13 KB memset a piece (callgrind).
+        const POINTS: usize = 64;
+        const CAP: usize = 128;
         let (mut pu, mut pv, mut pl) = ([0f32; CAP], [0f32; CAP], [0f32; CAP]);
         let mut probed = [[0u8; 4]; CAP];
-        let (mut count, mut lambda, mut ax, mut ay) = ([0u32; CAP], [0f32; CAP], [0f32; CAP], [0f32; CAP]);
-        let n = out.len().min(u.len()).min(v.len());
+        let (mut count, mut lambda, mut ax, mut ay) = ([0u32; POINTS], [0f32; POINTS], [0f32; POINTS], [0f32; POINTS]);
+        let n = d
+            .iter()
+            .fold(out.len().min(u.len()).min(v.len()), |n, d| n.min(d.len()));
         let mut start = 0;
         while start < n {
-            let end = (start + CAP).min(n);
-            // Every point's probes first, in a loop of its own.
-            #[allow(clippy::needless_range_loop)]
-            for i in start..end {
-                let p = self.aniso_probes([d[0][i], d[1][i], d[2][i], d[3][i]], s);
-                let j = i - start;
-                (count[j], lambda[j], ax[j], ay[j]) = (p.count, p.lambda, p.axis.0, p.axis.1);
+            let end = (start + POINTS).min(n);
+            // Every point's probes first, in a loop of its own over slices
+            // of one length (no bounds checks: it vectorises).
+            let m = end - start;
+            let [d0, d1, d2, d3] = d.map(|d| &d[start..end]);
+            let (c, l, x, y) = (&mut count[..m], &mut lambda[..m], &mut ax[..m], &mut ay[..m]);
+            for j in 0..m {
+                let p = self.aniso_probes([d0[j], d1[j], d2[j], d3[j]], s);
+                (c[j], l[j], x[j], y[j]) = (p.count, p.lambda, p.axis.0, p.axis.1);
             }
             // Then the probes, as many points at a time as fit.
             let (mut m, mut first) = (0, start);
@@ -355,7 +379,7 @@ impl Texture {
                 if m + c as usize > CAP {
                     let probes = (&pu[..m], &pv[..m], &pl[..m]);
                     let counts = &count[first - start..j];
-                    self.mean_of_probes(probes, counts, s, (&mut probed, &mut scratch), &mut out[first..i]);
+                    self.mean_of_probes(probes, counts, s, (&mut probed, scratch), &mut out[first..i]);
                     (m, first) = (0, i);
                 }
                 let p = crate::texture::AnisoProbes {
@@ -372,7 +396,7 @@ impl Texture {
             }
             let probes = (&pu[..m], &pv[..m], &pl[..m]);
             let counts = &count[first - start..end - start];
-            self.mean_of_probes(probes, counts, s, (&mut probed, &mut scratch), &mut out[first..end]);
+            self.mean_of_probes(probes, counts, s, (&mut probed, scratch), &mut out[first..end]);
             start = end;
         }
     }
@@ -380,12 +404,12 @@ impl Texture {
     /// Samples the probes `(u, v, λ)`, then writes each point the rounded
     /// mean of its `counts[i]` probes, which follow each other (no probes:
     /// transparent black, as the float sampler gives NaN derivatives).
-    fn mean_of_probes(
+    fn mean_of_probes<const N: usize>(
         &self,
         (u, v, lambda): (&[f32], &[f32], &[f32]),
         counts: &[u32],
         s: &Sampler,
-        (probed, scratch): (&mut [[u8; 4]], &mut SpanScratch<PIECE>),
+        (probed, scratch): (&mut [[u8; 4]], &mut SpanScratch<N>),
         out: &mut [[u8; 4]],
     ) {
         let m = u.len();
