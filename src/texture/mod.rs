@@ -565,7 +565,22 @@ impl Texture {
     /// at which λ, along which axis. Both samplers take them from here.
     #[inline(always)]
     pub(crate) fn aniso_probes(&self, d: [f32; 4], s: &Sampler) -> AnisoProbes {
-        let (w, h) = (self.levels[0].width as f32, self.levels[0].height as f32);
+        aniso_probes_at(d, self.size_f32(), s)
+    }
+
+    /// Level 0's sides, as the LOD rules scale by them.
+    #[inline(always)]
+    pub(crate) fn size_f32(&self) -> [f32; 2] {
+        [self.levels[0].width as f32, self.levels[0].height as f32]
+    }
+}
+
+/// [`Texture::aniso_probes`] for a texture whose level 0 has sides `[w,
+/// h]` (taken out of a span's loop, where reading them from the texture
+/// kept the loop scalar).
+#[inline(always)]
+pub(crate) fn aniso_probes_at(d: [f32; 4], [w, h]: [f32; 2], s: &Sampler) -> AnisoProbes {
+    {
         let [dudx, dvdx, dudy, dvdy] = d;
         // The footprint's axes squared: no root is needed. (Selects, not
         // branches: a span's points are taken in a loop that vectorises.)

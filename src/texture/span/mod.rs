@@ -359,6 +359,7 @@ impl Texture {
         let n = d
             .iter()
             .fold(out.len().min(u.len()).min(v.len()), |n, d| n.min(d.len()));
+        let size = self.size_f32();
         let mut start = 0;
         while start < n {
             let end = (start + POINTS).min(n);
@@ -368,7 +369,7 @@ impl Texture {
             let [d0, d1, d2, d3] = d.map(|d| &d[start..end]);
             let (c, l, x, y) = (&mut count[..m], &mut lambda[..m], &mut ax[..m], &mut ay[..m]);
             for j in 0..m {
-                let p = self.aniso_probes([d0[j], d1[j], d2[j], d3[j]], s);
+                let p = crate::texture::aniso_probes_at([d0[j], d1[j], d2[j], d3[j]], size, s);
                 (c[j], l[j], x[j], y[j]) = (p.count, p.lambda, p.axis.0, p.axis.1);
             }
             // Then the probes, as many points at a time as fit.
@@ -404,6 +405,7 @@ impl Texture {
     /// Samples the probes `(u, v, λ)`, then writes each point the rounded
     /// mean of its `counts[i]` probes, which follow each other (no probes:
     /// transparent black, as the float sampler gives NaN derivatives).
+    #[inline(always)]
     fn mean_of_probes<const N: usize>(
         &self,
         (u, v, lambda): (&[f32], &[f32], &[f32]),
