@@ -373,6 +373,24 @@ impl Texture {
                 (c[j], l[j], x[j], y[j]) = (p.count, p.lambda, p.axis.0, p.axis.1);
             }
             // Then the probes, as many points at a time as fit.
+            // Two probes at every point (a floor at 2x, where the whole run
+            // fits the probe arrays): placed in a loop that vectorises.
+            let mid = super::PROBE_OFFSETS[2];
+            if 2 * (end - start) <= CAP && count[..m].iter().all(|&c| c == 2) {
+                let (u, v) = (&u[start..end], &v[start..end]);
+                let (pu, pv, pl) = (&mut pu[..2 * m], &mut pv[..2 * m], &mut pl[..2 * m]);
+                for j in 0..m {
+                    for k in 0..2 {
+                        pu[2 * j + k] = u[j] + ax[j] * mid[k];
+                        pv[2 * j + k] = v[j] + ay[j] * mid[k];
+                        pl[2 * j + k] = lambda[j];
+                    }
+                }
+                let probes = (&pu[..], &pv[..], &pl[..]);
+                self.mean_of_probes(probes, &count[..m], s, (&mut probed, scratch), &mut out[start..end]);
+                start = end;
+                continue;
+            }
             let (mut m, mut first) = (0, start);
             for i in start..end {
                 let j = i - start;
@@ -416,6 +434,15 @@ impl Texture {
     ) {
         let m = u.len();
         self.sample_span(u, v, Lod::PerPoint(lambda), s, &mut probed[..m], scratch);
+        // Two probes a point everywhere (a floor at 2x): each channel's
+        // mean rounded half up is the byte average, in a loop that
+        // vectorises.
+        if counts.len() == out.len() && 2 * out.len() == m && counts.iter().all(|&c| c == 2) {
+            for (o, p) in out.iter_mut().zip(probed[..m].chunks_exact(2)) {
+                *o = core::array::from_fn(|ch| ((u16::from(p[0][ch]) + u16::from(p[1][ch]) + 1) >> 1) as u8);
+            }
+            return;
+        }
         let mut at = 0;
         for (o, &c) in out.iter_mut().zip(counts) {
             // The four channels in 16-bit lanes (16 probes of 255 fit).
