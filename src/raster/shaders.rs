@@ -528,9 +528,12 @@ impl Textured<'_> {
             narrow = shared.is_none() && l1 - l0.max(0.0) <= NARROW_TRIANGLE * sh.widest;
         }
         // Affine: the derivatives, and so λ, are the triangle's (not for
-        // anisotropy, whose probes take the per-pixel path).
+        // anisotropy, whose probes take the per-pixel path). Not in the
+        // automatic mode, which makes small triangles affine where its
+        // budget allows and shares their λ itself: planning each of them
+        // again cost the tunnel 2 % more instructions (callgrind).
         let affine = match span.affine_derivatives([0, 1]) {
-            Some(d) if !whole && flat.is_none() && s.max_anisotropy <= 1.0 => {
+            Some(d) if self.shared_lod.is_none() && !whole && flat.is_none() && s.max_anisotropy <= 1.0 => {
                 Some(planned(tex, s, tex.lod_of_derivatives(d, s)))
             }
             _ => None,
