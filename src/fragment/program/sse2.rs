@@ -24,33 +24,26 @@ fn scale16(d: __m128i, inv: __m128i) -> __m128i {
 /// alpha in byte 3 of each word.
 #[inline(always)]
 pub(super) fn over_words4(s: [u32; 4], d: [u32; 4]) -> [u32; 4] {
-    let (sv, dv): (__m128i, __m128i) = (bytemuck::cast(s), bytemuck::cast(d));
-    // SAFETY: as in `scale16`.
-    unsafe {
-        let zero = _mm_setzero_si128();
-        // 255 − alpha in both 16-bit halves of each pixel's word, then
-        // each word twice: the four 16-bit lanes of its unpacked pixel.
-        let a = _mm_srli_epi32::<24>(sv);
-        let inv = _mm_xor_si128(_mm_or_si128(a, _mm_slli_epi32::<16>(a)), _mm_set1_epi16(0xff));
-        let (inv_lo, inv_hi) = (_mm_unpacklo_epi32(inv, inv), _mm_unpackhi_epi32(inv, inv));
-        let lo = scale16(_mm_unpacklo_epi8(dv, zero), inv_lo);
-        let hi = scale16(_mm_unpackhi_epi8(dv, zero), inv_hi);
-        bytemuck::cast(_mm_adds_epu8(_mm_packus_epi16(lo, hi), sv))
-    }
+    bytemuck::cast(over_even_odd(bytemuck::cast(s), bytemuck::cast(d)))
 }
 
 /// [`super::colour::over_bytes16`]: 16 bytes over 16 with each byte's
 /// 255 − alpha given.
 #[inline(always)]
 pub(super) fn over_bytes16(d: [u8; 16], s: [u8; 16], inv: [u16; 16]) -> [u8; 16] {
-    let dv: __m128i = bytemuck::cast(d);
-    let [inv_lo, inv_hi]: [__m128i; 2] = bytemuck::cast(inv);
+    bytemuck::cast(over_unpacked(bytemuck::cast(d), bytemuck::cast(inv), bytemuck::cast(s)))
+}
+
+/// `s + d · inv / 255` per byte, saturating, `inv` the 16-bit factors of
+/// the low and the high eight bytes of `d`.
+#[inline(always)]
+fn over_unpacked(d: __m128i, [inv_lo, inv_hi]: [__m128i; 2], s: __m128i) -> __m128i {
     // SAFETY: as in `scale16`.
     unsafe {
         let zero = _mm_setzero_si128();
-        let lo = scale16(_mm_unpacklo_epi8(dv, zero), inv_lo);
-        let hi = scale16(_mm_unpackhi_epi8(dv, zero), inv_hi);
-        bytemuck::cast(_mm_adds_epu8(_mm_packus_epi16(lo, hi), bytemuck::cast(s)))
+        let lo = scale16(_mm_unpacklo_epi8(d, zero), inv_lo);
+        let hi = scale16(_mm_unpackhi_epi8(d, zero), inv_hi);
+        _mm_adds_epu8(_mm_packus_epi16(lo, hi), s)
     }
 }
 
@@ -110,10 +103,7 @@ pub(super) fn solid_over_row(row: &mut [u8], rgba: [u8; 4]) -> usize {
             let p = d.as_mut_ptr().cast::<__m128i>();
             for k in 0..4 {
                 let v = _mm_loadu_si128(p.add(k));
-                let zero = _mm_setzero_si128();
-                let lo = scale16(_mm_unpacklo_epi8(v, zero), inv);
-                let hi = scale16(_mm_unpackhi_epi8(v, zero), inv);
-                _mm_storeu_si128(p.add(k), _mm_adds_epu8(_mm_packus_epi16(lo, hi), s));
+                _mm_storeu_si128(p.add(k), over_unpacked(v, [inv, inv], s));
             }
         }
     }
