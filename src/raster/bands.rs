@@ -319,19 +319,7 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
         record(|p| p.serial_ns += ns(serial));
         return;
     }
-    let mut workers: alloc::vec::Vec<Worker<'_, N>> = (0..threads)
-        .filter_map(|_| shader.fork())
-        .map(|shader| Worker {
-            shader,
-            program: target.program.clone(),
-            buf: buf.fresh(),
-            ms: draw.ms.as_ref().map(|m| Ms {
-                pos: m.pos,
-                masks: alloc::vec::Vec::new(),
-            }),
-            fragments: 0,
-        })
-        .collect();
+    let mut workers = Worker::for_threads(threads, draw, target.program, buf, &*shader);
     // The planes cut into bands once for the whole draw.
     let rows = band_rows(threads, bounds.h);
     let mut bands = cut_planes(target.color, target.ds.as_deref_mut(), rows);
@@ -592,7 +580,32 @@ struct Worker<'a, const N: usize> {
     fragments: u64,
 }
 
-impl<const N: usize> Worker<'_, N> {
+impl<'a, const N: usize> Worker<'a, N> {
+    /// One worker a thread, each with its own fork of the shader (a
+    /// shader that cannot fork gives none: the draw then stays here) and
+    /// its own copy of the program and span buffers.
+    fn for_threads<S: SpanShader<N>>(
+        threads: usize,
+        draw: &Draw<'_, 'a, N>,
+        program: &SpanProgram,
+        buf: &SpanBuffers,
+        shader: &'a S,
+    ) -> alloc::vec::Vec<Self> {
+        (0..threads)
+            .filter_map(|_| shader.fork())
+            .map(|shader| Worker {
+                shader,
+                program: program.clone(),
+                buf: buf.fresh(),
+                ms: draw.ms.as_ref().map(|m| Ms {
+                    pos: m.pos,
+                    masks: alloc::vec::Vec::new(),
+                }),
+                fragments: 0,
+            })
+            .collect()
+    }
+
     fn run<const PLAIN: bool>(&mut self, band: &mut Band<'_, '_, '_, N>, bounds: Rect, rows: u32) {
         let p = &mut *band.planes;
         let top = Rect::new(bounds.x, p.y0 as i32, bounds.w, rows);

@@ -162,7 +162,7 @@ fn sample_planned<const N: usize>(
             return;
         }
     }
-    tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], lambda, Some(plan), s, out.colors(), sampler);
+    tex.sample_lod_span_rgba8_in(&u[..n], &v[..n], (lambda, Some(plan)), s, out.colors(), sampler);
 }
 
 /// The texture's size and the sampler, not the texels or working arrays.
@@ -389,33 +389,7 @@ impl Textured<'_> {
     pub(super) fn shade_any<const N: usize, const MODEL: bool>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
         let n = span.len();
         if self.quad && self.needs_lod {
-            // Quads reach past the triangle, where its bounds prove
-            // nothing: only the shortcuts that bounds over the quads'
-            // own corners prove (magnified, or past the one-colour λ).
-            if n >= BOUNDED_PIECE && self.sampler.max_anisotropy <= 1.0 {
-                let size = [self.tex.size().0 as f32, self.tex.size().1 as f32];
-                let max_abs = self.sampler.lod_mode == crate::texture::LodMode::MaxAbs;
-                if let Some([lo, hi]) = span.quad_footprint_range([0, 1], size, max_abs) {
-                    let (l0, l1) = (self.lambda(lo), self.lambda(hi));
-                    if l1 <= MAGNIFIED_BELOW {
-                        let (plan, kernel) = &self.plan0;
-                        let plan = (0.0, *plan, kernel.as_ref());
-                        let (tex, s) = (self.tex, &self.sampler);
-                        return sample_planned(tex, span, out, s, plan, &mut self.scratch, &mut self.in_range);
-                    }
-                    if let Some(c) = self.flat_colour(l0) {
-                        return out.colors().fill(c);
-                    }
-                }
-            }
-            let s = &self.sampler;
-            let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
-            let [dudx, dvdx, dudy, dvdy] = d;
-            span.varying_pair_with_quad_derivatives([0, 1], [u, v], [dudx, dvdx, dudy, dvdy]);
-            let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
-            return self
-                .tex
-                .sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+            return self.shade_quads(span, out);
         }
         if self.needs_lod && self.triangle.id != span.triangle_id() {
             self.learn_triangle::<N, MODEL>(span);
@@ -484,13 +458,53 @@ impl Textured<'_> {
         if MODEL && self.shade_model(span, out, model, lambdas) {
             return;
         }
+        self.shade_exact(span, out);
+    }
+
+    /// Quads reach past the triangle, where its bounds prove nothing:
+    /// only the shortcuts that bounds over the quads' own corners prove
+    /// (magnified, or past the one-colour λ); otherwise each quad's own
+    /// derivatives.
+    #[inline(always)]
+    fn shade_quads<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        let n = span.len();
+        if n >= BOUNDED_PIECE && self.sampler.max_anisotropy <= 1.0 {
+            let size = [self.tex.size().0 as f32, self.tex.size().1 as f32];
+            let max_abs = self.sampler.lod_mode == crate::texture::LodMode::MaxAbs;
+            if let Some([lo, hi]) = span.quad_footprint_range([0, 1], size, max_abs) {
+                let (l0, l1) = (self.lambda(lo), self.lambda(hi));
+                if l1 <= MAGNIFIED_BELOW {
+                    let (plan, kernel) = &self.plan0;
+                    let plan = (0.0, *plan, kernel.as_ref());
+                    let (tex, s) = (self.tex, &self.sampler);
+                    return sample_planned(tex, span, out, s, plan, &mut self.scratch, &mut self.in_range);
+                }
+                if let Some(c) = self.flat_colour(l0) {
+                    return out.colors().fill(c);
+                }
+            }
+        }
+        let s = &self.sampler;
+        let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
+        let [dudx, dvdx, dudy, dvdy] = d;
+        span.varying_pair_with_quad_derivatives([0, 1], [u, v], [dudx, dvdx, dudy, dvdy]);
+        let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
+        self.tex
+            .sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+    }
+
+    /// The full path: per-pixel derivatives and λ, GL's exact LOD.
+    #[inline(always)]
+    fn shade_exact<const N: usize>(&mut self, span: &SpanIn<'_, N>, out: &mut SpanOut<'_>) {
+        let n = span.len();
         let s = &self.sampler;
         let TexturedScratch { u, v, d, sampler, .. } = &mut *self.scratch;
         let [dudx, dvdx, dudy, dvdy] = d;
         span.varying_with_derivatives(0, u, dudx, dudy);
         span.varying_with_derivatives(1, v, dvdx, dvdy);
         let d = [&dudx[..n], &dvdx[..n], &dudy[..n], &dvdy[..n]];
-        tex.sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
+        self.tex
+            .sample_grad_span_rgba8_in(&u[..n], &v[..n], d, s, out.colors(), sampler);
     }
 
     /// What the spans of a new triangle share: whether it is magnified

@@ -198,6 +198,13 @@ mod avx512 {
         )
     }
 
+    /// A local 64-byte array as a vector.
+    #[target_feature(enable = "avx512f,avx512bw")]
+    fn load64(bytes: &[u8; 64]) -> __m512i {
+        // SAFETY: a 64-byte read of a 64-byte array.
+        unsafe { _mm512_loadu_si512(bytes.as_ptr().cast()) }
+    }
+
     impl Rows<'_> {
         #[target_feature(enable = "avx512f,avx512bw")]
         fn avx512<const TABLE: i32, const MSB: bool>(&self) {
@@ -222,13 +229,7 @@ mod avx512 {
             } = self.plan::<MSB>();
             let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
             let mu = _mm512_set1_epi8((0xffu16 << up) as u8 as i8);
-            // SAFETY: 64-byte reads of local arrays.
-            let (first_mask, last_mask) = unsafe {
-                (
-                    _mm512_loadu_si512(first_m.as_ptr().cast()),
-                    _mm512_loadu_si512(last_m.as_ptr().cast()),
-                )
-            };
+            let (first_mask, last_mask) = (load64(&first_m), load64(&last_m));
             let ones = _mm512_set1_epi8(-1);
             for r in 0..self.h {
                 // Row r's first source and destination bytes (rows 0 and
@@ -343,7 +344,34 @@ mod avx2 {
         unsafe { _mm256_loadu_si256(buf.as_ptr().cast()) }
     }
 
+    /// The mode's result where `m` is set, the old bits elsewhere.
+    #[inline(always)]
+    unsafe fn merge<const CODE: u8>(s: __m256i, old: __m256i, m: __m256i) -> __m256i {
+        // SAFETY: the caller's CPU has AVX2 (every caller is an AVX2 function).
+        unsafe {
+            let new = apply::<CODE>(s, old);
+            _mm256_or_si256(_mm256_and_si256(new, m), _mm256_andnot_si256(m, old))
+        }
+    }
+
     impl Rows<'_> {
+        /// The first and last chunks' masks: the edge masks in their
+        /// bytes (the first chunk's byte 0, the last's byte `last_at`),
+        /// every bit set elsewhere.
+        #[target_feature(enable = "avx2")]
+        fn edge_masks256(&self, last_at: usize) -> (__m256i, __m256i) {
+            let (mut first_m, mut last_m) = ([0xffu8; 32], [0xffu8; 32]);
+            first_m[0] = self.first_m;
+            last_m[last_at] = self.last_m;
+            // SAFETY: 32-byte reads of local 32-byte arrays.
+            unsafe {
+                (
+                    _mm256_loadu_si256(first_m.as_ptr().cast()),
+                    _mm256_loadu_si256(last_m.as_ptr().cast()),
+                )
+            }
+        }
+
         #[target_feature(enable = "avx2")]
         fn avx2<const CODE: u8, const MSB: bool>(&self) {
             // Modes that ignore the destination (clear, copy, inverted
@@ -362,22 +390,8 @@ mod avx2 {
             let (up, down, ax, bx) = self.shifts::<MSB>();
             let (cu, cd) = (_mm_cvtsi32_si128(up as i32), _mm_cvtsi32_si128(down as i32));
             let mu = _mm256_set1_epi8((0xffu16 << up) as u8 as i8);
-            let (mut first_m, mut last_m) = ([0xffu8; 32], [0xffu8; 32]);
-            first_m[0] = self.first_m;
-            last_m[nb - 1 - last] = self.last_m;
-            // SAFETY: 32-byte reads of local arrays.
-            let (first_mask, last_mask) = unsafe {
-                (
-                    _mm256_loadu_si256(first_m.as_ptr().cast()),
-                    _mm256_loadu_si256(last_m.as_ptr().cast()),
-                )
-            };
+            let (first_mask, last_mask) = self.edge_masks256(nb - 1 - last);
             let ones = _mm256_set1_epi32(-1);
-            // The mode's result where `m` is set, the old bits elsewhere.
-            let merge = |s: __m256i, old: __m256i, m: __m256i| {
-                let new = unsafe { apply::<CODE>(s, old) };
-                _mm256_or_si256(_mm256_and_si256(new, m), _mm256_andnot_si256(m, old))
-            };
             for r in 0..self.h {
                 // Row r's first source and destination bytes, as offsets
                 // into the planes' buffers (rows 0 and h − 1 of both were
@@ -418,7 +432,7 @@ mod avx2 {
                 unsafe {
                     let old_last = _mm256_loadu_si256(d.add(last).cast());
                     let old = _mm256_loadu_si256(d.cast());
-                    _mm256_storeu_si256(d.cast(), merge(shifted(0), old, first_mask));
+                    _mm256_storeu_si256(d.cast(), merge::<CODE>(shifted(0), old, first_mask));
                     for c in 1..chunks - 1 {
                         let at = d.add(32 * c);
                         let new = if reads_dst {
@@ -430,7 +444,7 @@ mod avx2 {
                     }
                     // Lanes shared with the chunk before are written again
                     // with the same values: both come from the old bytes.
-                    _mm256_storeu_si256(d.add(last).cast(), merge(shifted(last), old_last, last_mask));
+                    _mm256_storeu_si256(d.add(last).cast(), merge::<CODE>(shifted(last), old_last, last_mask));
                 }
             }
         }
