@@ -225,6 +225,18 @@ impl PatternRows {
     }
 }
 
+/// Which pixels of a row [`Writer::select`] writes.
+struct Selection {
+    /// `wmask` already holds the pixels the source lets through.
+    selects: bool,
+    /// A colour key on the result: its value and mask.
+    result_key: Option<(u32, u32)>,
+    /// The bit offset of the row's first pixel in its first byte.
+    phase: usize,
+    /// The bits of the first and last byte inside the rectangle.
+    edges: (u8, u8),
+}
+
 /// Writes rows: the Rop kernel under the plane mask, the edge bits of
 /// packed rows and any per-pixel selection.
 struct Writer {
@@ -270,7 +282,13 @@ impl Writer {
             _ => None,
         };
         if selects || result_key.is_some() {
-            self.select(plan, d, p, s, selects, result_key, phase, (first_m, last_m));
+            let selection = Selection {
+                selects,
+                result_key,
+                phase,
+                edges: (first_m, last_m),
+            };
+            self.select(plan, d, p, s, selection);
         } else if let Some(m) = &self.mask {
             if fmt.is_packed() {
                 // Fold the edges into a copy of the plane mask.
@@ -297,18 +315,13 @@ impl Writer {
 
     /// Per-pixel selection: the result computed aside, then the kept
     /// pixels written.
-    #[allow(clippy::too_many_arguments)]
-    fn select(
-        &mut self,
-        plan: &Plan<'_>,
-        d: &mut [u8],
-        p: &[u8],
-        s: &[u8],
-        selects: bool,
-        result_key: Option<(u32, u32)>,
-        phase: usize,
-        (first_m, last_m): (u8, u8),
-    ) {
+    fn select(&mut self, plan: &Plan<'_>, d: &mut [u8], p: &[u8], s: &[u8], selection: Selection) {
+        let Selection {
+            selects,
+            result_key,
+            phase,
+            edges: (first_m, last_m),
+        } = selection;
         let fmt = plan.dst.format;
         let nb = d.len();
         self.temp.resize(nb, 0);

@@ -127,7 +127,8 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         }
         (plan::Strategy::SameFormat(r), Source::Surface { plane, x, y, .. }) => {
             crate::route::taken("blit:same_format");
-            rows::same_format_rows(dst, rect, plane, *x, *y, r, plan.overlap, plan.bottom_up)
+            let pair = rows::RowPair::new(dst, rect, plane, *x, *y);
+            rows::same_format_rows(pair, r, plan.overlap, plan.bottom_up)
         }
         (plan::Strategy::Solid(Rop::COPY), Source::Solid(v)) if dst.format.bytes_per_pixel().is_some() => {
             crate::route::taken("blit:fill");
@@ -148,7 +149,8 @@ fn run(job: Job<'_>) -> Result<(), Error> {
         }
         (plan::Strategy::Walked(r, forward), Source::Surface { plane, x, y, .. }) => {
             crate::route::taken("blit:walked");
-            rows::walked_rows(dst, rect, plane, *x, *y, r, plan.plane_mask, plan.key, forward)
+            let pair = rows::RowPair::new(dst, rect, plane, *x, *y);
+            rows::walked_rows(pair, r, plan.plane_mask, plan.key, forward)
         }
         _ => {
             crate::route::taken("blit:general");
@@ -438,6 +440,8 @@ fn check_conversion(sf: Format, df: Format, has_palette: bool) -> Result<(), Err
 /// # Errors
 ///
 /// As [`copy`]; for the brush, as [`Surface::fill_pattern`].
+// (The public form of X's XCopyArea and of `copy`: source, rectangle,
+// destination and point as separate arguments, like every blit here.)
 #[allow(clippy::too_many_arguments)]
 pub fn copy_rop3<S: Storage, D: StorageMut>(
     src: &Surface<S>,

@@ -274,9 +274,16 @@ pub(super) fn plain_copy(
     if overlap && src.stride != dst.stride {
         return false;
     }
-    let rows = (nb, h as usize);
+    let rows = super::rows::RowPair {
+        dst,
+        d0,
+        src,
+        s0,
+        nb,
+        h: h as usize,
+    };
     crate::route::taken("blit:plain_copy");
-    super::rows::same_format_rows_at(dst, d0, src, s0, rows, Rop::COPY, overlap, dlo > slo);
+    super::rows::same_format_rows(rows, Rop::COPY, overlap, dlo > slo);
     true
 }
 

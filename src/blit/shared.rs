@@ -194,6 +194,8 @@ fn with_views<R>(
 ///
 /// A region that does not fit in `buf` or has a bad size or stride (as
 /// [`Surface::from_bytes_at_bit`]); then as [`copy`].
+// (The public form of X's XCopyArea and of `copy`: source, rectangle,
+// destination and point as separate arguments, like every blit here.)
 #[allow(clippy::too_many_arguments)]
 pub fn copy_in(
     buf: &mut [u8],
@@ -214,6 +216,8 @@ pub fn copy_in(
 /// # Errors
 ///
 /// As [`copy_in`], then as [`copy_rop3`].
+// (The public form of X's XCopyArea and of `copy`: source, rectangle,
+// destination and point as separate arguments, like every blit here.)
 #[allow(clippy::too_many_arguments)]
 pub fn copy_rop3_in(
     buf: &mut [u8],

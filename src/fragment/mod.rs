@@ -324,23 +324,39 @@ pub(crate) fn color_mask_bits(format: Format, mask: [bool; 4]) -> u32 {
     format.from_channels(mask.map(|b| if b { 255 } else { 0 })) | pad
 }
 
+/// One fragment (or one sample of one) as the reference path sees it.
+#[derive(Clone, Copy)]
+pub(crate) struct Fragment {
+    /// The column in the colour surface (a sample's, in a multisampled
+    /// one) and the row.
+    pub x: u32,
+    pub y: u32,
+    /// The window depth before quantisation.
+    pub z: f32,
+    /// The colour, fog applied.
+    pub color: [u8; 4],
+    pub front_facing: bool,
+}
+
 /// One fragment (or one sample of one) through stencil, depth, colour op,
 /// mask and write: the single place where the fragment stage writes a
 /// pixel. `raw_mask` is [`color_mask_bits`] of the state, computed once
-/// per span by the caller. `x` is the column in `color`; `ds` the plane and the index of
-/// this pixel's sample in it.
-#[allow(clippy::too_many_arguments)]
+/// per span by the caller. `ds` is the plane and the index of the
+/// fragment's sample in it.
 pub(crate) fn process_fragment<C: StorageMut>(
     color: &mut Surface<C>,
     ds: Option<(&mut depth::DepthRows<'_>, usize)>,
-    x: u32,
-    y: u32,
-    z: f32,
-    src: [u8; 4],
-    front_facing: bool,
+    fragment: Fragment,
     state: &FragmentState,
     raw_mask: u32,
 ) {
+    let Fragment {
+        x,
+        y,
+        z,
+        color: src,
+        front_facing,
+    } = fragment;
     let format = color.format();
     if let Some((ds, idx)) = ds {
         ds.ready_row(y);

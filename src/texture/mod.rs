@@ -679,7 +679,7 @@ impl Texture {
     /// sampler on one point.
     pub fn sample_lod_rgba8(&self, u: f32, v: f32, lambda: f32, s: &Sampler) -> [u8; 4] {
         let mut out = [[0u8; 4]];
-        self.sample_lod_span_rgba8_in(&[u], &[v], lambda, None, s, &mut out, &mut SpanScratch::<1>::new());
+        self.sample_lod_span_rgba8_in(&[u], &[v], (lambda, None), s, &mut out, &mut SpanScratch::<1>::new());
         out[0]
     }
 

@@ -5,50 +5,28 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use super::Isa;
+use super::{Isa, RowPair};
 use crate::kernel::rop_kernel;
-use crate::plane::{Plane, PlaneMut};
-use crate::{Rect, Rop};
+use crate::Rop;
 
-/// Same-format copy of whole-byte pixels under a two-operand mode.
-#[allow(clippy::too_many_arguments)]
-pub(in crate::blit) fn same_format_rows(
-    dst: &PlaneMut,
-    rect: Rect,
-    src: &Plane,
-    sx: u32,
-    sy: u32,
-    rop: Rop,
-    overlap: bool,
-    bottom_up: bool,
-) {
-    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
-    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
-    same_format_rows_at(dst, d0, src, s0, (nb, rect.h as usize), rop, overlap, bottom_up)
-}
-
-/// [`same_format_rows`] from its rows' first offsets `d0` and `s0`, which
-/// the caller took from [`crate::plane::Layout::rows`] for `h` rows of
-/// `nb` bytes (so every row is inside both planes).
-#[allow(clippy::too_many_arguments)]
-pub(in crate::blit) fn same_format_rows_at(
-    dst: &PlaneMut,
-    d0: usize,
-    src: &Plane,
-    s0: usize,
-    (nb, h): (usize, usize),
-    rop: Rop,
-    overlap: bool,
-    bottom_up: bool,
-) {
+/// Same-format copy of whole-byte pixels under a two-operand mode, the
+/// rows bottom up where `bottom_up` (the destination lies after an
+/// overlapping source).
+pub(in crate::blit) fn same_format_rows(rows: RowPair<'_>, rop: Rop, overlap: bool, bottom_up: bool) {
+    let RowPair { dst, src, nb, h, .. } = rows;
     let kern = rop_kernel(rop);
     // Rows that follow each other without a gap (full-width rectangles of
     // tight surfaces) are one long row: one memcpy or memmove, not h.
-    let (nb, h) = if src.stride == nb && dst.stride == nb && (rop == Rop::COPY || !overlap) {
-        (nb * h, 1)
+    let rows = if src.stride == nb && dst.stride == nb && (rop == Rop::COPY || !overlap) {
+        RowPair {
+            nb: nb * h,
+            h: 1,
+            ..rows
+        }
     } else {
-        (nb, h)
+        rows
     };
+    let RowPair { d0, s0, nb, h, .. } = rows;
     // Overlapping rows of one stride with a short gap between them (a
     // scroll by a few pixels): one memmove per group of rows, the gaps
     // saved and put back, instead of a call per row.
@@ -64,13 +42,13 @@ pub(in crate::blit) fn same_format_rows_at(
         && gap * 4 <= nb
     {
         crate::route::taken("rows:gapped_moves");
-        return gapped_moves(dst.ptr, d0, src.ptr, s0, dst.stride, nb, h, bottom_up);
+        return gapped_moves(rows, bottom_up);
     }
     if rop == Rop::COPY && nb <= SHORT_ROW {
         crate::route::taken("rows:short");
-        return short_rows(dst, d0, src, s0, (nb, h), bottom_up);
+        return short_rows(rows, bottom_up);
     }
-    if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(crate::cpu::level(), dst, d0, src, s0, (nb, h), bottom_up) {
+    if rop == Rop::COPY && nb <= MEDIUM_ROW && medium_rows(crate::cpu::level(), rows, bottom_up) {
         crate::route::taken("rows:medium_avx2");
         return;
     }
@@ -111,25 +89,11 @@ pub(in crate::blit) fn same_format_rows_at(
 }
 
 /// Rows of at most [`SHORT_ROW`] bytes in copy mode (tiles, sprites),
-/// walked by pointer in `same_format_rows_at`'s order (bottom up where
+/// walked by pointer in `same_format_rows`'s order (bottom up where
 /// the destination lies after the source), each one [`copy_short`].
-fn short_rows(dst: &PlaneMut, d0: usize, src: &Plane, s0: usize, (nb, h): (usize, usize), bottom_up: bool) {
-    let last = h.saturating_sub(1);
-    let (mut sp, mut dp, ss, ds) = if bottom_up {
-        (
-            src.ptr.wrapping_add(s0 + last * src.stride),
-            dst.ptr.wrapping_add(d0 + last * dst.stride),
-            -(src.stride as isize),
-            -(dst.stride as isize),
-        )
-    } else {
-        (
-            src.ptr.wrapping_add(s0),
-            dst.ptr.wrapping_add(d0),
-            src.stride as isize,
-            dst.stride as isize,
-        )
-    };
+fn short_rows(rows: RowPair<'_>, bottom_up: bool) {
+    let (mut sp, mut dp, ss, ds) = rows.walk(bottom_up);
+    let RowPair { nb, h, .. } = rows;
     for _ in 0..h {
         // SAFETY: rows 0 and h − 1 of both planes were bounds-checked by
         // `rows` (the caller's contract), every row visited lies between
@@ -154,33 +118,11 @@ const MEDIUM_ROW: usize = 256;
 /// any of it is written: memmove's result, without a call and its size
 /// dispatch per row. False (having done nothing) where the CPU lacks AVX2
 /// or `isa` says not to use it.
-fn medium_rows(
-    isa: Isa,
-    dst: &PlaneMut,
-    d0: usize,
-    src: &Plane,
-    s0: usize,
-    (nb, h): (usize, usize),
-    bottom_up: bool,
-) -> bool {
+fn medium_rows(isa: Isa, rows: RowPair<'_>, bottom_up: bool) -> bool {
     #[cfg(rasterops_x86)]
-    if isa.min(crate::cpu::level()) >= Isa::Avx2 && (SHORT_ROW + 1..=MEDIUM_ROW).contains(&nb) {
-        let last = h.saturating_sub(1);
-        let (sp, dp, ss, ds) = if bottom_up {
-            (
-                src.ptr.wrapping_add(s0 + last * src.stride),
-                dst.ptr.wrapping_add(d0 + last * dst.stride),
-                -(src.stride as isize),
-                -(dst.stride as isize),
-            )
-        } else {
-            (
-                src.ptr.wrapping_add(s0),
-                dst.ptr.wrapping_add(d0),
-                src.stride as isize,
-                dst.stride as isize,
-            )
-        };
+    if isa.min(crate::cpu::level()) >= Isa::Avx2 && (SHORT_ROW + 1..=MEDIUM_ROW).contains(&rows.nb) {
+        let (sp, dp, ss, ds) = rows.walk(bottom_up);
+        let RowPair { nb, h, .. } = rows;
         let walk = MediumWalk { sp, dp, ss, ds, nb, h };
         // SAFETY: the CPU has AVX2; rows 0 and h − 1 of both planes were
         // bounds-checked by `rows` (the caller's contract), and every row
@@ -211,7 +153,7 @@ fn medium_rows(
         }
         return true;
     }
-    let _ = (isa, dst, d0, src, s0, nb, h, bottom_up);
+    let _ = (isa, rows, bottom_up);
     false
 }
 
@@ -342,17 +284,16 @@ const GAP_BUFFER: usize = 4096;
 /// pixels along the row) the memmove itself carries each gap's bytes to
 /// δ before it, inside a row, and they are copied back from there; other
 /// moves save the gaps first.
-#[allow(clippy::too_many_arguments)]
-fn gapped_moves(
-    dst: *mut u8,
-    d0: usize,
-    src: *const u8,
-    s0: usize,
-    stride: usize,
-    nb: usize,
-    h: usize,
-    bottom_up: bool,
-) {
+fn gapped_moves(rows: RowPair<'_>, bottom_up: bool) {
+    let RowPair {
+        dst,
+        d0,
+        src,
+        s0,
+        nb,
+        h,
+    } = rows;
+    let (dst, src, stride) = (dst.ptr, src.ptr, dst.stride);
     let gap = stride - nb;
     let delta = (src as usize + s0).wrapping_sub(dst as usize + d0) as isize;
     let carried = (gap..=nb).contains(&delta.unsigned_abs());
@@ -438,6 +379,7 @@ unsafe fn copy_gaps(s: *const u8, s_step: usize, d: *mut u8, d_step: usize, n: u
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plane::Plane;
     use crate::{Format, Surface};
 
     use alloc::vec::Vec;
@@ -501,7 +443,15 @@ mod tests {
                     };
                     let (d0, _) = dst.rows(dx, dy, nb as u32, rows);
                     let (s0, _) = src.rows(sx, sy, nb as u32, rows);
-                    if medium_rows(isa, &dst, d0, &src, s0, (nb, rows as usize), d0 > s0) {
+                    let pair = RowPair {
+                        dst: &dst,
+                        d0,
+                        src: &src,
+                        s0,
+                        nb,
+                        h: rows as usize,
+                    };
+                    if medium_rows(isa, pair, d0 > s0) {
                         ran[k] += 1;
                         assert_eq!(
                             got.bytes(),

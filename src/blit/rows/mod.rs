@@ -9,7 +9,7 @@ mod copy;
 mod glyph;
 mod mono;
 
-pub(super) use copy::{same_format_rows, same_format_rows_at};
+pub(super) use copy::same_format_rows;
 pub(super) use glyph::{glyph8, GlyphLine};
 pub(super) use mono::mono_direct;
 
@@ -17,26 +17,67 @@ use crate::kernel::rop_kernel;
 use crate::plane::{Plane, PlaneMut};
 use crate::{Rect, Rop};
 
+/// The rows a two-operand strategy walks: `h` rows of `nb` bytes in
+/// each plane, from byte offsets `d0` and `s0`, whose first and last
+/// rows were bounds-checked ([`crate::plane::Layout::rows`]), so every
+/// row between lies inside both planes.
+#[derive(Clone, Copy)]
+pub(super) struct RowPair<'a> {
+    pub dst: &'a PlaneMut,
+    pub d0: usize,
+    pub src: &'a Plane,
+    pub s0: usize,
+    pub nb: usize,
+    pub h: usize,
+}
+
+impl<'a> RowPair<'a> {
+    /// `rect`'s rows of `dst`, and those of `src` from (`sx`, `sy`).
+    pub fn new(dst: &'a PlaneMut, rect: Rect, src: &'a Plane, sx: u32, sy: u32) -> Self {
+        let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
+        let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+        RowPair {
+            dst,
+            d0,
+            src,
+            s0,
+            nb,
+            h: rect.h as usize,
+        }
+    }
+
+    /// Where a walk of the rows starts and how it steps: the first row's
+    /// source and destination pointers and the strides, from the last
+    /// row up where `bottom_up`. (The pointers are not dereferenced here:
+    /// `wrapping_add`, so that an empty walk makes none out of bounds.)
+    pub fn walk(&self, bottom_up: bool) -> (*const u8, *mut u8, isize, isize) {
+        let (src, dst) = (self.src, self.dst);
+        let first = if bottom_up { self.h.saturating_sub(1) } else { 0 };
+        let (ss, ds) = (src.stride as isize, dst.stride as isize);
+        (
+            src.ptr.wrapping_add(self.s0 + first * src.stride),
+            dst.ptr.wrapping_add(self.d0 + first * dst.stride),
+            if bottom_up { -ss } else { ss },
+            if bottom_up { -ds } else { ds },
+        )
+    }
+}
+
 /// A two-operand blit over bytes that source and destination share,
 /// walked in address order (forward: rows top to bottom, left to right;
 /// else the reverse), everything read from memory as the walk has left
 /// it: blitter hardware's order (`Walk`). A byte at a time, or with a
 /// colour key a pixel at a time (its result compared before it is
 /// written).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn walked_rows(
-    dst: &PlaneMut,
-    rect: Rect,
-    src: &Plane,
-    sx: u32,
-    sy: u32,
-    rop: Rop,
-    mask: u32,
-    key: Option<super::ColorKey>,
-    forward: bool,
-) {
-    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
-    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
+pub(super) fn walked_rows(rows: RowPair<'_>, rop: Rop, mask: u32, key: Option<super::ColorKey>, forward: bool) {
+    let RowPair {
+        dst,
+        d0,
+        src,
+        s0,
+        nb,
+        h,
+    } = rows;
     let fmt = dst.format;
     let bpp = fmt.bytes_per_pixel().unwrap_or(1);
     // The plane mask's bytes in the format's byte order.
@@ -44,7 +85,7 @@ pub(super) fn walked_rows(
     fmt.store_exact(mask & fmt.value_mask(), &mut m);
     // A step is a byte, or with a key a pixel.
     let step = if key.is_some() { bpp } else { 1 };
-    let (h, n) = (rect.h as usize, nb / step);
+    let n = nb / step;
     for i in 0..h * n {
         let k = if forward { i } else { h * n - 1 - i };
         let (r, b) = (k / n, (k % n) * step);

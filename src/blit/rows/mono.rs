@@ -266,7 +266,7 @@ impl MonoRows {
                     out.copy_from_slice(bytemuck::bytes_of(&px));
                 }
             } else {
-                self.groups::<N, OPAQUE, MSB>(head, s, &table, fg32, bg32, fg, bg);
+                self.groups::<N, OPAQUE, MSB>(head, s, &table);
             }
             self.tail::<N, OPAQUE, MSB>(tail, s, groups, fg, bg);
         }
@@ -294,18 +294,18 @@ impl MonoRows {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The row's whole groups of eight pixels at any source phase:
+    /// through `table` where it was built, else by lane-wise selects.
     #[inline(always)]
     fn groups<const N: usize, const OPAQUE: bool, const MSB: bool>(
         &self,
         head: &mut [u8],
         s: &[u8],
         table: &[[u32; 8]],
-        fg32: u32,
-        bg32: u32,
-        fg: [u8; N],
-        bg: [u8; N],
     ) {
+        let (fg32, bg32) = (u32::from_ne_bytes(self.fg), u32::from_ne_bytes(self.bg));
+        let fg: [u8; N] = core::array::from_fn(|i| self.fg[i]);
+        let bg: [u8; N] = core::array::from_fn(|i| self.bg[i]);
         for (g, out) in head.chunks_exact_mut(8 * N).enumerate() {
             let bits = bits8(s, self.phase + g * 8, MSB);
             if N == 4 && !table.is_empty() {

@@ -120,6 +120,23 @@ pub(crate) struct SpanProgram {
     scratch: core::cell::RefCell<Box<Scratch>>,
 }
 
+/// `live.len()` fragments that lie side by side in the colour row and in
+/// the plane, for stages 2 to 4.
+struct Chunk<'a, F> {
+    /// The first fragment's column `x` and row `y`, and its index in the
+    /// plane.
+    at: (u32, u32, usize),
+    colors: &'a [[u8; 4]],
+    /// Writes the fogged colours of `colors` into its argument; run only
+    /// if a fragment survives the tests.
+    fog: Option<F>,
+    z: &'a [f32],
+    live: &'a mut [u32],
+    /// Whether every fragment lives (before the tests).
+    all_live: bool,
+    face: &'a Face,
+}
+
 /// Live masks, depths and colours of one chunk.
 #[derive(Clone)]
 struct Scratch {
@@ -278,41 +295,38 @@ impl SpanProgram {
                 self.state.fog.as_ref().map(|fog| {
                     move |out: &mut [[u8; 4]]| fog_span(fog, colors, z, span.fog_coord.map(|d| (d, i0)), out)
                 });
-            self.stages(
-                color,
-                ds.as_deref_mut(),
-                (x, y, ds_start),
+            let chunk = Chunk {
+                at: (x, y, ds_start),
                 colors,
                 fog,
-                fogged,
                 z,
-                &mut live[..n],
+                live: &mut live[..n],
                 all_live,
                 face,
-            );
+            };
+            self.stages(color, ds.as_deref_mut(), chunk, fogged);
             x += n as u32;
         }
     }
 
-    /// Stages 2 to 4 over `live.len()` fragments that lie side by side in
-    /// the colour row and in the plane: the first at column `x` of row `y`
-    /// and at plane index `ds_start`. `fog`, if any, writes the fogged
-    /// colours of `colors` into its argument; it runs only if a fragment
-    /// survives the tests.
-    #[allow(clippy::too_many_arguments)]
-    fn stages<C: StorageMut>(
+    /// Stages 2 to 4 over one [`Chunk`]; `fogged` holds the fogged
+    /// colours where there is fog.
+    fn stages<C: StorageMut, F: FnOnce(&mut [[u8; 4]])>(
         &self,
         color: &mut Surface<C>,
         ds: Option<&mut DepthRows<'_>>,
-        (x, y, ds_start): (u32, u32, usize),
-        colors: &[[u8; 4]],
-        fog: Option<impl FnOnce(&mut [[u8; 4]])>,
+        chunk: Chunk<'_, F>,
         fogged: &mut [[u8; 4]; CHUNK],
-        z: &[f32],
-        live: &mut [u32],
-        mut all_live: bool,
-        face: &Face,
     ) {
+        let Chunk {
+            at: (x, y, ds_start),
+            colors,
+            fog,
+            z,
+            live,
+            mut all_live,
+            face,
+        } = chunk;
         let n = live.len();
         // 2. Stencil and depth tests.
         if let (Some(test), Some(ds)) = (self.tests, ds) {
@@ -517,20 +531,16 @@ impl SpanProgram {
             if count > 0 {
                 let ds_start = ds.as_deref().map_or(0, |d| d.index(x, y, 0));
                 let cols = (x * samples as u32, y, ds_start);
-                let no_fog = None::<fn(&mut [[u8; 4]])>;
-                let (z, src) = (&z[..n], &src[..n]);
-                self.stages(
-                    color,
-                    ds.as_deref_mut(),
-                    cols,
-                    src,
-                    no_fog,
-                    fogged,
-                    z,
-                    &mut live[..n],
-                    count == n,
+                let chunk = Chunk {
+                    at: cols,
+                    colors: &src[..n],
+                    fog: None::<fn(&mut [[u8; 4]])>,
+                    z: &z[..n],
+                    live: &mut live[..n],
+                    all_live: count == n,
                     face,
-                );
+                };
+                self.stages(color, ds.as_deref_mut(), chunk, fogged);
             }
             x += np as u32;
         }

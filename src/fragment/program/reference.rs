@@ -3,7 +3,7 @@
 //! tests compare the compiled loops against it.
 
 use super::super::depth::DepthRows;
-use super::super::Span;
+use super::super::{process_fragment, Fragment, Span};
 use super::*;
 use crate::{Rect, StorageMut, Surface};
 
@@ -37,17 +37,15 @@ impl SpanProgram {
                 }
                 let zs = z + span.depth_slope[0] * (sx - 0.5) + span.depth_slope[1] * (sy - 0.5);
                 let ds_index = depth_stencil.as_deref().map(|d| d.index(x, y, s as u32));
-                crate::fragment::process_fragment(
-                    color,
-                    depth_stencil.as_deref_mut().zip(ds_index),
-                    x * samples + s as u32,
+                let fragment = Fragment {
+                    x: x * samples + s as u32,
                     y,
-                    zs,
-                    src,
-                    span.front_facing,
-                    &self.state,
-                    self.ctx.raw_mask,
-                );
+                    z: zs,
+                    color: src,
+                    front_facing: span.front_facing,
+                };
+                let ds = depth_stencil.as_deref_mut().zip(ds_index);
+                process_fragment(color, ds, fragment, &self.state, self.ctx.raw_mask);
             }
         }
     }
@@ -71,17 +69,14 @@ impl SpanProgram {
                 let idx = d.index(x, y, 0);
                 (d, idx)
             });
-            crate::fragment::process_fragment(
-                color,
-                ds,
+            let fragment = Fragment {
                 x,
                 y,
                 z,
-                src,
-                span.front_facing,
-                &self.state,
-                self.ctx.raw_mask,
-            );
+                color: src,
+                front_facing: span.front_facing,
+            };
+            process_fragment(color, ds, fragment, &self.state, self.ctx.raw_mask);
         }
     }
 }

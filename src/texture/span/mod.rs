@@ -70,6 +70,15 @@ impl<const N: usize> SpanScratch<N> {
     }
 }
 
+/// The levels a run of points reads: level `a` with the filter `linear`,
+/// blended with level `b.0` at the weights `b.1` (in 1/256) where given.
+#[derive(Clone, Copy)]
+struct Levels<'a> {
+    a: u32,
+    b: Option<(u32, &'a [u32])>,
+    linear: bool,
+}
+
 /// How the LOD of a span is given.
 #[derive(Clone, Copy)]
 enum Lod<'a> {
@@ -143,13 +152,11 @@ impl Texture {
 
     /// [`Texture::sample_lod_span_rgba8`] with the caller's working arrays,
     /// and `plan`, where given, `fixed_plan(lambda, s)`.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn sample_lod_span_rgba8_in<const N: usize>(
         &self,
         u: &[f32],
         v: &[f32],
-        lambda: f32,
-        plan: Option<FixedPlan>,
+        (lambda, plan): (f32, Option<FixedPlan>),
         s: &Sampler,
         out: &mut [[u8; 4]],
         scratch: &mut SpanScratch<N>,
@@ -235,7 +242,8 @@ impl Texture {
         if s.one_filter() {
             // Level 0 with the one filter: the whole piece is one run.
             let (u, v, linear, m) = (&u[..n], &v[..n], s.min_filter == Filter::Linear, padded(0, n, N));
-            return self.sample_levels(0, None, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
+            let levels = Levels { a: 0, b: None, linear };
+            return self.sample_levels(levels, [u, v], s, out, (&mut first[..m], &mut second[..m]), bil);
         }
         if let Lod::Fixed(l, plan) = lod {
             // One λ: one plan for the whole piece, then one run (or one
@@ -253,9 +261,10 @@ impl Texture {
                 wt[..m].fill(w);
             }
             let b = (w != 0).then(|| ((a + 1).min(top), &wt[..m]));
-            return self.sample_levels(a, b, linear, u, v, s, out, (&mut first[..m], &mut second[..m]), bil);
+            let levels = Levels { a, b, linear };
+            return self.sample_levels(levels, [u, v], s, out, (&mut first[..m], &mut second[..m]), bil);
         }
-        if self.plan_points(u, v, lod, s, out, [l1, wt, lin], lambda) {
+        if self.plan_points([u, v], lod, s, out, [l1, wt, lin], lambda) {
             return;
         }
         // Runs of points that read the same two levels with one filter go
@@ -278,7 +287,12 @@ impl Texture {
             let lanes = start..start + padded(start, end - start, N);
             let blend = wt[r.clone()].iter().any(|&w| w != 0).then(|| (b, &wt[lanes.clone()]));
             let scratch = (&mut first[lanes.clone()], &mut second[lanes]);
-            self.sample_levels(a, blend, f != 0, u, v, s, &mut out[r], scratch, bil);
+            let levels = Levels {
+                a,
+                b: blend,
+                linear: f != 0,
+            };
+            self.sample_levels(levels, [u, v], s, &mut out[r], scratch, bil);
             start = end;
         }
     }
@@ -460,11 +474,9 @@ impl Texture {
     /// span) plans in registers, and where its points read one pair of
     /// levels is sampled there too: then true, with `out` written.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn plan_points<const N: usize>(
         &self,
-        u: &[f32],
-        v: &[f32],
+        [u, v]: [&[f32]; 2],
         lod: Lod<'_>,
         s: &Sampler,
         out: &mut [[u8; 4]],
@@ -510,14 +522,10 @@ impl Texture {
     /// else through `filter_level` and `blend_levels` with the two arrays
     /// of `scratch` (the same bits either way).
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn sample_levels<const N: usize>(
         &self,
-        a: u32,
-        b: Option<(u32, &[u32])>,
-        linear: bool,
-        u: &[f32],
-        v: &[f32],
+        Levels { a, b, linear }: Levels<'_>,
+        [u, v]: [&[f32]; 2],
         s: &Sampler,
         out: &mut [[u8; 4]],
         (first, second): (&mut [u32], &mut [u32]),
@@ -527,9 +535,9 @@ impl Texture {
         if linear && self.bilinear_in_registers(a, b.map(|(k, w)| (k, &w[..n])), u, v, s, out) {
             return;
         }
-        self.filter_level(a, linear, u, v, s, first, bil);
+        self.filter_level(a, linear, [u, v], s, first, bil);
         if let Some((k, w)) = b {
-            self.filter_level(k, linear, u, v, s, second, bil);
+            self.filter_level(k, linear, [u, v], s, second, bil);
             simd::blend_levels(first, second, w);
         }
         for (o, &p) in out.iter_mut().zip(&first[..n]) {
@@ -579,13 +587,11 @@ impl Texture {
     /// One level's samples of a run: the masked loops for a power-of-two
     /// repeating level, the general wraps otherwise.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn filter_level<const N: usize>(
         &self,
         level: u32,
         linear: bool,
-        u: &[f32],
-        v: &[f32],
+        [u, v]: [&[f32]; 2],
         s: &Sampler,
         out: &mut [u32],
         bil: &mut BilinearScratch<N>,

@@ -101,7 +101,7 @@ impl Texture {
             return unsafe {
                 match lod {
                     Lod::Grad(d) => x86::sample_grad(self, u, v, d, s, out, sc),
-                    Lod::Fixed(l, plan) => x86::sample_fixed(self, u, v, l, plan, s, out, sc),
+                    Lod::Fixed(l, plan) => x86::sample_fixed(self, u, v, (l, plan), s, out, sc),
                     Lod::PerPoint(_) => x86::sample_span(self, u, v, lod, s, out, sc),
                 }
             };

@@ -280,13 +280,11 @@ pub(super) unsafe fn sample_span<const N: usize>(
 /// # Safety
 /// The CPU has AVX2.
 #[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
 pub(super) unsafe fn sample_fixed<const N: usize>(
     tex: &Texture,
     u: &[f32],
     v: &[f32],
-    lambda: f32,
-    plan: Option<FixedPlan>,
+    (lambda, plan): (f32, Option<FixedPlan>),
     s: &Sampler,
     out: &mut [[u8; 4]],
     sc: &mut SpanScratch<N>,
