@@ -1,6 +1,7 @@
 //! The embedded-graphics target: primitives drawn through it match the
 //! same shapes drawn pixel by pixel, and its fills are the blit core's.
-#![cfg(feature = "embedded-graphics")]
+//! (A test binary of its own, built only with the feature:
+//! `cargo test --release --features embedded-graphics --test embedded_graphics`.)
 
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;

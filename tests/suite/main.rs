@@ -32,7 +32,6 @@ mod blit_reference;
 mod bounds;
 mod cirrus;
 mod conventions;
-mod embedded_graphics;
 mod failure_regimes;
 mod formats;
 mod fragment_fast;
