@@ -1,6 +1,7 @@
 //! The write model per fragment:
-//! scissor → stencil test → depth test → stencil and depth updates →
-//! blend or logic op → colour write mask → write, in OpenGL's order.
+//! scissor → alpha test → stencil test → depth test → stencil and depth
+//! updates → blend or logic op → colour write mask → write, in OpenGL's
+//! order.
 //!
 //! Fragments arrive in [`Span`]s (a row of fragments with colour, depth
 //! and an optional MSAA coverage mask) and are written into a colour
@@ -8,6 +9,7 @@
 //! blit core's [`Rop`]: the same boolean functions, one implementation.
 
 mod accum;
+mod alpha;
 mod blend;
 mod depth;
 mod fog;
@@ -15,6 +17,7 @@ mod msaa;
 mod program;
 
 pub use accum::{AccumBuffer, AccumOp};
+pub use alpha::AlphaTest;
 pub use blend::{linear_to_srgb, srgb_to_linear, BlendEquation, BlendFactor, BlendState};
 pub use depth::{
     CompareFunc, DepthFormat, DepthFunc, DepthState, DepthStencil, DepthValue, StencilFace, StencilOp, StencilState,
@@ -61,6 +64,8 @@ pub struct FragmentState {
     /// On multisampled targets, mask each fragment's coverage by its alpha
     /// ([`alpha_to_coverage`]).
     pub alpha_to_coverage: bool,
+    /// Discard fragments whose alpha fails a comparison (`None`: off).
+    pub alpha_test: Option<AlphaTest>,
 }
 
 impl Default for FragmentState {
@@ -74,6 +79,7 @@ impl Default for FragmentState {
             fog: None,
             dither: false,
             alpha_to_coverage: false,
+            alpha_test: None,
         }
     }
 }
@@ -357,6 +363,9 @@ pub(crate) fn process_fragment<C: StorageMut>(
         color: src,
         front_facing,
     } = fragment;
+    if state.alpha_test.is_some_and(|t| !t.passes(src[3])) {
+        return;
+    }
     let format = color.format();
     if let Some((ds, idx)) = ds {
         ds.ready_row(y);

@@ -63,6 +63,10 @@ fn rand_state(rng: &mut Rng, full: bool) -> FragmentState {
         }),
         dither: full && rng.next() % 2 == 0,
         alpha_to_coverage: full && rng.next() % 2 == 0,
+        alpha_test: (full && rng.next() % 3 == 0).then(|| AlphaTest {
+            func: CompareFunc::ALL[(rng.next() % 8) as usize],
+            reference: (rng.next() % 256) as f32 / 255.0,
+        }),
     }
 }
 

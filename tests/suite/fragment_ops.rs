@@ -983,3 +983,78 @@ fn recorded_clears_read_as_written_ones() {
         }
     }
 }
+
+/// GL's alpha test (4.6 compatibility §17.3.4): the fragment's alpha as a
+/// float, `a / 255`, against the reference clamped to [0, 1].
+fn ref_alpha_passes(func: CompareFunc, a: u8, reference: f32) -> bool {
+    let r = if reference.is_nan() { 0.0 } else { reference.max(0.0).min(1.0) };
+    let a = a as f32 / 255.0;
+    match func {
+        CompareFunc::Never => false,
+        CompareFunc::Less => a < r,
+        CompareFunc::Equal => a == r,
+        CompareFunc::LessEqual => a <= r,
+        CompareFunc::Greater => a > r,
+        CompareFunc::NotEqual => a != r,
+        CompareFunc::GreaterEqual => a >= r,
+        CompareFunc::Always => true,
+    }
+}
+
+/// The alpha test discards a fragment before the stencil and depth tests
+/// see it: a naive per-pixel model of GL's order (alpha test; stencil
+/// incremented on every fragment that reaches it; depth test LESS with
+/// writes; colour) against spans of 300 fragments (longer than a chunk of
+/// the compiled loops), with and without coverage, for every compare
+/// function and references on, between and outside the alpha steps.
+#[test]
+fn alpha_test_discards_before_stencil_and_depth() {
+    let mut rng = Rng::new(0xa1fa);
+    let n = 300usize;
+    let refs = [0.0, 1.0, 0.5, 100.0 / 255.0, 0.3, -1.0, 2.0, f32::NAN];
+    let mut discarded = 0usize;
+    for func in CompareFunc::ALL {
+        for reference in refs {
+            for with_coverage in [false, true] {
+                let colors: Vec<[u8; 4]> = (0..n).map(|_| rand4(&mut rng)).collect();
+                let depths: Vec<f32> = (0..n).map(|_| (rng.next() % 1000) as f32 / 999.0).collect();
+                let coverage: Vec<u16> = (0..n).map(|_| (rng.next() % 4 != 0) as u16).collect();
+                let face = StencilFace {
+                    func: CompareFunc::Always,
+                    pass: StencilOp::Incr,
+                    depth_fail: StencilOp::Incr,
+                    ..Default::default()
+                };
+                let state = FragmentState {
+                    alpha_test: Some(AlphaTest { func, reference }),
+                    stencil: Some(StencilState::both(face)),
+                    depth: Some(DepthState::default()),
+                    ..Default::default()
+                };
+                let mut c = Surface::new(n as u32, 1, Format::Rgba8888).unwrap();
+                let mut ds = DepthStencil::new(n as u32, 1, DepthFormat::D32F, true).unwrap();
+                ds.clear_depth(0.5);
+                let mut span = Span::new(0, 0, &colors).with_depth(&depths);
+                if with_coverage {
+                    span.coverage = Some(&coverage);
+                }
+                draw_span(&mut c, Some(&mut ds), &span, &state).unwrap();
+                for i in 0..n {
+                    let covered = !with_coverage || coverage[i] & 1 == 1;
+                    let reaches = covered && ref_alpha_passes(func, colors[i][3], reference);
+                    discarded += (covered && !reaches) as usize;
+                    let writes = reaches && depths[i] < 0.5;
+                    let x = i as u32;
+                    let what = format!("{func:?} ref {reference} fragment {i} alpha {}", colors[i][3]);
+                    assert_eq!(ds.stencil(x, 0, 0), Some(reaches as u8), "stencil: {what}");
+                    let z = if writes { depths[i] } else { 0.5 };
+                    assert_eq!(ds.depth(x, 0, 0), Some(DepthFormat::D32F.quantize(z)), "depth: {what}");
+                    let px = if writes { u32::from_le_bytes(colors[i]) } else { 0 };
+                    assert_eq!(c.pixel(x, 0), Some(px), "colour: {what}");
+                }
+            }
+        }
+    }
+    // Every function but Always discarded something somewhere.
+    assert!(discarded > 1000, "{discarded}");
+}

@@ -5,7 +5,7 @@
 //! loop per stage:
 //!
 //! 1. **coverage** (and the scissor, already cut from the row): a live
-//!    mask per fragment;
+//!    mask per fragment, and the **alpha test** (`super::alpha`) on it;
 //! 2. **tests** ([`tests`]): stencil test and ops through 256-entry tables
 //!    built from the state, depth test specialised for the depth format,
 //!    the compare function and the write flag (a read-only test never
@@ -27,13 +27,15 @@
 //! `tests_stage.rs` and `colour.rs` (each with its AVX2 twins, picked
 //! through `twin.rs`); the reference path in `reference.rs`.
 //!
-//! A new stage is added inside `fragment`: its state in [`FragmentState`]
-//! and its rule in `process_fragment` (the reference, which both reference
-//! paths call); its loop in a file of its own here, picked in
-//! [`SpanProgram::with_samples`] and called in order from `stages` (the one
-//! place the chunk loop and the multisampled loop run the stages); and its
-//! "off" in [`no_stage_but_colour`] (and in [`SpanProgram::reads_depth`]
-//! if it reads depths). The rasterizer asks the program what it reads and
+//! A new stage is added inside `fragment` and nowhere else, as the alpha
+//! test was: its state (a field of [`FragmentState`]) and its rule and
+//! loop in a file of its own (`alpha.rs`); one line calling the rule in
+//! `process_fragment` (the reference, which both reference paths call);
+//! in [`SpanProgram::with_samples`] what the loop needs (its table),
+//! and a call in order in `stages` (the one place the chunk loop and the
+//! multisampled loop run the stages); and its "off" in
+//! [`no_stage_but_colour`] (and in [`SpanProgram::reads_depth`] if it
+//! reads depths). The rasterizer asks the program what it reads and
 //! needs no change.
 
 #[macro_use]
@@ -105,6 +107,8 @@ pub(crate) struct SpanProgram {
     /// `None`: nothing to write (colour mask all off).
     color: Option<ColorFn>,
     ctx: ColorCtx,
+    /// The alpha test's verdict per alpha ([`super::AlphaTest::table`]).
+    alpha: Option<Box<[u32; 256]>>,
     /// Whether the tests read fragment depths, fog reads them, or neither.
     needs_depth: bool,
     /// Whether the depth test is on (a state's test, and a plane with
@@ -192,6 +196,7 @@ impl SpanProgram {
             tests,
             faces,
             color,
+            alpha: state.alpha_test.map(|t| Box::new(t.table())),
             ctx: ColorCtx {
                 blend: match state.color {
                     ColorOp::Blend(b) => b,
@@ -328,6 +333,15 @@ impl SpanProgram {
             face,
         } = chunk;
         let n = live.len();
+        // 1b. The alpha test, before the stencil and depth tests see the
+        // fragments.
+        if let Some(table) = &self.alpha {
+            let count = super::alpha::alpha_span(table, colors, live, all_live);
+            all_live = count == n;
+            if count == 0 {
+                return;
+            }
+        }
         // 2. Stencil and depth tests.
         if let (Some(test), Some(ds)) = (self.tests, ds) {
             let start = ds_start - ds.index(0, y, 0);
@@ -575,7 +589,7 @@ fn fill_or_zero<'a>(out: &'a mut [f32], src: Option<&'a [f32]>, i0: usize) -> &'
 /// then a row whose fragments all live is the colour loop alone, and
 /// `fill_rect` may take its solid-colour loop.
 pub(crate) fn no_stage_but_colour(state: &FragmentState) -> bool {
-    state.fog.is_none() && !state.alpha_to_coverage
+    state.fog.is_none() && !state.alpha_to_coverage && state.alpha_test.is_none()
 }
 
 // ---------------------------------------------------------------------------

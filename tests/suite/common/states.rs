@@ -137,5 +137,9 @@ pub fn fragment_state(rng: &mut Rng, scissor_range: i32) -> FragmentState {
         fog: fog(rng),
         dither: rng.next() % 2 == 0,
         alpha_to_coverage: rng.next() % 3 == 0,
+        alpha_test: (rng.next() % 4 == 0).then(|| AlphaTest {
+            func: pick(rng, &CompareFunc::ALL),
+            reference: pick(rng, &[0.0, 1.0, 0.5, 100.0 / 255.0, 0.3, -1.0, 2.0, f32::NAN]),
+        }),
     }
 }
