@@ -987,7 +987,11 @@ fn recorded_clears_read_as_written_ones() {
 /// GL's alpha test (4.6 compatibility §17.3.4): the fragment's alpha as a
 /// float, `a / 255`, against the reference clamped to [0, 1].
 fn ref_alpha_passes(func: CompareFunc, a: u8, reference: f32) -> bool {
-    let r = if reference.is_nan() { 0.0 } else { reference.max(0.0).min(1.0) };
+    let r = if reference.is_nan() {
+        0.0
+    } else {
+        reference.max(0.0).min(1.0)
+    };
     let a = a as f32 / 255.0;
     match func {
         CompareFunc::Never => false,
