@@ -990,7 +990,7 @@ fn ref_alpha_passes(func: CompareFunc, a: u8, reference: f32) -> bool {
     let r = if reference.is_nan() {
         0.0
     } else {
-        reference.max(0.0).min(1.0)
+        reference.clamp(0.0, 1.0)
     };
     let a = a as f32 / 255.0;
     match func {
