@@ -70,6 +70,23 @@ impl<const N: usize> SpanScratch<N> {
     }
 }
 
+/// The end of the run of points from `start` that read the same first
+/// level with the same filter. The common case, a whole uniform piece,
+/// is found in one vectorised pass; else the end point by point.
+#[inline(always)]
+fn run_end(l1: &[u32], lin: &[u32], start: usize) -> usize {
+    let n = l1.len().min(lin.len());
+    let same = |i: usize| (l1[i] == l1[start]) & (lin[i] == lin[start]);
+    if (start..n).fold(true, |ok, i| ok & same(i)) {
+        return n;
+    }
+    let mut end = start + 1;
+    while end < n && same(end) {
+        end += 1;
+    }
+    end
+}
+
 /// The levels a run of points reads: level `a` with the filter `linear`,
 /// blended with level `b.0` at the weights `b.1` (in 1/256) where given.
 #[derive(Clone, Copy)]
@@ -273,25 +290,15 @@ impl Texture {
         while start < n {
             // The second level is the next one up (the top one alone reads
             // with weight 0).
-            let (a, f) = (l1[start], lin[start]);
-            let b = (a + 1).min(top);
-            // The common case, a whole uniform piece, in one vectorized
-            // pass; else find the run's end point by point.
-            let same = |i: usize| (l1[i] == a) & (lin[i] == f);
-            let uniform = (start..n).fold(true, |ok, i| ok & same(i));
-            let mut end = if uniform { n } else { start + 1 };
-            while end < n && same(end) {
-                end += 1;
-            }
+            let (a, linear) = (l1[start], lin[start] != 0);
+            let next = (a + 1).min(top);
+            let end = run_end(&l1[..n], &lin[..n], start);
             let (u, v, r) = (&u[start..end], &v[start..end], start..end);
             let lanes = start..start + padded(start, end - start, N);
-            let blend = wt[r.clone()].iter().any(|&w| w != 0).then(|| (b, &wt[lanes.clone()]));
+            let blends = wt[r.clone()].iter().any(|&w| w != 0);
+            let b = blends.then(|| (next, &wt[lanes.clone()]));
             let scratch = (&mut first[lanes.clone()], &mut second[lanes]);
-            let levels = Levels {
-                a,
-                b: blend,
-                linear: f != 0,
-            };
+            let levels = Levels { a, b, linear };
             self.sample_levels(levels, [u, v], s, &mut out[r], scratch, bil);
             start = end;
         }
