@@ -194,6 +194,12 @@ typedef struct {
   uint32_t color_mask;
   // 0: every thread of rayon's pool; 1: the caller's thread only.
   uint32_t threads;
+  // Nonzero: the alpha test is on (`glAlphaFunc`): a fragment whose
+  // alpha (0 to 1) fails `alpha_func` against `alpha_ref` (clamped to
+  // [0, 1]) is discarded before the depth test.
+  uint32_t alpha_test;
+  RopsCompare alpha_func;
+  float alpha_ref;
 } RopsDrawState;
 
 // A vertex: its clip-space position, texture coordinates (used with a

@@ -2,7 +2,8 @@
 //! a depth/stencil plane, depth test and blending.
 
 use rops::fragment::{
-    BlendEquation, BlendFactor, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil, FragmentState,
+    AlphaTest, BlendEquation, BlendFactor, BlendState, ColorOp, CompareFunc, DepthFormat, DepthState, DepthStencil,
+    FragmentState,
 };
 use rops::raster::{self, shaders, Cull, DrawStats, Interpolation, RasterState, Vertex, Viewport};
 use rops::texture::{Filter, Sampler, Texture, Wrap};
@@ -237,6 +238,12 @@ pub struct RopsDrawState {
     pub color_mask: u32,
     /// 0: every thread of rayon's pool; 1: the caller's thread only.
     pub threads: u32,
+    /// Nonzero: the alpha test is on (`glAlphaFunc`): a fragment whose
+    /// alpha (0 to 1) fails `alpha_func` against `alpha_ref` (clamped to
+    /// [0, 1]) is discarded before the depth test.
+    pub alpha_test: u32,
+    pub alpha_func: RopsCompare,
+    pub alpha_ref: f32,
 }
 
 /// A state for a `width` × `height` target: the whole viewport, no
@@ -271,6 +278,9 @@ pub extern "C" fn rops_draw_state_default(width: u32, height: u32) -> RopsDrawSt
         scissor: whole,
         color_mask: 0xf,
         threads: 0,
+        alpha_test: 0,
+        alpha_func: 7,
+        alpha_ref: 0.0,
     }
 }
 
@@ -358,6 +368,12 @@ fn states(d: &RopsDrawState) -> Result<(RasterState, FragmentState)> {
         color_mask: core::array::from_fn(|c| d.color_mask >> c & 1 != 0),
         ..FragmentState::default()
     };
+    if d.alpha_test != 0 {
+        fs.alpha_test = Some(AlphaTest {
+            func: pick(&COMPARES, d.alpha_func, "RopsCompare")?,
+            reference: d.alpha_ref,
+        });
+    }
     if d.depth_test != 0 {
         fs.depth = Some(DepthState {
             func: pick(&COMPARES, d.depth_func, "RopsCompare")?,

@@ -499,6 +499,11 @@ static void hostile(void) {
     ds.depth_func = 8;
     expect(rops_draw_triangles(s, NULL, NULL, 0, NULL, 0, &ds, NULL, NULL, NULL), ROPS_ERR_INVALID_ENUM, "compare 8");
     ds = rops_draw_state_default(8, 8);
+    ds.alpha_test = 1;
+    ds.alpha_func = 8;
+    expect(rops_draw_triangles(s, NULL, NULL, 0, NULL, 0, &ds, NULL, NULL, NULL), ROPS_ERR_INVALID_ENUM,
+           "alpha compare 8");
+    ds = rops_draw_state_default(8, 8);
     expect(rops_depth_new(8, 8, 3, 0, (RopsDepth **)&bad), ROPS_ERR_INVALID_ENUM, "depth format 3");
     expect(rops_texture_from_surface(s, 3, (RopsTexture **)&bad), ROPS_ERR_INVALID_ENUM, "mipmaps 3");
     CHECK(rops_format_bits_per_pixel(99) == 0, "bits of format 99");
@@ -687,11 +692,29 @@ static void draw(void) {
             CHECK(px == 0xff0000ffu, "pixel (%u, %u) is %08x, the near red quad's is ff0000ff", x, y, px);
         }
     CHECK(st.fragments == W * H, "the far quad shaded %llu", (unsigned long long)st.fragments);
+
+    /* A green quad of alpha 0.25 over the red one: the alpha test GREATER
+     * 0.5 discards every fragment, LESS 0.5 lets every one through. */
+    ds.depth_test = 0;
+    ds.alpha_test = 1;
+    for (int pass = 0; pass < 2; pass++) {
+        ds.alpha_func = pass == 0 ? 4 : 1; /* GREATER, then LESS */
+        ds.alpha_ref = 0.5f;
+        for (int i = 0; i < 4; i++)
+            quad[i] = (RopsVertex){{corners[i][0], corners[i][1], 0, 1}, {0, 0}, {0, 1, 0, 0.25f}};
+        expect(rops_draw_triangles(fb, NULL, quad, 4, idx, 6, &ds, NULL, NULL, &st), ROPS_OK, "alpha pass");
+        uint32_t want = pass == 0 ? 0xff0000ffu : 0x4000ff00u;
+        for (uint32_t y = 0; y < H; y++)
+            for (uint32_t x = 0; x < W; x++) {
+                rops_surface_pixel(fb, x, y, &px);
+                CHECK(px == want, "alpha test pass %d: pixel (%u, %u) is %08x, not %08x", pass, x, y, px, want);
+            }
+    }
     rops_depth_free(depth);
     rops_texture_free(tex);
     rops_surface_free(tex_src);
     rops_surface_free(fb);
-    printf("3D: textured quad and depth test checked\n");
+    printf("3D: textured quad, depth test and alpha test checked\n");
 }
 
 int main(int argc, char **argv) {
