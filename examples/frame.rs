@@ -11,7 +11,7 @@
 //! `tri_floor_trilinear_affine`, `tri_floor_trilinear_every16`,
 //! `tri_tunnel_trilinear_auto8`, `tri_tunnel_trilinear`, `tri_tunnel_trilinear_quadlod`,
 //! `glyphs_8x16`,
-//! `blit_copy_mono1_unaligned`, `span_depth_less_d32f`,
+//! `blit_copy_mono1_unaligned`, `tri_small_triangles64`, `span_depth_less_d32f`,
 //! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
 //! (1024², premultiplied source-over; with `_64`, 64² drawn 256 times). `--isa <level>` caps the level as in perf.
 
@@ -82,6 +82,48 @@ fn run(case: &str) -> u64 {
             draw_triangles_with(&mut fb, None, &scene.mesh, &rs, &fs, sh)
                 .unwrap()
                 .fragments
+        }
+        "tri_floor_state_d24s8" | "tri_floor_state_fog_linear_d24s8" => {
+            // perf's floor states: the depth test, and linear fog with it.
+            use rasterops::fragment::{DepthFormat, DepthState, DepthStencil, Fog, FogMode};
+            let (w, h) = (1024, 1024);
+            let tex = common::checker(512, 32);
+            let verts = common::floor_vertices(w, h);
+            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, false).unwrap();
+            let fog = case.contains("fog").then_some(Fog {
+                mode: FogMode::Linear { start: 0.9, end: 1.0 },
+                color: [128, 128, 140, 255],
+                ..Default::default()
+            });
+            let fs = FragmentState {
+                depth: Some(DepthState::default()),
+                fog,
+                ..FragmentState::default()
+            };
+            let s = Sampler::default();
+            let sh = Textured::new(&tex, &s);
+            draw_triangles_with(&mut fb, Some(&mut ds), &verts, &RasterState::new(w, h), &fs, sh)
+                .unwrap()
+                .fragments
+        }
+        "tri_small_triangles64" => {
+            // 100 draws of 64 small flat triangles (too few to share out):
+            // compare RAYON_NUM_THREADS=1 with 2 for what a pool of two
+            // costs work that stays on the caller's thread.
+            use rasterops::raster::{FragmentIn, ParallelFragment};
+            let (w, h) = (1024, 1024);
+            let small = common::small_triangles(w, h, 64);
+            let mut fb = Surface::new(w, h, Format::Xrgb8888).unwrap();
+            let (rs, fs) = (RasterState::new(w, h), FragmentState::default());
+            let flat = |_: &FragmentIn<'_, 0>| Some([200, 100, 50, 255]);
+            (0..100)
+                .map(|_| {
+                    draw_triangles_with(&mut fb, None, &small, &rs, &fs, ParallelFragment(flat))
+                        .unwrap()
+                        .fragments
+                })
+                .sum()
         }
         "glyphs_8x16" => {
             let font = common::filled(8 * 256, 16, Format::Index1Msb, 9);

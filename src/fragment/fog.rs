@@ -70,9 +70,11 @@ impl Fog {
         clamp_factor(f)
     }
 
-    /// Fogs `colors` into `out`, fragment `k` at fog distance `dist(k)`:
+    /// Fogs `colors` into `out`, fragment `k` at fog distance `dist[k]`:
     /// [`Fog::apply`] of each, with linear fog in a loop that vectorises.
-    pub(crate) fn apply_span(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
+    /// (A slice, not a closure per fragment: the factors' loop then reads
+    /// the distances as vectors.)
+    pub(crate) fn apply_span(&self, colors: &[[u8; 4]], dist: &[f32], out: &mut [[u8; 4]]) {
         #[cfg(rasterops_x86)]
         if matches!(self.mode, FogMode::Linear { .. }) && crate::cpu::avx2() {
             // SAFETY: the function only enables AVX2 for the compiler, and
@@ -86,33 +88,30 @@ impl Fog {
     /// same bits, eight lanes where the baseline has four.
     #[cfg(rasterops_x86)]
     #[target_feature(enable = "avx2")]
-    fn apply_span_avx2(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
+    fn apply_span_avx2(&self, colors: &[[u8; 4]], dist: &[f32], out: &mut [[u8; 4]]) {
         self.apply_span_any(colors, dist, out)
     }
 
     #[inline(always)]
-    fn apply_span_any(&self, colors: &[[u8; 4]], dist: impl Fn(usize) -> f32, out: &mut [[u8; 4]]) {
+    fn apply_span_any(&self, colors: &[[u8; 4]], dist: &[f32], out: &mut [[u8; 4]]) {
         let FogMode::Linear { start, end } = self.mode else {
-            for (k, (o, &c)) in out.iter_mut().zip(colors).enumerate() {
-                *o = self.apply(c, dist(k));
+            for ((o, &c), &d) in out.iter_mut().zip(colors).zip(dist) {
+                *o = self.apply(c, d);
             }
             return;
         };
         // Factors first, then the mix: two loops without branches.
         let fc = self.fog_color();
         let mut f = [0f32; 64];
-        for (k0, (out, colors)) in out.chunks_mut(64).zip(colors.chunks(64)).enumerate() {
-            let f = &mut f[..out.len().min(colors.len())];
-            for (k, v) in f.iter_mut().enumerate() {
-                *v = dist(k0 * 64 + k);
-            }
+        for ((out, colors), dist) in out.chunks_mut(64).zip(colors.chunks(64)).zip(dist.chunks(64)) {
+            let f = &mut f[..out.len().min(colors.len()).min(dist.len())];
             if end == start {
-                for v in f.iter_mut() {
-                    *v = clamp_factor(linear(start, end, *v));
+                for (v, &d) in f.iter_mut().zip(dist) {
+                    *v = clamp_factor(linear(start, end, d));
                 }
             } else {
-                for v in f.iter_mut() {
-                    *v = clamp_factor((end - *v) / (end - start));
+                for (v, &d) in f.iter_mut().zip(dist) {
+                    *v = clamp_factor((end - d) / (end - start));
                 }
             }
             for ((o, &c), &f) in out.iter_mut().zip(colors).zip(f.iter()) {

@@ -598,13 +598,19 @@ pub(crate) fn no_stage_but_colour(state: &FragmentState) -> bool {
 /// Fog of each colour by its fog distance (`fog_coord` from index `i0`),
 /// or else its depth, as [`super::Fog::apply`].
 fn fog_span(fog: &super::Fog, src: &[[u8; 4]], z: &[f32], fog_coord: Option<(&[f32], usize)>, out: &mut [[u8; 4]]) {
-    match fog_coord.and_then(|(d, i0)| d.get(i0..i0 + out.len())) {
-        Some(d) => fog.apply_span(src, |k| d[k], out),
-        None => fog.apply_span(
-            src,
-            |k| fog_coord.and_then(|(d, i0)| d.get(i0 + k)).copied().unwrap_or(z[k]),
-            out,
-        ),
+    let n = out.len().min(src.len()).min(z.len()).min(CHUNK);
+    match fog_coord.map(|(d, i0)| (d.get(i0..i0 + n), d, i0)) {
+        None => fog.apply_span(src, &z[..n], out),
+        Some((Some(d), ..)) => fog.apply_span(src, d, out),
+        // A fog coordinate shorter than the span: its values, then the
+        // depths.
+        Some((None, d, i0)) => {
+            let mut dist = [0f32; CHUNK];
+            for (k, v) in dist[..n].iter_mut().enumerate() {
+                *v = d.get(i0 + k).copied().unwrap_or(z[k]);
+            }
+            fog.apply_span(src, &dist[..n], out)
+        }
     }
 }
 
