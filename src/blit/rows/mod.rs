@@ -2,16 +2,19 @@
 //! over whole rows, tested against the general loop with the fast paths
 //! switched off (tests/suite/blit_reference.rs). One family a file:
 //! same-format copies (`copy.rs`), mono expansion (`mono.rs`) and batched
-//! glyphs (`glyph.rs`); the walked, permuting, solid and fill loops here.
+//! glyphs (`glyph.rs`), byte permutations (`permute.rs`); the walked, solid
+//! and fill loops here.
 //! Packed rows are `super::packed`.
 
 mod copy;
 mod glyph;
 mod mono;
+mod permute;
 
 pub(super) use copy::same_format_rows;
 pub(super) use glyph::{glyph8, GlyphLine};
 pub(super) use mono::mono_direct;
+pub(super) use permute::permuted_rows;
 
 use crate::kernel::rop_kernel;
 use crate::plane::{Plane, PlaneMut};
@@ -117,58 +120,6 @@ pub(super) fn walked_rows(rows: RowPair<'_>, rop: Rop, mask: u32, key: Option<su
                 dp.add(j).write((o & mb) | (d & !mb));
             }
         }
-    }
-}
-
-/// A copy between 32-bit formats that only moves bytes: destination byte
-/// `k` of each pixel is source byte `t[k]`, or 0xFF where `t[k]` is 4.
-pub(super) fn permuted_rows(dst: &PlaneMut, rect: Rect, src: &Plane, sx: u32, sy: u32, t: [u8; 4]) {
-    let (d0, nb) = dst.rows(rect.x as u32, rect.y as u32, rect.w, rect.h);
-    let (s0, _) = src.rows(sx, sy, rect.w, rect.h);
-    // Per destination byte: the shift that brings its source byte down, a
-    // mask that keeps it (0 for a constant byte), and the constants.
-    let shift: [u32; 4] = core::array::from_fn(|k| 8 * (t[k] as u32 & 3));
-    let keep: [u32; 4] = core::array::from_fn(|k| if t[k] < 4 { 0xff } else { 0 });
-    let ones = (0..4).fold(0u32, |c, k| if t[k] < 4 { c } else { c | 0xff << (8 * k) });
-    for r in 0..rect.h as usize {
-        // SAFETY: as in `same_format_rows`: both rows lie inside their
-        // planes, and the plan takes this path only when the planes do not
-        // share bytes (or reads a snapshot), so the slices do not alias.
-        let (d, s) = unsafe {
-            (
-                core::slice::from_raw_parts_mut(dst.ptr.add(d0 + r * dst.stride), nb),
-                core::slice::from_raw_parts(src.ptr.add(s0 + r * src.stride), nb),
-            )
-        };
-        permute_row(d, s, shift, keep, ones);
-    }
-}
-
-fn permute_row(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
-    #[cfg(rasterops_x86)]
-    if crate::cpu::avx2() {
-        // SAFETY: the CPU has just been found to have AVX2.
-        return unsafe { permute_row_avx2(d, s, shift, keep, ones) };
-    }
-    permute_row_any(d, s, shift, keep, ones)
-}
-
-/// The same loop compiled for AVX2 (8 pixels a step).
-#[cfg(rasterops_x86)]
-#[target_feature(enable = "avx2")]
-fn permute_row_avx2(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
-    permute_row_any(d, s, shift, keep, ones)
-}
-
-#[inline(always)]
-fn permute_row_any(d: &mut [u8], s: &[u8], shift: [u32; 4], keep: [u32; 4], ones: u32) {
-    for (d, s) in d.chunks_exact_mut(4).zip(s.chunks_exact(4)) {
-        let v = u32::from_le_bytes([s[0], s[1], s[2], s[3]]);
-        let mut o = ones;
-        for k in 0..4 {
-            o |= ((v >> shift[k]) & keep[k]) << (8 * k);
-        }
-        d.copy_from_slice(&o.to_le_bytes());
     }
 }
 
