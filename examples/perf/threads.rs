@@ -144,6 +144,18 @@ fn pooled(t: &Timer) {
         draw_triangles_with(&mut tfb, None, black_box(&scene.mesh), &trs, &plain, sh).unwrap();
     }));
     threaded("tri_tunnel_trilinear_auto8_threads2", tw, th, times, tpx);
+    let times = pair(Box::new(|| {
+        draw_triangles_with(
+            &mut tfb,
+            None,
+            black_box(&scene.mesh),
+            &trs,
+            &plain,
+            Textured::new(&ttex, &tri),
+        )
+        .unwrap();
+    }));
+    threaded("tri_tunnel_trilinear_threads2", tw, th, times, tpx);
 
     // 10 000 small flat triangles of about 20 pixels (perf's
     // tri_small_triangles), through a closure that may run on any thread.

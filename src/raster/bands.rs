@@ -48,6 +48,17 @@ const MIN_PIXELS: u64 = 16 * 1024;
 /// The most triangles a thread sets up at a time.
 const SETUP_CHUNK: usize = 256;
 
+/// The triangles set up at a time on the caller's thread before a draw
+/// is shared out: the rest of the chunk in which the draw turns out to be
+/// large is set up there too.
+const HERE_CHUNK: usize = 32;
+
+/// The most set-ups a draw holds back while it finds out whether it is
+/// large: that many triangles are work enough to share out whatever
+/// their pixels (the tunnel's first 600 set-ups reach no pixel: its
+/// near rings lie behind the viewer).
+const LOOK_AHEAD: usize = 1024;
+
 /// Triangles set up before the bands draw them. Each batch hands work to
 /// the threads twice (set-up, then the bands), tens of microseconds each
 /// on a virtual machine, so a batch is large: 2048 gave 10 000 small
@@ -313,12 +324,11 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
     }
     let pending = &mut chunks[0].setups;
     pending.clear();
-    let start = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending);
-    if pending.is_empty() {
+    let Some(start) = draw_here_until_large::<PLAIN, N, C, S>(draw, target, stats, buf, shader, least, pending) else {
         keep_chunks(chunks);
         record(|p| p.serial_ns += ns(serial));
         return;
-    }
+    };
     let mut workers = Worker::for_threads(threads, draw, target.program, buf, &*shader);
     // The planes cut into bands once for the whole draw.
     let rows = band_rows(threads, bounds.h);
@@ -364,10 +374,15 @@ pub(super) fn draw<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShad
 }
 
 /// Sets up and draws the triangles here, in order, as on one thread,
-/// until they reach `least` pixels (a draw of a few small triangles pays
-/// nothing for the pool); the set-ups of the rest of that chunk go to
-/// `pending`, the first batch for the bands (left empty if every triangle
-/// was drawn). The first triangle not yet set up.
+/// while the draw is small (a few small triangles pay nothing for the
+/// pool). From a quarter of `least` pixels on it sets them up without
+/// drawing them, into `pending`: if they reach `least` (or
+/// [`LOOK_AHEAD`] triangles), they are the bands' first batch, and only
+/// that first quarter was drawn on one thread; if the draw ends first,
+/// they are drawn here. A mesh of [`LOOK_AHEAD`] triangles or more is
+/// shared from its first triangle: its set-ups alone are work enough.
+/// `None` where every triangle was drawn here, else the first triangle
+/// not yet set up.
 fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: SpanShader<N>>(
     draw: &mut Draw<'_, '_, N>,
     target: &mut Target<'_, '_, C>,
@@ -376,16 +391,17 @@ fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: Sp
     shader: &mut S,
     least: u64,
     pending: &mut alloc::vec::Vec<Setup<N>>,
-) -> usize {
+) -> Option<usize> {
     let (f, total, ms) = (draw.front, draw.mesh.len(), draw.ms.is_some());
-    let Some(bounds) = f.bounds else {
-        return total;
-    };
+    let bounds = f.bounds?;
     // Whether the shader can run on other threads, asked when first needed.
     let mut forks: Option<bool> = None;
-    let (mut start, mut pixels) = (0, 0u64);
-    while start < total && pending.is_empty() {
-        let end = (start + SETUP_CHUNK).min(total);
+    if total >= LOOK_AHEAD && shader.fork().is_some() {
+        return Some(0);
+    }
+    let (mut start, mut pixels, mut shared) = (0, 0u64, false);
+    while start < total && !shared {
+        let end = (start + HERE_CHUNK).min(total);
         let ms_state = &mut draw.ms;
         let _ = for_each_setup(
             draw.mesh.triangles(start..end),
@@ -395,13 +411,13 @@ fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: Sp
             f.centres,
             stats,
             |s, _, stats| {
-                let px = box_of(s, bounds, ms).map_or(0, |(t, b, w)| u64::from(b - t + 1) * w);
-                let share = !pending.is_empty()
-                    || (pixels + px >= least && *forks.get_or_insert_with(|| shader.fork().is_some()));
-                if share {
+                pixels += box_of(s, bounds, ms).map_or(0, |(t, b, w)| u64::from(b - t + 1) * w);
+                let ahead = !pending.is_empty()
+                    || (pixels >= least / 4 && *forks.get_or_insert_with(|| shader.fork().is_some()));
+                if ahead {
                     pending.push(s.clone());
+                    shared |= pixels >= least || pending.len() >= LOOK_AHEAD;
                 } else {
-                    pixels += px;
                     stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, s, bounds, shader, ms_state);
                 }
                 Ok(())
@@ -409,7 +425,13 @@ fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: Sp
         );
         start = end;
     }
-    start
+    if shared {
+        return Some(start);
+    }
+    for s in pending.drain(..) {
+        stats.fragments += draw_setup::<PLAIN, N, C, S>(target, buf, &s, bounds, shader, &mut draw.ms);
+    }
+    None
 }
 
 /// The batches of a draw from triangle `start` on, `batch` at a time:
