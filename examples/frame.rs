@@ -12,7 +12,7 @@
 //! `tri_tunnel_trilinear_auto8`, `tri_tunnel_trilinear`, `tri_tunnel_trilinear_quadlod`,
 //! `glyphs_8x16`,
 //! `blit_copy_mono1_unaligned`, `tri_small_triangles64`, `span_depth_less_d32f`,
-//! `span_depth_less_d24s8`, `blend_srcover_rgba8`, `fill_alpha50_rgba8`
+//! `span_depth_less_d24s8`, `tri_floor_state_d24s8` (`_xrgb_`, `_bgra_`, `_fog_linear_`), `blend_srcover_rgba8`, `fill_alpha50_rgba8`
 //! (1024², premultiplied source-over; with `_64`, 64² drawn 256 times). `--isa <level>` caps the level as in perf.
 
 #[path = "common/mod.rs"]
@@ -83,13 +83,21 @@ fn run(case: &str) -> u64 {
                 .unwrap()
                 .fragments
         }
-        "tri_floor_state_d24s8" | "tri_floor_state_fog_linear_d24s8" => {
+        "tri_floor_state_d24s8"
+        | "tri_floor_state_xrgb_d24s8"
+        | "tri_floor_state_bgra_d24s8"
+        | "tri_floor_state_fog_linear_d24s8" => {
             // perf's floor states: the depth test, and linear fog with it.
             use rasterops::fragment::{DepthFormat, DepthState, DepthStencil, Fog, FogMode};
             let (w, h) = (1024, 1024);
             let tex = common::checker(512, 32);
             let verts = common::floor_vertices(w, h);
-            let mut fb = Surface::new(w, h, Format::Rgba8888).unwrap();
+            let format = match case {
+                "tri_floor_state_xrgb_d24s8" => Format::Xrgb8888,
+                "tri_floor_state_bgra_d24s8" => Format::Bgra8888,
+                _ => Format::Rgba8888,
+            };
+            let mut fb = Surface::new(w, h, format).unwrap();
             let mut ds = DepthStencil::new(w, h, DepthFormat::D24S8, false).unwrap();
             let fog = case.contains("fog").then_some(Fog {
                 mode: FogMode::Linear { start: 0.9, end: 1.0 },

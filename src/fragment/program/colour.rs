@@ -11,6 +11,8 @@ use crate::Format;
 /// A colour operation known at compile time: the raw value to store for a
 /// fragment colour `src` over the stored raw value `raw`.
 pub(super) trait ColorKind {
+    /// Whether [`ColorKind::raw`] reads the stored value.
+    const READS_DST: bool = true;
     fn raw(src: [u8; 4], raw: u32, f: Format, dither: bool, x: u32, y: u32, ctx: &ColorCtx) -> u32;
 }
 
@@ -21,9 +23,22 @@ pub(super) struct AnyBlend;
 pub(super) struct Logic;
 
 impl ColorKind for Replace {
+    const READS_DST: bool = false;
     #[inline(always)]
     fn raw(src: [u8; 4], _: u32, f: Format, dither: bool, x: u32, y: u32, _: &ColorCtx) -> u32 {
-        crate::fragment::pack(f, src, dither, x, y)
+        // The 32-bit formats from the colour as one word (R in its low
+        // byte) by a rotation and masks: lane-wide operations, where
+        // `Format::from_channels` builds the value from bytes and swaps
+        // them (a byte swap has no SSE2 or NEON lane form: the loop would
+        // stay scalar). Same values.
+        let rgba = u32::from_le_bytes(src);
+        let swapped = (rgba & 0xff00_ff00) | (rgba.rotate_left(16) & 0x00ff_00ff);
+        match f {
+            Format::Bgra8888 => rgba.rotate_left(8),
+            Format::Argb8888 => swapped,
+            Format::Xrgb8888 => swapped | 0xff00_0000,
+            _ => crate::fragment::pack(f, src, dither, x, y),
+        }
     }
 }
 
@@ -98,6 +113,13 @@ pub(super) fn color_span<P: Pixel, K: ColorKind, const DITHER: bool>(
     let (d, src) = (&mut d[..n], &src[..n]);
     let m = ctx.raw_mask;
     match live {
+        // Every bit written from the colour alone: the stored pixels are
+        // not read.
+        None if !K::READS_DST && m & P::FORMAT.value_mask() == P::FORMAT.value_mask() => {
+            for (i, (p, &s)) in d.iter_mut().zip(src).enumerate() {
+                *p = P::from_raw(K::raw(s, 0, P::FORMAT, DITHER, x0 + i as u32, y, ctx));
+            }
+        }
         None => {
             for (i, (p, &s)) in d.iter_mut().zip(src).enumerate() {
                 let raw = p.raw();
