@@ -138,24 +138,27 @@ impl Fog {
 }
 
 /// `f·c + (1 − f)·fog` for R, G, B, rounded; alpha kept (`fog` in 8-bit
-/// units, in [0, 255]).
+/// units, in [0, 255]). The colour is one word and each channel its own
+/// lane expression, so that the compiler vectorises across pixels (four
+/// or eight a vector; across one pixel's channels it needed shuffles in
+/// and out). max/min differ from `clamp` only on NaN, which they turn
+/// into 0 as the saturating `as u8` of the clamped NaN does.
 #[inline(always)]
 fn mix(c: [u8; 4], f: f32, fog: [f32; 4]) -> [u8; 4] {
-    // All four lanes alike (alpha's is dropped), so that the compiler
-    // makes one vector of them. max/min differ from `clamp` only on
-    // NaN, which they turn into 0 as the saturating `as u8` of the
-    // clamped NaN does.
+    let w = u32::from_le_bytes(c);
     let g = 1.0 - f;
-    #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
-    let v: [f32; 4] = core::array::from_fn(|i| (f * c[i] as f32 + g * fog[i] + 0.5).max(0.0).min(255.0));
-    // SAFETY: each lane is finite and in [0, 255] (max/min above), so
-    // it truncates to an i32 without overflow; this is the conversion
-    // `as` makes, minus the range checks that keep it from
-    // vectorising (the fog benchmark, tri_floor_state_fog_linear_*).
-    // tests/suite/fragment_program.rs drives it with NaN, infinite and huge
-    // fog distances and parameters.
-    let t = |x: f32| unsafe { x.to_int_unchecked::<i32>() } as u8;
-    [t(v[0]), t(v[1]), t(v[2]), c[3]]
+    let channel = |k: usize| {
+        let x = ((w >> (8 * k)) & 0xff) as f32;
+        #[allow(clippy::manual_clamp)] // NaN must become 0, not stay NaN
+        let v = (f * x + g * fog[k] + 0.5).max(0.0).min(255.0);
+        // SAFETY: finite and in [0, 255] (max/min above), so it truncates
+        // to an i32 without overflow: the conversion `as` makes, minus
+        // the range checks that keep it from vectorising.
+        // tests/suite/fragment_program.rs drives it with NaN, infinite and
+        // huge fog distances and parameters.
+        (unsafe { v.to_int_unchecked::<i32>() }) as u32
+    };
+    (channel(0) | channel(1) << 8 | channel(2) << 16 | (w & 0xff00_0000)).to_le_bytes()
 }
 
 /// e^x without std, by range reduction, for the fog factor: above zero
