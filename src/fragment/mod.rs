@@ -552,12 +552,19 @@ fn fill_rect_rows<D: StorageMut>(
             return Ok(());
         };
         let (x0, x1) = (r.x as usize * 4, r.right() as usize * 4);
-        for y in r.y as u32..r.bottom() as u32 {
-            if let Some(row) = dst.row_mut(y).and_then(|row| row.get_mut(x0..x1)) {
-                // SAFETY: `solid_over` picks the AVX2 twin only on a CPU
-                // with AVX2.
-                unsafe { solid(row, rgba) };
-            }
+        let stride = dst.stride();
+        let bytes = dst.bytes_mut();
+        let from = r.y as usize * stride;
+        if let Some(bytes) = bytes.get_mut(from..) {
+            let rows = program::SolidRows {
+                bytes,
+                stride,
+                span: x0..x1,
+                rows: r.h as usize,
+            };
+            // SAFETY: `solid_over` picks the AVX2 twin only on a CPU with
+            // AVX2.
+            unsafe { solid(rows, rgba) };
         }
         return Ok(());
     }

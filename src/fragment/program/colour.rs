@@ -373,10 +373,32 @@ pub(super) fn over_premul_word(s: u32, d: u32) -> u32 {
     sat(sum_lo) | sat(sum_hi) << 8
 }
 
-/// A row loop that composites one premultiplied colour over every pixel
-/// of a byte-order RGBA row: [`src_over_rgba`] with the source known to be
-/// the same everywhere.
-pub(crate) type SolidFn = unsafe fn(row: &mut [u8], rgba: [u8; 4]);
+/// A loop that composites one premultiplied colour over every pixel of
+/// some rows of byte-order RGBA: [`src_over_rgba`] with the source known
+/// to be the same everywhere. One call for all the rows, so that the
+/// colour's vectors are made once and a 64-pixel row pays no call.
+pub(crate) type SolidFn = unsafe fn(rows: SolidRows<'_>, rgba: [u8; 4]);
+
+/// Rows of a plane: row `r` is `bytes[r · stride ..][span]`, for `r`
+/// below `rows` (a row past the end of `bytes` is skipped).
+pub(crate) struct SolidRows<'a> {
+    pub bytes: &'a mut [u8],
+    pub stride: usize,
+    pub span: core::ops::Range<usize>,
+    pub rows: usize,
+}
+
+impl SolidRows<'_> {
+    #[inline(always)]
+    fn each(self, mut f: impl FnMut(&mut [u8])) {
+        for r in 0..self.rows {
+            let o = r * self.stride;
+            if let Some(row) = self.bytes.get_mut(o + self.span.start..o + self.span.end) {
+                f(row);
+            }
+        }
+    }
+}
 
 /// The solid-colour loop of `fill_rect` for `state` on `format`, where one
 /// exists: premultiplied source-over into byte-order RGBA with every
@@ -391,7 +413,12 @@ pub(crate) fn solid_over(format: Format, state: &FragmentState) -> Option<SolidF
 }
 
 /// [`SolidFn`] without SIMD: [`over_premul_word`] of each pixel.
-pub(super) fn solid_over_rgba(row: &mut [u8], rgba: [u8; 4]) {
+pub(super) fn solid_over_rgba(rows: SolidRows<'_>, rgba: [u8; 4]) {
+    rows.each(|row| solid_over_row(row, rgba))
+}
+
+#[inline(always)]
+fn solid_over_row(row: &mut [u8], rgba: [u8; 4]) {
     #[cfg(rasterops_sse2)]
     let row = {
         let done = super::sse2::solid_over_row(row, rgba);
@@ -416,7 +443,14 @@ pub(super) fn solid_over_rgba(row: &mut [u8], rgba: [u8; 4]) {
 /// pixels) per step.
 #[cfg(rasterops_x86)]
 #[target_feature(enable = "avx2")]
-pub(super) fn solid_over_rgba_avx2(row: &mut [u8], rgba: [u8; 4]) {
+pub(super) fn solid_over_rgba_avx2(rows: SolidRows<'_>, rgba: [u8; 4]) {
+    rows.each(|row| solid_over_row_avx2(row, rgba))
+}
+
+#[cfg(rasterops_x86)]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn solid_over_row_avx2(row: &mut [u8], rgba: [u8; 4]) {
     use core::arch::x86_64::*;
     let sv = _mm256_set1_epi32(i32::from_le_bytes(rgba));
     let inv = _mm256_set1_epi16(255 - rgba[3] as i16);
@@ -441,7 +475,7 @@ pub(super) fn solid_over_rgba_avx2(row: &mut [u8], rgba: [u8; 4]) {
             _mm256_storeu_si256(p.add(1), over(b));
         }
     }
-    solid_over_rgba(tail, rgba)
+    solid_over_row(tail, rgba)
 }
 
 /// The colour loop for `format` and the state's colour operation.

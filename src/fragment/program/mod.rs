@@ -44,7 +44,7 @@ mod colour;
 #[cfg(rasterops_sse2)]
 mod sse2;
 use colour::pick_color;
-pub(crate) use colour::solid_over;
+pub(crate) use colour::{solid_over, SolidRows};
 use tests_stage::{pick_tests, Face, NO_FACE};
 use twin::has_avx2;
 mod reference;
