@@ -363,9 +363,20 @@ impl Format {
     /// are ones, formats without alpha drop it. Indexed formats store R.
     #[inline]
     pub fn from_channels(self, c: [u8; 4]) -> u32 {
+        // The 32-bit byte formats from the channels as one word (R in its
+        // low byte), by rotations and masks: lane-wide operations, so that
+        // the colour loops vectorise (a byte swap, `from_argb`'s BGRA, has
+        // no SSE2 or NEON lane form). The values `from_argb` gives.
+        let rgba = u32::from_le_bytes(c);
+        match self {
+            Format::Rgba8888 | Format::Rgba8888Premul => return rgba,
+            Format::Bgra8888 => return rgba.rotate_left(8),
+            Format::Argb8888 => return abgr_to_argb(rgba),
+            Format::Xrgb8888 => return abgr_to_argb(rgba) | 0xff00_0000,
+            _ => {}
+        }
         let argb = (c[3] as u32) << 24 | (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
         match self {
-            Format::Rgba8888Premul => (argb & 0xff00_ff00) | (argb & 0xff) << 16 | (argb >> 16) & 0xff,
             f if f.is_indexed() => c[0] as u32 & f.value_mask(),
             f => f.from_argb(argb).unwrap_or(0),
         }

@@ -396,7 +396,7 @@ fn draw_here_until_large<const PLAIN: bool, const N: usize, C: StorageMut, S: Sp
     let bounds = f.bounds?;
     // Whether the shader can run on other threads, asked when first needed.
     let mut forks: Option<bool> = None;
-    if total >= LOOK_AHEAD && shader.fork().is_some() {
+    if total >= LOOK_AHEAD && *forks.get_or_insert_with(|| shader.fork().is_some()) {
         return Some(0);
     }
     let (mut start, mut pixels, mut shared) = (0, 0u64, false);

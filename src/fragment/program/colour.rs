@@ -26,19 +26,7 @@ impl ColorKind for Replace {
     const READS_DST: bool = false;
     #[inline(always)]
     fn raw(src: [u8; 4], _: u32, f: Format, dither: bool, x: u32, y: u32, _: &ColorCtx) -> u32 {
-        // The 32-bit formats from the colour as one word (R in its low
-        // byte) by a rotation and masks: lane-wide operations, where
-        // `Format::from_channels` builds the value from bytes and swaps
-        // them (a byte swap has no SSE2 or NEON lane form: the loop would
-        // stay scalar). Same values.
-        let rgba = u32::from_le_bytes(src);
-        let swapped = (rgba & 0xff00_ff00) | (rgba.rotate_left(16) & 0x00ff_00ff);
-        match f {
-            Format::Bgra8888 => rgba.rotate_left(8),
-            Format::Argb8888 => swapped,
-            Format::Xrgb8888 => swapped | 0xff00_0000,
-            _ => crate::fragment::pack(f, src, dither, x, y),
-        }
+        crate::fragment::pack(f, src, dither, x, y)
     }
 }
 
